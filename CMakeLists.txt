@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because Debian's PCL/VTK config needs FindMPI's C component (perception/).
+project(scenekb VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SCENEKB_BUILD_TESTS "Build the tests" ON)
+option(SCENEKB_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(SCENEKB_BUILD_EXAMPLES "Build the examples" ON)
+option(SCENEKB_WERROR "Treat warnings as errors" OFF)
+set(SCENEKB_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+add_library(scenekb_warnings INTERFACE)
+target_compile_options(scenekb_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${SCENEKB_WERROR}>:-Werror>)
+if(SCENEKB_SANITIZE)
+  add_compile_options(-fsanitize=${SCENEKB_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SCENEKB_SANITIZE})
+endif()
+
+find_package(Boost 1.74 REQUIRED)
+
+if(SCENEKB_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(SCENEKB_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+add_subdirectory(engine)
+if(SCENEKB_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

@@ -1,0 +1,36 @@
+# scenekb::engine — the domain-free rule engine with truth maintenance. Depends on nothing but
+# the standard library and Boost.Graph (header-only parts).
+add_library(scenekb_engine
+  src/atom_parser.cpp
+  src/builtins.cpp
+  src/change_set.cpp
+  src/compile.cpp
+  src/dependency_graph.cpp
+  src/engine.cpp
+  src/errors.cpp
+  src/explain.cpp
+  src/expr.cpp
+  src/match.cpp
+  src/program.cpp
+  src/propagate.cpp
+  src/rule.cpp
+  src/store.cpp
+  src/stratify.cpp
+  src/term.cpp
+  src/text.cpp
+  src/updates.cpp
+  src/why_not.cpp
+)
+add_library(scenekb::engine ALIAS scenekb_engine)
+target_include_directories(scenekb_engine PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(scenekb_engine PUBLIC Boost::headers PRIVATE scenekb_warnings)
+set_target_properties(scenekb_engine PROPERTIES OUTPUT_NAME scenekb_engine)
+
+if(SCENEKB_BUILD_TESTS)
+  add_subdirectory(test)
+endif()
+if(SCENEKB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,213 @@
+// scenekb::engine::Engine: a forward-chaining rule engine with justification-based truth
+// maintenance. It knows nothing about any domain; rules and built-ins give it one.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scenekb/engine/atom.h"
+#include "scenekb/engine/builtins.h"
+#include "scenekb/engine/change_set.h"
+#include "scenekb/engine/dependency_graph.h"
+#include "scenekb/engine/errors.h"
+#include "scenekb/engine/explanation.h"
+#include "scenekb/engine/id.h"
+#include "scenekb/engine/rule.h"
+#include "scenekb/engine/term.h"
+
+namespace scenekb::engine {
+
+namespace internal {
+class EngineImpl;
+}
+
+/// Where a premise came from; shown by `explain`.
+struct Provenance {
+  std::string source;  // e.g. "linemod", "update seen_raises_confidence", "user"
+  std::optional<double> time;
+};
+
+/// Several premise changes applied as one step: one propagation, one ChangeSet.
+class Batch {
+ public:
+  Batch& assert_fact(Atom atom, Provenance provenance = {});
+  Batch& retract_fact(Atom atom);
+
+  struct Op {
+    bool assert_it;
+    Atom atom;
+    Provenance provenance;
+  };
+  [[nodiscard]] const std::vector<Op>& ops() const { return ops_; }
+  [[nodiscard]] bool empty() const { return ops_.empty(); }
+
+ private:
+  std::vector<Op> ops_;
+};
+
+struct EngineOptions {
+  /// Facts that went OUT and are no longer referenced are reclaimed in a sweep once there are
+  /// more of them than this plus the number of live facts (amortised O(1) per fact).
+  std::size_t garbage_slack = 4096;
+  /// `why_not` records at most this many failed candidates per rule.
+  std::size_t why_not_limit = 16;
+  /// At most this many runtime issues (built-in failures) are kept; later ones are counted.
+  std::size_t runtime_issue_limit = 256;
+};
+
+/// Counters per derivation rule, for profiling and for tests that check what was evaluated.
+struct RuleStats {
+  std::uint64_t activations = 0;    // times the rule was matched against a new fact
+  std::uint64_t candidates = 0;     // facts examined by its joins
+  std::uint64_t derivations = 0;    // justifications recorded
+  std::uint64_t test_failures = 0;  // tests that raised an error (counted as false)
+};
+
+/// A built-in failure met while matching, e.g. `sqrt` of a negative number.
+struct RuntimeIssue {
+  std::string rule;
+  SourceLocation location;
+  std::string message;
+};
+
+/// One recorded derivation.
+struct JustificationInfo {
+  RuleId rule;
+  FactId head;
+  std::vector<FactId> in;   // facts that must be IN
+  std::vector<FactId> out;  // facts that must be OUT (negated conditions)
+  std::vector<Binding> bindings;
+  bool valid = false;       // all of `in` IN and all of `out` OUT
+};
+
+/// One solution of `query`: variable name to value.
+using Solution = std::map<std::string, Term>;
+
+/// The engine. Premises are asserted and retracted from outside; derivation rules keep the
+/// derived facts consistent with them (a fact is IN while it is a premise or one of its
+/// justifications is valid); update rules, fired by events, change premises.
+///
+///     Engine engine;
+///     engine.add_rule(RuleBuilder("covered").when("on", {any(), var("X")}).then("covered", {var("X")}));
+///     engine.assert_fact(engine.parse_atom("on(b2, b1)"));
+///     engine.holds(engine.parse_atom("covered(b1)"));  // true
+///     ChangeSet cs = engine.retract_fact(engine.parse_atom("on(b2, b1)"));
+///     // cs: on(b2, b1) OUT, covered(b1) OUT
+///
+/// Every mutating call returns the ChangeSet of that call. Rules are checked when added: a rule
+/// set that recurses through negation throws StratificationError and leaves the engine as it was.
+/// Not thread-safe; one engine per thread, or external locking.
+class Engine {
+ public:
+  Engine();
+  explicit Engine(EngineOptions options);
+  ~Engine();
+  Engine(Engine&&) noexcept;
+  Engine& operator=(Engine&&) noexcept;
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  // --- Vocabulary -------------------------------------------------------------------------
+
+  [[nodiscard]] SymbolTable& symbols();
+  [[nodiscard]] const SymbolTable& symbols() const;
+  /// The symbol term for `name`, interned.
+  Term symbol(std::string_view name);
+  /// Declares `name/arity` or returns it if already declared. @throws ArityError if `name` was
+  /// declared with another arity.
+  PredicateId predicate(std::string_view name, int arity);
+  [[nodiscard]] std::optional<PredicateId> find_predicate(std::string_view name) const;
+  [[nodiscard]] const std::string& predicate_name(PredicateId predicate) const;
+  [[nodiscard]] int arity(PredicateId predicate) const;
+  /// Makes premises of `name` functional in their first `key_arity` arguments: asserting
+  /// `pose(b1, 0.1, 0.2)` replaces a premise `pose(b1, ...)` in the same step.
+  /// @throws ArityError, std::invalid_argument if key_arity is not in [0, arity).
+  void declare_functional(std::string_view name, int arity, int key_arity);
+  [[nodiscard]] Builtins& builtins();
+
+  // --- Rules --------------------------------------------------------------------------------
+
+  struct RuleAdded {
+    RuleId id;
+    ChangeSet changes;  // the rule is applied to the facts already present
+  };
+  /// @throws RuleError, ArityError, StratificationError; the engine is unchanged if it throws.
+  RuleAdded add_rule(const Rule& rule);
+  /// Removes the rule and every conclusion that only it supported.
+  ChangeSet remove_rule(RuleId rule);
+  [[nodiscard]] std::optional<RuleId> find_rule(std::string_view name) const;
+  [[nodiscard]] const Rule& rule(RuleId rule) const;
+  [[nodiscard]] std::vector<RuleId> rules() const;
+  /// The stratum of each predicate (0 = reads no negation); predicates in a higher stratum are
+  /// evaluated after those they negate.
+  [[nodiscard]] int stratum(PredicateId predicate) const;
+
+  /// @throws RuleError, ArityError.
+  UpdateRuleId add_update_rule(const UpdateRule& rule);
+  void remove_update_rule(UpdateRuleId rule);
+  [[nodiscard]] const UpdateRule& update_rule(UpdateRuleId rule) const;
+
+  // --- Premises and events ------------------------------------------------------------------
+
+  /// @throws ArityError if the atom's arity does not match its predicate.
+  ChangeSet assert_fact(const Atom& atom, Provenance provenance = {});
+  ChangeSet retract_fact(const Atom& atom);
+  /// Applies all operations in order to the premise set, then propagates once.
+  ChangeSet apply(const Batch& batch);
+  /// Fires the update rules triggered by `event`. All of them are matched against the state
+  /// before the event; their actions are then applied as one batch (later actions win where two
+  /// assert different values for one functional key).
+  ChangeSet fire(const Atom& event, Provenance provenance = {});
+
+  // --- Reading the state ----------------------------------------------------------------------
+
+  [[nodiscard]] std::optional<FactId> find(const Atom& atom) const;
+  /// True if `atom` is IN.
+  [[nodiscard]] bool holds(const Atom& atom) const;
+  [[nodiscard]] bool is_in(FactId fact) const;
+  [[nodiscard]] bool is_premise(FactId fact) const;
+  /// @pre `fact` is live (returned since the last mutating call, or IN).
+  [[nodiscard]] AtomView atom(FactId fact) const;
+  /// Every IN fact, or every IN fact of one predicate.
+  [[nodiscard]] std::vector<FactId> facts() const;
+  [[nodiscard]] std::vector<FactId> facts(PredicateId predicate) const;
+  [[nodiscard]] std::size_t fact_count() const;
+  /// The justifications recorded for `fact` (valid or not).
+  [[nodiscard]] std::vector<JustificationId> justifications(FactId fact) const;
+  [[nodiscard]] JustificationInfo justification(JustificationId id) const;
+  /// Solutions of a conjunction over the IN facts (negation and tests allowed).
+  /// @throws RuleError, ArityError for a malformed query.
+  [[nodiscard]] std::vector<Solution> query(const std::vector<Literal>& conditions) const;
+
+  // --- Asking why -----------------------------------------------------------------------------
+
+  /// The justification tree of an IN fact down to premises, with rule names, bindings and the
+  /// values each test saw.
+  [[nodiscard]] Explanation explain(FactId fact) const;
+  /// For each rule whose head unifies with `atom`: the first condition that fails for each
+  /// candidate binding, or that no candidate exists.
+  [[nodiscard]] WhyNot why_not(const Atom& atom) const;
+  [[nodiscard]] DependencyGraph dependency_graph() const;
+
+  [[nodiscard]] const RuleStats& stats(RuleId rule) const;
+  [[nodiscard]] const std::vector<RuntimeIssue>& runtime_issues() const;
+
+  // --- Text -----------------------------------------------------------------------------------
+
+  /// Parses a ground atom such as `on(b1, b2)`, `pose(b1, 0.1, -2, 3e-2)` or `label('a b')`,
+  /// declaring the predicate if needed. @throws ParseError, ArityError.
+  Atom parse_atom(std::string_view text);
+  [[nodiscard]] std::string format(const Atom& atom) const;
+  [[nodiscard]] std::string format(AtomView atom) const;
+
+ private:
+  std::unique_ptr<internal::EngineImpl> impl_;
+};
+
+}  // namespace scenekb::engine

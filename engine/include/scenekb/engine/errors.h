@@ -1,0 +1,59 @@
+// Typed exceptions for misuse of the engine's C++ API. Each carries the location of the rule it
+// concerns when one is known.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "scenekb/engine/source_location.h"
+
+namespace scenekb::engine {
+
+/// Base of every error the engine throws for bad input through its API.
+class EngineError : public std::runtime_error {
+ public:
+  explicit EngineError(const std::string& message, SourceLocation location = {});
+  [[nodiscard]] const SourceLocation& location() const { return location_; }
+  /// The message without the location prefix.
+  [[nodiscard]] const std::string& detail() const { return detail_; }
+
+ private:
+  SourceLocation location_;
+  std::string detail_;
+};
+
+/// A predicate used with a different number of arguments than it was declared with.
+class ArityError : public EngineError {
+  using EngineError::EngineError;
+};
+
+/// A rule that cannot be evaluated: an unbound variable in its head, a negated pattern or a
+/// test; an unknown built-in; a duplicate rule name; an empty body.
+class RuleError : public EngineError {
+  using EngineError::EngineError;
+};
+
+/// The rule set recurses through negation. `cycle()` names the predicates on one such cycle in
+/// order, the first repeated at the end (e.g. `p, q, p`).
+class StratificationError : public EngineError {
+ public:
+  StratificationError(const std::string& message, std::vector<std::string> cycle,
+                      SourceLocation location = {});
+  [[nodiscard]] const std::vector<std::string>& cycle() const { return cycle_; }
+
+ private:
+  std::vector<std::string> cycle_;
+};
+
+/// Text that is not a well-formed atom or term; `column()` is 1-based.
+class ParseError : public EngineError {
+ public:
+  ParseError(const std::string& message, int column);
+  [[nodiscard]] int column() const { return column_; }
+
+ private:
+  int column_;
+};
+
+}  // namespace scenekb::engine

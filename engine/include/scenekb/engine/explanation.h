@@ -1,0 +1,84 @@
+// Answers to "why does this fact hold?" and "why does this atom not hold?".
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scenekb/engine/id.h"
+#include "scenekb/engine/source_location.h"
+
+namespace scenekb::engine {
+
+/// A variable's name and its value, as text.
+using Binding = std::pair<std::string, std::string>;
+
+/// A test of a rule body as it was evaluated for one derivation.
+struct TestTrace {
+  std::string expression;          // as written, e.g. `abs(?z1 - ?z2 - 0.05) < 0.01`
+  std::vector<std::string> operands;  // values of the top-level operands, e.g. {"0.002", "0.01"}
+  std::string result;              // "true", "false", or an error message
+};
+
+/// One step of a justification tree.
+struct ExplanationNode {
+  enum class Kind {
+    kPremise,    // asserted from outside (perception, an update rule, the caller)
+    kDerived,    // derived by `rule` from `children` (the in-list) and `absent` (the out-list)
+    kSeeAbove,   // already explained earlier in the tree (the support graph is a DAG)
+    kNotHolding  // the fact is OUT: nothing to explain
+  };
+  Kind kind = Kind::kNotHolding;
+  FactId fact;
+  std::string atom;  // e.g. `on(b4, b3)`
+
+  // kPremise: where it came from.
+  std::string source;
+  std::optional<double> time;
+
+  // kDerived: the supporting justification.
+  JustificationId justification;
+  std::string rule;
+  SourceLocation rule_location;
+  std::vector<Binding> bindings;
+  std::vector<TestTrace> tests;
+  std::vector<std::string> absent;  // negated atoms whose absence was used
+  std::vector<ExplanationNode> children;
+  /// How many other justifications of this fact are also valid.
+  std::size_t other_valid_justifications = 0;
+};
+
+struct Explanation {
+  ExplanationNode root;
+  /// An indented tree, one step a line.
+  [[nodiscard]] std::string to_string() const;
+};
+
+/// For one rule whose head unifies with the asked atom: where each candidate derivation stopped.
+struct WhyNotCandidate {
+  std::vector<Binding> bindings;  // bindings when the condition failed
+  std::string condition;          // the failing body condition, as written
+  SourceLocation location;        // of that condition, when known
+  std::string reason;             // e.g. "no fact matches", "0.3 < 0.01 is false", "on(b2, b1) holds"
+};
+
+struct WhyNotRule {
+  std::string rule;
+  SourceLocation location;
+  /// True if some candidate passed every condition (the atom is derivable by this rule now).
+  bool derivable = false;
+  std::vector<WhyNotCandidate> failures;
+  /// True if more candidates failed than were recorded (see EngineOptions::why_not_limit).
+  bool truncated = false;
+};
+
+struct WhyNot {
+  std::string atom;
+  bool holds = false;    // the atom is IN
+  bool premise = false;  // ... as a premise
+  std::vector<WhyNotRule> rules;  // every rule whose head unifies with the atom
+  [[nodiscard]] std::string to_string() const;
+};
+
+}  // namespace scenekb::engine

@@ -1,0 +1,149 @@
+// Rules as plain data: what a C++ caller or a rule-file loader hands to the engine.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scenekb/engine/expr.h"
+#include "scenekb/engine/source_location.h"
+#include "scenekb/engine/value.h"
+
+namespace scenekb::engine {
+
+/// One argument of a pattern: a variable, a constant, or a wildcard that matches anything and
+/// binds nothing.
+class PatternArg {
+ public:
+  enum class Kind { kVariable, kConstant, kWildcard };
+
+  PatternArg(Constant c) : kind_(Kind::kConstant), constant_(std::move(c)) {}  // NOLINT
+  PatternArg(int v) : PatternArg(Constant(v)) {}     // NOLINT(google-explicit-constructor)
+  PatternArg(double v) : PatternArg(Constant(v)) {}  // NOLINT(google-explicit-constructor)
+  static PatternArg variable(std::string name);
+  static PatternArg wildcard();
+
+  [[nodiscard]] Kind kind() const { return kind_; }
+  [[nodiscard]] const std::string& variable_name() const { return name_; }
+  [[nodiscard]] const Constant& constant_value() const { return constant_; }
+
+ private:
+  PatternArg(Kind kind, std::string name) : kind_(kind), constant_(0), name_(std::move(name)) {}
+  Kind kind_;
+  Constant constant_;
+  std::string name_;
+};
+
+/// Shorthands for building rules in C++: `var("X")`, `sym("table")`, `any()`.
+inline PatternArg var(std::string name) { return PatternArg::variable(std::move(name)); }
+inline Constant sym(std::string name) { return Constant::symbol(std::move(name)); }
+inline PatternArg any() { return PatternArg::wildcard(); }
+inline Expr ev(std::string name) { return Expr::variable(std::move(name)); }
+
+/// `predicate(args...)` with variables.
+struct Pattern {
+  std::string predicate;
+  std::vector<PatternArg> args;
+  SourceLocation location;
+};
+
+/// One condition of a rule body.
+///  - kPositive: a fact matching the pattern must be IN; binds the pattern's new variables.
+///  - kNegated: negation as failure; no fact matching the pattern may be IN. Variables must be
+///    bound by earlier conditions, except wildcards (`not on(_, X)`: nothing is on X).
+///  - kTest: a boolean expression over bound variables (non-zero numbers are true).
+///  - kAssign: binds `variable` to the value of `expr` (or, if already bound, tests equality).
+struct Literal {
+  enum class Kind { kPositive, kNegated, kTest, kAssign };
+
+  Kind kind = Kind::kPositive;
+  Pattern pattern;        // kPositive, kNegated
+  Expr expr = Expr(0);    // kTest, kAssign
+  std::string variable;   // kAssign
+  SourceLocation location;
+
+  static Literal positive(Pattern p);
+  static Literal negated(Pattern p);
+  static Literal test(Expr e);
+  static Literal assign(std::string variable, Expr e);
+};
+
+/// A derivation rule: `head :- body`. Its conclusions are truth-maintained (i-support): they
+/// hold exactly while some derivation of them is valid. Body order is the author's; the engine
+/// plans its own join order and evaluates each test as soon as its variables are bound.
+struct Rule {
+  std::string name;
+  std::vector<Literal> body;
+  Pattern head;
+  SourceLocation location;
+};
+
+/// One effect of an update rule. kAssert makes a premise (for a functional predicate this
+/// replaces the premise with the same key); kRetract removes every premise matching the
+/// arguments, where a missing argument (std::nullopt) is a wildcard.
+struct Action {
+  enum class Kind { kAssert, kRetract };
+  Kind kind = Kind::kAssert;
+  std::string predicate;
+  std::vector<std::optional<Expr>> args;
+  SourceLocation location;
+};
+
+/// An event-triggered update rule (o-support). When an event matching `trigger` is fired, the
+/// conditions are matched against the facts that are IN at that moment, and for every match the
+/// actions change premises. Their effects persist until changed, unlike a derivation's.
+struct UpdateRule {
+  std::string name;
+  Pattern trigger;
+  std::vector<Literal> conditions;
+  std::vector<Action> actions;
+  SourceLocation location;
+};
+
+/// Builds a Rule step by step:
+///
+///     Rule r = RuleBuilder("stable_on")
+///                  .when("on", {var("X"), var("Y")})
+///                  .when("stable", {var("Y")})
+///                  .then("stable", {var("X")});
+class RuleBuilder {
+ public:
+  explicit RuleBuilder(std::string name);
+  RuleBuilder& when(std::string predicate, std::vector<PatternArg> args);
+  RuleBuilder& unless(std::string predicate, std::vector<PatternArg> args);
+  RuleBuilder& test(Expr e);
+  RuleBuilder& let(std::string variable, Expr e);
+  RuleBuilder& at(SourceLocation location);
+  /// Finishes the rule with its head.
+  Rule then(std::string predicate, std::vector<PatternArg> args);
+
+ private:
+  Rule rule_;
+};
+
+/// Builds an UpdateRule:
+///
+///     UpdateRule u = UpdateRuleBuilder("seen_raises_confidence")
+///                        .on("seen", {var("O")})
+///                        .when("confidence", {var("O"), var("C")})
+///                        .assert_fact("confidence", {ev("O"), Expr::call("min", {100, ev("C") + 10})})
+///                        .build();
+class UpdateRuleBuilder {
+ public:
+  explicit UpdateRuleBuilder(std::string name);
+  UpdateRuleBuilder& on(std::string event, std::vector<PatternArg> args);
+  UpdateRuleBuilder& when(std::string predicate, std::vector<PatternArg> args);
+  UpdateRuleBuilder& unless(std::string predicate, std::vector<PatternArg> args);
+  UpdateRuleBuilder& test(Expr e);
+  UpdateRuleBuilder& let(std::string variable, Expr e);
+  UpdateRuleBuilder& assert_fact(std::string predicate, std::vector<Expr> args);
+  /// Retracts every premise matching; std::nullopt arguments match anything.
+  UpdateRuleBuilder& retract_fact(std::string predicate, std::vector<std::optional<Expr>> args);
+  UpdateRuleBuilder& at(SourceLocation location);
+  [[nodiscard]] UpdateRule build() const { return rule_; }
+
+ private:
+  UpdateRule rule_;
+};
+
+}  // namespace scenekb::engine

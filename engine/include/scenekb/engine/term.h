@@ -1,0 +1,83 @@
+// Terms: the values that atoms are made of. Interned symbols, 64-bit integers and doubles.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+
+#include "scenekb/engine/id.h"
+
+namespace scenekb::engine {
+
+/// A ground value: a symbol, an integer or a floating-point number. Trivially copyable, 16 bytes.
+/// Two terms are equal when they have the same kind and value: `1` and `1.0` are different terms
+/// (so `pose(b1, 1)` and `pose(b1, 1.0)` are different facts), while the arithmetic and
+/// comparison built-ins promote integers to doubles.
+class Term {
+ public:
+  enum class Kind : std::uint8_t { kSymbol, kInt, kFloat };
+
+  constexpr Term() : Term(Kind::kInt, std::int64_t{0}) {}
+
+  static constexpr Term symbol(SymbolId id) {
+    return {Kind::kSymbol, static_cast<std::int64_t>(id.value())};
+  }
+  static constexpr Term integer(std::int64_t v) { return {Kind::kInt, v}; }
+  /// `-0.0` is stored as `0.0` so that equal numbers are equal terms.
+  static Term real(double v);
+
+  [[nodiscard]] constexpr Kind kind() const { return kind_; }
+  [[nodiscard]] constexpr bool is_symbol() const { return kind_ == Kind::kSymbol; }
+  [[nodiscard]] constexpr bool is_int() const { return kind_ == Kind::kInt; }
+  [[nodiscard]] constexpr bool is_float() const { return kind_ == Kind::kFloat; }
+  [[nodiscard]] constexpr bool is_number() const { return kind_ != Kind::kSymbol; }
+
+  /// @pre is_symbol()
+  [[nodiscard]] constexpr SymbolId as_symbol() const {
+    return SymbolId(static_cast<SymbolId::Underlying>(int_));
+  }
+  /// @pre is_int()
+  [[nodiscard]] constexpr std::int64_t as_int() const { return int_; }
+  /// @pre is_float()
+  [[nodiscard]] constexpr double as_float() const { return float_; }
+  /// The numeric value as a double. @pre is_number()
+  [[nodiscard]] constexpr double to_double() const {
+    return kind_ == Kind::kInt ? static_cast<double>(int_) : float_;
+  }
+
+  friend bool operator==(Term a, Term b);
+  [[nodiscard]] std::uint64_t hash() const;
+
+ private:
+  constexpr Term(Kind kind, std::int64_t v) : kind_(kind), int_(v) {}
+  constexpr Term(Kind kind, double v) : kind_(kind), float_(v) {}
+
+  Kind kind_;
+  union {
+    std::int64_t int_;
+    double float_;
+  };
+};
+
+/// Interns strings as symbols. Symbol ids are dense and stable for the table's lifetime.
+class SymbolTable {
+ public:
+  SymbolId intern(std::string_view name);
+  /// The id of `name` if it has been interned, else an invalid id.
+  [[nodiscard]] SymbolId find(std::string_view name) const;
+  /// @pre id was returned by this table.
+  [[nodiscard]] const std::string& name(SymbolId id) const;
+  [[nodiscard]] std::size_t size() const { return names_.size(); }
+
+ private:
+  std::deque<std::string> names_;  // deque: stable addresses for the string_view keys below
+  std::unordered_map<std::string_view, SymbolId> ids_;
+};
+
+/// Writes a term as the rule language reads it: symbols bare (quoted if they are not plain
+/// identifiers), integers in decimal, doubles with enough digits to round-trip.
+std::string format_term(const Term& term, const SymbolTable& symbols);
+
+}  // namespace scenekb::engine

@@ -1,0 +1,107 @@
+// Rules after compilation: slots instead of variable names, join plans with the engine's own
+// order, tests as bytecode.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "program.h"
+#include "scenekb/engine/engine.h"
+
+namespace scenekb::engine::internal {
+
+/// What to do with one argument position of a pattern when a fact is matched against it.
+struct ArgOp {
+  enum class Kind : std::uint8_t {
+    kBind,        // store the fact's argument in slot `value`
+    kCheckSlot,   // the argument must equal slot `value`
+    kCheckConst,  // the argument must equal constant `value`
+    kSkip         // wildcard
+  };
+  Kind kind = Kind::kSkip;
+  std::uint32_t value = 0;
+};
+
+struct Step {
+  enum class Kind : std::uint8_t {
+    kScan,      // join with the IN facts matching a positive pattern
+    kTest,      // evaluate `program`; continue if true
+    kAssign,    // evaluate `program` into `slot`
+    kNegation,  // derive mode: record the ground atom in the out-list; query mode: require that
+                // no IN fact matches
+  };
+  Kind kind = Kind::kScan;
+  std::uint32_t literal = 0;  // index of the body literal this step evaluates
+  PredicateId predicate;
+  int index = -1;             // kScan: the predicate's argument index to probe; -1 scans all
+  std::vector<ArgOp> key;     // kScan: ops giving the index key, in argument order
+  std::vector<ArgOp> args;    // kScan, kNegation: one op per argument
+  int position = -1;          // kScan: positive-pattern number; kNegation: out-list number
+  Program program;            // kTest, kAssign
+  std::uint32_t slot = 0;     // kAssign
+};
+
+/// A join order. A delta plan starts from one fact matched at positive pattern
+/// `delta_position`; a full plan starts from nothing (or from a trigger's bindings).
+struct Plan {
+  int delta_position = -1;
+  std::vector<ArgOp> delta_args;
+  std::vector<Step> steps;
+};
+
+/// A test with its top-level operands compiled separately, so `explain` can show what it saw.
+struct TestTrace {
+  std::uint32_t literal = 0;
+  Program whole;
+  std::vector<Program> operands;
+};
+
+/// Variables of a rule mapped to slots 0..n-1.
+struct SlotMap {
+  std::vector<std::string> names;
+  int find(const std::string& name) const;
+  std::uint32_t add(const std::string& name);
+};
+
+struct CompiledRule {
+  RuleId id;
+  Rule source;           // as written (auxiliary rules: generated)
+  bool alive = true;
+  bool auxiliary = false;
+  RuleId parent;         // auxiliary rules: the user rule whose negation they serve
+  PredicateId head;
+  std::vector<ArgOp> head_args;  // kCheckSlot / kCheckConst
+  std::vector<Term> constants;
+  SlotMap slots;
+  std::vector<PredicateId> positive;        // predicate of each positive pattern
+  std::vector<std::uint32_t> positive_literal;  // body literal of each positive pattern
+  std::vector<std::uint32_t> negated_literal;   // body literal of each out-list entry
+  std::vector<Plan> delta_plans;            // one per positive pattern
+  Plan full_plan;
+  Plan why_not_plan;                        // query mode, head variables pre-bound
+  std::vector<ArgOp> why_not_head;          // unify the asked atom with the head
+  std::vector<TestTrace> tests;
+  RuleStats stats;
+};
+
+struct CompiledAction {
+  Action::Kind kind = Action::Kind::kAssert;
+  PredicateId predicate;
+  std::vector<Program> args;    // one per argument
+  std::vector<bool> wildcard;   // kRetract: argument matches anything
+};
+
+struct CompiledUpdate {
+  UpdateRuleId id;
+  UpdateRule source;
+  bool alive = true;
+  PredicateId trigger;
+  std::vector<ArgOp> trigger_args;
+  std::vector<Term> constants;
+  SlotMap slots;
+  Plan plan;  // query mode
+  std::vector<CompiledAction> actions;
+};
+
+}  // namespace scenekb::engine::internal

@@ -1,0 +1,212 @@
+// The engine's internal state and the operations the public facade is built from. Split over
+// several .cpp files by concern: store.cpp (facts, justifications, indexes), compile.cpp (rules
+// to plans), stratify.cpp, match.cpp (joins), propagate.cpp (truth maintenance), updates.cpp,
+// explain.cpp, why_not.cpp, dependency_graph.cpp.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "compiled_rule.h"
+#include "scenekb/engine/engine.h"
+
+namespace scenekb::engine::internal {
+
+enum class Label : std::uint8_t { kOut, kIn, kUnknown };
+
+/// The `support` of an IN premise.
+inline constexpr JustificationId kPremiseSupport{JustificationId::kInvalid - 1};
+
+/// A reference from a fact to a justification that mentions it. Justification slots are
+/// reused, so the generation tells a live reference from a stale one; stale references are
+/// dropped lazily when a list is walked or grows.
+struct JustRef {
+  JustificationId id;
+  std::uint32_t generation;
+};
+
+struct Node {
+  PredicateId predicate;
+  std::uint32_t args_begin = 0;
+  Label label = Label::kOut;
+  Label label_before = Label::kOut;  // label at the start of the current operation
+  bool premise = false;
+  bool alive = true;
+  bool touched = false;
+  std::uint64_t seq = 0;  // when it last became IN; orders semi-naive joins
+  // Height of the support tree: 0 for premises, else 1 + the highest level of the support's
+  // in-list. Support only ever points to lower levels, so it is acyclic (well-founded).
+  std::uint32_t level = 0;
+  JustificationId support;  // invalid, kPremiseSupport, or the well-founded justification
+  std::vector<JustificationId> justifications;  // of this fact
+  std::vector<JustRef> consumers_in;   // justifications with this fact in their in-list
+  std::vector<JustRef> consumers_out;  // ... in their out-list
+  std::uint32_t out_refs = 0;          // live entries of consumers_out
+};
+
+struct Justification {
+  RuleId rule;
+  FactId head;
+  std::uint32_t generation = 0;
+  bool alive = false;
+  std::vector<FactId> in;
+  std::vector<FactId> out;
+  std::vector<Term> bindings;  // slot values
+};
+
+/// A hash index over some argument positions of one predicate. Buckets are keyed by the hash
+/// of the indexed arguments only; joins check every argument, so collisions cost time, not
+/// correctness. OUT facts stay in buckets until a garbage sweep, and joins skip them.
+struct ArgIndex {
+  std::uint32_t mask = 0;  // bit i: argument i is part of the key
+  std::unordered_map<std::uint64_t, std::vector<FactId>> buckets;
+};
+
+struct Trigger {
+  RuleId rule;
+  int position;  // positive pattern number
+};
+
+struct PredicateData {
+  std::string name;
+  int arity = 0;
+  int functional_key = -1;  // >= 0: premises are functional in the first `functional_key` args
+  int functional_index = -1;
+  int stratum = 0;
+  std::vector<FactId> all;  // every live node of this predicate
+  std::vector<ArgIndex> indexes;
+  std::vector<Trigger> triggers;        // derivation rules with a positive pattern on it
+  std::vector<int> trigger_strata;      // sorted distinct strata of those rules
+};
+
+std::uint64_t hash_combine(std::uint64_t seed, std::uint64_t value);
+std::uint64_t hash_atom(PredicateId predicate, std::span<const Term> args);
+
+class EngineImpl {
+ public:
+  explicit EngineImpl(EngineOptions options) : options_(options) {}
+
+  // --- vocabulary (engine.cpp)
+  PredicateId predicate(std::string_view name, int arity);
+  std::optional<PredicateId> find_predicate(std::string_view name) const;
+  PredicateData& pred(PredicateId p) { return predicates_[p.value()]; }
+  const PredicateData& pred(PredicateId p) const { return predicates_[p.value()]; }
+  void check_atom(const Atom& atom) const;
+  std::string format(PredicateId predicate, std::span<const Term> args) const;
+
+  // --- store (store.cpp)
+  Node& node(FactId f) { return nodes_[f.value()]; }
+  const Node& node(FactId f) const { return nodes_[f.value()]; }
+  std::span<const Term> args(FactId f) const;
+  std::optional<FactId> find(PredicateId predicate, std::span<const Term> args) const;
+  FactId find_or_create(PredicateId predicate, std::span<const Term> args);
+  int ensure_index(PredicateId predicate, std::uint32_t mask);
+  const std::vector<FactId>* bucket(PredicateId predicate, int index, std::uint64_t key) const;
+  static std::uint64_t index_key(std::span<const Term> args, std::uint32_t mask);
+  Justification& just(JustificationId j) { return justs_[j.value()]; }
+  const Justification& just(JustificationId j) const { return justs_[j.value()]; }
+  bool live(JustRef r) const {
+    const Justification& j = justs_[r.id.value()];
+    return j.alive && j.generation == r.generation;
+  }
+  JustificationId new_justification(RuleId rule, FactId head, std::span<const FactId> in,
+                                    std::span<const FactId> out, std::span<const Term> bindings);
+  void delete_justification(JustificationId j);
+  bool justification_valid(JustificationId j) const;
+  void maybe_collect_garbage();
+  void collect_garbage();
+  std::size_t nodes_size() const { return nodes_.size(); }
+  std::size_t live_nodes() const { return nodes_.size() - free_nodes_.size(); }
+
+  // --- rules (compile.cpp, stratify.cpp)
+  RuleId add_rule(const Rule& rule, ChangeSet& changes);
+  ChangeSet remove_rule(RuleId rule);
+  UpdateRuleId add_update_rule(const UpdateRule& rule);
+  /// Recomputes predicate strata from the live rules. @throws StratificationError.
+  void stratify();
+  std::vector<CompiledRule>& rules() { return rules_; }
+  const std::vector<CompiledRule>& rules() const { return rules_; }
+  const std::vector<CompiledUpdate>& updates() const { return updates_; }
+  std::vector<CompiledUpdate>& updates() { return updates_; }
+  Plan compile_query(const std::vector<Literal>& conditions, SlotMap& slots,
+                     std::vector<Term>& constants);
+
+  // --- matching (match.cpp)
+  /// Runs a rule's delta plan for a fact that just became IN.
+  void match_delta(RuleId rule, int position, FactId delta);
+  /// Runs a rule's full plan over all IN facts.
+  void match_full(RuleId rule);
+  /// Query mode: calls `emit` with the slot values of every solution. `slots` holds
+  /// pre-bound values on entry.
+  void match_query(const Plan& plan, const std::vector<Term>& constants, std::vector<Term>& slots,
+                   const std::function<void(const std::vector<Term>&)>& emit) const;
+
+  // --- truth maintenance (propagate.cpp)
+  void begin_operation();
+  void set_premise(FactId f, bool premise);
+  /// Called by matching for each new justification.
+  void on_new_justification(JustificationId j);
+  void propagate();
+  ChangeSet finish_operation();
+  void note_loss_candidate(FactId f);
+  void note_gain_candidate(FactId f);
+  /// Makes room in the per-stratum worklists for strata 0..stratum.
+  void ensure_strata(int stratum);
+
+  // --- state
+  EngineOptions options_;
+  mutable SymbolTable symbols_;  // interning a query's constants is logically const
+  Builtins builtins_;
+  std::vector<PredicateData> predicates_;
+  std::unordered_map<std::string, PredicateId> predicate_ids_;
+  std::vector<CompiledRule> rules_;
+  std::vector<CompiledUpdate> updates_;
+  std::unordered_map<FactId, Provenance> provenance_;
+  std::vector<RuntimeIssue> runtime_issues_;
+  std::uint64_t runtime_issues_dropped_ = 0;
+  void record_runtime_issue(const CompiledRule& rule, std::uint32_t literal, std::string message);
+
+ private:
+  friend class Propagator;
+  std::vector<Node> nodes_;
+  std::vector<Term> args_;  // argument storage, fixed-size slots per arity
+  std::vector<std::vector<std::uint32_t>> free_args_;  // per arity
+  std::vector<FactId> free_nodes_;
+  std::unordered_multimap<std::uint64_t, FactId> atom_table_;
+  std::vector<Justification> justs_;
+  std::vector<JustificationId> free_justs_;
+  std::size_t garbage_candidates_ = 0;
+
+  // Propagation state (propagate.cpp).
+  std::uint64_t seq_ = 0;
+  std::vector<FactId> touched_;
+  std::vector<std::vector<FactId>> gain_;   // per stratum
+  std::vector<std::vector<FactId>> loss_;   // per stratum
+  struct Pending {
+    FactId fact;
+    std::uint64_t seq;
+  };
+  std::vector<std::vector<Pending>> deltas_;  // per stratum: facts to match rules of it against
+  std::vector<FactId> unknown_;
+  std::vector<FactId> work_;
+  int current_stratum_ = 0;
+  bool in_gain_phase_ = false;
+  void touch(FactId f);
+  void make_in(FactId f, JustificationId support);
+  void make_out(FactId f);
+  void gain_phase(int stratum);
+  void loss_phase(int stratum);
+  bool has_valid_support(const Node& n) const;
+  /// A valid justification of `f` (or kPremiseSupport) whose in-list levels are all below
+  /// `below`; invalid if there is none. Sets *level to the level the fact would have.
+  JustificationId find_support(FactId f, std::uint32_t below, std::uint32_t* level) const;
+  void lose_support(FactId f, int stratum);
+};
+
+}  // namespace scenekb::engine::internal

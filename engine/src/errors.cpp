@@ -1,0 +1,34 @@
+#include "scenekb/engine/errors.h"
+
+#include <utility>
+
+namespace scenekb::engine {
+
+std::string SourceLocation::to_string() const {
+  std::string s = file;
+  if (line > 0) {
+    s += (s.empty() ? "" : ":") + std::to_string(line);
+    if (column > 0) s += ":" + std::to_string(column);
+  }
+  return s;
+}
+
+namespace {
+std::string with_location(const std::string& message, const SourceLocation& location) {
+  return location.known() ? location.to_string() + ": " + message : message;
+}
+}  // namespace
+
+EngineError::EngineError(const std::string& message, SourceLocation location)
+    : std::runtime_error(with_location(message, location)),
+      location_(std::move(location)),
+      detail_(message) {}
+
+StratificationError::StratificationError(const std::string& message,
+                                         std::vector<std::string> cycle, SourceLocation location)
+    : EngineError(message, std::move(location)), cycle_(std::move(cycle)) {}
+
+ParseError::ParseError(const std::string& message, int column)
+    : EngineError("column " + std::to_string(column) + ": " + message), column_(column) {}
+
+}  // namespace scenekb::engine

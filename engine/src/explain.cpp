@@ -1,0 +1,146 @@
+// explain(): the justification tree of a fact, down to premises.
+#include <set>
+
+#include "engine_impl.h"
+#include "text.h"
+
+namespace scenekb::engine {
+
+using internal::EngineImpl;
+using internal::Label;
+
+namespace {
+
+class Explainer {
+ public:
+  explicit Explainer(const EngineImpl& e) : e_(e) {}
+
+  ExplanationNode explain(FactId f) {
+    ExplanationNode out;
+    out.fact = f;
+    const internal::Node& n = e_.node(f);
+    out.atom = e_.format(n.predicate, e_.args(f));
+    if (n.label != Label::kIn) {
+      out.kind = ExplanationNode::Kind::kNotHolding;
+      return out;
+    }
+    if (!seen_.insert(f).second) {
+      out.kind = ExplanationNode::Kind::kSeeAbove;
+      return out;
+    }
+    if (n.support == internal::kPremiseSupport) {
+      out.kind = ExplanationNode::Kind::kPremise;
+      if (auto it = e_.provenance_.find(f); it != e_.provenance_.end()) {
+        out.source = it->second.source;
+        out.time = it->second.time;
+      }
+      return out;
+    }
+    out.kind = ExplanationNode::Kind::kDerived;
+    out.justification = n.support;
+    for (JustificationId j : n.justifications) {
+      if (j != n.support && e_.justification_valid(j)) ++out.other_valid_justifications;
+    }
+    const internal::Justification& j = e_.just(n.support);
+    const internal::CompiledRule& rule = e_.rules()[j.rule.value()];
+    out.rule = rule.source.name;
+    out.rule_location = rule.source.location;
+    std::vector<char> bound(j.bindings.size(), 1);
+    out.bindings = internal::bindings_text(rule.slots, j.bindings, bound, e_.symbols_);
+    for (const internal::TestTrace& t : rule.tests) out.tests.push_back(trace(rule, t, j.bindings));
+    for (std::uint32_t literal : rule.negated_literal) {
+      out.absent.push_back("not " + internal::render_pattern(rule.source.body[literal].pattern,
+                                                             rule.slots, j.bindings, bound,
+                                                             e_.symbols_));
+    }
+    const std::vector<FactId> in = j.in;  // copy: recursion reads other justifications
+    for (FactId a : in) out.children.push_back(explain(a));
+    return out;
+  }
+
+ private:
+  TestTrace trace(const internal::CompiledRule& rule, const internal::TestTrace& t,
+                  const std::vector<Term>& values) const {
+    TestTrace out;
+    out.expression = rule.source.body[t.literal].expr.to_string();
+    for (const internal::Program& p : t.operands) {
+      Term v;
+      std::string error;
+      out.operands.push_back(p.evaluate(values.data(), v, &error) ? format_term(v, e_.symbols_)
+                                                                  : "error: " + error);
+    }
+    Term v;
+    std::string error;
+    if (t.whole.evaluate(values.data(), v, &error)) {
+      out.result = internal::is_true(v) ? "true" : "false";
+    } else {
+      out.result = "error: " + error;
+    }
+    return out;
+  }
+
+  const EngineImpl& e_;
+  std::set<FactId> seen_;
+};
+
+void print(const ExplanationNode& n, int depth, std::string& out) {
+  std::string pad(static_cast<std::size_t>(depth) * 2, ' ');
+  out += pad + n.atom;
+  switch (n.kind) {
+    case ExplanationNode::Kind::kNotHolding:
+      out += "  [does not hold]\n";
+      return;
+    case ExplanationNode::Kind::kSeeAbove:
+      out += "  [see above]\n";
+      return;
+    case ExplanationNode::Kind::kPremise:
+      out += "  [premise";
+      if (!n.source.empty()) out += " from " + n.source;
+      if (n.time) out += " at t=" + format_term(Term::real(*n.time), SymbolTable{});
+      out += "]\n";
+      return;
+    case ExplanationNode::Kind::kDerived:
+      break;
+  }
+  out += "  [rule " + n.rule;
+  if (n.rule_location.known()) out += " at " + n.rule_location.to_string();
+  out += "]";
+  if (!n.bindings.empty()) {
+    out += " with ";
+    for (std::size_t i = 0; i < n.bindings.size(); ++i) {
+      out += (i ? ", " : "") + n.bindings[i].first + "=" + n.bindings[i].second;
+    }
+  }
+  if (n.other_valid_justifications > 0) {
+    out += " (+" + std::to_string(n.other_valid_justifications) + " other valid derivation" +
+           (n.other_valid_justifications > 1 ? "s" : "") + ")";
+  }
+  out += "\n";
+  for (const TestTrace& t : n.tests) {
+    out += pad + "  test " + t.expression;
+    if (!t.operands.empty()) {
+      out += ":";
+      for (const std::string& o : t.operands) out += " " + o;
+    }
+    out += " -> " + t.result + "\n";
+  }
+  for (const std::string& a : n.absent) out += pad + "  " + a + "  [absent]\n";
+  for (const ExplanationNode& c : n.children) print(c, depth + 1, out);
+}
+
+}  // namespace
+
+std::string Explanation::to_string() const {
+  std::string out;
+  print(root, 0, out);
+  return out;
+}
+
+Explanation Engine::explain(FactId fact) const {
+  if (!fact.valid() || fact.value() >= impl_->nodes_size() || !impl_->node(fact).alive) {
+    throw EngineError("fact id " + std::to_string(fact.value()) + " is not live");
+  }
+  return {Explainer(*impl_).explain(fact)};
+}
+
+}  // namespace scenekb::engine

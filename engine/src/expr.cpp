@@ -1,0 +1,71 @@
+#include "scenekb/engine/expr.h"
+
+#include <charconv>
+#include <cmath>
+
+namespace scenekb::engine {
+
+Expr Expr::variable(std::string name) { return {Kind::kVariable, std::move(name), {}}; }
+
+Expr Expr::call(std::string function, std::vector<Expr> args) {
+  return {Kind::kCall, std::move(function), std::move(args)};
+}
+
+namespace {
+
+bool is_infix(const std::string& f) {
+  return f == "+" || f == "-" || f == "*" || f == "/" || f == "<" || f == "<=" || f == ">" ||
+         f == ">=" || f == "==" || f == "!=" || f == "and" || f == "or";
+}
+
+std::string constant_text(const Constant& c) {
+  if (c.is_symbol()) return c.symbol_name();
+  if (c.is_int()) return std::to_string(c.int_value());
+  char buf[64];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, c.float_value());
+  std::string s(buf, end);
+  if (std::isfinite(c.float_value()) && s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return s;
+}
+
+}  // namespace
+
+std::string Expr::to_string() const {
+  switch (kind_) {
+    case Kind::kConstant:
+      return constant_text(constant_);
+    case Kind::kVariable:
+      return (name_.starts_with("?") ? "" : "?") + name_;
+    case Kind::kCall:
+      break;
+  }
+  auto operand = [](const Expr& e) {
+    bool wrap = e.kind_ == Kind::kCall && is_infix(e.name_);
+    return wrap ? "(" + e.to_string() + ")" : e.to_string();
+  };
+  if (is_infix(name_) && args_.size() == 2) {
+    return operand(args_[0]) + " " + name_ + " " + operand(args_[1]);
+  }
+  if (name_ == "neg" && args_.size() == 1) return "-" + operand(args_[0]);
+  if (name_ == "not" && args_.size() == 1) return "not " + operand(args_[0]);
+  std::string s = name_ + "(";
+  for (std::size_t i = 0; i < args_.size(); ++i) s += (i ? ", " : "") + args_[i].to_string();
+  return s + ")";
+}
+
+Expr operator+(Expr a, Expr b) { return Expr::call("+", {std::move(a), std::move(b)}); }
+Expr operator-(Expr a, Expr b) { return Expr::call("-", {std::move(a), std::move(b)}); }
+Expr operator*(Expr a, Expr b) { return Expr::call("*", {std::move(a), std::move(b)}); }
+Expr operator/(Expr a, Expr b) { return Expr::call("/", {std::move(a), std::move(b)}); }
+Expr operator-(Expr a) { return Expr::call("neg", {std::move(a)}); }
+Expr operator<(Expr a, Expr b) { return Expr::call("<", {std::move(a), std::move(b)}); }
+Expr operator<=(Expr a, Expr b) { return Expr::call("<=", {std::move(a), std::move(b)}); }
+Expr operator>(Expr a, Expr b) { return Expr::call(">", {std::move(a), std::move(b)}); }
+Expr operator>=(Expr a, Expr b) { return Expr::call(">=", {std::move(a), std::move(b)}); }
+Expr operator&&(Expr a, Expr b) { return Expr::call("and", {std::move(a), std::move(b)}); }
+Expr operator||(Expr a, Expr b) { return Expr::call("or", {std::move(a), std::move(b)}); }
+Expr operator!(Expr a) { return Expr::call("not", {std::move(a)}); }
+Expr equal(Expr a, Expr b) { return Expr::call("==", {std::move(a), std::move(b)}); }
+Expr not_equal(Expr a, Expr b) { return Expr::call("!=", {std::move(a), std::move(b)}); }
+
+}  // namespace scenekb::engine

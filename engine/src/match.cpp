@@ -1,0 +1,203 @@
+// Executing join plans. Derive mode records a justification for every complete match; query
+// mode reports the bindings of every solution.
+#include <limits>
+
+#include "engine_impl.h"
+
+namespace scenekb::engine::internal {
+
+namespace {
+
+constexpr std::size_t kInlineArgs = 32;
+
+template <bool kDerive>
+class Matcher {
+ public:
+  Matcher(EngineImpl& engine, const Plan& plan, const std::vector<Term>& constants, Term* slots)
+      : engine_(engine), plan_(plan), constants_(constants), slots_(slots) {}
+
+  // Derive mode.
+  CompiledRule* rule = nullptr;
+  std::vector<FactId> in;
+  std::vector<FactId> out;
+  int delta_position = -1;
+  std::uint64_t seq_limit = std::numeric_limits<std::uint64_t>::max();
+  // Query mode.
+  const std::function<void(const std::vector<Term>&)>* emit = nullptr;
+  std::vector<Term>* slot_vector = nullptr;
+
+  bool match_args(std::span<const Term> args, const std::vector<ArgOp>& ops) {
+    for (std::size_t i = 0; i < ops.size(); ++i) {
+      const ArgOp& op = ops[i];
+      switch (op.kind) {
+        case ArgOp::Kind::kBind:
+          slots_[op.value] = args[i];
+          break;
+        case ArgOp::Kind::kCheckSlot:
+          if (!(args[i] == slots_[op.value])) return false;
+          break;
+        case ArgOp::Kind::kCheckConst:
+          if (!(args[i] == constants_[op.value])) return false;
+          break;
+        case ArgOp::Kind::kSkip:
+          break;
+      }
+    }
+    return true;
+  }
+
+  Term value(const ArgOp& op) const {
+    return op.kind == ArgOp::Kind::kCheckConst ? constants_[op.value] : slots_[op.value];
+  }
+
+  std::uint64_t key(const Step& s) const {
+    std::uint64_t h = 0x51ED270B27A2C4D1ULL;  // as EngineImpl::index_key
+    for (const ArgOp& op : s.key) h = hash_combine(h, value(op).hash());
+    return h;
+  }
+
+  // Semi-naive ordering: a combination of facts is found once, from the fact that became IN
+  // last, at the first pattern where it occurs.
+  bool admissible(const Node& n, int position) const {
+    if (delta_position < 0) return n.seq <= seq_limit;
+    return position < delta_position ? n.seq < seq_limit : n.seq <= seq_limit;
+  }
+
+  void run(std::size_t k) {
+    if (k == plan_.steps.size()) {
+      leaf();
+      return;
+    }
+    const Step& s = plan_.steps[k];
+    switch (s.kind) {
+      case Step::Kind::kScan: {
+        const std::vector<FactId>* b = engine_.bucket(s.predicate, s.index, key(s));
+        if (b == nullptr) return;
+        // By position, not iterator: deeper levels may create facts and grow this bucket.
+        for (std::size_t i = 0; i < b->size(); ++i) {
+          const FactId f = (*b)[i];
+          const Node& n = engine_.node(f);
+          if (n.label != Label::kIn) continue;
+          if constexpr (kDerive) {
+            if (!admissible(n, s.position)) continue;
+            ++rule->stats.candidates;
+          }
+          if (!match_args(engine_.args(f), s.args)) continue;
+          if constexpr (kDerive) in[static_cast<std::size_t>(s.position)] = f;
+          run(k + 1);
+        }
+        return;
+      }
+      case Step::Kind::kTest: {
+        Term result;
+        std::string error;
+        if (!s.program.evaluate(slots_, result, &error)) {
+          fail_test(s, error);
+          return;
+        }
+        if (is_true(result)) run(k + 1);
+        return;
+      }
+      case Step::Kind::kAssign: {
+        std::string error;
+        if (!s.program.evaluate(slots_, slots_[s.slot], &error)) {
+          fail_test(s, error);
+          return;
+        }
+        run(k + 1);
+        return;
+      }
+      case Step::Kind::kNegation: {
+        if constexpr (kDerive) {
+          Term buffer[kInlineArgs];
+          for (std::size_t i = 0; i < s.args.size(); ++i) buffer[i] = value(s.args[i]);
+          out[static_cast<std::size_t>(s.position)] =
+              engine_.find_or_create(s.predicate, {buffer, s.args.size()});
+          run(k + 1);
+        } else {
+          const std::vector<FactId>* b = engine_.bucket(s.predicate, s.index, key(s));
+          if (b != nullptr) {
+            for (FactId f : *b) {
+              if (engine_.node(f).label == Label::kIn && match_args(engine_.args(f), s.args)) {
+                return;
+              }
+            }
+          }
+          run(k + 1);
+        }
+        return;
+      }
+    }
+  }
+
+ private:
+  void fail_test(const Step& s, const std::string& error) {
+    if constexpr (kDerive) {
+      ++rule->stats.test_failures;
+      engine_.record_runtime_issue(*rule, s.literal, error);
+    }
+  }
+
+  void leaf() {
+    if constexpr (kDerive) {
+      Term buffer[kInlineArgs];
+      for (std::size_t i = 0; i < rule->head_args.size(); ++i) buffer[i] = value(rule->head_args[i]);
+      FactId head = engine_.find_or_create(rule->head, {buffer, rule->head_args.size()});
+      ++rule->stats.derivations;
+      JustificationId j = engine_.new_justification(
+          rule->id, head, in, out, {slots_, rule->slots.names.size()});
+      engine_.on_new_justification(j);
+    } else {
+      (*emit)(*slot_vector);
+    }
+  }
+
+  EngineImpl& engine_;
+  const Plan& plan_;
+  const std::vector<Term>& constants_;
+  Term* slots_;
+};
+
+}  // namespace
+
+void EngineImpl::match_delta(RuleId id, int position, FactId delta) {
+  CompiledRule& rule = rules_[id.value()];
+  const Plan& plan = rule.delta_plans[static_cast<std::size_t>(position)];
+  ++rule.stats.activations;
+  std::vector<Term> slots(rule.slots.names.size());
+  Matcher<true> m(*this, plan, rule.constants, slots.data());
+  m.rule = &rule;
+  m.in.resize(rule.positive.size());
+  m.out.resize(rule.negated_literal.size());
+  m.delta_position = position;
+  m.seq_limit = node(delta).seq;
+  ++rule.stats.candidates;
+  if (!m.match_args(args(delta), plan.delta_args)) return;
+  m.in[static_cast<std::size_t>(position)] = delta;
+  m.run(0);
+}
+
+void EngineImpl::match_full(RuleId id) {
+  CompiledRule& rule = rules_[id.value()];
+  ++rule.stats.activations;
+  std::vector<Term> slots(rule.slots.names.size());
+  Matcher<true> m(*this, rule.full_plan, rule.constants, slots.data());
+  m.rule = &rule;
+  m.in.resize(rule.positive.size());
+  m.out.resize(rule.negated_literal.size());
+  m.seq_limit = seq_;  // facts made IN by this very match are joined later, as deltas
+  m.run(0);
+}
+
+void EngineImpl::match_query(const Plan& plan, const std::vector<Term>& constants,
+                             std::vector<Term>& slots,
+                             const std::function<void(const std::vector<Term>&)>& emit) const {
+  // Query mode never creates facts or justifications; the cast only lets both modes share one
+  // matcher.
+  Matcher<false> m(const_cast<EngineImpl&>(*this), plan, constants, slots.data());  // NOLINT
+  m.emit = &emit;
+  m.slot_vector = &slots;
+  m.run(0);
+}
+
+}  // namespace scenekb::engine::internal

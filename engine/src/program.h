@@ -1,0 +1,75 @@
+// Compiled expressions: a small stack machine over Terms. Rule tests run in the innermost loop
+// of every join, so they are flattened to bytecode once when the rule is added, and evaluated
+// without allocating.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scenekb/engine/builtins.h"
+#include "scenekb/engine/expr.h"
+#include "scenekb/engine/term.h"
+
+namespace scenekb::engine::internal {
+
+enum class OpCode : std::uint8_t {
+  kConst,   // push constants[operand]
+  kSlot,    // push slots[operand]
+  kAdd, kSub, kMul, kDiv, kNeg,
+  kLt, kLe, kGt, kGe, kEq, kNe,
+  kNot, kToBool,
+  kJumpIfFalse,  // if top is false: replace it by 0 and jump to operand; else pop
+  kJumpIfTrue,   // if top is true: replace it by 1 and jump to operand; else pop
+  kAbs, kMin, kMax, kSqrt, kFloor, kCeil, kPow, kHypot2, kHypot3,
+  kCall,    // call functions[operand] with argc arguments
+};
+
+struct CoreFunction {
+  const char* name;
+  int arity;  // -1: 2 or 3 (hypot)
+  OpCode op;
+};
+std::span<const CoreFunction> core_functions();
+const CoreFunction* find_core_function(std::string_view name);
+
+struct Instruction {
+  OpCode op;
+  std::uint16_t argc = 0;
+  std::uint32_t operand = 0;
+};
+
+class Program {
+ public:
+  std::vector<Instruction> code;
+  std::vector<Term> constants;
+  std::vector<BuiltinFunction> functions;  // copies, so a later Builtins::add cannot dangle
+  std::vector<std::string> function_names;
+  int max_stack = 0;
+
+  /// Evaluates with variables read from `slots`. Returns false (and sets *error) on a type
+  /// error, a division by zero, or a built-in that threw.
+  bool evaluate(const Term* slots, Term& result, std::string* error) const;
+};
+
+/// Maps a variable name to its slot, or -1 if the variable is not bound at this point.
+using SlotLookup = std::function<int(const std::string&)>;
+
+/// Compiles `expr`. @throws RuleError naming the unknown function, the wrong arity or the
+/// unbound variable, at the expression's location (or `fallback` if it has none).
+Program compile(const Expr& expr, const SlotLookup& slot_of, SymbolTable& symbols,
+                const Builtins& builtins, const SourceLocation& fallback);
+
+/// The term a rule constant denotes, interning symbols.
+Term to_term(const Constant& constant, SymbolTable& symbols);
+
+/// Adds the names of the variables used in `expr` to `out` (in first-use order, no repeats).
+void collect_variables(const Expr& expr, std::vector<std::string>& out);
+
+/// Truthiness of a test result: a non-zero number. Symbols are not booleans.
+bool is_true(const Term& t);
+
+}  // namespace scenekb::engine::internal

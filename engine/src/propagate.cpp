@@ -1,0 +1,281 @@
+// Justification-based truth maintenance.
+//
+// One operation (a batch of premise changes, a rule added or removed) collects, per stratum,
+// facts that may gain support and facts whose support may be gone. Strata are then processed
+// in order, so every negated fact is final before the justifications that negate it are judged.
+// Within a stratum (which has no negation inside it):
+//
+//  1. Gain: candidates that are OUT and now have a valid justification (or are premises) become
+//     IN. Every fact that becomes IN is matched, semi-naively, against the rules that read it;
+//     the new justifications make their heads IN, and so on to a fixpoint.
+//  2. Loss: a fact whose support (its well-founded justification, or its premise flag) is no
+//     longer valid becomes UNKNOWN, and so does every fact of the stratum whose support used it,
+//     transitively. Each UNKNOWN fact then looks for another justification whose in-list is IN
+//     (not UNKNOWN, which keeps support well-founded through cycles); finding one makes it IN
+//     and lets the facts that depend on it try again. What stays UNKNOWN becomes OUT, and the
+//     justifications that used it are deleted.
+//
+// Gain runs before loss so that replacing a premise by a new value (a moved block) derives the
+// facts that still hold before the old value's consequences are examined: they find the new
+// support at once, do not flap, and do not drag their own consequences through the loss step.
+// The cost of an operation is proportional to the facts and justifications it touches.
+#include <algorithm>
+#include <limits>
+
+#include "engine_impl.h"
+
+namespace scenekb::engine::internal {
+
+namespace {
+constexpr std::uint32_t kNoLimit = std::numeric_limits<std::uint32_t>::max();
+}  // namespace
+
+void EngineImpl::ensure_strata(int stratum) {
+  const auto n = static_cast<std::size_t>(stratum) + 1;
+  if (gain_.size() < n) {
+    gain_.resize(n);
+    loss_.resize(n);
+    deltas_.resize(n);
+  }
+}
+
+void EngineImpl::begin_operation() {
+  maybe_collect_garbage();
+  touched_.clear();
+}
+
+void EngineImpl::touch(FactId f) {
+  Node& n = node(f);
+  if (n.touched) return;
+  n.touched = true;
+  n.label_before = n.label;
+  touched_.push_back(f);
+}
+
+void EngineImpl::note_loss_candidate(FactId f) {
+  loss_[static_cast<std::size_t>(pred(node(f).predicate).stratum)].push_back(f);
+}
+
+void EngineImpl::note_gain_candidate(FactId f) {
+  gain_[static_cast<std::size_t>(pred(node(f).predicate).stratum)].push_back(f);
+}
+
+void EngineImpl::set_premise(FactId f, bool premise) {
+  Node& n = node(f);
+  if (n.premise == premise) return;
+  n.premise = premise;
+  if (premise) {
+    if (n.label == Label::kIn) {
+      n.support = kPremiseSupport;  // the strongest support there is
+    } else {
+      note_gain_candidate(f);
+    }
+  } else {
+    if (n.support == kPremiseSupport) n.support = JustificationId();
+    if (n.label == Label::kIn) note_loss_candidate(f);
+    ++garbage_candidates_;
+  }
+}
+
+void EngineImpl::on_new_justification(JustificationId j) {
+  const FactId head = just(j).head;
+  if (node(head).label != Label::kOut) return;
+  if (!in_gain_phase_) {
+    // Adding a rule matches it against the present facts before propagating; judging its
+    // conclusions waits for their stratum.
+    note_gain_candidate(head);
+    return;
+  }
+  if (justification_valid(j)) make_in(head, j);
+}
+
+bool EngineImpl::has_valid_support(const Node& n) const {
+  if (n.support == kPremiseSupport) return n.premise;
+  return n.support.valid() && justification_valid(n.support);
+}
+
+JustificationId EngineImpl::find_support(FactId f, std::uint32_t below,
+                                         std::uint32_t* level) const {
+  const Node& n = node(f);
+  if (n.premise) {
+    *level = 0;
+    return kPremiseSupport;
+  }
+  for (JustificationId j : n.justifications) {
+    if (!justification_valid(j)) continue;
+    std::uint32_t top = 0;
+    for (FactId a : just(j).in) top = std::max(top, node(a).level);
+    if (top < below) {
+      *level = top + 1;
+      return j;
+    }
+  }
+  return {};
+}
+
+void EngineImpl::make_in(FactId f, JustificationId support) {
+  touch(f);
+  std::uint32_t top = 0;
+  if (support != kPremiseSupport) {
+    for (FactId a : just(support).in) top = std::max(top, node(a).level + 1);
+  }
+  Node& n = node(f);
+  n.label = Label::kIn;
+  n.support = support;
+  n.level = top;
+  n.seq = ++seq_;
+  for (int stratum : pred(n.predicate).trigger_strata) {
+    deltas_[static_cast<std::size_t>(stratum)].push_back({f, n.seq});
+  }
+  // Justifications that needed this fact absent lose their validity (higher strata only).
+  auto& refs = n.consumers_out;
+  std::erase_if(refs, [&](JustRef r) { return !live(r); });
+  for (JustRef r : refs) {
+    const FactId head = just(r.id).head;
+    const Node& h = node(head);
+    if (h.label == Label::kIn && h.support == r.id) note_loss_candidate(head);
+  }
+}
+
+void EngineImpl::make_out(FactId f) {
+  Node& n = node(f);
+  n.label = Label::kOut;
+  n.support = JustificationId();
+  ++garbage_candidates_;
+  // Justifications that used this fact can never be valid again: delete them. (If it comes
+  // back IN, matching it as a delta re-derives them.)
+  std::vector<JustRef> consumers = std::move(n.consumers_in);
+  n.consumers_in.clear();
+  for (JustRef r : consumers) {
+    if (!live(r)) continue;
+    const FactId head = just(r.id).head;
+    const bool was_support = node(head).support == r.id;
+    delete_justification(r.id);
+    if (was_support && node(head).label == Label::kIn) note_loss_candidate(head);
+  }
+  // Justifications that needed it absent may be valid now.
+  auto& refs = node(f).consumers_out;
+  std::erase_if(refs, [&](JustRef r) { return !live(r); });
+  for (JustRef r : refs) {
+    const FactId head = just(r.id).head;
+    if (node(head).label == Label::kOut) note_gain_candidate(head);
+  }
+}
+
+void EngineImpl::gain_phase(int stratum) {
+  const auto s = static_cast<std::size_t>(stratum);
+  in_gain_phase_ = true;
+  for (std::size_t i = 0; i < gain_[s].size(); ++i) {
+    const FactId f = gain_[s][i];
+    if (node(f).label != Label::kOut) continue;
+    std::uint32_t level = 0;
+    JustificationId support = find_support(f, kNoLimit, &level);
+    if (support.valid()) make_in(f, support);
+  }
+  gain_[s].clear();
+  // deltas_[s] grows while it is walked: new conclusions of this stratum are deltas too.
+  for (std::size_t i = 0; i < deltas_[s].size(); ++i) {
+    const Pending p = deltas_[s][i];
+    const Node& n = node(p.fact);
+    if (n.label != Label::kIn || n.seq != p.seq) continue;
+    const PredicateId predicate = n.predicate;
+    const std::size_t trigger_count = pred(predicate).triggers.size();
+    for (std::size_t t = 0; t < trigger_count; ++t) {
+      const Trigger trigger = pred(predicate).triggers[t];
+      const CompiledRule& rule = rules_[trigger.rule.value()];
+      if (pred(rule.head).stratum != stratum) continue;
+      match_delta(trigger.rule, trigger.position, p.fact);
+    }
+  }
+  deltas_[s].clear();
+  in_gain_phase_ = false;
+}
+
+// `f`'s support is no longer valid. If another justification rests only on facts of lower
+// level (so cannot rest on `f`), switch to it; otherwise `f` is UNKNOWN.
+void EngineImpl::lose_support(FactId f, int stratum) {
+  (void)stratum;
+  std::uint32_t level = 0;
+  JustificationId other = find_support(f, node(f).level, &level);
+  Node& n = node(f);
+  if (other.valid()) {
+    n.support = other;
+    n.level = level;
+    return;
+  }
+  touch(f);
+  n.label = Label::kUnknown;
+  unknown_.push_back(f);
+  work_.push_back(f);
+}
+
+void EngineImpl::loss_phase(int stratum) {
+  const auto s = static_cast<std::size_t>(stratum);
+  unknown_.clear();
+  work_.clear();
+  for (FactId f : loss_[s]) {
+    const Node& n = node(f);
+    if (n.label != Label::kIn || has_valid_support(n)) continue;
+    lose_support(f, stratum);
+  }
+  loss_[s].clear();
+  // Everything of this stratum whose support rests on an UNKNOWN fact loses it too.
+  while (!work_.empty()) {
+    const FactId g = work_.back();
+    work_.pop_back();
+    for (JustRef r : node(g).consumers_in) {
+      if (!live(r)) continue;
+      const FactId head = just(r.id).head;
+      const Node& h = node(head);
+      if (h.label != Label::kIn || h.support != r.id || pred(h.predicate).stratum != stratum) {
+        continue;
+      }
+      lose_support(head, stratum);
+    }
+  }
+  // Re-support from facts that are definitely IN.
+  work_ = unknown_;
+  while (!work_.empty()) {
+    const FactId u = work_.back();
+    work_.pop_back();
+    if (node(u).label != Label::kUnknown) continue;
+    std::uint32_t level = 0;
+    JustificationId support = find_support(u, kNoLimit, &level);
+    if (!support.valid()) continue;
+    Node& n = node(u);
+    n.label = Label::kIn;
+    n.support = support;
+    n.level = level;
+    for (JustRef r : n.consumers_in) {
+      if (!live(r)) continue;
+      const FactId head = just(r.id).head;
+      if (node(head).label == Label::kUnknown) work_.push_back(head);
+    }
+  }
+  for (FactId u : unknown_) {
+    if (node(u).label == Label::kUnknown) make_out(u);
+  }
+  unknown_.clear();
+}
+
+void EngineImpl::propagate() {
+  for (std::size_t s = 0; s < gain_.size(); ++s) {
+    gain_phase(static_cast<int>(s));
+    loss_phase(static_cast<int>(s));
+  }
+}
+
+ChangeSet EngineImpl::finish_operation() {
+  ChangeSet changes;
+  for (FactId f : touched_) {
+    Node& n = node(f);
+    n.touched = false;
+    if (n.label != n.label_before) {
+      changes.add(f, n.label == Label::kIn, n.predicate, args(f));
+    }
+  }
+  touched_.clear();
+  return changes;
+}
+
+}  // namespace scenekb::engine::internal

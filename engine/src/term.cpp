@@ -1,0 +1,91 @@
+#include "scenekb/engine/term.h"
+
+#include <bit>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+
+namespace scenekb::engine {
+
+Term Term::real(double v) {
+  // Canonical zero so that 0.0 and -0.0 are one term (they compare equal as numbers).
+  return {Kind::kFloat, v == 0.0 ? 0.0 : v};
+}
+
+bool operator==(Term a, Term b) {
+  if (a.kind_ != b.kind_) return false;
+  // Bitwise comparison: a fact's identity must be an equivalence relation, which NaN under
+  // IEEE equality is not.
+  return a.int_ == b.int_;
+}
+
+std::uint64_t Term::hash() const {
+  // splitmix64 finaliser over the payload, salted by kind.
+  std::uint64_t x = static_cast<std::uint64_t>(int_) + 0x9E3779B97F4A7C15ULL *
+                                                          (static_cast<std::uint64_t>(kind_) + 1);
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+SymbolId SymbolTable::intern(std::string_view name) {
+  if (auto it = ids_.find(name); it != ids_.end()) return it->second;
+  SymbolId id(static_cast<SymbolId::Underlying>(names_.size()));
+  names_.emplace_back(name);
+  ids_.emplace(names_.back(), id);
+  return id;
+}
+
+SymbolId SymbolTable::find(std::string_view name) const {
+  auto it = ids_.find(name);
+  return it == ids_.end() ? SymbolId() : it->second;
+}
+
+const std::string& SymbolTable::name(SymbolId id) const { return names_.at(id.value()); }
+
+namespace {
+
+bool is_plain_symbol(const std::string& s) {
+  if (s.empty()) return false;
+  if (!(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  for (char c : s) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string format_term(const Term& term, const SymbolTable& symbols) {
+  switch (term.kind()) {
+    case Term::Kind::kSymbol: {
+      const std::string& name = symbols.name(term.as_symbol());
+      if (is_plain_symbol(name)) return name;
+      std::string quoted = "'";
+      for (char c : name) {
+        if (c == '\'' || c == '\\') quoted += '\\';
+        quoted += c;
+      }
+      return quoted + "'";
+    }
+    case Term::Kind::kInt:
+      return std::to_string(term.as_int());
+    case Term::Kind::kFloat: {
+      double v = term.as_float();
+      if (std::isnan(v)) return "nan";
+      if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+      char buf[64];
+      auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+      std::string s(buf, end);
+      // Keep a float recognisable as one when read back: 1.0, not 1.
+      if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+      return s;
+    }
+  }
+  return {};
+}
+
+}  // namespace scenekb::engine

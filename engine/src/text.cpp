@@ -1,0 +1,78 @@
+#include "text.h"
+
+namespace scenekb::engine::internal {
+
+namespace {
+
+std::string var_name(const std::string& name) {
+  return (name.starts_with("?") ? "" : "?") + name;
+}
+
+std::string constant_text(const Constant& c) { return Expr::constant(c).to_string(); }
+
+std::string pattern_text(const Pattern& p) {
+  std::string s = p.predicate;
+  if (p.args.empty()) return s;
+  s += '(';
+  for (std::size_t i = 0; i < p.args.size(); ++i) {
+    const PatternArg& a = p.args[i];
+    s += i ? ", " : "";
+    switch (a.kind()) {
+      case PatternArg::Kind::kVariable: s += var_name(a.variable_name()); break;
+      case PatternArg::Kind::kConstant: s += constant_text(a.constant_value()); break;
+      case PatternArg::Kind::kWildcard: s += "_"; break;
+    }
+  }
+  return s + ')';
+}
+
+}  // namespace
+
+std::string render_pattern(const Pattern& pattern, const SlotMap& slots,
+                           const std::vector<Term>& values, const std::vector<char>& bound,
+                           const SymbolTable& symbols) {
+  std::string s = pattern.predicate;
+  if (pattern.args.empty()) return s;
+  s += '(';
+  for (std::size_t i = 0; i < pattern.args.size(); ++i) {
+    const PatternArg& a = pattern.args[i];
+    s += i ? ", " : "";
+    if (a.kind() == PatternArg::Kind::kVariable) {
+      int slot = slots.find(a.variable_name());
+      if (slot >= 0 && static_cast<std::size_t>(slot) < bound.size() &&
+          bound[static_cast<std::size_t>(slot)]) {
+        s += format_term(values[static_cast<std::size_t>(slot)], symbols);
+      } else {
+        s += var_name(a.variable_name());
+      }
+    } else if (a.kind() == PatternArg::Kind::kConstant) {
+      s += constant_text(a.constant_value());
+    } else {
+      s += "_";
+    }
+  }
+  return s + ')';
+}
+
+std::string literal_text(const Literal& literal) {
+  switch (literal.kind) {
+    case Literal::Kind::kPositive: return pattern_text(literal.pattern);
+    case Literal::Kind::kNegated: return "not " + pattern_text(literal.pattern);
+    case Literal::Kind::kTest: return literal.expr.to_string();
+    case Literal::Kind::kAssign: return var_name(literal.variable) + " = " + literal.expr.to_string();
+  }
+  return {};
+}
+
+std::vector<Binding> bindings_text(const SlotMap& slots, const std::vector<Term>& values,
+                                   const std::vector<char>& bound, const SymbolTable& symbols) {
+  std::vector<Binding> out;
+  for (std::size_t i = 0; i < slots.names.size() && i < values.size(); ++i) {
+    if (i < bound.size() && bound[i]) {
+      out.emplace_back(var_name(slots.names[i]), format_term(values[i], symbols));
+    }
+  }
+  return out;
+}
+
+}  // namespace scenekb::engine::internal

@@ -1,0 +1,25 @@
+// Rendering rule parts as text for explanations and why-not reports.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "compiled_rule.h"
+#include "scenekb/engine/explanation.h"
+
+namespace scenekb::engine::internal {
+
+/// `pred(arg, ...)` with bound variables replaced by their values (`bound[slot]` non-zero),
+/// unbound ones as `?name`, wildcards as `_`.
+std::string render_pattern(const Pattern& pattern, const SlotMap& slots,
+                           const std::vector<Term>& values, const std::vector<char>& bound,
+                           const SymbolTable& symbols);
+
+/// A body literal as the author wrote it: `on(?x, ?y)`, `not covered(?x)`, `?z < 0.5`.
+std::string literal_text(const Literal& literal);
+
+/// Name/value pairs of the bound slots.
+std::vector<Binding> bindings_text(const SlotMap& slots, const std::vector<Term>& values,
+                                   const std::vector<char>& bound, const SymbolTable& symbols);
+
+}  // namespace scenekb::engine::internal

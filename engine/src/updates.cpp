@@ -1,0 +1,80 @@
+// fire(): event-triggered update rules. Their effects are premise changes (o-support): they
+// persist until something changes them, unlike derivations.
+#include "engine_impl.h"
+
+namespace scenekb::engine {
+
+using internal::ArgOp;
+using internal::EngineImpl;
+using internal::Label;
+
+ChangeSet Engine::fire(const Atom& event, Provenance provenance) {
+  impl_->check_atom(event);
+  EngineImpl& e = *impl_;
+  Batch batch;
+  const std::string event_text = format(event);
+  // Every rule sees the state before the event: all matches are computed first, then applied.
+  for (internal::CompiledUpdate& u : e.updates()) {
+    if (!u.alive || u.trigger != event.predicate) continue;
+    std::vector<Term> slots(u.slots.names.size());
+    bool matches = true;
+    for (std::size_t i = 0; i < u.trigger_args.size() && matches; ++i) {
+      const ArgOp& op = u.trigger_args[i];
+      if (op.kind == ArgOp::Kind::kBind) {
+        slots[op.value] = event.args[i];
+      } else if (op.kind == ArgOp::Kind::kCheckSlot) {
+        matches = event.args[i] == slots[op.value];
+      } else if (op.kind == ArgOp::Kind::kCheckConst) {
+        matches = event.args[i] == u.constants[op.value];
+      }
+    }
+    if (!matches) continue;
+    Provenance source{"update " + u.source.name + " on " + event_text, provenance.time};
+    e.match_query(u.plan, u.constants, slots, [&](const std::vector<Term>& values) {
+      for (std::size_t a = 0; a < u.actions.size(); ++a) {
+        const internal::CompiledAction& action = u.actions[a];
+        Atom atom{action.predicate, std::vector<Term>(action.args.size())};
+        std::vector<bool> wild = action.wildcard;
+        bool ok = true;
+        for (std::size_t i = 0; i < action.args.size() && ok; ++i) {
+          if (wild[i]) continue;
+          std::string error;
+          if (!action.args[i].evaluate(values.data(), atom.args[i], &error)) {
+            ok = false;
+            if (e.runtime_issues_.size() < e.options_.runtime_issue_limit) {
+              const Action& src = u.source.actions[a];
+              e.runtime_issues_.push_back({u.source.name,
+                                           src.location.known() ? src.location : u.source.location,
+                                           "action on '" + src.predicate + "': " + error});
+            } else {
+              ++e.runtime_issues_dropped_;
+            }
+          }
+        }
+        if (!ok) continue;
+        if (action.kind == Action::Kind::kAssert) {
+          batch.assert_fact(std::move(atom), source);
+          continue;
+        }
+        bool has_wildcard = false;
+        for (bool w : wild) has_wildcard = has_wildcard || w;
+        if (!has_wildcard) {
+          batch.retract_fact(std::move(atom));
+          continue;
+        }
+        for (FactId f : e.pred(action.predicate).all) {
+          if (!e.node(f).premise) continue;
+          std::span<const Term> args = e.args(f);
+          bool same = true;
+          for (std::size_t i = 0; i < args.size() && same; ++i) {
+            same = wild[i] || args[i] == atom.args[i];
+          }
+          if (same) batch.retract_fact(Atom{action.predicate, {args.begin(), args.end()}});
+        }
+      }
+    });
+  }
+  return apply(batch);
+}
+
+}  // namespace scenekb::engine

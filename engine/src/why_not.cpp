@@ -1,0 +1,215 @@
+// why_not(): for every rule whose head unifies with an atom, where each candidate derivation
+// stops.
+#include "engine_impl.h"
+#include "text.h"
+
+namespace scenekb::engine {
+
+using internal::ArgOp;
+using internal::EngineImpl;
+using internal::Label;
+using internal::Step;
+
+namespace {
+
+class WhyNotSearch {
+ public:
+  WhyNotSearch(const EngineImpl& e, const internal::CompiledRule& rule, WhyNotRule& report,
+               std::size_t limit)
+      : e_(e), rule_(rule), report_(report), limit_(limit) {}
+
+  void run(const Atom& atom) {
+    values_.assign(rule_.slots.names.size(), Term());
+    bound_.assign(rule_.slots.names.size(), 0);
+    if (!match(atom.args, rule_.why_not_head)) return;
+    search(0);
+  }
+
+  bool unifies(const Atom& atom) {
+    values_.assign(rule_.slots.names.size(), Term());
+    bound_.assign(rule_.slots.names.size(), 0);
+    return match(atom.args, rule_.why_not_head);
+  }
+
+ private:
+  bool match(std::span<const Term> args, const std::vector<ArgOp>& ops) {
+    for (std::size_t i = 0; i < ops.size(); ++i) {
+      const ArgOp& op = ops[i];
+      switch (op.kind) {
+        case ArgOp::Kind::kBind:
+          values_[op.value] = args[i];
+          bound_[op.value] = 1;
+          break;
+        case ArgOp::Kind::kCheckSlot:
+          if (!(args[i] == values_[op.value])) return false;
+          break;
+        case ArgOp::Kind::kCheckConst:
+          if (!(args[i] == rule_.constants[op.value])) return false;
+          break;
+        case ArgOp::Kind::kSkip:
+          break;
+      }
+    }
+    return true;
+  }
+
+  void fail(const Step& s, std::string reason) {
+    if (report_.failures.size() >= limit_) {
+      report_.truncated = true;
+      return;
+    }
+    const Literal& l = rule_.source.body[s.literal];
+    report_.failures.push_back(
+        {internal::bindings_text(rule_.slots, values_, bound_, e_.symbols_),
+         internal::literal_text(l), l.location.known() ? l.location : l.pattern.location,
+         std::move(reason)});
+  }
+
+  void search(std::size_t k) {
+    if (k == rule_.why_not_plan.steps.size()) {
+      report_.derivable = true;
+      return;
+    }
+    const Step& s = rule_.why_not_plan.steps[k];
+    const Literal& l = rule_.source.body[s.literal];
+    switch (s.kind) {
+      case Step::Kind::kScan: {
+        const std::vector<FactId>& all = e_.pred(s.predicate).all;
+        bool any = false;
+        const std::vector<Term> saved_values = values_;
+        const std::vector<char> saved_bound = bound_;
+        for (FactId f : all) {
+          if (e_.node(f).label != Label::kIn) continue;
+          if (!match(e_.args(f), s.args)) {
+            values_ = saved_values;
+            bound_ = saved_bound;
+            continue;
+          }
+          any = true;
+          search(k + 1);
+          values_ = saved_values;
+          bound_ = saved_bound;
+        }
+        if (!any) {
+          fail(s, "no fact matches " + internal::render_pattern(l.pattern, rule_.slots, values_,
+                                                                bound_, e_.symbols_));
+        }
+        return;
+      }
+      case Step::Kind::kTest: {
+        Term v;
+        std::string error;
+        if (!s.program.evaluate(values_.data(), v, &error)) {
+          fail(s, "error: " + error);
+        } else if (!internal::is_true(v)) {
+          fail(s, "false" + operand_values(s.literal));
+        } else {
+          search(k + 1);
+        }
+        return;
+      }
+      case Step::Kind::kAssign: {
+        std::string error;
+        if (!s.program.evaluate(values_.data(), values_[s.slot], &error)) {
+          fail(s, "error: " + error);
+          return;
+        }
+        bound_[s.slot] = 1;
+        search(k + 1);
+        bound_[s.slot] = 0;
+        return;
+      }
+      case Step::Kind::kNegation: {
+        const std::vector<Term> saved_values = values_;
+        const std::vector<char> saved_bound = bound_;
+        for (FactId f : e_.pred(s.predicate).all) {
+          if (e_.node(f).label == Label::kIn && match(e_.args(f), s.args)) {
+            values_ = saved_values;
+            bound_ = saved_bound;
+            fail(s, e_.format(s.predicate, e_.args(f)) + " holds");
+            return;
+          }
+          values_ = saved_values;
+          bound_ = saved_bound;
+        }
+        search(k + 1);
+        return;
+      }
+    }
+  }
+
+  // " (operands: 0.3, 0.01)" for a failed test, to show what it saw.
+  std::string operand_values(std::uint32_t literal) const {
+    for (const internal::TestTrace& t : rule_.tests) {
+      if (t.literal != literal || t.operands.empty()) continue;
+      std::string s = ": ";
+      for (std::size_t i = 0; i < t.operands.size(); ++i) {
+        Term v;
+        std::string error;
+        s += (i ? ", " : "") + (t.operands[i].evaluate(values_.data(), v, &error)
+                                    ? format_term(v, e_.symbols_)
+                                    : "error");
+      }
+      return s;
+    }
+    return {};
+  }
+
+  const EngineImpl& e_;
+  const internal::CompiledRule& rule_;
+  WhyNotRule& report_;
+  std::size_t limit_;
+  std::vector<Term> values_;
+  std::vector<char> bound_;
+};
+
+}  // namespace
+
+WhyNot Engine::why_not(const Atom& atom) const {
+  impl_->check_atom(atom);
+  WhyNot out;
+  out.atom = format(atom);
+  if (auto f = find(atom)) {
+    out.holds = impl_->node(*f).label == Label::kIn;
+    out.premise = impl_->node(*f).premise;
+  }
+  for (const internal::CompiledRule& rule : impl_->rules()) {
+    if (!rule.alive || rule.head != atom.predicate) continue;
+    WhyNotRule report;
+    report.rule = rule.source.name;
+    report.location = rule.source.location;
+    WhyNotSearch search(*impl_, rule, report, impl_->options_.why_not_limit);
+    if (!search.unifies(atom)) continue;
+    search.run(atom);
+    out.rules.push_back(std::move(report));
+  }
+  return out;
+}
+
+std::string WhyNot::to_string() const {
+  std::string s = atom;
+  s += holds ? (premise ? " holds (a premise)\n" : " holds\n") : " does not hold\n";
+  if (rules.empty()) s += "  no rule concludes it\n";
+  for (const WhyNotRule& r : rules) {
+    s += "  rule " + r.rule;
+    if (r.location.known()) s += " at " + r.location.to_string();
+    s += r.derivable ? ": derivable now\n" : ":\n";
+    for (const WhyNotCandidate& c : r.failures) {
+      s += "    ";
+      if (!c.bindings.empty()) {
+        s += "with ";
+        for (std::size_t i = 0; i < c.bindings.size(); ++i) {
+          s += (i ? ", " : "") + c.bindings[i].first + "=" + c.bindings[i].second;
+        }
+        s += ": ";
+      }
+      s += c.condition;
+      if (c.location.known()) s += " (" + c.location.to_string() + ")";
+      s += " fails: " + c.reason + "\n";
+    }
+    if (r.truncated) s += "    ... more candidates not shown\n";
+  }
+  return s;
+}
+
+}  // namespace scenekb::engine

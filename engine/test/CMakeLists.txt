@@ -1,0 +1,22 @@
+set(SCENEKB_ENGINE_TESTS
+  atom_parser_test
+  change_set_test
+  engine_premise_test
+  explain_test
+  functional_test
+  negation_test
+  program_test
+  property_test
+  recursion_test
+  rule_management_test
+  stratification_test
+  tower_cascade_test
+  update_rule_test
+  why_not_test
+)
+foreach(test ${SCENEKB_ENGINE_TESTS})
+  add_executable(${test} ${test}.cpp)
+  target_link_libraries(${test} PRIVATE scenekb::engine scenekb_warnings GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
+endforeach()

@@ -1,0 +1,101 @@
+// Event-triggered update rules: persistent (o-support) changes to premises.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace scenekb::engine {
+namespace {
+
+using testing::changes;
+
+class UpdateRuleTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    engine.declare_functional("confidence", 2, 1);
+    // confidence(?o) += 10 on each recognition, clamped to 100.
+    engine.add_update_rule(UpdateRuleBuilder("seen_raises_confidence")
+                               .on("seen", {var("O")})
+                               .when("confidence", {var("O"), var("C")})
+                               .assert_fact("confidence", {ev("O"), Expr::call("min", {100, ev("C") + 10})})
+                               .build());
+    // A tick lowers the confidence of everything expected but unseen; at 0 the object goes.
+    engine.add_update_rule(UpdateRuleBuilder("unseen_lowers_confidence")
+                               .on("tick", {any()})
+                               .when("confidence", {var("O"), var("C")})
+                               .when("expected", {var("O")})
+                               .let("N", Expr::call("max", {0, ev("C") - 40}))
+                               .test(ev("N") > 0)
+                               .assert_fact("confidence", {ev("O"), ev("N")})
+                               .build());
+    engine.add_update_rule(UpdateRuleBuilder("forget_at_zero")
+                               .on("tick", {any()})
+                               .when("confidence", {var("O"), var("C")})
+                               .when("expected", {var("O")})
+                               .test(ev("C") - 40 <= 0)
+                               .retract_fact("confidence", {ev("O"), std::nullopt})
+                               .retract_fact("in_scene", {ev("O")})
+                               .build());
+    engine.add_rule(RuleBuilder("visible_if_in_scene").when("in_scene", {var("O")}).then("expected", {var("O")}));
+  }
+  Atom a(const char* text) { return engine.parse_atom(text); }
+  Engine engine;
+};
+
+TEST_F(UpdateRuleTest, AnEventChangesANumericValueThatPersists) {
+  engine.assert_fact(a("confidence(b1, 50)"));
+  ChangeSet cs = engine.fire(a("seen(b1)"));
+  EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"-confidence(b1, 50)", "+confidence(b1, 60)"}));
+  EXPECT_TRUE(engine.holds(a("confidence(b1, 60)")));
+  EXPECT_TRUE(engine.is_premise(*engine.find(a("confidence(b1, 60)"))));
+}
+
+TEST_F(UpdateRuleTest, UpdatesClampThroughTheirExpressions) {
+  engine.assert_fact(a("confidence(b1, 95)"));
+  engine.fire(a("seen(b1)"));
+  EXPECT_TRUE(engine.holds(a("confidence(b1, 100)")));
+  EXPECT_TRUE(engine.fire(a("seen(b1)")).empty());
+}
+
+TEST_F(UpdateRuleTest, AnEventForAnUnknownObjectChangesNothing) {
+  EXPECT_TRUE(engine.fire(a("seen(b9)")).empty());
+}
+
+TEST_F(UpdateRuleTest, ReachingZeroRetractsPremisesAndTheirDerivationsCascade) {
+  engine.assert_fact(a("confidence(b1, 70)"));
+  engine.assert_fact(a("in_scene(b1)"));
+  EXPECT_TRUE(engine.holds(a("expected(b1)")));
+  engine.fire(a("tick(1)"));
+  EXPECT_TRUE(engine.holds(a("confidence(b1, 30)")));
+  ChangeSet cs = engine.fire(a("tick(2)"));
+  EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"-confidence(b1, 30)", "-in_scene(b1)", "-expected(b1)"}));
+}
+
+TEST_F(UpdateRuleTest, AllRulesSeeTheStateBeforeTheEvent) {
+  // Both tick rules read confidence 40: one would lower it to 0 (but its test rejects that),
+  // the other forgets the object. Neither sees the other's effect.
+  engine.assert_fact(a("confidence(b1, 40)"));
+  engine.assert_fact(a("in_scene(b1)"));
+  engine.fire(a("tick(1)"));
+  EXPECT_TRUE(testing::in_facts(engine).empty());
+}
+
+TEST_F(UpdateRuleTest, AnUpdatedPremiseRemembersWhichRuleMadeIt) {
+  engine.assert_fact(a("confidence(b1, 50)"));
+  engine.fire(a("seen(b1)"), {"linemod", 3.0});
+  Explanation ex = engine.explain(*engine.find(a("confidence(b1, 60)")));
+  EXPECT_EQ(ex.root.source, "update seen_raises_confidence on seen(b1)");
+  EXPECT_EQ(ex.root.time, 3.0);
+}
+
+TEST_F(UpdateRuleTest, AnAssertWithAWildcardIsRejected) {
+  UpdateRule bad = UpdateRuleBuilder("bad").on("e", {var("X")}).build();
+  Action action;
+  action.predicate = "p";
+  action.args = {std::nullopt};
+  bad.actions.push_back(action);
+  EXPECT_THROW(engine.add_update_rule(bad), RuleError);
+}
+
+}  // namespace
+}  // namespace scenekb::engine

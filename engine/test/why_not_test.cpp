@@ -1,0 +1,65 @@
+// why_not: which condition fails for each candidate.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tower_rules.h"
+
+namespace scenekb::engine {
+namespace {
+
+using ::testing::HasSubstr;
+
+class WhyNotTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    testing::add_tower_rules(engine);
+    testing::place(engine, "b1", 0.0, 0.0, 0.0);
+    testing::place(engine, "b2", 0.5, 0.0, 0.05);  // far to the side, in the air
+  }
+  Atom a(const char* text) { return engine.parse_atom(text); }
+  Engine engine;
+};
+
+TEST_F(WhyNotTest, ReportsTheFailingTestWithTheValuesItSaw) {
+  WhyNot w = engine.why_not(a("on(b2, b1)"));
+  EXPECT_FALSE(w.holds);
+  ASSERT_EQ(w.rules.size(), 1U);
+  EXPECT_EQ(w.rules[0].rule, "on_top_of");
+  EXPECT_FALSE(w.rules[0].derivable);
+  ASSERT_EQ(w.rules[0].failures.size(), 1U);
+  const WhyNotCandidate& c = w.rules[0].failures[0];
+  EXPECT_EQ(c.condition, "abs(?XA - ?XB) < 0.05");
+  EXPECT_THAT(c.reason, HasSubstr("false: 0.5, 0.05"));
+}
+
+TEST_F(WhyNotTest, ReportsThatNoFactMatchesAPattern) {
+  WhyNot w = engine.why_not(a("on(b3, b1)"));
+  ASSERT_EQ(w.rules.size(), 1U);
+  ASSERT_FALSE(w.rules[0].failures.empty());
+  EXPECT_EQ(w.rules[0].failures[0].reason, "no fact matches pose(b3, ?XA, ?YA, ?ZA)");
+}
+
+TEST_F(WhyNotTest, ReportsTheFactThatANegationFoundHolding) {
+  testing::place(engine, "b3", 0.0, 0.0, 0.05);
+  WhyNot w = engine.why_not(a("expected_visible(b1)"));
+  ASSERT_EQ(w.rules.size(), 1U);
+  ASSERT_EQ(w.rules[0].failures.size(), 1U);
+  EXPECT_EQ(w.rules[0].failures[0].condition, "not covered(?B)");
+  EXPECT_EQ(w.rules[0].failures[0].reason, "covered(b1) holds");
+}
+
+TEST_F(WhyNotTest, SaysWhenNoRuleConcludesThePredicate) {
+  WhyNot w = engine.why_not(a("block(b7)"));
+  EXPECT_TRUE(w.rules.empty());
+  EXPECT_THAT(w.to_string(), HasSubstr("no rule concludes it"));
+}
+
+TEST_F(WhyNotTest, SaysWhenTheAtomHolds) {
+  WhyNot w = engine.why_not(a("onTable(b1)"));
+  EXPECT_TRUE(w.holds);
+  ASSERT_EQ(w.rules.size(), 1U);
+  EXPECT_TRUE(w.rules[0].derivable);
+}
+
+}  // namespace
+}  // namespace scenekb::engine
