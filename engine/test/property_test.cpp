@@ -159,10 +159,14 @@ class Universe {
       if (l <= level) positive_ok.push_back(p);  // recursion within a level is allowed
       if (l < level) negative_ok.push_back(p);   // negation only of lower levels
     }
+    const std::vector<int>& grounded = negative_ok;
     std::set<int> bound;
     const std::size_t positives = 1 + pick(3);
     for (std::size_t i = 0; i < positives; ++i) {
-      LitSpec l{positive_ok[pick(positive_ok.size())], {}};
+      // The first condition reads a premise or a lower level, so that the rule can fire
+      // without waiting on its own level; later ones may recurse.
+      const std::vector<int>& from = i == 0 ? grounded : positive_ok;
+      LitSpec l{from[pick(from.size())], {}};
       for (int k = 0; k < preds_[static_cast<std::size_t>(l.pred)].arity; ++k) {
         if (chance(0.1)) {
           l.args.push_back({ArgSpec::kConst, static_cast<int>(pick(kDomain))});
