@@ -2,6 +2,7 @@
 # the standard library and Boost.Graph (header-only parts).
 add_library(scenekb_engine
   src/atom_parser.cpp
+  src/bands.cpp
   src/builtins.cpp
   src/change_set.cpp
   src/compile.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "bands.h"
 #include "engine_impl.h"
 
 namespace scenekb::engine::internal {
@@ -98,7 +99,7 @@ class Planner {
                                    [&](std::uint32_t a, std::uint32_t b) {
                                      return bound_args(a) < bound_args(b);  // first max wins
                                    });
-      emit_scan(*best, plan);
+      emit_scan(*best, plan, others);
       positives.erase(best);
     }
     if (!others.empty()) {
@@ -176,17 +177,55 @@ class Planner {
     return ops;
   }
 
-  void emit_scan(std::uint32_t literal, Plan& plan) {
+  void emit_scan(std::uint32_t literal, Plan& plan, const std::vector<std::uint32_t>& pending) {
     const Literal& l = body_[literal];
     Step step;
     step.kind = Step::Kind::kScan;
     step.literal = literal;
     step.predicate = resolve(l.pattern, where(l, fallback_));
+    const std::vector<char> bound_before = bound_;
     std::uint32_t mask = 0;
     step.args = pattern_ops(l.pattern, &mask, &step.key);
     step.index = mask == 0 ? -1 : engine_.ensure_index(step.predicate, mask);
     step.position = positive_number_[literal];
+    if (step.index < 0) add_bands(step, pending, bound_before);
     plan.steps.push_back(std::move(step));
+  }
+
+  // For each variable this scan binds, the bounds that pending tests put on it.
+  void add_bands(Step& step, const std::vector<std::uint32_t>& pending,
+                 const std::vector<char>& bound_before) {
+    auto known = [&](const std::string& v) {
+      int s = slots_.find(v);
+      return s >= 0 && static_cast<std::size_t>(s) < bound_before.size() &&
+             bound_before[static_cast<std::size_t>(s)];
+    };
+    auto lookup = [&](const std::string& v) { return known(v) ? slots_.find(v) : -1; };
+    for (std::uint32_t arg = 0; arg < step.args.size(); ++arg) {
+      if (step.args[arg].kind != ArgOp::Kind::kBind) continue;
+      const std::string& v = slots_.names[step.args[arg].value];
+      for (std::uint32_t literal : pending) {
+        const Literal& test = body_[literal];
+        if (test.kind != Literal::Kind::kTest) continue;
+        std::vector<std::string> vars;
+        collect_variables(test.expr, vars);
+        if (!std::all_of(vars.begin(), vars.end(), [&](auto& x) { return is_bound(x); })) continue;
+        for (const BandSpec& spec : extract_bands(test.expr, v, known)) {
+          Band band;
+          band.range = engine_.ensure_range(step.predicate, arg);
+          const SourceLocation& loc = where(test, fallback_);
+          if (spec.lower) {
+            band.has_lower = true;
+            band.lower = compile(*spec.lower, lookup, engine_.symbols_, engine_.builtins_, loc);
+          }
+          if (spec.upper) {
+            band.has_upper = true;
+            band.upper = compile(*spec.upper, lookup, engine_.symbols_, engine_.builtins_, loc);
+          }
+          step.bands.push_back(std::move(band));
+        }
+      }
+    }
   }
 
   // Emits every test, assignment and negation whose variables are bound, until none is left

@@ -23,6 +23,17 @@ struct ArgOp {
   std::uint32_t value = 0;
 };
 
+/// Bounds on one argument of a scanned pattern, implied by a test that follows the scan; the
+/// scan may then walk an ordered index range instead of every fact. Bounds read only variables
+/// bound before the scan. The test itself still runs, so a band only has to be conservative.
+struct Band {
+  int range = -1;  // the predicate's RangeIndex
+  bool has_lower = false;
+  bool has_upper = false;
+  Program lower;
+  Program upper;
+};
+
 struct Step {
   enum class Kind : std::uint8_t {
     kScan,      // join with the IN facts matching a positive pattern
@@ -38,6 +49,7 @@ struct Step {
   std::vector<ArgOp> key;     // kScan: ops giving the index key, in argument order
   std::vector<ArgOp> args;    // kScan, kNegation: one op per argument
   int position = -1;          // kScan: positive-pattern number; kNegation: out-list number
+  std::vector<Band> bands;    // kScan without a hash key: ranges it may scan instead
   Program program;            // kTest, kAssign
   std::uint32_t slot = 0;     // kAssign
 };

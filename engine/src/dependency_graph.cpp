@@ -33,12 +33,12 @@ DependencyGraph Engine::dependency_graph() const {
   };
   // Every IN fact, then every justification with the facts it mentions.
   for (const internal::PredicateData& p : e.predicates_) {
-    for (FactId f : p.all) {
-      if (e.node(f).label == Label::kIn) vertex_of(f);
-    }
+    for (FactId f : p.in_facts) vertex_of(f);
   }
-  for (const internal::PredicateData& p : e.predicates_) {
-    for (FactId f : p.all) {
+  for (std::size_t i = 0; i < e.nodes_size(); ++i) {
+    const FactId f(static_cast<FactId::Underlying>(i));
+    if (!e.node(f).alive) continue;
+    {
       for (JustificationId j : e.node(f).justifications) {
         const internal::Justification& just = e.just(j);
         DependencyVertex v;

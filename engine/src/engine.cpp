@@ -194,6 +194,7 @@ ChangeSet Engine::apply(const Batch& batch) {
   for (const Batch::Op& op : batch.ops()) impl_->check_atom(op.atom);
   EngineImpl& e = *impl_;
   e.begin_operation();
+  std::vector<FactId> functional_in_batch;
   for (const Batch::Op& op : batch.ops()) {
     if (!op.assert_it) {
       if (auto f = e.find(op.atom.predicate, op.atom.args)) {
@@ -207,22 +208,27 @@ ChangeSet Engine::apply(const Batch& batch) {
     if (p.functional_key >= 0) {
       // Replace the premise with the same key, if any.
       const auto key = static_cast<std::size_t>(p.functional_key);
-      const std::vector<FactId>* same_key = &p.all;
+      const std::vector<FactId>* same_key = &p.in_facts;
       if (p.functional_index >= 0) {
         const auto index = static_cast<std::size_t>(p.functional_index);
         same_key = e.bucket(op.atom.predicate, p.functional_index,
                             EngineImpl::index_key(op.atom.args, p.indexes[index].mask));
       }
       // set_premise creates no facts, so the bucket stays as it is while we walk it.
-      for (std::size_t i = 0; same_key != nullptr && i < same_key->size(); ++i) {
-        const FactId g = (*same_key)[i];
-        if (g == f || !e.node(g).premise) continue;
+      // Premises asserted earlier in this batch are not IN (so not listed) yet.
+      auto replace = [&](FactId g) {
+        if (g == f || !e.node(g).premise) return;
         std::span<const Term> ga = e.args(g);
         if (std::equal(ga.begin(), ga.begin() + static_cast<long>(key), op.atom.args.begin())) {
           e.set_premise(g, false);
           e.provenance_.erase(g);
         }
+      };
+      for (std::size_t i = 0; same_key != nullptr && i < same_key->size(); ++i) {
+        replace((*same_key)[i]);
       }
+      for (FactId g : functional_in_batch) replace(g);
+      functional_in_batch.push_back(f);
     }
     e.set_premise(f, true);
     if (!op.provenance.source.empty() || op.provenance.time) {
@@ -274,19 +280,14 @@ std::vector<FactId> Engine::facts() const {
 }
 
 std::vector<FactId> Engine::facts(PredicateId predicate) const {
-  std::vector<FactId> out;
-  for (FactId f : impl_->pred(predicate).all) {
-    if (impl_->node(f).label == Label::kIn) out.push_back(f);
-  }
+  std::vector<FactId> out = impl_->pred(predicate).in_facts;
   std::sort(out.begin(), out.end());
   return out;
 }
 
 std::size_t Engine::fact_count() const {
   std::size_t n = 0;
-  for (const internal::PredicateData& p : impl_->predicates_) {
-    for (FactId f : p.all) n += impl_->node(f).label == Label::kIn ? 1 : 0;
-  }
+  for (const internal::PredicateData& p : impl_->predicates_) n += p.in_facts.size();
   return n;
 }
 

@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <set>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -48,6 +49,11 @@ struct Node {
   std::vector<JustRef> consumers_in;   // justifications with this fact in their in-list
   std::vector<JustRef> consumers_out;  // ... in their out-list
   std::uint32_t out_refs = 0;          // live entries of consumers_out
+  // Where the fact sits in its predicate's lists of IN facts (kNotListed while OUT): position
+  // in `in_facts`, and in each argument index's bucket.
+  std::uint32_t listed_at = kNotListed;
+  std::vector<std::uint32_t> bucket_pos;
+  static constexpr std::uint32_t kNotListed = ~0U;
 };
 
 struct Justification {
@@ -60,12 +66,20 @@ struct Justification {
   std::vector<Term> bindings;  // slot values
 };
 
-/// A hash index over some argument positions of one predicate. Buckets are keyed by the hash
-/// of the indexed arguments only; joins check every argument, so collisions cost time, not
-/// correctness. OUT facts stay in buckets until a garbage sweep, and joins skip them.
+/// A hash index over some argument positions of one predicate's IN facts. Buckets are keyed by
+/// the hash of the indexed arguments only; joins check every argument, so collisions cost
+/// time, not correctness.
 struct ArgIndex {
   std::uint32_t mask = 0;  // bit i: argument i is part of the key
   std::unordered_map<std::uint64_t, std::vector<FactId>> buckets;
+};
+
+/// An ordered index on one argument of a predicate's IN facts, for band scans. Facts whose
+/// argument is not an ordered number (a symbol, NaN) are kept aside and always scanned.
+struct RangeIndex {
+  std::uint32_t arg = 0;
+  std::set<std::pair<double, FactId>> keys;
+  std::set<FactId> others;
 };
 
 struct Trigger {
@@ -79,8 +93,12 @@ struct PredicateData {
   int functional_key = -1;  // >= 0: premises are functional in the first `functional_key` args
   int functional_index = -1;
   int stratum = 0;
-  std::vector<FactId> all;  // every live node of this predicate
+  // The IN facts (and, during the loss step, UNKNOWN ones), in no particular order. Facts join
+  // this list when they become IN and leave it, by swap-remove, when they become OUT, so
+  // joins never wade through retracted facts.
+  std::vector<FactId> in_facts;
   std::vector<ArgIndex> indexes;
+  std::vector<RangeIndex> ranges;
   std::vector<Trigger> triggers;        // derivation rules with a positive pattern on it
   std::vector<int> trigger_strata;      // sorted distinct strata of those rules
 };
@@ -103,10 +121,16 @@ class EngineImpl {
   // --- store (store.cpp)
   Node& node(FactId f) { return nodes_[f.value()]; }
   const Node& node(FactId f) const { return nodes_[f.value()]; }
-  std::span<const Term> args(FactId f) const;
+  std::span<const Term> args(FactId f) const {
+    const Node& n = nodes_[f.value()];
+    return {args_.data() + n.args_begin, static_cast<std::size_t>(pred(n.predicate).arity)};
+  }
   std::optional<FactId> find(PredicateId predicate, std::span<const Term> args) const;
   FactId find_or_create(PredicateId predicate, std::span<const Term> args);
   int ensure_index(PredicateId predicate, std::uint32_t mask);
+  int ensure_range(PredicateId predicate, std::uint32_t arg);
+  void list_fact(FactId f);
+  void unlist_fact(FactId f);
   const std::vector<FactId>* bucket(PredicateId predicate, int index, std::uint64_t key) const;
   static std::uint64_t index_key(std::span<const Term> args, std::uint32_t mask);
   Justification& just(JustificationId j) { return justs_[j.value()]; }
@@ -194,6 +218,10 @@ class EngineImpl {
   };
   std::vector<std::vector<Pending>> deltas_;  // per stratum: facts to match rules of it against
   std::vector<FactId> unknown_;
+  std::vector<Term> scratch_slots_;  // match_delta's bindings, reused
+  std::vector<Term> scratch_stack_;
+  std::vector<FactId> scratch_in_;
+  std::vector<FactId> scratch_out_;
   std::vector<FactId> work_;
   int current_stratum_ = 0;
   bool in_gain_phase_ = false;

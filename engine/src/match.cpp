@@ -1,5 +1,7 @@
 // Executing join plans. Derive mode records a justification for every complete match; query
 // mode reports the bindings of every solution.
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "engine_impl.h"
@@ -13,8 +15,19 @@ constexpr std::size_t kInlineArgs = 32;
 template <bool kDerive>
 class Matcher {
  public:
-  Matcher(EngineImpl& engine, const Plan& plan, const std::vector<Term>& constants, Term* slots)
-      : engine_(engine), plan_(plan), constants_(constants), slots_(slots) {}
+  Matcher(EngineImpl& engine, const Plan& plan, const std::vector<Term>& constants, Term* slots,
+          std::vector<Term>& stack)
+      : engine_(engine), plan_(plan), constants_(constants), slots_(slots), stack_(stack) {
+    std::size_t depth = 1;
+    for (const Step& s : plan.steps) {
+      depth = std::max(depth, static_cast<std::size_t>(s.program.max_stack));
+      for (const Band& b : s.bands) {
+        depth = std::max({depth, static_cast<std::size_t>(b.lower.max_stack),
+                          static_cast<std::size_t>(b.upper.max_stack)});
+      }
+    }
+    if (stack_.size() < depth) stack_.resize(depth);
+  }
 
   // Derive mode.
   CompiledRule* rule = nullptr;
@@ -71,27 +84,17 @@ class Matcher {
     const Step& s = plan_.steps[k];
     switch (s.kind) {
       case Step::Kind::kScan: {
+        if (!s.bands.empty() && scan_band(s, k)) return;
         const std::vector<FactId>* b = engine_.bucket(s.predicate, s.index, key(s));
         if (b == nullptr) return;
         // By position, not iterator: deeper levels may create facts and grow this bucket.
-        for (std::size_t i = 0; i < b->size(); ++i) {
-          const FactId f = (*b)[i];
-          const Node& n = engine_.node(f);
-          if (n.label != Label::kIn) continue;
-          if constexpr (kDerive) {
-            if (!admissible(n, s.position)) continue;
-            ++rule->stats.candidates;
-          }
-          if (!match_args(engine_.args(f), s.args)) continue;
-          if constexpr (kDerive) in[static_cast<std::size_t>(s.position)] = f;
-          run(k + 1);
-        }
+        for (std::size_t i = 0; i < b->size(); ++i) candidate(s, k, (*b)[i]);
         return;
       }
       case Step::Kind::kTest: {
         Term result;
         std::string error;
-        if (!s.program.evaluate(slots_, result, &error)) {
+        if (!s.program.evaluate(slots_, stack_.data(), result, &error)) {
           fail_test(s, error);
           return;
         }
@@ -100,7 +103,7 @@ class Matcher {
       }
       case Step::Kind::kAssign: {
         std::string error;
-        if (!s.program.evaluate(slots_, slots_[s.slot], &error)) {
+        if (!s.program.evaluate(slots_, stack_.data(), slots_[s.slot], &error)) {
           fail_test(s, error);
           return;
         }
@@ -131,6 +134,70 @@ class Matcher {
   }
 
  private:
+  void candidate(const Step& s, std::size_t k, FactId f) {
+    const Node& n = engine_.node(f);
+    if (n.label != Label::kIn) return;
+    if constexpr (kDerive) {
+      if (!admissible(n, s.position)) return;
+      ++rule->stats.candidates;
+    }
+    if (!match_args(engine_.args(f), s.args)) return;
+    if constexpr (kDerive) in[static_cast<std::size_t>(s.position)] = f;
+    run(k + 1);
+  }
+
+  // Scans the narrowest band of `s` over its ordered index, if the predicate is big enough for
+  // that to pay. Returns false (nothing scanned) to fall back to a full scan.
+  bool scan_band(const Step& s, std::size_t k) {
+    const PredicateData& p = engine_.pred(s.predicate);
+    if (p.in_facts.size() < engine_.options_.range_scan_min_facts) return false;
+    constexpr std::size_t kProbe = 24;  // compare bands by counting at most this many keys
+    using Keys = std::set<std::pair<double, FactId>>;
+    const RangeIndex* best = nullptr;
+    Keys::const_iterator best_begin;
+    double best_upper = 0;
+    std::size_t best_count = std::numeric_limits<std::size_t>::max();
+    for (const Band& band : s.bands) {
+      double lower = -std::numeric_limits<double>::infinity();
+      double upper = std::numeric_limits<double>::infinity();
+      if ((band.has_lower && !bound(band.lower, lower)) ||
+          (band.has_upper && !bound(band.upper, upper))) {
+        continue;  // the test will report the problem; scan normally
+      }
+      // Widen a little: the band is computed differently from the test and must not lose a
+      // fact to rounding. The test filters exactly.
+      lower -= 1e-9 * std::max(1.0, std::fabs(lower));
+      upper += 1e-9 * std::max(1.0, std::fabs(upper));
+      const RangeIndex& r = p.ranges[static_cast<std::size_t>(band.range)];
+      auto begin = r.keys.lower_bound({lower, FactId(0)});
+      std::size_t count = 0;
+      for (auto it = begin; it != r.keys.end() && it->first <= upper && count <= kProbe; ++it) {
+        ++count;
+      }
+      if (count < best_count) {
+        best = &r;
+        best_begin = begin;
+        best_upper = upper;
+        best_count = count;
+      }
+    }
+    if (best == nullptr) return false;
+    // Facts that join while we walk (deeper levels may make facts IN) leave iterators valid;
+    // they are newer than this match, so admissible() skips them.
+    for (auto it = best_begin; it != best->keys.end() && it->first <= best_upper; ++it) {
+      candidate(s, k, it->second);
+    }
+    for (auto it = best->others.begin(); it != best->others.end(); ++it) candidate(s, k, *it);
+    return true;
+  }
+
+  bool bound(const Program& program, double& value) {
+    Term t;
+    if (!program.evaluate(slots_, stack_.data(), t, nullptr) || !t.is_number()) return false;
+    value = t.to_double();
+    return value == value;  // NaN bounds nothing
+  }
+
   void fail_test(const Step& s, const std::string& error) {
     if constexpr (kDerive) {
       ++rule->stats.test_failures;
@@ -156,6 +223,7 @@ class Matcher {
   const Plan& plan_;
   const std::vector<Term>& constants_;
   Term* slots_;
+  std::vector<Term>& stack_;  // scratch for test programs
 };
 
 }  // namespace
@@ -164,24 +232,30 @@ void EngineImpl::match_delta(RuleId id, int position, FactId delta) {
   CompiledRule& rule = rules_[id.value()];
   const Plan& plan = rule.delta_plans[static_cast<std::size_t>(position)];
   ++rule.stats.activations;
-  std::vector<Term> slots(rule.slots.names.size());
-  Matcher<true> m(*this, plan, rule.constants, slots.data());
+  ++rule.stats.candidates;
+  // Matching never nests (new justifications only queue work), so one scratch area serves.
+  scratch_slots_.resize(rule.slots.names.size());
+  Matcher<true> m(*this, plan, rule.constants, scratch_slots_.data(), scratch_stack_);
+  if (!m.match_args(args(delta), plan.delta_args)) return;
   m.rule = &rule;
+  m.in.swap(scratch_in_);
+  m.out.swap(scratch_out_);
   m.in.resize(rule.positive.size());
   m.out.resize(rule.negated_literal.size());
   m.delta_position = position;
   m.seq_limit = node(delta).seq;
-  ++rule.stats.candidates;
-  if (!m.match_args(args(delta), plan.delta_args)) return;
   m.in[static_cast<std::size_t>(position)] = delta;
   m.run(0);
+  m.in.swap(scratch_in_);
+  m.out.swap(scratch_out_);
 }
 
 void EngineImpl::match_full(RuleId id) {
   CompiledRule& rule = rules_[id.value()];
   ++rule.stats.activations;
   std::vector<Term> slots(rule.slots.names.size());
-  Matcher<true> m(*this, rule.full_plan, rule.constants, slots.data());
+  std::vector<Term> stack;
+  Matcher<true> m(*this, rule.full_plan, rule.constants, slots.data(), stack);
   m.rule = &rule;
   m.in.resize(rule.positive.size());
   m.out.resize(rule.negated_literal.size());
@@ -194,7 +268,9 @@ void EngineImpl::match_query(const Plan& plan, const std::vector<Term>& constant
                              const std::function<void(const std::vector<Term>&)>& emit) const {
   // Query mode never creates facts or justifications; the cast only lets both modes share one
   // matcher.
-  Matcher<false> m(const_cast<EngineImpl&>(*this), plan, constants, slots.data());  // NOLINT
+  std::vector<Term> stack;
+  Matcher<false> m(const_cast<EngineImpl&>(*this), plan, constants, slots.data(),  // NOLINT
+                   stack);
   m.emit = &emit;
   m.slot_vector = &slots;
   m.run(0);

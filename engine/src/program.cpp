@@ -140,12 +140,6 @@ void collect_variables(const Expr& expr, std::vector<std::string>& out) {
   }
 }
 
-bool is_true(const Term& t) {
-  if (t.is_int()) return t.as_int() != 0;
-  if (t.is_float()) return t.as_float() != 0.0;
-  return false;
-}
-
 Program compile(const Expr& expr, const SlotLookup& slot_of, SymbolTable& symbols,
                 const Builtins& builtins, const SourceLocation& fallback) {
   return Compiler(slot_of, symbols, builtins, fallback).run(expr);
@@ -172,15 +166,11 @@ bool numbers_equal(const Term& a, const Term& b) {
 }  // namespace
 
 bool Program::evaluate(const Term* slots, Term& result, std::string* error) const {
-  // Expressions are small; a fixed stack avoids allocating in the join loop.
-  constexpr int kInline = 32;
-  std::array<Term, kInline> inline_stack;
-  std::vector<Term> heap_stack;
-  Term* stack = inline_stack.data();
-  if (max_stack > kInline) {
-    heap_stack.resize(static_cast<std::size_t>(max_stack));
-    stack = heap_stack.data();
-  }
+  std::vector<Term> stack(static_cast<std::size_t>(std::max(max_stack, 1)));
+  return evaluate(slots, stack.data(), result, error);
+}
+
+bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string* error) const {
   int sp = 0;  // number of values on the stack
   auto fail = [&](const std::string& message) {
     if (error != nullptr) *error = message;

@@ -50,8 +50,11 @@ class Program {
   std::vector<std::string> function_names;
   int max_stack = 0;
 
-  /// Evaluates with variables read from `slots`. Returns false (and sets *error) on a type
-  /// error, a division by zero, or a built-in that threw.
+  /// Evaluates with variables read from `slots`, using `stack` (at least max_stack terms) as
+  /// scratch. Returns false (and sets *error) on a type error, a division by zero, or a
+  /// built-in that threw.
+  bool evaluate(const Term* slots, Term* stack, Term& result, std::string* error) const;
+  /// The same with a stack of its own; for code outside the join loop.
   bool evaluate(const Term* slots, Term& result, std::string* error) const;
 };
 
@@ -70,6 +73,10 @@ Term to_term(const Constant& constant, SymbolTable& symbols);
 void collect_variables(const Expr& expr, std::vector<std::string>& out);
 
 /// Truthiness of a test result: a non-zero number. Symbols are not booleans.
-bool is_true(const Term& t);
+inline bool is_true(const Term& t) {
+  if (t.is_int()) return t.as_int() != 0;
+  if (t.is_float()) return t.as_float() != 0.0;
+  return false;
+}
 
 }  // namespace scenekb::engine::internal

@@ -119,6 +119,7 @@ void EngineImpl::make_in(FactId f, JustificationId support) {
   if (support != kPremiseSupport) {
     for (FactId a : just(support).in) top = std::max(top, node(a).level + 1);
   }
+  list_fact(f);
   Node& n = node(f);
   n.label = Label::kIn;
   n.support = support;
@@ -138,21 +139,23 @@ void EngineImpl::make_in(FactId f, JustificationId support) {
 }
 
 void EngineImpl::make_out(FactId f) {
+  unlist_fact(f);
   Node& n = node(f);
   n.label = Label::kOut;
   n.support = JustificationId();
   ++garbage_candidates_;
   // Justifications that used this fact can never be valid again: delete them. (If it comes
   // back IN, matching it as a delta re-derives them.)
-  std::vector<JustRef> consumers = std::move(n.consumers_in);
-  n.consumers_in.clear();
-  for (JustRef r : consumers) {
+  // delete_justification creates no facts and leaves consumer lists alone, so the list can
+  // be walked in place; clear() then keeps its capacity for when the fact returns.
+  for (JustRef r : n.consumers_in) {
     if (!live(r)) continue;
     const FactId head = just(r.id).head;
     const bool was_support = node(head).support == r.id;
     delete_justification(r.id);
     if (was_support && node(head).label == Label::kIn) note_loss_candidate(head);
   }
+  node(f).consumers_in.clear();
   // Justifications that needed it absent may be valid now.
   auto& refs = node(f).consumers_out;
   std::erase_if(refs, [&](JustRef r) { return !live(r); });
@@ -267,6 +270,7 @@ void EngineImpl::propagate() {
 
 ChangeSet EngineImpl::finish_operation() {
   ChangeSet changes;
+  changes.reserve(touched_.size(), touched_.size() * 4);
   for (FactId f : touched_) {
     Node& n = node(f);
     n.touched = false;

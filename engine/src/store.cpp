@@ -23,11 +23,6 @@ std::uint64_t EngineImpl::index_key(std::span<const Term> args, std::uint32_t ma
   return h;
 }
 
-std::span<const Term> EngineImpl::args(FactId f) const {
-  const Node& n = nodes_[f.value()];
-  return {args_.data() + n.args_begin, static_cast<std::size_t>(pred(n.predicate).arity)};
-}
-
 std::optional<FactId> EngineImpl::find(PredicateId predicate, std::span<const Term> a) const {
   auto [lo, hi] = atom_table_.equal_range(hash_atom(predicate, a));
   for (auto it = lo; it != hi; ++it) {
@@ -68,10 +63,82 @@ FactId EngineImpl::find_or_create(PredicateId predicate, std::span<const Term> a
   n.predicate = predicate;
   n.args_begin = begin;
   atom_table_.emplace(hash_atom(predicate, a), id);
-  PredicateData& p = pred(predicate);
-  p.all.push_back(id);
-  for (ArgIndex& index : p.indexes) index.buckets[index_key(a, index.mask)].push_back(id);
   return id;
+}
+
+namespace {
+
+bool ordered_number(const Term& t, double& key) {
+  if (!t.is_number()) return false;
+  key = t.to_double();
+  return key == key;  // not NaN, which has no place in an order
+}
+
+void add_to_range(RangeIndex& r, FactId f, std::span<const Term> args) {
+  double key = 0;
+  if (ordered_number(args[r.arg], key)) {
+    r.keys.emplace(key, f);
+  } else {
+    r.others.insert(f);
+  }
+}
+
+}  // namespace
+
+int EngineImpl::ensure_range(PredicateId predicate, std::uint32_t arg) {
+  PredicateData& p = pred(predicate);
+  for (std::size_t i = 0; i < p.ranges.size(); ++i) {
+    if (p.ranges[i].arg == arg) return static_cast<int>(i);
+  }
+  RangeIndex r;
+  r.arg = arg;
+  for (FactId f : p.in_facts) add_to_range(r, f, args(f));
+  p.ranges.push_back(std::move(r));
+  return static_cast<int>(p.ranges.size() - 1);
+}
+
+void EngineImpl::list_fact(FactId f) {
+  Node& n = nodes_[f.value()];
+  if (n.listed_at != Node::kNotListed) return;
+  PredicateData& p = pred(n.predicate);
+  n.listed_at = static_cast<std::uint32_t>(p.in_facts.size());
+  p.in_facts.push_back(f);
+  n.bucket_pos.resize(p.indexes.size());
+  const std::span<const Term> a = args(f);
+  for (std::size_t i = 0; i < p.indexes.size(); ++i) {
+    std::vector<FactId>& bucket = p.indexes[i].buckets[index_key(a, p.indexes[i].mask)];
+    n.bucket_pos[i] = static_cast<std::uint32_t>(bucket.size());
+    bucket.push_back(f);
+  }
+  for (RangeIndex& r : p.ranges) add_to_range(r, f, a);
+}
+
+void EngineImpl::unlist_fact(FactId f) {
+  Node& n = nodes_[f.value()];
+  if (n.listed_at == Node::kNotListed) return;
+  PredicateData& p = pred(n.predicate);
+  const FactId last = p.in_facts.back();
+  p.in_facts[n.listed_at] = last;
+  nodes_[last.value()].listed_at = n.listed_at;
+  p.in_facts.pop_back();
+  n.listed_at = Node::kNotListed;
+  const std::span<const Term> a = args(f);
+  for (std::size_t i = 0; i < p.indexes.size(); ++i) {
+    auto it = p.indexes[i].buckets.find(index_key(a, p.indexes[i].mask));
+    std::vector<FactId>& bucket = it->second;
+    const FactId moved = bucket.back();
+    bucket[n.bucket_pos[i]] = moved;
+    nodes_[moved.value()].bucket_pos[i] = n.bucket_pos[i];
+    bucket.pop_back();  // an empty bucket stays until a sweep: the key tends to come back
+  }
+  for (RangeIndex& r : p.ranges) {
+    double key = 0;
+    if (ordered_number(a[r.arg], key)) {
+      r.keys.erase({key, f});
+    } else {
+      r.others.erase(f);
+    }
+  }
 }
 
 int EngineImpl::ensure_index(PredicateId predicate, std::uint32_t mask) {
@@ -81,7 +148,11 @@ int EngineImpl::ensure_index(PredicateId predicate, std::uint32_t mask) {
   }
   ArgIndex index;
   index.mask = mask;
-  for (FactId f : p.all) index.buckets[index_key(args(f), mask)].push_back(f);
+  for (FactId f : p.in_facts) {
+    std::vector<FactId>& bucket = index.buckets[index_key(args(f), mask)];
+    nodes_[f.value()].bucket_pos.push_back(static_cast<std::uint32_t>(bucket.size()));
+    bucket.push_back(f);
+  }
   p.indexes.push_back(std::move(index));
   return static_cast<int>(p.indexes.size() - 1);
 }
@@ -89,7 +160,7 @@ int EngineImpl::ensure_index(PredicateId predicate, std::uint32_t mask) {
 const std::vector<FactId>* EngineImpl::bucket(PredicateId predicate, int index,
                                               std::uint64_t key) const {
   const PredicateData& p = pred(predicate);
-  if (index < 0) return &p.all;
+  if (index < 0) return &p.in_facts;
   const auto& buckets = p.indexes[static_cast<std::size_t>(index)].buckets;
   auto it = buckets.find(key);
   return it == buckets.end() ? nullptr : &it->second;
@@ -171,6 +242,8 @@ bool EngineImpl::justification_valid(JustificationId id) const {
 }
 
 void EngineImpl::maybe_collect_garbage() {
+  // OUT facts are not in any join list, so they cost only memory until swept; sweeping when
+  // they could outnumber the live ones keeps that bounded at O(1) amortised per fact.
   if (garbage_candidates_ > options_.garbage_slack + live_nodes()) collect_garbage();
 }
 
@@ -187,6 +260,11 @@ void EngineImpl::collect_garbage() {
     dead[i] = 1;
     any = true;
   }
+  for (PredicateData& p : predicates_) {
+    for (ArgIndex& index : p.indexes) {
+      std::erase_if(index.buckets, [](const auto& entry) { return entry.second.empty(); });
+    }
+  }
   if (!any) return;
   for (auto it = atom_table_.begin(); it != atom_table_.end();) {
     it = dead[it->second.value()] ? atom_table_.erase(it) : std::next(it);
@@ -200,15 +278,6 @@ void EngineImpl::collect_garbage() {
     n = Node{};
     n.alive = false;
     free_nodes_.push_back(FactId(static_cast<FactId::Underlying>(i)));
-  }
-  for (PredicateData& p : predicates_) {
-    std::erase_if(p.all, [&](FactId f) { return dead[f.value()] != 0; });
-    for (ArgIndex& index : p.indexes) {
-      for (auto it = index.buckets.begin(); it != index.buckets.end();) {
-        std::erase_if(it->second, [&](FactId f) { return dead[f.value()] != 0; });
-        it = it->second.empty() ? index.buckets.erase(it) : std::next(it);
-      }
-    }
   }
 }
 

@@ -8,22 +8,9 @@
 
 namespace scenekb::engine {
 
-Term Term::real(double v) {
-  // Canonical zero so that 0.0 and -0.0 are one term (they compare equal as numbers).
-  return {Kind::kFloat, v == 0.0 ? 0.0 : v};
-}
-
-bool operator==(Term a, Term b) {
-  if (a.kind_ != b.kind_) return false;
-  // Bitwise comparison: a fact's identity must be an equivalence relation, which NaN under
-  // IEEE equality is not.
-  return a.int_ == b.int_;
-}
-
 std::uint64_t Term::hash() const {
   // splitmix64 finaliser over the payload, salted by kind.
-  std::uint64_t x = static_cast<std::uint64_t>(int_) + 0x9E3779B97F4A7C15ULL *
-                                                          (static_cast<std::uint64_t>(kind_) + 1);
+  std::uint64_t x = bits_ + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(kind_) + 1);
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
   return x ^ (x >> 31);

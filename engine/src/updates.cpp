@@ -62,7 +62,7 @@ ChangeSet Engine::fire(const Atom& event, Provenance provenance) {
           batch.retract_fact(std::move(atom));
           continue;
         }
-        for (FactId f : e.pred(action.predicate).all) {
+        for (FactId f : e.pred(action.predicate).in_facts) {
           if (!e.node(f).premise) continue;
           std::span<const Term> args = e.args(f);
           bool same = true;

@@ -74,7 +74,7 @@ class WhyNotSearch {
     const Literal& l = rule_.source.body[s.literal];
     switch (s.kind) {
       case Step::Kind::kScan: {
-        const std::vector<FactId>& all = e_.pred(s.predicate).all;
+        const std::vector<FactId>& all = e_.pred(s.predicate).in_facts;
         bool any = false;
         const std::vector<Term> saved_values = values_;
         const std::vector<char> saved_bound = bound_;
@@ -122,7 +122,7 @@ class WhyNotSearch {
       case Step::Kind::kNegation: {
         const std::vector<Term> saved_values = values_;
         const std::vector<char> saved_bound = bound_;
-        for (FactId f : e_.pred(s.predicate).all) {
+        for (FactId f : e_.pred(s.predicate).in_facts) {
           if (e_.node(f).label == Label::kIn && match(e_.args(f), s.args)) {
             values_ = saved_values;
             bound_ = saved_bound;

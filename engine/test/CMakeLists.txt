@@ -1,5 +1,6 @@
 set(SCENEKB_ENGINE_TESTS
   atom_parser_test
+  band_test
   change_set_test
   engine_premise_test
   explain_test

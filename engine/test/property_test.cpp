@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "scenekb/engine/engine.h"
@@ -267,12 +268,22 @@ std::set<int> as_set(const std::vector<char>& model) {
   return out;
 }
 
-class RandomOperations : public ::testing::TestWithParam<int> {};
+// Parameters: the seed, and whether joins use ordered-index ranges for every bounded scan
+// (range_scan_min_facts = 0) or, as by default, only for large predicates (never, here).
+class RandomOperations : public ::testing::TestWithParam<std::tuple<int, bool>> {
+ protected:
+  static EngineOptions options() {
+    EngineOptions o;
+    if (std::get<1>(GetParam())) o.range_scan_min_facts = 0;
+    return o;
+  }
+  static int seed() { return std::get<0>(GetParam()); }
+};
 
 TEST_P(RandomOperations, InSetEqualsTheFixpointAfterEveryOperation) {
-  std::mt19937_64 rng(static_cast<std::uint64_t>(GetParam()));
+  std::mt19937_64 rng(static_cast<std::uint64_t>(seed()));
   Universe u(rng);
-  Engine engine;
+  Engine engine(options());
   for (std::size_t i = 0; i < u.rules().size(); ++i) {
     engine.add_rule(u.to_rule(u.rules()[i], static_cast<int>(i)));
   }
@@ -303,7 +314,7 @@ TEST_P(RandomOperations, InSetEqualsTheFixpointAfterEveryOperation) {
     ChangeSet cs = engine.apply(batch);
     const std::set<int> after = u.in_set(engine);
     const std::set<int> expected = as_set(u.fixpoint(premises));
-    ASSERT_EQ(after, expected) << "seed " << GetParam() << " operation " << op << ":" << description;
+    ASSERT_EQ(after, expected) << "seed " << seed() << " operation " << op << ":" << description;
 
     std::set<std::string> reported;
     for (Change c : cs) {
@@ -322,7 +333,7 @@ TEST_P(RandomOperations, InSetEqualsTheFixpointAfterEveryOperation) {
     for (int f : before) {
       if (!after.count(f)) diff.insert("-" + u.text(f));
     }
-    ASSERT_EQ(reported, diff) << "seed " << GetParam() << " operation " << op << ":" << description;
+    ASSERT_EQ(reported, diff) << "seed " << seed() << " operation " << op << ":" << description;
 
     for (FactId f : engine.facts()) {
       if (engine.is_premise(f)) continue;
@@ -332,11 +343,12 @@ TEST_P(RandomOperations, InSetEqualsTheFixpointAfterEveryOperation) {
     }
     before = after;
   }
-  EXPECT_GT(derived_changes, 20U) << "seed " << GetParam() << " derived almost nothing";
-  EXPECT_GT(derived_outs, 5U) << "seed " << GetParam() << " never retracted a derivation";
+  EXPECT_GT(derived_changes, 20U) << "seed " << seed() << " derived almost nothing";
+  EXPECT_GT(derived_outs, 5U) << "seed " << seed() << " never retracted a derivation";
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, RandomOperations, ::testing::Range(1, 21));
+INSTANTIATE_TEST_SUITE_P(Seeds, RandomOperations,
+                         ::testing::Combine(::testing::Range(1, 21), ::testing::Bool()));
 
 // Retracting every premise, in any order, leaves nothing IN, and re-asserting them restores
 // every label.

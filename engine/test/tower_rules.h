@@ -13,8 +13,8 @@ inline constexpr double kSide = 0.05;
 inline constexpr double kTolerance = 0.01;
 inline constexpr double kNearMaxGap = 0.02;
 
-/// onTable, on, near, stable (recursive), covered and expected_visible (negation).
-inline void add_tower_rules(Engine& engine) {
+/// onTable, on, near and stable (recursive): the relations, as plain pairwise joins.
+inline void add_relation_rules(Engine& engine) {
   engine.declare_functional("pose", 4, 1);
   Expr xa = ev("XA"), ya = ev("YA"), za = ev("ZA");
   Expr xb = ev("XB"), yb = ev("YB"), zb = ev("ZB");
@@ -43,12 +43,21 @@ inline void add_tower_rules(Engine& engine) {
                       .when("on", {var("A"), var("B")})
                       .when("stable", {var("B")})
                       .then("stable", {var("A")}));
+}
+
+/// covered and expected_visible (negation): what perception should be able to see.
+inline void add_visibility_rules(Engine& engine) {
   engine.add_rule(
       RuleBuilder("covered_by").when("on", {any(), var("B")}).then("covered", {var("B")}));
   engine.add_rule(RuleBuilder("visible_unless_covered")
                       .when("block", {var("B")})
                       .unless("covered", {var("B")})
                       .then("expected_visible", {var("B")}));
+}
+
+inline void add_tower_rules(Engine& engine) {
+  add_relation_rules(engine);
+  add_visibility_rules(engine);
 }
 
 inline Atom block(Engine& engine, const std::string& name) {

@@ -64,6 +64,10 @@ class ChangeSet {
 
   /// Used by the engine to build the set.
   void add(FactId fact, bool in, PredicateId predicate, std::span<const Term> args);
+  void reserve(std::size_t changes, std::size_t args) {
+    entries_.reserve(changes);
+    args_.reserve(args);
+  }
 
  private:
   struct Entry {

@@ -1,6 +1,7 @@
 // Terms: the values that atoms are made of. Interned symbols, 64-bit integers and doubles.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <deque>
 #include <string>
@@ -19,14 +20,16 @@ class Term {
  public:
   enum class Kind : std::uint8_t { kSymbol, kInt, kFloat };
 
-  constexpr Term() : Term(Kind::kInt, std::int64_t{0}) {}
+  constexpr Term() = default;
 
-  static constexpr Term symbol(SymbolId id) {
-    return {Kind::kSymbol, static_cast<std::int64_t>(id.value())};
+  static constexpr Term symbol(SymbolId id) { return {Kind::kSymbol, std::uint64_t{id.value()}}; }
+  static constexpr Term integer(std::int64_t v) {
+    return {Kind::kInt, static_cast<std::uint64_t>(v)};
   }
-  static constexpr Term integer(std::int64_t v) { return {Kind::kInt, v}; }
   /// `-0.0` is stored as `0.0` so that equal numbers are equal terms.
-  static Term real(double v);
+  static constexpr Term real(double v) {
+    return {Kind::kFloat, std::bit_cast<std::uint64_t>(v == 0.0 ? 0.0 : v)};
+  }
 
   [[nodiscard]] constexpr Kind kind() const { return kind_; }
   [[nodiscard]] constexpr bool is_symbol() const { return kind_ == Kind::kSymbol; }
@@ -36,29 +39,29 @@ class Term {
 
   /// @pre is_symbol()
   [[nodiscard]] constexpr SymbolId as_symbol() const {
-    return SymbolId(static_cast<SymbolId::Underlying>(int_));
+    return SymbolId(static_cast<SymbolId::Underlying>(bits_));
   }
   /// @pre is_int()
-  [[nodiscard]] constexpr std::int64_t as_int() const { return int_; }
+  [[nodiscard]] constexpr std::int64_t as_int() const { return static_cast<std::int64_t>(bits_); }
   /// @pre is_float()
-  [[nodiscard]] constexpr double as_float() const { return float_; }
+  [[nodiscard]] constexpr double as_float() const { return std::bit_cast<double>(bits_); }
   /// The numeric value as a double. @pre is_number()
   [[nodiscard]] constexpr double to_double() const {
-    return kind_ == Kind::kInt ? static_cast<double>(int_) : float_;
+    return kind_ == Kind::kInt ? static_cast<double>(as_int()) : as_float();
   }
 
-  friend bool operator==(Term a, Term b);
+  /// Bitwise on the payload: a fact's identity must be an equivalence relation, which NaN
+  /// under IEEE equality is not.
+  friend constexpr bool operator==(Term a, Term b) {
+    return a.kind_ == b.kind_ && a.bits_ == b.bits_;
+  }
   [[nodiscard]] std::uint64_t hash() const;
 
  private:
-  constexpr Term(Kind kind, std::int64_t v) : kind_(kind), int_(v) {}
-  constexpr Term(Kind kind, double v) : kind_(kind), float_(v) {}
+  constexpr Term(Kind kind, std::uint64_t bits) : kind_(kind), bits_(bits) {}
 
-  Kind kind_;
-  union {
-    std::int64_t int_;
-    double float_;
-  };
+  Kind kind_ = Kind::kInt;
+  std::uint64_t bits_ = 0;  // the integer, the double's bits, or the symbol id
 };
 
 /// Interns strings as symbols. Symbol ids are dense and stable for the table's lifetime.

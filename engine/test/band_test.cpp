@@ -1,0 +1,76 @@
+// Band scans: a test that bounds a joined argument lets the join walk an ordered index range.
+// The results must be those of a full scan; only the work differs.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace scenekb::engine {
+namespace {
+
+using testing::in_facts;
+
+Engine line_of_points(std::size_t range_scan_min_facts, const Rule& rule) {
+  EngineOptions options;
+  options.range_scan_min_facts = range_scan_min_facts;
+  Engine engine(options);
+  engine.add_rule(rule);
+  for (int i = 0; i < 200; ++i) {
+    engine.assert_fact(engine.parse_atom("p(n" + std::to_string(i) + ", " +
+                                         std::to_string(i * 0.1) + ")"));
+  }
+  return engine;
+}
+
+Rule near_rule() {
+  return RuleBuilder("near")
+      .when("p", {var("A"), var("XA")})
+      .when("p", {var("B"), var("XB")})
+      .test(not_equal(ev("A"), ev("B")))
+      .test(Expr::call("abs", {ev("XA") - ev("XB")}) < 0.15)
+      .then("near", {var("A"), var("B")});
+}
+
+TEST(BandScan, AnAbsoluteDifferenceTestGivesTheSameFactsWithFarFewerCandidates) {
+  Engine banded = line_of_points(0, near_rule());
+  Engine full = line_of_points(1'000'000, near_rule());
+  EXPECT_EQ(in_facts(banded), in_facts(full));
+  EXPECT_EQ(banded.facts(*banded.find_predicate("near")).size(), 2U * 199U);
+  const RuleId id = *banded.find_rule("near");
+  EXPECT_LT(banded.stats(id).candidates * 10, full.stats(id).candidates);
+}
+
+TEST(BandScan, OneSidedAndHypotBoundsAreUsedToo) {
+  Rule r = RuleBuilder("ahead")
+               .when("p", {var("A"), var("XA")})
+               .when("p", {var("B"), var("XB")})
+               .test(ev("XB") > ev("XA") + 19.0)
+               .test(Expr::call("hypot", {ev("XA") - ev("XB"), 0.0}) < 19.25)
+               .then("ahead", {var("A"), var("B")});
+  Engine banded = line_of_points(0, r);
+  Engine full = line_of_points(1'000'000, r);
+  EXPECT_EQ(in_facts(banded), in_facts(full));
+  EXPECT_FALSE(banded.facts(*banded.find_predicate("ahead")).empty());
+  const RuleId id = *banded.find_rule("ahead");
+  EXPECT_LT(banded.stats(id).candidates * 10, full.stats(id).candidates);
+}
+
+TEST(BandScan, FactsWithASymbolWhereANumberIsBoundedAreStillTriedAndReported) {
+  Engine banded = line_of_points(0, near_rule());
+  banded.assert_fact(banded.parse_atom("p(odd, here)"));
+  EXPECT_FALSE(banded.runtime_issues().empty());
+  EXPECT_THAT(banded.runtime_issues()[0].message, ::testing::HasSubstr("a symbol where a number"));
+}
+
+TEST(BandScan, RetractedFactsLeaveTheRange) {
+  Engine banded = line_of_points(0, near_rule());
+  banded.retract_fact(banded.parse_atom("p(n1, 0.1)"));
+  EXPECT_FALSE(banded.holds(banded.parse_atom("near(n0, n1)")));
+  banded.assert_fact(banded.parse_atom("p(extra, 0.12)"));
+  EXPECT_TRUE(banded.holds(banded.parse_atom("near(n0, extra)")));
+  EXPECT_TRUE(banded.holds(banded.parse_atom("near(extra, n2)")));
+  EXPECT_FALSE(banded.holds(banded.parse_atom("near(extra, n3)")));
+}
+
+}  // namespace
+}  // namespace scenekb::engine
