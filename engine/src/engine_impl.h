@@ -52,7 +52,11 @@ struct Node {
   // Where the fact sits in its predicate's lists of IN facts (kNotListed while OUT): position
   // in `in_facts`, and in each argument index's bucket.
   std::uint32_t listed_at = kNotListed;
-  std::vector<std::uint32_t> bucket_pos;
+  struct BucketSlot {
+    std::vector<FactId>* bucket;  // map values are stable; a bucket holding a fact is not swept
+    std::uint32_t pos;
+  };
+  std::vector<BucketSlot> buckets;
   static constexpr std::uint32_t kNotListed = ~0U;
 };
 
@@ -218,6 +222,7 @@ class EngineImpl {
   };
   std::vector<std::vector<Pending>> deltas_;  // per stratum: facts to match rules of it against
   std::vector<FactId> unknown_;
+  std::vector<FactId> retry_;  // UNKNOWN facts that had a valid justification of too high level
   std::vector<Term> scratch_slots_;  // match_delta's bindings, reused
   std::vector<Term> scratch_stack_;
   std::vector<FactId> scratch_in_;
@@ -233,7 +238,9 @@ class EngineImpl {
   bool has_valid_support(const Node& n) const;
   /// A valid justification of `f` (or kPremiseSupport) whose in-list levels are all below
   /// `below`; invalid if there is none. Sets *level to the level the fact would have.
-  JustificationId find_support(FactId f, std::uint32_t below, std::uint32_t* level) const;
+  /// *any_valid (if given) tells whether some justification was valid, whatever its level.
+  JustificationId find_support(FactId f, std::uint32_t below, std::uint32_t* level,
+                               bool* any_valid = nullptr) const;
   void lose_support(FactId f, int stratum);
 };
 

@@ -94,8 +94,8 @@ bool EngineImpl::has_valid_support(const Node& n) const {
   return n.support.valid() && justification_valid(n.support);
 }
 
-JustificationId EngineImpl::find_support(FactId f, std::uint32_t below,
-                                         std::uint32_t* level) const {
+JustificationId EngineImpl::find_support(FactId f, std::uint32_t below, std::uint32_t* level,
+                                         bool* any_valid) const {
   const Node& n = node(f);
   if (n.premise) {
     *level = 0;
@@ -103,6 +103,7 @@ JustificationId EngineImpl::find_support(FactId f, std::uint32_t below,
   }
   for (JustificationId j : n.justifications) {
     if (!justification_valid(j)) continue;
+    if (any_valid != nullptr) *any_valid = true;
     std::uint32_t top = 0;
     for (FactId a : just(j).in) top = std::max(top, node(a).level);
     if (top < below) {
@@ -199,7 +200,8 @@ void EngineImpl::gain_phase(int stratum) {
 void EngineImpl::lose_support(FactId f, int stratum) {
   (void)stratum;
   std::uint32_t level = 0;
-  JustificationId other = find_support(f, node(f).level, &level);
+  bool any_valid = false;
+  JustificationId other = find_support(f, node(f).level, &level, &any_valid);
   Node& n = node(f);
   if (other.valid()) {
     n.support = other;
@@ -210,6 +212,10 @@ void EngineImpl::lose_support(FactId f, int stratum) {
   n.label = Label::kUnknown;
   unknown_.push_back(f);
   work_.push_back(f);
+  // A justification that is invalid now can become valid in this step only when one of its
+  // antecedents is restored, which re-queues this fact; so only a fact with a valid but too
+  // high justification needs to be tried again from the start.
+  if (any_valid) retry_.push_back(f);
 }
 
 void EngineImpl::loss_phase(int stratum) {
@@ -237,7 +243,8 @@ void EngineImpl::loss_phase(int stratum) {
     }
   }
   // Re-support from facts that are definitely IN.
-  work_ = unknown_;
+  work_.swap(retry_);
+  retry_.clear();
   while (!work_.empty()) {
     const FactId u = work_.back();
     work_.pop_back();

@@ -103,11 +103,11 @@ void EngineImpl::list_fact(FactId f) {
   PredicateData& p = pred(n.predicate);
   n.listed_at = static_cast<std::uint32_t>(p.in_facts.size());
   p.in_facts.push_back(f);
-  n.bucket_pos.resize(p.indexes.size());
+  n.buckets.resize(p.indexes.size());
   const std::span<const Term> a = args(f);
   for (std::size_t i = 0; i < p.indexes.size(); ++i) {
     std::vector<FactId>& bucket = p.indexes[i].buckets[index_key(a, p.indexes[i].mask)];
-    n.bucket_pos[i] = static_cast<std::uint32_t>(bucket.size());
+    n.buckets[i] = {&bucket, static_cast<std::uint32_t>(bucket.size())};
     bucket.push_back(f);
   }
   for (RangeIndex& r : p.ranges) add_to_range(r, f, a);
@@ -124,11 +124,10 @@ void EngineImpl::unlist_fact(FactId f) {
   n.listed_at = Node::kNotListed;
   const std::span<const Term> a = args(f);
   for (std::size_t i = 0; i < p.indexes.size(); ++i) {
-    auto it = p.indexes[i].buckets.find(index_key(a, p.indexes[i].mask));
-    std::vector<FactId>& bucket = it->second;
+    std::vector<FactId>& bucket = *n.buckets[i].bucket;
     const FactId moved = bucket.back();
-    bucket[n.bucket_pos[i]] = moved;
-    nodes_[moved.value()].bucket_pos[i] = n.bucket_pos[i];
+    bucket[n.buckets[i].pos] = moved;
+    nodes_[moved.value()].buckets[i].pos = n.buckets[i].pos;
     bucket.pop_back();  // an empty bucket stays until a sweep: the key tends to come back
   }
   for (RangeIndex& r : p.ranges) {
@@ -150,7 +149,7 @@ int EngineImpl::ensure_index(PredicateId predicate, std::uint32_t mask) {
   index.mask = mask;
   for (FactId f : p.in_facts) {
     std::vector<FactId>& bucket = index.buckets[index_key(args(f), mask)];
-    nodes_[f.value()].bucket_pos.push_back(static_cast<std::uint32_t>(bucket.size()));
+    nodes_[f.value()].buckets.push_back({&bucket, static_cast<std::uint32_t>(bucket.size())});
     bucket.push_back(f);
   }
   p.indexes.push_back(std::move(index));
