@@ -19,6 +19,11 @@ set(SCENEKB_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,und
 add_library(scenekb_warnings INTERFACE)
 target_compile_options(scenekb_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${SCENEKB_WERROR}>:-Werror>)
+# GCC 12 reports -Wrestrict inside libstdc++ for `"literal" + std::string` at -O2 and above, a
+# known false positive (GCC bug 105329); it says nothing about our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+  target_compile_options(scenekb_warnings INTERFACE -Wno-restrict)
+endif()
 if(SCENEKB_SANITIZE)
   add_compile_options(-fsanitize=${SCENEKB_SANITIZE} -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)

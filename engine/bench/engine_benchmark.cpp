@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "tower_rules.h"
+#include "tower/tower_rules.h"
 
 namespace scenekb::engine {
 namespace {
@@ -43,7 +43,7 @@ class Samples {
 class Scene {
  public:
   Scene(Engine& engine, int n, std::uint64_t seed) : engine_(engine), rng_(seed) {
-    testing::add_relation_rules(engine_);
+    examples::add_relation_rules(engine_);
     const int side = static_cast<int>(std::ceil(std::sqrt(n)));
     for (int i = 0; i < n; ++i) {
       Block b{"b" + std::to_string(i), 0.06 * (i % side), 0.06 * (i / side), 0.0, true};
@@ -51,10 +51,10 @@ class Scene {
         const Block& below = blocks_.back();
         b.x = below.x;
         b.y = below.y;
-        b.z = below.z + testing::kSide;
+        b.z = below.z + examples::kSide;
       }
       blocks_.push_back(b);
-      testing::place(engine_, b.name, b.x, b.y, b.z);
+      examples::place(engine_, b.name, b.x, b.y, b.z);
     }
   }
 
@@ -66,15 +66,15 @@ class Scene {
     if (!b.present) {
       b.present = true;
       b.z = 0.0;
-      batch.assert_fact(testing::block(engine_, b.name)).assert_fact(pose(b));
+      batch.assert_fact(examples::block(engine_, b.name)).assert_fact(pose(b));
     } else if (r < 0.1) {
       b.present = false;
-      batch.retract_fact(testing::block(engine_, b.name)).retract_fact(pose(b));
+      batch.retract_fact(examples::block(engine_, b.name)).retract_fact(pose(b));
     } else if (r < 0.2) {
       const Block& other = blocks_[std::uniform_int_distribution<std::size_t>(0, blocks_.size() - 1)(rng_)];
       b.x = other.x;
       b.y = other.y;
-      b.z = other.z + testing::kSide;
+      b.z = other.z + examples::kSide;
       batch.assert_fact(pose(b));
     } else {
       b.x += u(rng_) * 0.01 - 0.005;
@@ -90,7 +90,7 @@ class Scene {
     double x, y, z;
     bool present;
   };
-  Atom pose(const Block& b) { return testing::pose(engine_, b.name, b.x, b.y, b.z); }
+  Atom pose(const Block& b) { return examples::pose(engine_, b.name, b.x, b.y, b.z); }
 
   Engine& engine_;
   std::mt19937_64 rng_;
@@ -119,14 +119,14 @@ BENCHMARK(BM_UpdateStream)->Arg(10)->Arg(100)->Arg(1000)->UseManualTime()->Unit(
 void BM_TowerBaseRemoval(benchmark::State& state) {
   const int height = static_cast<int>(state.range(0));
   Engine engine;
-  testing::add_relation_rules(engine);
+  examples::add_relation_rules(engine);
   for (int i = 0; i < height; ++i) {
-    testing::place(engine, "t" + std::to_string(i), 0.0, 0.0, i * testing::kSide);
+    examples::place(engine, "t" + std::to_string(i), 0.0, 0.0, i * examples::kSide);
   }
   Batch remove;
-  remove.retract_fact(testing::block(engine, "t0")).retract_fact(testing::pose(engine, "t0", 0, 0, 0));
+  remove.retract_fact(examples::block(engine, "t0")).retract_fact(examples::pose(engine, "t0", 0, 0, 0));
   Batch restore;
-  restore.assert_fact(testing::block(engine, "t0")).assert_fact(testing::pose(engine, "t0", 0, 0, 0));
+  restore.assert_fact(examples::block(engine, "t0")).assert_fact(examples::pose(engine, "t0", 0, 0, 0));
   Samples samples;
   std::size_t changed = 0;
   for (auto _ : state) {

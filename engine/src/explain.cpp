@@ -69,6 +69,7 @@ class Explainer {
       out.operands.push_back(p.evaluate(values.data(), v, &error) ? format_term(v, e_.symbols_)
                                                                   : "error: " + error);
     }
+    out.evaluated = internal::evaluated_text(rule.source.body[t.literal].expr, out.operands);
     Term v;
     std::string error;
     if (t.whole.evaluate(values.data(), v, &error)) {
@@ -118,11 +119,8 @@ void print(const ExplanationNode& n, int depth, std::string& out) {
   out += "\n";
   for (const TestTrace& t : n.tests) {
     out += pad + "  test " + t.expression;
-    if (!t.operands.empty()) {
-      out += ":";
-      for (const std::string& o : t.operands) out += " " + o;
-    }
-    out += " -> " + t.result + "\n";
+    if (!t.operands.empty()) out += ": " + t.evaluated;
+    out += " is " + t.result + "\n";
   }
   for (const std::string& a : n.absent) out += pad + "  " + a + "  [absent]\n";
   for (const ExplanationNode& c : n.children) print(c, depth + 1, out);

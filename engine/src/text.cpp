@@ -64,6 +64,20 @@ std::string literal_text(const Literal& literal) {
   return {};
 }
 
+std::string evaluated_text(const Expr& test, const std::vector<std::string>& operands) {
+  if (test.kind() != Expr::Kind::kCall) return test.to_string();
+  static const char* const kInfix[] = {"+", "-", "*", "/", "<", "<=", ">", ">=", "==", "!=", "and", "or"};
+  if (operands.size() == 2) {
+    for (const char* op : kInfix) {
+      if (test.name() == op) return operands[0] + " " + op + " " + operands[1];
+    }
+  }
+  if (test.name() == "not" && operands.size() == 1) return "not " + operands[0];
+  std::string s = test.name() + "(";
+  for (std::size_t i = 0; i < operands.size(); ++i) s += (i ? ", " : "") + operands[i];
+  return s + ")";
+}
+
 std::vector<Binding> bindings_text(const SlotMap& slots, const std::vector<Term>& values,
                                    const std::vector<char>& bound, const SymbolTable& symbols) {
   std::vector<Binding> out;

@@ -18,6 +18,9 @@ std::string render_pattern(const Pattern& pattern, const SlotMap& slots,
 /// A body literal as the author wrote it: `on(?x, ?y)`, `not covered(?x)`, `?z < 0.5`.
 std::string literal_text(const Literal& literal);
 
+/// A test with its top-level operands replaced by their values: `0.3 < 0.05`, `abs(-0.3)`.
+std::string evaluated_text(const Expr& test, const std::vector<std::string>& operands);
+
 /// Name/value pairs of the bound slots.
 std::vector<Binding> bindings_text(const SlotMap& slots, const std::vector<Term>& values,
                                    const std::vector<char>& bound, const SymbolTable& symbols);

@@ -102,7 +102,7 @@ class WhyNotSearch {
         if (!s.program.evaluate(values_.data(), v, &error)) {
           fail(s, "error: " + error);
         } else if (!internal::is_true(v)) {
-          fail(s, "false" + operand_values(s.literal));
+          fail(s, operand_values(s.literal) + " is false");
         } else {
           search(k + 1);
         }
@@ -138,21 +138,21 @@ class WhyNotSearch {
     }
   }
 
-  // " (operands: 0.3, 0.01)" for a failed test, to show what it saw.
+  // The failed test with its operands' values, e.g. `0.5 < 0.05`.
   std::string operand_values(std::uint32_t literal) const {
+    const Expr& test = rule_.source.body[literal].expr;
     for (const internal::TestTrace& t : rule_.tests) {
       if (t.literal != literal || t.operands.empty()) continue;
-      std::string s = ": ";
-      for (std::size_t i = 0; i < t.operands.size(); ++i) {
+      std::vector<std::string> values;
+      for (const internal::Program& p : t.operands) {
         Term v;
         std::string error;
-        s += (i ? ", " : "") + (t.operands[i].evaluate(values_.data(), v, &error)
-                                    ? format_term(v, e_.symbols_)
-                                    : "error");
+        values.push_back(p.evaluate(values_.data(), v, &error) ? format_term(v, e_.symbols_)
+                                                               : "error");
       }
-      return s;
+      return internal::evaluated_text(test, values);
     }
-    return {};
+    return test.to_string();
   }
 
   const EngineImpl& e_;

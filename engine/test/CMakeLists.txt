@@ -18,6 +18,6 @@ set(SCENEKB_ENGINE_TESTS
 foreach(test ${SCENEKB_ENGINE_TESTS})
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE scenekb::engine scenekb_warnings GTest::gtest GTest::gtest_main GTest::gmock)
-  target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
 endforeach()

@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "tower_rules.h"
+#include "tower/tower_rules.h"
 
 namespace scenekb::engine {
 namespace {
@@ -13,9 +13,9 @@ using ::testing::HasSubstr;
 class ExplainTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    testing::add_tower_rules(engine);
-    testing::place(engine, "b1", 0.0, 0.0, 0.0);
-    testing::place(engine, "b2", 0.0, 0.0, 0.05);
+    examples::add_tower_rules(engine);
+    examples::place(engine, "b1", 0.0, 0.0, 0.0);
+    examples::place(engine, "b2", 0.0, 0.0, 0.05);
   }
   Atom a(const char* text) { return engine.parse_atom(text); }
   Engine engine;

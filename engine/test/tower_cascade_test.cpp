@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "test_support.h"
-#include "tower_rules.h"
+#include "tower/tower_rules.h"
 
 namespace scenekb::engine {
 namespace {
@@ -17,9 +17,9 @@ using testing::in_facts;
 class TowerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    testing::add_tower_rules(engine);
+    examples::add_tower_rules(engine);
     for (int i = 0; i < 4; ++i) {
-      testing::place(engine, "b" + std::to_string(i + 1), 0.3, 0.1, kHeights[i]);
+      examples::place(engine, "b" + std::to_string(i + 1), 0.3, 0.1, kHeights[i]);
     }
   }
   Atom parse(const char* text) { return engine.parse_atom(text); }
@@ -40,8 +40,8 @@ TEST_F(TowerTest, RulesDeriveTheTowerFromPoses) {
 TEST_F(TowerTest, RetractingTheTopBlockCascadesExactlyToWhatRestedOnIt) {
   const std::set<std::string> before = in_facts(engine);
   Batch remove;
-  remove.retract_fact(testing::block(engine, "b4"))
-      .retract_fact(testing::pose(engine, "b4", 0.3, 0.1, 0.15));
+  remove.retract_fact(examples::block(engine, "b4"))
+      .retract_fact(examples::pose(engine, "b4", 0.3, 0.1, 0.15));
   ChangeSet cs = engine.apply(remove);
 
   EXPECT_EQ(changes(engine, cs),
@@ -63,17 +63,17 @@ TEST_F(TowerTest, RetractingTheTopBlockCascadesExactlyToWhatRestedOnIt) {
 TEST_F(TowerTest, PuttingTheTopBlockBackRestoresTheSameLabels) {
   const std::set<std::string> before = in_facts(engine);
   Batch remove;
-  remove.retract_fact(testing::block(engine, "b4"))
-      .retract_fact(testing::pose(engine, "b4", 0.3, 0.1, 0.15));
+  remove.retract_fact(examples::block(engine, "b4"))
+      .retract_fact(examples::pose(engine, "b4", 0.3, 0.1, 0.15));
   engine.apply(remove);
-  testing::place(engine, "b4", 0.3, 0.1, 0.15);
+  examples::place(engine, "b4", 0.3, 0.1, 0.15);
   EXPECT_EQ(in_facts(engine), before);
 }
 
 TEST_F(TowerTest, RemovingTheBaseTakesStabilityFromTheWholeTower) {
   Batch remove;
-  remove.retract_fact(testing::block(engine, "b1"))
-      .retract_fact(testing::pose(engine, "b1", 0.3, 0.1, 0.0));
+  remove.retract_fact(examples::block(engine, "b1"))
+      .retract_fact(examples::pose(engine, "b1", 0.3, 0.1, 0.0));
   ChangeSet cs = engine.apply(remove);
   EXPECT_THAT(changes(engine, cs),
               IsSupersetOf({"-on(b2, b1)", "-onTable(b1)", "-stable(b1)", "-stable(b2)",
@@ -82,7 +82,7 @@ TEST_F(TowerTest, RemovingTheBaseTakesStabilityFromTheWholeTower) {
 }
 
 TEST_F(TowerTest, MovingTheBaseWithinToleranceReportsOnlyThePoseChange) {
-  ChangeSet cs = engine.assert_fact(testing::pose(engine, "b1", 0.301, 0.1, 0.0));
+  ChangeSet cs = engine.assert_fact(examples::pose(engine, "b1", 0.301, 0.1, 0.0));
   EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"-pose(b1, 0.3, 0.1, 0.0)",
                                                         "+pose(b1, 0.301, 0.1, 0.0)"}));
 }
@@ -99,7 +99,9 @@ TEST_F(TowerTest, ExplainNamesTheRuleAndTheValuesTheTestsSaw) {
   ASSERT_EQ(ex.root.tests.size(), 4U);
   EXPECT_EQ(ex.root.tests[0].expression, "?A != ?B");
   EXPECT_THAT(ex.root.tests[0].operands, ElementsAre("b4", "b3"));
+  EXPECT_EQ(ex.root.tests[0].evaluated, "b4 != b3");
   EXPECT_EQ(ex.root.tests[0].result, "true");
+  EXPECT_THAT(ex.root.tests[1].evaluated, ::testing::EndsWith(" < 0.01"));  // ~1e-17 < 0.01
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "tower_rules.h"
+#include "tower/tower_rules.h"
 
 namespace scenekb::engine {
 namespace {
@@ -12,9 +12,9 @@ using ::testing::HasSubstr;
 class WhyNotTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    testing::add_tower_rules(engine);
-    testing::place(engine, "b1", 0.0, 0.0, 0.0);
-    testing::place(engine, "b2", 0.5, 0.0, 0.05);  // far to the side, in the air
+    examples::add_tower_rules(engine);
+    examples::place(engine, "b1", 0.0, 0.0, 0.0);
+    examples::place(engine, "b2", 0.5, 0.0, 0.05);  // far to the side, in the air
   }
   Atom a(const char* text) { return engine.parse_atom(text); }
   Engine engine;
@@ -29,7 +29,7 @@ TEST_F(WhyNotTest, ReportsTheFailingTestWithTheValuesItSaw) {
   ASSERT_EQ(w.rules[0].failures.size(), 1U);
   const WhyNotCandidate& c = w.rules[0].failures[0];
   EXPECT_EQ(c.condition, "abs(?XA - ?XB) < 0.05");
-  EXPECT_THAT(c.reason, HasSubstr("false: 0.5, 0.05"));
+  EXPECT_EQ(c.reason, "0.5 < 0.05 is false");
 }
 
 TEST_F(WhyNotTest, ReportsThatNoFactMatchesAPattern) {
@@ -40,7 +40,7 @@ TEST_F(WhyNotTest, ReportsThatNoFactMatchesAPattern) {
 }
 
 TEST_F(WhyNotTest, ReportsTheFactThatANegationFoundHolding) {
-  testing::place(engine, "b3", 0.0, 0.0, 0.05);
+  examples::place(engine, "b3", 0.0, 0.0, 0.05);
   WhyNot w = engine.why_not(a("expected_visible(b1)"));
   ASSERT_EQ(w.rules.size(), 1U);
   ASSERT_EQ(w.rules[0].failures.size(), 1U);

@@ -16,9 +16,10 @@ using Binding = std::pair<std::string, std::string>;
 
 /// A test of a rule body as it was evaluated for one derivation.
 struct TestTrace {
-  std::string expression;          // as written, e.g. `abs(?z1 - ?z2 - 0.05) < 0.01`
+  std::string expression;             // as written, e.g. `abs(?z1 - ?z2) < 0.01`
   std::vector<std::string> operands;  // values of the top-level operands, e.g. {"0.002", "0.01"}
-  std::string result;              // "true", "false", or an error message
+  std::string evaluated;              // the test with those values, e.g. `0.002 < 0.01`
+  std::string result;                 // "true", "false", or "error: ..."
 };
 
 /// One step of a justification tree.

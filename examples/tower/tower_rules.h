@@ -1,5 +1,5 @@
-// The tabletop relations written as plain pairwise rules over block poses, for the tower
-// tests and the benchmark. Blocks are cubes of side kSide; pose(B, X, Y, Z) gives the centre of
+// A block tower's relations written as plain pairwise rules over block poses, in C++: the
+// demo, the engine's tower tests and its benchmark share them. Blocks are cubes of side kSide; pose(B, X, Y, Z) gives the centre of
 // the bottom face, the table is at z = 0.
 #pragma once
 
@@ -7,7 +7,7 @@
 
 #include "scenekb/engine/engine.h"
 
-namespace scenekb::engine::testing {
+namespace scenekb::engine::examples {
 
 inline constexpr double kSide = 0.05;
 inline constexpr double kTolerance = 0.01;
@@ -76,4 +76,4 @@ inline ChangeSet place(Engine& engine, const std::string& name, double x, double
   return engine.apply(batch);
 }
 
-}  // namespace scenekb::engine::testing
+}  // namespace scenekb::engine::examples
