@@ -19,7 +19,8 @@ namespace examples = scenekb::engine::examples;
 void print_changes(const Engine& engine, const ChangeSet& changes) {
   for (bool in : {false, true}) {
     for (auto change : changes) {
-      if (change.in == in) std::cout << "  " << (in ? "+ " : "- ") << engine.format(change.atom) << "\n";
+      if (change.in == in)
+        std::cout << "  " << (in ? "+ " : "- ") << engine.format(change.atom) << "\n";
     }
   }
 }
@@ -36,7 +37,8 @@ void print_relations(const Engine& engine) {
 
 void remove_block(Engine& engine, const std::string& name, double z) {
   Batch batch;
-  batch.retract_fact(examples::block(engine, name)).retract_fact(examples::pose(engine, name, 0.3, 0.1, z));
+  batch.retract_fact(examples::block(engine, name))
+      .retract_fact(examples::pose(engine, name, 0.3, 0.1, z));
   print_changes(engine, engine.apply(batch));
 }
 

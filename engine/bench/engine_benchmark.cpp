@@ -23,11 +23,15 @@ using Clock = std::chrono::steady_clock;
 
 class Samples {
  public:
-  void add(Clock::duration d) { us_.push_back(std::chrono::duration<double, std::micro>(d).count()); }
+  void add(Clock::duration d) {
+    us_.push_back(std::chrono::duration<double, std::micro>(d).count());
+  }
   void report(benchmark::State& state) {
     if (us_.empty()) return;
     std::sort(us_.begin(), us_.end());
-    auto at = [&](double q) { return us_[static_cast<std::size_t>(q * static_cast<double>(us_.size() - 1))]; };
+    auto at = [&](double q) {
+      return us_[static_cast<std::size_t>(q * static_cast<double>(us_.size() - 1))];
+    };
     state.counters["p50_us"] = at(0.50);
     state.counters["p99_us"] = at(0.99);
     state.counters["max_us"] = us_.back();
@@ -46,7 +50,8 @@ class Scene {
     examples::add_relation_rules(engine_);
     const int side = static_cast<int>(std::ceil(std::sqrt(n)));
     for (int i = 0; i < n; ++i) {
-      Block b{"b" + std::to_string(i), 0.06 * (i % side), 0.06 * (i / side), 0.0, true};
+      const int row = i / side;
+      Block b{"b" + std::to_string(i), 0.06 * (i % side), 0.06 * row, 0.0, true};
       if (i % 4 == 3) {
         const Block& below = blocks_.back();
         b.x = below.x;
@@ -71,7 +76,8 @@ class Scene {
       b.present = false;
       batch.retract_fact(examples::block(engine_, b.name)).retract_fact(pose(b));
     } else if (r < 0.2) {
-      const Block& other = blocks_[std::uniform_int_distribution<std::size_t>(0, blocks_.size() - 1)(rng_)];
+      const Block& other =
+          blocks_[std::uniform_int_distribution<std::size_t>(0, blocks_.size() - 1)(rng_)];
       b.x = other.x;
       b.y = other.y;
       b.z = other.z + examples::kSide;
@@ -102,7 +108,7 @@ void BM_UpdateStream(benchmark::State& state) {
   Scene scene(engine, static_cast<int>(state.range(0)), 42);
   for (int i = 0; i < 200; ++i) scene.update();  // warm up indexes and garbage collection
   Samples samples;
-  for (auto _ : state) {
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
     auto start = Clock::now();
     scene.update();
     auto elapsed = Clock::now() - start;
@@ -112,7 +118,12 @@ void BM_UpdateStream(benchmark::State& state) {
   samples.report(state);
   state.counters["facts"] = static_cast<double>(engine.fact_count());
 }
-BENCHMARK(BM_UpdateStream)->Arg(10)->Arg(100)->Arg(1000)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_UpdateStream)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 // Removing the base of a tower of height H: every on/stable above it goes, in one cascade.
 // The base is put back, untimed, between iterations.
@@ -124,12 +135,14 @@ void BM_TowerBaseRemoval(benchmark::State& state) {
     examples::place(engine, "t" + std::to_string(i), 0.0, 0.0, i * examples::kSide);
   }
   Batch remove;
-  remove.retract_fact(examples::block(engine, "t0")).retract_fact(examples::pose(engine, "t0", 0, 0, 0));
+  remove.retract_fact(examples::block(engine, "t0"))
+      .retract_fact(examples::pose(engine, "t0", 0, 0, 0));
   Batch restore;
-  restore.assert_fact(examples::block(engine, "t0")).assert_fact(examples::pose(engine, "t0", 0, 0, 0));
+  restore.assert_fact(examples::block(engine, "t0"))
+      .assert_fact(examples::pose(engine, "t0", 0, 0, 0));
   Samples samples;
   std::size_t changed = 0;
-  for (auto _ : state) {
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
     auto start = Clock::now();
     ChangeSet cs = engine.apply(remove);
     auto elapsed = Clock::now() - start;
@@ -141,7 +154,12 @@ void BM_TowerBaseRemoval(benchmark::State& state) {
   samples.report(state);
   state.counters["facts_out"] = static_cast<double>(changed);
 }
-BENCHMARK(BM_TowerBaseRemoval)->Arg(10)->Arg(100)->Arg(1000)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TowerBaseRemoval)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace scenekb::engine

@@ -13,8 +13,7 @@ Change ChangeSet::operator[](std::size_t i) const {
 bool ChangeSet::contains(const Atom& atom, bool in) const {
   return std::any_of(begin(), end(), [&](const Change& c) {
     return c.in == in && c.atom.predicate == atom.predicate &&
-           std::equal(c.atom.args.begin(), c.atom.args.end(), atom.args.begin(),
-                      atom.args.end());
+           std::equal(c.atom.args.begin(), c.atom.args.end(), atom.args.begin(), atom.args.end());
   });
 }
 

@@ -57,9 +57,7 @@ const SourceLocation& where(const Literal& l, const SourceLocation& fallback) {
   return fallback;
 }
 
-std::string var_text(const std::string& name) {
-  return (name.starts_with("?") ? "" : "?") + name;
-}
+std::string var_text(const std::string& name) { return (name.starts_with("?") ? "" : "?") + name; }
 
 /// Plans one conjunction. Derive mode records negated atoms for the out-list (their variables
 /// must all be bound); query mode checks negations against the facts that are IN now.
@@ -117,7 +115,8 @@ class Planner {
 
   bool is_bound(const std::string& v) const {
     int s = slots_.find(v);
-    return s >= 0 && static_cast<std::size_t>(s) < bound_.size() && bound_[static_cast<std::size_t>(s)];
+    return s >= 0 && static_cast<std::size_t>(s) < bound_.size() &&
+           bound_[static_cast<std::size_t>(s)];
   }
 
  private:
@@ -294,9 +293,9 @@ class Planner {
           if (a.kind() != PatternArg::Kind::kVariable || is_bound(a.variable_name())) continue;
           if (bound_elsewhere(a.variable_name(), literal)) return false;
           if (derive_) {
-            throw RuleError("variable " + var_text(a.variable_name()) +
-                                " in a negated condition is not bound",
-                            loc);
+            throw RuleError(
+                "variable " + var_text(a.variable_name()) + " in a negated condition is not bound",
+                loc);
           }
         }
         Step step;
@@ -470,8 +469,8 @@ CompiledRule compile_rule(EngineImpl& engine, const Rule& source, RuleId id) {
     } else {
       std::uint32_t s = rule.slots.add(a.variable_name());
       rule.head_args.push_back({ArgOp::Kind::kCheckSlot, s});
-      bool repeated = std::find(head_vars.begin(), head_vars.end(), a.variable_name()) !=
-                      head_vars.end();
+      bool repeated =
+          std::find(head_vars.begin(), head_vars.end(), a.variable_name()) != head_vars.end();
       rule.why_not_head.push_back({repeated ? ArgOp::Kind::kCheckSlot : ArgOp::Kind::kBind, s});
       if (!repeated) head_vars.push_back(a.variable_name());
     }
@@ -551,7 +550,8 @@ RuleId EngineImpl::add_rule(const Rule& source, ChangeSet& changes) {
   const std::size_t first = rules_.size();
   std::vector<CompiledRule> compiled;
   for (std::size_t i = 0; i < aux.size(); ++i) {
-    compiled.push_back(compile_rule(*this, aux[i], RuleId(static_cast<RuleId::Underlying>(first + i))));
+    compiled.push_back(
+        compile_rule(*this, aux[i], RuleId(static_cast<RuleId::Underlying>(first + i))));
     compiled.back().auxiliary = true;
   }
   const RuleId id(static_cast<RuleId::Underlying>(first + aux.size()));
@@ -619,8 +619,7 @@ Plan EngineImpl::compile_query(const std::vector<Literal>& conditions, SlotMap& 
     for (const std::string& v : literal_variables(l)) slots.add(v);
   }
   PredicateCheckpoint checkpoint(*this);
-  Planner planner(*this, conditions, slots, constants, false, {}, positive_number,
-                  negated_number);
+  Planner planner(*this, conditions, slots, constants, false, {}, positive_number, negated_number);
   Plan plan = planner.plan(-1, {});
   checkpoint.commit();
   return plan;
@@ -630,8 +629,7 @@ UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
   if (source.name.empty()) throw RuleError("an update rule needs a name", source.location);
   for (const CompiledUpdate& u : updates_) {
     if (u.alive && u.source.name == source.name) {
-      throw RuleError("an update rule named '" + source.name + "' already exists",
-                      source.location);
+      throw RuleError("an update rule named '" + source.name + "' already exists", source.location);
     }
   }
   const SourceLocation& loc = source.location;
@@ -689,7 +687,9 @@ UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
         ca.wildcard.push_back(true);
         continue;
       }
-      auto lookup = [&](const std::string& v) { return planner.is_bound(v) ? u.slots.find(v) : -1; };
+      auto lookup = [&](const std::string& v) {
+        return planner.is_bound(v) ? u.slots.find(v) : -1;
+      };
       ca.args.push_back(compile(*arg, lookup, symbols_, builtins_, aloc));
       ca.wildcard.push_back(false);
     }

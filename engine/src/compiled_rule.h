@@ -45,13 +45,13 @@ struct Step {
   Kind kind = Kind::kScan;
   std::uint32_t literal = 0;  // index of the body literal this step evaluates
   PredicateId predicate;
-  int index = -1;             // kScan: the predicate's argument index to probe; -1 scans all
-  std::vector<ArgOp> key;     // kScan: ops giving the index key, in argument order
-  std::vector<ArgOp> args;    // kScan, kNegation: one op per argument
-  int position = -1;          // kScan: positive-pattern number; kNegation: out-list number
-  std::vector<Band> bands;    // kScan without a hash key: ranges it may scan instead
-  Program program;            // kTest, kAssign
-  std::uint32_t slot = 0;     // kAssign
+  int index = -1;           // kScan: the predicate's argument index to probe; -1 scans all
+  std::vector<ArgOp> key;   // kScan: ops giving the index key, in argument order
+  std::vector<ArgOp> args;  // kScan, kNegation: one op per argument
+  int position = -1;        // kScan: positive-pattern number; kNegation: out-list number
+  std::vector<Band> bands;  // kScan without a hash key: ranges it may scan instead
+  Program program;          // kTest, kAssign
+  std::uint32_t slot = 0;   // kAssign
 };
 
 /// A join order. A delta plan starts from one fact matched at positive pattern
@@ -78,21 +78,21 @@ struct SlotMap {
 
 struct CompiledRule {
   RuleId id;
-  Rule source;           // as written (auxiliary rules: generated)
+  Rule source;  // as written (auxiliary rules: generated)
   bool alive = true;
   bool auxiliary = false;
-  RuleId parent;         // auxiliary rules: the user rule whose negation they serve
+  RuleId parent;  // auxiliary rules: the user rule whose negation they serve
   PredicateId head;
   std::vector<ArgOp> head_args;  // kCheckSlot / kCheckConst
   std::vector<Term> constants;
   SlotMap slots;
-  std::vector<PredicateId> positive;        // predicate of each positive pattern
+  std::vector<PredicateId> positive;            // predicate of each positive pattern
   std::vector<std::uint32_t> positive_literal;  // body literal of each positive pattern
   std::vector<std::uint32_t> negated_literal;   // body literal of each out-list entry
-  std::vector<Plan> delta_plans;            // one per positive pattern
+  std::vector<Plan> delta_plans;                // one per positive pattern
   Plan full_plan;
-  Plan why_not_plan;                        // query mode, head variables pre-bound
-  std::vector<ArgOp> why_not_head;          // unify the asked atom with the head
+  Plan why_not_plan;                // query mode, head variables pre-bound
+  std::vector<ArgOp> why_not_head;  // unify the asked atom with the head
   std::vector<TestTrace> tests;
   RuleStats stats;
 };
@@ -100,8 +100,8 @@ struct CompiledRule {
 struct CompiledAction {
   Action::Kind kind = Action::Kind::kAssert;
   PredicateId predicate;
-  std::vector<Program> args;    // one per argument
-  std::vector<bool> wildcard;   // kRetract: argument matches anything
+  std::vector<Program> args;   // one per argument
+  std::vector<bool> wildcard;  // kRetract: argument matches anything
 };
 
 struct CompiledUpdate {

@@ -53,8 +53,8 @@ DependencyGraph Engine::dependency_graph() const {
           boost::add_edge(vertex_of(a), jd, DependencyEdge{DependencyEdge::Kind::kAntecedent}, g);
         }
         for (FactId a : just.out) {
-          boost::add_edge(vertex_of(a), jd,
-                          DependencyEdge{DependencyEdge::Kind::kAbsentAntecedent}, g);
+          boost::add_edge(vertex_of(a), jd, DependencyEdge{DependencyEdge::Kind::kAbsentAntecedent},
+                          g);
         }
         boost::add_edge(jd, vertex_of(f), DependencyEdge{DependencyEdge::Kind::kSupports}, g);
       }
@@ -94,11 +94,14 @@ std::string to_dot(const DependencyGraph& graph) {
   };
   auto edge_writer = [&](std::ostream& out, DependencyGraph::edge_descriptor e) {
     switch (graph[e].kind) {
-      case DependencyEdge::Kind::kAntecedent: out << "[arrowhead=none]"; break;
+      case DependencyEdge::Kind::kAntecedent:
+        out << "[arrowhead=none]";
+        break;
       case DependencyEdge::Kind::kAbsentAntecedent:
         out << "[style=dashed, arrowhead=odot, label=\"not\"]";
         break;
-      case DependencyEdge::Kind::kSupports: break;
+      case DependencyEdge::Kind::kSupports:
+        break;
     }
   };
   auto graph_writer = [](std::ostream& out) { out << "rankdir=BT;\n"; };

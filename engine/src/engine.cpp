@@ -75,9 +75,9 @@ void EngineImpl::record_runtime_issue(const CompiledRule& rule, std::uint32_t li
   }
   const Literal& l = rule.source.body[literal];
   const CompiledRule& shown = rule.auxiliary ? rules_[rule.parent.value()] : rule;
-  runtime_issues_.push_back(
-      {shown.source.name, l.location.known() ? l.location : shown.source.location,
-       l.expr.to_string() + ": " + std::move(message)});
+  runtime_issues_.push_back({shown.source.name,
+                             l.location.known() ? l.location : shown.source.location,
+                             l.expr.to_string() + ": " + std::move(message)});
 }
 
 }  // namespace internal
@@ -255,8 +255,8 @@ bool Engine::holds(const Atom& atom) const {
 }
 
 bool Engine::is_in(FactId fact) const {
-  return fact.valid() && fact.value() < impl_->nodes_size() &&
-         impl_->node(fact).alive && impl_->node(fact).label == Label::kIn;
+  return fact.valid() && fact.value() < impl_->nodes_size() && impl_->node(fact).alive &&
+         impl_->node(fact).label == Label::kIn;
 }
 
 bool Engine::is_premise(FactId fact) const {

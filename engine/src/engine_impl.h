@@ -46,9 +46,9 @@ struct Node {
   std::uint32_t level = 0;
   JustificationId support;  // invalid, kPremiseSupport, or the well-founded justification
   std::vector<JustificationId> justifications;  // of this fact
-  std::vector<JustRef> consumers_in;   // justifications with this fact in their in-list
-  std::vector<JustRef> consumers_out;  // ... in their out-list
-  std::uint32_t out_refs = 0;          // live entries of consumers_out
+  std::vector<JustRef> consumers_in;            // justifications with this fact in their in-list
+  std::vector<JustRef> consumers_out;           // ... in their out-list
+  std::uint32_t out_refs = 0;                   // live entries of consumers_out
   // Where the fact sits in its predicate's lists of IN facts (kNotListed while OUT): position
   // in `in_facts`, and in each argument index's bucket.
   std::uint32_t listed_at = kNotListed;
@@ -103,8 +103,8 @@ struct PredicateData {
   std::vector<FactId> in_facts;
   std::vector<ArgIndex> indexes;
   std::vector<RangeIndex> ranges;
-  std::vector<Trigger> triggers;        // derivation rules with a positive pattern on it
-  std::vector<int> trigger_strata;      // sorted distinct strata of those rules
+  std::vector<Trigger> triggers;    // derivation rules with a positive pattern on it
+  std::vector<int> trigger_strata;  // sorted distinct strata of those rules
 };
 
 std::uint64_t hash_combine(std::uint64_t seed, std::uint64_t value);
@@ -145,17 +145,17 @@ class EngineImpl {
   }
   JustificationId new_justification(RuleId rule, FactId head, std::span<const FactId> in,
                                     std::span<const FactId> out, std::span<const Term> bindings);
-  void delete_justification(JustificationId j);
-  bool justification_valid(JustificationId j) const;
+  void delete_justification(JustificationId id);
+  bool justification_valid(JustificationId id) const;
   void maybe_collect_garbage();
   void collect_garbage();
   std::size_t nodes_size() const { return nodes_.size(); }
   std::size_t live_nodes() const { return nodes_.size() - free_nodes_.size(); }
 
   // --- rules (compile.cpp, stratify.cpp)
-  RuleId add_rule(const Rule& rule, ChangeSet& changes);
-  ChangeSet remove_rule(RuleId rule);
-  UpdateRuleId add_update_rule(const UpdateRule& rule);
+  RuleId add_rule(const Rule& source, ChangeSet& changes);
+  ChangeSet remove_rule(RuleId id);
+  UpdateRuleId add_update_rule(const UpdateRule& source);
   /// Recomputes predicate strata from the live rules. @throws StratificationError.
   void stratify();
   std::vector<CompiledRule>& rules() { return rules_; }
@@ -167,9 +167,9 @@ class EngineImpl {
 
   // --- matching (match.cpp)
   /// Runs a rule's delta plan for a fact that just became IN.
-  void match_delta(RuleId rule, int position, FactId delta);
+  void match_delta(RuleId id, int position, FactId delta);
   /// Runs a rule's full plan over all IN facts.
-  void match_full(RuleId rule);
+  void match_full(RuleId id);
   /// Query mode: calls `emit` with the slot values of every solution. `slots` holds
   /// pre-bound values on entry.
   void match_query(const Plan& plan, const std::vector<Term>& constants, std::vector<Term>& slots,
@@ -214,8 +214,8 @@ class EngineImpl {
   // Propagation state (propagate.cpp).
   std::uint64_t seq_ = 0;
   std::vector<FactId> touched_;
-  std::vector<std::vector<FactId>> gain_;   // per stratum
-  std::vector<std::vector<FactId>> loss_;   // per stratum
+  std::vector<std::vector<FactId>> gain_;  // per stratum
+  std::vector<std::vector<FactId>> loss_;  // per stratum
   struct Pending {
     FactId fact;
     std::uint64_t seq;

@@ -28,8 +28,8 @@ EngineError::EngineError(const std::string& message, SourceLocation location)
       location_(std::move(location)),
       detail_(message) {}
 
-StratificationError::StratificationError(const std::string& message,
-                                         std::vector<std::string> cycle, SourceLocation location)
+StratificationError::StratificationError(const std::string& message, std::vector<std::string> cycle,
+                                         SourceLocation location)
     : EngineError(message, std::move(location)), cycle_(std::move(cycle)) {}
 
 ParseError::ParseError(const std::string& message, int column)

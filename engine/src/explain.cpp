@@ -122,7 +122,8 @@ void print(const ExplanationNode& n, int depth, std::string& out) {
     if (!t.operands.empty()) out += ": " + t.evaluated;
     out += " is " + t.result + "\n";
   }
-  for (const std::string& a : n.absent) out += pad + "  " + a + "  [absent]\n";
+  for (const std::string& a : n.absent)
+    out.append(pad).append("  ").append(a).append("  [absent]\n");
   for (const ExplanationNode& c : n.children) print(c, depth + 1, out);
 }
 

@@ -208,11 +208,12 @@ class Matcher {
   void leaf() {
     if constexpr (kDerive) {
       Term buffer[kInlineArgs];
-      for (std::size_t i = 0; i < rule->head_args.size(); ++i) buffer[i] = value(rule->head_args[i]);
+      for (std::size_t i = 0; i < rule->head_args.size(); ++i)
+        buffer[i] = value(rule->head_args[i]);
       FactId head = engine_.find_or_create(rule->head, {buffer, rule->head_args.size()});
       ++rule->stats.derivations;
-      JustificationId j = engine_.new_justification(
-          rule->id, head, in, out, {slots_, rule->slots.names.size()});
+      JustificationId j =
+          engine_.new_justification(rule->id, head, in, out, {slots_, rule->slots.names.size()});
       engine_.on_new_justification(j);
     } else {
       (*emit)(*slot_vector);

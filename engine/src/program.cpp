@@ -11,17 +11,17 @@ namespace scenekb::engine::internal {
 namespace {
 
 constexpr std::array kCore = {
-    CoreFunction{"+", 2, OpCode::kAdd},      CoreFunction{"-", 2, OpCode::kSub},
-    CoreFunction{"*", 2, OpCode::kMul},      CoreFunction{"/", 2, OpCode::kDiv},
-    CoreFunction{"neg", 1, OpCode::kNeg},    CoreFunction{"<", 2, OpCode::kLt},
-    CoreFunction{"<=", 2, OpCode::kLe},      CoreFunction{">", 2, OpCode::kGt},
-    CoreFunction{">=", 2, OpCode::kGe},      CoreFunction{"==", 2, OpCode::kEq},
-    CoreFunction{"!=", 2, OpCode::kNe},      CoreFunction{"and", 2, OpCode::kJumpIfFalse},
+    CoreFunction{"+", 2, OpCode::kAdd},         CoreFunction{"-", 2, OpCode::kSub},
+    CoreFunction{"*", 2, OpCode::kMul},         CoreFunction{"/", 2, OpCode::kDiv},
+    CoreFunction{"neg", 1, OpCode::kNeg},       CoreFunction{"<", 2, OpCode::kLt},
+    CoreFunction{"<=", 2, OpCode::kLe},         CoreFunction{">", 2, OpCode::kGt},
+    CoreFunction{">=", 2, OpCode::kGe},         CoreFunction{"==", 2, OpCode::kEq},
+    CoreFunction{"!=", 2, OpCode::kNe},         CoreFunction{"and", 2, OpCode::kJumpIfFalse},
     CoreFunction{"or", 2, OpCode::kJumpIfTrue}, CoreFunction{"not", 1, OpCode::kNot},
-    CoreFunction{"abs", 1, OpCode::kAbs},    CoreFunction{"min", 2, OpCode::kMin},
-    CoreFunction{"max", 2, OpCode::kMax},    CoreFunction{"sqrt", 1, OpCode::kSqrt},
-    CoreFunction{"floor", 1, OpCode::kFloor}, CoreFunction{"ceil", 1, OpCode::kCeil},
-    CoreFunction{"pow", 2, OpCode::kPow},    CoreFunction{"hypot", -1, OpCode::kHypot2},
+    CoreFunction{"abs", 1, OpCode::kAbs},       CoreFunction{"min", 2, OpCode::kMin},
+    CoreFunction{"max", 2, OpCode::kMax},       CoreFunction{"sqrt", 1, OpCode::kSqrt},
+    CoreFunction{"floor", 1, OpCode::kFloor},   CoreFunction{"ceil", 1, OpCode::kCeil},
+    CoreFunction{"pow", 2, OpCode::kPow},       CoreFunction{"hypot", -1, OpCode::kHypot2},
 };
 
 class Compiler {
@@ -203,11 +203,21 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
           std::int64_t r = 0;
           bool overflow = false;
           switch (in.op) {
-            case OpCode::kAdd: overflow = __builtin_add_overflow(x, y, &r); break;
-            case OpCode::kSub: overflow = __builtin_sub_overflow(x, y, &r); break;
-            case OpCode::kMul: overflow = __builtin_mul_overflow(x, y, &r); break;
-            case OpCode::kMin: r = std::min(x, y); break;
-            default: r = std::max(x, y); break;
+            case OpCode::kAdd:
+              overflow = __builtin_add_overflow(x, y, &r);
+              break;
+            case OpCode::kSub:
+              overflow = __builtin_sub_overflow(x, y, &r);
+              break;
+            case OpCode::kMul:
+              overflow = __builtin_mul_overflow(x, y, &r);
+              break;
+            case OpCode::kMin:
+              r = std::min(x, y);
+              break;
+            default:
+              r = std::max(x, y);
+              break;
           }
           if (overflow) return fail("integer overflow");
           stack[sp - 1] = Term::integer(r);
@@ -217,16 +227,28 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
         double y = b.to_double();
         double r = 0;
         switch (in.op) {
-          case OpCode::kAdd: r = x + y; break;
-          case OpCode::kSub: r = x - y; break;
-          case OpCode::kMul: r = x * y; break;
+          case OpCode::kAdd:
+            r = x + y;
+            break;
+          case OpCode::kSub:
+            r = x - y;
+            break;
+          case OpCode::kMul:
+            r = x * y;
+            break;
           case OpCode::kDiv:
             if (y == 0.0) return fail("division by zero");
             r = x / y;
             break;
-          case OpCode::kMin: r = std::min(x, y); break;
-          case OpCode::kMax: r = std::max(x, y); break;
-          default: r = std::pow(x, y); break;
+          case OpCode::kMin:
+            r = std::min(x, y);
+            break;
+          case OpCode::kMax:
+            r = std::max(x, y);
+            break;
+          default:
+            r = std::pow(x, y);
+            break;
         }
         stack[sp - 1] = Term::real(r);
         break;
@@ -251,7 +273,7 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
         if (const char* e = type_error(a)) return fail(e);
         double x = a.to_double();
         if (in.op == OpCode::kSqrt && x < 0) return fail("sqrt of a negative number");
-        a = Term::real(in.op == OpCode::kSqrt   ? std::sqrt(x)
+        a = Term::real(in.op == OpCode::kSqrt    ? std::sqrt(x)
                        : in.op == OpCode::kFloor ? std::floor(x)
                                                  : std::ceil(x));
         break;
@@ -275,10 +297,13 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
       case OpCode::kGe: {
         const Term b = stack[--sp];
         const Term a = stack[sp - 1];
-        if (a.is_symbol() || b.is_symbol()) return fail("symbols can only be compared with == or !=");
+        if (a.is_symbol() || b.is_symbol())
+          return fail("symbols can only be compared with == or !=");
         int c = compare_numbers(a, b);
-        bool r = in.op == OpCode::kLt ? c < 0 : in.op == OpCode::kLe ? c <= 0
-                 : in.op == OpCode::kGt ? c > 0 : c >= 0;
+        bool r = in.op == OpCode::kLt   ? c < 0
+                 : in.op == OpCode::kLe ? c <= 0
+                 : in.op == OpCode::kGt ? c > 0
+                                        : c >= 0;
         stack[sp - 1] = Term::integer(r ? 1 : 0);
         break;
       }

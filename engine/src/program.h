@@ -17,15 +17,33 @@
 namespace scenekb::engine::internal {
 
 enum class OpCode : std::uint8_t {
-  kConst,   // push constants[operand]
-  kSlot,    // push slots[operand]
-  kAdd, kSub, kMul, kDiv, kNeg,
-  kLt, kLe, kGt, kGe, kEq, kNe,
-  kNot, kToBool,
+  kConst,  // push constants[operand]
+  kSlot,   // push slots[operand]
+  kAdd,
+  kSub,
+  kMul,
+  kDiv,
+  kNeg,
+  kLt,
+  kLe,
+  kGt,
+  kGe,
+  kEq,
+  kNe,
+  kNot,
+  kToBool,
   kJumpIfFalse,  // if top is false: replace it by 0 and jump to operand; else pop
   kJumpIfTrue,   // if top is true: replace it by 1 and jump to operand; else pop
-  kAbs, kMin, kMax, kSqrt, kFloor, kCeil, kPow, kHypot2, kHypot3,
-  kCall,    // call functions[operand] with argc arguments
+  kAbs,
+  kMin,
+  kMax,
+  kSqrt,
+  kFloor,
+  kCeil,
+  kPow,
+  kHypot2,
+  kHypot3,
+  kCall,  // call functions[operand] with argc arguments
 };
 
 struct CoreFunction {

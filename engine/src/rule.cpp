@@ -80,8 +80,7 @@ UpdateRuleBuilder& UpdateRuleBuilder::when(std::string predicate, std::vector<Pa
   return *this;
 }
 
-UpdateRuleBuilder& UpdateRuleBuilder::unless(std::string predicate,
-                                             std::vector<PatternArg> args) {
+UpdateRuleBuilder& UpdateRuleBuilder::unless(std::string predicate, std::vector<PatternArg> args) {
   rule_.conditions.push_back(Literal::negated({std::move(predicate), std::move(args), {}}));
   return *this;
 }

@@ -178,8 +178,7 @@ void push_ref(std::vector<JustRef>& refs, JustRef r, const EngineImpl& engine) {
 
 }  // namespace
 
-JustificationId EngineImpl::new_justification(RuleId rule, FactId head,
-                                              std::span<const FactId> in,
+JustificationId EngineImpl::new_justification(RuleId rule, FactId head, std::span<const FactId> in,
                                               std::span<const FactId> out,
                                               std::span<const Term> bindings) {
   JustificationId id;

@@ -65,9 +65,10 @@ void EngineImpl::stratify() {
   for (const Dependency& d : deps) boost::add_edge(d.from, d.to, g);
   std::vector<int> component(n);
   const int components =
-      n == 0 ? 0 : boost::strong_components(g, boost::make_iterator_property_map(
-                                                   component.begin(),
-                                                   boost::get(boost::vertex_index, g)));
+      n == 0
+          ? 0
+          : boost::strong_components(g, boost::make_iterator_property_map(
+                                            component.begin(), boost::get(boost::vertex_index, g)));
   for (const Dependency& d : deps) {
     if (!d.negated || component[d.from] != component[d.to]) continue;
     // d.to depends negatively on d.from, and d.from depends on d.to: name the loop
@@ -81,8 +82,7 @@ void EngineImpl::stratify() {
     const CompiledRule& rule = rules_[d.rule.value()];
     const CompiledRule& shown = rule.auxiliary ? rules_[rule.parent.value()] : rule;
     throw StratificationError("recursion through negation: " + text + " (rule '" +
-                                  shown.source.name + "' negates " + predicates_[d.from].name +
-                                  ")",
+                                  shown.source.name + "' negates " + predicates_[d.from].name + ")",
                               names, shown.source.location);
   }
   // Strata: longest path over the component DAG, negative edges counting one.

@@ -4,9 +4,7 @@ namespace scenekb::engine::internal {
 
 namespace {
 
-std::string var_name(const std::string& name) {
-  return (name.starts_with("?") ? "" : "?") + name;
-}
+std::string var_name(const std::string& name) { return (name.starts_with("?") ? "" : "?") + name; }
 
 std::string constant_text(const Constant& c) { return Expr::constant(c).to_string(); }
 
@@ -18,9 +16,15 @@ std::string pattern_text(const Pattern& p) {
     const PatternArg& a = p.args[i];
     s += i ? ", " : "";
     switch (a.kind()) {
-      case PatternArg::Kind::kVariable: s += var_name(a.variable_name()); break;
-      case PatternArg::Kind::kConstant: s += constant_text(a.constant_value()); break;
-      case PatternArg::Kind::kWildcard: s += "_"; break;
+      case PatternArg::Kind::kVariable:
+        s += var_name(a.variable_name());
+        break;
+      case PatternArg::Kind::kConstant:
+        s += constant_text(a.constant_value());
+        break;
+      case PatternArg::Kind::kWildcard:
+        s += "_";
+        break;
     }
   }
   return s + ')';
@@ -56,17 +60,22 @@ std::string render_pattern(const Pattern& pattern, const SlotMap& slots,
 
 std::string literal_text(const Literal& literal) {
   switch (literal.kind) {
-    case Literal::Kind::kPositive: return pattern_text(literal.pattern);
-    case Literal::Kind::kNegated: return "not " + pattern_text(literal.pattern);
-    case Literal::Kind::kTest: return literal.expr.to_string();
-    case Literal::Kind::kAssign: return var_name(literal.variable) + " = " + literal.expr.to_string();
+    case Literal::Kind::kPositive:
+      return pattern_text(literal.pattern);
+    case Literal::Kind::kNegated:
+      return "not " + pattern_text(literal.pattern);
+    case Literal::Kind::kTest:
+      return literal.expr.to_string();
+    case Literal::Kind::kAssign:
+      return var_name(literal.variable) + " = " + literal.expr.to_string();
   }
   return {};
 }
 
 std::string evaluated_text(const Expr& test, const std::vector<std::string>& operands) {
   if (test.kind() != Expr::Kind::kCall) return test.to_string();
-  static const char* const kInfix[] = {"+", "-", "*", "/", "<", "<=", ">", ">=", "==", "!=", "and", "or"};
+  static const char* const kInfix[] = {
+      "+", "-", "*", "/", "<", "<=", ">", ">=", "==", "!=", "and", "or"};
   if (operands.size() == 2) {
     for (const char* op : kInfix) {
       if (test.name() == op) return operands[0] + " " + op + " " + operands[1];

@@ -6,9 +6,8 @@ namespace scenekb::engine {
 
 using internal::ArgOp;
 using internal::EngineImpl;
-using internal::Label;
 
-ChangeSet Engine::fire(const Atom& event, Provenance provenance) {
+ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
   impl_->check_atom(event);
   EngineImpl& e = *impl_;
   Batch batch;

@@ -59,10 +59,10 @@ class WhyNotSearch {
       return;
     }
     const Literal& l = rule_.source.body[s.literal];
-    report_.failures.push_back(
-        {internal::bindings_text(rule_.slots, values_, bound_, e_.symbols_),
-         internal::literal_text(l), l.location.known() ? l.location : l.pattern.location,
-         std::move(reason)});
+    report_.failures.push_back({internal::bindings_text(rule_.slots, values_, bound_, e_.symbols_),
+                                internal::literal_text(l),
+                                l.location.known() ? l.location : l.pattern.location,
+                                std::move(reason)});
   }
 
   void search(std::size_t k) {

@@ -11,8 +11,8 @@ using ::testing::HasSubstr;
 
 TEST(AtomText, RoundTripsSymbolsIntegersAndDoubles) {
   Engine engine;
-  for (const char* text : {"on(b1, b2)", "pose(b1, 0.1, -2, 0.03)", "flag", "label('a b')",
-                           "n(-7)", "x(1e-07)", "big(1.0)", "q('it\\'s')"}) {
+  for (const char* text : {"on(b1, b2)", "pose(b1, 0.1, -2, 0.03)", "flag", "label('a b')", "n(-7)",
+                           "x(1e-07)", "big(1.0)", "q('it\\'s')"}) {
     EXPECT_EQ(engine.format(engine.parse_atom(text)), text);
   }
 }

@@ -16,8 +16,8 @@ Engine line_of_points(std::size_t range_scan_min_facts, const Rule& rule) {
   Engine engine(options);
   engine.add_rule(rule);
   for (int i = 0; i < 200; ++i) {
-    engine.assert_fact(engine.parse_atom("p(n" + std::to_string(i) + ", " +
-                                         std::to_string(i * 0.1) + ")"));
+    engine.assert_fact(
+        engine.parse_atom("p(n" + std::to_string(i) + ", " + std::to_string(i * 0.1) + ")"));
   }
   return engine;
 }

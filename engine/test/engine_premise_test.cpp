@@ -13,7 +13,8 @@ using testing::in_facts;
 class PremiseTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    engine.add_rule(RuleBuilder("covered").when("on", {any(), var("X")}).then("covered", {var("X")}));
+    engine.add_rule(
+        RuleBuilder("covered").when("on", {any(), var("X")}).then("covered", {var("X")}));
   }
   Atom a(const char* text) { return engine.parse_atom(text); }
   Engine engine;
@@ -65,8 +66,8 @@ TEST_F(PremiseTest, ABatchIsOnePropagationWithOneChangeSet) {
   Batch b;
   b.assert_fact(a("on(b2, b1)")).assert_fact(a("on(b3, b2)"));
   ChangeSet cs = engine.apply(b);
-  EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"+on(b2, b1)", "+on(b3, b2)",
-                                                        "+covered(b1)", "+covered(b2)"}));
+  EXPECT_EQ(changes(engine, cs),
+            (std::set<std::string>{"+on(b2, b1)", "+on(b3, b2)", "+covered(b1)", "+covered(b2)"}));
 }
 
 TEST_F(PremiseTest, WrongArityIsATypedError) {

@@ -1,7 +1,7 @@
 // explain and the dependency graph.
-#include <boost/graph/topological_sort.hpp>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <boost/graph/topological_sort.hpp>
 
 #include "tower/tower_rules.h"
 

@@ -72,8 +72,10 @@ TEST_F(NegationTest, ANegatedDerivedFactIsFinalBeforeItIsJudged) {
 }
 
 TEST_F(NegationTest, ChainsOfNegationAlternateCorrectly) {
-  engine.add_rule(RuleBuilder("q").when("base", {var("X")}).unless("p", {var("X")}).then("q", {var("X")}));
-  engine.add_rule(RuleBuilder("r").when("base", {var("X")}).unless("q", {var("X")}).then("r", {var("X")}));
+  engine.add_rule(
+      RuleBuilder("q").when("base", {var("X")}).unless("p", {var("X")}).then("q", {var("X")}));
+  engine.add_rule(
+      RuleBuilder("r").when("base", {var("X")}).unless("q", {var("X")}).then("r", {var("X")}));
   engine.assert_fact(a("base(1)"));
   EXPECT_TRUE(engine.holds(a("q(1)")));
   EXPECT_FALSE(engine.holds(a("r(1)")));

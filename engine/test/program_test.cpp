@@ -14,7 +14,10 @@ class ExpressionTest : public ::testing::Test {
  protected:
   std::string eval(Expr expr, const std::string& x = "2") {
     Engine engine;
-    engine.add_rule(RuleBuilder("eval").when("v", {var("X")}).let("R", std::move(expr)).then("result", {var("R")}));
+    engine.add_rule(RuleBuilder("eval")
+                        .when("v", {var("X")})
+                        .let("R", std::move(expr))
+                        .then("result", {var("R")}));
     engine.assert_fact(engine.parse_atom("v(" + x + ")"));
     auto results = engine.facts(*engine.find_predicate("result"));
     if (!engine.runtime_issues().empty()) return "error: " + engine.runtime_issues()[0].message;
@@ -68,9 +71,15 @@ TEST_F(ExpressionTest, ErrorsAreReportedNotSilent) {
 
 TEST(ExpressionCompile, WrongArityIsRejected) {
   Engine engine;
-  EXPECT_THROW(engine.add_rule(RuleBuilder("r").when("v", {var("X")}).test(Expr::call("abs", {ev("X"), 1})).then("w", {var("X")})),
+  EXPECT_THROW(engine.add_rule(RuleBuilder("r")
+                                   .when("v", {var("X")})
+                                   .test(Expr::call("abs", {ev("X"), 1}))
+                                   .then("w", {var("X")})),
                RuleError);
-  EXPECT_THROW(engine.add_rule(RuleBuilder("r").when("v", {var("X")}).test(Expr::call("hypot", {ev("X")})).then("w", {var("X")})),
+  EXPECT_THROW(engine.add_rule(RuleBuilder("r")
+                                   .when("v", {var("X")})
+                                   .test(Expr::call("hypot", {ev("X")}))
+                                   .then("w", {var("X")})),
                RuleError);
 }
 

@@ -69,12 +69,15 @@ class Universe {
   const std::vector<PredSpec>& preds() const { return preds_; }
   const std::vector<RuleSpec>& rules() const { return rules_; }
 
-  std::size_t pick(std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_); }
+  std::size_t pick(std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_);
+  }
   bool chance(double p) { return std::uniform_real_distribution<double>(0, 1)(rng_) < p; }
 
   // The model: for each level, rules of that level to a naive fixpoint.
   std::vector<char> fixpoint(const std::set<int>& premises) const {
-    std::vector<char> model(static_cast<std::size_t>(encode(static_cast<int>(preds_.size()), 0, 0)), 0);
+    std::vector<char> model(static_cast<std::size_t>(encode(static_cast<int>(preds_.size()), 0, 0)),
+                            0);
     for (int f : premises) model[static_cast<std::size_t>(f)] = 1;
     for (int level = 0; level < 3; ++level) {
       bool changed = true;
@@ -82,7 +85,7 @@ class Universe {
         changed = false;
         for (const RuleSpec& r : rules_) {
           if (preds_[static_cast<std::size_t>(r.head)].level != level) continue;
-          int values[kVariables];
+          int values[kVariables] = {};
           changed = enumerate(r, 0, values, model) || changed;
         }
       }
@@ -92,8 +95,10 @@ class Universe {
 
   Rule to_rule(const RuleSpec& spec, int index) const {
     RuleBuilder b("r" + std::to_string(index));
-    for (const LitSpec& l : spec.positive) b.when(preds_[static_cast<std::size_t>(l.pred)].name, args(l.args));
-    for (const LitSpec& l : spec.negated) b.unless(preds_[static_cast<std::size_t>(l.pred)].name, args(l.args));
+    for (const LitSpec& l : spec.positive)
+      b.when(preds_[static_cast<std::size_t>(l.pred)].name, args(l.args));
+    for (const LitSpec& l : spec.negated)
+      b.unless(preds_[static_cast<std::size_t>(l.pred)].name, args(l.args));
     for (const TestSpec& t : spec.tests) {
       Expr a = ev("V" + std::to_string(t.a));
       Expr c = ev("V" + std::to_string(t.b));
@@ -104,7 +109,9 @@ class Universe {
 
   int random_premise_fact() {
     int p = static_cast<int>(pick(3));
-    return encode(p, static_cast<int>(pick(kDomain)), preds_[static_cast<std::size_t>(p)].arity == 2 ? static_cast<int>(pick(kDomain)) : 0);
+    return encode(
+        p, static_cast<int>(pick(kDomain)),
+        preds_[static_cast<std::size_t>(p)].arity == 2 ? static_cast<int>(pick(kDomain)) : 0);
   }
 
   Atom to_atom(Engine& engine, int fact) const {
@@ -123,7 +130,8 @@ class Universe {
       AtomView atom = engine.atom(f);
       const std::string& name = engine.predicate_name(atom.predicate);
       if (name.starts_with("__")) continue;
-      auto it = std::find_if(preds_.begin(), preds_.end(), [&](const PredSpec& p) { return p.name == name; });
+      auto it = std::find_if(preds_.begin(), preds_.end(),
+                             [&](const PredSpec& p) { return p.name == name; });
       int pred = static_cast<int>(it - preds_.begin());
       out.insert(encode(pred, static_cast<int>(atom.args[0].as_int()),
                         atom.args.size() > 1 ? static_cast<int>(atom.args[1].as_int()) : 0));
@@ -338,7 +346,8 @@ TEST_P(RandomOperations, InSetEqualsTheFixpointAfterEveryOperation) {
     for (FactId f : engine.facts()) {
       if (engine.is_premise(f)) continue;
       bool valid = false;
-      for (JustificationId j : engine.justifications(f)) valid = valid || engine.justification(j).valid;
+      for (JustificationId j : engine.justifications(f))
+        valid = valid || engine.justification(j).valid;
       ASSERT_TRUE(valid) << engine.format(engine.atom(f)) << " has no valid justification";
     }
     before = after;
@@ -357,9 +366,10 @@ TEST(RandomOperationsRoundTrip, RetractAllThenReassertRestoresEveryLabel) {
     std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
     Universe u(rng);
     Engine engine;
-    for (std::size_t i = 0; i < u.rules().size(); ++i) engine.add_rule(u.to_rule(u.rules()[i], static_cast<int>(i)));
-    std::vector<int> premises;
-    for (int i = 0; i < 12; ++i) premises.push_back(u.random_premise_fact());
+    for (std::size_t i = 0; i < u.rules().size(); ++i)
+      engine.add_rule(u.to_rule(u.rules()[i], static_cast<int>(i)));
+    std::vector<int> premises(12);
+    for (int& f : premises) f = u.random_premise_fact();
     for (int f : premises) engine.assert_fact(u.to_atom(engine, f));
     const std::set<int> full = u.in_set(engine);
     std::shuffle(premises.begin(), premises.end(), rng);

@@ -12,7 +12,9 @@ using testing::changes;
 class RecursionTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    engine.add_rule(RuleBuilder("path_edge").when("edge", {var("X"), var("Y")}).then("path", {var("X"), var("Y")}));
+    engine.add_rule(RuleBuilder("path_edge")
+                        .when("edge", {var("X"), var("Y")})
+                        .then("path", {var("X"), var("Y")}));
     engine.add_rule(RuleBuilder("path_step")
                         .when("path", {var("X"), var("Y")})
                         .when("edge", {var("Y"), var("Z")})
@@ -38,8 +40,8 @@ TEST_F(RecursionTest, ACycleDoesNotKeepItselfAliveAfterItsEntryIsRemoved) {
   // path(0,1) and path(0,2) support each other through the 1<->2 cycle; without edge(0,1)
   // neither has well-founded support.
   ChangeSet cs = engine.retract_fact(a("edge(0, 1)"));
-  EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"-edge(0, 1)", "-path(0, 1)",
-                                                        "-path(0, 2)"}));
+  EXPECT_EQ(changes(engine, cs),
+            (std::set<std::string>{"-edge(0, 1)", "-path(0, 1)", "-path(0, 2)"}));
   EXPECT_TRUE(engine.holds(a("path(1, 1)")));
 }
 
@@ -55,14 +57,15 @@ TEST_F(RecursionTest, AlternativeSupportThroughTheCycleKeepsFactsIn) {
 
 TEST_F(RecursionTest, EveryInDerivedFactHasAValidJustification) {
   for (int i = 0; i < 6; ++i) {
-    engine.assert_fact(engine.parse_atom("edge(" + std::to_string(i) + ", " +
-                                         std::to_string((i + 1) % 6) + ")"));
+    engine.assert_fact(
+        engine.parse_atom("edge(" + std::to_string(i) + ", " + std::to_string((i + 1) % 6) + ")"));
   }
   engine.retract_fact(a("edge(3, 4)"));
   for (FactId f : engine.facts()) {
     if (engine.is_premise(f)) continue;
     bool valid = false;
-    for (JustificationId j : engine.justifications(f)) valid = valid || engine.justification(j).valid;
+    for (JustificationId j : engine.justifications(f))
+      valid = valid || engine.justification(j).valid;
     EXPECT_TRUE(valid) << engine.format(engine.atom(f));
   }
 }

@@ -7,8 +7,8 @@
 namespace scenekb::engine {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::changes;
+using ::testing::HasSubstr;
 
 class RuleManagementTest : public ::testing::Test {
  protected:
@@ -18,21 +18,27 @@ class RuleManagementTest : public ::testing::Test {
 
 TEST_F(RuleManagementTest, ANewRuleAppliesToTheFactsAlreadyPresent) {
   engine.assert_fact(a("on(b2, b1)"));
-  auto added = engine.add_rule(RuleBuilder("covered").when("on", {any(), var("X")}).then("covered", {var("X")}));
+  auto added = engine.add_rule(
+      RuleBuilder("covered").when("on", {any(), var("X")}).then("covered", {var("X")}));
   EXPECT_EQ(changes(engine, added.changes), (std::set<std::string>{"+covered(b1)"}));
 }
 
 TEST_F(RuleManagementTest, ANewRecursiveRuleReachesItsFixpoint) {
   engine.assert_fact(a("edge(1, 2)"));
   engine.assert_fact(a("edge(2, 3)"));
-  engine.add_rule(RuleBuilder("p0").when("edge", {var("X"), var("Y")}).then("path", {var("X"), var("Y")}));
-  engine.add_rule(RuleBuilder("p1").when("path", {var("X"), var("Y")}).when("edge", {var("Y"), var("Z")}).then("path", {var("X"), var("Z")}));
+  engine.add_rule(
+      RuleBuilder("p0").when("edge", {var("X"), var("Y")}).then("path", {var("X"), var("Y")}));
+  engine.add_rule(RuleBuilder("p1")
+                      .when("path", {var("X"), var("Y")})
+                      .when("edge", {var("Y"), var("Z")})
+                      .then("path", {var("X"), var("Z")}));
   EXPECT_TRUE(engine.holds(a("path(1, 3)")));
 }
 
 TEST_F(RuleManagementTest, RemovingARuleRetractsExactlyWhatOnlyItSupported) {
   engine.add_rule(RuleBuilder("by_on").when("on", {any(), var("X")}).then("covered", {var("X")}));
-  auto hidden = engine.add_rule(RuleBuilder("by_hidden").when("hidden", {var("X")}).then("covered", {var("X")}));
+  auto hidden = engine.add_rule(
+      RuleBuilder("by_hidden").when("hidden", {var("X")}).then("covered", {var("X")}));
   engine.assert_fact(a("on(b2, b1)"));
   engine.assert_fact(a("hidden(b1)"));
   engine.assert_fact(a("hidden(b5)"));
@@ -43,7 +49,10 @@ TEST_F(RuleManagementTest, RemovingARuleRetractsExactlyWhatOnlyItSupported) {
 }
 
 TEST_F(RuleManagementTest, RemovingARuleWithANegationAlsoRemovesItsAuxiliaryRule) {
-  auto clear = engine.add_rule(RuleBuilder("clear").when("block", {var("X")}).unless("on", {any(), var("X")}).then("clear", {var("X")}));
+  auto clear = engine.add_rule(RuleBuilder("clear")
+                                   .when("block", {var("X")})
+                                   .unless("on", {any(), var("X")})
+                                   .then("clear", {var("X")}));
   engine.assert_fact(a("block(b1)"));
   EXPECT_TRUE(engine.holds(a("clear(b1)")));
   ChangeSet cs = engine.remove_rule(clear.id);
@@ -54,12 +63,14 @@ TEST_F(RuleManagementTest, RemovingARuleWithANegationAlsoRemovesItsAuxiliaryRule
 
 TEST_F(RuleManagementTest, DuplicateRuleNamesAreRejected) {
   engine.add_rule(RuleBuilder("r").when("p", {var("X")}).then("q", {var("X")}));
-  EXPECT_THROW(engine.add_rule(RuleBuilder("r").when("p", {var("X")}).then("s", {var("X")})), RuleError);
+  EXPECT_THROW(engine.add_rule(RuleBuilder("r").when("p", {var("X")}).then("s", {var("X")})),
+               RuleError);
 }
 
 TEST_F(RuleManagementTest, AnUnboundHeadVariableIsRejectedWithTheRuleLocation) {
   try {
-    engine.add_rule(RuleBuilder("bad").at({"rules.yaml", 7, 3}).when("p", {var("X")}).then("q", {var("Y")}));
+    engine.add_rule(
+        RuleBuilder("bad").at({"rules.yaml", 7, 3}).when("p", {var("X")}).then("q", {var("Y")}));
     FAIL();
   } catch (const RuleError& e) {
     EXPECT_THAT(e.what(), HasSubstr("rules.yaml:7:3"));
@@ -68,21 +79,33 @@ TEST_F(RuleManagementTest, AnUnboundHeadVariableIsRejectedWithTheRuleLocation) {
 }
 
 TEST_F(RuleManagementTest, AnUnboundTestVariableIsRejected) {
-  EXPECT_THROW(engine.add_rule(RuleBuilder("bad").when("p", {var("X")}).test(ev("Z") < 1).then("q", {var("X")})), RuleError);
+  EXPECT_THROW(
+      engine.add_rule(
+          RuleBuilder("bad").when("p", {var("X")}).test(ev("Z") < 1).then("q", {var("X")})),
+      RuleError);
 }
 
 TEST_F(RuleManagementTest, AnUnknownFunctionIsRejected) {
-  EXPECT_THROW(engine.add_rule(RuleBuilder("bad").when("p", {var("X")}).test(Expr::call("frobnicate", {ev("X")})).then("q", {var("X")})), RuleError);
+  EXPECT_THROW(engine.add_rule(RuleBuilder("bad")
+                                   .when("p", {var("X")})
+                                   .test(Expr::call("frobnicate", {ev("X")}))
+                                   .then("q", {var("X")})),
+               RuleError);
 }
 
 TEST_F(RuleManagementTest, ArityMismatchInARuleIsRejectedAndDeclaresNothing) {
   engine.predicate("p", 1);
-  EXPECT_THROW(engine.add_rule(RuleBuilder("bad").when("p", {var("X"), var("Y")}).then("fresh", {var("X")})), ArityError);
+  EXPECT_THROW(
+      engine.add_rule(RuleBuilder("bad").when("p", {var("X"), var("Y")}).then("fresh", {var("X")})),
+      ArityError);
   EXPECT_FALSE(engine.find_predicate("fresh"));
 }
 
 TEST_F(RuleManagementTest, AssignmentsBindComputedValues) {
-  engine.add_rule(RuleBuilder("top").when("box", {var("B"), var("Z"), var("H")}).let("T", ev("Z") + ev("H")).then("top", {var("B"), var("T")}));
+  engine.add_rule(RuleBuilder("top")
+                      .when("box", {var("B"), var("Z"), var("H")})
+                      .let("T", ev("Z") + ev("H"))
+                      .then("top", {var("B"), var("T")}));
   engine.assert_fact(a("box(b1, 0.5, 0.25)"));
   EXPECT_TRUE(engine.holds(a("top(b1, 0.75)")));
 }
@@ -92,7 +115,10 @@ TEST_F(RuleManagementTest, RegisteredBuiltinsAreCalledFromTests) {
     if (!args[0].is_int()) throw BuiltinError("needs an integer");
     return Term::integer(args[0].as_int() % 2 == 0 ? 1 : 0);
   });
-  engine.add_rule(RuleBuilder("even").when("n", {var("X")}).test(Expr::call("is_even", {ev("X")})).then("even", {var("X")}));
+  engine.add_rule(RuleBuilder("even")
+                      .when("n", {var("X")})
+                      .test(Expr::call("is_even", {ev("X")}))
+                      .then("even", {var("X")}));
   engine.assert_fact(a("n(4)"));
   engine.assert_fact(a("n(5)"));
   engine.assert_fact(a("n(x)"));

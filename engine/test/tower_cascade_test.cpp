@@ -9,10 +9,10 @@
 namespace scenekb::engine {
 namespace {
 
-using ::testing::ElementsAre;
-using ::testing::IsSupersetOf;
 using testing::changes;
+using ::testing::ElementsAre;
 using testing::in_facts;
+using ::testing::IsSupersetOf;
 
 class TowerTest : public ::testing::Test {
  protected:
@@ -30,8 +30,8 @@ class TowerTest : public ::testing::Test {
 TEST_F(TowerTest, RulesDeriveTheTowerFromPoses) {
   EXPECT_THAT(in_facts(engine),
               IsSupersetOf({"onTable(b1)", "on(b2, b1)", "on(b3, b2)", "on(b4, b3)", "stable(b1)",
-                            "stable(b2)", "stable(b3)", "stable(b4)", "covered(b1)",
-                            "covered(b2)", "covered(b3)", "expected_visible(b4)"}));
+                            "stable(b2)", "stable(b3)", "stable(b4)", "covered(b1)", "covered(b2)",
+                            "covered(b3)", "expected_visible(b4)"}));
   EXPECT_FALSE(engine.holds(parse("expected_visible(b3)")));
   EXPECT_FALSE(engine.holds(parse("onTable(b2)")));
   EXPECT_FALSE(engine.holds(parse("near(b1, b2)")));
@@ -45,9 +45,9 @@ TEST_F(TowerTest, RetractingTheTopBlockCascadesExactlyToWhatRestedOnIt) {
   ChangeSet cs = engine.apply(remove);
 
   EXPECT_EQ(changes(engine, cs),
-            (std::set<std::string>{"-block(b4)", "-pose(b4, 0.3, 0.1, 0.15)",
-                                   "-on(b4, b3)", "-stable(b4)", "-expected_visible(b4)",
-                                   "-covered(b3)", "+expected_visible(b3)"}));
+            (std::set<std::string>{"-block(b4)", "-pose(b4, 0.3, 0.1, 0.15)", "-on(b4, b3)",
+                                   "-stable(b4)", "-expected_visible(b4)", "-covered(b3)",
+                                   "+expected_visible(b3)"}));
   // Everything about b1..b3 other than b3's coverage is untouched.
   std::set<std::string> after = in_facts(engine);
   for (const std::string& f : before) {
@@ -83,8 +83,8 @@ TEST_F(TowerTest, RemovingTheBaseTakesStabilityFromTheWholeTower) {
 
 TEST_F(TowerTest, MovingTheBaseWithinToleranceReportsOnlyThePoseChange) {
   ChangeSet cs = engine.assert_fact(examples::pose(engine, "b1", 0.301, 0.1, 0.0));
-  EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"-pose(b1, 0.3, 0.1, 0.0)",
-                                                        "+pose(b1, 0.301, 0.1, 0.0)"}));
+  EXPECT_EQ(changes(engine, cs),
+            (std::set<std::string>{"-pose(b1, 0.3, 0.1, 0.0)", "+pose(b1, 0.301, 0.1, 0.0)"}));
 }
 
 TEST_F(TowerTest, ExplainNamesTheRuleAndTheValuesTheTestsSaw) {

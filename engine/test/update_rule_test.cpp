@@ -14,11 +14,12 @@ class UpdateRuleTest : public ::testing::Test {
   void SetUp() override {
     engine.declare_functional("confidence", 2, 1);
     // confidence(?o) += 10 on each recognition, clamped to 100.
-    engine.add_update_rule(UpdateRuleBuilder("seen_raises_confidence")
-                               .on("seen", {var("O")})
-                               .when("confidence", {var("O"), var("C")})
-                               .assert_fact("confidence", {ev("O"), Expr::call("min", {100, ev("C") + 10})})
-                               .build());
+    engine.add_update_rule(
+        UpdateRuleBuilder("seen_raises_confidence")
+            .on("seen", {var("O")})
+            .when("confidence", {var("O"), var("C")})
+            .assert_fact("confidence", {ev("O"), Expr::call("min", {100, ev("C") + 10})})
+            .build());
     // A tick lowers the confidence of everything expected but unseen; at 0 the object goes.
     engine.add_update_rule(UpdateRuleBuilder("unseen_lowers_confidence")
                                .on("tick", {any()})
@@ -36,7 +37,9 @@ class UpdateRuleTest : public ::testing::Test {
                                .retract_fact("confidence", {ev("O"), std::nullopt})
                                .retract_fact("in_scene", {ev("O")})
                                .build());
-    engine.add_rule(RuleBuilder("visible_if_in_scene").when("in_scene", {var("O")}).then("expected", {var("O")}));
+    engine.add_rule(RuleBuilder("visible_if_in_scene")
+                        .when("in_scene", {var("O")})
+                        .then("expected", {var("O")}));
   }
   Atom a(const char* text) { return engine.parse_atom(text); }
   Engine engine;
@@ -45,7 +48,8 @@ class UpdateRuleTest : public ::testing::Test {
 TEST_F(UpdateRuleTest, AnEventChangesANumericValueThatPersists) {
   engine.assert_fact(a("confidence(b1, 50)"));
   ChangeSet cs = engine.fire(a("seen(b1)"));
-  EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"-confidence(b1, 50)", "+confidence(b1, 60)"}));
+  EXPECT_EQ(changes(engine, cs),
+            (std::set<std::string>{"-confidence(b1, 50)", "+confidence(b1, 60)"}));
   EXPECT_TRUE(engine.holds(a("confidence(b1, 60)")));
   EXPECT_TRUE(engine.is_premise(*engine.find(a("confidence(b1, 60)"))));
 }
@@ -68,7 +72,8 @@ TEST_F(UpdateRuleTest, ReachingZeroRetractsPremisesAndTheirDerivationsCascade) {
   engine.fire(a("tick(1)"));
   EXPECT_TRUE(engine.holds(a("confidence(b1, 30)")));
   ChangeSet cs = engine.fire(a("tick(2)"));
-  EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"-confidence(b1, 30)", "-in_scene(b1)", "-expected(b1)"}));
+  EXPECT_EQ(changes(engine, cs),
+            (std::set<std::string>{"-confidence(b1, 30)", "-in_scene(b1)", "-expected(b1)"}));
 }
 
 TEST_F(UpdateRuleTest, AllRulesSeeTheStateBeforeTheEvent) {

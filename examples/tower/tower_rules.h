@@ -1,6 +1,6 @@
 // A block tower's relations written as plain pairwise rules over block poses, in C++: the
-// demo, the engine's tower tests and its benchmark share them. Blocks are cubes of side kSide; pose(B, X, Y, Z) gives the centre of
-// the bottom face, the table is at z = 0.
+// demo, the engine's tower tests and its benchmark share them. Blocks are cubes of side kSide;
+// pose(B, X, Y, Z) gives the centre of the bottom face, the table is at z = 0.
 #pragma once
 
 #include <string>

@@ -12,12 +12,12 @@ namespace scenekb::engine {
 struct DependencyVertex {
   enum class Kind { kFact, kJustification };
   Kind kind = Kind::kFact;
-  FactId fact;                      // kFact
-  JustificationId justification;    // kJustification
-  bool in = false;                  // kFact: IN; kJustification: valid
-  bool premise = false;             // kFact
-  bool supporting = false;          // kJustification: it is the head's current support
-  std::string label;                // the atom, or the rule name
+  FactId fact;                    // kFact
+  JustificationId justification;  // kJustification
+  bool in = false;                // kFact: IN; kJustification: valid
+  bool premise = false;           // kFact
+  bool supporting = false;        // kJustification: it is the head's current support
+  std::string label;              // the atom, or the rule name
 };
 
 struct DependencyEdge {

@@ -87,7 +87,7 @@ struct JustificationInfo {
   std::vector<FactId> in;   // facts that must be IN
   std::vector<FactId> out;  // facts that must be OUT (negated conditions)
   std::vector<Binding> bindings;
-  bool valid = false;       // all of `in` IN and all of `out` OUT
+  bool valid = false;  // all of `in` IN and all of `out` OUT
 };
 
 /// One solution of `query`: variable name to value.
@@ -98,8 +98,8 @@ using Solution = std::map<std::string, Term>;
 /// justifications is valid); update rules, fired by events, change premises.
 ///
 ///     Engine engine;
-///     engine.add_rule(RuleBuilder("covered").when("on", {any(), var("X")}).then("covered", {var("X")}));
-///     engine.assert_fact(engine.parse_atom("on(b2, b1)"));
+///     engine.add_rule(RuleBuilder("covered").when("on", {any(), var("X")}).then("covered",
+///     {var("X")})); engine.assert_fact(engine.parse_atom("on(b2, b1)"));
 ///     engine.holds(engine.parse_atom("covered(b1)"));  // true
 ///     ChangeSet cs = engine.retract_fact(engine.parse_atom("on(b2, b1)"));
 ///     // cs: on(b2, b1) OUT, covered(b1) OUT
@@ -167,7 +167,7 @@ class Engine {
   /// Fires the update rules triggered by `event`. All of them are matched against the state
   /// before the event; their actions are then applied as one batch (later actions win where two
   /// assert different values for one functional key).
-  ChangeSet fire(const Atom& event, Provenance provenance = {});
+  ChangeSet fire(const Atom& event, const Provenance& provenance = {});
 
   // --- Reading the state ----------------------------------------------------------------------
 

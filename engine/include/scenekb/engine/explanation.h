@@ -61,7 +61,7 @@ struct WhyNotCandidate {
   std::vector<Binding> bindings;  // bindings when the condition failed
   std::string condition;          // the failing body condition, as written
   SourceLocation location;        // of that condition, when known
-  std::string reason;             // e.g. "no fact matches", "0.3 < 0.01 is false", "on(b2, b1) holds"
+  std::string reason;  // e.g. "no fact matches", "0.3 < 0.01 is false", "on(b2, b1) holds"
 };
 
 struct WhyNotRule {
@@ -76,8 +76,8 @@ struct WhyNotRule {
 
 struct WhyNot {
   std::string atom;
-  bool holds = false;    // the atom is IN
-  bool premise = false;  // ... as a premise
+  bool holds = false;             // the atom is IN
+  bool premise = false;           // ... as a premise
   std::vector<WhyNotRule> rules;  // every rule whose head unifies with the atom
   [[nodiscard]] std::string to_string() const;
 };

@@ -24,7 +24,7 @@ class Id {
   [[nodiscard]] constexpr bool valid() const { return value_ != kInvalid; }
 
   friend constexpr bool operator==(Id, Id) = default;
-  friend constexpr auto operator<=>(Id, Id) = default;
+  friend constexpr bool operator<(Id a, Id b) { return a.value_ < b.value_; }
 
  private:
   Underlying value_ = kInvalid;

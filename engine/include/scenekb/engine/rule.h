@@ -57,9 +57,9 @@ struct Literal {
   enum class Kind { kPositive, kNegated, kTest, kAssign };
 
   Kind kind = Kind::kPositive;
-  Pattern pattern;        // kPositive, kNegated
-  Expr expr = Expr(0);    // kTest, kAssign
-  std::string variable;   // kAssign
+  Pattern pattern;       // kPositive, kNegated
+  Expr expr = Expr(0);   // kTest, kAssign
+  std::string variable;  // kAssign
   SourceLocation location;
 
   static Literal positive(Pattern p);
@@ -126,8 +126,8 @@ class RuleBuilder {
 ///     UpdateRule u = UpdateRuleBuilder("seen_raises_confidence")
 ///                        .on("seen", {var("O")})
 ///                        .when("confidence", {var("O"), var("C")})
-///                        .assert_fact("confidence", {ev("O"), Expr::call("min", {100, ev("C") + 10})})
-///                        .build();
+///                        .assert_fact("confidence", {ev("O"), Expr::call("min", {100, ev("C") +
+///                        10})}) .build();
 class UpdateRuleBuilder {
  public:
   explicit UpdateRuleBuilder(std::string name);

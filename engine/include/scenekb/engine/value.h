@@ -12,9 +12,9 @@ namespace scenekb::engine {
 /// engine interns symbol names when the rule is added.
 class Constant {
  public:
-  Constant(std::int64_t v) : value_(v) {}  // NOLINT(google-explicit-constructor): literal-like
+  Constant(std::int64_t v) : value_(v) {}       // NOLINT(google-explicit-constructor): literal-like
   Constant(int v) : value_(std::int64_t{v}) {}  // NOLINT(google-explicit-constructor)
-  Constant(double v) : value_(v) {}        // NOLINT(google-explicit-constructor)
+  Constant(double v) : value_(v) {}             // NOLINT(google-explicit-constructor)
   static Constant symbol(std::string name) { return Constant(std::move(name)); }
 
   [[nodiscard]] bool is_symbol() const { return std::holds_alternative<std::string>(value_); }

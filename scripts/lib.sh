@@ -1,0 +1,47 @@
+# Shared by scripts/demo, scripts/test and .ci/run: install what is missing, configure, build.
+# Sourced, not run. Every step is idempotent: a second run installs nothing and rebuilds only
+# what changed.
+
+SCENEKB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+# Debian packages the build needs. Keep in sync with docs/building.md.
+SCENEKB_PACKAGES=(
+  cmake make g++ pkg-config
+  libboost-graph-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+SCENEKB_LINT_PACKAGES=(clang-format clang-tidy)
+
+scenekb_log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
+
+# Installs the given Debian packages that are not installed yet.
+scenekb_ensure_packages() {
+  local missing=()
+  local pkg
+  for pkg in "$@"; do
+    if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$pkg")
+    fi
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  scenekb_log "installing ${missing[*]}"
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "need root (or sudo) to install: ${missing[*]}" >&2; return 1; }
+    sudo="sudo"
+  fi
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
+}
+
+# scenekb_build DIR [cmake options...]: configures (first time or when options change) and builds.
+scenekb_build() {
+  local dir="$1"
+  shift
+  local options=("$@")
+  if [ "${SCENEKB_WERROR:-OFF}" = "ON" ]; then options+=(-DSCENEKB_WERROR=ON); fi
+  scenekb_log "configuring $dir"
+  cmake -S "$SCENEKB_ROOT" -B "$SCENEKB_ROOT/$dir" "${options[@]}" >/dev/null
+  scenekb_log "building $dir"
+  cmake --build "$SCENEKB_ROOT/$dir" -j2
+}
