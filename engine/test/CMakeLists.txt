@@ -8,6 +8,7 @@ set(SCENEKB_ENGINE_TESTS
   negation_test
   program_test
   property_test
+  quick_start_test
   recursion_test
   rule_management_test
   stratification_test
