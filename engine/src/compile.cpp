@@ -408,10 +408,12 @@ class PredicateCheckpoint {
 
 namespace {
 
-CompiledRule compile_rule(EngineImpl& engine, const Rule& source, RuleId id) {
+/// `source` is the rule as derived (negations rewritten); `written` the rule as the author wrote
+/// it, which why_not searches and explain shows (the two differ only in negated literals).
+CompiledRule compile_rule(EngineImpl& engine, const Rule& source, const Rule& written, RuleId id) {
   CompiledRule rule;
   rule.id = id;
-  rule.source = source;
+  rule.source = written;
   const SourceLocation& loc = source.location;
   std::vector<int> positive_number;
   std::vector<int> negated_number;
@@ -441,8 +443,6 @@ CompiledRule compile_rule(EngineImpl& engine, const Rule& source, RuleId id) {
   }
   Planner derive(engine, source.body, rule.slots, rule.constants, true, loc, positive_number,
                  negated_number);
-  Planner query(engine, source.body, rule.slots, rule.constants, false, loc, positive_number,
-                negated_number);
   rule.full_plan = derive.plan(-1, {});
   for (std::size_t i = 0; i < source.body.size(); ++i) {
     if (positive_number[i] < 0) continue;
@@ -475,6 +475,13 @@ CompiledRule compile_rule(EngineImpl& engine, const Rule& source, RuleId id) {
       if (!repeated) head_vars.push_back(a.variable_name());
     }
   }
+  rule.derived_slots = rule.slots.names.size();
+  // Variables local to a written negation get slots after the derivation's, for why_not only.
+  for (const Literal& l : written.body) {
+    for (const std::string& v : literal_variables(l)) rule.slots.add(v);
+  }
+  Planner query(engine, written.body, rule.slots, rule.constants, false, loc, positive_number,
+                negated_number);
   rule.why_not_plan = query.plan(-1, head_vars);
   // Tests, compiled again with everything bound, for explain.
   auto all_bound = [&](const std::string& v) { return rule.slots.find(v); };
@@ -551,12 +558,11 @@ RuleId EngineImpl::add_rule(const Rule& source, ChangeSet& changes) {
   std::vector<CompiledRule> compiled;
   for (std::size_t i = 0; i < aux.size(); ++i) {
     compiled.push_back(
-        compile_rule(*this, aux[i], RuleId(static_cast<RuleId::Underlying>(first + i))));
+        compile_rule(*this, aux[i], aux[i], RuleId(static_cast<RuleId::Underlying>(first + i))));
     compiled.back().auxiliary = true;
   }
   const RuleId id(static_cast<RuleId::Underlying>(first + aux.size()));
-  compiled.push_back(compile_rule(*this, main, id));
-  compiled.back().source = source;  // explain and why_not show the rule as written
+  compiled.push_back(compile_rule(*this, main, source, id));
   for (std::size_t i = 0; i + 1 < compiled.size(); ++i) compiled[i].parent = id;
   for (CompiledRule& r : compiled) rules_.push_back(std::move(r));
   try {

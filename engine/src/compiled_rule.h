@@ -86,7 +86,8 @@ struct CompiledRule {
   std::vector<ArgOp> head_args;  // kCheckSlot / kCheckConst
   std::vector<Term> constants;
   SlotMap slots;
-  std::vector<PredicateId> positive;            // predicate of each positive pattern
+  std::size_t derived_slots = 0;      // slots a justification binds; the rest serve why_not only
+  std::vector<PredicateId> positive;  // predicate of each positive pattern
   std::vector<std::uint32_t> positive_literal;  // body literal of each positive pattern
   std::vector<std::uint32_t> negated_literal;   // body literal of each out-list entry
   std::vector<Plan> delta_plans;                // one per positive pattern

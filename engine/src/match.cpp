@@ -213,7 +213,7 @@ class Matcher {
       FactId head = engine_.find_or_create(rule->head, {buffer, rule->head_args.size()});
       ++rule->stats.derivations;
       JustificationId j =
-          engine_.new_justification(rule->id, head, in, out, {slots_, rule->slots.names.size()});
+          engine_.new_justification(rule->id, head, in, out, {slots_, rule->derived_slots});
       engine_.on_new_justification(j);
     } else {
       (*emit)(*slot_vector);

@@ -63,3 +63,38 @@ TEST_F(WhyNotTest, SaysWhenTheAtomHolds) {
 
 }  // namespace
 }  // namespace scenekb::engine
+
+namespace scenekb::engine {
+namespace {
+
+TEST(WhyNotWildcard, ANegationWithAWildcardNamesTheFactThatHolds) {
+  Engine engine;
+  engine.add_rule(RuleBuilder("clear")
+                      .when("block", {var("X")})
+                      .unless("on", {any(), var("X")})
+                      .then("clear", {var("X")}));
+  engine.assert_fact(engine.parse_atom("block(b1)"));
+  engine.assert_fact(engine.parse_atom("on(b2, b1)"));
+  WhyNot w = engine.why_not(engine.parse_atom("clear(b1)"));
+  ASSERT_EQ(w.rules.size(), 1U);
+  ASSERT_EQ(w.rules[0].failures.size(), 1U);
+  EXPECT_EQ(w.rules[0].failures[0].condition, "not on(_, ?X)");
+  EXPECT_EQ(w.rules[0].failures[0].reason, "on(b2, b1) holds");
+  Explanation ex = engine.explain(*engine.find(engine.parse_atom("block(b1)")));
+  EXPECT_EQ(ex.root.kind, ExplanationNode::Kind::kPremise);
+}
+
+TEST(WhyNotWildcard, ExplainShowsTheWrittenNegationAndOnlyRealBindings) {
+  Engine engine;
+  engine.add_rule(RuleBuilder("clear")
+                      .when("block", {var("X")})
+                      .unless("on", {var("Other"), var("X")})
+                      .then("clear", {var("X")}));
+  engine.assert_fact(engine.parse_atom("block(b1)"));
+  Explanation ex = engine.explain(*engine.find(engine.parse_atom("clear(b1)")));
+  EXPECT_THAT(ex.root.absent, ::testing::ElementsAre("not on(?Other, b1)"));
+  EXPECT_THAT(ex.root.bindings, ::testing::ElementsAre(Binding{"?X", "b1"}));
+}
+
+}  // namespace
+}  // namespace scenekb::engine
