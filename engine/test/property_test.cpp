@@ -225,7 +225,7 @@ class Universe {
       for (int b = 0; b < (arity == 2 ? kDomain : 1); ++b) {
         int got[2] = {a, b};
         bool match = true;
-        for (int k = 0; k < arity && match; ++k) {
+        for (int k = 0; k < arity && k < 2 && match; ++k) {
           const ArgSpec& s = l.args[static_cast<std::size_t>(k)];
           if (s.kind != ArgSpec::kWild) match = got[k] == arg_value(s, values);
         }
