@@ -13,6 +13,7 @@ add_library(scenekb_engine
   src/expr.cpp
   src/match.cpp
   src/program.cpp
+  src/program_eval.cpp
   src/propagate.cpp
   src/rule.cpp
   src/store.cpp

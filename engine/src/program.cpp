@@ -40,6 +40,34 @@ class Compiler {
     throw RuleError(message, e.location.known() ? e.location : fallback_);
   }
 
+  static bool is_push(const Instruction& i) {
+    return i.op == OpCode::kConst || i.op == OpCode::kSlot;
+  }
+
+  // Lets a unary or binary operation read trailing slot and constant arguments directly instead
+  // of through pushes: `?a - ?b` becomes one instruction. Only trailing pushes are folded, so no
+  // instruction moves and jump targets stay valid.
+  // Returns how many operands it folded.
+  int fold_operands(Instruction& in, const std::vector<bool>& simple) {
+    auto take = [&](Source& source, std::uint32_t& index) {
+      const Instruction& last = program_.code.back();
+      source = last.op == OpCode::kConst ? Source::kConst : Source::kSlot;
+      index = last.operand;
+      program_.code.pop_back();
+      --depth_;
+    };
+    if (simple.size() == 1) {
+      if (!simple[0]) return 0;
+      take(in.a, in.a_index);
+      return 1;
+    }
+    if (!simple[1]) return 0;
+    take(in.b, in.b_index);
+    if (!simple[0]) return 1;
+    take(in.a, in.a_index);
+    return 2;
+  }
+
   void push(Instruction i, int stack_delta) {
     program_.code.push_back(i);
     depth_ += stack_delta;
@@ -79,14 +107,22 @@ class Compiler {
         std::size_t jump = program_.code.size();
         push({core->op, 0, 0}, -1);  // pops on fall-through
         emit(e.args()[1]);
-        push({OpCode::kToBool, 0, 0}, 0);
+        push({OpCode::kToBool, 1, 0}, 0);
         program_.code[jump].operand = static_cast<std::uint32_t>(program_.code.size());
         return;
       }
-      for (const Expr& a : e.args()) emit(a);
+      std::vector<bool> simple;  // argument compiled to a single push of a slot or constant
+      for (const Expr& a : e.args()) {
+        const std::size_t start = program_.code.size();
+        emit(a);
+        simple.push_back(program_.code.size() == start + 1 && is_push(program_.code[start]));
+      }
       OpCode op = core->op;
       if (op == OpCode::kHypot2 && argc == 3) op = OpCode::kHypot3;
-      push({op, static_cast<std::uint16_t>(argc), 0}, 1 - argc);
+      Instruction in{op, static_cast<std::uint16_t>(argc), 0};
+      int folded = 0;
+      if (argc <= 2 && op != OpCode::kHypot2) folded = fold_operands(in, simple);
+      push(in, 1 - (argc - folded));
       return;
     }
     const Builtins::Entry* entry = builtins_.find(name);
@@ -110,10 +146,6 @@ class Compiler {
   Program program_;
   int depth_ = 0;
 };
-
-const char* type_error(const Term& t) {
-  return t.is_symbol() ? "a symbol where a number is needed" : nullptr;
-}
 
 }  // namespace
 
@@ -143,214 +175,6 @@ void collect_variables(const Expr& expr, std::vector<std::string>& out) {
 Program compile(const Expr& expr, const SlotLookup& slot_of, SymbolTable& symbols,
                 const Builtins& builtins, const SourceLocation& fallback) {
   return Compiler(slot_of, symbols, builtins, fallback).run(expr);
-}
-
-namespace {
-
-// Numeric comparison that is exact for two integers and by value otherwise.
-int compare_numbers(const Term& a, const Term& b) {
-  if (a.is_int() && b.is_int()) return (a.as_int() > b.as_int()) - (a.as_int() < b.as_int());
-  double x = a.to_double();
-  double y = b.to_double();
-  return (x > y) - (x < y);
-}
-
-bool numbers_equal(const Term& a, const Term& b) {
-  if (a.is_number() && b.is_number()) {
-    if (a.is_int() && b.is_int()) return a.as_int() == b.as_int();
-    return a.to_double() == b.to_double();
-  }
-  return a == b;
-}
-
-}  // namespace
-
-bool Program::evaluate(const Term* slots, Term& result, std::string* error) const {
-  std::vector<Term> stack(static_cast<std::size_t>(std::max(max_stack, 1)));
-  return evaluate(slots, stack.data(), result, error);
-}
-
-bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string* error) const {
-  int sp = 0;  // number of values on the stack
-  auto fail = [&](const std::string& message) {
-    if (error != nullptr) *error = message;
-    return false;
-  };
-  const std::size_t n = code.size();
-  for (std::size_t pc = 0; pc < n; ++pc) {
-    const Instruction& in = code[pc];
-    switch (in.op) {
-      case OpCode::kConst:
-        stack[sp++] = constants[in.operand];
-        break;
-      case OpCode::kSlot:
-        stack[sp++] = slots[in.operand];
-        break;
-      case OpCode::kAdd:
-      case OpCode::kSub:
-      case OpCode::kMul:
-      case OpCode::kDiv:
-      case OpCode::kMin:
-      case OpCode::kMax:
-      case OpCode::kPow: {
-        const Term b = stack[--sp];
-        const Term a = stack[sp - 1];
-        if (const char* e = type_error(a)) return fail(e);
-        if (const char* e = type_error(b)) return fail(e);
-        if (a.is_int() && b.is_int() && in.op != OpCode::kDiv && in.op != OpCode::kPow) {
-          std::int64_t x = a.as_int();
-          std::int64_t y = b.as_int();
-          std::int64_t r = 0;
-          bool overflow = false;
-          switch (in.op) {
-            case OpCode::kAdd:
-              overflow = __builtin_add_overflow(x, y, &r);
-              break;
-            case OpCode::kSub:
-              overflow = __builtin_sub_overflow(x, y, &r);
-              break;
-            case OpCode::kMul:
-              overflow = __builtin_mul_overflow(x, y, &r);
-              break;
-            case OpCode::kMin:
-              r = std::min(x, y);
-              break;
-            default:
-              r = std::max(x, y);
-              break;
-          }
-          if (overflow) return fail("integer overflow");
-          stack[sp - 1] = Term::integer(r);
-          break;
-        }
-        double x = a.to_double();
-        double y = b.to_double();
-        double r = 0;
-        switch (in.op) {
-          case OpCode::kAdd:
-            r = x + y;
-            break;
-          case OpCode::kSub:
-            r = x - y;
-            break;
-          case OpCode::kMul:
-            r = x * y;
-            break;
-          case OpCode::kDiv:
-            if (y == 0.0) return fail("division by zero");
-            r = x / y;
-            break;
-          case OpCode::kMin:
-            r = std::min(x, y);
-            break;
-          case OpCode::kMax:
-            r = std::max(x, y);
-            break;
-          default:
-            r = std::pow(x, y);
-            break;
-        }
-        stack[sp - 1] = Term::real(r);
-        break;
-      }
-      case OpCode::kNeg:
-      case OpCode::kAbs: {
-        Term& a = stack[sp - 1];
-        if (const char* e = type_error(a)) return fail(e);
-        if (a.is_int()) {
-          std::int64_t x = a.as_int();
-          if (x == INT64_MIN) return fail("integer overflow");
-          a = Term::integer(in.op == OpCode::kNeg ? -x : (x < 0 ? -x : x));
-        } else {
-          a = Term::real(in.op == OpCode::kNeg ? -a.as_float() : std::fabs(a.as_float()));
-        }
-        break;
-      }
-      case OpCode::kSqrt:
-      case OpCode::kFloor:
-      case OpCode::kCeil: {
-        Term& a = stack[sp - 1];
-        if (const char* e = type_error(a)) return fail(e);
-        double x = a.to_double();
-        if (in.op == OpCode::kSqrt && x < 0) return fail("sqrt of a negative number");
-        a = Term::real(in.op == OpCode::kSqrt    ? std::sqrt(x)
-                       : in.op == OpCode::kFloor ? std::floor(x)
-                                                 : std::ceil(x));
-        break;
-      }
-      case OpCode::kHypot2:
-      case OpCode::kHypot3: {
-        int argc = in.op == OpCode::kHypot2 ? 2 : 3;
-        double sum = 0;
-        for (int i = 0; i < argc; ++i) {
-          const Term& a = stack[sp - argc + i];
-          if (const char* e = type_error(a)) return fail(e);
-          sum += a.to_double() * a.to_double();
-        }
-        sp -= argc - 1;
-        stack[sp - 1] = Term::real(std::sqrt(sum));
-        break;
-      }
-      case OpCode::kLt:
-      case OpCode::kLe:
-      case OpCode::kGt:
-      case OpCode::kGe: {
-        const Term b = stack[--sp];
-        const Term a = stack[sp - 1];
-        if (a.is_symbol() || b.is_symbol())
-          return fail("symbols can only be compared with == or !=");
-        int c = compare_numbers(a, b);
-        bool r = in.op == OpCode::kLt   ? c < 0
-                 : in.op == OpCode::kLe ? c <= 0
-                 : in.op == OpCode::kGt ? c > 0
-                                        : c >= 0;
-        stack[sp - 1] = Term::integer(r ? 1 : 0);
-        break;
-      }
-      case OpCode::kEq:
-      case OpCode::kNe: {
-        const Term b = stack[--sp];
-        const Term a = stack[sp - 1];
-        bool eq = numbers_equal(a, b);
-        stack[sp - 1] = Term::integer((in.op == OpCode::kEq) == eq ? 1 : 0);
-        break;
-      }
-      case OpCode::kNot:
-      case OpCode::kToBool: {
-        Term& a = stack[sp - 1];
-        if (a.is_symbol()) return fail("a symbol is not a truth value");
-        bool t = is_true(a);
-        a = Term::integer((in.op == OpCode::kNot) != t ? 1 : 0);
-        break;
-      }
-      case OpCode::kJumpIfFalse:
-      case OpCode::kJumpIfTrue: {
-        Term& a = stack[sp - 1];
-        if (a.is_symbol()) return fail("a symbol is not a truth value");
-        bool t = is_true(a);
-        if (t == (in.op == OpCode::kJumpIfTrue)) {
-          a = Term::integer(t ? 1 : 0);
-          pc = in.operand - 1;  // the loop's ++pc lands on operand
-        } else {
-          --sp;
-        }
-        break;
-      }
-      case OpCode::kCall: {
-        std::span<const Term> args(stack + sp - in.argc, in.argc);
-        try {
-          Term r = functions[in.operand](args);
-          sp -= in.argc;
-          stack[sp++] = r;
-        } catch (const std::exception& ex) {
-          return fail(function_names[in.operand] + ": " + ex.what());
-        }
-        break;
-      }
-    }
-  }
-  result = stack[0];
-  return true;
 }
 
 }  // namespace scenekb::engine::internal

@@ -54,10 +54,18 @@ struct CoreFunction {
 std::span<const CoreFunction> core_functions();
 const CoreFunction* find_core_function(std::string_view name);
 
+/// Where an operation finds an operand: popped from the stack, or read from a slot or a
+/// constant directly (the compiler folds such pushes into the operation).
+enum class Source : std::uint8_t { kStack, kSlot, kConst };
+
 struct Instruction {
   OpCode op;
   std::uint16_t argc = 0;
-  std::uint32_t operand = 0;
+  std::uint32_t operand = 0;  // kConst, kSlot: index; jumps: target; kCall: function
+  Source a = Source::kStack;  // first operand of a unary or binary operation
+  Source b = Source::kStack;  // second operand of a binary operation
+  std::uint32_t a_index = 0;
+  std::uint32_t b_index = 0;
 };
 
 class Program {

@@ -3,7 +3,17 @@
 
 #include <string>
 
+// Boost 1.74's named_graph leaves a boost::optional uninitialised on a path GCC 12 cannot rule
+// out, and at -O1 with sanitizers GCC reports it (-Wuninitialized) from inside Boost.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <boost/graph/adjacency_list.hpp>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 #include "scenekb/engine/id.h"
 

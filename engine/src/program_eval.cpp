@@ -1,0 +1,214 @@
+// The stack machine that runs compiled expressions. It sits in the innermost loop of every
+// join, so each operation is its own case, and operands may come straight from slots or
+// constants (see Compiler::fold_operands).
+#include <cmath>
+#include <cstdint>
+
+#include "program.h"
+
+namespace scenekb::engine::internal {
+
+namespace {
+
+constexpr const char* kNotANumber = "a symbol where a number is needed";
+
+// Numeric comparison that is exact for two integers and by value otherwise.
+int compare_numbers(const Term& a, const Term& b) {
+  if (a.is_int() && b.is_int()) return (a.as_int() > b.as_int()) - (a.as_int() < b.as_int());
+  const double x = a.to_double();
+  const double y = b.to_double();
+  return (x > y) - (x < y);
+}
+
+bool numbers_equal(const Term& a, const Term& b) {
+  if (a.is_number() && b.is_number()) {
+    if (a.is_int() && b.is_int()) return a.as_int() == b.as_int();
+    return a.to_double() == b.to_double();
+  }
+  return a == b;
+}
+
+}  // namespace
+
+bool Program::evaluate(const Term* slots, Term& result, std::string* error) const {
+  std::vector<Term> stack(static_cast<std::size_t>(std::max(max_stack, 1)));
+  return evaluate(slots, stack.data(), result, error);
+}
+
+bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string* error) const {
+  int sp = 0;  // number of values on the stack
+  auto fail = [&](const char* message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  auto fetch = [&](Source source, std::uint32_t index) -> Term {
+    switch (source) {
+      case Source::kSlot: return slots[index];
+      case Source::kConst: return constants[index];
+      case Source::kStack: break;
+    }
+    return stack[--sp];
+  };
+  const std::size_t n = code.size();
+  for (std::size_t pc = 0; pc < n; ++pc) {
+    const Instruction& in = code[pc];
+    switch (in.op) {
+      case OpCode::kConst:
+        stack[sp++] = constants[in.operand];
+        continue;
+      case OpCode::kSlot:
+        stack[sp++] = slots[in.operand];
+        continue;
+      case OpCode::kJumpIfFalse:
+      case OpCode::kJumpIfTrue: {
+        Term& a = stack[sp - 1];
+        if (a.is_symbol()) return fail("a symbol is not a truth value");
+        const bool t = is_true(a);
+        if (t == (in.op == OpCode::kJumpIfTrue)) {
+          a = Term::integer(t ? 1 : 0);
+          pc = in.operand - 1;  // the loop's ++pc lands on operand
+        } else {
+          --sp;
+        }
+        continue;
+      }
+      case OpCode::kCall: {
+        std::span<const Term> args(stack + sp - in.argc, in.argc);
+        try {
+          const Term r = functions[in.operand](args);
+          sp -= in.argc;
+          stack[sp++] = r;
+        } catch (const std::exception& ex) {
+          if (error != nullptr) *error = function_names[in.operand] + ": " + ex.what();
+          return false;
+        }
+        continue;
+      }
+      case OpCode::kHypot2:
+      case OpCode::kHypot3: {
+        const int argc = in.op == OpCode::kHypot2 ? 2 : 3;
+        double sum = 0;
+        for (int i = 0; i < argc; ++i) {
+          const Term& a = stack[sp - argc + i];
+          if (a.is_symbol()) return fail(kNotANumber);
+          sum += a.to_double() * a.to_double();
+        }
+        sp -= argc - 1;
+        stack[sp - 1] = Term::real(std::sqrt(sum));
+        continue;
+      }
+      default:
+        break;
+    }
+    // Unary and binary operations, with operands from the stack, slots or constants.
+    Term r;
+    if (in.argc == 1) {
+      const Term a = fetch(in.a, in.a_index);
+      switch (in.op) {
+        case OpCode::kNeg:
+        case OpCode::kAbs:
+          if (a.is_float()) {
+            r = Term::real(in.op == OpCode::kNeg ? -a.as_float() : std::fabs(a.as_float()));
+          } else if (a.is_int()) {
+            const std::int64_t x = a.as_int();
+            if (x == INT64_MIN) return fail("integer overflow");
+            r = Term::integer(in.op == OpCode::kNeg || x < 0 ? -x : x);
+          } else {
+            return fail(kNotANumber);
+          }
+          break;
+        case OpCode::kSqrt:
+        case OpCode::kFloor:
+        case OpCode::kCeil: {
+          if (a.is_symbol()) return fail(kNotANumber);
+          const double x = a.to_double();
+          if (in.op == OpCode::kSqrt && x < 0) return fail("sqrt of a negative number");
+          r = Term::real(in.op == OpCode::kSqrt    ? std::sqrt(x)
+                         : in.op == OpCode::kFloor ? std::floor(x)
+                                                   : std::ceil(x));
+          break;
+        }
+        case OpCode::kNot:
+        case OpCode::kToBool:
+          if (a.is_symbol()) return fail("a symbol is not a truth value");
+          r = Term::integer((in.op == OpCode::kNot) != is_true(a) ? 1 : 0);
+          break;
+        default:
+          return fail("internal error: bad unary operation");
+      }
+      stack[sp++] = r;
+      continue;
+    }
+    const Term b = fetch(in.b, in.b_index);
+    const Term a = fetch(in.a, in.a_index);
+    switch (in.op) {
+      case OpCode::kEq:
+      case OpCode::kNe:
+        r = Term::integer((in.op == OpCode::kEq) == numbers_equal(a, b) ? 1 : 0);
+        break;
+      case OpCode::kLt:
+      case OpCode::kLe:
+      case OpCode::kGt:
+      case OpCode::kGe: {
+        if (a.is_symbol() || b.is_symbol()) {
+          return fail("symbols can only be compared with == or !=");
+        }
+        int c = 0;
+        if (a.is_float() && b.is_float()) {
+          c = (a.as_float() > b.as_float()) - (a.as_float() < b.as_float());
+        } else {
+          c = compare_numbers(a, b);
+        }
+        const bool t = in.op == OpCode::kLt   ? c < 0
+                       : in.op == OpCode::kLe ? c <= 0
+                       : in.op == OpCode::kGt ? c > 0
+                                              : c >= 0;
+        r = Term::integer(t ? 1 : 0);
+        break;
+      }
+      default: {
+        if (a.is_symbol() || b.is_symbol()) return fail(kNotANumber);
+        if (a.is_int() && b.is_int() && in.op != OpCode::kDiv && in.op != OpCode::kPow) {
+          const std::int64_t x = a.as_int();
+          const std::int64_t y = b.as_int();
+          std::int64_t v = 0;
+          bool overflow = false;
+          switch (in.op) {
+            case OpCode::kAdd: overflow = __builtin_add_overflow(x, y, &v); break;
+            case OpCode::kSub: overflow = __builtin_sub_overflow(x, y, &v); break;
+            case OpCode::kMul: overflow = __builtin_mul_overflow(x, y, &v); break;
+            case OpCode::kMin: v = std::min(x, y); break;
+            case OpCode::kMax: v = std::max(x, y); break;
+            default: return fail("internal error: bad binary operation");
+          }
+          if (overflow) return fail("integer overflow");
+          r = Term::integer(v);
+          break;
+        }
+        const double x = a.to_double();
+        const double y = b.to_double();
+        double v = 0;
+        switch (in.op) {
+          case OpCode::kAdd: v = x + y; break;
+          case OpCode::kSub: v = x - y; break;
+          case OpCode::kMul: v = x * y; break;
+          case OpCode::kDiv:
+            if (y == 0.0) return fail("division by zero");
+            v = x / y;
+            break;
+          case OpCode::kMin: v = std::min(x, y); break;
+          case OpCode::kMax: v = std::max(x, y); break;
+          case OpCode::kPow: v = std::pow(x, y); break;
+          default: return fail("internal error: bad binary operation");
+        }
+        r = Term::real(v);
+        break;
+      }
+    }
+    stack[sp++] = r;
+  }
+  result = stack[0];
+  return true;
+}
+
+}  // namespace scenekb::engine::internal
