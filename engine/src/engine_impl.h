@@ -199,6 +199,7 @@ class EngineImpl {
   std::vector<RuntimeIssue> runtime_issues_;
   std::uint64_t runtime_issues_dropped_ = 0;
   void record_runtime_issue(const CompiledRule& rule, std::uint32_t literal, std::string message);
+  std::vector<Term> scratch_atom_;  // matching builds head and negated atoms here
 
  private:
   friend class Propagator;

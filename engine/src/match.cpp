@@ -112,7 +112,7 @@ class Matcher {
       }
       case Step::Kind::kNegation: {
         if constexpr (kDerive) {
-          Term buffer[kInlineArgs];
+          Term* buffer = atom_buffer();
           for (std::size_t i = 0; i < s.args.size(); ++i) buffer[i] = value(s.args[i]);
           out[static_cast<std::size_t>(s.position)] =
               engine_.find_or_create(s.predicate, {buffer, s.args.size()});
@@ -191,6 +191,12 @@ class Matcher {
     return true;
   }
 
+  // Room for one atom's arguments (arity is at most 32), without initialising 32 terms per use.
+  Term* atom_buffer() {
+    if (atom_.size() < kInlineArgs) atom_.resize(kInlineArgs);
+    return atom_.data();
+  }
+
   bool bound(const Program& program, double& value) {
     Term t;
     if (!program.evaluate(slots_, stack_.data(), t, nullptr) || !t.is_number()) return false;
@@ -207,7 +213,7 @@ class Matcher {
 
   void leaf() {
     if constexpr (kDerive) {
-      Term buffer[kInlineArgs];
+      Term* buffer = atom_buffer();
       for (std::size_t i = 0; i < rule->head_args.size(); ++i)
         buffer[i] = value(rule->head_args[i]);
       FactId head = engine_.find_or_create(rule->head, {buffer, rule->head_args.size()});
@@ -225,6 +231,7 @@ class Matcher {
   const std::vector<Term>& constants_;
   Term* slots_;
   std::vector<Term>& stack_;  // scratch for test programs
+  std::vector<Term>& atom_ = engine_.scratch_atom_;  // scratch for building atoms
 };
 
 }  // namespace
