@@ -45,3 +45,24 @@ add_subdirectory(engine)
 if(SCENEKB_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
+if(SCENEKB_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+
+# Installed CMake package: find_package(scenekb) gives scenekb::engine.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS scenekb_engine scenekb_warnings EXPORT scenekbTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY engine/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT scenekbTargets NAMESPACE scenekb::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scenekb)
+configure_package_config_file(cmake/scenekbConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/scenekbConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scenekb)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/scenekbConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scenekbConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/scenekbConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scenekb)

@@ -28,7 +28,7 @@ target_include_directories(scenekb_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(scenekb_engine PUBLIC Boost::headers PRIVATE scenekb_warnings)
-set_target_properties(scenekb_engine PROPERTIES OUTPUT_NAME scenekb_engine)
+set_target_properties(scenekb_engine PROPERTIES OUTPUT_NAME scenekb_engine EXPORT_NAME engine)
 
 if(SCENEKB_BUILD_TESTS)
   add_subdirectory(test)

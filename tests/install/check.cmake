@@ -1,0 +1,23 @@
+# Run by ctest: installs the build to a scratch prefix and builds a consumer project with it.
+file(REMOVE_RECURSE "${SCENEKB_SCRATCH}")
+execute_process(COMMAND ${CMAKE_COMMAND} --install "${SCENEKB_BUILD_DIR}"
+                        --prefix "${SCENEKB_SCRATCH}/prefix"
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "install failed")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -S "${CONSUMER_DIR}" -B "${SCENEKB_SCRATCH}/consumer"
+                        "-DCMAKE_PREFIX_PATH=${SCENEKB_SCRATCH}/prefix"
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "configuring the consumer failed")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build "${SCENEKB_SCRATCH}/consumer" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "building the consumer failed")
+endif()
+execute_process(COMMAND "${SCENEKB_SCRATCH}/consumer/consumer" RESULT_VARIABLE rc
+                OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "covered\\(b1\\)")
+  message(FATAL_ERROR "the consumer did not derive covered(b1): ${out}")
+endif()
