@@ -4,10 +4,10 @@
 # configure, build and run tests/install/consumer against it. (Not in sanitizer builds: the
 # consumer would need the sanitizer runtime on its link line.)
 if(NOT SCENEKB_SANITIZE)
-add_test(NAME InstalledPackageIsUsableWithFindPackage
-         COMMAND ${CMAKE_COMMAND}
-                 -DSCENEKB_BUILD_DIR=${PROJECT_BINARY_DIR}
-                 -DSCENEKB_SCRATCH=${CMAKE_CURRENT_BINARY_DIR}/install-check
-                 -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check.cmake)
+  add_test(NAME InstalledPackageIsUsableWithFindPackage
+           COMMAND ${CMAKE_COMMAND}
+                   -DSCENEKB_BUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSCENEKB_SCRATCH=${CMAKE_CURRENT_BINARY_DIR}/install-check
+                   -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check.cmake)
 endif()

@@ -8,28 +8,6 @@ std::string var_name(const std::string& name) { return (name.starts_with("?") ? 
 
 std::string constant_text(const Constant& c) { return Expr::constant(c).to_string(); }
 
-std::string pattern_text(const Pattern& p) {
-  std::string s = p.predicate;
-  if (p.args.empty()) return s;
-  s += '(';
-  for (std::size_t i = 0; i < p.args.size(); ++i) {
-    const PatternArg& a = p.args[i];
-    s += i ? ", " : "";
-    switch (a.kind()) {
-      case PatternArg::Kind::kVariable:
-        s += var_name(a.variable_name());
-        break;
-      case PatternArg::Kind::kConstant:
-        s += constant_text(a.constant_value());
-        break;
-      case PatternArg::Kind::kWildcard:
-        s += "_";
-        break;
-    }
-  }
-  return s + ')';
-}
-
 }  // namespace
 
 std::string render_pattern(const Pattern& pattern, const SlotMap& slots,
@@ -57,6 +35,15 @@ std::string render_pattern(const Pattern& pattern, const SlotMap& slots,
   }
   return s + ')';
 }
+
+namespace {
+
+// The pattern as written: nothing is bound.
+std::string pattern_text(const Pattern& pattern) {
+  return render_pattern(pattern, SlotMap{}, {}, {}, SymbolTable{});
+}
+
+}  // namespace
 
 std::string literal_text(const Literal& literal) {
   switch (literal.kind) {
