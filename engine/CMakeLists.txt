@@ -6,6 +6,7 @@ add_library(scenekb_engine
   src/builtins.cpp
   src/change_set.cpp
   src/compile.cpp
+  src/compile_update.cpp
   src/dependency_graph.cpp
   src/engine.cpp
   src/errors.cpp

@@ -230,7 +230,7 @@ class Matcher {
   const Plan& plan_;
   const std::vector<Term>& constants_;
   Term* slots_;
-  std::vector<Term>& stack_;  // scratch for test programs
+  std::vector<Term>& stack_;                         // scratch for test programs
   std::vector<Term>& atom_ = engine_.scratch_atom_;  // scratch for building atoms
 };
 

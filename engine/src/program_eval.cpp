@@ -43,9 +43,12 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
   };
   auto fetch = [&](Source source, std::uint32_t index) -> Term {
     switch (source) {
-      case Source::kSlot: return slots[index];
-      case Source::kConst: return constants[index];
-      case Source::kStack: break;
+      case Source::kSlot:
+        return slots[index];
+      case Source::kConst:
+        return constants[index];
+      case Source::kStack:
+        break;
     }
     return stack[--sp];
   };
@@ -174,12 +177,23 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
           std::int64_t v = 0;
           bool overflow = false;
           switch (in.op) {
-            case OpCode::kAdd: overflow = __builtin_add_overflow(x, y, &v); break;
-            case OpCode::kSub: overflow = __builtin_sub_overflow(x, y, &v); break;
-            case OpCode::kMul: overflow = __builtin_mul_overflow(x, y, &v); break;
-            case OpCode::kMin: v = std::min(x, y); break;
-            case OpCode::kMax: v = std::max(x, y); break;
-            default: return fail("internal error: bad binary operation");
+            case OpCode::kAdd:
+              overflow = __builtin_add_overflow(x, y, &v);
+              break;
+            case OpCode::kSub:
+              overflow = __builtin_sub_overflow(x, y, &v);
+              break;
+            case OpCode::kMul:
+              overflow = __builtin_mul_overflow(x, y, &v);
+              break;
+            case OpCode::kMin:
+              v = std::min(x, y);
+              break;
+            case OpCode::kMax:
+              v = std::max(x, y);
+              break;
+            default:
+              return fail("internal error: bad binary operation");
           }
           if (overflow) return fail("integer overflow");
           r = Term::integer(v);
@@ -189,17 +203,30 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
         const double y = b.to_double();
         double v = 0;
         switch (in.op) {
-          case OpCode::kAdd: v = x + y; break;
-          case OpCode::kSub: v = x - y; break;
-          case OpCode::kMul: v = x * y; break;
+          case OpCode::kAdd:
+            v = x + y;
+            break;
+          case OpCode::kSub:
+            v = x - y;
+            break;
+          case OpCode::kMul:
+            v = x * y;
+            break;
           case OpCode::kDiv:
             if (y == 0.0) return fail("division by zero");
             v = x / y;
             break;
-          case OpCode::kMin: v = std::min(x, y); break;
-          case OpCode::kMax: v = std::max(x, y); break;
-          case OpCode::kPow: v = std::pow(x, y); break;
-          default: return fail("internal error: bad binary operation");
+          case OpCode::kMin:
+            v = std::min(x, y);
+            break;
+          case OpCode::kMax:
+            v = std::max(x, y);
+            break;
+          case OpCode::kPow:
+            v = std::pow(x, y);
+            break;
+          default:
+            return fail("internal error: bad binary operation");
         }
         r = Term::real(v);
         break;

@@ -1,0 +1,97 @@
+// Compiling queries and update rules: conjunctions matched against the facts that are IN now.
+#include "engine_impl.h"
+#include "planner.h"
+
+namespace scenekb::engine::internal {
+
+Plan EngineImpl::compile_query(const std::vector<Literal>& conditions, SlotMap& slots,
+                               std::vector<Term>& constants) {
+  std::vector<int> positive_number;
+  std::vector<int> negated_number;
+  number_literals(conditions, positive_number, negated_number);
+  for (const Literal& l : conditions) {
+    for (const std::string& v : literal_variables(l)) slots.add(v);
+  }
+  PredicateCheckpoint checkpoint(*this);
+  Planner planner(*this, conditions, slots, constants, false, {}, positive_number, negated_number);
+  Plan plan = planner.plan(-1, {});
+  checkpoint.commit();
+  return plan;
+}
+
+UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
+  if (source.name.empty()) throw RuleError("an update rule needs a name", source.location);
+  for (const CompiledUpdate& u : updates_) {
+    if (u.alive && u.source.name == source.name) {
+      throw RuleError("an update rule named '" + source.name + "' already exists", source.location);
+    }
+  }
+  const SourceLocation& loc = source.location;
+  PredicateCheckpoint checkpoint(*this);
+  CompiledUpdate u;
+  u.id = UpdateRuleId(static_cast<UpdateRuleId::Underlying>(updates_.size()));
+  u.source = source;
+  try {
+    u.trigger = predicate(source.trigger.predicate, static_cast<int>(source.trigger.args.size()));
+  } catch (const ArityError& e) {
+    throw ArityError(e.detail(), loc);
+  }
+  std::vector<std::string> trigger_vars;
+  for (const PatternArg& a : source.trigger.args) {
+    if (a.kind() == PatternArg::Kind::kConstant) {
+      u.constants.push_back(to_term(a.constant_value(), symbols_));
+      u.trigger_args.push_back(
+          {ArgOp::Kind::kCheckConst, static_cast<std::uint32_t>(u.constants.size() - 1)});
+    } else if (a.kind() == PatternArg::Kind::kWildcard) {
+      u.trigger_args.push_back({ArgOp::Kind::kSkip, 0});
+    } else {
+      bool repeated = u.slots.find(a.variable_name()) >= 0;
+      std::uint32_t s = u.slots.add(a.variable_name());
+      u.trigger_args.push_back({repeated ? ArgOp::Kind::kCheckSlot : ArgOp::Kind::kBind, s});
+      if (!repeated) trigger_vars.push_back(a.variable_name());
+    }
+  }
+  for (const Literal& l : source.conditions) {
+    for (const std::string& v : literal_variables(l)) u.slots.add(v);
+  }
+  std::vector<int> positive_number;
+  std::vector<int> negated_number;
+  number_literals(source.conditions, positive_number, negated_number);
+  Planner planner(*this, source.conditions, u.slots, u.constants, false, loc, positive_number,
+                  negated_number);
+  u.plan = planner.plan(-1, trigger_vars);
+  if (source.actions.empty()) {
+    throw RuleError("update rule '" + source.name + "' has no actions", loc);
+  }
+  for (const Action& a : source.actions) {
+    const SourceLocation& aloc = a.location.known() ? a.location : loc;
+    CompiledAction ca;
+    ca.kind = a.kind;
+    try {
+      ca.predicate = predicate(a.predicate, static_cast<int>(a.args.size()));
+    } catch (const ArityError& e) {
+      throw ArityError(e.detail(), aloc);
+    }
+    for (const std::optional<Expr>& arg : a.args) {
+      if (!arg) {
+        if (a.kind == Action::Kind::kAssert) {
+          throw RuleError("an asserted fact cannot have a wildcard argument", aloc);
+        }
+        ca.args.emplace_back();
+        ca.wildcard.push_back(true);
+        continue;
+      }
+      auto lookup = [&](const std::string& v) {
+        return planner.is_bound(v) ? u.slots.find(v) : -1;
+      };
+      ca.args.push_back(compile(*arg, lookup, symbols_, builtins_, aloc));
+      ca.wildcard.push_back(false);
+    }
+    u.actions.push_back(std::move(ca));
+  }
+  checkpoint.commit();
+  updates_.push_back(std::move(u));
+  return updates_.back().id;
+}
+
+}  // namespace scenekb::engine::internal

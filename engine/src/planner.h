@@ -1,0 +1,399 @@
+// The join planner and the helpers rule compilation shares: which variables a literal uses,
+// which it binds, and the order in which a conjunction is evaluated. Internal to the engine.
+#pragma once
+
+#include <algorithm>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "bands.h"
+#include "engine_impl.h"
+
+namespace scenekb::engine::internal {
+
+inline constexpr int kMaxArity = 32;  // index masks are 32-bit
+
+inline void pattern_variables(const Pattern& p, std::vector<std::string>& out) {
+  for (const PatternArg& a : p.args) {
+    if (a.kind() == PatternArg::Kind::kVariable &&
+        std::find(out.begin(), out.end(), a.variable_name()) == out.end()) {
+      out.push_back(a.variable_name());
+    }
+  }
+}
+
+inline std::vector<std::string> literal_variables(const Literal& l) {
+  std::vector<std::string> vars;
+  switch (l.kind) {
+    case Literal::Kind::kPositive:
+    case Literal::Kind::kNegated:
+      pattern_variables(l.pattern, vars);
+      break;
+    case Literal::Kind::kTest:
+      collect_variables(l.expr, vars);
+      break;
+    case Literal::Kind::kAssign:
+      collect_variables(l.expr, vars);
+      if (std::find(vars.begin(), vars.end(), l.variable) == vars.end()) vars.push_back(l.variable);
+      break;
+  }
+  return vars;
+}
+
+inline const SourceLocation& where(const Literal& l, const SourceLocation& fallback) {
+  if (l.location.known()) return l.location;
+  if (l.pattern.location.known()) return l.pattern.location;
+  return fallback;
+}
+
+inline std::string var_text(const std::string& name) {
+  return (name.starts_with("?") ? "" : "?") + name;
+}
+
+/// Plans one conjunction. Derive mode records negated atoms for the out-list (their variables
+/// must all be bound); query mode checks negations against the facts that are IN now.
+class Planner {
+ public:
+  Planner(EngineImpl& engine, const std::vector<Literal>& body, SlotMap& slots,
+          std::vector<Term>& constants, bool derive, const SourceLocation& fallback,
+          const std::vector<int>& positive_number, const std::vector<int>& negated_number)
+      : engine_(engine),
+        body_(body),
+        slots_(slots),
+        constants_(constants),
+        derive_(derive),
+        fallback_(fallback),
+        positive_number_(positive_number),
+        negated_number_(negated_number) {}
+
+  /// `delta` is the literal the plan starts from (-1: none); `prebound` are bound on entry.
+  Plan plan(int delta, const std::vector<std::string>& prebound) {
+    Plan plan;
+    bound_.assign(slots_.names.size(), 0);
+    for (const std::string& v : prebound) bound_[slots_.add(v)] = 1;
+    std::vector<std::uint32_t> positives;
+    std::vector<std::uint32_t> others;
+    for (std::uint32_t i = 0; i < body_.size(); ++i) {
+      if (static_cast<int>(i) == delta) continue;
+      (body_[i].kind == Literal::Kind::kPositive ? positives : others).push_back(i);
+    }
+    if (delta >= 0) {
+      plan.delta_position = positive_number_[static_cast<std::size_t>(delta)];
+      plan.delta_args = pattern_ops(body_[static_cast<std::size_t>(delta)].pattern, nullptr);
+    }
+    while (true) {
+      emit_ready(others, plan);
+      if (positives.empty()) break;
+      auto best = std::max_element(positives.begin(), positives.end(),
+                                   [&](std::uint32_t a, std::uint32_t b) {
+                                     return bound_args(a) < bound_args(b);  // first max wins
+                                   });
+      emit_scan(*best, plan, others);
+      positives.erase(best);
+    }
+    if (!others.empty()) {
+      const Literal& l = body_[others.front()];
+      for (const std::string& v : literal_variables(l)) {
+        if (!is_bound(v) && !(l.kind == Literal::Kind::kAssign && v == l.variable)) {
+          throw RuleError("variable " + var_text(v) + " is not bound by any positive condition",
+                          where(l, fallback_));
+        }
+      }
+      throw RuleError("condition cannot be evaluated", where(l, fallback_));
+    }
+    return plan;
+  }
+
+  bool is_bound(const std::string& v) const {
+    int s = slots_.find(v);
+    return s >= 0 && static_cast<std::size_t>(s) < bound_.size() &&
+           bound_[static_cast<std::size_t>(s)];
+  }
+
+ private:
+  int bound_args(std::uint32_t literal) const {
+    int n = 0;
+    for (const PatternArg& a : body_[literal].pattern.args) {
+      if (a.kind() == PatternArg::Kind::kConstant ||
+          (a.kind() == PatternArg::Kind::kVariable && is_bound(a.variable_name()))) {
+        ++n;
+      }
+    }
+    return n;
+  }
+
+  std::uint32_t constant(const Constant& c) {
+    Term t = to_term(c, engine_.symbols_);
+    auto it = std::find(constants_.begin(), constants_.end(), t);
+    if (it != constants_.end()) return static_cast<std::uint32_t>(it - constants_.begin());
+    constants_.push_back(t);
+    return static_cast<std::uint32_t>(constants_.size() - 1);
+  }
+
+  /// Ops for matching a fact against `p`; binds new variables. If `key` is given, fills it with
+  /// the ops of the arguments known before the match and returns their mask in *key_mask.
+  std::vector<ArgOp> pattern_ops(const Pattern& p, std::uint32_t* key_mask,
+                                 std::vector<ArgOp>* key = nullptr) {
+    std::vector<ArgOp> ops;
+    std::uint32_t mask = 0;
+    std::vector<std::uint32_t> newly_bound;
+    for (std::size_t i = 0; i < p.args.size(); ++i) {
+      const PatternArg& a = p.args[i];
+      ArgOp op;
+      if (a.kind() == PatternArg::Kind::kConstant) {
+        op = {ArgOp::Kind::kCheckConst, constant(a.constant_value())};
+        mask |= 1U << i;
+      } else if (a.kind() == PatternArg::Kind::kWildcard) {
+        op = {ArgOp::Kind::kSkip, 0};
+      } else {
+        std::uint32_t s = slots_.add(a.variable_name());
+        if (s >= bound_.size()) bound_.resize(s + 1, 0);
+        if (bound_[s]) {
+          op = {ArgOp::Kind::kCheckSlot, s};
+          // Only variables bound before this pattern can be index keys.
+          if (std::find(newly_bound.begin(), newly_bound.end(), s) == newly_bound.end()) {
+            mask |= 1U << i;
+          }
+        } else {
+          op = {ArgOp::Kind::kBind, s};
+          bound_[s] = 1;
+          newly_bound.push_back(s);
+        }
+      }
+      ops.push_back(op);
+      if (key != nullptr && ((mask >> i) & 1U)) key->push_back(op);
+    }
+    if (key_mask != nullptr) *key_mask = mask;
+    return ops;
+  }
+
+  void emit_scan(std::uint32_t literal, Plan& plan, const std::vector<std::uint32_t>& pending) {
+    const Literal& l = body_[literal];
+    Step step;
+    step.kind = Step::Kind::kScan;
+    step.literal = literal;
+    step.predicate = resolve(l.pattern, where(l, fallback_));
+    const std::vector<char> bound_before = bound_;
+    std::uint32_t mask = 0;
+    step.args = pattern_ops(l.pattern, &mask, &step.key);
+    step.index = mask == 0 ? -1 : engine_.ensure_index(step.predicate, mask);
+    step.position = positive_number_[literal];
+    if (step.index < 0) add_bands(step, pending, bound_before);
+    plan.steps.push_back(std::move(step));
+  }
+
+  // For each variable this scan binds, the bounds that pending tests put on it.
+  void add_bands(Step& step, const std::vector<std::uint32_t>& pending,
+                 const std::vector<char>& bound_before) {
+    auto known = [&](const std::string& v) {
+      int s = slots_.find(v);
+      return s >= 0 && static_cast<std::size_t>(s) < bound_before.size() &&
+             bound_before[static_cast<std::size_t>(s)];
+    };
+    auto lookup = [&](const std::string& v) { return known(v) ? slots_.find(v) : -1; };
+    for (std::uint32_t arg = 0; arg < step.args.size(); ++arg) {
+      if (step.args[arg].kind != ArgOp::Kind::kBind) continue;
+      const std::string& v = slots_.names[step.args[arg].value];
+      for (std::uint32_t literal : pending) {
+        const Literal& test = body_[literal];
+        if (test.kind != Literal::Kind::kTest) continue;
+        std::vector<std::string> vars;
+        collect_variables(test.expr, vars);
+        if (!std::all_of(vars.begin(), vars.end(), [&](auto& x) { return is_bound(x); })) continue;
+        for (const BandSpec& spec : extract_bands(test.expr, v, known)) {
+          Band band;
+          band.range = engine_.ensure_range(step.predicate, arg);
+          const SourceLocation& loc = where(test, fallback_);
+          if (spec.lower) {
+            band.has_lower = true;
+            band.lower = compile(*spec.lower, lookup, engine_.symbols_, engine_.builtins_, loc);
+          }
+          if (spec.upper) {
+            band.has_upper = true;
+            band.upper = compile(*spec.upper, lookup, engine_.symbols_, engine_.builtins_, loc);
+          }
+          step.bands.push_back(std::move(band));
+        }
+      }
+    }
+  }
+
+  // Emits every test, assignment and negation whose variables are bound, until none is left
+  // that can be.
+  void emit_ready(std::vector<std::uint32_t>& others, Plan& plan) {
+    bool progress = true;
+    while (progress) {
+      progress = false;
+      for (auto it = others.begin(); it != others.end();) {
+        if (try_emit(*it, plan)) {
+          it = others.erase(it);
+          progress = true;
+        } else {
+          ++it;
+        }
+      }
+    }
+  }
+
+  bool try_emit(std::uint32_t literal, Plan& plan) {
+    const Literal& l = body_[literal];
+    const SourceLocation& loc = where(l, fallback_);
+    auto lookup = [&](const std::string& v) { return is_bound(v) ? slots_.find(v) : -1; };
+    switch (l.kind) {
+      case Literal::Kind::kPositive:
+        return false;
+      case Literal::Kind::kTest: {
+        std::vector<std::string> vars;
+        collect_variables(l.expr, vars);
+        if (!std::all_of(vars.begin(), vars.end(), [&](auto& v) { return is_bound(v); })) {
+          return false;
+        }
+        Step step;
+        step.kind = Step::Kind::kTest;
+        step.literal = literal;
+        step.program = compile(l.expr, lookup, engine_.symbols_, engine_.builtins_, loc);
+        plan.steps.push_back(std::move(step));
+        return true;
+      }
+      case Literal::Kind::kAssign: {
+        std::vector<std::string> vars;
+        collect_variables(l.expr, vars);
+        if (!std::all_of(vars.begin(), vars.end(), [&](auto& v) { return is_bound(v); })) {
+          return false;
+        }
+        Step step;
+        step.literal = literal;
+        if (is_bound(l.variable)) {
+          step.kind = Step::Kind::kTest;
+          step.program = compile(equal(Expr::variable(l.variable), l.expr), lookup,
+                                 engine_.symbols_, engine_.builtins_, loc);
+        } else {
+          step.kind = Step::Kind::kAssign;
+          step.program = compile(l.expr, lookup, engine_.symbols_, engine_.builtins_, loc);
+          step.slot = slots_.add(l.variable);
+          if (step.slot >= bound_.size()) bound_.resize(step.slot + 1, 0);
+          bound_[step.slot] = 1;
+        }
+        plan.steps.push_back(std::move(step));
+        return true;
+      }
+      case Literal::Kind::kNegated: {
+        // Wait until every variable that some other condition binds is bound; the rest are
+        // local to the negation (only possible in query mode: derive mode rewrote them).
+        for (const PatternArg& a : l.pattern.args) {
+          if (a.kind() != PatternArg::Kind::kVariable || is_bound(a.variable_name())) continue;
+          if (bound_elsewhere(a.variable_name(), literal)) return false;
+          if (derive_) {
+            throw RuleError(
+                "variable " + var_text(a.variable_name()) + " in a negated condition is not bound",
+                loc);
+          }
+        }
+        Step step;
+        step.kind = Step::Kind::kNegation;
+        step.literal = literal;
+        step.predicate = resolve(l.pattern, loc);
+        // Local variables bind scratch slots inside the negation; undo that afterwards so the
+        // rest of the plan does not see them as bound.
+        std::vector<char> saved = bound_;
+        std::uint32_t mask = 0;
+        step.args = pattern_ops(l.pattern, &mask, &step.key);
+        bound_ = saved;
+        bound_.resize(slots_.names.size(), 0);
+        step.index = mask == 0 ? -1 : engine_.ensure_index(step.predicate, mask);
+        step.position = derive_ ? negated_number_[literal] : -1;
+        plan.steps.push_back(std::move(step));
+        return true;
+      }
+    }
+    return false;
+  }
+
+  bool bound_elsewhere(const std::string& v, std::uint32_t except) const {
+    for (std::uint32_t i = 0; i < body_.size(); ++i) {
+      if (i == except) continue;
+      const Literal& l = body_[i];
+      if (l.kind == Literal::Kind::kPositive) {
+        for (const PatternArg& a : l.pattern.args) {
+          if (a.kind() == PatternArg::Kind::kVariable && a.variable_name() == v) return true;
+        }
+      } else if (l.kind == Literal::Kind::kAssign && l.variable == v) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  PredicateId resolve(const Pattern& p, const SourceLocation& loc) {
+    if (p.args.size() > static_cast<std::size_t>(kMaxArity)) {
+      throw RuleError("predicate '" + p.predicate + "' has more than 32 arguments", loc);
+    }
+    try {
+      return engine_.predicate(p.predicate, static_cast<int>(p.args.size()));
+    } catch (const ArityError& e) {
+      throw ArityError(e.detail(), loc);
+    }
+  }
+
+  EngineImpl& engine_;
+  const std::vector<Literal>& body_;
+  SlotMap& slots_;
+  std::vector<Term>& constants_;
+  bool derive_;
+  const SourceLocation& fallback_;
+  const std::vector<int>& positive_number_;
+  const std::vector<int>& negated_number_;
+  std::vector<char> bound_;
+};
+
+/// Variables bound by a positive condition or an assignment of `body`.
+inline std::set<std::string> binding_variables(const std::vector<Literal>& body) {
+  std::set<std::string> out;
+  for (const Literal& l : body) {
+    if (l.kind == Literal::Kind::kPositive) {
+      for (const PatternArg& a : l.pattern.args) {
+        if (a.kind() == PatternArg::Kind::kVariable) out.insert(a.variable_name());
+      }
+    } else if (l.kind == Literal::Kind::kAssign) {
+      out.insert(l.variable);
+    }
+  }
+  return out;
+}
+
+inline void number_literals(const std::vector<Literal>& body, std::vector<int>& positive,
+                            std::vector<int>& negated) {
+  positive.assign(body.size(), -1);
+  negated.assign(body.size(), -1);
+  int p = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    if (body[i].kind == Literal::Kind::kPositive) positive[i] = p++;
+    if (body[i].kind == Literal::Kind::kNegated) negated[i] = n++;
+  }
+}
+
+// Restores the predicate table if compilation throws, so a rejected rule leaves no trace.
+class PredicateCheckpoint {
+ public:
+  explicit PredicateCheckpoint(EngineImpl& engine)
+      : engine_(engine), size_(engine.predicates_.size()) {}
+  ~PredicateCheckpoint() {
+    if (committed_) return;
+    while (engine_.predicates_.size() > size_) {
+      engine_.predicate_ids_.erase(engine_.predicates_.back().name);
+      engine_.predicates_.pop_back();
+    }
+  }
+  PredicateCheckpoint(const PredicateCheckpoint&) = delete;
+  PredicateCheckpoint& operator=(const PredicateCheckpoint&) = delete;
+  void commit() { committed_ = true; }
+
+ private:
+  EngineImpl& engine_;
+  std::size_t size_;
+  bool committed_ = false;
+};
+
+}  // namespace scenekb::engine::internal
