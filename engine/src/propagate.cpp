@@ -116,15 +116,16 @@ JustificationId EngineImpl::find_support(FactId f, std::uint32_t below, std::uin
 
 void EngineImpl::make_in(FactId f, JustificationId support) {
   touch(f);
-  std::uint32_t top = 0;
+  std::uint32_t level = 0;  // premises
   if (support != kPremiseSupport) {
-    for (FactId a : just(support).in) top = std::max(top, node(a).level + 1);
+    level = 1;
+    for (FactId a : just(support).in) level = std::max(level, node(a).level + 1);
   }
   list_fact(f);
   Node& n = node(f);
   n.label = Label::kIn;
   n.support = support;
-  n.level = top;
+  n.level = level;
   n.seq = ++seq_;
   for (int stratum : pred(n.predicate).trigger_strata) {
     deltas_[static_cast<std::size_t>(stratum)].push_back({f, n.seq});
