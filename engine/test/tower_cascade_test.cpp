@@ -23,6 +23,13 @@ class TowerTest : public ::testing::Test {
     }
   }
   Atom parse(const char* text) { return engine.parse_atom(text); }
+  // Retracts a block's premises, as perception does when the block leaves the scene.
+  ChangeSet remove(const std::string& name, double z) {
+    Batch batch;
+    batch.retract_fact(examples::block(engine, name))
+        .retract_fact(examples::pose(engine, name, 0.3, 0.1, z));
+    return engine.apply(batch);
+  }
   static constexpr double kHeights[4] = {0.0, 0.05, 0.1, 0.15};
   Engine engine;
 };
@@ -39,10 +46,7 @@ TEST_F(TowerTest, RulesDeriveTheTowerFromPoses) {
 
 TEST_F(TowerTest, RetractingTheTopBlockCascadesExactlyToWhatRestedOnIt) {
   const std::set<std::string> before = in_facts(engine);
-  Batch remove;
-  remove.retract_fact(examples::block(engine, "b4"))
-      .retract_fact(examples::pose(engine, "b4", 0.3, 0.1, 0.15));
-  ChangeSet cs = engine.apply(remove);
+  ChangeSet cs = remove("b4", 0.15);
 
   EXPECT_EQ(changes(engine, cs),
             (std::set<std::string>{"-block(b4)", "-pose(b4, 0.3, 0.1, 0.15)", "-on(b4, b3)",
@@ -62,19 +66,13 @@ TEST_F(TowerTest, RetractingTheTopBlockCascadesExactlyToWhatRestedOnIt) {
 
 TEST_F(TowerTest, PuttingTheTopBlockBackRestoresTheSameLabels) {
   const std::set<std::string> before = in_facts(engine);
-  Batch remove;
-  remove.retract_fact(examples::block(engine, "b4"))
-      .retract_fact(examples::pose(engine, "b4", 0.3, 0.1, 0.15));
-  engine.apply(remove);
+  remove("b4", 0.15);
   examples::place(engine, "b4", 0.3, 0.1, 0.15);
   EXPECT_EQ(in_facts(engine), before);
 }
 
 TEST_F(TowerTest, RemovingTheBaseTakesStabilityFromTheWholeTower) {
-  Batch remove;
-  remove.retract_fact(examples::block(engine, "b1"))
-      .retract_fact(examples::pose(engine, "b1", 0.3, 0.1, 0.0));
-  ChangeSet cs = engine.apply(remove);
+  ChangeSet cs = remove("b1", 0.0);
   EXPECT_THAT(changes(engine, cs),
               IsSupersetOf({"-on(b2, b1)", "-onTable(b1)", "-stable(b1)", "-stable(b2)",
                             "-stable(b3)", "-stable(b4)", "-covered(b1)"}));
