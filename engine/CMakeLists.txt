@@ -17,6 +17,7 @@ add_library(scenekb_engine
   src/program_eval.cpp
   src/propagate.cpp
   src/rule.cpp
+  src/shaped_test.cpp
   src/store.cpp
   src/stratify.cpp
   src/term.cpp

@@ -3,11 +3,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "program.h"
 #include "scenekb/engine/engine.h"
+#include "shaped_test.h"
 
 namespace scenekb::engine::internal {
 
@@ -45,13 +47,14 @@ struct Step {
   Kind kind = Kind::kScan;
   std::uint32_t literal = 0;  // index of the body literal this step evaluates
   PredicateId predicate;
-  int index = -1;           // kScan: the predicate's argument index to probe; -1 scans all
-  std::vector<ArgOp> key;   // kScan: ops giving the index key, in argument order
-  std::vector<ArgOp> args;  // kScan, kNegation: one op per argument
-  int position = -1;        // kScan: positive-pattern number; kNegation: out-list number
-  std::vector<Band> bands;  // kScan without a hash key: ranges it may scan instead
-  Program program;          // kTest, kAssign
-  std::uint32_t slot = 0;   // kAssign
+  int index = -1;                    // kScan: the predicate's argument index to probe; -1 scans all
+  std::vector<ArgOp> key;            // kScan: ops giving the index key, in argument order
+  std::vector<ArgOp> args;           // kScan, kNegation: one op per argument
+  int position = -1;                 // kScan: positive-pattern number; kNegation: out-list number
+  std::vector<Band> bands;           // kScan without a hash key: ranges it may scan instead
+  Program program;                   // kTest, kAssign
+  std::optional<ShapedTest> shaped;  // kTest: a faster form of `program`, when it has one
+  std::uint32_t slot = 0;            // kAssign
 };
 
 /// A join order. A delta plan starts from one fact matched at positive pattern

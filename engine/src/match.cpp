@@ -92,6 +92,11 @@ class Matcher {
         return;
       }
       case Step::Kind::kTest: {
+        bool truth = false;
+        if (s.shaped && s.shaped->evaluate(slots_, truth)) {
+          if (truth) run(k + 1);
+          return;
+        }
         Term result;
         std::string error;
         if (!s.program.evaluate(slots_, stack_.data(), result, &error)) {

@@ -253,6 +253,7 @@ class Planner {
         step.kind = Step::Kind::kTest;
         step.literal = literal;
         step.program = compile(l.expr, lookup, engine_.symbols_, engine_.builtins_, loc);
+        step.shaped = ShapedTest::recognise(l.expr, lookup, engine_.symbols_);
         plan.steps.push_back(std::move(step));
         return true;
       }

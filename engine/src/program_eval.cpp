@@ -12,12 +12,9 @@ namespace {
 
 constexpr const char* kNotANumber = "a symbol where a number is needed";
 
-// Numeric comparison that is exact for two integers and by value otherwise.
+// Exact three-way comparison of two integers.
 int compare_numbers(const Term& a, const Term& b) {
-  if (a.is_int() && b.is_int()) return (a.as_int() > b.as_int()) - (a.as_int() < b.as_int());
-  const double x = a.to_double();
-  const double y = b.to_double();
-  return (x > y) - (x < y);
+  return (a.as_int() > b.as_int()) - (a.as_int() < b.as_int());
 }
 
 bool numbers_equal(const Term& a, const Term& b) {
@@ -156,16 +153,21 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
         if (a.is_symbol() || b.is_symbol()) {
           return fail("symbols can only be compared with == or !=");
         }
-        int c = 0;
-        if (a.is_float() && b.is_float()) {
-          c = (a.as_float() > b.as_float()) - (a.as_float() < b.as_float());
-        } else {
-          c = compare_numbers(a, b);
+        bool t = false;
+        if (a.is_int() && b.is_int()) {  // exact, beyond 2^53 too
+          const int c = compare_numbers(a, b);
+          t = in.op == OpCode::kLt   ? c < 0
+              : in.op == OpCode::kLe ? c <= 0
+              : in.op == OpCode::kGt ? c > 0
+                                     : c >= 0;
+        } else {  // IEEE: every comparison with NaN is false
+          const double x = a.to_double();
+          const double y = b.to_double();
+          t = in.op == OpCode::kLt   ? x < y
+              : in.op == OpCode::kLe ? x <= y
+              : in.op == OpCode::kGt ? x > y
+                                     : x >= y;
         }
-        const bool t = in.op == OpCode::kLt   ? c < 0
-                       : in.op == OpCode::kLe ? c <= 0
-                       : in.op == OpCode::kGt ? c > 0
-                                              : c >= 0;
         r = Term::integer(t ? 1 : 0);
         break;
       }

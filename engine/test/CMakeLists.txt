@@ -10,6 +10,7 @@ set(SCENEKB_ENGINE_TESTS
   property_test
   quick_start_test
   recursion_test
+  shaped_test_test
   rule_management_test
   stratification_test
   tower_cascade_test
@@ -22,3 +23,5 @@ foreach(test ${SCENEKB_ENGINE_TESTS})
   target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
 endforeach()
+# White-box: the shaped-test fast path against the stack machine, through internal headers.
+target_include_directories(shaped_test_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
