@@ -41,10 +41,10 @@ bool ShapedTest::sum(const Chain& chain, const Term* slots, double& out) const {
   };
   double acc = 0;
   if (!value(chain.operands[0], acc)) return false;
-  for (std::size_t i = 1; i < chain.operands.size(); ++i) {
+  for (std::size_t i = 1; i < chain.count; ++i) {
     double v = 0;
     if (!value(chain.operands[i], v)) return false;
-    acc = chain.minus[i - 1] ? acc - v : acc + v;
+    acc = ((chain.minus >> (i - 1)) & 1U) != 0 ? acc - v : acc + v;
   }
   out = acc;
   return true;
@@ -66,9 +66,9 @@ bool ShapedTest::evaluate(const Term* slots, bool& truth) const {
   double value = 0;
   if (shape_ == Shape::kHypot) {
     double squares = 0;
-    for (const Chain& c : chains_) {
+    for (std::size_t i = 0; i < chain_count_; ++i) {
       double v = 0;
-      if (!sum(c, slots, v)) return false;
+      if (!sum(chains_[i], slots, v)) return false;
       squares += v * v;
     }
     value = std::sqrt(squares);
@@ -142,38 +142,41 @@ std::optional<ShapedTest> ShapedTest::recognise(const Expr& test, const SlotLook
       node = &node->args()[0];
     }
     rights.push_back(node);  // the first operand
+    if (rights.size() > kMaxOperands) return false;
     for (auto it = rights.rbegin(); it != rights.rend(); ++it) {
       const Expr& x = **it;
       if (!leaf(x)) return false;
+      Operand& o = out.operands[out.count++];
       if (x.kind() == Expr::Kind::kVariable) {
         const int s = slot_of(x.name());
         if (s < 0) return false;
-        out.operands.push_back({true, static_cast<std::uint32_t>(s), 0});
+        o = {true, static_cast<std::uint32_t>(s), 0};
       } else {
-        out.operands.push_back({false, 0, constant_value(x.constant_value())});
+        o = {false, 0, constant_value(x.constant_value())};
       }
     }
-    out.minus.assign(minus.rbegin(), minus.rend());
+    for (std::size_t i = 0; i < minus.size(); ++i) {  // minus[] runs right to left
+      if (minus[minus.size() - 1 - i]) out.minus |= static_cast<std::uint8_t>(1U << i);
+    }
     return true;
   };
   if (a.kind() == Expr::Kind::kCall && a.name() == "abs" && a.args().size() == 1) {
     t.shape_ = Shape::kAbs;
-    t.chains_.emplace_back();
-    if (!chain(a.args()[0], t.chains_.back())) return std::nullopt;
+    t.chain_count_ = 1;
+    if (!chain(a.args()[0], t.chains_[0])) return std::nullopt;
     return t;
   }
   if (a.kind() == Expr::Kind::kCall && a.name() == "hypot" &&
       (a.args().size() == 2 || a.args().size() == 3)) {
     t.shape_ = Shape::kHypot;
     for (const Expr& term : a.args()) {
-      t.chains_.emplace_back();
-      if (!chain(term, t.chains_.back())) return std::nullopt;
+      if (!chain(term, t.chains_[t.chain_count_++])) return std::nullopt;
     }
     return t;
   }
   t.shape_ = Shape::kPlain;
-  t.chains_.emplace_back();
-  if (!chain(a, t.chains_.back())) return std::nullopt;
+  t.chain_count_ = 1;
+  if (!chain(a, t.chains_[0])) return std::nullopt;
   return t;
 }
 

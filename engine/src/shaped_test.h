@@ -6,6 +6,7 @@
 // (an integer slot, a symbol in arithmetic) falls back to the stack machine.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -26,15 +27,18 @@ class ShapedTest {
   bool evaluate(const Term* slots, bool& truth) const;
 
  private:
-  // A left-to-right chain `x0 op1 x1 op2 x2 ...` of slots and constants with + and -.
+  // A left-to-right chain `x0 op1 x1 op2 x2 ...` of up to kMaxOperands slots and constants
+  // with + and -. Fixed-size, so evaluating one touches no heap.
+  static constexpr std::size_t kMaxOperands = 4;
   struct Operand {
-    bool is_slot;
-    std::uint32_t slot;
-    double value;
+    bool is_slot = false;
+    std::uint32_t slot = 0;
+    double value = 0;
   };
   struct Chain {
-    std::vector<Operand> operands;
-    std::vector<bool> minus;  // minus[i]: operand i+1 is subtracted
+    std::array<Operand, kMaxOperands> operands;
+    std::uint8_t count = 0;
+    std::uint8_t minus = 0;  // bit i: operand i+1 is subtracted
   };
   enum class Shape : std::uint8_t { kPlain, kAbs, kHypot, kEqual, kNotEqual };
 
@@ -42,7 +46,8 @@ class ShapedTest {
 
   Shape shape_ = Shape::kPlain;
   OpCode compare_ = OpCode::kLt;  // kLt, kLe, kGt, kGe: `value compare limit`
-  std::vector<Chain> chains_;     // one, or 2-3 for hypot
+  std::array<Chain, 3> chains_;   // one, or 2-3 for hypot
+  std::uint8_t chain_count_ = 0;
   double limit_ = 0;
   // kEqual, kNotEqual: two terms, each a slot or a constant.
   bool left_is_slot_ = false;
