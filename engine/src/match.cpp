@@ -176,7 +176,9 @@ class Matcher {
       const RangeIndex& r = p.ranges[static_cast<std::size_t>(band.range)];
       auto begin = r.keys.lower_bound({lower, FactId(0)});
       std::size_t count = 0;
-      for (auto it = begin; it != r.keys.end() && it->first <= upper && count <= kProbe; ++it) {
+      // Counting past the narrowest band so far, or past kProbe, tells nothing more.
+      const std::size_t enough = std::min(kProbe + 1, best_count);
+      for (auto it = begin; it != r.keys.end() && it->first <= upper && count < enough; ++it) {
         ++count;
       }
       if (count < best_count) {
