@@ -121,6 +121,51 @@ void bands_of(const Expr& test, const std::string& v, const Known& known,
 
 }  // namespace
 
+std::optional<LinearForm> LinearForm::of(const Expr& e,
+                                         const std::function<int(const std::string&)>& slot_of) {
+  LinearForm out;
+  switch (e.kind()) {
+    case Expr::Kind::kConstant: {
+      const Constant& c = e.constant_value();
+      if (c.is_symbol()) return std::nullopt;
+      out.constant = c.is_int() ? static_cast<double>(c.int_value()) : c.float_value();
+      return out;
+    }
+    case Expr::Kind::kVariable: {
+      const int slot = slot_of(e.name());
+      if (slot < 0) return std::nullopt;
+      out.terms.emplace_back(static_cast<std::uint32_t>(slot), 1.0);
+      return out;
+    }
+    case Expr::Kind::kCall:
+      break;
+  }
+  auto scaled = [](LinearForm f, double k) {
+    f.constant *= k;
+    for (auto& term : f.terms) term.second *= k;
+    return f;
+  };
+  const std::string& op = e.name();
+  if (op == "neg" && e.args().size() == 1) {
+    auto f = of(e.args()[0], slot_of);
+    if (!f) return std::nullopt;
+    return scaled(*f, -1.0);
+  }
+  if (e.args().size() != 2) return std::nullopt;
+  auto a = of(e.args()[0], slot_of);
+  auto b = of(e.args()[1], slot_of);
+  if (!a || !b) return std::nullopt;
+  if (op == "+" || op == "-") {
+    const double sign = op == "+" ? 1.0 : -1.0;
+    a->constant += sign * b->constant;
+    for (const auto& [slot, k] : b->terms) a->terms.emplace_back(slot, sign * k);
+    return a;
+  }
+  if (op == "*" && a->terms.empty()) return scaled(*b, a->constant);
+  if (op == "*" && b->terms.empty()) return scaled(*a, b->constant);
+  return std::nullopt;
+}
+
 std::vector<BandSpec> extract_bands(const Expr& test, const std::string& variable,
                                     const Known& known) {
   std::vector<BandSpec> out;

@@ -3,12 +3,14 @@
 // (?xa - 0.05, ?xa + 0.05); `hypot(?dx, ?dy) < d` bounds each term; `and` combines.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "scenekb/engine/expr.h"
+#include "scenekb/engine/term.h"
 
 namespace scenekb::engine::internal {
 
@@ -16,6 +18,27 @@ namespace scenekb::engine::internal {
 struct BandSpec {
   std::optional<Expr> lower;
   std::optional<Expr> upper;
+};
+
+/// `constant + sum(coefficient * slot)`: how a band's bound is computed in the join loop. Bounds
+/// are widened before use, so evaluating in another order than the test does is harmless.
+struct LinearForm {
+  double constant = 0;
+  std::vector<std::pair<std::uint32_t, double>> terms;  // slot, coefficient
+
+  /// The linear form of `e` (sums, differences, negation, products with a constant), if any.
+  static std::optional<LinearForm> of(const Expr& e,
+                                      const std::function<int(const std::string&)>& slot_of);
+  /// False if a slot does not hold a number.
+  bool evaluate(const Term* slots, double& out) const {
+    double v = constant;
+    for (const auto& [slot, coefficient] : terms) {
+      if (!slots[slot].is_number()) return false;
+      v += coefficient * slots[slot].to_double();
+    }
+    out = v;
+    return true;
+  }
 };
 
 /// Bounds on `variable` implied by `test`, as expressions over variables for which `known`

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bands.h"
 #include "program.h"
 #include "scenekb/engine/engine.h"
 #include "shaped_test.h"
@@ -34,6 +35,8 @@ struct Band {
   bool has_upper = false;
   Program lower;
   Program upper;
+  std::optional<LinearForm> lower_linear;  // the same bounds without the stack machine
+  std::optional<LinearForm> upper_linear;
 };
 
 struct Step {

@@ -165,8 +165,8 @@ class Matcher {
     for (const Band& band : s.bands) {
       double lower = -std::numeric_limits<double>::infinity();
       double upper = std::numeric_limits<double>::infinity();
-      if ((band.has_lower && !bound(band.lower, lower)) ||
-          (band.has_upper && !bound(band.upper, upper))) {
+      if ((band.has_lower && !bound(band.lower, band.lower_linear, lower)) ||
+          (band.has_upper && !bound(band.upper, band.upper_linear, upper))) {
         continue;  // the test will report the problem; scan normally
       }
       // Widen a little: the band is computed differently from the test and must not lose a
@@ -204,7 +204,8 @@ class Matcher {
     return atom_.data();
   }
 
-  bool bound(const Program& program, double& value) {
+  bool bound(const Program& program, const std::optional<LinearForm>& linear, double& value) {
+    if (linear && linear->evaluate(slots_, value)) return value == value;
     Term t;
     if (!program.evaluate(slots_, stack_.data(), t, nullptr) || !t.is_number()) return false;
     value = t.to_double();

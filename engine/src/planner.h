@@ -208,10 +208,12 @@ class Planner {
           if (spec.lower) {
             band.has_lower = true;
             band.lower = compile(*spec.lower, lookup, engine_.symbols_, engine_.builtins_, loc);
+            band.lower_linear = LinearForm::of(*spec.lower, lookup);
           }
           if (spec.upper) {
             band.has_upper = true;
             band.upper = compile(*spec.upper, lookup, engine_.symbols_, engine_.builtins_, loc);
+            band.upper_linear = LinearForm::of(*spec.upper, lookup);
           }
           step.bands.push_back(std::move(band));
         }
