@@ -75,12 +75,7 @@ class Scene {
     } else if (r < 0.1) {
       b.present = false;
       batch.retract_fact(examples::block(engine_, b.name)).retract_fact(pose(b));
-    } else if (r < 0.2) {
-      const Block& other =
-          blocks_[std::uniform_int_distribution<std::size_t>(0, blocks_.size() - 1)(rng_)];
-      b.x = other.x;
-      b.y = other.y;
-      b.z = other.z + examples::kSide;
+    } else if (r < 0.2 && onto_table_block(b)) {
       batch.assert_fact(pose(b));
     } else {
       b.x += u(rng_) * 0.01 - 0.005;
@@ -97,6 +92,18 @@ class Scene {
     bool present;
   };
   Atom pose(const Block& b) { return examples::pose(engine_, b.name, b.x, b.y, b.z); }
+
+  // Stacks `b` on a random other block that stands on the table, so towers stay low and the
+  // scene stays statistically the same however long the stream runs.
+  bool onto_table_block(Block& b) {
+    const Block& other =
+        blocks_[std::uniform_int_distribution<std::size_t>(0, blocks_.size() - 1)(rng_)];
+    if (&other == &b || !other.present || other.z != 0.0) return false;
+    b.x = other.x;
+    b.y = other.y;
+    b.z = examples::kSide;
+    return true;
+  }
 
   Engine& engine_;
   std::mt19937_64 rng_;
@@ -118,10 +125,12 @@ void BM_UpdateStream(benchmark::State& state) {
   samples.report(state);
   state.counters["facts"] = static_cast<double>(engine.fact_count());
 }
+// A fixed number of updates, so that every run replays the same stream whatever its speed.
 BENCHMARK(BM_UpdateStream)
     ->Arg(10)
     ->Arg(100)
     ->Arg(1000)
+    ->Iterations(20000)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 
