@@ -69,15 +69,18 @@ std::string EngineImpl::format(PredicateId predicate, std::span<const Term> args
 
 void EngineImpl::record_runtime_issue(const CompiledRule& rule, std::uint32_t literal,
                                       std::string message) {
+  const Literal& l = rule.source.body[literal];
+  const CompiledRule& shown = rule.auxiliary ? rules_[rule.parent.value()] : rule;
+  record_issue({shown.source.name, l.location.known() ? l.location : shown.source.location,
+                l.expr.to_string() + ": " + std::move(message)});
+}
+
+void EngineImpl::record_issue(RuntimeIssue issue) {
   if (runtime_issues_.size() >= options_.runtime_issue_limit) {
     ++runtime_issues_dropped_;
     return;
   }
-  const Literal& l = rule.source.body[literal];
-  const CompiledRule& shown = rule.auxiliary ? rules_[rule.parent.value()] : rule;
-  runtime_issues_.push_back({shown.source.name,
-                             l.location.known() ? l.location : shown.source.location,
-                             l.expr.to_string() + ": " + std::move(message)});
+  runtime_issues_.push_back(std::move(issue));
 }
 
 }  // namespace internal
@@ -328,6 +331,8 @@ std::vector<Solution> Engine::query(const std::vector<Literal>& conditions) cons
 const RuleStats& Engine::stats(RuleId rule) const { return impl_->rules().at(rule.value()).stats; }
 
 const std::vector<RuntimeIssue>& Engine::runtime_issues() const { return impl_->runtime_issues_; }
+
+std::uint64_t Engine::runtime_issues_dropped() const { return impl_->runtime_issues_dropped_; }
 
 Atom Engine::parse_atom(std::string_view text) {
   internal::ParsedAtom parsed = internal::parse_atom(text, impl_->symbols_);

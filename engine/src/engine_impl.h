@@ -199,10 +199,11 @@ class EngineImpl {
   std::vector<RuntimeIssue> runtime_issues_;
   std::uint64_t runtime_issues_dropped_ = 0;
   void record_runtime_issue(const CompiledRule& rule, std::uint32_t literal, std::string message);
+  /// Keeps `issue` unless runtime_issue_limit are kept already; then only counts it.
+  void record_issue(RuntimeIssue issue);
   std::vector<Term> scratch_atom_;  // matching builds head and negated atoms here
 
  private:
-  friend class Propagator;
   std::vector<Node> nodes_;
   std::vector<Term> args_;  // argument storage, fixed-size slots per arity
   std::vector<std::vector<std::uint32_t>> free_args_;  // per arity
@@ -229,7 +230,6 @@ class EngineImpl {
   std::vector<FactId> scratch_in_;
   std::vector<FactId> scratch_out_;
   std::vector<FactId> work_;
-  int current_stratum_ = 0;
   bool in_gain_phase_ = false;
   void touch(FactId f);
   void make_in(FactId f, JustificationId support);
@@ -242,7 +242,7 @@ class EngineImpl {
   /// *any_valid (if given) tells whether some justification was valid, whatever its level.
   JustificationId find_support(FactId f, std::uint32_t below, std::uint32_t* level,
                                bool* any_valid = nullptr) const;
-  void lose_support(FactId f, int stratum);
+  void lose_support(FactId f);
 };
 
 }  // namespace scenekb::engine::internal

@@ -198,8 +198,7 @@ void EngineImpl::gain_phase(int stratum) {
 
 // `f`'s support is no longer valid. If another justification rests only on facts of lower
 // level (so cannot rest on `f`), switch to it; otherwise `f` is UNKNOWN.
-void EngineImpl::lose_support(FactId f, int stratum) {
-  (void)stratum;
+void EngineImpl::lose_support(FactId f) {
   std::uint32_t level = 0;
   bool any_valid = false;
   JustificationId other = find_support(f, node(f).level, &level, &any_valid);
@@ -226,7 +225,7 @@ void EngineImpl::loss_phase(int stratum) {
   for (FactId f : loss_[s]) {
     const Node& n = node(f);
     if (n.label != Label::kIn || has_valid_support(n)) continue;
-    lose_support(f, stratum);
+    lose_support(f);
   }
   loss_[s].clear();
   // Everything of this stratum whose support rests on an UNKNOWN fact loses it too.
@@ -240,7 +239,7 @@ void EngineImpl::loss_phase(int stratum) {
       if (h.label != Label::kIn || h.support != r.id || pred(h.predicate).stratum != stratum) {
         continue;
       }
-      lose_support(head, stratum);
+      lose_support(head);
     }
   }
   // Re-support from facts that are definitely IN.

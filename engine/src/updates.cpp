@@ -40,14 +40,9 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
           std::string error;
           if (!action.args[i].evaluate(values.data(), atom.args[i], &error)) {
             ok = false;
-            if (e.runtime_issues_.size() < e.options_.runtime_issue_limit) {
-              const Action& src = u.source.actions[a];
-              e.runtime_issues_.push_back({u.source.name,
-                                           src.location.known() ? src.location : u.source.location,
-                                           "action on '" + src.predicate + "': " + error});
-            } else {
-              ++e.runtime_issues_dropped_;
-            }
+            const Action& src = u.source.actions[a];
+            e.record_issue({u.source.name, src.location.known() ? src.location : u.source.location,
+                            "action on '" + src.predicate + "': " + error});
           }
         }
         if (!ok) continue;

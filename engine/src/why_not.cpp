@@ -18,13 +18,10 @@ class WhyNotSearch {
                std::size_t limit)
       : e_(e), rule_(rule), report_(report), limit_(limit) {}
 
-  void run(const Atom& atom) {
-    values_.assign(rule_.slots.names.size(), Term());
-    bound_.assign(rule_.slots.names.size(), 0);
-    if (!match(atom.args, rule_.why_not_head)) return;
-    search(0);
-  }
+  /// Searches the body from the bindings `unifies` left.
+  void run() { search(0); }
 
+  /// Binds the head's variables to the atom's arguments; false if the head does not unify.
   bool unifies(const Atom& atom) {
     values_.assign(rule_.slots.names.size(), Term());
     bound_.assign(rule_.slots.names.size(), 0);
@@ -180,7 +177,7 @@ WhyNot Engine::why_not(const Atom& atom) const {
     report.location = rule.source.location;
     WhyNotSearch search(*impl_, rule, report, impl_->options_.why_not_limit);
     if (!search.unifies(atom)) continue;
-    search.run(atom);
+    search.run();
     out.rules.push_back(std::move(report));
   }
   return out;

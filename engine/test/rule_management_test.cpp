@@ -129,5 +129,16 @@ TEST_F(RuleManagementTest, RegisteredBuiltinsAreCalledFromTests) {
   EXPECT_EQ(engine.stats(*engine.find_rule("even")).test_failures, 1U);
 }
 
+TEST(RuntimeIssues, IssuesBeyondTheLimitAreCountedNotStored) {
+  EngineOptions options;
+  options.runtime_issue_limit = 2;
+  Engine engine(options);
+  engine.add_rule(
+      RuleBuilder("half").when("n", {var("X")}).let("H", ev("X") / 2).then("half", {var("H")}));
+  for (const char* s : {"n(a)", "n(b)", "n(c)", "n(d)"}) engine.assert_fact(engine.parse_atom(s));
+  EXPECT_EQ(engine.runtime_issues().size(), 2U);
+  EXPECT_EQ(engine.runtime_issues_dropped(), 2U);
+}
+
 }  // namespace
 }  // namespace scenekb::engine

@@ -201,6 +201,8 @@ class Engine {
 
   [[nodiscard]] const RuleStats& stats(RuleId rule) const;
   [[nodiscard]] const std::vector<RuntimeIssue>& runtime_issues() const;
+  /// Issues met after runtime_issue_limit were kept: counted, not stored.
+  [[nodiscard]] std::uint64_t runtime_issues_dropped() const;
 
   // --- Text -----------------------------------------------------------------------------------
 
