@@ -24,10 +24,4 @@ std::size_t ChangeSet::count_in() const {
 
 std::size_t ChangeSet::count_out() const { return size() - count_in(); }
 
-void ChangeSet::add(FactId fact, bool in, PredicateId predicate, std::span<const Term> args) {
-  const auto begin = static_cast<std::uint32_t>(args_.size());
-  entries_.push_back({fact, in, predicate, begin, static_cast<std::uint32_t>(args.size())});
-  for (const Term& t : args) args_.push_back(t);
-}
-
 }  // namespace scenekb::engine

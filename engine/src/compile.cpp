@@ -5,6 +5,7 @@
 
 #include "engine_impl.h"
 #include "planner.h"
+#include "store_inline.h"
 
 namespace scenekb::engine::internal {
 

@@ -7,6 +7,7 @@
 #include <boost/graph/graphviz.hpp>
 
 #include "engine_impl.h"
+#include "store_inline.h"
 
 namespace scenekb::engine {
 

@@ -6,6 +6,7 @@
 
 #include "atom_parser.h"
 #include "engine_impl.h"
+#include "store_inline.h"
 
 namespace scenekb::engine {
 

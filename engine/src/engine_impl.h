@@ -134,7 +134,8 @@ class EngineImpl {
   int ensure_index(PredicateId predicate, std::uint32_t mask);
   int ensure_range(PredicateId predicate, std::uint32_t arg);
   void list_fact(FactId f);
-  void unlist_fact(FactId f);
+  void unlist_fact(FactId f);  // inline, in store_inline.h, like the next two
+  void unlist_from_ranges(PredicateData& p, FactId f, std::span<const Term> args);
   const std::vector<FactId>* bucket(PredicateId predicate, int index, std::uint64_t key) const;
   static std::uint64_t index_key(std::span<const Term> args, std::uint32_t mask);
   Justification& just(JustificationId j) { return justs_[j.value()]; }
@@ -230,6 +231,7 @@ class EngineImpl {
   std::vector<FactId> scratch_in_;
   std::vector<FactId> scratch_out_;
   std::vector<FactId> work_;
+  std::vector<FactId> doomed_;  // make_out's worklist: facts with no justification left
   bool in_gain_phase_ = false;
   void touch(FactId f);
   void make_in(FactId f, JustificationId support);

@@ -2,6 +2,7 @@
 #include <set>
 
 #include "engine_impl.h"
+#include "store_inline.h"
 #include "text.h"
 
 namespace scenekb::engine {

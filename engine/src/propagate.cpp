@@ -14,6 +14,10 @@
 //     (not UNKNOWN, which keeps support well-founded through cycles); finding one makes it IN
 //     and lets the facts that depend on it try again. What stays UNKNOWN becomes OUT, and the
 //     justifications that used it are deleted.
+//     Shortcut: a fact left with no justification at all (a retracted premise nothing derives,
+//     or a fact whose every justification used a fact that went OUT) cannot be re-supported,
+//     so it goes OUT at once and takes its consumers with it. A collapsing tower thus costs
+//     one pass per fact instead of the UNKNOWN round trip.
 //
 // Gain runs before loss so that replacing a premise by a new value (a moved block) derives the
 // facts that still hold before the old value's consequences are examined: they find the new
@@ -23,6 +27,7 @@
 #include <limits>
 
 #include "engine_impl.h"
+#include "store_inline.h"
 
 namespace scenekb::engine::internal {
 
@@ -140,30 +145,46 @@ void EngineImpl::make_in(FactId f, JustificationId support) {
   }
 }
 
-void EngineImpl::make_out(FactId f) {
-  unlist_fact(f);
-  Node& n = node(f);
-  n.label = Label::kOut;
-  n.support = JustificationId();
-  ++garbage_candidates_;
-  // Justifications that used this fact can never be valid again: delete them. (If it comes
-  // back IN, matching it as a delta re-derives them.)
-  // delete_justification creates no facts and leaves consumer lists alone, so the list can
-  // be walked in place; clear() then keeps its capacity for when the fact returns.
-  for (JustRef r : n.consumers_in) {
-    if (!live(r)) continue;
-    const FactId head = just(r.id).head;
-    const bool was_support = node(head).support == r.id;
-    delete_justification(r.id);
-    if (was_support && node(head).label == Label::kIn) note_loss_candidate(head);
-  }
-  node(f).consumers_in.clear();
-  // Justifications that needed it absent may be valid now.
-  auto& refs = node(f).consumers_out;
-  std::erase_if(refs, [&](JustRef r) { return !live(r); });
-  for (JustRef r : refs) {
-    const FactId head = just(r.id).head;
-    if (node(head).label == Label::kOut) note_gain_candidate(head);
+void EngineImpl::make_out(FactId first) {
+  doomed_.push_back(first);
+  while (!doomed_.empty()) {
+    const FactId f = doomed_.back();
+    doomed_.pop_back();
+    touch(f);
+    unlist_fact(f);
+    Node& n = node(f);
+    n.label = Label::kOut;
+    n.support = JustificationId();
+    ++garbage_candidates_;
+    // Justifications that used this fact can never be valid again: delete them. (If it comes
+    // back IN, matching it as a delta re-derives them.) A head left with no justification
+    // and no premise flag has nothing that could hold it, so it goes OUT at once, whatever
+    // its stratum, without the UNKNOWN round trip; a head with others left re-examines its
+    // support in the loss step of its stratum.
+    // delete_justification creates no facts and leaves consumer lists alone, so the list can
+    // be walked in place; clear() then keeps its capacity for when the fact returns.
+    for (JustRef r : n.consumers_in) {
+      if (!live(r)) continue;
+      const FactId head = just(r.id).head;
+      const bool was_support = node(head).support == r.id;
+      delete_justification(r.id);
+      const Node& h = node(head);
+      if (h.label == Label::kOut) continue;
+      if (!h.premise && h.justifications.empty()) {
+        doomed_.push_back(head);
+      } else if (was_support && h.label == Label::kIn) {
+        note_loss_candidate(head);
+      }
+    }
+    Node& m = node(f);
+    m.consumers_in.clear();
+    // Justifications that needed it absent may be valid now.
+    if (m.consumers_out.empty()) continue;
+    std::erase_if(m.consumers_out, [&](JustRef r) { return !live(r); });
+    for (JustRef r : m.consumers_out) {
+      const FactId head = just(r.id).head;
+      if (node(head).label == Label::kOut) note_gain_candidate(head);
+    }
   }
 }
 
@@ -222,10 +243,16 @@ void EngineImpl::loss_phase(int stratum) {
   const auto s = static_cast<std::size_t>(stratum);
   unknown_.clear();
   work_.clear();
-  for (FactId f : loss_[s]) {
+  // loss_[s] grows while it is walked: facts going OUT at once note their consumers.
+  for (std::size_t i = 0; i < loss_[s].size(); ++i) {
+    const FactId f = loss_[s][i];
     const Node& n = node(f);
     if (n.label != Label::kIn || has_valid_support(n)) continue;
-    lose_support(f);
+    if (n.justifications.empty()) {
+      make_out(f);  // a retracted premise that nothing derives
+    } else {
+      lose_support(f);
+    }
   }
   loss_[s].clear();
   // Everything of this stratum whose support rests on an UNKNOWN fact loses it too.

@@ -113,23 +113,7 @@ void EngineImpl::list_fact(FactId f) {
   for (RangeIndex& r : p.ranges) add_to_range(r, f, a);
 }
 
-void EngineImpl::unlist_fact(FactId f) {
-  Node& n = nodes_[f.value()];
-  if (n.listed_at == Node::kNotListed) return;
-  PredicateData& p = pred(n.predicate);
-  const FactId last = p.in_facts.back();
-  p.in_facts[n.listed_at] = last;
-  nodes_[last.value()].listed_at = n.listed_at;
-  p.in_facts.pop_back();
-  n.listed_at = Node::kNotListed;
-  const std::span<const Term> a = args(f);
-  for (std::size_t i = 0; i < p.indexes.size(); ++i) {
-    std::vector<FactId>& bucket = *n.buckets[i].bucket;
-    const FactId moved = bucket.back();
-    bucket[n.buckets[i].pos] = moved;
-    nodes_[moved.value()].buckets[i].pos = n.buckets[i].pos;
-    bucket.pop_back();  // an empty bucket stays until a sweep: the key tends to come back
-  }
+void EngineImpl::unlist_from_ranges(PredicateData& p, FactId f, std::span<const Term> a) {
   for (RangeIndex& r : p.ranges) {
     double key = 0;
     if (ordered_number(a[r.arg], key)) {
@@ -205,38 +189,6 @@ JustificationId EngineImpl::new_justification(RuleId rule, FactId head, std::spa
   }
   nodes_[head.value()].justifications.push_back(id);
   return id;
-}
-
-void EngineImpl::delete_justification(JustificationId id) {
-  Justification& j = justs_[id.value()];
-  if (!j.alive) return;
-  Node& head = nodes_[j.head.value()];
-  auto& list = head.justifications;
-  if (auto it = std::find(list.begin(), list.end(), id); it != list.end()) {
-    *it = list.back();
-    list.pop_back();
-  }
-  if (head.support == id) head.support = JustificationId();
-  for (FactId f : j.out) --nodes_[f.value()].out_refs;
-  j.alive = false;
-  ++j.generation;
-  // clear() keeps capacity: a reused slot does not allocate again.
-  j.in.clear();
-  j.out.clear();
-  j.bindings.clear();
-  free_justs_.push_back(id);
-}
-
-bool EngineImpl::justification_valid(JustificationId id) const {
-  const Justification& j = justs_[id.value()];
-  if (!j.alive) return false;
-  for (FactId f : j.in) {
-    if (nodes_[f.value()].label != Label::kIn) return false;
-  }
-  for (FactId f : j.out) {
-    if (nodes_[f.value()].label != Label::kOut) return false;
-  }
-  return true;
 }
 
 void EngineImpl::maybe_collect_garbage() {

@@ -63,7 +63,11 @@ class ChangeSet {
   [[nodiscard]] Iterator end() const { return {this, entries_.size()}; }
 
   /// Used by the engine to build the set.
-  void add(FactId fact, bool in, PredicateId predicate, std::span<const Term> args);
+  void add(FactId fact, bool in, PredicateId predicate, std::span<const Term> args) {
+    const auto begin = static_cast<std::uint32_t>(args_.size());
+    entries_.push_back({fact, in, predicate, begin, static_cast<std::uint32_t>(args.size())});
+    args_.insert(args_.end(), args.begin(), args.end());
+  }
   void reserve(std::size_t changes, std::size_t args) {
     entries_.reserve(changes);
     args_.reserve(args);
