@@ -50,7 +50,11 @@ struct Step {
   Kind kind = Kind::kScan;
   std::uint32_t literal = 0;  // index of the body literal this step evaluates
   PredicateId predicate;
-  int index = -1;                    // kScan: the predicate's argument index to probe; -1 scans all
+  // kScan, kNegation: the predicate's argument index to probe; kScanAll (-1) scans every IN
+  // fact; kProbeAtom: every argument is known, so the step looks the one atom up instead.
+  int index = -1;
+  static constexpr int kScanAll = -1;
+  static constexpr int kProbeAtom = -2;
   std::vector<ArgOp> key;            // kScan: ops giving the index key, in argument order
   std::vector<ArgOp> args;           // kScan, kNegation: one op per argument
   int position = -1;                 // kScan: positive-pattern number; kNegation: out-list number

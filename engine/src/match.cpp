@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "engine_impl.h"
 
@@ -84,6 +85,10 @@ class Matcher {
     const Step& s = plan_.steps[k];
     switch (s.kind) {
       case Step::Kind::kScan: {
+        if (s.index == Step::kProbeAtom) {
+          if (auto f = probe(s)) candidate(s, k, *f);
+          return;
+        }
         if (!s.bands.empty() && scan_band(s, k)) return;
         const std::vector<FactId>* b = engine_.bucket(s.predicate, s.index, key(s));
         if (b == nullptr) return;
@@ -122,6 +127,9 @@ class Matcher {
           out[static_cast<std::size_t>(s.position)] =
               engine_.find_or_create(s.predicate, {buffer, s.args.size()});
           run(k + 1);
+        } else if (s.index == Step::kProbeAtom) {
+          auto f = probe(s);
+          if (!f || engine_.node(*f).label != Label::kIn) run(k + 1);
         } else {
           const std::vector<FactId>* b = engine_.bucket(s.predicate, s.index, key(s));
           if (b != nullptr) {
@@ -196,6 +204,13 @@ class Matcher {
     }
     for (auto it = best->others.begin(); it != best->others.end(); ++it) candidate(s, k, *it);
     return true;
+  }
+
+  // The fact for a step whose arguments are all known, if it exists (IN or not).
+  std::optional<FactId> probe(const Step& s) {
+    Term* buffer = atom_buffer();
+    for (std::size_t i = 0; i < s.args.size(); ++i) buffer[i] = value(s.args[i]);
+    return engine_.find(s.predicate, {buffer, s.args.size()});
   }
 
   // Room for one atom's arguments (arity is at most 32), without initialising 32 terms per use.

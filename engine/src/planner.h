@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <set>
 #include <string>
 #include <vector>
@@ -168,6 +169,15 @@ class Planner {
     return ops;
   }
 
+  // How a step finds the facts matching a pattern whose known arguments are `mask`. A fully
+  // known atom is looked up in the atom table, which every fact is in anyway: an index on all
+  // arguments would cost a hash-map update each time a fact goes IN or OUT, for nothing.
+  int index_for(PredicateId predicate, std::uint32_t mask, std::size_t arity) {
+    if (mask == 0) return Step::kScanAll;
+    if (std::popcount(mask) == static_cast<int>(arity)) return Step::kProbeAtom;
+    return engine_.ensure_index(predicate, mask);
+  }
+
   void emit_scan(std::uint32_t literal, Plan& plan, const std::vector<std::uint32_t>& pending) {
     const Literal& l = body_[literal];
     Step step;
@@ -177,7 +187,7 @@ class Planner {
     const std::vector<char> bound_before = bound_;
     std::uint32_t mask = 0;
     step.args = pattern_ops(l.pattern, &mask, &step.key);
-    step.index = mask == 0 ? -1 : engine_.ensure_index(step.predicate, mask);
+    step.index = index_for(step.predicate, mask, step.args.size());
     step.position = positive_number_[literal];
     if (step.index < 0) add_bands(step, pending, bound_before);
     plan.steps.push_back(std::move(step));
@@ -304,7 +314,7 @@ class Planner {
         step.args = pattern_ops(l.pattern, &mask, &step.key);
         bound_ = saved;
         bound_.resize(slots_.names.size(), 0);
-        step.index = mask == 0 ? -1 : engine_.ensure_index(step.predicate, mask);
+        step.index = index_for(step.predicate, mask, step.args.size());
         step.position = derive_ ? negated_number_[literal] : -1;
         plan.steps.push_back(std::move(step));
         return true;
