@@ -70,6 +70,7 @@ struct Plan {
   int delta_position = -1;
   std::vector<ArgOp> delta_args;
   std::vector<Step> steps;
+  std::size_t stack_depth = 1;  // the most any step's programs need
 };
 
 /// A test with its top-level operands compiled separately, so `explain` can show what it saw.

@@ -58,6 +58,22 @@ struct Node {
   };
   std::vector<BucketSlot> buckets;
   static constexpr std::uint32_t kNotListed = ~0U;
+
+  /// A fresh node that keeps the lists' capacity, so a recycled slot does not allocate again
+  /// as its new fact gains consumers.
+  void recycle() {
+    auto keep = [](auto& list) {
+      auto kept = std::move(list);
+      kept.clear();
+      return kept;
+    };
+    Node fresh;
+    fresh.justifications = keep(justifications);
+    fresh.consumers_in = keep(consumers_in);
+    fresh.consumers_out = keep(consumers_out);
+    fresh.buckets = keep(buckets);
+    *this = std::move(fresh);
+  }
 };
 
 struct Justification {

@@ -19,15 +19,7 @@ class Matcher {
   Matcher(EngineImpl& engine, const Plan& plan, const std::vector<Term>& constants, Term* slots,
           std::vector<Term>& stack)
       : engine_(engine), plan_(plan), constants_(constants), slots_(slots), stack_(stack) {
-    std::size_t depth = 1;
-    for (const Step& s : plan.steps) {
-      depth = std::max(depth, static_cast<std::size_t>(s.program.max_stack));
-      for (const Band& b : s.bands) {
-        depth = std::max({depth, static_cast<std::size_t>(b.lower.max_stack),
-                          static_cast<std::size_t>(b.upper.max_stack)});
-      }
-    }
-    if (stack_.size() < depth) stack_.resize(depth);
+    if (stack_.size() < plan.stack_depth) stack_.resize(plan.stack_depth);
   }
 
   // Derive mode.

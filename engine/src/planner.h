@@ -103,6 +103,13 @@ class Planner {
       }
       throw RuleError("condition cannot be evaluated", where(l, fallback_));
     }
+    for (const Step& s : plan.steps) {
+      plan.stack_depth = std::max(plan.stack_depth, static_cast<std::size_t>(s.program.max_stack));
+      for (const Band& b : s.bands) {
+        plan.stack_depth = std::max({plan.stack_depth, static_cast<std::size_t>(b.lower.max_stack),
+                                     static_cast<std::size_t>(b.upper.max_stack)});
+      }
+    }
     return plan;
   }
 

@@ -54,7 +54,7 @@ FactId EngineImpl::find_or_create(PredicateId predicate, std::span<const Term> a
   if (!free_nodes_.empty()) {
     id = free_nodes_.back();
     free_nodes_.pop_back();
-    nodes_[id.value()] = Node{};
+    nodes_[id.value()].recycle();
   } else {
     id = FactId(static_cast<FactId::Underlying>(nodes_.size()));
     nodes_.emplace_back();
@@ -225,7 +225,7 @@ void EngineImpl::collect_garbage() {
     const auto arity = static_cast<std::size_t>(pred(n.predicate).arity);
     if (arity > 0) free_args_[arity].push_back(n.args_begin);
     provenance_.erase(FactId(static_cast<FactId::Underlying>(i)));
-    n = Node{};
+    n.recycle();
     n.alive = false;
     free_nodes_.push_back(FactId(static_cast<FactId::Underlying>(i)));
   }

@@ -8,14 +8,6 @@
 
 namespace scenekb::engine {
 
-std::uint64_t Term::hash() const {
-  // splitmix64 finaliser over the payload, salted by kind.
-  std::uint64_t x = bits_ + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(kind_) + 1);
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
 SymbolId SymbolTable::intern(std::string_view name) {
   if (auto it = ids_.find(name); it != ids_.end()) return it->second;
   SymbolId id(static_cast<SymbolId::Underlying>(names_.size()));

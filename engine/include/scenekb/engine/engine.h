@@ -62,7 +62,7 @@ struct EngineOptions {
   /// A join over a predicate with at least this many IN facts scans an ordered index range
   /// when a test bounds the argument (`abs(?xa - ?xb) < 0.05`); smaller ones are scanned
   /// whole, which is faster. 0 always uses ranges (tests use it to check both paths agree).
-  std::size_t range_scan_min_facts = 48;
+  std::size_t range_scan_min_facts = 8;
 };
 
 /// Counters per derivation rule, for profiling and for tests that check what was evaluated.

@@ -55,7 +55,14 @@ class Term {
   friend constexpr bool operator==(Term a, Term b) {
     return a.kind_ == b.kind_ && a.bits_ == b.bits_;
   }
-  [[nodiscard]] std::uint64_t hash() const;
+  [[nodiscard]] constexpr std::uint64_t hash() const {
+    // splitmix64 finaliser over the payload, salted by kind. Inline: joins hash terms per
+    // candidate.
+    std::uint64_t x = bits_ + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(kind_) + 1);
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+    return x ^ (x >> 31);
+  }
 
  private:
   constexpr Term(Kind kind, std::uint64_t bits) : kind_(kind), bits_(bits) {}
