@@ -4,11 +4,11 @@
 // explain.cpp, why_not.cpp, dependency_graph.cpp.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
-#include <set>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -96,10 +96,40 @@ struct ArgIndex {
 
 /// An ordered index on one argument of a predicate's IN facts, for band scans. Facts whose
 /// argument is not an ordered number (a symbol, NaN) are kept aside and always scanned.
+/// A sorted vector rather than a tree: a band is a contiguous run found by two binary
+/// searches (so comparing bands costs no walk), walking it reads contiguous memory, and
+/// listing a fact allocates nothing. Insertion and removal move the tail, which for the
+/// thousands of facts a scene has is a few kilobytes.
 struct RangeIndex {
+  using Keys = std::vector<std::pair<double, FactId>>;
   std::uint32_t arg = 0;
-  std::set<std::pair<double, FactId>> keys;
-  std::set<FactId> others;
+  Keys keys;  // sorted by (key, fact)
+  std::vector<FactId> others;
+
+  void insert(double key, FactId f) {
+    const std::pair<double, FactId> entry{key, f};
+    keys.insert(std::lower_bound(keys.begin(), keys.end(), entry), entry);
+  }
+  void erase(double key, FactId f) {
+    const std::pair<double, FactId> entry{key, f};
+    auto it = std::lower_bound(keys.begin(), keys.end(), entry);
+    if (it != keys.end() && *it == entry) keys.erase(it);
+  }
+  void insert_other(FactId f) { others.push_back(f); }
+  void erase_other(FactId f) {
+    auto it = std::find(others.begin(), others.end(), f);
+    if (it == others.end()) return;
+    *it = others.back();
+    others.pop_back();
+  }
+  /// The entries with lower <= key <= upper.
+  std::pair<Keys::const_iterator, Keys::const_iterator> band(double lower, double upper) const {
+    auto begin = std::lower_bound(keys.begin(), keys.end(), lower,
+                                  [](const auto& e, double v) { return e.first < v; });
+    auto end = std::upper_bound(begin, keys.end(), upper,
+                                [](double v, const auto& e) { return v < e.first; });
+    return {begin, end};
+  }
 };
 
 struct Trigger {
@@ -219,6 +249,11 @@ class EngineImpl {
   /// Keeps `issue` unless runtime_issue_limit are kept already; then only counts it.
   void record_issue(RuntimeIssue issue);
   std::vector<Term> scratch_atom_;  // matching builds head and negated atoms here
+  /// Matching's copy of the band it walks at plan step `k` (matching never nests).
+  std::vector<FactId>& band_scratch(std::size_t k) {
+    if (scratch_bands_.size() <= k) scratch_bands_.resize(k + 1);
+    return scratch_bands_[k];
+  }
 
  private:
   std::vector<Node> nodes_;
@@ -242,6 +277,7 @@ class EngineImpl {
   std::vector<std::vector<Pending>> deltas_;  // per stratum: facts to match rules of it against
   std::vector<FactId> unknown_;
   std::vector<FactId> retry_;  // UNKNOWN facts that had a valid justification of too high level
+  std::vector<std::vector<FactId>> scratch_bands_;
   std::vector<Term> scratch_slots_;  // match_delta's bindings, reused
   std::vector<Term> scratch_stack_;
   std::vector<FactId> scratch_in_;

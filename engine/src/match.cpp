@@ -156,12 +156,9 @@ class Matcher {
   bool scan_band(const Step& s, std::size_t k) {
     const PredicateData& p = engine_.pred(s.predicate);
     if (p.in_facts.size() < engine_.options_.range_scan_min_facts) return false;
-    constexpr std::size_t kProbe = 24;  // compare bands by counting at most this many keys
-    using Keys = std::set<std::pair<double, FactId>>;
     const RangeIndex* best = nullptr;
-    Keys::const_iterator best_begin;
-    double best_upper = 0;
-    std::size_t best_count = std::numeric_limits<std::size_t>::max();
+    RangeIndex::Keys::const_iterator best_begin;
+    RangeIndex::Keys::const_iterator best_end;
     for (const Band& band : s.bands) {
       double lower = -std::numeric_limits<double>::infinity();
       double upper = std::numeric_limits<double>::infinity();
@@ -174,27 +171,26 @@ class Matcher {
       lower -= 1e-9 * std::max(1.0, std::fabs(lower));
       upper += 1e-9 * std::max(1.0, std::fabs(upper));
       const RangeIndex& r = p.ranges[static_cast<std::size_t>(band.range)];
-      auto begin = r.keys.lower_bound({lower, FactId(0)});
-      std::size_t count = 0;
-      // Counting past the narrowest band so far, or past kProbe, tells nothing more.
-      const std::size_t enough = std::min(kProbe + 1, best_count);
-      for (auto it = begin; it != r.keys.end() && it->first <= upper && count < enough; ++it) {
-        ++count;
-      }
-      if (count < best_count) {
+      auto [begin, end] = r.band(lower, upper);
+      if (best == nullptr || end - begin < best_end - best_begin) {
         best = &r;
         best_begin = begin;
-        best_upper = upper;
-        best_count = count;
+        best_end = end;
       }
     }
     if (best == nullptr) return false;
-    // Facts that join while we walk (deeper levels may make facts IN) leave iterators valid;
-    // they are newer than this match, so admissible() skips them.
-    for (auto it = best_begin; it != best->keys.end() && it->first <= best_upper; ++it) {
-      candidate(s, k, it->second);
+    if constexpr (kDerive) {
+      // Deeper levels may make facts of this predicate IN, which inserts into the index being
+      // walked; walk a copy. (Those facts are newer than this match: admissible() skips them.)
+      std::vector<FactId>& band = engine_.band_scratch(k);
+      band.clear();
+      for (auto it = best_begin; it != best_end; ++it) band.push_back(it->second);
+      band.insert(band.end(), best->others.begin(), best->others.end());
+      for (FactId f : band) candidate(s, k, f);
+    } else {
+      for (auto it = best_begin; it != best_end; ++it) candidate(s, k, it->second);
+      for (FactId f : best->others) candidate(s, k, f);
     }
-    for (auto it = best->others.begin(); it != best->others.end(); ++it) candidate(s, k, *it);
     return true;
   }
 

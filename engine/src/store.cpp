@@ -77,9 +77,9 @@ bool ordered_number(const Term& t, double& key) {
 void add_to_range(RangeIndex& r, FactId f, std::span<const Term> args) {
   double key = 0;
   if (ordered_number(args[r.arg], key)) {
-    r.keys.emplace(key, f);
+    r.insert(key, f);
   } else {
-    r.others.insert(f);
+    r.insert_other(f);
   }
 }
 
@@ -92,7 +92,15 @@ int EngineImpl::ensure_range(PredicateId predicate, std::uint32_t arg) {
   }
   RangeIndex r;
   r.arg = arg;
-  for (FactId f : p.in_facts) add_to_range(r, f, args(f));
+  for (FactId f : p.in_facts) {  // appended, then sorted once: inserting each would be O(n^2)
+    double key = 0;
+    if (ordered_number(args(f)[arg], key)) {
+      r.keys.emplace_back(key, f);
+    } else {
+      r.insert_other(f);
+    }
+  }
+  std::sort(r.keys.begin(), r.keys.end());
   p.ranges.push_back(std::move(r));
   return static_cast<int>(p.ranges.size() - 1);
 }
@@ -117,9 +125,9 @@ void EngineImpl::unlist_from_ranges(PredicateData& p, FactId f, std::span<const 
   for (RangeIndex& r : p.ranges) {
     double key = 0;
     if (ordered_number(a[r.arg], key)) {
-      r.keys.erase({key, f});
+      r.erase(key, f);
     } else {
-      r.others.erase(f);
+      r.erase_other(f);
     }
   }
 }
