@@ -72,5 +72,32 @@ TEST(BandScan, RetractedFactsLeaveTheRange) {
   EXPECT_FALSE(banded.holds(banded.parse_atom("near(extra, n3)")));
 }
 
+// v(?z) :- v(?x), v(?y), |?x - ?y| < 1.5, ?z = ?x + ?y, ?z < 60: the join over v derives new
+// v facts, which go into the very range index the join is walking.
+Engine sums(std::size_t range_scan_min_facts) {
+  EngineOptions options;
+  options.range_scan_min_facts = range_scan_min_facts;
+  Engine engine(options);
+  engine.add_rule(RuleBuilder("sum_of_close")
+                      .when("v", {var("X")})
+                      .when("v", {var("Y")})
+                      .test(Expr::call("abs", {ev("X") - ev("Y")}) < 1.5)
+                      .let("Z", ev("X") + ev("Y"))
+                      .test(ev("Z") < 60.0)
+                      .then("v", {var("Z")}));
+  engine.assert_fact(engine.parse_atom("v(1)"));
+  engine.assert_fact(engine.parse_atom("v(2)"));
+  return engine;
+}
+
+TEST(BandScan, DerivingIntoTheIndexBeingWalkedLosesNothing) {
+  Engine banded = sums(0);
+  Engine full = sums(1'000'000);
+  EXPECT_EQ(in_facts(banded), in_facts(full));
+  // 1, 2, 3 (=1+2), 4 (=2+2), then each close pair keeps adding up to below 60.
+  EXPECT_GT(banded.facts(*banded.find_predicate("v")).size(), 10U);
+  EXPECT_TRUE(banded.holds(banded.parse_atom("v(4)")));
+}
+
 }  // namespace
 }  // namespace scenekb::engine
