@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <span>
 
 #include "engine_impl.h"
 
@@ -114,10 +115,8 @@ class Matcher {
       }
       case Step::Kind::kNegation: {
         if constexpr (kDerive) {
-          Term* buffer = atom_buffer();
-          for (std::size_t i = 0; i < s.args.size(); ++i) buffer[i] = value(s.args[i]);
           out[static_cast<std::size_t>(s.position)] =
-              engine_.find_or_create(s.predicate, {buffer, s.args.size()});
+              engine_.find_or_create(s.predicate, ground(s.args));
           run(k + 1);
         } else if (s.index == Step::kProbeAtom) {
           auto f = probe(s);
@@ -195,16 +194,15 @@ class Matcher {
   }
 
   // The fact for a step whose arguments are all known, if it exists (IN or not).
-  std::optional<FactId> probe(const Step& s) {
-    Term* buffer = atom_buffer();
-    for (std::size_t i = 0; i < s.args.size(); ++i) buffer[i] = value(s.args[i]);
-    return engine_.find(s.predicate, {buffer, s.args.size()});
-  }
+  std::optional<FactId> probe(const Step& s) { return engine_.find(s.predicate, ground(s.args)); }
 
-  // Room for one atom's arguments (arity is at most 32), without initialising 32 terms per use.
-  Term* atom_buffer() {
+  // The arguments `ops` give under the current bindings (all known: no kBind, no kSkip), in a
+  // scratch buffer valid until the next call.
+  std::span<const Term> ground(const std::vector<ArgOp>& ops) {
+    // Room for one atom (arity is at most 32), without initialising 32 terms per use.
     if (atom_.size() < kInlineArgs) atom_.resize(kInlineArgs);
-    return atom_.data();
+    for (std::size_t i = 0; i < ops.size(); ++i) atom_[i] = value(ops[i]);
+    return {atom_.data(), ops.size()};
   }
 
   bool bound(const Program& program, const std::optional<LinearForm>& linear, double& value) {
@@ -224,10 +222,7 @@ class Matcher {
 
   void leaf() {
     if constexpr (kDerive) {
-      Term* buffer = atom_buffer();
-      for (std::size_t i = 0; i < rule->head_args.size(); ++i)
-        buffer[i] = value(rule->head_args[i]);
-      FactId head = engine_.find_or_create(rule->head, {buffer, rule->head_args.size()});
+      FactId head = engine_.find_or_create(rule->head, ground(rule->head_args));
       ++rule->stats.derivations;
       JustificationId j =
           engine_.new_justification(rule->id, head, in, out, {slots_, rule->derived_slots});
