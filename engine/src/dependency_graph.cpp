@@ -50,10 +50,10 @@ DependencyGraph Engine::dependency_graph() const {
         const internal::CompiledRule& rule = e.rules()[just.rule.value()];
         v.label = rule.source.name;
         auto jd = boost::add_vertex(v, g);
-        for (FactId a : just.in) {
+        for (FactId a : e.in_list(just)) {
           boost::add_edge(vertex_of(a), jd, DependencyEdge{DependencyEdge::Kind::kAntecedent}, g);
         }
-        for (FactId a : just.out) {
+        for (FactId a : e.out_list(just)) {
           boost::add_edge(vertex_of(a), jd, DependencyEdge{DependencyEdge::Kind::kAbsentAntecedent},
                           g);
         }

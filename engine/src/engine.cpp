@@ -198,7 +198,8 @@ ChangeSet Engine::apply(const Batch& batch) {
   for (const Batch::Op& op : batch.ops()) impl_->check_atom(op.atom);
   EngineImpl& e = *impl_;
   e.begin_operation();
-  std::vector<FactId> functional_in_batch;
+  std::vector<FactId>& functional_in_batch = e.scratch_functional_;  // reused: no allocation
+  functional_in_batch.clear();
   for (const Batch::Op& op : batch.ops()) {
     if (!op.assert_it) {
       if (auto f = e.find(op.atom.predicate, op.atom.args)) {
@@ -304,12 +305,15 @@ JustificationInfo Engine::justification(JustificationId id) const {
   JustificationInfo info;
   info.rule = j.rule;
   info.head = j.head;
-  info.in = j.in;
-  info.out = j.out;
+  const auto in = impl_->in_list(j);
+  const auto out = impl_->out_list(j);
+  info.in.assign(in.begin(), in.end());
+  info.out.assign(out.begin(), out.end());
   info.valid = impl_->justification_valid(id);
   const internal::CompiledRule& rule = impl_->rules()[j.rule.value()];
-  for (std::size_t i = 0; i < j.bindings.size() && i < rule.slots.names.size(); ++i) {
-    info.bindings.emplace_back(rule.slots.names[i], format_term(j.bindings[i], impl_->symbols_));
+  const auto values = impl_->bindings(j);
+  for (std::size_t i = 0; i < values.size() && i < rule.slots.names.size(); ++i) {
+    info.bindings.emplace_back(rule.slots.names[i], format_term(values[i], impl_->symbols_));
   }
   return info;
 }

@@ -14,8 +14,10 @@
 #include <unordered_map>
 #include <vector>
 
+#include "atom_table.h"
 #include "compiled_rule.h"
 #include "scenekb/engine/engine.h"
+#include "slot_arena.h"
 
 namespace scenekb::engine::internal {
 
@@ -76,14 +78,21 @@ struct Node {
   }
 };
 
+/// The lists live in the engine's arenas (EngineImpl::in_list, out_list, bindings). A slot
+/// keeps its runs when it is freed, and justifications come in few shapes (one per rule), so
+/// recording one in a recycled slot is a plain copy: no allocation, no free-list traffic.
 struct Justification {
   RuleId rule;
   FactId head;
   std::uint32_t generation = 0;
   bool alive = false;
-  std::vector<FactId> in;
-  std::vector<FactId> out;
-  std::vector<Term> bindings;  // slot values
+  std::uint16_t in_count = 0;
+  std::uint16_t out_count = 0;
+  std::uint32_t antecedents = 0;  // in-list then out-list, in EngineImpl::just_facts_
+  std::uint32_t antecedent_capacity = 0;
+  std::uint32_t bindings = 0;  // slot values, in EngineImpl::terms_
+  std::uint32_t binding_count = 0;
+  std::uint32_t binding_capacity = 0;
 };
 
 /// A hash index over some argument positions of one predicate's IN facts. Buckets are keyed by
@@ -173,9 +182,22 @@ class EngineImpl {
   const Node& node(FactId f) const { return nodes_[f.value()]; }
   std::span<const Term> args(FactId f) const {
     const Node& n = nodes_[f.value()];
-    return {args_.data() + n.args_begin, static_cast<std::size_t>(pred(n.predicate).arity)};
+    return terms_.view(n.args_begin, static_cast<std::size_t>(pred(n.predicate).arity));
+  }
+  /// The facts a justification needs IN, OUT, and its slot values.
+  std::span<const FactId> in_list(const Justification& j) const {
+    return just_facts_.view(j.antecedents, j.in_count);
+  }
+  std::span<const FactId> out_list(const Justification& j) const {
+    return just_facts_.view(j.antecedents + j.in_count, j.out_count);
+  }
+  std::span<const Term> bindings(const Justification& j) const {
+    return terms_.view(j.bindings, j.binding_count);
   }
   std::optional<FactId> find(PredicateId predicate, std::span<const Term> args) const;
+  /// `find` with the atom's hash already computed (hash_atom).
+  std::optional<FactId> find(PredicateId predicate, std::span<const Term> args,
+                             std::uint64_t hash) const;
   FactId find_or_create(PredicateId predicate, std::span<const Term> args);
   int ensure_index(PredicateId predicate, std::uint32_t mask);
   int ensure_range(PredicateId predicate, std::uint32_t arg);
@@ -248,7 +270,8 @@ class EngineImpl {
   void record_runtime_issue(const CompiledRule& rule, std::uint32_t literal, std::string message);
   /// Keeps `issue` unless runtime_issue_limit are kept already; then only counts it.
   void record_issue(RuntimeIssue issue);
-  std::vector<Term> scratch_atom_;  // matching builds head and negated atoms here
+  std::vector<Term> scratch_atom_;          // matching builds head and negated atoms here
+  std::vector<FactId> scratch_functional_;  // Engine::apply: functional premises of the batch
   /// Matching's copy of the band it walks at plan step `k` (matching never nests).
   std::vector<FactId>& band_scratch(std::size_t k) {
     if (scratch_bands_.size() <= k) scratch_bands_.resize(k + 1);
@@ -257,10 +280,10 @@ class EngineImpl {
 
  private:
   std::vector<Node> nodes_;
-  std::vector<Term> args_;  // argument storage, fixed-size slots per arity
-  std::vector<std::vector<std::uint32_t>> free_args_;  // per arity
+  SlotArena<Term> terms_;         // facts' arguments and justifications' bindings
+  SlotArena<FactId> just_facts_;  // justifications' in- and out-lists
   std::vector<FactId> free_nodes_;
-  std::unordered_multimap<std::uint64_t, FactId> atom_table_;
+  AtomTable atom_table_;
   std::vector<Justification> justs_;
   std::vector<JustificationId> free_justs_;
   std::size_t garbage_candidates_ = 0;

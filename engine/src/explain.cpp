@@ -46,15 +46,19 @@ class Explainer {
     const internal::CompiledRule& rule = e_.rules()[j.rule.value()];
     out.rule = rule.source.name;
     out.rule_location = rule.source.location;
-    std::vector<char> bound(j.bindings.size(), 1);
-    out.bindings = internal::bindings_text(rule.slots, j.bindings, bound, e_.symbols_);
-    for (const internal::TestTrace& t : rule.tests) out.tests.push_back(trace(rule, t, j.bindings));
+    // Copies: recursion below reads other justifications.
+    const auto values_view = e_.bindings(j);
+    const std::vector<Term> values(values_view.begin(), values_view.end());
+    std::vector<char> bound(values.size(), 1);
+    out.bindings = internal::bindings_text(rule.slots, values, bound, e_.symbols_);
+    for (const internal::TestTrace& t : rule.tests) out.tests.push_back(trace(rule, t, values));
     for (std::uint32_t literal : rule.negated_literal) {
       out.absent.push_back("not " + internal::render_pattern(rule.source.body[literal].pattern,
-                                                             rule.slots, j.bindings, bound,
+                                                             rule.slots, values, bound,
                                                              e_.symbols_));
     }
-    const std::vector<FactId> in = j.in;  // copy: recursion reads other justifications
+    const auto in_view = e_.in_list(j);
+    const std::vector<FactId> in(in_view.begin(), in_view.end());
     for (FactId a : in) out.children.push_back(explain(a));
     return out;
   }

@@ -110,7 +110,7 @@ JustificationId EngineImpl::find_support(FactId f, std::uint32_t below, std::uin
     if (!justification_valid(j)) continue;
     if (any_valid != nullptr) *any_valid = true;
     std::uint32_t top = 0;
-    for (FactId a : just(j).in) top = std::max(top, node(a).level);
+    for (FactId a : in_list(just(j))) top = std::max(top, node(a).level);
     if (top < below) {
       *level = top + 1;
       return j;
@@ -124,7 +124,7 @@ void EngineImpl::make_in(FactId f, JustificationId support) {
   std::uint32_t level = 0;  // premises
   if (support != kPremiseSupport) {
     level = 1;
-    for (FactId a : just(support).in) level = std::max(level, node(a).level + 1);
+    for (FactId a : in_list(just(support))) level = std::max(level, node(a).level + 1);
   }
   list_fact(f);
   Node& n = node(f);
@@ -303,8 +303,19 @@ void EngineImpl::propagate() {
 }
 
 ChangeSet EngineImpl::finish_operation() {
+  // Sized exactly first: most touched facts end where they began, so reserving for all of
+  // them would allocate far more than the set keeps (and allocate for an empty set).
+  std::size_t count = 0;
+  std::size_t arity_sum = 0;
+  for (FactId f : touched_) {
+    const Node& n = node(f);
+    if (n.label != n.label_before) {
+      ++count;
+      arity_sum += static_cast<std::size_t>(pred(n.predicate).arity);
+    }
+  }
   ChangeSet changes;
-  changes.reserve(touched_.size(), touched_.size() * 4);
+  if (count > 0) changes.reserve(count, arity_sum);
   for (FactId f : touched_) {
     Node& n = node(f);
     n.touched = false;

@@ -23,33 +23,23 @@ std::uint64_t EngineImpl::index_key(std::span<const Term> args, std::uint32_t ma
   return h;
 }
 
+std::optional<FactId> EngineImpl::find(PredicateId predicate, std::span<const Term> a,
+                                       std::uint64_t hash) const {
+  return atom_table_.find(hash, [&](FactId f) {
+    const Node& n = nodes_[f.value()];
+    // Same predicate, so same arity as `a`.
+    return n.predicate == predicate && std::equal(a.begin(), a.end(), terms_.data() + n.args_begin);
+  });
+}
+
 std::optional<FactId> EngineImpl::find(PredicateId predicate, std::span<const Term> a) const {
-  auto [lo, hi] = atom_table_.equal_range(hash_atom(predicate, a));
-  for (auto it = lo; it != hi; ++it) {
-    const Node& n = nodes_[it->second.value()];
-    if (n.predicate == predicate) {
-      std::span<const Term> b = args(it->second);
-      if (std::equal(a.begin(), a.end(), b.begin(), b.end())) return it->second;
-    }
-  }
-  return std::nullopt;
+  return find(predicate, a, hash_atom(predicate, a));
 }
 
 FactId EngineImpl::find_or_create(PredicateId predicate, std::span<const Term> a) {
-  if (auto existing = find(predicate, a)) return *existing;
-  const auto arity = a.size();
-  if (free_args_.size() <= arity) free_args_.resize(arity + 1);
-  std::uint32_t begin = 0;
-  if (arity > 0) {
-    if (!free_args_[arity].empty()) {
-      begin = free_args_[arity].back();
-      free_args_[arity].pop_back();
-    } else {
-      begin = static_cast<std::uint32_t>(args_.size());
-      args_.resize(args_.size() + arity);
-    }
-    std::copy(a.begin(), a.end(), args_.begin() + begin);
-  }
+  const std::uint64_t hash = hash_atom(predicate, a);
+  if (auto existing = find(predicate, a, hash)) return *existing;
+  const std::uint32_t begin = terms_.store(a);
   FactId id;
   if (!free_nodes_.empty()) {
     id = free_nodes_.back();
@@ -62,7 +52,7 @@ FactId EngineImpl::find_or_create(PredicateId predicate, std::span<const Term> a
   Node& n = nodes_[id.value()];
   n.predicate = predicate;
   n.args_begin = begin;
-  atom_table_.emplace(hash_atom(predicate, a), id);
+  atom_table_.insert(hash, id);
   return id;
 }
 
@@ -185,9 +175,26 @@ JustificationId EngineImpl::new_justification(RuleId rule, FactId head, std::spa
   j.rule = rule;
   j.head = head;
   j.alive = true;
-  j.in.assign(in.begin(), in.end());
-  j.out.assign(out.begin(), out.end());
-  j.bindings.assign(bindings.begin(), bindings.end());
+  j.in_count = static_cast<std::uint16_t>(in.size());
+  j.out_count = static_cast<std::uint16_t>(out.size());
+  j.binding_count = static_cast<std::uint32_t>(bindings.size());
+  const std::uint32_t antecedents = j.in_count + j.out_count;
+  if (j.antecedent_capacity < antecedents) {
+    just_facts_.release(j.antecedents, j.antecedent_capacity);
+    j.antecedents = just_facts_.allocate(antecedents);
+    j.antecedent_capacity = antecedents;
+  }
+  if (j.binding_capacity < j.binding_count) {
+    terms_.release(j.bindings, j.binding_capacity);
+    j.bindings = terms_.allocate(j.binding_count);
+    j.binding_capacity = j.binding_count;
+  }
+  // Plain loops: the lists are a handful of elements, shorter than a memmove call is worth.
+  FactId* facts = just_facts_.at(j.antecedents);
+  for (FactId f : in) *facts++ = f;
+  for (FactId f : out) *facts++ = f;
+  Term* values = terms_.at(j.bindings);
+  for (const Term& t : bindings) *values++ = t;
   const JustRef ref{id, j.generation};
   for (FactId f : in) push_ref(nodes_[f.value()].consumers_in, ref, *this);
   for (FactId f : out) {
@@ -224,14 +231,12 @@ void EngineImpl::collect_garbage() {
     }
   }
   if (!any) return;
-  for (auto it = atom_table_.begin(); it != atom_table_.end();) {
-    it = dead[it->second.value()] ? atom_table_.erase(it) : std::next(it);
-  }
+  atom_table_.erase_if([&](FactId f) { return dead[f.value()] != 0; });
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     if (!dead[i]) continue;
     Node& n = nodes_[i];
     const auto arity = static_cast<std::size_t>(pred(n.predicate).arity);
-    if (arity > 0) free_args_[arity].push_back(n.args_begin);
+    terms_.release(n.args_begin, arity);
     provenance_.erase(FactId(static_cast<FactId::Underlying>(i)));
     n.recycle();
     n.alive = false;

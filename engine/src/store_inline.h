@@ -38,23 +38,20 @@ inline void EngineImpl::delete_justification(JustificationId id) {
     list.pop_back();
   }
   if (head.support == id) head.support = JustificationId();
-  for (FactId f : j.out) --nodes_[f.value()].out_refs;
+  for (FactId f : out_list(j)) --nodes_[f.value()].out_refs;
   j.alive = false;
   ++j.generation;
-  // clear() keeps capacity: a reused slot does not allocate again.
-  j.in.clear();
-  j.out.clear();
-  j.bindings.clear();
+  // The slot keeps its runs in the arenas for the next justification recorded in it.
   free_justs_.push_back(id);
 }
 
 inline bool EngineImpl::justification_valid(JustificationId id) const {
   const Justification& j = justs_[id.value()];
   if (!j.alive) return false;
-  for (FactId f : j.in) {
+  for (FactId f : in_list(j)) {
     if (nodes_[f.value()].label != Label::kIn) return false;
   }
-  for (FactId f : j.out) {
+  for (FactId f : out_list(j)) {
     if (nodes_[f.value()].label != Label::kOut) return false;
   }
   return true;

@@ -1,0 +1,64 @@
+// Fixed-size runs of values in one growing array, recycled per run length.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace scenekb::engine::internal {
+
+/// Stores runs of `T` (a fact's arguments, a justification's antecedents) contiguously and
+/// hands out their offsets. A released run goes on the free list of its length, and the
+/// engine's runs come in few lengths (predicate arities, rule shapes), so after warm-up
+/// storing a run allocates nothing and costs a copy.
+///
+/// Offsets stay valid as the arena grows; spans do not, so callers take a span only for as
+/// long as they store no new run.
+template <class T>
+class SlotArena {
+ public:
+  using Offset = std::uint32_t;
+
+  /// Copies `values` into a run of the same length and returns its offset.
+  Offset store(std::span<const T> values) {
+    const Offset begin = take(values.size());
+    std::copy(values.begin(), values.end(), data_.begin() + begin);
+    return begin;
+  }
+
+  /// A run of length `n` to fill through `at`.
+  Offset allocate(std::size_t n) { return take(n); }
+  [[nodiscard]] T* at(Offset begin) { return data_.data() + begin; }
+
+  /// Makes the run at `begin` of length `n` available for reuse.
+  void release(Offset begin, std::size_t n) {
+    if (n == 0) return;
+    if (free_.size() <= n) free_.resize(n + 1);
+    free_[n].push_back(begin);
+  }
+
+  [[nodiscard]] std::span<const T> view(Offset begin, std::size_t n) const {
+    return {data_.data() + begin, n};
+  }
+  [[nodiscard]] const T* data() const { return data_.data(); }
+
+ private:
+  Offset take(std::size_t n) {
+    if (n == 0) return 0;
+    if (free_.size() <= n) free_.resize(n + 1);
+    if (!free_[n].empty()) {
+      const Offset begin = free_[n].back();
+      free_[n].pop_back();
+      return begin;
+    }
+    const auto begin = static_cast<Offset>(data_.size());
+    data_.resize(data_.size() + n);
+    return begin;
+  }
+
+  std::vector<T> data_;
+  std::vector<std::vector<Offset>> free_;  // by run length
+};
+
+}  // namespace scenekb::engine::internal
