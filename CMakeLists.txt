@@ -15,7 +15,6 @@ option(SCENEKB_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(SCENEKB_BUILD_EXAMPLES "Build the examples" ON)
 option(SCENEKB_WERROR "Treat warnings as errors" OFF)
 set(SCENEKB_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
-option(SCENEKB_LTO "Link-time optimisation of the engine and its benchmark in Release builds" ON)
 
 add_library(scenekb_warnings INTERFACE)
 target_compile_options(scenekb_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -30,26 +29,6 @@ if(SCENEKB_SANITIZE)
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${SCENEKB_SANITIZE})
 endif()
-
-# Link-time optimisation: the engine's hot path crosses its source files (joins call the
-# store, propagation calls joins), and inlining across them takes about an eighth off an
-# update (docs/benchmarks.md). GCC only, with fat objects: the installed static library then
-# also holds ordinary object code, so consumers link it with or without LTO, and tests link
-# it without paying for LTO at link time. Sanitizer builds skip it.
-set(SCENEKB_LTO_ACTIVE OFF)
-if(SCENEKB_LTO AND NOT SCENEKB_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  include(CheckIPOSupported)
-  check_ipo_supported(RESULT SCENEKB_LTO_ACTIVE OUTPUT lto_output LANGUAGES CXX)
-  if(NOT SCENEKB_LTO_ACTIVE)
-    message(STATUS "scenekb: link-time optimisation not available: ${lto_output}")
-  endif()
-endif()
-function(scenekb_enable_lto target)
-  if(SCENEKB_LTO_ACTIVE)
-    set_property(TARGET ${target} PROPERTY INTERPROCEDURAL_OPTIMIZATION_RELEASE ON)
-    target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-ffat-lto-objects>)
-  endif()
-endfunction()
 
 find_package(Boost 1.74 REQUIRED)
 

@@ -31,7 +31,6 @@ target_include_directories(scenekb_engine PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(scenekb_engine PUBLIC Boost::headers PRIVATE scenekb_warnings)
 set_target_properties(scenekb_engine PROPERTIES OUTPUT_NAME scenekb_engine EXPORT_NAME engine)
-scenekb_enable_lto(scenekb_engine)
 
 if(SCENEKB_BUILD_TESTS)
   add_subdirectory(test)

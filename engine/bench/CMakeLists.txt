@@ -1,4 +1,3 @@
 add_executable(engine_benchmark engine_benchmark.cpp)
 target_link_libraries(engine_benchmark PRIVATE scenekb::engine scenekb_warnings benchmark::benchmark)
-scenekb_enable_lto(engine_benchmark)
 target_include_directories(engine_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/examples)

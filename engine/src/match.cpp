@@ -7,6 +7,7 @@
 #include <span>
 
 #include "engine_impl.h"
+#include "store_inline.h"
 
 namespace scenekb::engine::internal {
 

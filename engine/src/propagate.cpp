@@ -303,19 +303,10 @@ void EngineImpl::propagate() {
 }
 
 ChangeSet EngineImpl::finish_operation() {
-  // Sized exactly first: most touched facts end where they began, so reserving for all of
-  // them would allocate far more than the set keeps (and allocate for an empty set).
-  std::size_t count = 0;
-  std::size_t arity_sum = 0;
-  for (FactId f : touched_) {
-    const Node& n = node(f);
-    if (n.label != n.label_before) {
-      ++count;
-      arity_sum += static_cast<std::size_t>(pred(n.predicate).arity);
-    }
-  }
   ChangeSet changes;
-  if (count > 0) changes.reserve(count, arity_sum);
+  // Most touched facts change label (a relabelling that ends where it began is the exception),
+  // so reserving for all of them is close to exact and costs no counting pass.
+  if (!touched_.empty()) changes.reserve(touched_.size(), touched_.size() * 4);
   for (FactId f : touched_) {
     Node& n = node(f);
     n.touched = false;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -57,5 +58,71 @@ class ShapedTest {
   Term left_const_;
   Term right_const_;
 };
+
+// Inline: joins evaluate a test per candidate, and most of a test is the call around it.
+inline bool ShapedTest::sum(const Chain& chain, const Term* slots, double& out) const {
+  auto value = [&](const Operand& o, double& v) {
+    if (!o.is_slot) {
+      v = o.value;
+      return true;
+    }
+    const Term& t = slots[o.slot];
+    if (!t.is_float()) return false;
+    v = t.as_float();
+    return true;
+  };
+  double acc = 0;
+  if (!value(chain.operands[0], acc)) return false;
+  for (std::size_t i = 1; i < chain.count; ++i) {
+    double v = 0;
+    if (!value(chain.operands[i], v)) return false;
+    acc = ((chain.minus >> (i - 1)) & 1U) != 0 ? acc - v : acc + v;
+  }
+  out = acc;
+  return true;
+}
+
+inline bool ShapedTest::evaluate(const Term* slots, bool& truth) const {
+  if (shape_ == Shape::kEqual || shape_ == Shape::kNotEqual) {
+    const Term a = left_is_slot_ ? slots[left_slot_] : left_const_;
+    const Term b = right_is_slot_ ? slots[right_slot_] : right_const_;
+    bool equal = false;
+    if (a.is_number() && b.is_number()) {
+      equal = a.is_int() && b.is_int() ? a.as_int() == b.as_int() : a.to_double() == b.to_double();
+    } else {
+      equal = a == b;
+    }
+    truth = equal == (shape_ == Shape::kEqual);
+    return true;
+  }
+  double value = 0;
+  if (shape_ == Shape::kHypot) {
+    double squares = 0;
+    for (std::size_t i = 0; i < chain_count_; ++i) {
+      double v = 0;
+      if (!sum(chains_[i], slots, v)) return false;
+      squares += v * v;
+    }
+    value = std::sqrt(squares);
+  } else {
+    if (!sum(chains_[0], slots, value)) return false;
+    if (shape_ == Shape::kAbs) value = std::fabs(value);
+  }
+  switch (compare_) {
+    case OpCode::kLt:
+      truth = value < limit_;
+      break;
+    case OpCode::kLe:
+      truth = value <= limit_;
+      break;
+    case OpCode::kGt:
+      truth = value > limit_;
+      break;
+    default:
+      truth = value >= limit_;
+      break;
+  }
+  return true;
+}
 
 }  // namespace scenekb::engine::internal

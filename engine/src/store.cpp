@@ -147,65 +147,6 @@ const std::vector<FactId>* EngineImpl::bucket(PredicateId predicate, int index,
   return it == buckets.end() ? nullptr : &it->second;
 }
 
-namespace {
-
-// Drops stale references once a list has doubled since it was last compacted, so lists of
-// facts that stay IN for a long time do not grow without bound.
-void push_ref(std::vector<JustRef>& refs, JustRef r, const EngineImpl& engine) {
-  if (refs.size() >= 8 && refs.size() == refs.capacity()) {
-    std::erase_if(refs, [&](JustRef x) { return !engine.live(x); });
-  }
-  refs.push_back(r);
-}
-
-}  // namespace
-
-JustificationId EngineImpl::new_justification(RuleId rule, FactId head, std::span<const FactId> in,
-                                              std::span<const FactId> out,
-                                              std::span<const Term> bindings) {
-  JustificationId id;
-  if (!free_justs_.empty()) {
-    id = free_justs_.back();
-    free_justs_.pop_back();
-  } else {
-    id = JustificationId(static_cast<JustificationId::Underlying>(justs_.size()));
-    justs_.emplace_back();
-  }
-  Justification& j = justs_[id.value()];
-  j.rule = rule;
-  j.head = head;
-  j.alive = true;
-  j.in_count = static_cast<std::uint16_t>(in.size());
-  j.out_count = static_cast<std::uint16_t>(out.size());
-  j.binding_count = static_cast<std::uint32_t>(bindings.size());
-  const std::uint32_t antecedents = j.in_count + j.out_count;
-  if (j.antecedent_capacity < antecedents) {
-    just_facts_.release(j.antecedents, j.antecedent_capacity);
-    j.antecedents = just_facts_.allocate(antecedents);
-    j.antecedent_capacity = antecedents;
-  }
-  if (j.binding_capacity < j.binding_count) {
-    terms_.release(j.bindings, j.binding_capacity);
-    j.bindings = terms_.allocate(j.binding_count);
-    j.binding_capacity = j.binding_count;
-  }
-  // Plain loops: the lists are a handful of elements, shorter than a memmove call is worth.
-  FactId* facts = just_facts_.at(j.antecedents);
-  for (FactId f : in) *facts++ = f;
-  for (FactId f : out) *facts++ = f;
-  Term* values = terms_.at(j.bindings);
-  for (const Term& t : bindings) *values++ = t;
-  const JustRef ref{id, j.generation};
-  for (FactId f : in) push_ref(nodes_[f.value()].consumers_in, ref, *this);
-  for (FactId f : out) {
-    Node& n = nodes_[f.value()];
-    push_ref(n.consumers_out, ref, *this);
-    ++n.out_refs;
-  }
-  nodes_[head.value()].justifications.push_back(id);
-  return id;
-}
-
 void EngineImpl::maybe_collect_garbage() {
   // OUT facts are not in any join list, so they cost only memory until swept; sweeping when
   // they could outnumber the live ones keeps that bounded at O(1) amortised per fact.
