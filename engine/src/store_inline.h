@@ -1,6 +1,7 @@
 // The store operations that truth maintenance calls once per fact or justification it
-// touches. They are defined inline here, not in store.cpp, so that a cascade over thousands of
-// facts does not pay a function call (and its register spills) for each of them.
+// touches, and that joins call once per match they find. They are defined inline here, not in
+// store.cpp, so that a cascade over thousands of facts, or a join over many candidates, does
+// not pay a function call (and its register spills) for each of them.
 #pragma once
 
 #include <algorithm>
