@@ -42,6 +42,7 @@ if(SCENEKB_BUILD_BENCHMARKS)
 endif()
 
 add_subdirectory(engine)
+add_subdirectory(rules)
 if(SCENEKB_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

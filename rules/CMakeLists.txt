@@ -1,0 +1,22 @@
+# scenekb::rules — the rule language: YAML rule files (yaml-cpp) checked and compiled to
+# scenekb::engine rules, with diagnostics that point at the text. Depends on the engine and
+# yaml-cpp only (yaml-cpp stays private: no header here includes it).
+find_package(yaml-cpp REQUIRED)
+
+add_library(scenekb_rules
+  src/compile.cpp
+  src/diagnostics.cpp
+  src/document.cpp
+  src/loader.cpp
+  src/parser.cpp
+)
+add_library(scenekb::rules ALIAS scenekb_rules)
+target_include_directories(scenekb_rules PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(scenekb_rules PUBLIC scenekb::engine PRIVATE yaml-cpp scenekb_warnings)
+set_target_properties(scenekb_rules PROPERTIES OUTPUT_NAME scenekb_rules EXPORT_NAME rules)
+
+if(SCENEKB_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

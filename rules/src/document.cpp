@@ -1,0 +1,415 @@
+// Reading a rule file's YAML into a Document (yaml-cpp), with a location for every entry.
+#include "document.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <functional>
+#include <set>
+
+namespace scenekb::rules::internal {
+
+namespace {
+
+const std::vector<std::string> kTopKeys = {"version", "include", "predicates", "events",
+                                           "params",  "rules",   "updates"};
+const std::vector<std::string> kRuleKeys = {"when", "then", "replace", "description"};
+const std::vector<std::string> kUpdateKeys = {"on", "when", "do", "replace", "description"};
+const std::vector<std::string> kDeclKeys = {"args", "key"};
+
+class Reader {
+ public:
+  Reader(const std::string& path, const std::string& text, Diagnostics& d)
+      : path_(path), text_(text), d_(d) {}
+
+  Document read() {
+    Document doc;
+    doc.path = path_;
+    YAML::Node root;
+    try {
+      root = YAML::Load(text_);
+    } catch (const YAML::ParserException& e) {
+      d_.error(where(e.mark), "YAML syntax: " + e.msg);
+      return doc;
+    }
+    if (root.IsNull()) {
+      d_.error({path_, 1, 1}, "the file is empty: a rule file starts with 'version: 1'");
+      return doc;
+    }
+    if (!root.IsMap()) {
+      d_.error(where(root.Mark()), "a rule file is a mapping of sections (version, params, rules, ...)");
+      return doc;
+    }
+    bool has_version = false;
+    for_each_entry(root, "section", kTopKeys, [&](const std::string& key, const YAML::Node& k,
+                                                  const YAML::Node& v) {
+      if (key == "version") {
+        has_version = true;
+        version(v, doc);
+      } else if (key == "include") {
+        includes(v, doc);
+      } else if (key == "predicates" || key == "events") {
+        declarations(v, key == "events", doc);
+      } else if (key == "params") {
+        params(v, doc);
+      } else if (key == "rules") {
+        rules(v, doc);
+      } else if (key == "updates") {
+        updates(v, doc);
+      }
+      (void)k;
+    });
+    if (!has_version) {
+      d_.error(where(root.Mark()), "missing 'version: 1' at the top of the rule file");
+    }
+    return doc;
+  }
+
+ private:
+  SourceLocation where(const YAML::Mark& m) const {
+    if (m.line < 0) return {path_, 0, 0};
+    return {path_, m.line + 1, m.column + 1};
+  }
+
+  std::string source_line(int line0) const {
+    std::size_t begin = 0;
+    for (int i = 0; i < line0; ++i) {
+      begin = text_.find('\n', begin);
+      if (begin == std::string::npos) return {};
+      ++begin;
+    }
+    std::size_t end = text_.find('\n', begin);
+    return text_.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+  }
+
+  // The scalar with the position of its first character. Quoted scalars start one column
+  // after their mark; a scalar that does not appear verbatim on its line is not exact.
+  Text text_of(const YAML::Node& n) const {
+    Text t;
+    t.text = n.Scalar();
+    const YAML::Mark m = n.Mark();
+    t.location = where(m);
+    const std::string line = source_line(m.line);
+    const auto col = static_cast<std::size_t>(std::max(m.column, 0));
+    const bool quoted = col < line.size() && (line[col] == '"' || line[col] == '\'');
+    const std::size_t start = quoted ? col + 1 : col;
+    t.exact = start <= line.size() && line.compare(start, t.text.size(), t.text) == 0;
+    if (quoted) t.location.column += 1;
+    return t;
+  }
+
+  bool is_plain(const YAML::Node& n) const { return n.Tag() == "?"; }
+
+  template <class F>
+  void for_each_entry(const YAML::Node& map, const char* what, const std::vector<std::string>& keys,
+                      F f) {
+    std::set<std::string> seen;
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const YAML::Node& k = it->first;
+      if (!k.IsScalar()) {
+        d_.error(where(k.Mark()), std::string("a ") + what + " name must be a plain word");
+        continue;
+      }
+      const std::string key = k.Scalar();
+      if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+        d_.error(where(k.Mark()), "unknown " + std::string(what) + " '" + key + "'" + suggestion(key, keys),
+                 key.size());
+        std::string list;
+        for (const std::string& s : keys) list += (list.empty() ? "" : ", ") + s;
+        d_.note("expected one of: " + list);
+        continue;
+      }
+      if (!seen.insert(key).second) {
+        d_.error(where(k.Mark()), "'" + key + "' appears twice here", key.size());
+        continue;
+      }
+      f(key, k, it->second);
+    }
+  }
+
+  void version(const YAML::Node& v, Document& doc) {
+    if (v.IsScalar() && is_plain(v)) {
+      try {
+        doc.version = v.as<int>();
+      } catch (const YAML::Exception&) {
+        doc.version = -1;
+      }
+    } else {
+      doc.version = -1;
+    }
+    if (doc.version != 1) {
+      d_.error(where(v.Mark()), "unsupported version: this scenekb reads rule files of version 1");
+      doc.version = 1;
+    }
+  }
+
+  void includes(const YAML::Node& v, Document& doc) {
+    auto one = [&](const YAML::Node& n) {
+      if (!n.IsScalar()) {
+        d_.error(where(n.Mark()), "an include is a file name");
+        return;
+      }
+      doc.includes.push_back(text_of(n));
+    };
+    if (v.IsSequence()) {
+      for (const YAML::Node& n : v) one(n);
+    } else {
+      one(v);
+    }
+  }
+
+  std::optional<ArgType> arg_type(const YAML::Node& n) {
+    if (!n.IsScalar()) {
+      d_.error(where(n.Mark()), "an argument type is one of: number, symbol, any");
+      return std::nullopt;
+    }
+    const std::string s = n.Scalar();
+    if (s == "number") return ArgType::kNumber;
+    if (s == "symbol") return ArgType::kSymbol;
+    if (s == "any") return ArgType::kAny;
+    d_.error(where(n.Mark()), "unknown argument type '" + s + "'" +
+                                  suggestion(s, {"number", "symbol", "any"}) +
+                                  ": expected number, symbol or any",
+             s.size());
+    return ArgType::kAny;
+  }
+
+  void declarations(const YAML::Node& v, bool events, Document& doc) {
+    const char* what = events ? "event" : "predicate";
+    if (v.IsNull()) return;
+    if (!v.IsMap()) {
+      d_.error(where(v.Mark()), std::string("'") + (events ? "events" : "predicates") +
+                                    "' maps each name to its argument types, e.g. pose: [symbol, "
+                                    "number, number, number]");
+      return;
+    }
+    std::set<std::string> seen;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      PredicateDecl decl;
+      decl.name = it->first.Scalar();
+      decl.location = where(it->first.Mark());
+      decl.event = events;
+      if (!seen.insert(decl.name).second) {
+        d_.error(decl.location, std::string(what) + " '" + decl.name + "' is declared twice in this file",
+                 decl.name.size());
+        continue;
+      }
+      const YAML::Node& body = it->second;
+      // yaml-cpp's Node::operator= writes through to the node referred to, so the argument
+      // list is tracked by pointer.
+      const YAML::Node* args = &body;
+      std::optional<YAML::Node> listed;
+      if (body.IsMap()) {
+        args = nullptr;
+        for_each_entry(body, "declaration key", kDeclKeys,
+                       [&](const std::string& key, const YAML::Node&, const YAML::Node& value) {
+                         if (key == "args") {
+                           listed.emplace(value);
+                           args = &*listed;
+                         } else if (events) {
+                           d_.error(where(value.Mark()), "events have no key: they are not stored");
+                         } else {
+                           key_of(value, decl);
+                         }
+                       });
+      }
+      if (args != nullptr && args->IsSequence()) {
+        for (const YAML::Node& a : *args) {
+          if (auto t = arg_type(a)) decl.args.push_back(*t);
+        }
+      } else if (args == nullptr || !args->IsNull() || !body.IsMap()) {
+        d_.error(where(body.Mark()), std::string("a ") + what +
+                                         " is declared with the list of its argument types, e.g. "
+                                         "[symbol, number]");
+        continue;
+      }
+      if (decl.key >= 0 && decl.key >= static_cast<int>(decl.args.size())) {
+        d_.error(decl.location, "key " + std::to_string(decl.key) + " leaves no value argument: '" +
+                                    decl.name + "' has " + std::to_string(decl.args.size()) +
+                                    " arguments",
+                 decl.name.size());
+        decl.key = -1;
+      }
+      doc.predicates.push_back(std::move(decl));
+    }
+  }
+
+  void key_of(const YAML::Node& value, PredicateDecl& decl) {
+    int k = -1;
+    if (value.IsScalar() && is_plain(value)) {
+      try {
+        k = value.as<int>();
+      } catch (const YAML::Exception&) {
+        k = -1;
+      }
+    }
+    if (k < 0) {
+      d_.error(where(value.Mark()),
+               "'key' is how many leading arguments identify a fact, e.g. key: 1 for "
+               "pose(object, x, y, z)");
+      return;
+    }
+    decl.key = k;
+  }
+
+  void params(const YAML::Node& v, Document& doc) {
+    if (v.IsNull()) return;
+    if (!v.IsMap()) {
+      d_.error(where(v.Mark()), "'params' maps each name to a number or a word, e.g. on_tolerance: 0.01");
+      return;
+    }
+    std::set<std::string> seen;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      ParamDef p;
+      p.name = it->first.Scalar();
+      p.location = where(it->first.Mark());
+      if (!seen.insert(p.name).second) {
+        d_.error(p.location, "parameter '" + p.name + "' is defined twice in this file", p.name.size());
+        continue;
+      }
+      const YAML::Node& value = it->second;
+      if (!value.IsScalar()) {
+        d_.error(where(value.Mark()), "a parameter's value is a number or a word");
+        continue;
+      }
+      if (!param_value(value, p.value)) continue;
+      doc.params.push_back(std::move(p));
+    }
+  }
+
+  bool param_value(const YAML::Node& value, ParamValue& out) {
+    const std::string s = value.Scalar();
+    if (is_plain(value) && !s.empty()) {
+      std::vector<SyntaxError> errors;
+      Text t = text_of(value);
+      if (auto n = parse_expression(t, errors)) {
+        if (n->kind == Node::Kind::kInt) {
+          out.kind = ParamValue::Kind::kInt;
+          out.int_value = n->int_value;
+          out.float_value = static_cast<double>(n->int_value);
+          return true;
+        }
+        if (n->kind == Node::Kind::kFloat) {
+          out.kind = ParamValue::Kind::kFloat;
+          out.float_value = n->float_value;
+          return true;
+        }
+        if (n->kind == Node::Kind::kSymbol) {
+          out.kind = ParamValue::Kind::kSymbol;
+          out.symbol = n->name;
+          return true;
+        }
+      }
+      d_.error(where(value.Mark()), "a parameter's value is a number or a word, not '" + s + "'",
+               s.size());
+      return false;
+    }
+    out.kind = ParamValue::Kind::kSymbol;
+    out.symbol = s;
+    return true;
+  }
+
+  // `when:` is a list of items; a single item may be written without the list.
+  std::vector<Text> items(const YAML::Node& v, const char* what) {
+    std::vector<Text> out;
+    auto one = [&](const YAML::Node& n) {
+      if (n.IsScalar()) {
+        out.push_back(text_of(n));
+      } else {
+        d_.error(where(n.Mark()), std::string("each ") + what +
+                                      " item is one line of text, e.g. - on(?a, ?b); a mapping or "
+                                      "list here usually means a ':' or '-' too many");
+      }
+    };
+    if (v.IsSequence()) {
+      for (const YAML::Node& n : v) one(n);
+    } else if (!v.IsNull()) {
+      one(v);
+    }
+    return out;
+  }
+
+  std::optional<Text> single(const YAML::Node& v, const char* key, const char* example) {
+    if (v.IsScalar()) return text_of(v);
+    d_.error(where(v.Mark()), std::string("'") + key + "' takes one item, e.g. " + key + ": " + example);
+    return std::nullopt;
+  }
+
+  bool flag(const YAML::Node& v, const char* key) {
+    if (v.IsScalar() && is_plain(v)) {
+      const std::string s = v.Scalar();
+      if (s == "true" || s == "yes") return true;
+      if (s == "false" || s == "no") return false;
+    }
+    d_.error(where(v.Mark()), std::string("'") + key + "' is true or false");
+    return false;
+  }
+
+  template <class Def>
+  bool named_section(const YAML::Node& v, const char* section, std::vector<Def>& out,
+                     const std::function<void(Def&, const YAML::Node&)>& body) {
+    if (v.IsNull()) return true;
+    if (!v.IsMap()) {
+      d_.error(where(v.Mark()), std::string("'") + section + "' maps each name to its definition");
+      return false;
+    }
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      Def def;
+      def.name = it->first.Scalar();
+      def.location = where(it->first.Mark());
+      if (!it->second.IsMap()) {
+        d_.error(where(it->second.Mark()), std::string("the ") + (section[0] == 'r' ? "rule" : "update") +
+                                               " '" + def.name + "' needs its keys (" +
+                                               (section[0] == 'r' ? "when, then" : "on, when, do") +
+                                               ") indented below its name");
+        continue;
+      }
+      body(def, it->second);
+      out.push_back(std::move(def));
+    }
+    return true;
+  }
+
+  void rules(const YAML::Node& v, Document& doc) {
+    named_section<RuleDef>(v, "rules", doc.rules, [&](RuleDef& r, const YAML::Node& body) {
+      for_each_entry(body, "rule key", kRuleKeys,
+                     [&](const std::string& key, const YAML::Node&, const YAML::Node& value) {
+                       if (key == "when") r.when = items(value, "when");
+                       if (key == "then") r.then = single(value, "then", "on(?a, ?b)");
+                       if (key == "replace") r.replace = flag(value, "replace");
+                     });
+      if (!r.then) d_.error(r.location, "rule '" + r.name + "' has no 'then:'", r.name.size());
+      if (r.when.empty()) {
+        d_.error(r.location, "rule '" + r.name + "' has no 'when:' conditions", r.name.size());
+      }
+    });
+  }
+
+  void updates(const YAML::Node& v, Document& doc) {
+    named_section<UpdateDef>(v, "updates", doc.updates, [&](UpdateDef& u, const YAML::Node& body) {
+      for_each_entry(body, "update key", kUpdateKeys,
+                     [&](const std::string& key, const YAML::Node&, const YAML::Node& value) {
+                       if (key == "on") u.on = single(value, "on", "seen(?o)");
+                       if (key == "when") u.when = items(value, "when");
+                       if (key == "do") u.actions = items(value, "do");
+                       if (key == "replace") u.replace = flag(value, "replace");
+                     });
+      if (!u.on) d_.error(u.location, "update '" + u.name + "' has no 'on:' event", u.name.size());
+      if (u.actions.empty()) {
+        d_.error(u.location, "update '" + u.name + "' has no 'do:' actions", u.name.size());
+      }
+    });
+  }
+
+  const std::string& path_;
+  const std::string& text_;
+  Diagnostics& d_;
+};
+
+}  // namespace
+
+Document read_document(const std::string& path, const std::string& text, Diagnostics& diagnostics) {
+  return Reader(path, text, diagnostics).read();
+}
+
+}  // namespace scenekb::rules::internal

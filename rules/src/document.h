@@ -1,0 +1,71 @@
+// One rule file as read from YAML: its sections, each entry with where it was written.
+// Internal to scenekb::rules; the loader merges documents and checks them.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "syntax.h"
+
+namespace scenekb::rules::internal {
+
+/// A parameter's value: a number or a symbol.
+struct ParamValue {
+  enum class Kind { kInt, kFloat, kSymbol };
+  Kind kind = Kind::kFloat;
+  std::int64_t int_value = 0;
+  double float_value = 0;
+  std::string symbol;
+};
+
+struct ParamDef {
+  std::string name;
+  SourceLocation location;
+  ParamValue value;
+};
+
+enum class ArgType { kAny, kNumber, kSymbol };
+
+/// An entry of `predicates:` or `events:`.
+struct PredicateDecl {
+  std::string name;
+  SourceLocation location;
+  std::vector<ArgType> args;
+  int key = -1;  // functional in its first `key` arguments; -1: not functional
+  bool event = false;
+};
+
+struct RuleDef {
+  std::string name;
+  SourceLocation location;  // of the name
+  std::vector<Text> when;
+  std::optional<Text> then;
+  bool replace = false;
+};
+
+struct UpdateDef {
+  std::string name;
+  SourceLocation location;
+  std::optional<Text> on;
+  std::vector<Text> when;
+  std::vector<Text> actions;
+  bool replace = false;
+};
+
+struct Document {
+  std::string path;
+  int version = 0;
+  std::vector<Text> includes;  // as written, relative to the file
+  std::vector<PredicateDecl> predicates;  // and events
+  std::vector<ParamDef> params;
+  std::vector<RuleDef> rules;
+  std::vector<UpdateDef> updates;
+};
+
+/// Parses `text` (the contents of `path`) into a Document, reporting every problem of shape
+/// (YAML syntax, unknown or misplaced keys, wrong kinds of values) to `diagnostics`. What can
+/// be read is kept, so later checks can report more.
+Document read_document(const std::string& path, const std::string& text, Diagnostics& diagnostics);
+
+}  // namespace scenekb::rules::internal

@@ -1,0 +1,205 @@
+// Reading rule files with their includes, merging them, and handing the result to the compiler.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "merged.h"
+#include "scenekb/rules/rule_set.h"
+
+namespace scenekb::rules {
+
+const PredicateInfo* RuleSet::find_predicate(const std::string& name) const {
+  for (const PredicateInfo& p : predicates_) {
+    if (p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+void RuleSet::declare(engine::Engine& engine) const {
+  for (const PredicateInfo& p : predicates_) {
+    engine.predicate(p.name, p.arity);
+    if (p.key >= 0) engine.declare_functional(p.name, p.arity, p.key);
+  }
+}
+
+void RuleSet::install(engine::Engine& engine) const {
+  declare(engine);
+  for (const engine::Rule& r : rules_) engine.add_rule(r);
+  for (const engine::UpdateRule& u : updates_) engine.add_update_rule(u);
+}
+
+namespace {
+
+// Regular files only: an include of a device or a directory is an error, not a hang.
+std::optional<std::string> read_from_disk(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+/// Reads files and includes, merges, compiles. A friend of RuleSet.
+class Loader {
+ public:
+  explicit Loader(const LoadOptions& options) : options_(options) {}
+
+  LoadResult load(const std::vector<std::string>& paths,
+                  const std::map<std::string, std::string>* texts = nullptr) {
+    texts_ = texts;
+    for (const std::string& p : paths) read(p, {}, {});
+    internal::MergedProgram program = merge();
+    RuleSet set;
+    set.files_ = program.files;
+    const engine::Builtins defaults;
+    const engine::Builtins& builtins = options_.builtins ? *options_.builtins : defaults;
+    internal::compile_program(program, builtins, result_.diagnostics, set.rules_, set.updates_,
+                              set.params_, set.predicates_);
+    if (!result_.diagnostics.has_errors()) verify(set, builtins);
+    if (!result_.diagnostics.has_errors()) result_.rules = std::move(set);
+    result_.diagnostics.sort();
+    return std::move(result_);
+  }
+
+ private:
+  // Reads `path` and, first, what it includes. `chain` is the include path that led here, for
+  // cycle detection; `from` is where the include was written.
+  void read(const std::string& path, std::vector<std::string> chain, const SourceLocation& from) {
+    if (std::find(chain.begin(), chain.end(), path) != chain.end()) {
+      std::string cycle;
+      for (const std::string& c : chain) cycle += c + " -> ";
+      result_.diagnostics.error(from, "include cycle: " + cycle + path);
+      return;
+    }
+    if (std::find(done_.begin(), done_.end(), path) != done_.end()) return;  // read already
+    std::optional<std::string> text;
+    if (texts_ != nullptr) {
+      auto it = texts_->find(path);
+      if (it != texts_->end()) text = it->second;
+    }
+    if (!text) text = options_.read_file ? options_.read_file(path) : read_from_disk(path);
+    if (!text) {
+      result_.diagnostics.error(from.known() ? from : SourceLocation{path, 0, 0},
+                                "cannot read rule file '" + path + "'");
+      return;
+    }
+    result_.sources.add(path, *text);
+    internal::Document doc = internal::read_document(path, *text, result_.diagnostics);
+    chain.push_back(path);
+    for (const internal::Text& inc : doc.includes) {
+      const std::filesystem::path base = std::filesystem::path(path).parent_path();
+      const std::string target = (base / inc.text).lexically_normal().string();
+      read(target, chain, inc.location);
+    }
+    done_.push_back(path);
+    documents_.push_back(std::move(doc));
+  }
+
+  internal::MergedProgram merge() {
+    internal::MergedProgram m;
+    std::map<std::string, std::size_t> predicate_at;
+    std::map<std::string, std::size_t> param_at;
+    std::map<std::string, std::size_t> rule_at;
+    std::map<std::string, std::size_t> update_at;
+    for (internal::Document& doc : documents_) {
+      m.files.push_back(doc.path);
+      for (internal::PredicateDecl& p : doc.predicates) {
+        auto it = predicate_at.find(p.name);
+        if (it == predicate_at.end()) {
+          predicate_at[p.name] = m.predicates.size();
+          m.predicates.push_back(std::move(p));
+          continue;
+        }
+        const internal::PredicateDecl& first = m.predicates[it->second];
+        if (first.args != p.args || first.key != p.key || first.event != p.event) {
+          result_.diagnostics.error(p.location,
+                                    "'" + p.name + "' is declared differently than before",
+                                    p.name.size());
+          result_.diagnostics.note("first declared at " + first.location.to_string());
+        }
+      }
+      for (internal::ParamDef& p : doc.params) {
+        auto it = param_at.find(p.name);
+        if (it == param_at.end()) {
+          param_at[p.name] = m.params.size();
+          m.params.push_back(std::move(p));
+        } else {
+          m.params[it->second] = std::move(p);  // a later file overrides: that is what it is for
+        }
+      }
+      merge_named(doc.rules, m.rules, rule_at, "rule");
+      merge_named(doc.updates, m.updates, update_at, "update");
+    }
+    return m;
+  }
+
+  template <class Def>
+  void merge_named(std::vector<Def>& defs, std::vector<Def>& out,
+                   std::map<std::string, std::size_t>& at, const char* what) {
+    for (Def& d : defs) {
+      auto it = at.find(d.name);
+      if (it == at.end()) {
+        if (d.replace) {
+          result_.diagnostics.warning(d.location,
+                                      std::string("'replace: true' but no earlier ") + what +
+                                          " is named '" + d.name + "'",
+                                      d.name.size());
+        }
+        at[d.name] = out.size();
+        out.push_back(std::move(d));
+        continue;
+      }
+      if (d.replace) {
+        out[it->second] = std::move(d);
+        continue;
+      }
+      result_.diagnostics.error(d.location, std::string("duplicate ") + what + " name '" + d.name + "'",
+                                d.name.size());
+      result_.diagnostics.note("first defined at " + out[it->second].location.to_string() +
+                               "; to change an included " + what + ", add 'replace: true'");
+    }
+  }
+
+  // The checks above mirror the engine's; this is the safety net that keeps a load from
+  // returning a set the engine would reject.
+  void verify(RuleSet& set, const engine::Builtins& builtins) {
+    engine::Engine scratch;
+    scratch.builtins() = builtins;
+    try {
+      set.install(scratch);
+    } catch (const engine::EngineError& e) {
+      result_.diagnostics.error(e.location(), e.detail());
+      return;
+    }
+    int top = 0;
+    for (const PredicateInfo& p : set.predicates_) {
+      if (auto id = scratch.find_predicate(p.name)) top = std::max(top, scratch.stratum(*id));
+    }
+    set.strata_ = top + 1;
+  }
+
+  const LoadOptions& options_;
+  const std::map<std::string, std::string>* texts_ = nullptr;
+  std::vector<std::string> done_;
+  std::vector<internal::Document> documents_;
+  LoadResult result_;
+};
+
+LoadResult load_rule_files(const std::vector<std::string>& paths, const LoadOptions& options) {
+  return Loader(options).load(paths);
+}
+
+LoadResult load_rule_text(const std::string& name, const std::string& text,
+                          const LoadOptions& options) {
+  const std::map<std::string, std::string> texts{{name, text}};
+  return Loader(options).load({name}, &texts);
+}
+
+}  // namespace scenekb::rules

@@ -1,0 +1,559 @@
+// Recursive-descent parsing of the rule language's items: patterns, tests, lets and actions.
+//
+//   condition := 'not' call | 'let' VAR '=' expr | expr
+//   action    := ('create' | 'forget') call | call ('=' | '+=' | '-=') expr
+//              | 'clamp' call 'between' sum 'and' sum
+//   expr      := and ('or' and)*          and := not ('and' not)*
+//   not       := 'not' not | compare      compare := sum (('<'|'<='|'>'|'>='|'=='|'!=') sum)?
+//   sum       := product (('+'|'-') product)*
+//   product   := unary (('*'|'/') unary)* unary := '-' unary | primary
+//   primary   := NUMBER | STRING | VAR | PARAM | '_' | IDENT | IDENT '(' [expr (',' expr)*] ')'
+//              | '(' expr ')'
+#include <cerrno>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "syntax.h"
+
+namespace scenekb::rules::internal {
+
+namespace {
+
+struct Token {
+  enum class Kind { kEnd, kIdent, kVariable, kParam, kInt, kFloat, kString, kPunct };
+  Kind kind = Kind::kEnd;
+  std::string text;  // identifier/variable/parameter name, string contents, or punctuation
+  std::size_t offset = 0;
+  std::size_t length = 0;
+  std::int64_t int_value = 0;
+  double float_value = 0;
+};
+
+bool ident_start(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+}
+bool ident_char(char c) { return ident_start(c) || (c >= '0' && c <= '9'); }
+bool digit(char c) { return c >= '0' && c <= '9'; }
+
+// Thrown inside the parser only; turned into a SyntaxError at the entry points.
+struct Failure {
+  std::size_t offset;
+  std::size_t length;
+  std::string message;
+};
+
+class Lexer {
+ public:
+  explicit Lexer(const std::string& s) : s_(s) {}
+
+  std::vector<Token> run() {
+    std::vector<Token> out;
+    while (true) {
+      while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) {
+        ++i_;
+      }
+      if (i_ >= s_.size()) break;
+      out.push_back(next());
+    }
+    Token end;
+    end.offset = s_.size();
+    out.push_back(end);
+    return out;
+  }
+
+ private:
+  Token next() {
+    Token t;
+    t.offset = i_;
+    const char c = s_[i_];
+    if (c == '?' || c == '$') {
+      ++i_;
+      const std::size_t begin = i_;
+      while (i_ < s_.size() && ident_char(s_[i_])) ++i_;
+      if (i_ == begin) {
+        throw Failure{t.offset, 1,
+                      std::string(c == '?' ? "a variable" : "a parameter") +
+                          " needs a name after '" + c + "', e.g. " +
+                          (c == '?' ? "?block" : "$tolerance")};
+      }
+      t.kind = c == '?' ? Token::Kind::kVariable : Token::Kind::kParam;
+      t.text = s_.substr(begin, i_ - begin);
+    } else if (ident_start(c)) {
+      while (i_ < s_.size() && ident_char(s_[i_])) ++i_;
+      t.kind = Token::Kind::kIdent;
+      t.text = s_.substr(t.offset, i_ - t.offset);
+    } else if (digit(c) || (c == '.' && i_ + 1 < s_.size() && digit(s_[i_ + 1]))) {
+      number(t);
+    } else if (c == '\'' || c == '"') {
+      ++i_;
+      const std::size_t begin = i_;
+      while (i_ < s_.size() && s_[i_] != c) ++i_;
+      if (i_ >= s_.size()) throw Failure{t.offset, 1, "unterminated quoted name"};
+      t.kind = Token::Kind::kString;
+      t.text = s_.substr(begin, i_ - begin);
+      ++i_;
+    } else {
+      static const char* const kTwo[] = {"<=", ">=", "==", "!=", "+=", "-="};
+      t.kind = Token::Kind::kPunct;
+      for (const char* two : kTwo) {
+        if (s_.compare(i_, 2, two) == 0) {
+          t.text = two;
+          i_ += 2;
+          t.length = 2;
+          return t;
+        }
+      }
+      if (std::string("()<>+-*/,=").find(c) == std::string::npos) {
+        throw Failure{t.offset, 1, std::string("unexpected character '") + c + "'"};
+      }
+      t.text = std::string(1, c);
+      ++i_;
+    }
+    t.length = i_ - t.offset;
+    return t;
+  }
+
+  void number(Token& t) {
+    const std::size_t begin = i_;
+    bool is_float = false;
+    while (i_ < s_.size() && digit(s_[i_])) ++i_;
+    if (i_ < s_.size() && s_[i_] == '.') {
+      is_float = true;
+      ++i_;
+      while (i_ < s_.size() && digit(s_[i_])) ++i_;
+    }
+    if (i_ < s_.size() && (s_[i_] == 'e' || s_[i_] == 'E')) {
+      std::size_t j = i_ + 1;
+      if (j < s_.size() && (s_[j] == '+' || s_[j] == '-')) ++j;
+      if (j < s_.size() && digit(s_[j])) {
+        is_float = true;
+        i_ = j;
+        while (i_ < s_.size() && digit(s_[i_])) ++i_;
+      }
+    }
+    if (i_ < s_.size() && ident_char(s_[i_])) {
+      throw Failure{begin, i_ - begin + 1, "malformed number"};
+    }
+    const std::string text = s_.substr(begin, i_ - begin);
+    errno = 0;
+    if (is_float) {
+      t.kind = Token::Kind::kFloat;
+      t.float_value = std::strtod(text.c_str(), nullptr);
+    } else {
+      t.kind = Token::Kind::kInt;
+      t.int_value = std::strtoll(text.c_str(), nullptr, 10);
+    }
+    if (errno == ERANGE) throw Failure{begin, text.size(), "number out of range"};
+  }
+
+  const std::string& s_;
+  std::size_t i_ = 0;
+};
+
+class Parser {
+ public:
+  explicit Parser(const Text& text) : text_(text), tokens_(Lexer(text.text).run()) {}
+
+  Condition condition() {
+    Condition c;
+    c.location = text_.at(peek().offset);
+    if (is_word("let")) {
+      next();
+      const Token& v = peek();
+      if (v.kind != Token::Kind::kVariable) fail(v, "expected a variable after 'let', e.g. let ?h = 0.05");
+      next();
+      c.kind = Condition::Kind::kLet;
+      c.variable = v.text;
+      c.variable_location = text_.at(v.offset);
+      expect("=", "expected '=' after the variable of 'let'");
+      c.node = expr();
+    } else if (is_word("not") && peek(1).kind == Token::Kind::kIdent && peek(2).text == "(" &&
+               !is_keyword(peek(1).text)) {
+      // `not name(...)` may be a negated pattern or logical not of a call; the checker
+      // decides by the name. A negated test with more after it is logical not.
+      const std::size_t mark = pos_;
+      next();
+      Node call = primary();
+      if (at_end()) {
+        c.kind = Condition::Kind::kNegated;
+        c.node = std::move(call);
+        return c;
+      }
+      pos_ = mark;
+      c.node = expr();
+    } else {
+      c.node = expr();
+    }
+    finish();
+    return c;
+  }
+
+  Node pattern() {
+    Node n = call("expected a pattern such as on(?a, ?b)");
+    finish();
+    return n;
+  }
+
+  Node expression() {
+    Node n = expr();
+    finish();
+    return n;
+  }
+
+  ActionSyntax action() {
+    ActionSyntax a;
+    a.location = text_.at(peek().offset);
+    if (is_word("create") || is_word("forget")) {
+      a.kind = peek().text == "create" ? ActionSyntax::Kind::kCreate : ActionSyntax::Kind::kForget;
+      next();
+      a.target = call("expected the fact to " + std::string(a.kind == ActionSyntax::Kind::kCreate
+                                                                 ? "create, e.g. create seen(?o)"
+                                                                 : "forget, e.g. forget seen(?o)"));
+    } else if (is_word("clamp")) {
+      a.kind = ActionSyntax::Kind::kClamp;
+      next();
+      a.target = call("expected the attribute to clamp, e.g. clamp confidence(?o) between 0 and 100");
+      if (!is_word("between")) fail(peek(), "expected 'between' after the attribute");
+      next();
+      a.low = sum();
+      if (!is_word("and")) fail(peek(), "expected 'and' between the two bounds");
+      next();
+      a.high = sum();
+    } else {
+      a.target = call(
+          "expected an action: create ..., forget ..., clamp ..., or an attribute change such "
+          "as confidence(?o) += 10");
+      const Token& op = peek();
+      if (op.text == "+=") {
+        a.kind = ActionSyntax::Kind::kAdd;
+      } else if (op.text == "-=") {
+        a.kind = ActionSyntax::Kind::kSubtract;
+      } else if (op.text == "=") {
+        a.kind = ActionSyntax::Kind::kSet;
+      } else {
+        fail(op, "expected '=', '+=' or '-=' after the attribute (or write create/forget before it)");
+      }
+      next();
+      a.value = expr();
+    }
+    finish();
+    return a;
+  }
+
+ private:
+  const Token& peek(std::size_t ahead = 0) const {
+    return tokens_[std::min(pos_ + ahead, tokens_.size() - 1)];
+  }
+  const Token& next() {
+    const Token& t = tokens_[pos_];
+    if (pos_ + 1 < tokens_.size()) ++pos_;
+    return t;
+  }
+  bool at_end() const { return peek().kind == Token::Kind::kEnd; }
+  bool is_word(const char* w) const {
+    return peek().kind == Token::Kind::kIdent && peek().text == w;
+  }
+  static bool is_keyword(const std::string& w) {
+    return w == "and" || w == "or" || w == "not" || w == "let";
+  }
+  bool is_punct(const char* p) const {
+    return peek().kind == Token::Kind::kPunct && peek().text == p;
+  }
+
+  [[noreturn]] void fail(const Token& t, const std::string& message) const {
+    throw Failure{t.offset, std::max<std::size_t>(t.length, 1), message};
+  }
+  void expect(const char* punct, const std::string& message) {
+    if (!is_punct(punct)) fail(peek(), message);
+    next();
+  }
+  void finish() {
+    if (!at_end()) {
+      const Token& t = peek();
+      fail(t, "unexpected '" + text_.text.substr(t.offset, t.length) + "' after the end of the item");
+    }
+  }
+
+  Node make(Node::Kind kind, const Token& t) const {
+    Node n;
+    n.kind = kind;
+    n.location = text_.at(t.offset);
+    n.length = t.length;
+    return n;
+  }
+  // Spans from the first token of `a` to the end of the last token consumed.
+  void span(Node& n, std::size_t begin_offset) const {
+    const Token& last = tokens_[pos_ == 0 ? 0 : pos_ - 1];
+    n.length = last.offset + last.length - begin_offset;
+  }
+  Node binary(const std::string& op, Node a, Node b, std::size_t begin) const {
+    Node n;
+    n.kind = Node::Kind::kCall;
+    n.name = op;
+    n.infix = true;
+    n.location = a.location;
+    n.args.push_back(std::move(a));
+    n.args.push_back(std::move(b));
+    span(n, begin);
+    return n;
+  }
+
+  Node call(const std::string& message) {
+    const Token& t = peek();
+    if (t.kind != Token::Kind::kIdent || is_keyword(t.text) || peek(1).text != "(") fail(t, message);
+    return primary();
+  }
+
+  Node expr() {
+    const std::size_t begin = peek().offset;
+    Node n = conjunction();
+    while (is_word("or")) {
+      next();
+      n = binary("or", std::move(n), conjunction(), begin);
+    }
+    return n;
+  }
+  Node conjunction() {
+    const std::size_t begin = peek().offset;
+    Node n = negation();
+    while (is_word("and")) {
+      next();
+      n = binary("and", std::move(n), negation(), begin);
+    }
+    return n;
+  }
+  Node negation() {
+    if (is_word("not")) {
+      const Token& t = next();
+      Node n = make(Node::Kind::kCall, t);
+      n.name = "not";
+      n.args.push_back(negation());
+      span(n, t.offset);
+      return n;
+    }
+    return comparison();
+  }
+  Node comparison() {
+    const std::size_t begin = peek().offset;
+    Node n = sum();
+    static const char* const kOps[] = {"<", "<=", ">", ">=", "==", "!="};
+    for (const char* op : kOps) {
+      if (is_punct(op)) {
+        next();
+        n = binary(op, std::move(n), sum(), begin);
+        break;
+      }
+    }
+    if (is_punct("=")) fail(peek(), "'=' is not a comparison: write '==' to compare");
+    return n;
+  }
+  Node sum() {
+    const std::size_t begin = peek().offset;
+    Node n = product();
+    while (is_punct("+") || is_punct("-")) {
+      const std::string op = next().text;
+      n = binary(op, std::move(n), product(), begin);
+    }
+    return n;
+  }
+  Node product() {
+    const std::size_t begin = peek().offset;
+    Node n = unary();
+    while (is_punct("*") || is_punct("/")) {
+      const std::string op = next().text;
+      n = binary(op, std::move(n), unary(), begin);
+    }
+    return n;
+  }
+  Node unary() {
+    if (is_punct("-")) {
+      const Token& t = next();
+      Node operand = unary();
+      if (operand.kind == Node::Kind::kInt || operand.kind == Node::Kind::kFloat) {
+        operand.int_value = -operand.int_value;
+        operand.float_value = -operand.float_value;
+        operand.location = text_.at(t.offset);
+        span(operand, t.offset);
+        return operand;
+      }
+      Node n = make(Node::Kind::kCall, t);
+      n.name = "neg";
+      n.args.push_back(std::move(operand));
+      span(n, t.offset);
+      return n;
+    }
+    return primary();
+  }
+  Node primary() {
+    const Token& t = peek();
+    switch (t.kind) {
+      case Token::Kind::kInt: {
+        next();
+        Node n = make(Node::Kind::kInt, t);
+        n.int_value = t.int_value;
+        n.float_value = static_cast<double>(t.int_value);
+        return n;
+      }
+      case Token::Kind::kFloat: {
+        next();
+        Node n = make(Node::Kind::kFloat, t);
+        n.float_value = t.float_value;
+        return n;
+      }
+      case Token::Kind::kString: {
+        next();
+        Node n = make(Node::Kind::kString, t);
+        n.name = t.text;
+        return n;
+      }
+      case Token::Kind::kVariable:
+      case Token::Kind::kParam: {
+        next();
+        Node n = make(t.kind == Token::Kind::kVariable ? Node::Kind::kVariable : Node::Kind::kParam, t);
+        n.name = t.text;
+        return n;
+      }
+      case Token::Kind::kIdent: {
+        if (is_keyword(t.text)) fail(t, "expected a value before '" + t.text + "'");
+        next();
+        if (t.text == "_") return make(Node::Kind::kWildcard, t);
+        if (!is_punct("(")) {
+          Node n = make(Node::Kind::kSymbol, t);
+          n.name = t.text;
+          return n;
+        }
+        Node n = make(Node::Kind::kCall, t);
+        n.name = t.text;
+        next();  // (
+        if (!is_punct(")")) {
+          while (true) {
+            n.args.push_back(expr());
+            if (is_punct(",")) {
+              next();
+              continue;
+            }
+            break;
+          }
+        }
+        if (!is_punct(")")) {
+          fail(peek(), at_end() ? "missing ')' to close '" + t.text + "('"
+                                : "expected ',' or ')' in the arguments of '" + t.text + "'");
+        }
+        next();
+        span(n, t.offset);
+        return n;
+      }
+      case Token::Kind::kPunct:
+        if (t.text == "(") {
+          next();
+          Node n = expr();
+          if (!is_punct(")")) fail(peek(), "missing ')'");
+          next();
+          return n;
+        }
+        fail(t, "expected a value, found '" + t.text + "'");
+      case Token::Kind::kEnd:
+        break;
+    }
+    fail(t, text_.text.find_first_not_of(" \t\r\n") == std::string::npos
+                ? "empty item"
+                : "the item ends where a value is expected");
+  }
+
+  const Text& text_;
+  std::vector<Token> tokens_;
+  std::size_t pos_ = 0;
+};
+
+template <class F>
+auto guarded(const Text& text, std::vector<SyntaxError>& errors, F f)
+    -> std::optional<decltype(f(std::declval<Parser&>()))> {
+  try {
+    Parser p(text);
+    return f(p);
+  } catch (const Failure& e) {
+    errors.push_back({text.at(e.offset), e.message, e.length});
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+std::optional<Condition> parse_condition(const Text& text, std::vector<SyntaxError>& errors) {
+  return guarded(text, errors, [](Parser& p) { return p.condition(); });
+}
+
+std::optional<Node> parse_pattern(const Text& text, std::vector<SyntaxError>& errors) {
+  return guarded(text, errors, [](Parser& p) { return p.pattern(); });
+}
+
+std::optional<ActionSyntax> parse_action(const Text& text, std::vector<SyntaxError>& errors) {
+  return guarded(text, errors, [](Parser& p) { return p.action(); });
+}
+
+std::optional<Node> parse_expression(const Text& text, std::vector<SyntaxError>& errors) {
+  return guarded(text, errors, [](Parser& p) { return p.expression(); });
+}
+
+namespace {
+
+int precedence(const std::string& op) {
+  if (op == "or") return 1;
+  if (op == "and") return 2;
+  if (op == "<" || op == "<=" || op == ">" || op == ">=" || op == "==" || op == "!=") return 4;
+  if (op == "+" || op == "-") return 5;
+  return 6;  // * /
+}
+
+std::string operand_text(const Node& n, int parent, bool right) {
+  const std::string s = to_text(n);
+  if (n.kind == Node::Kind::kCall && n.infix) {
+    const int p = precedence(n.name);
+    if (p < parent || (right && p == parent)) return "(" + s + ")";
+  }
+  return s;
+}
+
+std::string format_number(double v) {
+  std::string s = std::to_string(v);
+  // std::to_string gives 6 decimals; trim the zeros a person did not write.
+  if (s.find('.') != std::string::npos) {
+    while (s.back() == '0') s.pop_back();
+    if (s.back() == '.') s += '0';
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string to_text(const Node& n) {
+  switch (n.kind) {
+    case Node::Kind::kInt:
+      return std::to_string(n.int_value);
+    case Node::Kind::kFloat:
+      return format_number(n.float_value);
+    case Node::Kind::kSymbol:
+      return n.name;
+    case Node::Kind::kString:
+      return "'" + n.name + "'";
+    case Node::Kind::kVariable:
+      return "?" + n.name;
+    case Node::Kind::kParam:
+      return "$" + n.name;
+    case Node::Kind::kWildcard:
+      return "_";
+    case Node::Kind::kCall:
+      break;
+  }
+  if (n.infix && n.args.size() == 2) {
+    const int p = precedence(n.name);
+    return operand_text(n.args[0], p, false) + " " + n.name + " " + operand_text(n.args[1], p, true);
+  }
+  if (n.name == "not" && n.args.size() == 1) return "not " + operand_text(n.args[0], 3, false);
+  if (n.name == "neg" && n.args.size() == 1) return "-" + operand_text(n.args[0], 7, false);
+  std::string s = n.name + "(";
+  for (std::size_t i = 0; i < n.args.size(); ++i) s += (i ? ", " : "") + to_text(n.args[i]);
+  return s + ")";
+}
+
+}  // namespace scenekb::rules::internal

@@ -1,0 +1,81 @@
+// The rule language's expression-level syntax: what one `when:` item, `then:`, `on:` or `do:`
+// item says, before names are resolved. Internal to scenekb::rules.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scenekb/rules/diagnostics.h"
+
+namespace scenekb::rules::internal {
+
+/// A YAML scalar as written, with where its first character is. `exact` is false when the
+/// scalar's characters do not map one to one onto a single source line (a block or multi-line
+/// scalar, an escape sequence): positions inside it are then reported at its start.
+struct Text {
+  std::string text;
+  SourceLocation location;
+  bool exact = true;
+
+  /// Where the character at `offset` is.
+  [[nodiscard]] SourceLocation at(std::size_t offset) const {
+    SourceLocation l = location;
+    if (exact && l.column > 0) l.column += static_cast<int>(offset);
+    return l;
+  }
+};
+
+/// An expression or pattern node. Patterns are parsed as calls; which calls are patterns is
+/// decided later, when the names are known.
+struct Node {
+  enum class Kind { kInt, kFloat, kSymbol, kString, kVariable, kParam, kWildcard, kCall };
+  Kind kind = Kind::kInt;
+  std::int64_t int_value = 0;
+  double float_value = 0;
+  std::string name;  // symbol, string, variable (without '?'), parameter (without '$'), call
+  std::vector<Node> args;
+  SourceLocation location;
+  std::size_t length = 1;  // characters spanned, for the caret
+  bool infix = false;      // an operator written between its operands
+};
+
+/// One `when:` item.
+struct Condition {
+  enum class Kind { kPattern, kNegated, kTest, kLet };
+  Kind kind = Kind::kTest;
+  Node node;             // the pattern (a call), or the test / the let's value
+  std::string variable;  // kLet
+  SourceLocation variable_location;
+  SourceLocation location;  // the whole item
+};
+
+/// One `do:` item of an update.
+struct ActionSyntax {
+  enum class Kind { kCreate, kForget, kSet, kAdd, kSubtract, kClamp };
+  Kind kind = Kind::kCreate;
+  Node target;      // the atom created or forgotten, or the attribute `name(keys...)`
+  Node value;       // kSet, kAdd, kSubtract
+  Node low, high;   // kClamp
+  SourceLocation location;
+};
+
+/// A syntax error inside one item: where it is and what was expected.
+struct SyntaxError {
+  SourceLocation location;
+  std::string message;
+  std::size_t length = 1;
+};
+
+/// Parsers for the item kinds. Each returns nothing and records a SyntaxError on failure.
+std::optional<Condition> parse_condition(const Text& text, std::vector<SyntaxError>& errors);
+std::optional<Node> parse_pattern(const Text& text, std::vector<SyntaxError>& errors);
+std::optional<ActionSyntax> parse_action(const Text& text, std::vector<SyntaxError>& errors);
+std::optional<Node> parse_expression(const Text& text, std::vector<SyntaxError>& errors);
+
+/// The node as the language writes it (for messages and `explain`).
+std::string to_text(const Node& n);
+
+}  // namespace scenekb::rules::internal
