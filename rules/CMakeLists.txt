@@ -7,6 +7,7 @@ add_library(scenekb_rules
   src/compile.cpp
   src/diagnostics.cpp
   src/document.cpp
+  src/facts_file.cpp
   src/loader.cpp
   src/parser.cpp
 )
@@ -16,6 +17,14 @@ target_include_directories(scenekb_rules PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(scenekb_rules PUBLIC scenekb::engine PRIVATE yaml-cpp scenekb_warnings)
 set_target_properties(scenekb_rules PROPERTIES OUTPUT_NAME scenekb_rules EXPORT_NAME rules)
+
+# The command line, as a library so that golden tests run it in-process, and its executable.
+add_library(scenekb_cli STATIC cli/cli.cpp)
+target_include_directories(scenekb_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(scenekb_cli PUBLIC scenekb::rules PRIVATE scenekb_warnings)
+add_executable(scenekb cli/main.cpp)
+target_link_libraries(scenekb PRIVATE scenekb_cli scenekb_warnings)
 
 if(SCENEKB_BUILD_TESTS)
   add_subdirectory(test)

@@ -105,7 +105,7 @@ class Reader {
                       F f) {
     std::set<std::string> seen;
     for (auto it = map.begin(); it != map.end(); ++it) {
-      const YAML::Node& k = it->first;
+      const YAML::Node k = it->first;  // a copy: it-> yields a temporary
       if (!k.IsScalar()) {
         d_.error(where(k.Mark()), std::string("a ") + what + " name must be a plain word");
         continue;
@@ -194,7 +194,7 @@ class Reader {
                  decl.name.size());
         continue;
       }
-      const YAML::Node& body = it->second;
+      const YAML::Node body = it->second;  // a copy: it-> yields a temporary
       // yaml-cpp's Node::operator= writes through to the node referred to, so the argument
       // list is tracked by pointer.
       const YAML::Node* args = &body;
@@ -267,7 +267,7 @@ class Reader {
         d_.error(p.location, "parameter '" + p.name + "' is defined twice in this file", p.name.size());
         continue;
       }
-      const YAML::Node& value = it->second;
+      const YAML::Node value = it->second;  // a copy: it-> yields a temporary
       if (!value.IsScalar()) {
         d_.error(where(value.Mark()), "a parameter's value is a number or a word");
         continue;
