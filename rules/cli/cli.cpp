@@ -165,7 +165,8 @@ std::optional<CommandAtom> parse_command_atom(const std::string& text, const eng
   if (!id || e.arity(*id) != static_cast<int>(call->args.size())) {
     std::vector<std::string> names;
     for (engine::FactId f : e.facts()) names.push_back(e.predicate_name(e.atom(f).predicate));
-    err << "<" << what << ">: error: " << (id ? "wrong number of arguments for '" : "unknown predicate '")
+    err << "<" << what
+        << ">: error: " << (id ? "wrong number of arguments for '" : "unknown predicate '")
         << call->name << "'" << (id ? "" : rules::suggestion(call->name, names)) << "\n";
     return std::nullopt;
   }
@@ -293,8 +294,9 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       out << kUsage;
       return 0;
     }
-    throw UsageError{"unknown command '" + o.command + "'" +
-                     rules::suggestion(o.command, {"check", "eval", "explain", "why-not", "graph"})};
+    throw UsageError{
+        "unknown command '" + o.command + "'" +
+        rules::suggestion(o.command, {"check", "eval", "explain", "why-not", "graph"})};
   } catch (const UsageError& e) {
     err << "scenekb: " << e.message << "\n" << kUsage;
     return 2;

@@ -2,6 +2,7 @@
 // goes on, so one run lists every problem: unknown names, arities, unbound variables, types,
 // unused parameters, recursion through negation.
 #include <algorithm>
+#include <cctype>
 #include <functional>
 #include <map>
 #include <set>
@@ -45,7 +46,7 @@ Type of(ArgType a) {
 }
 
 bool is_arithmetic(const std::string& f) {
-  static const std::set<std::string> k = {"+",   "-",    "*",     "/",    "neg", "abs", "min",
+  static const std::set<std::string> k = {"+",   "-",    "*",     "/",    "neg", "abs",  "min",
                                           "max", "sqrt", "floor", "ceil", "pow", "hypot"};
   return k.count(f) > 0;
 }
@@ -79,6 +80,7 @@ class Compiler {
   void run(std::vector<engine::Rule>& rules, std::vector<engine::UpdateRule>& updates,
            std::vector<Param>& params, std::vector<PredicateInfo>& predicates) {
     for (const ParamDef& p : m_.params) params_[p.name] = &p;
+    mark_referenced_params();
     declare_predicates();
     parse_heads();
     for (std::size_t i = 0; i < m_.rules.size(); ++i) {
@@ -100,6 +102,29 @@ class Compiler {
   }
 
  private:
+  // A parameter written anywhere counts as used, even in an item that fails to compile: the
+  // warning is about parameters nothing refers to.
+  void mark_referenced_params() {
+    auto scan = [&](const Text& t) {
+      const std::string& s = t.text;
+      for (std::size_t i = s.find('$'); i != std::string::npos; i = s.find('$', i + 1)) {
+        std::size_t j = i + 1;
+        while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) != 0 || s[j] == '_'))
+          ++j;
+        used_params_.insert(s.substr(i + 1, j - i - 1));
+      }
+    };
+    for (const RuleDef& r : m_.rules) {
+      for (const Text& t : r.when) scan(t);
+      if (r.then) scan(*r.then);
+    }
+    for (const UpdateDef& u : m_.updates) {
+      for (const Text& t : u.when) scan(t);
+      for (const Text& t : u.actions) scan(t);
+      if (u.on) scan(*u.on);
+    }
+  }
+
   // --- Vocabulary ---------------------------------------------------------------------------
 
   std::vector<std::string> predicate_names() const {
@@ -142,7 +167,8 @@ class Compiler {
       const int arity = static_cast<int>(h.args.size());
       if (it == preds_.end()) {
         if (builtins_.find(h.name) != nullptr) {
-          d_.error(h.location, "'" + h.name + "' is a built-in function, not a predicate a rule can derive",
+          d_.error(h.location,
+                   "'" + h.name + "' is a built-in function, not a predicate a rule can derive",
                    h.name.size());
           heads_[i].reset();
           continue;
@@ -157,14 +183,16 @@ class Compiler {
       }
       Pred& p = it->second;
       if (p.role == PredicateInfo::Role::kEvent) {
-        d_.error(h.location, "'" + h.name + "' is an event: rules derive facts, events only trigger updates",
+        d_.error(h.location,
+                 "'" + h.name + "' is an event: rules derive facts, events only trigger updates",
                  h.name.size());
         heads_[i].reset();
       } else if (p.arity != arity) {
         arity_error(h, p);
         heads_[i].reset();
       } else if (p.role == PredicateInfo::Role::kPremise && p.key >= 0) {
-        d_.error(h.location, "'" + h.name + "' is functional (one value per key) and cannot be derived",
+        d_.error(h.location,
+                 "'" + h.name + "' is functional (one value per key) and cannot be derived",
                  h.name.size());
         heads_[i].reset();
       }
@@ -208,7 +236,6 @@ class Compiler {
                n.length);
       return nullptr;
     }
-    used_params_.insert(n.name);
     return it->second;
   }
 
@@ -224,7 +251,8 @@ class Compiler {
     auto it = preds_.find(call.name);
     if (it == preds_.end()) {
       std::vector<std::string> names = predicate_names();
-      d_.error(call.location, "unknown predicate '" + call.name + "'" + suggestion(call.name, names),
+      d_.error(call.location,
+               "unknown predicate '" + call.name + "'" + suggestion(call.name, names),
                call.name.size());
       d_.note("declare it under 'predicates:' (facts given from outside) or derive it with a rule");
       return nullptr;
@@ -254,8 +282,9 @@ class Compiler {
       }
       case Node::Kind::kWildcard:
         if (head) {
-          d_.error(a.location, "'_' (anything) cannot appear in a 'then:': a derived fact names "
-                               "every argument");
+          d_.error(a.location,
+                   "'_' (anything) cannot appear in a 'then:': a derived fact names "
+                   "every argument");
           return std::nullopt;
         }
         return engine::any();
@@ -288,14 +317,14 @@ class Compiler {
   bool check_constant(const Node& a, Type actual, Type declared) {
     if (declared == Type::kAny || declared == actual) return true;
     d_.error(a.location,
-             "type error: '" + to_text(a) + "' is " + type_name(actual) + ", but this argument is " +
-                 type_name(declared),
+             "type error: '" + to_text(a) + "' is " + type_name(actual) +
+                 ", but this argument is " + type_name(declared),
              a.length);
     return false;
   }
 
-  std::optional<engine::Pattern> pattern(const Node& call, const Pred& p, Scope& scope, bool binding,
-                                         bool head = false) {
+  std::optional<engine::Pattern> pattern(const Node& call, const Pred& p, Scope& scope,
+                                         bool binding, bool head = false) {
     engine::Pattern out;
     out.predicate = call.name;
     out.location = call.location;
@@ -337,14 +366,15 @@ class Compiler {
       case Node::Kind::kVariable: {
         auto it = scope.find(n.name);
         if (it == scope.end() || !it->second.bound) {
-          unbound(n, "in a test");
+          unbound(n, context_);
           return std::nullopt;
         }
         type = it->second.type;
         return located(ev(n.name), n);
       }
       case Node::Kind::kWildcard:
-        d_.error(n.location, "'_' (anything) only stands for a pattern's argument, not a value in a test");
+        d_.error(n.location,
+                 "'_' (anything) only stands for a pattern's argument, not a value in a test");
         return std::nullopt;
       case Node::Kind::kCall:
         break;
@@ -371,8 +401,9 @@ class Compiler {
     if (entry == nullptr) {
       if (preds_.count(n.name) > 0) {
         d_.error(n.location,
-                 "'" + n.name + "' is a predicate, not a function: a pattern stands alone as a "
-                                "'when:' item",
+                 "'" + n.name +
+                     "' is a predicate, not a function: a pattern stands alone as a "
+                     "'when:' item",
                  n.name.size());
       } else {
         std::vector<std::string> names = builtins_.names();
@@ -388,10 +419,12 @@ class Compiler {
     }
     const auto count = static_cast<int>(n.args.size());
     const bool hypot = n.name == "hypot";
-    if ((hypot && count != 2 && count != 3) || (!hypot && entry->arity >= 0 && entry->arity != count)) {
+    if ((hypot && count != 2 && count != 3) ||
+        (!hypot && entry->arity >= 0 && entry->arity != count)) {
       d_.error(n.location,
-               "'" + n.name + "' takes " + (hypot ? std::string("2 or 3") : std::to_string(entry->arity)) +
-                   " argument" + (entry->arity == 1 ? "" : "s") + ", not " + std::to_string(count),
+               "'" + n.name + "' takes " +
+                   (hypot ? std::string("2 or 3") : std::to_string(entry->arity)) + " argument" +
+                   (entry->arity == 1 ? "" : "s") + ", not " + std::to_string(count),
                n.length);
       return std::nullopt;
     }
@@ -415,8 +448,8 @@ class Compiler {
       for (std::size_t i = 0; i < types.size(); ++i) {
         if (types[i] == Type::kSymbol || types[i] == Type::kBool) {
           d_.error(n.args[i].location,
-                   "type error: '" + n.name + "' needs numbers, but '" + to_text(n.args[i]) + "' is " +
-                       type_name(types[i]),
+                   "type error: '" + n.name + "' needs numbers, but '" + to_text(n.args[i]) +
+                       "' is " + type_name(types[i]),
                    n.args[i].length);
           ok = false;
         }
@@ -455,8 +488,8 @@ class Compiler {
     auto e = expression(n, scope, t);
     if (e && (t == Type::kNumber || t == Type::kSymbol)) {
       d_.error(n.location,
-               "type error: a test must be true or false, but '" + to_text(n) + "' is " + type_name(t) +
-                   "; compare it, e.g. '" + to_text(n) + " < 0.05'",
+               "type error: a test must be true or false, but '" + to_text(n) + "' is " +
+                   type_name(t) + "; compare it, e.g. '" + to_text(n) + " < 0.05'",
                n.length);
       return std::nullopt;
     }
@@ -486,7 +519,8 @@ class Compiler {
       Condition& cond = item.condition;
       const bool lone_call = cond.node.kind == Node::Kind::kCall && !cond.node.infix &&
                              cond.node.name != "not" && cond.node.name != "neg";
-      if (cond.kind == Condition::Kind::kTest && lone_call && builtins_.find(cond.node.name) == nullptr) {
+      if (cond.kind == Condition::Kind::kTest && lone_call &&
+          builtins_.find(cond.node.name) == nullptr) {
         cond.kind = Condition::Kind::kPattern;
       }
       if (cond.kind == Condition::Kind::kNegated && builtins_.find(cond.node.name) != nullptr) {
@@ -510,8 +544,9 @@ class Compiler {
         }
         if (item.predicate->role == PredicateInfo::Role::kEvent) {
           d_.error(cond.node.location,
-                   "'" + cond.node.name + "' is an event: it triggers updates ('on:') and is "
-                                          "never a fact to match",
+                   "'" + cond.node.name +
+                       "' is an event: it triggers updates ('on:') and is "
+                       "never a fact to match",
                    cond.node.name.size());
           ok = false;
           continue;
@@ -570,6 +605,7 @@ class Compiler {
           break;
         }
         case Condition::Kind::kTest: {
+          context_ = "in a test";
           auto e = test(c.node, scope);
           if (!e) {
             ok = false;
@@ -581,6 +617,7 @@ class Compiler {
           break;
         }
         case Condition::Kind::kLet: {
+          context_ = "in a 'let'";
           Type t = Type::kAny;
           auto e = expression(c.node, scope, t);
           if (!e) {
@@ -626,6 +663,8 @@ class Compiler {
     if (!body(items, scope, out.body)) ok = false;
     if (head) {
       for (const Node& a : head->args) {
+        // With no conditions at all (reported by the reader) every variable is unbound.
+        if (r.when.empty()) break;
         if (a.kind == Node::Kind::kVariable && (scope.count(a.name) == 0 || !scope[a.name].bound)) {
           unbound(a, "in 'then:'");
           ok = false;
@@ -643,7 +682,8 @@ class Compiler {
       for (const Item& item : items) {
         if (item.predicate == nullptr) continue;
         edges_.push_back({head->name, item.predicate->name,
-                          item.condition.kind == Condition::Kind::kNegated, item.condition.location});
+                          item.condition.kind == Condition::Kind::kNegated, item.condition.location,
+                          item.condition.node.length + 4});
       }
     }
     if (!ok) return std::nullopt;
@@ -665,13 +705,19 @@ class Compiler {
       const Pred* p = trigger ? pattern_predicate(*trigger, "on") : nullptr;
       if (p != nullptr && p->role != PredicateInfo::Role::kEvent) {
         d_.error(trigger->location,
-                 "'" + trigger->name + "' is not an event; declare it under 'events:' to trigger "
-                                       "updates with it",
+                 "'" + trigger->name +
+                     "' is not an event; declare it under 'events:' to trigger "
+                     "updates with it",
                  trigger->name.size());
         p = nullptr;
       }
       if (p == nullptr) {
         ok = false;
+        if (trigger) {  // its variables count as bound: one mistake, one error
+          for (const Node& a : trigger->args) {
+            if (a.kind == Node::Kind::kVariable) scope[a.name].bound = true;
+          }
+        }
       } else if (auto t = pattern(*trigger, *p, scope, true)) {
         out.trigger = std::move(*t);
       } else {
@@ -700,6 +746,7 @@ class Compiler {
 
   bool actions(const UpdateDef& u, Scope& scope, engine::UpdateRule& out) {
     bool ok = true;
+    context_ = "in an action";
     std::vector<Attribute> attributes;
     for (const Text& t : u.actions) {
       std::vector<SyntaxError> errors;
@@ -754,7 +801,8 @@ class Compiler {
       const Node& arg = a.target.args[i];
       if (arg.kind == Node::Kind::kWildcard) {
         if (create) {
-          d_.error(arg.location, "'_' (anything) cannot appear in a created fact: give every argument");
+          d_.error(arg.location,
+                   "'_' (anything) cannot appear in a created fact: give every argument");
           ok = false;
         }
         action.args.emplace_back(std::nullopt);
@@ -783,24 +831,29 @@ class Compiler {
     const Node& target = a.target;
     auto it = preds_.find(target.name);
     if (it == preds_.end()) {
-      d_.error(target.location,
-               "unknown attribute '" + target.name + "'" + suggestion(target.name, predicate_names()),
-               target.name.size());
+      d_.error(
+          target.location,
+          "unknown attribute '" + target.name + "'" + suggestion(target.name, predicate_names()),
+          target.name.size());
       return false;
     }
     const Pred& p = it->second;
     const auto keys = static_cast<int>(target.args.size());
     if (p.role != PredicateInfo::Role::kPremise || p.key != keys || p.arity != keys + 1) {
       d_.error(target.location,
-               "'" + target.name + "(...)' is not an attribute: an attribute is a predicate declared "
-                                   "with 'key: " +
-                   std::to_string(keys) + "' and one value after the key, e.g. confidence: {args: "
-                                          "[symbol, number], key: 1}",
+               "'" + target.name +
+                   "(...)' is not an attribute: an attribute is a predicate declared "
+                   "with 'key: " +
+                   std::to_string(keys) +
+                   "' and one value after the key, e.g. confidence: {args: "
+                   "[symbol, number], key: 1}",
                target.length);
       return false;
     }
-    if (!p.types.empty() && p.types.back() == ArgType::kSymbol && a.kind != ActionSyntax::Kind::kSet) {
-      d_.error(target.location, "type error: '" + target.name + "' holds a symbol; only '=' can change it",
+    if (!p.types.empty() && p.types.back() == ArgType::kSymbol &&
+        a.kind != ActionSyntax::Kind::kSet) {
+      d_.error(target.location,
+               "type error: '" + target.name + "' holds a symbol; only '=' can change it",
                target.length);
       return false;
     }
@@ -850,7 +903,8 @@ class Compiler {
       Type t = Type::kAny;
       auto e = expression(n, scope, t);
       if (e && (t == Type::kSymbol || t == Type::kBool)) {
-        d_.error(n.location, "type error: '" + to_text(n) + "' is " + type_name(t) + ", not a number",
+        d_.error(n.location,
+                 "type error: '" + to_text(n) + "' is " + type_name(t) + ", not a number",
                  n.length);
         return std::nullopt;
       }
@@ -894,6 +948,7 @@ class Compiler {
     std::string body;
     bool negated;
     SourceLocation location;
+    std::size_t length;  // of the condition, for the caret
   };
 
   // A negated edge inside a strongly connected component of the predicate graph is recursion
@@ -909,16 +964,18 @@ class Compiler {
       if (path.empty()) continue;
       std::string cycle = e.head + " -> not " + e.body;
       for (std::size_t i = 1; i < path.size(); ++i) cycle += " -> " + path[i];
-      d_.error(e.location, "recursion through negation: " + cycle);
-      d_.note("a rule may not depend, directly or through other rules, on the absence of what it "
-              "derives");
+      d_.error(e.location, "recursion through negation: " + cycle, e.length);
+      d_.note(
+          "a rule may not depend, directly or through other rules, on the absence of what it "
+          "derives");
       for (const std::string& p : path) reported.insert(p);
       reported.insert(e.head);
     }
   }
 
-  static std::vector<std::string> find_path(const std::map<std::string, std::vector<const Edge*>>& out,
-                                            const std::string& from, const std::string& to) {
+  static std::vector<std::string> find_path(
+      const std::map<std::string, std::vector<const Edge*>>& out, const std::string& from,
+      const std::string& to) {
     std::map<std::string, std::string> parent;
     std::vector<std::string> queue{from};
     parent[from] = from;
@@ -951,6 +1008,7 @@ class Compiler {
   std::vector<std::optional<Node>> heads_;
   std::vector<Edge> edges_;
   std::vector<Node> unknown_patterns_;  // of the conditions being compiled
+  const char* context_ = "in a test";   // where expressions being converted are, for messages
 };
 
 }  // namespace

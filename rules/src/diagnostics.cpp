@@ -5,9 +5,7 @@
 
 namespace scenekb::rules {
 
-void SourceTexts::add(const std::string& file, std::string text) {
-  texts_[file] = std::move(text);
-}
+void SourceTexts::add(const std::string& file, std::string text) { texts_[file] = std::move(text); }
 
 const std::string* SourceTexts::text(const std::string& file) const {
   auto it = texts_.find(file);
@@ -48,14 +46,15 @@ void Diagnostics::append(const Diagnostics& other) {
 }
 
 std::size_t Diagnostics::error_count() const {
-  return static_cast<std::size_t>(std::count_if(
-      items_.begin(), items_.end(), [](const Diagnostic& d) { return d.severity == Severity::kError; }));
+  return static_cast<std::size_t>(
+      std::count_if(items_.begin(), items_.end(),
+                    [](const Diagnostic& d) { return d.severity == Severity::kError; }));
 }
 
 std::size_t Diagnostics::warning_count() const {
-  return static_cast<std::size_t>(std::count_if(items_.begin(), items_.end(), [](const Diagnostic& d) {
-    return d.severity == Severity::kWarning;
-  }));
+  return static_cast<std::size_t>(
+      std::count_if(items_.begin(), items_.end(),
+                    [](const Diagnostic& d) { return d.severity == Severity::kWarning; }));
 }
 
 void Diagnostics::sort() {
@@ -106,8 +105,8 @@ std::string format(const Diagnostic& d, const SourceTexts& sources) {
       const auto column = static_cast<std::size_t>(d.location.column);
       const std::size_t room = line.size() >= column ? line.size() - column + 1 : 1;
       const std::size_t span = std::clamp<std::size_t>(d.length, 1, room);
-      out += " " + gutter + " | " + std::string(column - 1, ' ') + "^" + std::string(span - 1, '~') +
-             "\n";
+      out += " " + gutter + " | " + std::string(column - 1, ' ') + "^" +
+             std::string(span - 1, '~') + "\n";
     }
   }
   for (const std::string& n : d.notes) out += "  note: " + n + "\n";

@@ -37,28 +37,29 @@ class Reader {
       return doc;
     }
     if (!root.IsMap()) {
-      d_.error(where(root.Mark()), "a rule file is a mapping of sections (version, params, rules, ...)");
+      d_.error(where(root.Mark()),
+               "a rule file is a mapping of sections (version, params, rules, ...)");
       return doc;
     }
     bool has_version = false;
-    for_each_entry(root, "section", kTopKeys, [&](const std::string& key, const YAML::Node& k,
-                                                  const YAML::Node& v) {
-      if (key == "version") {
-        has_version = true;
-        version(v, doc);
-      } else if (key == "include") {
-        includes(v, doc);
-      } else if (key == "predicates" || key == "events") {
-        declarations(v, key == "events", doc);
-      } else if (key == "params") {
-        params(v, doc);
-      } else if (key == "rules") {
-        rules(v, doc);
-      } else if (key == "updates") {
-        updates(v, doc);
-      }
-      (void)k;
-    });
+    for_each_entry(root, "section", kTopKeys,
+                   [&](const std::string& key, const YAML::Node& k, const YAML::Node& v) {
+                     if (key == "version") {
+                       has_version = true;
+                       version(v, doc);
+                     } else if (key == "include") {
+                       includes(v, doc);
+                     } else if (key == "predicates" || key == "events") {
+                       declarations(v, key == "events", doc);
+                     } else if (key == "params") {
+                       params(v, doc);
+                     } else if (key == "rules") {
+                       rules(v, doc);
+                     } else if (key == "updates") {
+                       updates(v, doc);
+                     }
+                     (void)k;
+                   });
     if (!has_version) {
       d_.error(where(root.Mark()), "missing 'version: 1' at the top of the rule file");
     }
@@ -112,7 +113,8 @@ class Reader {
       }
       const std::string key = k.Scalar();
       if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
-        d_.error(where(k.Mark()), "unknown " + std::string(what) + " '" + key + "'" + suggestion(key, keys),
+        d_.error(where(k.Mark()),
+                 "unknown " + std::string(what) + " '" + key + "'" + suggestion(key, keys),
                  key.size());
         std::string list;
         for (const std::string& s : keys) list += (list.empty() ? "" : ", ") + s;
@@ -167,9 +169,9 @@ class Reader {
     if (s == "number") return ArgType::kNumber;
     if (s == "symbol") return ArgType::kSymbol;
     if (s == "any") return ArgType::kAny;
-    d_.error(where(n.Mark()), "unknown argument type '" + s + "'" +
-                                  suggestion(s, {"number", "symbol", "any"}) +
-                                  ": expected number, symbol or any",
+    d_.error(where(n.Mark()),
+             "unknown argument type '" + s + "'" + suggestion(s, {"number", "symbol", "any"}) +
+                 ": expected number, symbol or any",
              s.size());
     return ArgType::kAny;
   }
@@ -190,7 +192,8 @@ class Reader {
       decl.location = where(it->first.Mark());
       decl.event = events;
       if (!seen.insert(decl.name).second) {
-        d_.error(decl.location, std::string(what) + " '" + decl.name + "' is declared twice in this file",
+        d_.error(decl.location,
+                 std::string(what) + " '" + decl.name + "' is declared twice in this file",
                  decl.name.size());
         continue;
       }
@@ -224,9 +227,9 @@ class Reader {
         continue;
       }
       if (decl.key >= 0 && decl.key >= static_cast<int>(decl.args.size())) {
-        d_.error(decl.location, "key " + std::to_string(decl.key) + " leaves no value argument: '" +
-                                    decl.name + "' has " + std::to_string(decl.args.size()) +
-                                    " arguments",
+        d_.error(decl.location,
+                 "key " + std::to_string(decl.key) + " leaves no value argument: '" + decl.name +
+                     "' has " + std::to_string(decl.args.size()) + " arguments",
                  decl.name.size());
         decl.key = -1;
       }
@@ -255,7 +258,8 @@ class Reader {
   void params(const YAML::Node& v, Document& doc) {
     if (v.IsNull()) return;
     if (!v.IsMap()) {
-      d_.error(where(v.Mark()), "'params' maps each name to a number or a word, e.g. on_tolerance: 0.01");
+      d_.error(where(v.Mark()),
+               "'params' maps each name to a number or a word, e.g. on_tolerance: 0.01");
       return;
     }
     std::set<std::string> seen;
@@ -264,7 +268,8 @@ class Reader {
       p.name = it->first.Scalar();
       p.location = where(it->first.Mark());
       if (!seen.insert(p.name).second) {
-        d_.error(p.location, "parameter '" + p.name + "' is defined twice in this file", p.name.size());
+        d_.error(p.location, "parameter '" + p.name + "' is defined twice in this file",
+                 p.name.size());
         continue;
       }
       const YAML::Node value = it->second;  // a copy: it-> yields a temporary
@@ -331,7 +336,8 @@ class Reader {
 
   std::optional<Text> single(const YAML::Node& v, const char* key, const char* example) {
     if (v.IsScalar()) return text_of(v);
-    d_.error(where(v.Mark()), std::string("'") + key + "' takes one item, e.g. " + key + ": " + example);
+    d_.error(where(v.Mark()),
+             std::string("'") + key + "' takes one item, e.g. " + key + ": " + example);
     return std::nullopt;
   }
 
@@ -358,10 +364,10 @@ class Reader {
       def.name = it->first.Scalar();
       def.location = where(it->first.Mark());
       if (!it->second.IsMap()) {
-        d_.error(where(it->second.Mark()), std::string("the ") + (section[0] == 'r' ? "rule" : "update") +
-                                               " '" + def.name + "' needs its keys (" +
-                                               (section[0] == 'r' ? "when, then" : "on, when, do") +
-                                               ") indented below its name");
+        d_.error(where(it->second.Mark()),
+                 std::string("the ") + (section[0] == 'r' ? "rule" : "update") + " '" + def.name +
+                     "' needs its keys (" + (section[0] == 'r' ? "when, then" : "on, when, do") +
+                     ") indented below its name");
         continue;
       }
       body(def, it->second);

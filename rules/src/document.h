@@ -56,7 +56,7 @@ struct UpdateDef {
 struct Document {
   std::string path;
   int version = 0;
-  std::vector<Text> includes;  // as written, relative to the file
+  std::vector<Text> includes;             // as written, relative to the file
   std::vector<PredicateDecl> predicates;  // and events
   std::vector<ParamDef> params;
   std::vector<RuleDef> rules;

@@ -113,8 +113,9 @@ class FactsReader {
           e.args.push_back(Constant::symbol(a.name));
           break;
         default:
-          d_.error(a.location, "a fact's argument is a value (a word or a number), not '" +
-                                   internal::to_text(a) + "'",
+          d_.error(a.location,
+                   "a fact's argument is a value (a word or a number), not '" +
+                       internal::to_text(a) + "'",
                    a.length);
           return;
       }
@@ -137,7 +138,8 @@ class FactsReader {
         for (FactEntry& e : one.facts) (events ? out.events : out.facts).push_back(std::move(e));
         for (FactEntry& e : one.events) out.events.push_back(std::move(e));
       } else {
-        d_.error(where(path_, item.Mark()), "a fact is written block(b1) or {pred: block, args: [b1]}");
+        d_.error(where(path_, item.Mark()),
+                 "a fact is written block(b1) or {pred: block, args: [b1]}");
       }
     }
   }
@@ -211,14 +213,16 @@ void check_facts(const FactsFile& facts, const RuleSet& rules, Diagnostics& diag
       return;
     }
     if (event != (p->role == PredicateInfo::Role::kEvent)) {
-      diagnostics.error(e.location, "'" + e.predicate + "' is " +
-                                        (event ? "not an event" : "an event: list it under 'events:'"),
+      diagnostics.error(e.location,
+                        "'" + e.predicate + "' is " +
+                            (event ? "not an event" : "an event: list it under 'events:'"),
                         e.predicate.size());
       return;
     }
     if (static_cast<int>(e.args.size()) != p->arity) {
-      diagnostics.error(e.location, "'" + e.predicate + "' takes " + std::to_string(p->arity) +
-                                        " arguments, not " + std::to_string(e.args.size()),
+      diagnostics.error(e.location,
+                        "'" + e.predicate + "' takes " + std::to_string(p->arity) +
+                            " arguments, not " + std::to_string(e.args.size()),
                         e.predicate.size());
     }
   };
@@ -300,7 +304,8 @@ std::string json_double(double v) {
 }  // namespace
 
 std::string to_json_line(const engine::Engine& engine, engine::AtomView atom) {
-  std::string out = "{\"pred\": " + json_string(engine.predicate_name(atom.predicate)) + ", \"args\": [";
+  std::string out =
+      "{\"pred\": " + json_string(engine.predicate_name(atom.predicate)) + ", \"args\": [";
   for (std::size_t i = 0; i < atom.args.size(); ++i) {
     const engine::Term& t = atom.args[i];
     if (i > 0) out += ", ";

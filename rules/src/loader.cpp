@@ -119,9 +119,8 @@ class Loader {
         }
         const internal::PredicateDecl& first = m.predicates[it->second];
         if (first.args != p.args || first.key != p.key || first.event != p.event) {
-          result_.diagnostics.error(p.location,
-                                    "'" + p.name + "' is declared differently than before",
-                                    p.name.size());
+          result_.diagnostics.error(
+              p.location, "'" + p.name + "' is declared differently than before", p.name.size());
           result_.diagnostics.note("first declared at " + first.location.to_string());
         }
       }
@@ -147,10 +146,10 @@ class Loader {
       auto it = at.find(d.name);
       if (it == at.end()) {
         if (d.replace) {
-          result_.diagnostics.warning(d.location,
-                                      std::string("'replace: true' but no earlier ") + what +
-                                          " is named '" + d.name + "'",
-                                      d.name.size());
+          result_.diagnostics.warning(
+              d.location,
+              std::string("'replace: true' but no earlier ") + what + " is named '" + d.name + "'",
+              d.name.size());
         }
         at[d.name] = out.size();
         out.push_back(std::move(d));
@@ -160,8 +159,8 @@ class Loader {
         out[it->second] = std::move(d);
         continue;
       }
-      result_.diagnostics.error(d.location, std::string("duplicate ") + what + " name '" + d.name + "'",
-                                d.name.size());
+      result_.diagnostics.error(
+          d.location, std::string("duplicate ") + what + " name '" + d.name + "'", d.name.size());
       result_.diagnostics.note("first defined at " + out[it->second].location.to_string() +
                                "; to change an included " + what + ", add 'replace: true'");
     }

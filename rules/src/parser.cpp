@@ -29,9 +29,7 @@ struct Token {
   double float_value = 0;
 };
 
-bool ident_start(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
-}
+bool ident_start(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
 bool ident_char(char c) { return ident_start(c) || (c >= '0' && c <= '9'); }
 bool digit(char c) { return c >= '0' && c <= '9'; }
 
@@ -49,7 +47,8 @@ class Lexer {
   std::vector<Token> run() {
     std::vector<Token> out;
     while (true) {
-      while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) {
+      while (i_ < s_.size() &&
+             (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) {
         ++i_;
       }
       if (i_ >= s_.size()) break;
@@ -160,7 +159,8 @@ class Parser {
     if (is_word("let")) {
       next();
       const Token& v = peek();
-      if (v.kind != Token::Kind::kVariable) fail(v, "expected a variable after 'let', e.g. let ?h = 0.05");
+      if (v.kind != Token::Kind::kVariable)
+        fail(v, "expected a variable after 'let', e.g. let ?h = 0.05");
       next();
       c.kind = Condition::Kind::kLet;
       c.variable = v.text;
@@ -207,12 +207,13 @@ class Parser {
       a.kind = peek().text == "create" ? ActionSyntax::Kind::kCreate : ActionSyntax::Kind::kForget;
       next();
       a.target = call("expected the fact to " + std::string(a.kind == ActionSyntax::Kind::kCreate
-                                                                 ? "create, e.g. create seen(?o)"
-                                                                 : "forget, e.g. forget seen(?o)"));
+                                                                ? "create, e.g. create seen(?o)"
+                                                                : "forget, e.g. forget seen(?o)"));
     } else if (is_word("clamp")) {
       a.kind = ActionSyntax::Kind::kClamp;
       next();
-      a.target = call("expected the attribute to clamp, e.g. clamp confidence(?o) between 0 and 100");
+      a.target =
+          call("expected the attribute to clamp, e.g. clamp confidence(?o) between 0 and 100");
       if (!is_word("between")) fail(peek(), "expected 'between' after the attribute");
       next();
       a.low = sum();
@@ -231,7 +232,8 @@ class Parser {
       } else if (op.text == "=") {
         a.kind = ActionSyntax::Kind::kSet;
       } else {
-        fail(op, "expected '=', '+=' or '-=' after the attribute (or write create/forget before it)");
+        fail(op,
+             "expected '=', '+=' or '-=' after the attribute (or write create/forget before it)");
       }
       next();
       a.value = expr();
@@ -270,7 +272,8 @@ class Parser {
   void finish() {
     if (!at_end()) {
       const Token& t = peek();
-      fail(t, "unexpected '" + text_.text.substr(t.offset, t.length) + "' after the end of the item");
+      fail(t,
+           "unexpected '" + text_.text.substr(t.offset, t.length) + "' after the end of the item");
     }
   }
 
@@ -300,7 +303,8 @@ class Parser {
 
   Node call(const std::string& message) {
     const Token& t = peek();
-    if (t.kind != Token::Kind::kIdent || is_keyword(t.text) || peek(1).text != "(") fail(t, message);
+    if (t.kind != Token::Kind::kIdent || is_keyword(t.text) || peek(1).text != "(")
+      fail(t, message);
     return primary();
   }
 
@@ -409,7 +413,8 @@ class Parser {
       case Token::Kind::kVariable:
       case Token::Kind::kParam: {
         next();
-        Node n = make(t.kind == Token::Kind::kVariable ? Node::Kind::kVariable : Node::Kind::kParam, t);
+        Node n =
+            make(t.kind == Token::Kind::kVariable ? Node::Kind::kVariable : Node::Kind::kParam, t);
         n.name = t.text;
         return n;
       }
@@ -547,7 +552,8 @@ std::string to_text(const Node& n) {
   }
   if (n.infix && n.args.size() == 2) {
     const int p = precedence(n.name);
-    return operand_text(n.args[0], p, false) + " " + n.name + " " + operand_text(n.args[1], p, true);
+    return operand_text(n.args[0], p, false) + " " + n.name + " " +
+           operand_text(n.args[1], p, true);
   }
   if (n.name == "not" && n.args.size() == 1) return "not " + operand_text(n.args[0], 3, false);
   if (n.name == "neg" && n.args.size() == 1) return "-" + operand_text(n.args[0], 7, false);

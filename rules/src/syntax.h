@@ -56,9 +56,9 @@ struct Condition {
 struct ActionSyntax {
   enum class Kind { kCreate, kForget, kSet, kAdd, kSubtract, kClamp };
   Kind kind = Kind::kCreate;
-  Node target;      // the atom created or forgotten, or the attribute `name(keys...)`
-  Node value;       // kSet, kAdd, kSubtract
-  Node low, high;   // kClamp
+  Node target;     // the atom created or forgotten, or the attribute `name(keys...)`
+  Node value;      // kSet, kAdd, kSubtract
+  Node low, high;  // kClamp
   SourceLocation location;
 };
 

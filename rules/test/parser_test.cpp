@@ -6,7 +6,9 @@
 namespace scenekb::rules::internal {
 namespace {
 
-Text at(std::string s, int line = 3, int column = 9) { return {std::move(s), {"r.yaml", line, column}, true}; }
+Text at(std::string s, int line = 3, int column = 9) {
+  return {std::move(s), {"r.yaml", line, column}, true};
+}
 
 TEST(ParserTest, APatternParsesAsACallWithItsArguments) {
   std::vector<SyntaxError> errors;

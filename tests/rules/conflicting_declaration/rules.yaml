@@ -1,0 +1,4 @@
+version: 1
+include: base.yaml
+predicates:
+  pose: [symbol, number, number]

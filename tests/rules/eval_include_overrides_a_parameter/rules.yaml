@@ -1,0 +1,4 @@
+version: 1
+include: base.yaml
+params:
+  tolerance: 0.001

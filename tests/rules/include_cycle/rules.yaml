@@ -1,0 +1,4 @@
+version: 1
+include: other.yaml
+predicates:
+  block: [symbol]
