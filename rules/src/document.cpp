@@ -111,7 +111,7 @@ class Reader {
         d_.error(where(k.Mark()), std::string("a ") + what + " name must be a plain word");
         continue;
       }
-      const std::string key = k.Scalar();
+      const std::string& key = k.Scalar();
       if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
         d_.error(where(k.Mark()),
                  "unknown " + std::string(what) + " '" + key + "'" + suggestion(key, keys),
@@ -165,7 +165,7 @@ class Reader {
       d_.error(where(n.Mark()), "an argument type is one of: number, symbol, any");
       return std::nullopt;
     }
-    const std::string s = n.Scalar();
+    const std::string& s = n.Scalar();
     if (s == "number") return ArgType::kNumber;
     if (s == "symbol") return ArgType::kSymbol;
     if (s == "any") return ArgType::kAny;
@@ -283,7 +283,7 @@ class Reader {
   }
 
   bool param_value(const YAML::Node& value, ParamValue& out) {
-    const std::string s = value.Scalar();
+    const std::string& s = value.Scalar();
     if (is_plain(value) && !s.empty()) {
       std::vector<SyntaxError> errors;
       Text t = text_of(value);
@@ -343,7 +343,7 @@ class Reader {
 
   bool flag(const YAML::Node& v, const char* key) {
     if (v.IsScalar() && is_plain(v)) {
-      const std::string s = v.Scalar();
+      const std::string& s = v.Scalar();
       if (s == "true" || s == "yes") return true;
       if (s == "false" || s == "no") return false;
     }

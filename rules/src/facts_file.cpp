@@ -22,7 +22,7 @@ SourceLocation where(const std::string& path, const YAML::Mark& m, int line_offs
 
 // A JSON/YAML scalar: quoted is a symbol; plain is an integer, a double, or a word.
 Constant scalar_constant(const YAML::Node& n) {
-  const std::string s = n.Scalar();
+  const std::string& s = n.Scalar();
   if (n.Tag() != "!") {
     std::int64_t i = 0;
     auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), i);

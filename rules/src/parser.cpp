@@ -511,7 +511,7 @@ int precedence(const std::string& op) {
 }
 
 std::string operand_text(const Node& n, int parent, bool right) {
-  const std::string s = to_text(n);
+  std::string s = to_text(n);
   if (n.kind == Node::Kind::kCall && n.infix) {
     const int p = precedence(n.name);
     if (p < parent || (right && p == parent)) return "(" + s + ")";
