@@ -30,6 +30,11 @@ class Reader {
       root = YAML::Load(text_);
     } catch (const YAML::ParserException& e) {
       d_.error(where(e.mark), "YAML syntax: " + e.msg);
+      const std::string line = source_line(e.mark.line);
+      if (line.find('[') != std::string::npos || line.find('{') != std::string::npos) {
+        d_.note("inside [...] or {...} YAML reads ',' and '?' itself: write conditions one per "
+                "line, each starting with '- '");
+      }
       return doc;
     }
     if (root.IsNull()) {
