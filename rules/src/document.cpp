@@ -32,8 +32,9 @@ class Reader {
       d_.error(where(e.mark), "YAML syntax: " + e.msg);
       const std::string line = source_line(e.mark.line);
       if (line.find('[') != std::string::npos || line.find('{') != std::string::npos) {
-        d_.note("inside [...] or {...} YAML reads ',' and '?' itself: write conditions one per "
-                "line, each starting with '- '");
+        d_.note(
+            "inside [...] or {...} YAML reads ',' and '?' itself: write conditions one per "
+            "line, each starting with '- '");
       }
       return doc;
     }
