@@ -5,6 +5,8 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(scenekb_rules
   src/compile.cpp
+  src/compile_expressions.cpp
+  src/compile_updates.cpp
   src/diagnostics.cpp
   src/document.cpp
   src/facts_file.cpp

@@ -1,0 +1,278 @@
+// The compiler's values, patterns and expressions, and their types.
+#include "compiler.h"
+
+namespace scenekb::rules::internal {
+
+Constant Compiler::constant(const ParamValue& v) {
+  switch (v.kind) {
+    case ParamValue::Kind::kInt:
+      return {v.int_value};
+    case ParamValue::Kind::kFloat:
+      return {v.float_value};
+    case ParamValue::Kind::kSymbol:
+      break;
+  }
+  return Constant::symbol(v.symbol);
+}
+
+const ParamDef* Compiler::param(const Node& n) {
+  auto it = params_.find(n.name);
+  if (it == params_.end()) {
+    std::vector<std::string> names;
+    for (const auto& [name, p] : params_) names.push_back(name);
+    d_.error(n.location, "unknown parameter '$" + n.name + "'" + suggestion(n.name, names),
+             n.length);
+    return nullptr;
+  }
+  return it->second;
+}
+
+Type Compiler::param_type(const ParamDef& p) {
+  return p.value.kind == ParamValue::Kind::kSymbol ? Type::kSymbol : Type::kNumber;
+}
+
+// Resolves a call node as a pattern of a known predicate; reports and returns null if it is
+// not one.
+const Pred* Compiler::pattern_predicate(const Node& call) {
+  auto it = preds_.find(call.name);
+  if (it == preds_.end()) {
+    std::vector<std::string> names = predicate_names();
+    d_.error(call.location, "unknown predicate '" + call.name + "'" + suggestion(call.name, names),
+             call.name.size());
+    d_.note("declare it under 'predicates:' (facts given from outside) or derive it with a rule");
+    return nullptr;
+  }
+  const Pred& p = it->second;
+  if (static_cast<int>(call.args.size()) != p.arity) {
+    arity_error(call, p);
+    return nullptr;
+  }
+  return &p;
+}
+
+// Converts one argument of a pattern. `binding`: a positive pattern or trigger, whose
+// variables it binds; otherwise its variables must be bound already.
+std::optional<PatternArg> Compiler::pattern_arg(const Node& a, Type declared, Scope& scope,
+                                                bool binding, bool head) {
+  switch (a.kind) {
+    case Node::Kind::kVariable: {
+      VarInfo& v = scope[a.name];
+      if (!v.first_use.known()) v.first_use = a.location;
+      if (binding) {
+        v.bound = true;
+        if (v.type == Type::kAny) v.type = declared;
+      }
+      return engine::var(a.name);
+    }
+    case Node::Kind::kWildcard:
+      if (head) {
+        d_.error(a.location,
+                 "'_' (anything) cannot appear in a 'then:': a derived fact names "
+                 "every argument");
+        return std::nullopt;
+      }
+      return engine::any();
+    case Node::Kind::kInt:
+      if (!check_constant(a, Type::kNumber, declared)) return std::nullopt;
+      return PatternArg(Constant(a.int_value));
+    case Node::Kind::kFloat:
+      if (!check_constant(a, Type::kNumber, declared)) return std::nullopt;
+      return PatternArg(Constant(a.float_value));
+    case Node::Kind::kSymbol:
+    case Node::Kind::kString:
+      if (!check_constant(a, Type::kSymbol, declared)) return std::nullopt;
+      return PatternArg(Constant::symbol(a.name));
+    case Node::Kind::kParam: {
+      const ParamDef* p = param(a);
+      if (p == nullptr) return std::nullopt;
+      if (!check_constant(a, param_type(*p), declared)) return std::nullopt;
+      return PatternArg(constant(p->value));
+    }
+    case Node::Kind::kCall:
+      break;
+  }
+  d_.error(a.location,
+           "a pattern's argument is a ?variable, a value, a $parameter or _; compute '" +
+               to_text(a) + "' with 'let ?name = ...' first",
+           a.length);
+  return std::nullopt;
+}
+
+bool Compiler::check_constant(const Node& a, Type actual, Type declared) {
+  if (declared == Type::kAny || declared == actual) return true;
+  d_.error(a.location,
+           "type error: '" + to_text(a) + "' is " + type_name(actual) + ", but this argument is " +
+               type_name(declared),
+           a.length);
+  return false;
+}
+
+std::optional<engine::Pattern> Compiler::pattern(const Node& call, const Pred& p, Scope& scope,
+                                                 bool binding, bool head) {
+  engine::Pattern out;
+  out.predicate = call.name;
+  out.location = call.location;
+  bool ok = true;
+  for (std::size_t i = 0; i < call.args.size(); ++i) {
+    const Type declared = i < p.types.size() ? of(p.types[i]) : Type::kAny;
+    auto arg = pattern_arg(call.args[i], declared, scope, binding, head);
+    if (arg) {
+      out.args.push_back(std::move(*arg));
+    } else {
+      ok = false;
+    }
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
+// Converts and type-checks an expression; every variable in it must be bound in `scope`.
+std::optional<Expr> Compiler::expression(const Node& n, Scope& scope, Type& type) {
+  switch (n.kind) {
+    case Node::Kind::kInt:
+      type = Type::kNumber;
+      return located(Expr(Constant(n.int_value)), n);
+    case Node::Kind::kFloat:
+      type = Type::kNumber;
+      return located(Expr(Constant(n.float_value)), n);
+    case Node::Kind::kSymbol:
+    case Node::Kind::kString:
+      type = Type::kSymbol;
+      return located(Expr::constant(Constant::symbol(n.name)), n);
+    case Node::Kind::kParam: {
+      const ParamDef* p = param(n);
+      if (p == nullptr) return std::nullopt;
+      type = param_type(*p);
+      return located(Expr::constant(constant(p->value)), n);
+    }
+    case Node::Kind::kVariable: {
+      auto it = scope.find(n.name);
+      if (it == scope.end() || !it->second.bound) {
+        unbound(n, context_);
+        return std::nullopt;
+      }
+      type = it->second.type;
+      return located(ev(n.name), n);
+    }
+    case Node::Kind::kWildcard:
+      d_.error(n.location,
+               "'_' (anything) only stands for a pattern's argument, not a value in a test");
+      return std::nullopt;
+    case Node::Kind::kCall:
+      break;
+  }
+  return call(n, scope, type);
+}
+
+Expr Compiler::located(Expr e, const Node& n) {
+  e.location = n.location;
+  return e;
+}
+
+void Compiler::unbound(const Node& var, const char* where) {
+  d_.error(var.location,
+           "unbound variable '?" + var.name + "' " + where +
+               ": no pattern of the 'when:' gives it a value",
+           var.length);
+}
+
+std::optional<Expr> Compiler::call(const Node& n, Scope& scope, Type& type) {
+  const engine::Builtins::Entry* entry = builtins_.find(n.name);
+  if (entry == nullptr) {
+    if (preds_.count(n.name) > 0) {
+      d_.error(n.location,
+               "'" + n.name +
+                   "' is a predicate, not a function: a pattern stands alone as a "
+                   "'when:' item",
+               n.name.size());
+    } else {
+      std::vector<std::string> names = builtins_.names();
+      d_.error(n.location, "unknown function '" + n.name + "'" + suggestion(n.name, names),
+               n.name.size());
+    }
+    // Still check the arguments, for their own problems.
+    for (const Node& a : n.args) {
+      Type ignored = Type::kAny;
+      expression(a, scope, ignored);
+    }
+    return std::nullopt;
+  }
+  const auto count = static_cast<int>(n.args.size());
+  const bool hypot = n.name == "hypot";
+  if ((hypot && count != 2 && count != 3) ||
+      (!hypot && entry->arity >= 0 && entry->arity != count)) {
+    d_.error(n.location,
+             "'" + n.name + "' takes " +
+                 (hypot ? std::string("2 or 3") : std::to_string(entry->arity)) + " argument" +
+                 (entry->arity == 1 ? "" : "s") + ", not " + std::to_string(count),
+             n.length);
+    return std::nullopt;
+  }
+  std::vector<Expr> args;
+  bool ok = true;
+  std::vector<Type> types;
+  for (const Node& a : n.args) {
+    Type t = Type::kAny;
+    auto e = expression(a, scope, t);
+    if (!e) {
+      ok = false;
+      continue;
+    }
+    args.push_back(std::move(*e));
+    types.push_back(t);
+  }
+  if (!ok) return std::nullopt;
+  const bool core = builtins_.is_core(n.name);
+  type = Type::kAny;
+  if (core && (is_arithmetic(n.name) || is_order(n.name))) {
+    for (std::size_t i = 0; i < types.size(); ++i) {
+      if (types[i] == Type::kSymbol || types[i] == Type::kBool) {
+        d_.error(n.args[i].location,
+                 "type error: '" + n.name + "' needs numbers, but '" + to_text(n.args[i]) +
+                     "' is " + type_name(types[i]),
+                 n.args[i].length);
+        ok = false;
+      }
+    }
+    type = is_order(n.name) ? Type::kBool : Type::kNumber;
+  } else if (core && is_equality(n.name)) {
+    if (types.size() == 2 && types[0] != Type::kAny && types[1] != Type::kAny &&
+        (types[0] == Type::kSymbol) != (types[1] == Type::kSymbol)) {
+      d_.error(n.location,
+               "type error: '" + to_text(n) + "' compares " + type_name(types[0]) + " with " +
+                   type_name(types[1]) + ": it is always " + (n.name == "==" ? "false" : "true"),
+               n.length);
+      ok = false;
+    }
+    type = Type::kBool;
+  } else if (core && is_logic(n.name)) {
+    for (std::size_t i = 0; i < types.size(); ++i) {
+      if (types[i] == Type::kSymbol) {
+        d_.error(n.args[i].location,
+                 "type error: '" + n.name + "' needs true/false, but '" + to_text(n.args[i]) +
+                     "' is a symbol",
+                 n.args[i].length);
+        ok = false;
+      }
+    }
+    type = Type::kBool;
+  }
+  if (!ok) return std::nullopt;
+  return located(Expr::call(n.name, std::move(args)), n);
+}
+
+// A test must say true or false: `abs(?z)` alone is a number, almost always a forgotten
+// comparison.
+std::optional<Expr> Compiler::test(const Node& n, Scope& scope) {
+  Type t = Type::kAny;
+  auto e = expression(n, scope, t);
+  if (e && (t == Type::kNumber || t == Type::kSymbol)) {
+    d_.error(n.location,
+             "type error: a test must be true or false, but '" + to_text(n) + "' is " +
+                 type_name(t) + "; compare it, e.g. '" + to_text(n) + " < 0.05'",
+             n.length);
+    return std::nullopt;
+  }
+  return e;
+}
+}  // namespace scenekb::rules::internal

@@ -1,0 +1,243 @@
+// The compiler's updates: triggers, conditions and actions (create, forget, attribute changes).
+#include <algorithm>
+
+#include "compiler.h"
+
+namespace scenekb::rules::internal {
+
+std::optional<engine::UpdateRule> Compiler::compile_update(const UpdateDef& u) {
+  bool ok = true;
+  engine::UpdateRule out;
+  out.name = u.name;
+  out.location = u.location;
+  Scope scope;
+  if (u.on) {
+    std::vector<SyntaxError> errors;
+    auto trigger = parse_pattern(*u.on, errors);
+    report(errors);
+    const Pred* p = trigger ? pattern_predicate(*trigger) : nullptr;
+    if (p != nullptr && p->role != PredicateInfo::Role::kEvent) {
+      d_.error(trigger->location,
+               "'" + trigger->name +
+                   "' is not an event; declare it under 'events:' to trigger "
+                   "updates with it",
+               trigger->name.size());
+      p = nullptr;
+    }
+    if (p == nullptr) {
+      ok = false;
+      if (trigger) {  // its variables count as bound: one mistake, one error
+        for (const Node& a : trigger->args) {
+          if (a.kind == Node::Kind::kVariable) scope[a.name].bound = true;
+        }
+      }
+    } else if (auto t = pattern(*trigger, *p, scope, true)) {
+      out.trigger = std::move(*t);
+    } else {
+      ok = false;
+    }
+  } else {
+    ok = false;
+  }
+  std::vector<Item> items = conditions(u.when, ok);
+  if (!body(items, scope, out.conditions)) ok = false;
+  if (!actions(u, scope, out)) ok = false;
+  if (!ok) return std::nullopt;
+  return out;
+}
+
+bool Compiler::actions(const UpdateDef& u, Scope& scope, engine::UpdateRule& out) {
+  bool ok = true;
+  context_ = "in an action";
+  std::vector<Attribute> attributes;
+  for (const Text& t : u.actions) {
+    std::vector<SyntaxError> errors;
+    auto a = parse_action(t, errors);
+    report(errors);
+    if (!a) {
+      ok = false;
+      continue;
+    }
+    if (a->kind == ActionSyntax::Kind::kCreate || a->kind == ActionSyntax::Kind::kForget) {
+      if (!fact_action(*a, scope, out)) ok = false;
+    } else if (!attribute_action(*a, scope, attributes, out)) {
+      ok = false;
+    }
+  }
+  for (Attribute& attr : attributes) {
+    engine::Action action;
+    action.kind = engine::Action::Kind::kAssert;
+    action.predicate = attr.predicate->name;
+    action.args = attr.keys;
+    action.args.push_back(attr.value ? *attr.value : ev(attr.current));
+    action.location = attr.location;
+    out.actions.push_back(std::move(action));
+  }
+  return ok;
+}
+
+const Pred* Compiler::premise_predicate(const Node& target, const char* verb) {
+  const Pred* p = pattern_predicate(target);
+  if (p == nullptr) return nullptr;
+  if (p->role != PredicateInfo::Role::kPremise) {
+    d_.error(target.location,
+             "'" + target.name + "' is " +
+                 (p->role == PredicateInfo::Role::kEvent ? "an event" : "derived by rules") +
+                 ": updates " + verb + " premises, facts declared under 'predicates:'",
+             target.name.size());
+    return nullptr;
+  }
+  return p;
+}
+
+bool Compiler::fact_action(const ActionSyntax& a, Scope& scope, engine::UpdateRule& out) {
+  const bool create = a.kind == ActionSyntax::Kind::kCreate;
+  const Pred* p = premise_predicate(a.target, create ? "create" : "forget");
+  if (p == nullptr) return false;
+  engine::Action action;
+  action.kind = create ? engine::Action::Kind::kAssert : engine::Action::Kind::kRetract;
+  action.predicate = p->name;
+  action.location = a.location;
+  bool ok = true;
+  for (std::size_t i = 0; i < a.target.args.size(); ++i) {
+    const Node& arg = a.target.args[i];
+    if (arg.kind == Node::Kind::kWildcard) {
+      if (create) {
+        d_.error(arg.location,
+                 "'_' (anything) cannot appear in a created fact: give every argument");
+        ok = false;
+      }
+      action.args.emplace_back(std::nullopt);
+      continue;
+    }
+    Type t = Type::kAny;
+    auto e = expression(arg, scope, t);
+    if (!e) {
+      ok = false;
+      continue;
+    }
+    const Type declared = i < p->types.size() ? of(p->types[i]) : Type::kAny;
+    if (declared != Type::kAny && t != Type::kAny && t != declared) {
+      check_constant(arg, t, declared);
+      ok = false;
+    }
+    action.args.emplace_back(std::move(*e));
+  }
+  if (!ok) return false;
+  out.actions.push_back(std::move(action));
+  return true;
+}
+
+bool Compiler::attribute_action(const ActionSyntax& a, Scope& scope,
+                                std::vector<Attribute>& attributes, engine::UpdateRule& out) {
+  const Node& target = a.target;
+  auto it = preds_.find(target.name);
+  if (it == preds_.end()) {
+    d_.error(target.location,
+             "unknown attribute '" + target.name + "'" + suggestion(target.name, predicate_names()),
+             target.name.size());
+    return false;
+  }
+  const Pred& p = it->second;
+  const auto keys = static_cast<int>(target.args.size());
+  if (p.role != PredicateInfo::Role::kPremise || p.key != keys || p.arity != keys + 1) {
+    d_.error(target.location,
+             "'" + target.name +
+                 "(...)' is not an attribute: an attribute is a predicate declared "
+                 "with 'key: " +
+                 std::to_string(keys) +
+                 "' and one value after the key, e.g. confidence: {args: "
+                 "[symbol, number], key: 1}",
+             target.length);
+    return false;
+  }
+  if (!p.types.empty() && p.types.back() == ArgType::kSymbol &&
+      a.kind != ActionSyntax::Kind::kSet) {
+    d_.error(target.location,
+             "type error: '" + target.name + "' holds a symbol; only '=' can change it",
+             target.length);
+    return false;
+  }
+  const std::string key_text = to_text(target);
+  auto attr = std::find_if(attributes.begin(), attributes.end(),
+                           [&](const Attribute& x) { return x.key_text == key_text; });
+  if (attr == attributes.end()) {
+    Attribute fresh;
+    fresh.key_text = key_text;
+    fresh.predicate = &p;
+    fresh.location = a.location;
+    bool ok = true;
+    for (const Node& k : target.args) {
+      Type t = Type::kAny;
+      auto e = expression(k, scope, t);
+      if (!e) {
+        ok = false;
+        continue;
+      }
+      fresh.keys.emplace_back(std::move(*e));
+    }
+    if (!ok) return false;
+    attributes.push_back(std::move(fresh));
+    attr = attributes.end() - 1;
+  }
+  // The value before this action: the chained one, or the stored one (read by a condition).
+  auto before = [&]() -> Expr {
+    if (attr->value) return *attr->value;
+    if (attr->current.empty()) {
+      attr->current = "__" + target.name + "_" + std::to_string(attributes.size()) + "_" +
+                      std::to_string(out.conditions.size());
+      engine::Pattern read;
+      read.predicate = target.name;
+      read.location = target.location;
+      for (const Node& k : target.args) {
+        auto arg = pattern_arg(k, Type::kAny, scope, false, false);
+        read.args.push_back(arg ? *arg : engine::any());
+      }
+      read.args.push_back(engine::var(attr->current));
+      engine::Literal l = engine::Literal::positive(std::move(read));
+      l.location = a.location;
+      out.conditions.push_back(std::move(l));
+    }
+    return ev(attr->current);
+  };
+  auto number = [&](const Node& n) -> std::optional<Expr> {
+    Type t = Type::kAny;
+    auto e = expression(n, scope, t);
+    if (e && (t == Type::kSymbol || t == Type::kBool)) {
+      d_.error(n.location, "type error: '" + to_text(n) + "' is " + type_name(t) + ", not a number",
+               n.length);
+      return std::nullopt;
+    }
+    return e;
+  };
+  switch (a.kind) {
+    case ActionSyntax::Kind::kSet: {
+      Type t = Type::kAny;
+      auto e = expression(a.value, scope, t);
+      if (!e) return false;
+      attr->value = std::move(*e);
+      return true;
+    }
+    case ActionSyntax::Kind::kAdd:
+    case ActionSyntax::Kind::kSubtract: {
+      auto e = number(a.value);
+      if (!e) return false;
+      Expr b = before();
+      attr->value = a.kind == ActionSyntax::Kind::kAdd ? b + *e : b - *e;
+      return true;
+    }
+    case ActionSyntax::Kind::kClamp: {
+      auto low = number(a.low);
+      auto high = number(a.high);
+      if (!low || !high) return false;
+      Expr b = before();
+      attr->value = Expr::call("min", {Expr::call("max", {b, *low}), *high});
+      return true;
+    }
+    case ActionSyntax::Kind::kCreate:
+    case ActionSyntax::Kind::kForget:
+      break;
+  }
+  return false;
+}
+}  // namespace scenekb::rules::internal
