@@ -10,6 +10,7 @@ add_library(scenekb_rules
   src/diagnostics.cpp
   src/document.cpp
   src/facts_file.cpp
+  src/live_rules.cpp
   src/loader.cpp
   src/parser.cpp
 )

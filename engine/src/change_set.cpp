@@ -1,6 +1,7 @@
 #include "scenekb/engine/change_set.h"
 
 #include <algorithm>
+#include <unordered_map>
 
 namespace scenekb::engine {
 
@@ -23,5 +24,50 @@ std::size_t ChangeSet::count_in() const {
 }
 
 std::size_t ChangeSet::count_out() const { return size() - count_in(); }
+
+namespace {
+
+bool same_atom(AtomView a, AtomView b) {
+  return a.predicate == b.predicate &&
+         std::equal(a.args.begin(), a.args.end(), b.args.begin(), b.args.end());
+}
+
+std::uint64_t atom_hash(AtomView a) {
+  std::uint64_t h = a.predicate.value();
+  for (const Term& t : a.args) h = h * 0x100000001B3ULL ^ t.hash();
+  return h;
+}
+
+}  // namespace
+
+ChangeSet ChangeSet::compose(const ChangeSet& first, const ChangeSet& second) {
+  // Labels alternate, so an atom in both sets went one way and came back: it cancels.
+  std::unordered_multimap<std::uint64_t, std::size_t> in_first;
+  for (std::size_t i = 0; i < first.size(); ++i) in_first.emplace(atom_hash(first[i].atom), i);
+  std::vector<char> cancelled(first.size(), 0);
+  std::vector<std::size_t> kept_second;
+  for (std::size_t j = 0; j < second.size(); ++j) {
+    const Change c = second[j];
+    bool cancels = false;
+    auto [lo, hi] = in_first.equal_range(atom_hash(c.atom));
+    for (auto it = lo; it != hi; ++it) {
+      if (!cancelled[it->second] && same_atom(first[it->second].atom, c.atom)) {
+        cancelled[it->second] = 1;
+        cancels = true;
+        break;
+      }
+    }
+    if (!cancels) kept_second.push_back(j);
+  }
+  ChangeSet out;
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    if (cancelled[i] == 0)
+      out.add(first[i].fact, first[i].in, first[i].atom.predicate, first[i].atom.args);
+  }
+  for (std::size_t j : kept_second) {
+    out.add(second[j].fact, second[j].in, second[j].atom.predicate, second[j].atom.args);
+  }
+  return out;
+}
 
 }  // namespace scenekb::engine

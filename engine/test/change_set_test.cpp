@@ -29,5 +29,32 @@ TEST(ChangeSet, CountsEachSign) {
   EXPECT_EQ(n, 3U);
 }
 
+TEST(ChangeSet, ComposingCancelsAFactThatWentOutAndCameBack) {
+  const std::vector<Term> a = {Term::integer(1)};
+  const std::vector<Term> b = {Term::integer(2)};
+  const std::vector<Term> c = {Term::integer(3)};
+  ChangeSet first;
+  first.add(FactId(1), false, PredicateId(0), a);  // a OUT
+  first.add(FactId(2), false, PredicateId(0), b);  // b OUT
+  ChangeSet second;
+  second.add(FactId(7), true, PredicateId(0), a);  // a IN again, under another id
+  second.add(FactId(8), true, PredicateId(0), c);  // c IN
+  const ChangeSet net = ChangeSet::compose(first, second);
+  ASSERT_EQ(net.size(), 2U);
+  EXPECT_TRUE(net.contains(Atom{PredicateId(0), b}, false));
+  EXPECT_TRUE(net.contains(Atom{PredicateId(0), c}, true));
+  EXPECT_FALSE(net.contains(Atom{PredicateId(0), a}, true));
+  EXPECT_FALSE(net.contains(Atom{PredicateId(0), a}, false));
+}
+
+TEST(ChangeSet, ComposingKeepsAtomsOfOtherPredicatesApart) {
+  const std::vector<Term> a = {Term::integer(1)};
+  ChangeSet first;
+  first.add(FactId(1), false, PredicateId(0), a);
+  ChangeSet second;
+  second.add(FactId(2), true, PredicateId(1), a);
+  EXPECT_EQ(ChangeSet::compose(first, second).size(), 2U);
+}
+
 }  // namespace
 }  // namespace scenekb::engine

@@ -2,6 +2,7 @@
 # executable costs a link.
 add_executable(rules_test
   diagnostics_test.cpp
+  live_rules_test.cpp
   loader_test.cpp
   parser_test.cpp
 )

@@ -62,6 +62,12 @@ class ChangeSet {
   [[nodiscard]] Iterator begin() const { return {this, 0}; }
   [[nodiscard]] Iterator end() const { return {this, entries_.size()}; }
 
+  /// The net change of `first` followed by `second`: a fact that one lists and the other
+  /// undoes (OUT then IN again, or IN then OUT) is not listed. For several operations that
+  /// form one step, such as the removals and additions of a rule reload. Facts are matched by
+  /// atom, not id, since ids of OUT facts may be reused between the two.
+  static ChangeSet compose(const ChangeSet& first, const ChangeSet& second);
+
   /// Used by the engine to build the set.
   void add(FactId fact, bool in, PredicateId predicate, std::span<const Term> args) {
     const auto begin = static_cast<std::uint32_t>(args_.size());

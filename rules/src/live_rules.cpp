@@ -1,0 +1,221 @@
+// Transactional reload of rule files into a live engine.
+#include "scenekb/rules/live_rules.h"
+
+#include <cstdio>
+#include <set>
+
+namespace scenekb::rules {
+
+namespace {
+
+std::string text_of(const engine::Constant& c) {
+  if (c.is_symbol()) return "'" + c.symbol_name() + "'";
+  if (c.is_int()) return std::to_string(c.int_value());
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%a", c.float_value());  // exact: 0.01 and 0.010000001 differ
+  return buf;
+}
+
+std::string text_of(const engine::Pattern& p) {
+  std::string s = p.predicate + "(";
+  for (const engine::PatternArg& a : p.args) {
+    switch (a.kind()) {
+      case engine::PatternArg::Kind::kVariable:
+        s += "?" + a.variable_name();
+        break;
+      case engine::PatternArg::Kind::kWildcard:
+        s += "_";
+        break;
+      case engine::PatternArg::Kind::kConstant:
+        s += text_of(a.constant_value());
+        break;
+    }
+    s += ",";
+  }
+  return s + ")@" + p.location.to_string();
+}
+
+// Expr::to_string prints doubles rounded; constants are appended exactly.
+void constants_of(const engine::Expr& e, std::string& out) {
+  if (e.kind() == engine::Expr::Kind::kConstant) out += text_of(e.constant_value()) + ";";
+  if (e.kind() == engine::Expr::Kind::kCall) {
+    for (const engine::Expr& a : e.args()) constants_of(a, out);
+  }
+}
+
+std::string text_of(const engine::Literal& l) {
+  std::string s = std::to_string(static_cast<int>(l.kind)) + ":" + l.location.to_string() + ":";
+  switch (l.kind) {
+    case engine::Literal::Kind::kPositive:
+    case engine::Literal::Kind::kNegated:
+      return s + text_of(l.pattern);
+    case engine::Literal::Kind::kTest:
+    case engine::Literal::Kind::kAssign:
+      s += l.variable + "=" + l.expr.to_string() + "[";
+      constants_of(l.expr, s);
+      return s + "]";
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string fingerprint(const engine::Rule& rule) {
+  std::string s = "rule " + rule.name + "@" + rule.location.to_string() + "\n";
+  for (const engine::Literal& l : rule.body) s += text_of(l) + "\n";
+  return s + "=> " + text_of(rule.head) + "\n";
+}
+
+std::string fingerprint(const engine::UpdateRule& rule) {
+  std::string s = "update " + rule.name + "@" + rule.location.to_string() + "\non " +
+                  text_of(rule.trigger) + "\n";
+  for (const engine::Literal& l : rule.conditions) s += text_of(l) + "\n";
+  for (const engine::Action& a : rule.actions) {
+    s += std::to_string(static_cast<int>(a.kind)) + " " + a.predicate + "@" +
+         a.location.to_string() + "(";
+    for (const auto& arg : a.args) {
+      if (arg) {
+        s += arg->to_string() + "[";
+        constants_of(*arg, s);
+        s += "]";
+      } else {
+        s += "_";
+      }
+      s += ",";
+    }
+    s += ")\n";
+  }
+  return s;
+}
+
+LiveRules::LiveRules(engine::Engine& engine, LoadOptions options)
+    : engine_(engine), options_(std::move(options)) {
+  if (options_.builtins == nullptr) options_.builtins = &engine_.builtins();
+}
+
+LiveRules::Result LiveRules::load(const std::vector<std::string>& paths) {
+  LoadResult loaded = load_rule_files(paths, options_);
+  if (!loaded.rules) {
+    Result r;
+    r.diagnostics = std::move(loaded.diagnostics);
+    r.sources = std::move(loaded.sources);
+    return r;
+  }
+  Result r = apply(*loaded.rules);
+  Diagnostics all = std::move(loaded.diagnostics);  // warnings of the load come first
+  all.append(r.diagnostics);
+  r.diagnostics = std::move(all);
+  r.sources = std::move(loaded.sources);
+  return r;
+}
+
+LiveRules::Result LiveRules::apply(const RuleSet& next) {
+  Result result;
+  // The vocabulary must fit what the engine holds: facts of a predicate keep their arity.
+  for (const PredicateInfo& p : next.predicates()) {
+    auto id = engine_.find_predicate(p.name);
+    if (id && engine_.arity(*id) != p.arity) {
+      result.diagnostics.error(p.location,
+                               "'" + p.name + "' has " + std::to_string(engine_.arity(*id)) +
+                                   " arguments in the running engine; a reload cannot change that",
+                               p.name.size());
+    }
+  }
+  if (result.diagnostics.has_errors()) return result;
+
+  std::map<std::string, const engine::Rule*> old_rules;
+  std::map<std::string, const engine::UpdateRule*> old_updates;
+  if (current_) {
+    for (const engine::Rule& r : current_->rules()) old_rules[r.name] = &r;
+    for (const engine::UpdateRule& u : current_->updates()) old_updates[u.name] = &u;
+  }
+  std::vector<const engine::Rule*> to_add;
+  std::vector<std::string> to_remove;  // rule names
+  std::set<std::string> in_next;
+  for (const engine::Rule& r : next.rules()) {
+    in_next.insert(r.name);
+    auto it = old_rules.find(r.name);
+    if (it == old_rules.end()) {
+      to_add.push_back(&r);
+      result.added.push_back(r.name);
+    } else if (fingerprint(*it->second) != fingerprint(r)) {
+      to_remove.push_back(r.name);
+      to_add.push_back(&r);
+      result.replaced.push_back(r.name);
+    }
+  }
+  for (const auto& [name, rule] : old_rules) {
+    if (in_next.count(name) == 0) {
+      to_remove.push_back(name);
+      result.removed.push_back(name);
+    }
+  }
+  std::vector<const engine::UpdateRule*> updates_to_add;
+  std::vector<std::string> updates_to_remove;
+  std::set<std::string> updates_in_next;
+  for (const engine::UpdateRule& u : next.updates()) {
+    updates_in_next.insert(u.name);
+    auto it = old_updates.find(u.name);
+    if (it == old_updates.end()) {
+      updates_to_add.push_back(&u);
+      result.added.push_back(u.name);
+    } else if (fingerprint(*it->second) != fingerprint(u)) {
+      updates_to_remove.push_back(u.name);
+      updates_to_add.push_back(&u);
+      result.replaced.push_back(u.name);
+    }
+  }
+  for (const auto& [name, update] : old_updates) {
+    if (updates_in_next.count(name) == 0) {
+      updates_to_remove.push_back(name);
+      result.removed.push_back(name);
+    }
+  }
+
+  // Removals first: every intermediate rule set is then a subset of `next`, which is
+  // stratified, so no step can be refused for recursion through negation.
+  next.declare(engine_);
+  engine::ChangeSet changes;
+  for (const std::string& name : to_remove) {
+    changes = engine::ChangeSet::compose(changes, engine_.remove_rule(rule_ids_.at(name)));
+    rule_ids_.erase(name);
+  }
+  std::vector<std::string> added_now;
+  try {
+    for (const engine::Rule* r : to_add) {
+      engine::Engine::RuleAdded added = engine_.add_rule(*r);
+      rule_ids_[r->name] = added.id;
+      added_now.push_back(r->name);
+      changes = engine::ChangeSet::compose(changes, added.changes);
+    }
+  } catch (const engine::EngineError& e) {
+    // Put the old rules back: the engine ends as it began.
+    for (const std::string& name : added_now) {
+      changes = engine::ChangeSet::compose(changes, engine_.remove_rule(rule_ids_.at(name)));
+      rule_ids_.erase(name);
+    }
+    for (const std::string& name : to_remove) {
+      engine::Engine::RuleAdded back = engine_.add_rule(*old_rules.at(name));
+      rule_ids_[name] = back.id;
+      changes = engine::ChangeSet::compose(changes, back.changes);
+    }
+    result.diagnostics.error(e.location(), e.detail());
+    result.changes = std::move(changes);
+    result.added.clear();
+    result.removed.clear();
+    result.replaced.clear();
+    return result;
+  }
+  for (const std::string& name : updates_to_remove) {
+    engine_.remove_update_rule(update_ids_.at(name));
+    update_ids_.erase(name);
+  }
+  for (const engine::UpdateRule* u : updates_to_add)
+    update_ids_[u->name] = engine_.add_update_rule(*u);
+  current_ = next;
+  result.applied = true;
+  result.changes = std::move(changes);
+  return result;
+}
+
+}  // namespace scenekb::rules
