@@ -2,21 +2,28 @@
 #include "cli.h"
 
 #include <algorithm>
+#include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <sstream>
+#include <thread>
 
 #include "scenekb/engine/dependency_graph.h"
 #include "scenekb/engine/engine.h"
 #include "scenekb/rules/facts_file.h"
+#include "scenekb/rules/live_rules.h"
 #include "scenekb/rules/rule_set.h"
 #include "syntax.h"
 
 namespace scenekb::cli {
 
 namespace {
+
+const WatchControl* watch_control_ = nullptr;  // set by run() for its duration
 
 namespace internal = rules::internal;
 using rules::Diagnostics;
@@ -26,7 +33,8 @@ using rules::SourceTexts;
 const char* const kUsage = R"(usage:
   scenekb check FILE...                      check rule files, report every problem
   scenekb eval --rules FILE --facts FACTS    print the facts that hold
-               [--json] [--query 'on(?x, ?y)']
+               [--json] [--query 'on(?x, ?y)'] [--watch]
+               --watch: reload the rules on every save, print what changed
   scenekb explain --rules FILE --facts FACTS 'ATOM'   why ATOM holds
   scenekb why-not --rules FILE --facts FACTS 'ATOM'   why ATOM does not hold
   scenekb graph --rules FILE --facts FACTS --dot      the dependency graph, as Graphviz DOT
@@ -41,6 +49,7 @@ struct Options {
   std::optional<std::string> query;
   bool json = false;
   bool dot = false;
+  bool watch = false;
   std::vector<std::string> positional;
 };
 
@@ -68,6 +77,8 @@ Options parse_options(const std::vector<std::string>& args) {
       o.json = true;
     } else if (a == "--dot") {
       o.dot = true;
+    } else if (a == "--watch") {
+      o.watch = true;
     } else if (a.size() > 1 && a[0] == '-' && a[1] == '-') {
       throw UsageError{"unknown option " + a};
     } else {
@@ -107,12 +118,13 @@ int check(const Options& o, std::ostream& out, std::ostream& err) {
 }
 
 // The rules and facts of eval/explain/why-not/graph, loaded into an engine.
+// Not movable: `live` refers to `engine`.
 struct Loaded {
   engine::Engine engine;
-  rules::RuleSet rules;
+  rules::LiveRules live{engine};
 };
 
-std::optional<Loaded> load(const Options& o, std::ostream& err) {
+std::unique_ptr<Loaded> load(const Options& o, std::ostream& err) {
   if (o.rules.empty()) throw UsageError{o.command + " needs --rules FILE"};
   if (!o.facts) throw UsageError{o.command + " needs --facts FACTS"};
   LoadResult r = rules::load_rule_files(o.rules);
@@ -129,10 +141,13 @@ std::optional<Loaded> load(const Options& o, std::ostream& err) {
   facts_diagnostics.sort();
   r.diagnostics.append(facts_diagnostics);
   err << rules::format(r.diagnostics, sources);
-  if (!r.rules || r.diagnostics.has_errors()) return std::nullopt;
-  std::optional<Loaded> loaded(std::in_place);
-  loaded->rules = std::move(*r.rules);
-  loaded->rules.install(loaded->engine);
+  if (!r.rules || r.diagnostics.has_errors()) return nullptr;
+  auto loaded = std::make_unique<Loaded>();
+  rules::LiveRules::Result applied = loaded->live.apply(*r.rules);
+  if (!applied.applied) {
+    err << rules::format(applied.diagnostics, sources);
+    return nullptr;
+  }
   rules::apply_facts(*facts, loaded->engine);
   return loaded;
 }
@@ -198,9 +213,8 @@ std::optional<engine::Atom> ground(const CommandAtom& a, engine::Engine& e, std:
   return out;
 }
 
-// Does fact `f` match the query pattern (constants equal, a variable the same everywhere)?
-bool matches(const engine::Engine& e, engine::FactId f, const CommandAtom& q) {
-  const engine::AtomView a = e.atom(f);
+// Does the atom match the query pattern (constants equal, a variable the same everywhere)?
+bool matches_atom(const engine::Engine& e, engine::AtomView a, const CommandAtom& q) {
   if (e.predicate_name(a.predicate) != q.predicate) return false;
   std::map<std::string, engine::Term> bound;
   for (std::size_t i = 0; i < q.args.size(); ++i) {
@@ -231,8 +245,77 @@ bool matches(const engine::Engine& e, engine::FactId f, const CommandAtom& q) {
   return true;
 }
 
+bool matches(const engine::Engine& e, engine::FactId f, const CommandAtom& q) {
+  return matches_atom(e, e.atom(f), q);
+}
+
+// What identifies a file's version: its modification time and size (either changes on save).
+using Stamp = std::pair<std::filesystem::file_time_type, std::uintmax_t>;
+
+std::map<std::string, Stamp> stamps(const std::vector<std::string>& files) {
+  std::map<std::string, Stamp> out;
+  for (const std::string& f : files) {
+    std::error_code ec;
+    const auto time = std::filesystem::last_write_time(f, ec);
+    const auto size = std::filesystem::file_size(f, ec);
+    out[f] = ec ? Stamp{} : Stamp{time, size};
+  }
+  return out;
+}
+
+// The rule files to watch: those named, and what they include (as of the last good load).
+std::vector<std::string> watched(const Options& o, const rules::LiveRules& live) {
+  std::vector<std::string> files = o.rules;
+  if (live.current() != nullptr) {
+    for (const std::string& f : live.current()->files()) {
+      if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
+    }
+  }
+  return files;
+}
+
+// `eval --watch`: reloads the rules whenever a rule file changes and prints each reload's
+// change set (`+ fact` / `- fact`, or JSON lines with "change": "+" or "-"), or its
+// diagnostics, in which case the rules in effect stay.
+void watch(const Options& o, Loaded& l, const std::optional<CommandAtom>& query, std::ostream& out,
+           std::ostream& err) {
+  const WatchControl defaults;
+  const WatchControl& control = watch_control_ != nullptr ? *watch_control_ : defaults;
+  auto seen = stamps(watched(o, l.live));
+  for (int tick = 1; !control.keep_watching || control.keep_watching(tick); ++tick) {
+    std::this_thread::sleep_for(control.interval);
+    auto now = stamps(watched(o, l.live));
+    if (now == seen) continue;
+    seen = now;
+    rules::LiveRules::Result r = l.live.load(o.rules);
+    err << rules::format(r.diagnostics, r.sources);
+    if (!r.applied) {
+      err << "reload refused: the rules in effect are unchanged\n";
+      continue;
+    }
+    std::vector<std::string> lines;
+    for (const engine::Change c : r.changes) {
+      const engine::Engine& e = l.engine;
+      if (e.predicate_name(c.atom.predicate).starts_with("__")) continue;
+      if (query && !matches_atom(e, c.atom, *query)) continue;
+      if (o.json) {
+        std::string j = rules::to_json_line(e, c.atom);
+        j.insert(j.size() - 1, std::string(", \"change\": \"") + (c.in ? "+" : "-") + "\"");
+        lines.push_back(j);
+      } else {
+        lines.push_back(std::string(c.in ? "+ " : "- ") + e.format(c.atom));
+      }
+    }
+    std::sort(lines.begin(), lines.end());
+    out << "reload: " << r.added.size() << " added, " << r.replaced.size() << " changed, "
+        << r.removed.size() << " removed, " << lines.size() << " facts changed\n";
+    for (const std::string& s : lines) out << s << "\n";
+    out.flush();
+  }
+}
+
 int eval(const Options& o, std::ostream& out, std::ostream& err) {
-  std::optional<Loaded> l = load(o, err);
+  std::unique_ptr<Loaded> l = load(o, err);
   if (!l) return 1;
   engine::Engine& e = l->engine;
   std::optional<CommandAtom> query;
@@ -247,12 +330,14 @@ int eval(const Options& o, std::ostream& out, std::ostream& err) {
   }
   std::sort(lines.begin(), lines.end());
   for (const std::string& s : lines) out << s << "\n";
+  out.flush();
+  if (o.watch) watch(o, *l, query, out, err);
   return 0;
 }
 
 int explain_or_why_not(const Options& o, bool explain, std::ostream& out, std::ostream& err) {
   if (o.positional.size() != 1) throw UsageError{o.command + " needs one atom, e.g. 'on(b3, b2)'"};
-  std::optional<Loaded> l = load(o, err);
+  std::unique_ptr<Loaded> l = load(o, err);
   if (!l) return 1;
   engine::Engine& e = l->engine;
   auto parsed = parse_command_atom(o.positional[0], e, "atom", err);
@@ -274,7 +359,7 @@ int explain_or_why_not(const Options& o, bool explain, std::ostream& out, std::o
 
 int graph(const Options& o, std::ostream& out, std::ostream& err) {
   if (!o.dot) throw UsageError{"graph writes Graphviz DOT: add --dot"};
-  std::optional<Loaded> l = load(o, err);
+  std::unique_ptr<Loaded> l = load(o, err);
   if (!l) return 1;
   out << engine::to_dot(l->engine.dependency_graph());
   return 0;
@@ -282,7 +367,9 @@ int graph(const Options& o, std::ostream& out, std::ostream& err) {
 
 }  // namespace
 
-int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+        const WatchControl* watch) {
+  watch_control_ = watch;
   try {
     const Options o = parse_options(args);
     if (o.command == "check") return check(o, out, err);
