@@ -3,6 +3,12 @@
 add_executable(golden_runner golden_runner.cpp)
 target_link_libraries(golden_runner PRIVATE scenekb_cli scenekb_warnings)
 
+# Every example of docs/rule-language.md, run and compared (see doc_examples.cpp).
+add_executable(doc_examples doc_examples.cpp)
+target_link_libraries(doc_examples PRIVATE scenekb_cli scenekb_warnings)
+add_test(NAME DocsRuleLanguageExamplesAreGolden
+         COMMAND doc_examples ${PROJECT_SOURCE_DIR}/docs/rule-language.md)
+
 function(scenekb_rule_case name)
   add_test(NAME rules.golden.${name}
            COMMAND golden_runner ${CMAKE_CURRENT_SOURCE_DIR}/${name})
