@@ -147,7 +147,10 @@ std::vector<Rule> split_negations(Rule& rule) {
     r.name = rule.name + "/not#" + std::to_string(i);
     r.location = l.location.known() ? l.location : rule.location;
     r.body.push_back(Literal::positive(l.pattern));
-    r.head = {"__some:" + rule.name + "#" + std::to_string(i), outer, r.location};
+    // The arity is part of the name: predicates are never undeclared, and a later rule of the
+    // same name (a reloaded one) may negate a pattern of another shape at the same place.
+    r.head = {"__some:" + rule.name + "#" + std::to_string(i) + "/" + std::to_string(outer.size()),
+              outer, r.location};
     l.pattern = r.head;
     aux.push_back(std::move(r));
   }

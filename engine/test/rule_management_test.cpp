@@ -61,6 +61,23 @@ TEST_F(RuleManagementTest, RemovingARuleWithANegationAlsoRemovesItsAuxiliaryRule
   EXPECT_TRUE(testing::in_facts(engine) == (std::set<std::string>{"block(b1)", "on(b2, b1)"}));
 }
 
+TEST_F(RuleManagementTest, ARuleReAddedUnderItsNameMayNegateAPatternOfAnotherShape) {
+  // As a reload does: the old rule's negation had one free-standing variable, the new one none.
+  auto old = engine.add_rule(RuleBuilder("r")
+                                 .when("block", {var("X")})
+                                 .unless("on", {any(), var("X")})
+                                 .then("clear", {var("X")}));
+  engine.assert_fact(a("block(b1)"));
+  engine.remove_rule(old.id);
+  engine.add_rule(RuleBuilder("r")
+                      .when("block", {var("X")})
+                      .unless("on", {any(), any()})
+                      .then("clear", {var("X")}));
+  EXPECT_TRUE(engine.holds(a("clear(b1)")));
+  engine.assert_fact(a("on(b2, b3)"));
+  EXPECT_FALSE(engine.holds(a("clear(b1)")));
+}
+
 TEST_F(RuleManagementTest, DuplicateRuleNamesAreRejected) {
   engine.add_rule(RuleBuilder("r").when("p", {var("X")}).then("q", {var("X")}));
   EXPECT_THROW(engine.add_rule(RuleBuilder("r").when("p", {var("X")}).then("s", {var("X")})),

@@ -6,6 +6,7 @@ add_executable(rules_test
   live_rules_test.cpp
   loader_test.cpp
   parser_test.cpp
+  property_test.cpp
 )
 target_link_libraries(rules_test PRIVATE scenekb::rules scenekb_cli scenekb_warnings GTest::gtest GTest::gtest_main GTest::gmock)
 target_include_directories(rules_test PRIVATE ${PROJECT_SOURCE_DIR}/rules/src)
