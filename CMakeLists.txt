@@ -14,6 +14,7 @@ option(SCENEKB_BUILD_TESTS "Build the tests" ON)
 option(SCENEKB_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(SCENEKB_BUILD_EXAMPLES "Build the examples" ON)
 option(SCENEKB_WERROR "Treat warnings as errors" OFF)
+option(SCENEKB_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 set(SCENEKB_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 add_library(scenekb_warnings INTERFACE)
@@ -28,6 +29,11 @@ if(SCENEKB_SANITIZE)
   add_compile_options(-fsanitize=${SCENEKB_SANITIZE} -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${SCENEKB_SANITIZE})
+endif()
+
+# Fuzzing instruments every library for coverage, so libFuzzer can steer into the loader.
+if(SCENEKB_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Boost 1.74 REQUIRED)

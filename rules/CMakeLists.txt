@@ -29,6 +29,18 @@ target_link_libraries(scenekb_cli PUBLIC scenekb::rules PRIVATE scenekb_warnings
 add_executable(scenekb cli/main.cpp)
 target_link_libraries(scenekb PRIVATE scenekb_cli scenekb_warnings)
 
+# libFuzzer target of the loader (clang only): configure with CC=clang CXX=clang++
+# -DSCENEKB_BUILD_FUZZERS=ON -DSCENEKB_SANITIZE=address,undefined.
+if(SCENEKB_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SCENEKB_BUILD_FUZZERS needs clang (libFuzzer)")
+  endif()
+  add_executable(rules_loader_fuzzer fuzz/loader_fuzzer.cpp)
+  target_compile_options(rules_loader_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_link_options(rules_loader_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(rules_loader_fuzzer PRIVATE scenekb::rules scenekb_warnings)
+endif()
+
 if(SCENEKB_BUILD_TESTS)
   add_subdirectory(test)
 endif()

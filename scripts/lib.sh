@@ -11,6 +11,8 @@ SCENEKB_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 SCENEKB_LINT_PACKAGES=(clang-format clang-tidy)
+# libFuzzer comes with clang's runtime libraries.
+SCENEKB_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
 
 scenekb_log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
 

@@ -50,7 +50,7 @@ class LiveRulesTest : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
   std::string write(const std::string& text) {
-    const std::string path = (dir_ / "rules.yaml").string();
+    std::string path = (dir_ / "rules.yaml").string();
     std::ofstream(path) << text;
     return path;
   }

@@ -238,10 +238,11 @@ TEST(RulePropertyTest, ReloadingAThenBGivesTheSameFactsAsLoadingBFresh) {
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "rules.yaml").string();
   for (unsigned seed = 1; seed <= 60; ++seed) {
-    std::mt19937 rng(seed * 7919U);
+    std::mt19937 rng(static_cast<std::mt19937::result_type>(seed) * 7919U);
     const std::string a = as_yaml(random_rules(rng));
     const std::string b = as_yaml(random_rules(rng));
     std::vector<std::string> premises;
+    premises.reserve(25);
     for (int i = 0; i < 25; ++i) premises.push_back(random_premise(rng));
 
     engine::Engine reloaded;
