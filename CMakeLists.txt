@@ -56,13 +56,15 @@ if(SCENEKB_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Installed CMake package: find_package(scenekb) gives scenekb::engine.
+# Installed CMake package: find_package(scenekb) gives scenekb::engine and scenekb::rules,
+# and the `scenekb` command is installed to bin/.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS scenekb_engine scenekb_warnings EXPORT scenekbTargets
+install(TARGETS scenekb_engine scenekb_rules scenekb_warnings EXPORT scenekbTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY engine/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS scenekb RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY engine/include/ rules/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT scenekbTargets NAMESPACE scenekb::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scenekb)
 configure_package_config_file(cmake/scenekbConfig.cmake.in

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "scenekb/engine/engine.h"
+#include "scenekb/rules/rule_set.h"
 
 int main() {
   using namespace scenekb::engine;  // NOLINT(google-build-using-namespace): a tiny program
@@ -10,5 +11,15 @@ int main() {
       RuleBuilder("covered_by").when("on", {any(), var("B")}).then("covered", {var("B")}));
   ChangeSet changes = engine.assert_fact(engine.parse_atom("on(b2, b1)"));
   for (Change c : changes) std::cout << (c.in ? "+" : "-") << engine.format(c.atom) << "\n";
+  // The rule language, from the same package.
+  Engine from_file;
+  scenekb::rules::LoadResult loaded = scenekb::rules::load_rule_text(
+      "consumer.yaml",
+      "version: 1\npredicates:\n  block: [symbol]\nrules:\n  known:\n    when: block(?b)\n"
+      "    then: known(?b)\n");
+  if (!loaded.rules) return 1;
+  loaded.rules->install(from_file);
+  from_file.assert_fact(from_file.parse_atom("block(b7)"));
+  if (from_file.holds(from_file.parse_atom("known(b7)"))) std::cout << "known(b7)\n";
   return 0;
 }
