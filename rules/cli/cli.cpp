@@ -164,7 +164,8 @@ struct CommandAtom {
 };
 
 std::optional<CommandAtom> parse_command_atom(const std::string& text, const engine::Engine& e,
-                                              const char* what, std::ostream& err) {
+                                              const rules::RuleSet* rules, const char* what,
+                                              std::ostream& err) {
   internal::Text t{text, {"<" + std::string(what) + ">", 1, 1}, true};
   std::vector<internal::SyntaxError> errors;
   auto call = internal::parse_pattern(t, errors);
@@ -177,12 +178,19 @@ std::optional<CommandAtom> parse_command_atom(const std::string& text, const eng
     return std::nullopt;
   }
   auto id = e.find_predicate(call->name);
-  if (!id || e.arity(*id) != static_cast<int>(call->args.size())) {
+  if (!id) {
+    // Every predicate the rules know, whether or not some fact of it holds now.
     std::vector<std::string> names;
-    for (engine::FactId f : e.facts()) names.push_back(e.predicate_name(e.atom(f).predicate));
-    err << "<" << what
-        << ">: error: " << (id ? "wrong number of arguments for '" : "unknown predicate '")
-        << call->name << "'" << (id ? "" : rules::suggestion(call->name, names)) << "\n";
+    if (rules != nullptr) {
+      for (const rules::PredicateInfo& p : rules->predicates()) names.push_back(p.name);
+    }
+    err << "<" << what << ">: error: unknown predicate '" << call->name << "'"
+        << rules::suggestion(call->name, names) << "\n";
+    return std::nullopt;
+  }
+  if (e.arity(*id) != static_cast<int>(call->args.size())) {
+    err << "<" << what << ">: error: '" << call->name << "' takes " << e.arity(*id)
+        << " arguments, not " << call->args.size() << "\n";
     return std::nullopt;
   }
   return CommandAtom{call->name, call->args};
@@ -320,7 +328,7 @@ int eval(const Options& o, std::ostream& out, std::ostream& err) {
   engine::Engine& e = l->engine;
   std::optional<CommandAtom> query;
   if (o.query) {
-    query = parse_command_atom(*o.query, e, "query", err);
+    query = parse_command_atom(*o.query, e, l->live.current(), "query", err);
     if (!query) return 1;
   }
   std::vector<std::string> lines;
@@ -340,7 +348,7 @@ int explain_or_why_not(const Options& o, bool explain, std::ostream& out, std::o
   std::unique_ptr<Loaded> l = load(o, err);
   if (!l) return 1;
   engine::Engine& e = l->engine;
-  auto parsed = parse_command_atom(o.positional[0], e, "atom", err);
+  auto parsed = parse_command_atom(o.positional[0], e, l->live.current(), "atom", err);
   if (!parsed) return 1;
   auto atom = ground(*parsed, e, err);
   if (!atom) return 1;
