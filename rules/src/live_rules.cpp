@@ -88,6 +88,45 @@ std::string fingerprint(const engine::UpdateRule& rule) {
   return s;
 }
 
+namespace {
+
+// What a reload does with one kind of rule, matched by name: remove the gone and changed
+// ones, add the new and changed ones.
+template <class R>
+struct Plan {
+  std::vector<const R*> add;
+  std::vector<std::string> remove;
+};
+
+template <class R>
+Plan<R> plan(const std::vector<R>& old, const std::vector<R>& next, LiveRules::Result& result) {
+  std::map<std::string, const R*> before;
+  for (const R& r : old) before[r.name] = &r;
+  Plan<R> p;
+  std::set<std::string> kept;
+  for (const R& r : next) {
+    kept.insert(r.name);
+    auto it = before.find(r.name);
+    if (it == before.end()) {
+      p.add.push_back(&r);
+      result.added.push_back(r.name);
+    } else if (fingerprint(*it->second) != fingerprint(r)) {
+      p.remove.push_back(r.name);
+      p.add.push_back(&r);
+      result.replaced.push_back(r.name);
+    }
+  }
+  for (const auto& [name, rule] : before) {
+    if (kept.count(name) == 0) {
+      p.remove.push_back(name);
+      result.removed.push_back(name);
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
 LiveRules::LiveRules(engine::Engine& engine, LoadOptions options)
     : engine_(engine), options_(std::move(options)) {
   if (options_.builtins == nullptr) options_.builtins = &engine_.builtins();
@@ -123,54 +162,16 @@ LiveRules::Result LiveRules::apply(const RuleSet& next) {
   }
   if (result.diagnostics.has_errors()) return result;
 
-  std::map<std::string, const engine::Rule*> old_rules;
-  std::map<std::string, const engine::UpdateRule*> old_updates;
-  if (current_) {
-    for (const engine::Rule& r : current_->rules()) old_rules[r.name] = &r;
-    for (const engine::UpdateRule& u : current_->updates()) old_updates[u.name] = &u;
-  }
-  std::vector<const engine::Rule*> to_add;
-  std::vector<std::string> to_remove;  // rule names
-  std::set<std::string> in_next;
-  for (const engine::Rule& r : next.rules()) {
-    in_next.insert(r.name);
-    auto it = old_rules.find(r.name);
-    if (it == old_rules.end()) {
-      to_add.push_back(&r);
-      result.added.push_back(r.name);
-    } else if (fingerprint(*it->second) != fingerprint(r)) {
-      to_remove.push_back(r.name);
-      to_add.push_back(&r);
-      result.replaced.push_back(r.name);
-    }
-  }
-  for (const auto& [name, rule] : old_rules) {
-    if (in_next.count(name) == 0) {
-      to_remove.push_back(name);
-      result.removed.push_back(name);
-    }
-  }
-  std::vector<const engine::UpdateRule*> updates_to_add;
-  std::vector<std::string> updates_to_remove;
-  std::set<std::string> updates_in_next;
-  for (const engine::UpdateRule& u : next.updates()) {
-    updates_in_next.insert(u.name);
-    auto it = old_updates.find(u.name);
-    if (it == old_updates.end()) {
-      updates_to_add.push_back(&u);
-      result.added.push_back(u.name);
-    } else if (fingerprint(*it->second) != fingerprint(u)) {
-      updates_to_remove.push_back(u.name);
-      updates_to_add.push_back(&u);
-      result.replaced.push_back(u.name);
-    }
-  }
-  for (const auto& [name, update] : old_updates) {
-    if (updates_in_next.count(name) == 0) {
-      updates_to_remove.push_back(name);
-      result.removed.push_back(name);
-    }
-  }
+  static const RuleSet kNothing;
+  const RuleSet& before = current_ ? *current_ : kNothing;
+  std::map<std::string, const engine::Rule*> old_rules;  // to put back if the engine refuses
+  for (const engine::Rule& r : before.rules()) old_rules[r.name] = &r;
+  const Plan<engine::Rule> rules = plan(before.rules(), next.rules(), result);
+  const Plan<engine::UpdateRule> updates = plan(before.updates(), next.updates(), result);
+  const std::vector<const engine::Rule*>& to_add = rules.add;
+  const std::vector<std::string>& to_remove = rules.remove;
+  const std::vector<const engine::UpdateRule*>& updates_to_add = updates.add;
+  const std::vector<std::string>& updates_to_remove = updates.remove;
 
   // Removals first: every intermediate rule set is then a subset of `next`, which is
   // stratified, so no step can be refused for recursion through negation.

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "command_words.h"
 
 namespace {
 
@@ -30,28 +31,6 @@ struct Step {
   std::string text;
   int line = 0;
 };
-
-std::vector<std::string> split_command(const std::string& line) {
-  std::vector<std::string> out;
-  std::string word;
-  bool quoted = false;
-  bool any = false;
-  for (char c : line) {
-    if (c == '\'') {
-      quoted = !quoted;
-      any = true;
-    } else if (!quoted && c == ' ') {
-      if (any) out.push_back(word);
-      word.clear();
-      any = false;
-    } else {
-      word += c;
-      any = true;
-    }
-  }
-  if (any) out.push_back(word);
-  return out;
-}
 
 }  // namespace
 
@@ -123,7 +102,7 @@ int main(int argc, char** argv) {
       std::filesystem::current_path(dir);
       std::ostringstream out;
       std::ostringstream err;
-      const int status = scenekb::cli::run(split_command(s.target), out, err);
+      const int status = scenekb::cli::run(scenekb::testing::command_words(s.target), out, err);
       std::filesystem::current_path(previous);
       std::string actual = out.str() + err.str();
       if (status != 0) actual += "exit " + std::to_string(status) + "\n";

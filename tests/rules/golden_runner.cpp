@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "command_words.h"
 
 namespace {
 
@@ -23,28 +24,6 @@ std::string read(const std::filesystem::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::vector<std::string> split_command(const std::string& line) {
-  std::vector<std::string> out;
-  std::string word;
-  bool quoted = false;
-  bool any = false;
-  for (char c : line) {
-    if (c == '\'') {
-      quoted = !quoted;
-      any = true;
-    } else if (!quoted && (c == ' ' || c == '\t' || c == '\n' || c == '\r')) {
-      if (any) out.push_back(word);
-      word.clear();
-      any = false;
-    } else {
-      word += c;
-      any = true;
-    }
-  }
-  if (any) out.push_back(word);
-  return out;
 }
 
 }  // namespace
@@ -59,7 +38,7 @@ int main(int argc, char** argv) {
     std::cerr << dir.string() << ": no 'cmd' file\n";
     return 2;
   }
-  const std::vector<std::string> args = split_command(read(dir / "cmd"));
+  const std::vector<std::string> args = scenekb::testing::command_words(read(dir / "cmd"));
   std::filesystem::current_path(dir);  // diagnostics then name files as the case does
   std::ostringstream out;
   std::ostringstream err;
