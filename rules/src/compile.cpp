@@ -28,7 +28,13 @@ void Compiler::run(std::vector<engine::Rule>& rules, std::vector<engine::UpdateR
     params.push_back({p.name, constant(p.value), p.location});
   }
   for (const auto& [name, p] : preds_) {
-    predicates.push_back({p.name, p.arity, p.role, p.key, p.location});
+    std::vector<PredicateInfo::Type> types;
+    for (ArgType t : p.types) {
+      types.push_back(t == ArgType::kNumber   ? PredicateInfo::Type::kNumber
+                      : t == ArgType::kSymbol ? PredicateInfo::Type::kSymbol
+                                              : PredicateInfo::Type::kAny);
+    }
+    predicates.push_back({p.name, p.arity, p.role, p.key, p.location, std::move(types)});
   }
 }
 

@@ -224,6 +224,19 @@ void check_facts(const FactsFile& facts, const RuleSet& rules, Diagnostics& diag
                         "'" + e.predicate + "' takes " + std::to_string(p->arity) +
                             " arguments, not " + std::to_string(e.args.size()),
                         e.predicate.size());
+      return;
+    }
+    for (std::size_t i = 0; i < p->types.size() && i < e.args.size(); ++i) {
+      const PredicateInfo::Type t = p->types[i];
+      const bool symbol = e.args[i].is_symbol();
+      if ((t == PredicateInfo::Type::kNumber && symbol) ||
+          (t == PredicateInfo::Type::kSymbol && !symbol)) {
+        diagnostics.error(e.location,
+                          "type error: argument " + std::to_string(i + 1) + " of '" + e.predicate +
+                              "' is " + (symbol ? "a symbol" : "a number") +
+                              ", but it is declared " + (symbol ? "number" : "symbol"),
+                          e.predicate.size());
+      }
     }
   };
   for (const FactEntry& e : facts.facts) check(e, false);

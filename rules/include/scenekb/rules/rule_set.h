@@ -29,6 +29,9 @@ struct PredicateInfo {
   Role role = Role::kPremise;
   int key = -1;  // functional in its first `key` arguments (premises only); -1: not functional
   SourceLocation location;
+  /// Declared argument types (premises and events); empty for derived predicates.
+  enum class Type { kAny, kNumber, kSymbol };
+  std::vector<Type> types;
 };
 
 /// The rules of one or more files, checked and compiled. Every rule, update and condition
