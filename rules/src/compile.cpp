@@ -203,6 +203,11 @@ std::vector<Compiler::Item> Compiler::conditions(const std::vector<Text>& when, 
 
 // Binds the variables of positive patterns and lets, then converts every item.
 bool Compiler::body(std::vector<Item>& items, Scope& scope, std::vector<engine::Literal>& out) {
+  // Every literal keeps the location of the item it came from, for explain and why-not.
+  auto emit = [&out](engine::Literal l, const SourceLocation& at) {
+    l.location = at;
+    out.push_back(std::move(l));
+  };
   bool ok = unknown_patterns_.empty();
   for (const Node& call : unknown_patterns_) {
     for (const Node& a : call.args) {
@@ -232,9 +237,7 @@ bool Compiler::body(std::vector<Item>& items, Scope& scope, std::vector<engine::
     switch (c.kind) {
       case Condition::Kind::kPattern: {
         if (!positives[i]) break;
-        engine::Literal l = engine::Literal::positive(std::move(*positives[i]));
-        l.location = c.location;
-        out.push_back(std::move(l));
+        emit(engine::Literal::positive(std::move(*positives[i])), c.location);
         break;
       }
       case Condition::Kind::kNegated: {
@@ -243,9 +246,7 @@ bool Compiler::body(std::vector<Item>& items, Scope& scope, std::vector<engine::
           ok = false;
           break;
         }
-        engine::Literal l = engine::Literal::negated(std::move(*p));
-        l.location = c.location;
-        out.push_back(std::move(l));
+        emit(engine::Literal::negated(std::move(*p)), c.location);
         break;
       }
       case Condition::Kind::kTest: {
@@ -255,9 +256,7 @@ bool Compiler::body(std::vector<Item>& items, Scope& scope, std::vector<engine::
           ok = false;
           break;
         }
-        engine::Literal l = engine::Literal::test(std::move(*e));
-        l.location = c.location;
-        out.push_back(std::move(l));
+        emit(engine::Literal::test(std::move(*e)), c.location);
         break;
       }
       case Condition::Kind::kLet: {
@@ -269,9 +268,7 @@ bool Compiler::body(std::vector<Item>& items, Scope& scope, std::vector<engine::
           break;
         }
         scope[c.variable].type = t;
-        engine::Literal l = engine::Literal::assign(c.variable, std::move(*e));
-        l.location = c.location;
-        out.push_back(std::move(l));
+        emit(engine::Literal::assign(c.variable, std::move(*e)), c.location);
         break;
       }
     }
