@@ -13,6 +13,7 @@ add_library(scenekb_engine
   src/explain.cpp
   src/expr.cpp
   src/match.cpp
+  src/premises.cpp
   src/program.cpp
   src/program_eval.cpp
   src/propagate.cpp
@@ -20,8 +21,10 @@ add_library(scenekb_engine
   src/shaped_test.cpp
   src/store.cpp
   src/stratify.cpp
+  src/syntax.cpp
   src/term.cpp
   src/text.cpp
+  src/transaction.cpp
   src/updates.cpp
   src/why_not.cpp
 )

@@ -1,9 +1,10 @@
+// Ground atoms from text, with the rule language's lexical rules (syntax.h): the same text a
+// facts file holds. Flat by construction (an argument is a value, never a nested term), so
+// no input can make it recurse.
 #include "atom_parser.h"
 
-#include <cctype>
-#include <charconv>
-
 #include "scenekb/engine/errors.h"
+#include "scenekb/engine/syntax.h"
 
 namespace scenekb::engine::internal {
 
@@ -16,7 +17,11 @@ class Reader {
   ParsedAtom atom() {
     skip_space();
     ParsedAtom out;
-    out.predicate = identifier("a predicate name");
+    out.predicate = identifier();
+    if (const std::string problem = predicate_name_problem(out.predicate); !problem.empty()) {
+      pos_ -= out.predicate.size();
+      fail(problem);
+    }
     skip_space();
     if (peek() == '(') {
       ++pos_;
@@ -31,7 +36,7 @@ class Reader {
             continue;
           }
           if (peek() == ')') break;
-          fail("expected ',' or ')'");
+          fail(pos_ >= text_.size() ? "missing ')'" : "expected ',' or ')'");
         }
       }
       ++pos_;
@@ -49,93 +54,75 @@ class Reader {
   char peek() const { return pos_ < text_.size() ? text_[pos_] : '\0'; }
 
   void skip_space() {
-    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\t' ||
+                                   text_[pos_] == '\n' || text_[pos_] == '\r')) {
+      ++pos_;
+    }
   }
 
-  static bool ident_start(char c) {
-    return std::isalpha(static_cast<unsigned char>(c)) || c == '_';
-  }
   static bool ident_char(char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || (c >= '0' && c <= '9');
   }
 
-  std::string identifier(const char* what) {
-    if (!ident_start(peek())) fail(std::string("expected ") + what);
-    std::size_t start = pos_;
+  std::string identifier() {
+    const std::size_t start = pos_;
     while (pos_ < text_.size() && ident_char(text_[pos_])) ++pos_;
+    if (pos_ == start || !is_identifier(text_.substr(start, pos_ - start))) {
+      pos_ = start;
+      fail("expected a predicate name");
+    }
     return std::string(text_.substr(start, pos_ - start));
   }
 
   Term term() {
-    char c = peek();
-    if (c == '\'' || c == '"') return Term::symbol(symbols_.intern(quoted(c)));
+    const char c = peek();
+    if (c == '\'' || c == '"') {
+      QuotedText q = scan_quoted(text_.substr(pos_));
+      if (!q.error.empty()) {
+        pos_ += q.error_at;
+        fail(q.error);
+      }
+      pos_ += q.length;
+      return Term::symbol(symbols_.intern(q.value));
+    }
     if (c == '?') fail("variables are not allowed in a ground atom");
-    if (std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.') {
-      return number();
+    bool negative = false;
+    if (c == '-') {
+      negative = true;
+      ++pos_;
+      skip_space();
     }
-    if (ident_start(c)) {
-      std::string name = identifier("a term");
-      if (name == "inf" || name == "nan") fail("'" + name + "' is not a finite number");
-      return Term::symbol(symbols_.intern(name));
-    }
-    fail("expected a term");
-  }
-
-  std::string quoted(char quote) {
-    ++pos_;
-    std::string s;
-    while (true) {
-      if (pos_ >= text_.size()) fail("unterminated quoted symbol");
-      char c = text_[pos_++];
-      if (c == quote) return s;
-      if (c == '\\') {
-        if (pos_ >= text_.size()) fail("unterminated quoted symbol");
-        c = text_[pos_++];
-      }
-      s += c;
-    }
-  }
-
-  Term number() {
-    std::size_t start = pos_;
-    if (peek() == '+' || peek() == '-') ++pos_;
-    bool is_float = false;
-    while (pos_ < text_.size()) {
-      char c = text_[pos_];
-      if (std::isdigit(static_cast<unsigned char>(c))) {
-        ++pos_;
-      } else if (c == '.' || c == 'e' || c == 'E') {
-        is_float = true;
-        ++pos_;
-        if ((c == 'e' || c == 'E') && (peek() == '+' || peek() == '-')) ++pos_;
-      } else {
-        break;
-      }
-    }
-    std::string_view digits = text_.substr(start, pos_ - start);
-    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
-    const char* first = digits.data();
-    const char* last = digits.data() + digits.size();
-    if (is_float) {
-      double v = 0;
-      auto [end, ec] = std::from_chars(first, last, v);
-      if (ec != std::errc() || end != last) {
+    const char d = peek();
+    const bool starts_number =
+        (d >= '0' && d <= '9') ||
+        (d == '.' && pos_ + 1 < text_.size() && text_[pos_ + 1] >= '0' && text_[pos_ + 1] <= '9');
+    if (starts_number) {
+      const std::size_t start = pos_;
+      NumberText n = scan_number(text_.substr(pos_));
+      if (!n.error.empty()) fail(n.error);
+      pos_ += n.length;
+      if (n.is_float) return Term::real(negative ? -n.value : n.value);
+      auto v = signed_integer(n.magnitude, negative);
+      if (!v) {
         pos_ = start;
-        fail("malformed number");
+        fail("integer out of range (integers have 64 bits)");
       }
-      return Term::real(v);
+      return Term::integer(*v);
     }
-    std::int64_t v = 0;
-    auto [end, ec] = std::from_chars(first, last, v);
-    if (ec == std::errc::result_out_of_range) {
+    if (negative) fail("expected a number after '-'");
+    const std::size_t start = pos_;
+    while (pos_ < text_.size() && ident_char(text_[pos_])) ++pos_;
+    const std::string_view word = text_.substr(start, pos_ - start);
+    if (word.empty() || !is_identifier(word)) {
       pos_ = start;
-      fail("integer out of range");
+      fail("expected a value: a name, a number or a quoted symbol");
     }
-    if (ec != std::errc() || end != last) {
+    if (is_keyword(word)) {
       pos_ = start;
-      fail("malformed number");
+      fail("'" + std::string(word) + "' is a keyword: write '" + std::string(word) +
+           "' in quotes for the symbol");
     }
-    return Term::integer(v);
+    return Term::symbol(symbols_.intern(word));
   }
 
   std::string_view text_;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <set>
 
+#include "atomically.h"
+#include "scenekb/engine/syntax.h"
+
 #include "engine_impl.h"
 #include "planner.h"
 #include "store_inline.h"
@@ -159,79 +162,232 @@ std::vector<Rule> split_negations(Rule& rule) {
 
 }  // namespace
 
-RuleId EngineImpl::add_rule(const Rule& source, ChangeSet& changes) {
-  if (source.name.empty()) throw RuleError("a rule needs a name", source.location);
-  for (const CompiledRule& r : rules_) {
-    if (r.alive && !r.auxiliary && r.source.name == source.name) {
-      throw RuleError("a rule named '" + source.name + "' already exists", source.location);
-    }
+namespace {
+
+// Bounds that keep compilation and evaluation iterative-safe and every count in its field:
+// a justification stores its list lengths in 16 bits, and every recursion over an expression
+// is at most kMaxExpressionDepth deep.
+constexpr std::size_t kMaxBodyLiterals = 4096;
+
+// The depth of `e`'s tree, without recursion (the tree may come from anywhere).
+std::size_t expression_depth(const Expr& root) {
+  std::size_t deepest = 0;
+  std::vector<std::pair<const Expr*, std::size_t>> stack{{&root, 1}};
+  while (!stack.empty()) {
+    auto [e, depth] = stack.back();
+    stack.pop_back();
+    deepest = std::max(deepest, depth);
+    if (depth > Engine::kMaxExpressionDepth) return depth;  // deep enough to refuse
+    if (e->kind() != Expr::Kind::kCall) continue;
+    for (const Expr& a : e->args()) stack.emplace_back(&a, depth + 1);
   }
+  return deepest;
+}
+
+void check_name(const std::string& name, const SourceLocation& where) {
+  if (std::string problem = predicate_name_problem(name); !problem.empty()) {
+    throw RuleError(problem, where);
+  }
+}
+
+// What a rule from outside may not contain, checked before anything is compiled.
+void check_source(const Rule& source) {
+  if (source.name.empty()) throw RuleError("a rule needs a name", source.location);
   if (source.body.empty()) {
     throw RuleError("rule '" + source.name + "' has no conditions", source.location);
   }
+  if (source.body.size() > kMaxBodyLiterals) {
+    throw RuleError("rule '" + source.name + "' has " + std::to_string(source.body.size()) +
+                        " conditions; at most " + std::to_string(kMaxBodyLiterals) +
+                        " are supported",
+                    source.location);
+  }
+  check_name(source.head.predicate,
+             source.head.location.known() ? source.head.location : source.location);
+  for (const Literal& l : source.body) {
+    const SourceLocation& at = where(l, source.location);
+    if (l.kind == Literal::Kind::kPositive || l.kind == Literal::Kind::kNegated) {
+      check_name(l.pattern.predicate, at);
+    } else if (expression_depth(l.expr) > Engine::kMaxExpressionDepth) {
+      throw RuleError("expression nested too deeply (more than " +
+                          std::to_string(Engine::kMaxExpressionDepth) + " levels)",
+                      at);
+    }
+  }
+}
+
+}  // namespace
+
+void EngineImpl::check_expression_depth(const Expr& e, const SourceLocation& where) {
+  if (expression_depth(e) > Engine::kMaxExpressionDepth) {
+    throw RuleError("expression nested too deeply (more than " +
+                        std::to_string(Engine::kMaxExpressionDepth) + " levels)",
+                    where);
+  }
+}
+
+void EngineImpl::check_derivable(const CompiledRule& rule) const {
+  const PredicateData& head = pred(rule.head);
+  const CompiledRule& shown = rule.auxiliary ? rules_[rule.parent.value()] : rule;
+  const SourceLocation& at = shown.source.head.location.known() ? shown.source.head.location
+                                                                : shown.source.location;
+  if (head.premises > 0) {
+    throw RuleError("rule '" + shown.source.name + "' derives '" + head.name +
+                        "', which has premises: a predicate is either asserted or derived",
+                    at);
+  }
+  for (const CompiledUpdate& u : updates_) {
+    if (!u.alive) continue;
+    for (const CompiledAction& a : u.actions) {
+      if (a.kind == Action::Kind::kAssert && a.predicate == rule.head) {
+        throw RuleError("rule '" + shown.source.name + "' derives '" + head.name +
+                            "', which update '" + u.source.name +
+                            "' asserts: a predicate is either asserted or derived",
+                        at);
+      }
+    }
+  }
+}
+
+std::vector<RuleId> EngineImpl::add_rules(std::span<const Rule> sources, ChangeSet& changes) {
+  std::set<std::string> names;
+  for (const Rule& source : sources) {
+    check_source(source);
+    if (rule_names_.count(source.name) > 0 || !names.insert(source.name).second) {
+      throw RuleError("a rule named '" + source.name + "' already exists", source.location);
+    }
+  }
   PredicateCheckpoint checkpoint(*this);
-  Rule main = source;
-  std::vector<Rule> aux = split_negations(main);
   const std::size_t first = rules_.size();
   std::vector<CompiledRule> compiled;
-  for (std::size_t i = 0; i < aux.size(); ++i) {
-    compiled.push_back(
-        compile_rule(*this, aux[i], aux[i], RuleId(static_cast<RuleId::Underlying>(first + i))));
-    compiled.back().auxiliary = true;
+  std::vector<RuleId> ids;
+  for (const Rule& source : sources) {
+    Rule main = source;
+    std::vector<Rule> aux = split_negations(main);
+    const std::size_t base = first + compiled.size();
+    for (std::size_t i = 0; i < aux.size(); ++i) {
+      compiled.push_back(compile_rule(*this, aux[i], aux[i],
+                                      RuleId(static_cast<RuleId::Underlying>(base + i))));
+      compiled.back().auxiliary = true;
+    }
+    const RuleId id(static_cast<RuleId::Underlying>(base + aux.size()));
+    compiled.push_back(compile_rule(*this, main, source, id));
+    for (std::size_t i = base - first; i + 1 < compiled.size(); ++i) compiled[i].parent = id;
+    ids.push_back(id);
   }
-  const RuleId id(static_cast<RuleId::Underlying>(first + aux.size()));
-  compiled.push_back(compile_rule(*this, main, source, id));
-  for (std::size_t i = 0; i + 1 < compiled.size(); ++i) compiled[i].parent = id;
-  for (CompiledRule& r : compiled) rules_.push_back(std::move(r));
+  for (const CompiledRule& r : compiled) {
+    if (!r.auxiliary) check_derivable(r);
+  }
+  // Strata first: a set that recurses through negation is refused before anything else
+  // changes. Most additions leave every stratum as it is and need no stratification.
+  bool restratified = false;
   try {
-    stratify();
+    for (CompiledRule& r : compiled) rules_.push_back(std::move(r));
+    if (!strata_admit(first)) {
+      stratify();
+      restratified = true;
+    }
   } catch (...) {
-    rules_.resize(first);
+    rules_.erase(rules_.begin() + static_cast<long>(first), rules_.end());
     stratify();  // the previous rule set was stratified
     throw;
   }
   checkpoint.commit();
-  for (std::size_t r = first; r < rules_.size(); ++r) {
-    CompiledRule& rule = rules_[r];
-    for (std::size_t pos = 0; pos < rule.positive.size(); ++pos) {
-      pred(rule.positive[pos]).triggers.push_back({rule.id, static_cast<int>(pos)});
+  auto undo = [&] {
+    for (PredicateData& p : predicates_) {
+      std::erase_if(p.triggers, [&](const Trigger& t) { return t.rule.value() >= first; });
     }
+    for (std::size_t r = first; r < rules_.size(); ++r) {
+      if (!rules_[r].auxiliary) rule_names_.erase(rules_[r].source.name);
+    }
+    rules_.erase(rules_.begin() + static_cast<long>(first), rules_.end());
+    recount_deriving_rules();
+    stratify();
+    update_trigger_strata({});
+  };
+  return atomically(
+      [&] {
+        std::vector<PredicateId> triggered;
+        for (std::size_t r = first; r < rules_.size(); ++r) {
+          CompiledRule& rule = rules_[r];
+          for (std::size_t pos = 0; pos < rule.positive.size(); ++pos) {
+            pred(rule.positive[pos]).triggers.push_back({rule.id, static_cast<int>(pos)});
+            triggered.push_back(rule.positive[pos]);
+          }
+          ++pred(rule.head).deriving_rules;
+          if (!rule.auxiliary) rule_names_.emplace(rule.source.name, rule.id);
+        }
+        update_trigger_strata(restratified ? std::span<const PredicateId>() : triggered);
+        begin_operation();
+        for (std::size_t r = first; r < rules_.size(); ++r) {
+          match_full(RuleId(static_cast<RuleId::Underlying>(r)));
+        }
+        propagate();
+        changes = finish_operation();
+        return ids;
+      },
+      undo);
+}
+
+void EngineImpl::recount_deriving_rules() {
+  for (PredicateData& p : predicates_) p.deriving_rules = 0;
+  for (const CompiledRule& r : rules_) {
+    if (r.alive) ++pred(r.head).deriving_rules;
   }
-  stratify();  // recompute trigger strata with the triggers in place
-  begin_operation();
-  for (std::size_t r = first; r < rules_.size(); ++r) {
-    match_full(RuleId(static_cast<RuleId::Underlying>(r)));
-  }
-  propagate();
-  changes = finish_operation();
-  return id;
 }
 
 ChangeSet EngineImpl::remove_rule(RuleId id) {
-  if (id.value() >= rules_.size() || !rules_[id.value()].alive || rules_[id.value()].auxiliary) {
-    throw RuleError("no such rule");
+  if (!id.valid() || id.value() >= rules_.size() || !rules_[id.value()].alive ||
+      rules_[id.value()].auxiliary) {
+    throw InvalidIdError("no rule has id " + std::to_string(id.value()) + " in this engine");
   }
   std::vector<RuleId> doomed;
   for (const CompiledRule& r : rules_) {
     if (r.alive && (r.id == id || (r.auxiliary && r.parent == id))) doomed.push_back(r.id);
   }
-  begin_operation();
-  for (RuleId r : doomed) {
-    rules_[r.value()].alive = false;
-    for (PredicateData& p : predicates_) {
-      std::erase_if(p.triggers, [&](const Trigger& t) { return t.rule == r; });
+  auto undo = [&] {
+    for (RuleId r : doomed) {
+      CompiledRule& rule = rules_[r.value()];
+      rule.alive = true;
+      for (PredicateId p : rule.positive) {
+        std::erase_if(pred(p).triggers, [&](const Trigger& t) { return t.rule == r; });
+      }
+      for (std::size_t pos = 0; pos < rule.positive.size(); ++pos) {
+        pred(rule.positive[pos]).triggers.push_back({r, static_cast<int>(pos)});
+      }
+      if (!rule.auxiliary) rule_names_.emplace(rule.source.name, r);
     }
-  }
-  for (std::size_t j = 0; j < justs_.size(); ++j) {
-    Justification& just = justs_[j];
-    if (!just.alive || std::find(doomed.begin(), doomed.end(), just.rule) == doomed.end()) continue;
-    FactId head = just.head;
-    delete_justification(JustificationId(static_cast<JustificationId::Underlying>(j)));
-    note_loss_candidate(head);
-  }
-  stratify();
-  propagate();
-  return finish_operation();
+    recount_deriving_rules();
+    stratify();
+    update_trigger_strata({});
+  };
+  return atomically(
+      [&] {
+        begin_operation();
+        for (RuleId r : doomed) {
+          CompiledRule& rule = rules_[r.value()];
+          rule.alive = false;
+          --pred(rule.head).deriving_rules;
+          if (!rule.auxiliary) rule_names_.erase(rule.source.name);
+          for (PredicateId p : rule.positive) {
+            std::erase_if(pred(p).triggers, [&](const Trigger& t) { return t.rule == r; });
+          }
+        }
+        for (std::size_t j = 0; j < justification_slots(); ++j) {
+          Justification& just = justs_[j];
+          if (!just.alive || std::find(doomed.begin(), doomed.end(), just.rule) == doomed.end()) {
+            continue;
+          }
+          const FactId head = just.head;
+          delete_justification(JustificationId(static_cast<JustificationId::Underlying>(j)));
+          note_loss_candidate(head);
+        }
+        stratify();
+        update_trigger_strata({});
+        propagate();
+        return finish_operation();
+      },
+      undo);
 }
 
 }  // namespace scenekb::engine::internal

@@ -1,11 +1,32 @@
 // Compiling queries and update rules: conjunctions matched against the facts that are IN now.
 #include "engine_impl.h"
 #include "planner.h"
+#include "scenekb/engine/syntax.h"
 
 namespace scenekb::engine::internal {
 
+namespace {
+
+// Names and expressions from outside: no reserved or malformed predicate name, no expression
+// deeper than the compilers' recursion allows.
+void check_conditions(const std::vector<Literal>& conditions, const SourceLocation& fallback) {
+  for (const Literal& l : conditions) {
+    const SourceLocation& at = where(l, fallback);
+    if (l.kind == Literal::Kind::kPositive || l.kind == Literal::Kind::kNegated) {
+      if (std::string problem = predicate_name_problem(l.pattern.predicate); !problem.empty()) {
+        throw RuleError(problem, at);
+      }
+    } else {
+      EngineImpl::check_expression_depth(l.expr, at);
+    }
+  }
+}
+
+}  // namespace
+
 Plan EngineImpl::compile_query(const std::vector<Literal>& conditions, SlotMap& slots,
                                std::vector<Term>& constants) {
+  check_conditions(conditions, {});
   std::vector<int> positive_number;
   std::vector<int> negated_number;
   number_literals(conditions, positive_number, negated_number);
@@ -27,6 +48,19 @@ UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
     }
   }
   const SourceLocation& loc = source.location;
+  if (std::string problem = predicate_name_problem(source.trigger.predicate); !problem.empty()) {
+    throw RuleError(problem, source.trigger.location.known() ? source.trigger.location : loc);
+  }
+  check_conditions(source.conditions, loc);
+  for (const Action& a : source.actions) {
+    const SourceLocation& aloc = a.location.known() ? a.location : loc;
+    if (std::string problem = predicate_name_problem(a.predicate); !problem.empty()) {
+      throw RuleError(problem, aloc);
+    }
+    for (const std::optional<Expr>& arg : a.args) {
+      if (arg) check_expression_depth(*arg, aloc);
+    }
+  }
   PredicateCheckpoint checkpoint(*this);
   CompiledUpdate u;
   u.id = UpdateRuleId(static_cast<UpdateRuleId::Underlying>(updates_.size()));
@@ -72,6 +106,11 @@ UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
     } catch (const ArityError& e) {
       throw ArityError(e.detail(), aloc);
     }
+    if (a.kind == Action::Kind::kAssert && pred(ca.predicate).deriving_rules > 0) {
+      throw RuleError("update '" + source.name + "' asserts '" + a.predicate +
+                          "', which a rule derives: a predicate is either asserted or derived",
+                      aloc);
+    }
     for (const std::optional<Expr>& arg : a.args) {
       if (!arg) {
         if (a.kind == Action::Kind::kAssert) {
@@ -86,6 +125,17 @@ UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
       };
       ca.args.push_back(compile(*arg, lookup, symbols_, builtins_, aloc));
       ca.wildcard.push_back(false);
+    }
+    // A forget with wildcards finds its premises through an index on the arguments it
+    // names (the key of `forget block(?id, _, _)`), not by walking every fact.
+    std::uint64_t mask = 0;
+    for (std::size_t i = 0; i < ca.wildcard.size(); ++i) {
+      if (!ca.wildcard[i]) mask |= std::uint64_t{1} << i;
+    }
+    const bool has_wildcard =
+        std::find(ca.wildcard.begin(), ca.wildcard.end(), true) != ca.wildcard.end();
+    if (a.kind == Action::Kind::kRetract && has_wildcard && mask != 0) {
+      ca.index = ensure_index(ca.predicate, mask);
     }
     u.actions.push_back(std::move(ca));
   }

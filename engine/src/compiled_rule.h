@@ -114,6 +114,7 @@ struct CompiledAction {
   PredicateId predicate;
   std::vector<Program> args;   // one per argument
   std::vector<bool> wildcard;  // kRetract: argument matches anything
+  int index = -1;              // kRetract with wildcards: index on the other arguments, if any
 };
 
 struct CompiledUpdate {

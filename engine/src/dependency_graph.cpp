@@ -15,7 +15,7 @@ using internal::EngineImpl;
 using internal::Label;
 
 DependencyGraph Engine::dependency_graph() const {
-  const EngineImpl& e = *impl_;
+  const EngineImpl& e = impl();
   DependencyGraph g;
   std::unordered_map<FactId, DependencyGraph::vertex_descriptor> fact_vertex;
   auto vertex_of = [&](FactId f) {

@@ -1,11 +1,20 @@
 // The public facade: argument checking and translation to the internal operations.
+//
+// Error policy (engine.h): every call checks its arguments before changing anything and
+// throws a subclass of EngineError for bad ones; an id this engine did not issue, or that
+// names nothing any more, is an InvalidIdError. Mutating calls then run atomically(): if
+// anything throws during the change (a limit, memory, a user function), the engine is put
+// back as it was and the exception goes on.
 #include "scenekb/engine/engine.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "atom_parser.h"
+#include "atomically.h"
 #include "engine_impl.h"
+#include "scenekb/engine/syntax.h"
 #include "store_inline.h"
 
 namespace scenekb::engine {
@@ -27,33 +36,56 @@ PredicateId EngineImpl::predicate(std::string_view name, int arity) {
     }
     return it->second;
   }
+  if (arity > Engine::kMaxArity) {
+    throw ArityError("predicate '" + key + "' would have " + std::to_string(arity) +
+                     " arguments; at most " + std::to_string(Engine::kMaxArity) +
+                     " are supported");
+  }
   PredicateId id(static_cast<PredicateId::Underlying>(predicates_.size()));
   PredicateData data;
   data.name = key;
   data.arity = arity;
+  data.internal = is_reserved_name(key);
   predicates_.push_back(std::move(data));
-  predicate_ids_.emplace(std::move(key), id);
+  try {
+    predicate_ids_.emplace(std::move(key), id);
+  } catch (...) {
+    predicates_.pop_back();
+    throw;
+  }
   return id;
 }
 
 std::optional<PredicateId> EngineImpl::find_predicate(std::string_view name) const {
   auto it = predicate_ids_.find(std::string(name));
-  if (it == predicate_ids_.end()) return std::nullopt;
+  if (it == predicate_ids_.end() || pred(it->second).internal) return std::nullopt;
   return it->second;
 }
 
-void EngineImpl::check_atom(const Atom& atom) const {
-  if (!atom.predicate.valid() || atom.predicate.value() >= predicates_.size()) {
-    throw EngineError("atom with an unknown predicate id");
+const PredicateData& EngineImpl::known_pred(PredicateId p) const {
+  if (!p.valid() || p.value() >= predicates_.size()) {
+    throw InvalidIdError("no predicate has id " + std::to_string(p.value()) + " in this engine");
   }
-  const PredicateData& p = pred(atom.predicate);
+  return predicates_[p.value()];
+}
+
+void EngineImpl::check_atom(const Atom& atom) const {
+  const PredicateData& p = known_pred(atom.predicate);
+  if (p.internal) {
+    throw InvalidIdError("'" + p.name + "' is one of the engine's own predicates");
+  }
   if (static_cast<int>(atom.args.size()) != p.arity) {
     throw ArityError("predicate '" + p.name + "' has " + std::to_string(p.arity) +
                      " argument(s), got " + std::to_string(atom.args.size()));
   }
   for (const Term& t : atom.args) {
     if (t.is_symbol() && t.as_symbol().value() >= symbols_.size()) {
-      throw EngineError("atom of '" + p.name + "' has a symbol that this engine did not intern");
+      throw InvalidIdError("atom of '" + p.name +
+                           "' has a symbol that this engine did not intern");
+    }
+    if (t.is_float() && !std::isfinite(t.as_float())) {
+      throw EngineError("atom of '" + p.name + "' has a number that is not finite (" +
+                        format_term(t, symbols_) + ")");
     }
   }
 }
@@ -104,82 +136,119 @@ Engine::~Engine() = default;
 Engine::Engine(Engine&&) noexcept = default;
 Engine& Engine::operator=(Engine&&) noexcept = default;
 
-SymbolTable& Engine::symbols() { return impl_->symbols_; }
-const SymbolTable& Engine::symbols() const { return impl_->symbols_; }
-Term Engine::symbol(std::string_view name) { return Term::symbol(impl_->symbols_.intern(name)); }
+EngineImpl& Engine::impl() const {
+  if (!impl_) throw EngineError("this Engine was moved from; it holds nothing");
+  impl_->check_usable();
+  return *impl_;
+}
+
+SymbolTable& Engine::symbols() { return impl().symbols_; }
+const SymbolTable& Engine::symbols() const { return impl().symbols_; }
+Term Engine::symbol(std::string_view name) { return Term::symbol(impl().symbols_.intern(name)); }
 
 PredicateId Engine::predicate(std::string_view name, int arity) {
-  const std::size_t known = impl_->predicates_.size();
-  PredicateId p = impl_->predicate(name, arity);
-  if (impl_->predicates_.size() != known) impl_->stratify();  // give it a stratum
-  return p;
+  EngineImpl& e = impl();
+  if (const std::string problem = predicate_name_problem(name); !problem.empty()) {
+    throw EngineError(problem);
+  }
+  // A new predicate is in no rule, so its stratum is 0 and nothing needs restratifying.
+  return e.predicate(name, arity);
 }
 
 std::optional<PredicateId> Engine::find_predicate(std::string_view name) const {
-  return impl_->find_predicate(name);
+  return impl().find_predicate(name);
 }
 
-const std::string& Engine::predicate_name(PredicateId p) const { return impl_->pred(p).name; }
-int Engine::arity(PredicateId p) const { return impl_->pred(p).arity; }
+const std::string& Engine::predicate_name(PredicateId p) const { return impl().known_pred(p).name; }
+int Engine::arity(PredicateId p) const { return impl().known_pred(p).arity; }
 
 void Engine::declare_functional(std::string_view name, int arity, int key_arity) {
+  EngineImpl& e = impl();
   if (key_arity < 0 || key_arity >= arity) {
     throw std::invalid_argument("functional key of '" + std::string(name) +
                                 "' must have between 0 and arity-1 arguments");
   }
   PredicateId p = predicate(name, arity);
-  internal::PredicateData& data = impl_->pred(p);
+  internal::PredicateData& data = e.pred(p);
   if (data.functional_key == key_arity) return;
-  std::uint32_t mask = key_arity == 0 ? 0 : (key_arity >= 32 ? ~0U : ((1U << key_arity) - 1));
+  // key_arity < arity <= kMaxArity = 64, so the shift is in range.
+  const std::uint64_t mask = (std::uint64_t{1} << key_arity) - 1;
+  const int index = mask == 0 ? -1 : e.ensure_index(p, mask);  // strong guarantee
   data.functional_key = key_arity;
-  data.functional_index = mask == 0 ? -1 : impl_->ensure_index(p, mask);
+  data.functional_index = index;
 }
 
-Builtins& Engine::builtins() { return impl_->builtins_; }
+Builtins& Engine::builtins() { return impl().builtins_; }
 
 Engine::RuleAdded Engine::add_rule(const Rule& rule) {
-  RuleAdded result;
-  result.id = impl_->add_rule(rule, result.changes);
+  RulesAdded added = add_rules(std::span<const Rule>(&rule, 1));
+  return {added.ids.front(), std::move(added.changes)};
+}
+
+Engine::RulesAdded Engine::add_rules(std::span<const Rule> rules) {
+  RulesAdded result;
+  result.ids = impl().add_rules(rules, result.changes);
   return result;
 }
 
-ChangeSet Engine::remove_rule(RuleId rule) { return impl_->remove_rule(rule); }
+ChangeSet Engine::remove_rule(RuleId rule) { return impl().remove_rule(rule); }
 
 std::optional<RuleId> Engine::find_rule(std::string_view name) const {
-  for (const internal::CompiledRule& r : impl_->rules()) {
-    if (r.alive && !r.auxiliary && r.source.name == name) return r.id;
-  }
-  return std::nullopt;
+  const EngineImpl& e = impl();
+  auto it = e.rule_names_.find(std::string(name));
+  if (it == e.rule_names_.end()) return std::nullopt;
+  return it->second;
 }
 
-const Rule& Engine::rule(RuleId rule) const { return impl_->rules().at(rule.value()).source; }
+namespace {
+
+const internal::CompiledRule& user_rule(const EngineImpl& e, RuleId rule) {
+  if (!rule.valid() || rule.value() >= e.rules().size() || !e.rules()[rule.value()].alive ||
+      e.rules()[rule.value()].auxiliary) {
+    throw InvalidIdError("no rule has id " + std::to_string(rule.value()) + " in this engine");
+  }
+  return e.rules()[rule.value()];
+}
+
+const internal::CompiledUpdate& user_update(const EngineImpl& e, UpdateRuleId rule) {
+  if (!rule.valid() || rule.value() >= e.updates().size() || !e.updates()[rule.value()].alive) {
+    throw InvalidIdError("no update rule has id " + std::to_string(rule.value()) +
+                         " in this engine");
+  }
+  return e.updates()[rule.value()];
+}
+
+const internal::Node& live_node(const EngineImpl& e, FactId fact) {
+  if (!fact.valid() || fact.value() >= e.nodes_size() || !e.node(fact).alive) {
+    throw InvalidIdError("fact id " + std::to_string(fact.value()) + " is not live");
+  }
+  return e.node(fact);
+}
+
+}  // namespace
+
+const Rule& Engine::rule(RuleId rule) const { return user_rule(impl(), rule).source; }
 
 std::vector<RuleId> Engine::rules() const {
   std::vector<RuleId> out;
-  for (const internal::CompiledRule& r : impl_->rules()) {
+  for (const internal::CompiledRule& r : impl().rules()) {
     if (r.alive && !r.auxiliary) out.push_back(r.id);
   }
   return out;
 }
 
-int Engine::stratum(PredicateId p) const { return impl_->pred(p).stratum; }
+int Engine::stratum(PredicateId p) const { return impl().known_pred(p).stratum; }
 
-UpdateRuleId Engine::add_update_rule(const UpdateRule& rule) {
-  UpdateRuleId id = impl_->add_update_rule(rule);
-  impl_->stratify();
-  return id;
-}
+UpdateRuleId Engine::add_update_rule(const UpdateRule& rule) { return impl().add_update_rule(rule); }
 
 void Engine::remove_update_rule(UpdateRuleId rule) {
-  auto& updates = impl_->updates();
-  if (rule.value() >= updates.size() || !updates[rule.value()].alive) {
-    throw RuleError("no such update rule");
-  }
-  updates[rule.value()].alive = false;
+  EngineImpl& e = impl();
+  user_update(e, rule);
+  e.updates()[rule.value()].alive = false;
 }
 
 const UpdateRule& Engine::update_rule(UpdateRuleId rule) const {
-  return impl_->updates().at(rule.value()).source;
+  return user_update(impl(), rule).source;
 }
 
 ChangeSet Engine::assert_fact(const Atom& atom, Provenance provenance) {
@@ -195,125 +264,102 @@ ChangeSet Engine::retract_fact(const Atom& atom) {
 }
 
 ChangeSet Engine::apply(const Batch& batch) {
-  for (const Batch::Op& op : batch.ops()) impl_->check_atom(op.atom);
-  EngineImpl& e = *impl_;
-  e.begin_operation();
-  std::vector<FactId>& functional_in_batch = e.scratch_functional_;  // reused: no allocation
-  functional_in_batch.clear();
+  EngineImpl& e = impl();
   for (const Batch::Op& op : batch.ops()) {
-    if (!op.assert_it) {
-      if (auto f = e.find(op.atom.predicate, op.atom.args)) {
-        e.set_premise(*f, false);
-        e.provenance_.erase(*f);
-      }
-      continue;
-    }
-    const FactId f = e.find_or_create(op.atom.predicate, op.atom.args);
-    const internal::PredicateData& p = e.pred(op.atom.predicate);
-    if (p.functional_key >= 0) {
-      // Replace the premise with the same key, if any.
-      const auto key = static_cast<std::size_t>(p.functional_key);
-      const std::vector<FactId>* same_key = &p.in_facts;
-      if (p.functional_index >= 0) {
-        const auto index = static_cast<std::size_t>(p.functional_index);
-        same_key = e.bucket(op.atom.predicate, p.functional_index,
-                            EngineImpl::index_key(op.atom.args, p.indexes[index].mask));
-      }
-      // set_premise creates no facts, so the bucket stays as it is while we walk it.
-      // Premises asserted earlier in this batch are not IN (so not listed) yet.
-      auto replace = [&](FactId g) {
-        if (g == f || !e.node(g).premise) return;
-        std::span<const Term> ga = e.args(g);
-        if (std::equal(ga.begin(), ga.begin() + static_cast<long>(key), op.atom.args.begin())) {
-          e.set_premise(g, false);
-          e.provenance_.erase(g);
-        }
-      };
-      for (std::size_t i = 0; same_key != nullptr && i < same_key->size(); ++i) {
-        replace((*same_key)[i]);
-      }
-      for (FactId g : functional_in_batch) replace(g);
-      functional_in_batch.push_back(f);
-    }
-    e.set_premise(f, true);
-    if (!op.provenance.source.empty() || op.provenance.time) {
-      e.provenance_[f] = op.provenance;
-    } else {
-      e.provenance_.erase(f);
-    }
+    e.check_atom(op.atom);
+    if (op.assert_it) e.check_premise_predicate(op.atom.predicate);
   }
-  e.propagate();
-  return e.finish_operation();
+  e.premise_undo_.clear();
+  return e.atomically([&] { return e.apply_batch(batch); },
+                      [&] {
+                        // Newest first, so a fact changed twice ends with its first old flag.
+                        for (auto it = e.premise_undo_.rbegin(); it != e.premise_undo_.rend();
+                             ++it) {
+                          e.node(it->first).premise = it->second;
+                        }
+                      });
 }
 
 std::optional<FactId> Engine::find(const Atom& atom) const {
-  if (!atom.predicate.valid() || atom.predicate.value() >= impl_->predicates_.size() ||
-      static_cast<int>(atom.args.size()) != impl_->pred(atom.predicate).arity) {
+  const EngineImpl& e = impl();
+  if (!atom.predicate.valid() || atom.predicate.value() >= e.predicates_.size() ||
+      e.pred(atom.predicate).internal ||
+      static_cast<int>(atom.args.size()) != e.pred(atom.predicate).arity) {
     return std::nullopt;
   }
-  return impl_->find(atom.predicate, atom.args);
+  return e.find(atom.predicate, atom.args);
 }
 
 bool Engine::holds(const Atom& atom) const {
   auto f = find(atom);
-  return f && impl_->node(*f).label == Label::kIn;
+  return f && impl().node(*f).label == Label::kIn;
 }
 
 bool Engine::is_in(FactId fact) const {
-  return fact.valid() && fact.value() < impl_->nodes_size() && impl_->node(fact).alive &&
-         impl_->node(fact).label == Label::kIn;
+  const EngineImpl& e = impl();
+  return fact.valid() && fact.value() < e.nodes_size() && e.node(fact).alive &&
+         e.node(fact).label == Label::kIn && !e.pred(e.node(fact).predicate).internal;
 }
 
 bool Engine::is_premise(FactId fact) const {
-  return fact.valid() && fact.value() < impl_->nodes_size() && impl_->node(fact).premise;
+  const EngineImpl& e = impl();
+  return fact.valid() && fact.value() < e.nodes_size() && e.node(fact).alive &&
+         e.node(fact).premise;
 }
 
 AtomView Engine::atom(FactId fact) const {
-  if (!fact.valid() || fact.value() >= impl_->nodes_size() || !impl_->node(fact).alive) {
-    throw EngineError("fact id " + std::to_string(fact.value()) + " is not live");
-  }
-  return {impl_->node(fact).predicate, impl_->args(fact)};
+  const EngineImpl& e = impl();
+  const internal::Node& n = live_node(e, fact);
+  return {n.predicate, e.args(fact)};
 }
 
 std::vector<FactId> Engine::facts() const {
+  const EngineImpl& e = impl();
   std::vector<FactId> out;
-  for (std::size_t p = 0; p < impl_->predicates_.size(); ++p) {
-    auto more = facts(PredicateId(static_cast<PredicateId::Underlying>(p)));
-    out.insert(out.end(), more.begin(), more.end());
+  for (const internal::PredicateData& p : e.predicates_) {
+    if (p.internal) continue;
+    out.insert(out.end(), p.in_facts.begin(), p.in_facts.end());
   }
+  std::sort(out.begin(), out.end());
   return out;
 }
 
 std::vector<FactId> Engine::facts(PredicateId predicate) const {
-  std::vector<FactId> out = impl_->pred(predicate).in_facts;
+  std::vector<FactId> out = impl().known_pred(predicate).in_facts;
   std::sort(out.begin(), out.end());
   return out;
 }
 
 std::size_t Engine::fact_count() const {
   std::size_t n = 0;
-  for (const internal::PredicateData& p : impl_->predicates_) n += p.in_facts.size();
+  for (const internal::PredicateData& p : impl().predicates_) {
+    if (!p.internal) n += p.in_facts.size();
+  }
   return n;
 }
 
 std::vector<JustificationId> Engine::justifications(FactId fact) const {
-  return impl_->node(fact).justifications;
+  return live_node(impl(), fact).justifications;
 }
 
 JustificationInfo Engine::justification(JustificationId id) const {
-  const internal::Justification& j = impl_->just(id);
+  const EngineImpl& e = impl();
+  if (!id.valid() || id.value() >= e.justification_slots() || !e.just(id).alive) {
+    throw InvalidIdError("justification id " + std::to_string(id.value()) + " is not live");
+  }
+  const internal::Justification& j = e.just(id);
   JustificationInfo info;
   info.rule = j.rule;
   info.head = j.head;
-  const auto in = impl_->in_list(j);
-  const auto out = impl_->out_list(j);
+  const auto in = e.in_list(j);
+  const auto out = e.out_list(j);
   info.in.assign(in.begin(), in.end());
   info.out.assign(out.begin(), out.end());
-  info.valid = impl_->justification_valid(id);
-  const internal::CompiledRule& rule = impl_->rules()[j.rule.value()];
-  const auto values = impl_->bindings(j);
+  info.valid = e.justification_valid(id);
+  const internal::CompiledRule& rule = e.rules()[j.rule.value()];
+  const auto values = e.bindings(j);
   for (std::size_t i = 0; i < values.size() && i < rule.slots.names.size(); ++i) {
-    info.bindings.emplace_back(rule.slots.names[i], format_term(values[i], impl_->symbols_));
+    info.bindings.emplace_back(rule.slots.names[i], format_term(values[i], e.symbols_));
   }
   return info;
 }
@@ -321,11 +367,11 @@ JustificationInfo Engine::justification(JustificationId id) const {
 std::vector<Solution> Engine::query(const std::vector<Literal>& conditions) const {
   internal::SlotMap slots;
   std::vector<Term> constants;
-  auto& e = const_cast<EngineImpl&>(*impl_);  // NOLINT: compiling may intern constants
+  auto& e = const_cast<EngineImpl&>(impl());  // NOLINT: compiling may intern constants
   internal::Plan plan = e.compile_query(conditions, slots, constants);
   std::vector<Term> values(slots.names.size());
   std::vector<Solution> out;
-  impl_->match_query(plan, constants, values, [&](const std::vector<Term>& v) {
+  e.match_query(plan, constants, values, [&](const std::vector<Term>& v) {
     Solution s;
     for (std::size_t i = 0; i < slots.names.size(); ++i) s.emplace(slots.names[i], v[i]);
     out.push_back(std::move(s));
@@ -333,22 +379,36 @@ std::vector<Solution> Engine::query(const std::vector<Literal>& conditions) cons
   return out;
 }
 
-const RuleStats& Engine::stats(RuleId rule) const { return impl_->rules().at(rule.value()).stats; }
+const RuleStats& Engine::stats(RuleId rule) const { return user_rule(impl(), rule).stats; }
 
-const std::vector<RuntimeIssue>& Engine::runtime_issues() const { return impl_->runtime_issues_; }
+const std::vector<RuntimeIssue>& Engine::runtime_issues() const { return impl().runtime_issues_; }
 
-std::uint64_t Engine::runtime_issues_dropped() const { return impl_->runtime_issues_dropped_; }
+std::uint64_t Engine::runtime_issues_dropped() const { return impl().runtime_issues_dropped_; }
 
 Atom Engine::parse_atom(std::string_view text) {
-  internal::ParsedAtom parsed = internal::parse_atom(text, impl_->symbols_);
+  internal::ParsedAtom parsed = internal::parse_atom(text, impl().symbols_);
   return {predicate(parsed.predicate, static_cast<int>(parsed.args.size())),
           std::move(parsed.args)};
 }
 
 std::string Engine::format(const Atom& atom) const {
-  return impl_->format(atom.predicate, atom.args);
+  return format(AtomView{atom.predicate, atom.args});
 }
 
-std::string Engine::format(AtomView atom) const { return impl_->format(atom.predicate, atom.args); }
+std::string Engine::format(AtomView atom) const {
+  const EngineImpl& e = impl();
+  const internal::PredicateData& p = e.known_pred(atom.predicate);
+  if (static_cast<int>(atom.args.size()) != p.arity) {
+    throw ArityError("predicate '" + p.name + "' has " + std::to_string(p.arity) +
+                     " argument(s), got " + std::to_string(atom.args.size()));
+  }
+  for (const Term& t : atom.args) {
+    if (t.is_symbol() && t.as_symbol().value() >= e.symbols_.size()) {
+      throw InvalidIdError("atom of '" + p.name +
+                           "' has a symbol that this engine did not intern");
+    }
+  }
+  return e.format(atom.predicate, atom.args);
+}
 
 }  // namespace scenekb::engine

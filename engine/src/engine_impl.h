@@ -90,7 +90,7 @@ struct Justification {
   std::uint16_t out_count = 0;
   std::uint32_t antecedents = 0;  // in-list then out-list, in EngineImpl::just_facts_
   std::uint32_t antecedent_capacity = 0;
-  std::uint32_t bindings = 0;  // slot values, in EngineImpl::terms_
+  std::uint32_t bindings = 0;  // slot values, in EngineImpl::just_terms_
   std::uint32_t binding_count = 0;
   std::uint32_t binding_capacity = 0;
 };
@@ -99,7 +99,7 @@ struct Justification {
 /// the hash of the indexed arguments only; joins check every argument, so collisions cost
 /// time, not correctness.
 struct ArgIndex {
-  std::uint32_t mask = 0;  // bit i: argument i is part of the key
+  std::uint64_t mask = 0;  // bit i: argument i is part of the key (arity <= 64)
   std::unordered_map<std::uint64_t, std::vector<FactId>> buckets;
 };
 
@@ -125,6 +125,10 @@ struct RangeIndex {
     if (it != keys.end() && *it == entry) keys.erase(it);
   }
   void insert_other(FactId f) { others.push_back(f); }
+  void clear() {
+    keys.clear();
+    others.clear();
+  }
   void erase_other(FactId f) {
     auto it = std::find(others.begin(), others.end(), f);
     if (it == others.end()) return;
@@ -152,6 +156,9 @@ struct PredicateData {
   int functional_key = -1;  // >= 0: premises are functional in the first `functional_key` args
   int functional_index = -1;
   int stratum = 0;
+  bool internal = false;         // made by the engine (`__some:...`): never seen from outside
+  std::uint32_t deriving_rules = 0;  // live rules (user or auxiliary) with this head
+  std::size_t premises = 0;          // facts of it that are premises
   // The IN facts (and, during the loss step, UNKNOWN ones), in no particular order. Facts join
   // this list when they become IN and leave it, by swap-remove, when they become OUT, so
   // joins never wade through retracted facts.
@@ -170,11 +177,17 @@ class EngineImpl {
   explicit EngineImpl(EngineOptions options) : options_(options) {}
 
   // --- vocabulary (engine.cpp)
+  /// Declares or finds `name/arity`; no name check (the engine's own predicates use it too).
   PredicateId predicate(std::string_view name, int arity);
+  /// @throws InvalidIdError if `p` is not a predicate of this engine.
+  const PredicateData& known_pred(PredicateId p) const;
+  /// @throws InvalidIdError if `atom` does not belong to this engine (unknown or internal
+  /// predicate, foreign symbol), ArityError for a wrong argument count, EngineError for a
+  /// number that is not finite (no fact ever holds one: text and JSON could not write it).
+  void check_atom(const Atom& atom) const;
   std::optional<PredicateId> find_predicate(std::string_view name) const;
   PredicateData& pred(PredicateId p) { return predicates_[p.value()]; }
   const PredicateData& pred(PredicateId p) const { return predicates_[p.value()]; }
-  void check_atom(const Atom& atom) const;
   std::string format(PredicateId predicate, std::span<const Term> args) const;
 
   // --- store (store.cpp)
@@ -192,20 +205,21 @@ class EngineImpl {
     return just_facts_.view(j.antecedents + j.in_count, j.out_count);
   }
   std::span<const Term> bindings(const Justification& j) const {
-    return terms_.view(j.bindings, j.binding_count);
+    return just_terms_.view(j.bindings, j.binding_count);
   }
   std::optional<FactId> find(PredicateId predicate, std::span<const Term> args) const;
   /// `find` with the atom's hash already computed (hash_atom).
   std::optional<FactId> find(PredicateId predicate, std::span<const Term> args,
                              std::uint64_t hash) const;
   FactId find_or_create(PredicateId predicate, std::span<const Term> args);
-  int ensure_index(PredicateId predicate, std::uint32_t mask);
+  /// Strong guarantee: if it throws, no index and no node is changed.
+  int ensure_index(PredicateId predicate, std::uint64_t mask);
   int ensure_range(PredicateId predicate, std::uint32_t arg);
   void list_fact(FactId f);
   void unlist_fact(FactId f);  // inline, in store_inline.h, like the next two
   void unlist_from_ranges(PredicateData& p, FactId f, std::span<const Term> args);
   const std::vector<FactId>* bucket(PredicateId predicate, int index, std::uint64_t key) const;
-  static std::uint64_t index_key(std::span<const Term> args, std::uint32_t mask);
+  static std::uint64_t index_key(std::span<const Term> args, std::uint64_t mask);
   Justification& just(JustificationId j) { return justs_[j.value()]; }
   const Justification& just(JustificationId j) const { return justs_[j.value()]; }
   bool live(JustRef r) const {
@@ -219,14 +233,27 @@ class EngineImpl {
   void maybe_collect_garbage();
   void collect_garbage();
   std::size_t nodes_size() const { return nodes_.size(); }
+  std::size_t justification_slots() const { return justs_.size(); }
   std::size_t live_nodes() const { return nodes_.size() - free_nodes_.size(); }
 
   // --- rules (compile.cpp, stratify.cpp)
-  RuleId add_rule(const Rule& source, ChangeSet& changes);
+  /// Compiles and adds `sources` as one step: one stratification, one propagation.
+  std::vector<RuleId> add_rules(std::span<const Rule> sources, ChangeSet& changes);
   ChangeSet remove_rule(RuleId id);
   UpdateRuleId add_update_rule(const UpdateRule& source);
   /// Recomputes predicate strata from the live rules. @throws StratificationError.
   void stratify();
+  /// True if the rules from `first` on can be added without changing any stratum (every new
+  /// dependency already points upwards, or level for a positive one): no stratification needed.
+  bool strata_admit(std::size_t first) const;
+  /// Recomputes the sorted strata of the rules that `only` (every predicate, if empty) trigger.
+  void update_trigger_strata(std::span<const PredicateId> only);
+  void recount_deriving_rules();
+  /// @throws RuleError if `rule` derives a predicate with premises or one an update asserts.
+  void check_derivable(const CompiledRule& rule) const;
+  /// @throws RuleError if `e` is deeper than Engine::kMaxExpressionDepth.
+  static void check_expression_depth(const Expr& e, const SourceLocation& where);
+  std::unordered_map<std::string, RuleId> rule_names_;  // live user rules
   std::vector<CompiledRule>& rules() { return rules_; }
   const std::vector<CompiledRule>& rules() const { return rules_; }
   const std::vector<CompiledUpdate>& updates() const { return updates_; }
@@ -243,6 +270,28 @@ class EngineImpl {
   /// pre-bound values on entry.
   void match_query(const Plan& plan, const std::vector<Term>& constants, std::vector<Term>& slots,
                    const std::function<void(const std::vector<Term>&)>& emit) const;
+
+  // --- all-or-nothing operations (transaction.cpp)
+  /// Runs `body`, a mutating operation. If it throws, `undo` puts back what it changed outside
+  /// the truth-maintenance network (premise flags, rules) and rebuild() recomputes the
+  /// network from the premises, so the engine is as before the call; then the exception goes
+  /// on. If even that fails, the engine is marked failed and refuses every later call.
+  template <class Body, class Undo>
+  auto atomically(Body&& body, Undo&& undo) -> decltype(body());
+  /// Drops every justification and label and derives everything again from the premises and
+  /// the rules (facts keep their ids). Used only to recover from an exception.
+  void rebuild();
+  /// Premise flags changed by the current batch, oldest first, to put back on failure.
+  std::vector<std::pair<FactId, bool>> premise_undo_;
+  bool failed_ = false;
+  std::string failure_;
+  /// @throws EngineError if an earlier failure could not be undone.
+  void check_usable() const;
+  /// @throws ResourceLimitError naming `limit`, with the rule that made the most
+  /// justifications as the likely culprit.
+  [[noreturn]] void limit_exceeded(const char* limit, std::size_t value) const;
+  std::size_t listed_facts_ = 0;        // IN (and UNKNOWN) facts, against max_facts
+  std::size_t live_justifications_ = 0;  // against max_justifications
 
   // --- truth maintenance (propagate.cpp)
   void begin_operation();
@@ -264,14 +313,39 @@ class EngineImpl {
   std::unordered_map<std::string, PredicateId> predicate_ids_;
   std::vector<CompiledRule> rules_;
   std::vector<CompiledUpdate> updates_;
-  std::unordered_map<FactId, Provenance> provenance_;
+  /// Where each premise came from, by fact id (empty for facts without one). A vector, not a
+  /// map: a batch's new provenance is copied aside first and swapped in once the batch has
+  /// succeeded, which cannot throw, so a failed batch leaves every provenance as it was.
+  std::vector<Provenance> provenance_;
+  [[nodiscard]] const Provenance* provenance_of(FactId f) const {
+    if (f.value() >= provenance_.size()) return nullptr;
+    const Provenance& p = provenance_[f.value()];
+    return p.source.empty() && !p.time ? nullptr : &p;
+  }
   std::vector<RuntimeIssue> runtime_issues_;
   std::uint64_t runtime_issues_dropped_ = 0;
   void record_runtime_issue(const CompiledRule& rule, std::uint32_t literal, std::string message);
   /// Keeps `issue` unless runtime_issue_limit are kept already; then only counts it.
   void record_issue(RuntimeIssue issue);
   std::vector<Term> scratch_atom_;          // matching builds head and negated atoms here
-  std::vector<FactId> scratch_functional_;  // Engine::apply: functional premises of the batch
+  // --- premises (premises.cpp)
+  /// Engine::apply after its checks: premise changes in order, functional replacement,
+  /// one propagation.
+  ChangeSet apply_batch(const Batch& batch);
+  /// Sets the premise flag, remembering the old one in premise_undo_.
+  void change_premise(FactId f, bool premise);
+  /// `f` is asserted as a premise of a functional predicate: retract the premise with the same
+  /// key, whether it is IN already or was asserted earlier in this batch.
+  void replace_same_key(FactId f, const PredicateData& p);
+  /// @throws EngineError if `predicate` is derived by a rule (premises and derivations never
+  /// share a predicate) or internal.
+  void check_premise_predicate(PredicateId predicate) const;
+  // A batch's functional premises, to find one with the same key: a list while the batch is
+  // small, a hash multimap from the key's hash once it is not (then each lookup is O(1)).
+  std::vector<FactId> batch_functional_;
+  std::unordered_multimap<std::uint64_t, FactId> batch_functional_index_;
+  std::vector<FactId> batch_provenance_fact_;  // parallel to batch_provenance_
+  std::vector<Provenance> batch_provenance_;   // the batch's provenance, swapped in at the end
   /// Matching's copy of the band it walks at plan step `k` (matching never nests).
   std::vector<FactId>& band_scratch(std::size_t k) {
     if (scratch_bands_.size() <= k) scratch_bands_.resize(k + 1);
@@ -280,7 +354,8 @@ class EngineImpl {
 
  private:
   std::vector<Node> nodes_;
-  SlotArena<Term> terms_;         // facts' arguments and justifications' bindings
+  SlotArena<Term> terms_;         // facts' arguments
+  SlotArena<Term> just_terms_;    // justifications' bindings (rebuild() drops them all at once)
   SlotArena<FactId> just_facts_;  // justifications' in- and out-lists
   std::vector<FactId> free_nodes_;
   AtomTable atom_table_;

@@ -32,6 +32,14 @@ StratificationError::StratificationError(const std::string& message, std::vector
                                          SourceLocation location)
     : EngineError(message, std::move(location)), cycle_(std::move(cycle)) {}
 
+ResourceLimitError::ResourceLimitError(const std::string& message, std::string limit,
+                                       std::size_t value, std::string rule,
+                                       SourceLocation location)
+    : EngineError(message, std::move(location)),
+      limit_(std::move(limit)),
+      value_(value),
+      rule_(std::move(rule)) {}
+
 ParseError::ParseError(const std::string& message, int column)
     : EngineError("column " + std::to_string(column) + ": " + message), column_(column) {}
 

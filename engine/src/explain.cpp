@@ -12,11 +12,14 @@ using internal::Label;
 
 namespace {
 
+// Recursion is bounded by max_depth, which is at most kMaxExplainDepth.
+constexpr std::size_t kMaxExplainDepth = 1000;
+
 class Explainer {
  public:
-  explicit Explainer(const EngineImpl& e) : e_(e) {}
+  Explainer(const EngineImpl& e, std::size_t max_depth) : e_(e), max_depth_(max_depth) {}
 
-  ExplanationNode explain(FactId f) {
+  ExplanationNode explain(FactId f, std::size_t depth = 0) {
     ExplanationNode out;
     out.fact = f;
     const internal::Node& n = e_.node(f);
@@ -31,10 +34,15 @@ class Explainer {
     }
     if (n.support == internal::kPremiseSupport) {
       out.kind = ExplanationNode::Kind::kPremise;
-      if (auto it = e_.provenance_.find(f); it != e_.provenance_.end()) {
-        out.source = it->second.source;
-        out.time = it->second.time;
+      if (const Provenance* p = e_.provenance_of(f)) {
+        out.source = p->source;
+        out.time = p->time;
       }
+      return out;
+    }
+    if (depth >= max_depth_) {
+      out.kind = ExplanationNode::Kind::kTruncated;
+      seen_.erase(f);  // explained nowhere in this tree
       return out;
     }
     out.kind = ExplanationNode::Kind::kDerived;
@@ -59,7 +67,7 @@ class Explainer {
     }
     const auto in_view = e_.in_list(j);
     const std::vector<FactId> in(in_view.begin(), in_view.end());
-    for (FactId a : in) out.children.push_back(explain(a));
+    for (FactId a : in) out.children.push_back(explain(a, depth + 1));
     return out;
   }
 
@@ -86,6 +94,7 @@ class Explainer {
   }
 
   const EngineImpl& e_;
+  std::size_t max_depth_;
   std::set<FactId> seen_;
 };
 
@@ -98,6 +107,9 @@ void print(const ExplanationNode& n, int depth, std::string& out) {
       return;
     case ExplanationNode::Kind::kSeeAbove:
       out += "  [see above]\n";
+      return;
+    case ExplanationNode::Kind::kTruncated:
+      out += "  [derived; deeper steps not shown: explain this fact to go on]\n";
       return;
     case ExplanationNode::Kind::kPremise:
       out += "  [premise";
@@ -140,11 +152,14 @@ std::string Explanation::to_string() const {
   return out;
 }
 
-Explanation Engine::explain(FactId fact) const {
-  if (!fact.valid() || fact.value() >= impl_->nodes_size() || !impl_->node(fact).alive) {
-    throw EngineError("fact id " + std::to_string(fact.value()) + " is not live");
+Explanation Engine::explain(FactId fact) const { return explain(fact, impl().options_.explain_depth); }
+
+Explanation Engine::explain(FactId fact, std::size_t max_depth) const {
+  const EngineImpl& e = impl();
+  if (!fact.valid() || fact.value() >= e.nodes_size() || !e.node(fact).alive) {
+    throw InvalidIdError("fact id " + std::to_string(fact.value()) + " is not live");
   }
-  return {Explainer(*impl_).explain(fact)};
+  return {Explainer(e, std::min(max_depth, kMaxExplainDepth)).explain(fact)};
 }
 
 }  // namespace scenekb::engine

@@ -111,6 +111,11 @@ class Matcher {
           fail_test(s, error);
           return;
         }
+        // No fact holds a non-finite number: it could not be written as text or JSON.
+        if (slots_[s.slot].is_float() && !std::isfinite(slots_[s.slot].as_float())) {
+          fail_test(s, "the value is not a finite number");
+          return;
+        }
         run(k + 1);
         return;
       }

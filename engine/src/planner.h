@@ -13,7 +13,8 @@
 
 namespace scenekb::engine::internal {
 
-inline constexpr int kMaxArity = 32;  // index masks are 32-bit
+// Index masks have a bit per argument: 64-bit masks for at most Engine::kMaxArity = 64.
+static_assert(Engine::kMaxArity <= 64);
 
 inline void pattern_variables(const Pattern& p, std::vector<std::string>& out) {
   for (const PatternArg& a : p.args) {
@@ -57,14 +58,14 @@ inline std::string var_text(const std::string& name) {
 class Planner {
  public:
   Planner(EngineImpl& engine, const std::vector<Literal>& body, SlotMap& slots,
-          std::vector<Term>& constants, bool derive, const SourceLocation& fallback,
+          std::vector<Term>& constants, bool derive, SourceLocation fallback,
           const std::vector<int>& positive_number, const std::vector<int>& negated_number)
       : engine_(engine),
         body_(body),
         slots_(slots),
         constants_(constants),
         derive_(derive),
-        fallback_(fallback),
+        fallback_(std::move(fallback)),
         positive_number_(positive_number),
         negated_number_(negated_number) {}
 
@@ -141,17 +142,17 @@ class Planner {
 
   /// Ops for matching a fact against `p`; binds new variables. If `key` is given, fills it with
   /// the ops of the arguments known before the match and returns their mask in *key_mask.
-  std::vector<ArgOp> pattern_ops(const Pattern& p, std::uint32_t* key_mask,
+  std::vector<ArgOp> pattern_ops(const Pattern& p, std::uint64_t* key_mask,
                                  std::vector<ArgOp>* key = nullptr) {
     std::vector<ArgOp> ops;
-    std::uint32_t mask = 0;
+    std::uint64_t mask = 0;
     std::vector<std::uint32_t> newly_bound;
     for (std::size_t i = 0; i < p.args.size(); ++i) {
       const PatternArg& a = p.args[i];
       ArgOp op;
       if (a.kind() == PatternArg::Kind::kConstant) {
         op = {ArgOp::Kind::kCheckConst, constant(a.constant_value())};
-        mask |= 1U << i;
+        mask |= std::uint64_t{1} << i;
       } else if (a.kind() == PatternArg::Kind::kWildcard) {
         op = {ArgOp::Kind::kSkip, 0};
       } else {
@@ -161,7 +162,7 @@ class Planner {
           op = {ArgOp::Kind::kCheckSlot, s};
           // Only variables bound before this pattern can be index keys.
           if (std::find(newly_bound.begin(), newly_bound.end(), s) == newly_bound.end()) {
-            mask |= 1U << i;
+            mask |= std::uint64_t{1} << i;
           }
         } else {
           op = {ArgOp::Kind::kBind, s};
@@ -170,7 +171,7 @@ class Planner {
         }
       }
       ops.push_back(op);
-      if (key != nullptr && ((mask >> i) & 1U)) key->push_back(op);
+      if (key != nullptr && ((mask >> i) & 1U) != 0) key->push_back(op);
     }
     if (key_mask != nullptr) *key_mask = mask;
     return ops;
@@ -179,7 +180,7 @@ class Planner {
   // How a step finds the facts matching a pattern whose known arguments are `mask`. A fully
   // known atom is looked up in the atom table, which every fact is in anyway: an index on all
   // arguments would cost a hash-map update each time a fact goes IN or OUT, for nothing.
-  int index_for(PredicateId predicate, std::uint32_t mask, std::size_t arity) {
+  int index_for(PredicateId predicate, std::uint64_t mask, std::size_t arity) {
     if (mask == 0) return Step::kScanAll;
     if (std::popcount(mask) == static_cast<int>(arity)) return Step::kProbeAtom;
     return engine_.ensure_index(predicate, mask);
@@ -192,7 +193,7 @@ class Planner {
     step.literal = literal;
     step.predicate = resolve(l.pattern, where(l, fallback_));
     const std::vector<char> bound_before = bound_;
-    std::uint32_t mask = 0;
+    std::uint64_t mask = 0;
     step.args = pattern_ops(l.pattern, &mask, &step.key);
     step.index = index_for(step.predicate, mask, step.args.size());
     step.position = positive_number_[literal];
@@ -317,7 +318,7 @@ class Planner {
         // Local variables bind scratch slots inside the negation; undo that afterwards so the
         // rest of the plan does not see them as bound.
         std::vector<char> saved = bound_;
-        std::uint32_t mask = 0;
+        std::uint64_t mask = 0;
         step.args = pattern_ops(l.pattern, &mask, &step.key);
         bound_ = saved;
         bound_.resize(slots_.names.size(), 0);
@@ -346,9 +347,6 @@ class Planner {
   }
 
   PredicateId resolve(const Pattern& p, const SourceLocation& loc) {
-    if (p.args.size() > static_cast<std::size_t>(kMaxArity)) {
-      throw RuleError("predicate '" + p.predicate + "' has more than 32 arguments", loc);
-    }
     try {
       return engine_.predicate(p.predicate, static_cast<int>(p.args.size()));
     } catch (const ArityError& e) {
@@ -361,7 +359,9 @@ class Planner {
   SlotMap& slots_;
   std::vector<Term>& constants_;
   bool derive_;
-  const SourceLocation& fallback_;
+  // A copy: callers pass temporaries (a query has no location), which a reference would
+  // outlive.
+  SourceLocation fallback_;
   const std::vector<int>& positive_number_;
   const std::vector<int>& negated_number_;
   std::vector<char> bound_;

@@ -142,7 +142,7 @@ class Compiler {
   const SlotLookup& slot_of_;
   SymbolTable& symbols_;
   const Builtins& builtins_;
-  const SourceLocation& fallback_;
+  SourceLocation fallback_;  // a copy, as the planner's: callers may pass a temporary
   Program program_;
   int depth_ = 0;
 };

@@ -3,6 +3,7 @@
 // constants (see Compiler::fold_operands).
 #include <cmath>
 #include <cstdint>
+#include <new>
 
 #include "program.h"
 
@@ -78,8 +79,17 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
           const Term r = functions[in.operand](args);
           sp -= in.argc;
           stack[sp++] = r;
+        } catch (const std::bad_alloc&) {
+          throw;  // out of memory: the whole operation is undone, no test quietly fails
         } catch (const std::exception& ex) {
           if (error != nullptr) *error = function_names[in.operand] + ": " + ex.what();
+          return false;
+        } catch (...) {
+          // Whatever a user's function throws is its failure, like a BuiltinError: it must
+          // never escape halfway through a propagation.
+          if (error != nullptr) {
+            *error = function_names[in.operand] + ": threw an exception of unknown type";
+          }
           return false;
         }
         continue;

@@ -38,9 +38,10 @@ constexpr std::uint32_t kNoLimit = std::numeric_limits<std::uint32_t>::max();
 void EngineImpl::ensure_strata(int stratum) {
   const auto n = static_cast<std::size_t>(stratum) + 1;
   if (gain_.size() < n) {
-    gain_.resize(n);
+    // gain_ last: propagate() walks gain_.size() strata, which the others then all have.
     loss_.resize(n);
     deltas_.resize(n);
+    gain_.resize(n);
   }
 }
 
@@ -69,6 +70,12 @@ void EngineImpl::set_premise(FactId f, bool premise) {
   Node& n = node(f);
   if (n.premise == premise) return;
   n.premise = premise;
+  PredicateData& p = pred(n.predicate);
+  if (premise) {
+    ++p.premises;
+  } else {
+    --p.premises;
+  }
   if (premise) {
     if (n.label == Label::kIn) {
       n.support = kPremiseSupport;  // the strongest support there is

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 namespace scenekb::engine::internal {
@@ -38,6 +40,12 @@ class SlotArena {
     free_[n].push_back(begin);
   }
 
+  /// Drops every run.
+  void clear() {
+    data_.clear();
+    free_.clear();
+  }
+
   [[nodiscard]] std::span<const T> view(Offset begin, std::size_t n) const {
     return {data_.data() + begin, n};
   }
@@ -52,11 +60,13 @@ class SlotArena {
       free_[n].pop_back();
       return begin;
     }
+    if (n > kMaxOffset - data_.size()) throw std::length_error("arena offsets exhausted");
     const auto begin = static_cast<Offset>(data_.size());
     data_.resize(data_.size() + n);
     return begin;
   }
 
+  static constexpr std::size_t kMaxOffset = std::numeric_limits<Offset>::max();
   std::vector<T> data_;
   std::vector<std::vector<Offset>> free_;  // by run length
 };

@@ -15,7 +15,7 @@ std::uint64_t hash_atom(PredicateId predicate, std::span<const Term> args) {
   return h;
 }
 
-std::uint64_t EngineImpl::index_key(std::span<const Term> args, std::uint32_t mask) {
+std::uint64_t EngineImpl::index_key(std::span<const Term> args, std::uint64_t mask) {
   std::uint64_t h = 0x51ED270B27A2C4D1ULL;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if ((mask >> i) & 1U) h = hash_combine(h, args[i].hash());
@@ -98,9 +98,11 @@ int EngineImpl::ensure_range(PredicateId predicate, std::uint32_t arg) {
 void EngineImpl::list_fact(FactId f) {
   Node& n = nodes_[f.value()];
   if (n.listed_at != Node::kNotListed) return;
+  if (listed_facts_ >= options_.max_facts) limit_exceeded("max_facts", options_.max_facts);
   PredicateData& p = pred(n.predicate);
-  n.listed_at = static_cast<std::uint32_t>(p.in_facts.size());
   p.in_facts.push_back(f);
+  n.listed_at = static_cast<std::uint32_t>(p.in_facts.size() - 1);
+  ++listed_facts_;
   n.buckets.resize(p.indexes.size());
   const std::span<const Term> a = args(f);
   for (std::size_t i = 0; i < p.indexes.size(); ++i) {
@@ -122,19 +124,27 @@ void EngineImpl::unlist_from_ranges(PredicateData& p, FactId f, std::span<const 
   }
 }
 
-int EngineImpl::ensure_index(PredicateId predicate, std::uint32_t mask) {
+int EngineImpl::ensure_index(PredicateId predicate, std::uint64_t mask) {
   PredicateData& p = pred(predicate);
   for (std::size_t i = 0; i < p.indexes.size(); ++i) {
     if (p.indexes[i].mask == mask) return static_cast<int>(i);
   }
+  // Strong guarantee: everything that can throw happens before the first node is touched.
+  p.indexes.reserve(p.indexes.size() + 1);
+  for (FactId f : p.in_facts) nodes_[f.value()].buckets.reserve(p.indexes.size() + 1);
   ArgIndex index;
   index.mask = mask;
+  std::vector<std::pair<std::vector<FactId>*, std::uint32_t>> slots;
+  slots.reserve(p.in_facts.size());
   for (FactId f : p.in_facts) {
     std::vector<FactId>& bucket = index.buckets[index_key(args(f), mask)];
-    nodes_[f.value()].buckets.push_back({&bucket, static_cast<std::uint32_t>(bucket.size())});
+    slots.emplace_back(&bucket, static_cast<std::uint32_t>(bucket.size()));
     bucket.push_back(f);
   }
-  p.indexes.push_back(std::move(index));
+  p.indexes.push_back(std::move(index));  // map nodes move with the map: bucket addresses hold
+  for (std::size_t i = 0; i < p.in_facts.size(); ++i) {
+    nodes_[p.in_facts[i].value()].buckets.push_back({slots[i].first, slots[i].second});
+  }
   return static_cast<int>(p.indexes.size() - 1);
 }
 
@@ -178,7 +188,7 @@ void EngineImpl::collect_garbage() {
     Node& n = nodes_[i];
     const auto arity = static_cast<std::size_t>(pred(n.predicate).arity);
     terms_.release(n.args_begin, arity);
-    provenance_.erase(FactId(static_cast<FactId::Underlying>(i)));
+    if (i < provenance_.size()) provenance_[i] = Provenance{};
     n.recycle();
     n.alive = false;
     free_nodes_.push_back(FactId(static_cast<FactId::Underlying>(i)));

@@ -19,6 +19,7 @@ inline void EngineImpl::unlist_fact(FactId f) {
   nodes_[last.value()].listed_at = n.listed_at;
   p.in_facts.pop_back();
   n.listed_at = Node::kNotListed;
+  --listed_facts_;
   for (std::size_t i = 0; i < p.indexes.size(); ++i) {
     std::vector<FactId>& bucket = *n.buckets[i].bucket;
     const FactId moved = bucket.back();
@@ -44,6 +45,9 @@ inline JustificationId EngineImpl::new_justification(RuleId rule, FactId head,
                                                      std::span<const FactId> in,
                                                      std::span<const FactId> out,
                                                      std::span<const Term> bindings) {
+  if (live_justifications_ >= options_.max_justifications) {
+    limit_exceeded("max_justifications", options_.max_justifications);
+  }
   JustificationId id;
   if (!free_justs_.empty()) {
     id = free_justs_.back();
@@ -55,26 +59,29 @@ inline JustificationId EngineImpl::new_justification(RuleId rule, FactId head,
   Justification& j = justs_[id.value()];
   j.rule = rule;
   j.head = head;
-  j.alive = true;
   j.in_count = static_cast<std::uint16_t>(in.size());
   j.out_count = static_cast<std::uint16_t>(out.size());
   j.binding_count = static_cast<std::uint32_t>(bindings.size());
+  // Allocate before releasing, so that an allocation that throws leaves the slot's runs
+  // as they were.
   const std::uint32_t antecedents = j.in_count + j.out_count;
   if (j.antecedent_capacity < antecedents) {
+    const std::uint32_t run = just_facts_.allocate(antecedents);
     just_facts_.release(j.antecedents, j.antecedent_capacity);
-    j.antecedents = just_facts_.allocate(antecedents);
+    j.antecedents = run;
     j.antecedent_capacity = antecedents;
   }
   if (j.binding_capacity < j.binding_count) {
-    terms_.release(j.bindings, j.binding_capacity);
-    j.bindings = terms_.allocate(j.binding_count);
+    const std::uint32_t run = just_terms_.allocate(j.binding_count);
+    just_terms_.release(j.bindings, j.binding_capacity);
+    j.bindings = run;
     j.binding_capacity = j.binding_count;
   }
   // Plain loops: the lists are a handful of elements, shorter than a memmove call is worth.
   FactId* facts = just_facts_.at(j.antecedents);
   for (FactId f : in) *facts++ = f;
   for (FactId f : out) *facts++ = f;
-  Term* values = terms_.at(j.bindings);
+  Term* values = just_terms_.at(j.bindings);
   for (const Term& t : bindings) *values++ = t;
   const JustRef ref{id, j.generation};
   for (FactId f : in) push_consumer_ref(nodes_[f.value()].consumers_in, ref, *this);
@@ -84,6 +91,8 @@ inline JustificationId EngineImpl::new_justification(RuleId rule, FactId head,
     ++n.out_refs;
   }
   nodes_[head.value()].justifications.push_back(id);
+  j.alive = true;
+  ++live_justifications_;
   return id;
 }
 
@@ -100,6 +109,7 @@ inline void EngineImpl::delete_justification(JustificationId id) {
   for (FactId f : out_list(j)) --nodes_[f.value()].out_refs;
   j.alive = false;
   ++j.generation;
+  --live_justifications_;
   // The slot keeps its runs in the arenas for the next justification recorded in it.
   free_justs_.push_back(id);
 }

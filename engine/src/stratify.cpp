@@ -20,8 +20,9 @@ struct Dependency {
   RuleId rule;
 };
 
-// Shortest path from `from` to `to` inside one strongly connected component.
-std::vector<std::size_t> path_within(const std::vector<Dependency>& deps,
+// Shortest path from `from` to `to` inside one strongly connected component (breadth-first
+// over the adjacency lists: linear in the graph, so even a huge rule set reports quickly).
+std::vector<std::size_t> path_within(const std::vector<std::vector<std::size_t>>& successors,
                                      const std::vector<int>& component, std::size_t from,
                                      std::size_t to) {
   std::vector<long> parent(component.size(), -1);
@@ -31,10 +32,10 @@ std::vector<std::size_t> path_within(const std::vector<Dependency>& deps,
     std::size_t v = queue.front();
     queue.pop_front();
     if (v == to) break;
-    for (const Dependency& d : deps) {
-      if (d.from == v && component[d.to] == component[from] && parent[d.to] < 0) {
-        parent[d.to] = static_cast<long>(v);
-        queue.push_back(d.to);
+    for (std::size_t w : successors[v]) {
+      if (component[w] == component[from] && parent[w] < 0) {
+        parent[w] = static_cast<long>(v);
+        queue.push_back(w);
       }
     }
   }
@@ -45,20 +46,42 @@ std::vector<std::size_t> path_within(const std::vector<Dependency>& deps,
   return path;
 }
 
+template <class F>
+void for_each_dependency(const CompiledRule& r, F f) {
+  for (PredicateId p : r.positive) f(p, false);
+  // The full plan holds the rewritten negations (auxiliary predicates where needed).
+  for (const Step& s : r.full_plan.steps) {
+    if (s.kind == Step::Kind::kNegation) f(s.predicate, true);
+  }
+}
+
 }  // namespace
+
+bool EngineImpl::strata_admit(std::size_t first) const {
+  // Every existing dependency satisfies stratum(body) + negated <= stratum(head). If the new
+  // ones do too, the strata stand as they are, and no cycle through negation can have
+  // formed: along any path strata never decrease, so a cycle has one stratum throughout,
+  // and a negated edge would need a higher one.
+  for (std::size_t i = first; i < rules_.size(); ++i) {
+    const CompiledRule& r = rules_[i];
+    const int head = pred(r.head).stratum;
+    bool ok = true;
+    for_each_dependency(r, [&](PredicateId p, bool negated) {
+      ok = ok && pred(p).stratum + (negated ? 1 : 0) <= head;
+    });
+    if (!ok) return false;
+  }
+  return true;
+}
 
 void EngineImpl::stratify() {
   const std::size_t n = predicates_.size();
   std::vector<Dependency> deps;
   for (const CompiledRule& r : rules_) {
     if (!r.alive) continue;
-    for (PredicateId p : r.positive) deps.push_back({p.value(), r.head.value(), false, r.id});
-    // The full plan holds the rewritten negations (auxiliary predicates where needed).
-    for (const Step& s : r.full_plan.steps) {
-      if (s.kind == Step::Kind::kNegation) {
-        deps.push_back({s.predicate.value(), r.head.value(), true, r.id});
-      }
-    }
+    for_each_dependency(r, [&](PredicateId p, bool negated) {
+      deps.push_back({p.value(), r.head.value(), negated, r.id});
+    });
   }
   using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
   Graph g(n);
@@ -73,7 +96,9 @@ void EngineImpl::stratify() {
     if (!d.negated || component[d.from] != component[d.to]) continue;
     // d.to depends negatively on d.from, and d.from depends on d.to: name the loop
     // d.from -> ... -> d.to -> d.from (read: each predicate is used to derive the next).
-    std::vector<std::size_t> path = path_within(deps, component, d.to, d.from);
+    std::vector<std::vector<std::size_t>> successors(n);
+    for (const Dependency& e : deps) successors[e.from].push_back(e.to);
+    std::vector<std::size_t> path = path_within(successors, component, d.to, d.from);
     std::vector<std::string> names;
     names.push_back(predicates_[d.from].name);
     for (std::size_t v : path) names.push_back(predicates_[v].name);
@@ -85,27 +110,43 @@ void EngineImpl::stratify() {
                                   shown.source.name + "' negates " + predicates_[d.from].name + ")",
                               names, shown.source.location);
   }
-  // Strata: longest path over the component DAG, negative edges counting one.
-  std::vector<int> component_stratum(static_cast<std::size_t>(components), 0);
-  bool changed = true;
-  // Bellman-Ford style relaxation; the component graph is acyclic so this terminates within
-  // `components` rounds. Rule sets are small, and this runs only when rules change.
-  for (int round = 0; changed && round <= components; ++round) {
-    changed = false;
-    for (const Dependency& d : deps) {
-      auto from = static_cast<std::size_t>(component[d.from]);
-      auto to = static_cast<std::size_t>(component[d.to]);
-      int want = component_stratum[from] + (d.negated ? 1 : 0);
-      if (from != to && component_stratum[to] < want) {
-        component_stratum[to] = want;
-        changed = true;
-      }
+  // Strata: the longest path over the component DAG, negative edges counting one, in
+  // topological order (Kahn's algorithm): linear in the rules, however they are ordered.
+  const auto c = static_cast<std::size_t>(components);
+  std::vector<std::vector<std::pair<std::size_t, int>>> out(c);
+  std::vector<std::size_t> indegree(c, 0);
+  for (const Dependency& d : deps) {
+    const auto from = static_cast<std::size_t>(component[d.from]);
+    const auto to = static_cast<std::size_t>(component[d.to]);
+    if (from == to) continue;
+    out[from].emplace_back(to, d.negated ? 1 : 0);
+    ++indegree[to];
+  }
+  std::vector<int> component_stratum(c, 0);
+  std::vector<std::size_t> ready;
+  for (std::size_t i = 0; i < c; ++i) {
+    if (indegree[i] == 0) ready.push_back(i);
+  }
+  while (!ready.empty()) {
+    const std::size_t v = ready.back();
+    ready.pop_back();
+    for (auto [w, weight] : out[v]) {
+      component_stratum[w] = std::max(component_stratum[w], component_stratum[v] + weight);
+      if (--indegree[w] == 0) ready.push_back(w);
     }
   }
+  int max_stratum = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    max_stratum = std::max(max_stratum, component_stratum[static_cast<std::size_t>(component[p])]);
+  }
+  ensure_strata(max_stratum);  // may throw: before any stratum changes
   for (std::size_t p = 0; p < n; ++p) {
     predicates_[p].stratum = component_stratum[static_cast<std::size_t>(component[p])];
   }
-  for (PredicateData& p : predicates_) {
+}
+
+void EngineImpl::update_trigger_strata(std::span<const PredicateId> only) {
+  auto update = [&](PredicateData& p) {
     p.trigger_strata.clear();
     for (const Trigger& t : p.triggers) {
       p.trigger_strata.push_back(predicates_[rules_[t.rule.value()].head.value()].stratum);
@@ -113,10 +154,12 @@ void EngineImpl::stratify() {
     std::sort(p.trigger_strata.begin(), p.trigger_strata.end());
     p.trigger_strata.erase(std::unique(p.trigger_strata.begin(), p.trigger_strata.end()),
                            p.trigger_strata.end());
+  };
+  if (only.empty()) {
+    for (PredicateData& p : predicates_) update(p);
+    return;
   }
-  int max_stratum = 0;
-  for (const PredicateData& p : predicates_) max_stratum = std::max(max_stratum, p.stratum);
-  ensure_strata(max_stratum);
+  for (PredicateId p : only) update(pred(p));
 }
 
 }  // namespace scenekb::engine::internal

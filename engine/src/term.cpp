@@ -6,13 +6,20 @@
 #include <cmath>
 #include <cstring>
 
+#include "scenekb/engine/syntax.h"
+
 namespace scenekb::engine {
 
 SymbolId SymbolTable::intern(std::string_view name) {
   if (auto it = ids_.find(name); it != ids_.end()) return it->second;
   SymbolId id(static_cast<SymbolId::Underlying>(names_.size()));
   names_.emplace_back(name);
-  ids_.emplace(names_.back(), id);
+  try {
+    ids_.emplace(names_.back(), id);
+  } catch (...) {
+    names_.pop_back();  // else a later intern would give the name a second id
+    throw;
+  }
   return id;
 }
 
@@ -23,33 +30,10 @@ SymbolId SymbolTable::find(std::string_view name) const {
 
 const std::string& SymbolTable::name(SymbolId id) const { return names_.at(id.value()); }
 
-namespace {
-
-bool is_plain_symbol(const std::string& s) {
-  if (s.empty()) return false;
-  if (!(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
-  for (char c : s) {
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
-      return false;
-    }
-  }
-  return true;
-}
-
-}  // namespace
-
 std::string format_term(const Term& term, const SymbolTable& symbols) {
   switch (term.kind()) {
-    case Term::Kind::kSymbol: {
-      const std::string& name = symbols.name(term.as_symbol());
-      if (is_plain_symbol(name)) return name;
-      std::string quoted = "'";
-      for (char c : name) {
-        if (c == '\'' || c == '\\') quoted += '\\';
-        quoted += c;
-      }
-      return quoted + "'";
-    }
+    case Term::Kind::kSymbol:
+      return quote_symbol(symbols.name(term.as_symbol()));
     case Term::Kind::kInt:
       return std::to_string(term.as_int());
     case Term::Kind::kFloat: {

@@ -1,5 +1,7 @@
 // fire(): event-triggered update rules. Their effects are premise changes (o-support): they
 // persist until something changes them, unlike derivations.
+#include <cmath>
+
 #include "engine_impl.h"
 
 namespace scenekb::engine {
@@ -8,8 +10,8 @@ using internal::ArgOp;
 using internal::EngineImpl;
 
 ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
-  impl_->check_atom(event);
-  EngineImpl& e = *impl_;
+  EngineImpl& e = impl();
+  e.check_atom(event);
   Batch batch;
   const std::string event_text = format(event);
   // Every rule sees the state before the event: all matches are computed first, then applied.
@@ -38,7 +40,12 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
         for (std::size_t i = 0; i < action.args.size() && ok; ++i) {
           if (wild[i]) continue;
           std::string error;
-          if (!action.args[i].evaluate(values.data(), atom.args[i], &error)) {
+          bool evaluated = action.args[i].evaluate(values.data(), atom.args[i], &error);
+          if (evaluated && atom.args[i].is_float() && !std::isfinite(atom.args[i].as_float())) {
+            evaluated = false;
+            error = "the value is not a finite number";
+          }
+          if (!evaluated) {
             ok = false;
             const Action& src = u.source.actions[a];
             e.record_issue({u.source.name, src.location.known() ? src.location : u.source.location,
@@ -56,7 +63,16 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
           batch.retract_fact(std::move(atom));
           continue;
         }
-        for (FactId f : e.pred(action.predicate).in_facts) {
+        const std::vector<FactId>* candidates = e.bucket(
+            action.predicate, action.index,
+            action.index < 0
+                ? 0
+                : internal::EngineImpl::index_key(
+                      atom.args, e.pred(action.predicate)
+                                     .indexes[static_cast<std::size_t>(action.index)]
+                                     .mask));
+        if (candidates == nullptr) continue;
+        for (FactId f : *candidates) {
           if (!e.node(f).premise) continue;
           std::span<const Term> args = e.args(f);
           bool same = true;

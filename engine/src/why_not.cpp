@@ -1,5 +1,7 @@
 // why_not(): for every rule whose head unifies with an atom, where each candidate derivation
 // stops.
+#include <cmath>
+
 #include "engine_impl.h"
 #include "text.h"
 
@@ -15,8 +17,8 @@ namespace {
 class WhyNotSearch {
  public:
   WhyNotSearch(const EngineImpl& e, const internal::CompiledRule& rule, WhyNotRule& report,
-               std::size_t limit)
-      : e_(e), rule_(rule), report_(report), limit_(limit) {}
+               std::size_t limit, std::size_t budget)
+      : e_(e), rule_(rule), report_(report), limit_(limit), budget_(budget) {}
 
   /// Searches the body from the bindings `unifies` left.
   void run() { search(0); }
@@ -62,7 +64,43 @@ class WhyNotSearch {
                                 std::move(reason)});
   }
 
+  // The candidate facts for a step, found as the engine's joins find them: one atom looked
+  // up, an index bucket, or every IN fact of the predicate. Copied: the search may take long
+  // and reads nothing else that could move them, but a copy costs little against a search.
+  std::vector<FactId> candidates(const Step& s) const {
+    if (s.index == Step::kProbeAtom) {
+      std::vector<Term> atom;
+      for (const ArgOp& op : s.args) {
+        atom.push_back(op.kind == ArgOp::Kind::kCheckConst ? rule_.constants[op.value]
+                                                           : values_[op.value]);
+      }
+      auto f = e_.find(s.predicate, atom);
+      if (!f) return {};
+      return {*f};
+    }
+    std::uint64_t key = 0x51ED270B27A2C4D1ULL;  // as EngineImpl::index_key
+    for (const ArgOp& op : s.key) {
+      const Term v =
+          op.kind == ArgOp::Kind::kCheckConst ? rule_.constants[op.value] : values_[op.value];
+      key = internal::hash_combine(key, v.hash());
+    }
+    const std::vector<FactId>* bucket = e_.bucket(s.predicate, s.index, key);
+    if (bucket == nullptr) return {};
+    return *bucket;
+  }
+
+  // False once the budget is spent: the search stops and says so.
+  bool spend() {
+    if (budget_ == 0) {
+      report_.search_stopped = true;
+      return false;
+    }
+    --budget_;
+    return true;
+  }
+
   void search(std::size_t k) {
+    if (report_.search_stopped) return;
     if (k == rule_.why_not_plan.steps.size()) {
       report_.derivable = true;
       return;
@@ -71,12 +109,12 @@ class WhyNotSearch {
     const Literal& l = rule_.source.body[s.literal];
     switch (s.kind) {
       case Step::Kind::kScan: {
-        const std::vector<FactId>& all = e_.pred(s.predicate).in_facts;
         bool any = false;
         const std::vector<Term> saved_values = values_;
         const std::vector<char> saved_bound = bound_;
-        for (FactId f : all) {
+        for (FactId f : candidates(s)) {
           if (e_.node(f).label != Label::kIn) continue;
+          if (!spend()) return;
           if (!match(e_.args(f), s.args)) {
             values_ = saved_values;
             bound_ = saved_bound;
@@ -111,6 +149,10 @@ class WhyNotSearch {
           fail(s, "error: " + error);
           return;
         }
+        if (values_[s.slot].is_float() && !std::isfinite(values_[s.slot].as_float())) {
+          fail(s, "error: the value is not a finite number");
+          return;
+        }
         bound_[s.slot] = 1;
         search(k + 1);
         bound_[s.slot] = 0;
@@ -119,7 +161,8 @@ class WhyNotSearch {
       case Step::Kind::kNegation: {
         const std::vector<Term> saved_values = values_;
         const std::vector<char> saved_bound = bound_;
-        for (FactId f : e_.pred(s.predicate).in_facts) {
+        for (FactId f : candidates(s)) {
+          if (!spend()) return;
           if (e_.node(f).label == Label::kIn && match(e_.args(f), s.args)) {
             values_ = saved_values;
             bound_ = saved_bound;
@@ -156,6 +199,7 @@ class WhyNotSearch {
   const internal::CompiledRule& rule_;
   WhyNotRule& report_;
   std::size_t limit_;
+  std::size_t budget_;
   std::vector<Term> values_;
   std::vector<char> bound_;
 };
@@ -163,19 +207,20 @@ class WhyNotSearch {
 }  // namespace
 
 WhyNot Engine::why_not(const Atom& atom) const {
-  impl_->check_atom(atom);
+  const EngineImpl& e = impl();
+  e.check_atom(atom);
   WhyNot out;
   out.atom = format(atom);
   if (auto f = find(atom)) {
-    out.holds = impl_->node(*f).label == Label::kIn;
-    out.premise = impl_->node(*f).premise;
+    out.holds = e.node(*f).label == Label::kIn;
+    out.premise = e.node(*f).premise;
   }
-  for (const internal::CompiledRule& rule : impl_->rules()) {
+  for (const internal::CompiledRule& rule : e.rules()) {
     if (!rule.alive || rule.head != atom.predicate) continue;
     WhyNotRule report;
     report.rule = rule.source.name;
     report.location = rule.source.location;
-    WhyNotSearch search(*impl_, rule, report, impl_->options_.why_not_limit);
+    WhyNotSearch search(e, rule, report, e.options_.why_not_limit, e.options_.why_not_budget);
     if (!search.unifies(atom)) continue;
     search.run();
     out.rules.push_back(std::move(report));
@@ -205,6 +250,10 @@ std::string WhyNot::to_string() const {
       s += " fails: " + c.reason + "\n";
     }
     if (r.truncated) s += "    ... more candidates not shown\n";
+    if (r.search_stopped) {
+      s += "    ... search stopped: it examined as many candidate facts as it may "
+           "(why_not_budget)\n";
+    }
   }
   return s;
 }

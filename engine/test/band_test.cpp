@@ -73,7 +73,7 @@ TEST(BandScan, RetractedFactsLeaveTheRange) {
 }
 
 // v(?z) :- v(?x), v(?y), |?x - ?y| < 1.5, ?z = ?x + ?y, ?z < 60: the join over v derives new
-// v facts, which go into the very range index the join is walking.
+// v facts, which go into the very range index the join is walking. v starts from seed.
 Engine sums(std::size_t range_scan_min_facts) {
   EngineOptions options;
   options.range_scan_min_facts = range_scan_min_facts;
@@ -85,8 +85,9 @@ Engine sums(std::size_t range_scan_min_facts) {
                       .let("Z", ev("X") + ev("Y"))
                       .test(ev("Z") < 60.0)
                       .then("v", {var("Z")}));
-  engine.assert_fact(engine.parse_atom("v(1)"));
-  engine.assert_fact(engine.parse_atom("v(2)"));
+  engine.add_rule(RuleBuilder("seeded").when("seed", {var("X")}).then("v", {var("X")}));
+  engine.assert_fact(engine.parse_atom("seed(1)"));
+  engine.assert_fact(engine.parse_atom("seed(2)"));
   return engine;
 }
 

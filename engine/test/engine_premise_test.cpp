@@ -45,14 +45,21 @@ TEST_F(PremiseTest, ADerivedFactWithOtherSupportStaysIn) {
   EXPECT_TRUE(engine.holds(a("covered(b1)")));
 }
 
-TEST_F(PremiseTest, AFactThatIsBothPremiseAndDerivedSurvivesLosingEither) {
+TEST_F(PremiseTest, AssertingAFactOfADerivedPredicateIsRefusedAndChangesNothing) {
   engine.assert_fact(a("on(b2, b1)"));
-  engine.assert_fact(a("covered(b1)"));
-  EXPECT_TRUE(engine.retract_fact(a("on(b2, b1)")).size() == 1);
-  EXPECT_TRUE(engine.holds(a("covered(b1)")));
-  engine.assert_fact(a("on(b2, b1)"));
-  EXPECT_TRUE(engine.retract_fact(a("covered(b1)")).empty());
-  EXPECT_TRUE(engine.holds(a("covered(b1)")));
+  const auto before = in_facts(engine);
+  Batch b;
+  b.assert_fact(a("on(b3, b2)")).assert_fact(a("covered(b9)"));
+  EXPECT_THROW(engine.apply(b), EngineError);
+  EXPECT_EQ(in_facts(engine), before);
+}
+
+TEST_F(PremiseTest, ARuleThatWouldDeriveAPredicateWithPremisesIsRefused) {
+  engine.assert_fact(a("block(b1)"));
+  EXPECT_THROW(
+      engine.add_rule(RuleBuilder("blocks_from_on").when("on", {var("X"), any()}).then("block", {var("X")})),
+      RuleError);
+  EXPECT_FALSE(engine.find_rule("blocks_from_on"));
 }
 
 TEST_F(PremiseTest, ABatchThatAssertsAndRetractsTheSameFactReportsNoChange) {

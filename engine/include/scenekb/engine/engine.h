@@ -63,6 +63,18 @@ struct EngineOptions {
   /// when a test bounds the argument (`abs(?xa - ?xb) < 0.05`); smaller ones are scanned
   /// whole, which is faster. 0 always uses ranges (tests use it to check both paths agree).
   std::size_t range_scan_min_facts = 8;
+  /// At most this many facts may be IN at once. An operation that would go past it (a
+  /// runaway rule, a huge batch) throws ResourceLimitError and is undone. The default keeps
+  /// a full engine to a few gigabytes.
+  std::size_t max_facts = 10'000'000;
+  /// At most this many justifications may be recorded at once; as max_facts.
+  std::size_t max_justifications = 25'000'000;
+  /// `explain` follows support at most this many steps deep; a deeper step is shown as
+  /// truncated, and explaining that fact continues from there.
+  std::size_t explain_depth = 64;
+  /// `why_not` examines at most this many candidate facts per rule before it stops and says
+  /// that it stopped (a wide join has more combinations than anyone could read).
+  std::size_t why_not_budget = 100'000;
 };
 
 /// Counters per derivation rule, for profiling and for tests that check what was evaluated.
@@ -107,8 +119,28 @@ using Solution = std::map<std::string, Term>;
 /// Every mutating call returns the ChangeSet of that call. Rules are checked when added: a rule
 /// set that recurses through negation throws StratificationError and leaves the engine as it was.
 /// Not thread-safe; one engine per thread, or external locking.
+///
+/// Errors. Every call checks its arguments first and throws a subclass of EngineError:
+/// ArityError, RuleError, StratificationError, ParseError, InvalidIdError (an id or atom this
+/// engine did not issue, or one that names nothing any more; never undefined behaviour), and
+/// plain EngineError for other misuse (a derived predicate asserted, a non-finite number, a
+/// moved-from engine). Every mutating call is all-or-nothing: if it throws anything, during
+/// the checks or in the middle of the change (ResourceLimitError, std::bad_alloc, an
+/// exception from a user's built-in that is not a failure of it), the engine is as it was
+/// before the call: the same premises with the same provenance, the same rules, the same IN
+/// facts (a fact may then be supported by another of its valid justifications). Should even
+/// that restoration fail, for want of memory, every later call throws EngineError.
+///
+/// Premises and derivations never share a predicate: asserting a fact of a predicate that a
+/// rule derives throws EngineError, and so does adding a rule that derives a predicate with
+/// premises or that an update rule asserts.
 class Engine {
  public:
+  /// Predicates have at most this many arguments.
+  static constexpr int kMaxArity = 64;
+  /// Expressions (tests, lets, action values) nest at most this deep.
+  static constexpr std::size_t kMaxExpressionDepth = 256;
+
   Engine();
   explicit Engine(EngineOptions options);
   ~Engine();
@@ -143,6 +175,14 @@ class Engine {
   };
   /// @throws RuleError, ArityError, StratificationError; the engine is unchanged if it throws.
   RuleAdded add_rule(const Rule& rule);
+  struct RulesAdded {
+    std::vector<RuleId> ids;  // in the order given
+    ChangeSet changes;
+  };
+  /// Adds several rules as one step: one stratification and one propagation for all of them,
+  /// so a rule file of thousands of rules costs what its rules cost, not their square. All or
+  /// nothing, like add_rule.
+  RulesAdded add_rules(std::span<const Rule> rules);
   /// Removes the rule and every conclusion that only it supported.
   ChangeSet remove_rule(RuleId rule);
   [[nodiscard]] std::optional<RuleId> find_rule(std::string_view name) const;
@@ -192,8 +232,10 @@ class Engine {
   // --- Asking why -----------------------------------------------------------------------------
 
   /// The justification tree of an IN fact down to premises, with rule names, bindings and the
-  /// values each test saw.
+  /// values each test saw, at most EngineOptions::explain_depth steps deep.
   [[nodiscard]] Explanation explain(FactId fact) const;
+  /// The same, at most `max_depth` steps deep.
+  [[nodiscard]] Explanation explain(FactId fact, std::size_t max_depth) const;
   /// For each rule whose head unifies with `atom`: the first condition that fails for each
   /// candidate binding, or that no candidate exists.
   [[nodiscard]] WhyNot why_not(const Atom& atom) const;
@@ -213,6 +255,8 @@ class Engine {
   [[nodiscard]] std::string format(AtomView atom) const;
 
  private:
+  /// The state. @throws EngineError if moved from or failed.
+  internal::EngineImpl& impl() const;
   std::unique_ptr<internal::EngineImpl> impl_;
 };
 

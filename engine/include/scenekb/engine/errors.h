@@ -2,6 +2,7 @@
 // concerns when one is known.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,6 +45,33 @@ class StratificationError : public EngineError {
 
  private:
   std::vector<std::string> cycle_;
+};
+
+/// An identifier this engine did not issue, or one that no longer names anything: a fact,
+/// justification, rule, update rule or predicate id out of range or removed, an atom whose
+/// predicate or symbols come from another engine. Every accessor that takes an id throws this
+/// rather than reading out of bounds.
+class InvalidIdError : public EngineError {
+  using EngineError::EngineError;
+};
+
+/// An operation would exceed one of the limits in EngineOptions (facts, justifications). The
+/// operation is undone: the engine is as it was before the call. `rule()` names the rule that
+/// had produced the most justifications when the limit was reached (empty if premises alone
+/// exceeded it), the likely runaway.
+class ResourceLimitError : public EngineError {
+ public:
+  ResourceLimitError(const std::string& message, std::string limit, std::size_t value,
+                     std::string rule, SourceLocation location);
+  /// "max_facts" or "max_justifications".
+  [[nodiscard]] const std::string& limit() const { return limit_; }
+  [[nodiscard]] std::size_t value() const { return value_; }
+  [[nodiscard]] const std::string& rule() const { return rule_; }
+
+ private:
+  std::string limit_;
+  std::size_t value_;
+  std::string rule_;
 };
 
 /// Text that is not a well-formed atom or term; `column()` is 1-based.

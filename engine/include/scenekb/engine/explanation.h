@@ -28,7 +28,8 @@ struct ExplanationNode {
     kPremise,    // asserted from outside (perception, an update rule, the caller)
     kDerived,    // derived by `rule` from `children` (the in-list) and `absent` (the out-list)
     kSeeAbove,   // already explained earlier in the tree (the support graph is a DAG)
-    kNotHolding  // the fact is OUT: nothing to explain
+    kNotHolding,  // the fact is OUT: nothing to explain
+    kTruncated    // derived, but deeper than the explanation goes: explain it to continue
   };
   Kind kind = Kind::kNotHolding;
   FactId fact;
@@ -72,6 +73,9 @@ struct WhyNotRule {
   std::vector<WhyNotCandidate> failures;
   /// True if more candidates failed than were recorded (see EngineOptions::why_not_limit).
   bool truncated = false;
+  /// True if the search examined EngineOptions::why_not_budget candidate facts and stopped;
+  /// `derivable` is then only known to be true, never to be false.
+  bool search_stopped = false;
 };
 
 struct WhyNot {
