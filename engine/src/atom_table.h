@@ -40,9 +40,10 @@ class AtomTable {
   /// Removes every fact for which `dead(fact)` holds.
   template <class Dead>
   void erase_if(Dead dead) {
+    std::vector<Slot> fresh(slots_.size());  // may throw: before anything changes
     std::vector<Slot> old;
     old.swap(slots_);
-    slots_.assign(old.size(), Slot{});
+    slots_.swap(fresh);
     size_ = 0;
     for (const Slot& s : old) {
       if (s.fact.valid() && !dead(s.fact)) {
@@ -67,9 +68,10 @@ class AtomTable {
   }
 
   void grow() {
+    std::vector<Slot> bigger(slots_.empty() ? 64 : 2 * slots_.size());  // may throw: first
     std::vector<Slot> old;
     old.swap(slots_);
-    slots_.assign(old.empty() ? 64 : 2 * old.size(), Slot{});
+    slots_.swap(bigger);
     mask_ = slots_.size() - 1;
     for (const Slot& s : old) {
       if (s.fact.valid()) place(s.hash, s.fact);

@@ -100,6 +100,7 @@ CompiledRule compile_rule(EngineImpl& engine, const Rule& source, const Rule& wr
   }
   Planner query(engine, written.body, rule.slots, rule.constants, false, loc, positive_number,
                 negated_number);
+  query.create_indexes = false;
   rule.why_not_plan = query.plan(-1, head_vars);
   // Tests, compiled again with everything bound, for explain.
   auto all_bound = [&](const std::string& v) { return rule.slots.find(v); };
@@ -218,6 +219,18 @@ void check_source(const Rule& source) {
 
 }  // namespace
 
+namespace {
+
+// Adds `delta` to the reference counts of what `rule` derives and negates.
+void count_references(EngineImpl& e, const CompiledRule& rule, int delta) {
+  e.pred(rule.head).deriving_rules += static_cast<std::uint32_t>(delta);
+  for (const Step& s : rule.full_plan.steps) {
+    if (s.kind == Step::Kind::kNegation) e.pred(s.predicate).negated_by += static_cast<std::uint32_t>(delta);
+  }
+}
+
+}  // namespace
+
 void EngineImpl::check_expression_depth(const Expr& e, const SourceLocation& where) {
   if (expression_depth(e) > Engine::kMaxExpressionDepth) {
     throw RuleError("expression nested too deeply (more than " +
@@ -301,7 +314,7 @@ std::vector<RuleId> EngineImpl::add_rules(std::span<const Rule> sources, ChangeS
       if (!rules_[r].auxiliary) rule_names_.erase(rules_[r].source.name);
     }
     rules_.erase(rules_.begin() + static_cast<long>(first), rules_.end());
-    recount_deriving_rules();
+    recount_rule_references();
     stratify();
     update_trigger_strata({});
   };
@@ -314,7 +327,7 @@ std::vector<RuleId> EngineImpl::add_rules(std::span<const Rule> sources, ChangeS
             pred(rule.positive[pos]).triggers.push_back({rule.id, static_cast<int>(pos)});
             triggered.push_back(rule.positive[pos]);
           }
-          ++pred(rule.head).deriving_rules;
+          count_references(*this, rule, 1);
           if (!rule.auxiliary) rule_names_.emplace(rule.source.name, rule.id);
         }
         update_trigger_strata(restratified ? std::span<const PredicateId>() : triggered);
@@ -329,10 +342,13 @@ std::vector<RuleId> EngineImpl::add_rules(std::span<const Rule> sources, ChangeS
       undo);
 }
 
-void EngineImpl::recount_deriving_rules() {
-  for (PredicateData& p : predicates_) p.deriving_rules = 0;
+void EngineImpl::recount_rule_references() {
+  for (PredicateData& p : predicates_) {
+    p.deriving_rules = 0;
+    p.negated_by = 0;
+  }
   for (const CompiledRule& r : rules_) {
-    if (r.alive) ++pred(r.head).deriving_rules;
+    if (r.alive) count_references(*this, r, 1);
   }
 }
 
@@ -357,7 +373,7 @@ ChangeSet EngineImpl::remove_rule(RuleId id) {
       }
       if (!rule.auxiliary) rule_names_.emplace(rule.source.name, r);
     }
-    recount_deriving_rules();
+    recount_rule_references();
     stratify();
     update_trigger_strata({});
   };
@@ -367,7 +383,7 @@ ChangeSet EngineImpl::remove_rule(RuleId id) {
         for (RuleId r : doomed) {
           CompiledRule& rule = rules_[r.value()];
           rule.alive = false;
-          --pred(rule.head).deriving_rules;
+          count_references(*this, rule, -1);
           if (!rule.auxiliary) rule_names_.erase(rule.source.name);
           for (PredicateId p : rule.positive) {
             std::erase_if(pred(p).triggers, [&](const Trigger& t) { return t.rule == r; });

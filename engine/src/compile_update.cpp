@@ -35,6 +35,7 @@ Plan EngineImpl::compile_query(const std::vector<Literal>& conditions, SlotMap& 
   }
   PredicateCheckpoint checkpoint(*this);
   Planner planner(*this, conditions, slots, constants, false, {}, positive_number, negated_number);
+  planner.create_indexes = false;  // a query runs once
   Plan plan = planner.plan(-1, {});
   checkpoint.commit();
   return plan;

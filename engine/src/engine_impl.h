@@ -16,6 +16,7 @@
 
 #include "atom_table.h"
 #include "compiled_rule.h"
+#include "range_index.h"
 #include "scenekb/engine/engine.h"
 #include "slot_arena.h"
 
@@ -103,48 +104,6 @@ struct ArgIndex {
   std::unordered_map<std::uint64_t, std::vector<FactId>> buckets;
 };
 
-/// An ordered index on one argument of a predicate's IN facts, for band scans. Facts whose
-/// argument is not an ordered number (a symbol, NaN) are kept aside and always scanned.
-/// A sorted vector rather than a tree: a band is a contiguous run found by two binary
-/// searches (so comparing bands costs no walk), walking it reads contiguous memory, and
-/// listing a fact allocates nothing. Insertion and removal move the tail, which for the
-/// thousands of facts a scene has is a few kilobytes.
-struct RangeIndex {
-  using Keys = std::vector<std::pair<double, FactId>>;
-  std::uint32_t arg = 0;
-  Keys keys;  // sorted by (key, fact)
-  std::vector<FactId> others;
-
-  void insert(double key, FactId f) {
-    const std::pair<double, FactId> entry{key, f};
-    keys.insert(std::lower_bound(keys.begin(), keys.end(), entry), entry);
-  }
-  void erase(double key, FactId f) {
-    const std::pair<double, FactId> entry{key, f};
-    auto it = std::lower_bound(keys.begin(), keys.end(), entry);
-    if (it != keys.end() && *it == entry) keys.erase(it);
-  }
-  void insert_other(FactId f) { others.push_back(f); }
-  void clear() {
-    keys.clear();
-    others.clear();
-  }
-  void erase_other(FactId f) {
-    auto it = std::find(others.begin(), others.end(), f);
-    if (it == others.end()) return;
-    *it = others.back();
-    others.pop_back();
-  }
-  /// The entries with lower <= key <= upper.
-  std::pair<Keys::const_iterator, Keys::const_iterator> band(double lower, double upper) const {
-    auto begin = std::lower_bound(keys.begin(), keys.end(), lower,
-                                  [](const auto& e, double v) { return e.first < v; });
-    auto end = std::upper_bound(begin, keys.end(), upper,
-                                [](double v, const auto& e) { return v < e.first; });
-    return {begin, end};
-  }
-};
-
 struct Trigger {
   RuleId rule;
   int position;  // positive pattern number
@@ -158,6 +117,7 @@ struct PredicateData {
   int stratum = 0;
   bool internal = false;         // made by the engine (`__some:...`): never seen from outside
   std::uint32_t deriving_rules = 0;  // live rules (user or auxiliary) with this head
+  std::uint32_t negated_by = 0;      // live rules that negate it
   std::size_t premises = 0;          // facts of it that are premises
   // The IN facts (and, during the loss step, UNKNOWN ones), in no particular order. Facts join
   // this list when they become IN and leave it, by swap-remove, when they become OUT, so
@@ -231,6 +191,8 @@ class EngineImpl {
   void delete_justification(JustificationId id);
   bool justification_valid(JustificationId id) const;
   void maybe_collect_garbage();
+  /// Room for `new_facts` more nodes, when a batch is big enough for that to matter.
+  void reserve_for(std::size_t new_facts);
   void collect_garbage();
   std::size_t nodes_size() const { return nodes_.size(); }
   std::size_t justification_slots() const { return justs_.size(); }
@@ -243,12 +205,14 @@ class EngineImpl {
   UpdateRuleId add_update_rule(const UpdateRule& source);
   /// Recomputes predicate strata from the live rules. @throws StratificationError.
   void stratify();
-  /// True if the rules from `first` on can be added without changing any stratum (every new
-  /// dependency already points upwards, or level for a positive one): no stratification needed.
-  bool strata_admit(std::size_t first) const;
+  /// True if the rules from `first` on can be added with no stratification: every new
+  /// dependency already points upwards (or level, for a positive one), perhaps after raising
+  /// the stratum of a new head that nothing reads. False leaves every stratum as it was.
+  bool strata_admit(std::size_t first);
   /// Recomputes the sorted strata of the rules that `only` (every predicate, if empty) trigger.
   void update_trigger_strata(std::span<const PredicateId> only);
-  void recount_deriving_rules();
+  /// Recounts deriving_rules and negated_by from the live rules.
+  void recount_rule_references();
   /// @throws RuleError if `rule` derives a predicate with premises or one an update asserts.
   void check_derivable(const CompiledRule& rule) const;
   /// @throws RuleError if `e` is deeper than Engine::kMaxExpressionDepth.

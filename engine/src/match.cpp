@@ -2,6 +2,7 @@
 // mode reports the bindings of every solution.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <span>
@@ -162,8 +163,8 @@ class Matcher {
     const PredicateData& p = engine_.pred(s.predicate);
     if (p.in_facts.size() < engine_.options_.range_scan_min_facts) return false;
     const RangeIndex* best = nullptr;
-    RangeIndex::Keys::const_iterator best_begin;
-    RangeIndex::Keys::const_iterator best_end;
+    RangeIndex::Band best_band;
+    std::size_t best_count = 0;
     for (const Band& band : s.bands) {
       double lower = -std::numeric_limits<double>::infinity();
       double upper = std::numeric_limits<double>::infinity();
@@ -176,11 +177,12 @@ class Matcher {
       lower -= 1e-9 * std::max(1.0, std::fabs(lower));
       upper += 1e-9 * std::max(1.0, std::fabs(upper));
       const RangeIndex& r = p.ranges[static_cast<std::size_t>(band.range)];
-      auto [begin, end] = r.band(lower, upper);
-      if (best == nullptr || end - begin < best_end - best_begin) {
+      const RangeIndex::Band candidate = r.band(lower, upper);
+      const std::size_t n = r.count(candidate, best == nullptr ? SIZE_MAX : best_count);
+      if (best == nullptr || n < best_count) {
         best = &r;
-        best_begin = begin;
-        best_end = end;
+        best_band = candidate;
+        best_count = n;
       }
     }
     if (best == nullptr) return false;
@@ -189,11 +191,11 @@ class Matcher {
       // walked; walk a copy. (Those facts are newer than this match: admissible() skips them.)
       std::vector<FactId>& band = engine_.band_scratch(k);
       band.clear();
-      for (auto it = best_begin; it != best_end; ++it) band.push_back(it->second);
+      best->for_each(best_band, [&](FactId f) { band.push_back(f); });
       band.insert(band.end(), best->others.begin(), best->others.end());
       for (FactId f : band) candidate(s, k, f);
     } else {
-      for (auto it = best_begin; it != best_end; ++it) candidate(s, k, it->second);
+      best->for_each(best_band, [&](FactId f) { candidate(s, k, f); });
       for (FactId f : best->others) candidate(s, k, f);
     }
     return true;

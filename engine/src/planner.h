@@ -69,8 +69,13 @@ class Planner {
         positive_number_(positive_number),
         negated_number_(negated_number) {}
 
+  /// False for plans that run rarely (why_not, one-off queries): they use the indexes that
+  /// exist and make none, since every index costs each IN and OUT of its predicate forever.
+  bool create_indexes = true;
+
   /// `delta` is the literal the plan starts from (-1: none); `prebound` are bound on entry.
   Plan plan(int delta, const std::vector<std::string>& prebound) {
+    delta_ = delta;
     Plan plan;
     bound_.assign(slots_.names.size(), 0);
     for (const std::string& v : prebound) bound_[slots_.add(v)] = 1;
@@ -183,7 +188,12 @@ class Planner {
   int index_for(PredicateId predicate, std::uint64_t mask, std::size_t arity) {
     if (mask == 0) return Step::kScanAll;
     if (std::popcount(mask) == static_cast<int>(arity)) return Step::kProbeAtom;
-    return engine_.ensure_index(predicate, mask);
+    if (create_indexes) return engine_.ensure_index(predicate, mask);
+    const PredicateData& p = engine_.pred(predicate);
+    for (std::size_t i = 0; i < p.indexes.size(); ++i) {
+      if (p.indexes[i].mask == mask) return static_cast<int>(i);
+    }
+    return Step::kScanAll;  // the scan checks every argument anyway
   }
 
   void emit_scan(std::uint32_t literal, Plan& plan, const std::vector<std::uint32_t>& pending) {
@@ -220,8 +230,18 @@ class Planner {
         collect_variables(test.expr, vars);
         if (!std::all_of(vars.begin(), vars.end(), [&](auto& x) { return is_bound(x); })) continue;
         for (const BandSpec& spec : extract_bands(test.expr, v, known)) {
+          // A full plan runs once, when its rule is added: a band with constant bounds
+          // (`?x < 0.001` on the first scan) would save that one scan but make the
+          // predicate keep an ordered index forever. Bands of joins (bounds that read
+          // variables) pay for themselves.
+          std::vector<std::string> bound_vars;
+          if (spec.lower) collect_variables(*spec.lower, bound_vars);
+          if (spec.upper) collect_variables(*spec.upper, bound_vars);
+          if (delta_ < 0 && derive_ && bound_vars.empty()) continue;
           Band band;
-          band.range = engine_.ensure_range(step.predicate, arg);
+          band.range = create_indexes ? engine_.ensure_range(step.predicate, arg)
+                                      : existing_range(step.predicate, arg);
+          if (band.range < 0) continue;
           const SourceLocation& loc = where(test, fallback_);
           if (spec.lower) {
             band.has_lower = true;
@@ -331,6 +351,14 @@ class Planner {
     return false;
   }
 
+  int existing_range(PredicateId predicate, std::uint32_t arg) const {
+    const PredicateData& p = engine_.pred(predicate);
+    for (std::size_t i = 0; i < p.ranges.size(); ++i) {
+      if (p.ranges[i].arg == arg) return static_cast<int>(i);
+    }
+    return -1;
+  }
+
   bool bound_elsewhere(const std::string& v, std::uint32_t except) const {
     for (std::uint32_t i = 0; i < body_.size(); ++i) {
       if (i == except) continue;
@@ -365,6 +393,7 @@ class Planner {
   const std::vector<int>& positive_number_;
   const std::vector<int>& negated_number_;
   std::vector<char> bound_;
+  int delta_ = -1;
 };
 
 /// Variables bound by a positive condition or an assignment of `body`.

@@ -88,6 +88,7 @@ ChangeSet EngineImpl::apply_batch(const Batch& batch) {
   batch_functional_.clear();
   batch_functional_index_.clear();
   std::size_t provenance_count = 0;
+  reserve_for(batch.ops().size());
   for (const Batch::Op& op : batch.ops()) {
     if (!op.assert_it) {
       if (auto f = find(op.atom.predicate, op.atom.args); f && node(*f).premise) {

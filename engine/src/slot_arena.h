@@ -34,10 +34,15 @@ class SlotArena {
   [[nodiscard]] T* at(Offset begin) { return data_.data() + begin; }
 
   /// Makes the run at `begin` of length `n` available for reuse.
-  void release(Offset begin, std::size_t n) {
+  /// Never throws: a run that cannot be recorded for lack of memory is leaked, not lost track
+  /// of halfway (callers release while undoing a failed operation).
+  void release(Offset begin, std::size_t n) noexcept {
     if (n == 0) return;
-    if (free_.size() <= n) free_.resize(n + 1);
-    free_[n].push_back(begin);
+    try {
+      if (free_.size() <= n) free_.resize(n + 1);
+      free_[n].push_back(begin);
+    } catch (...) {  // NOLINT(bugprone-empty-catch): leaking the run is the documented choice
+    }
   }
 
   /// Drops every run.

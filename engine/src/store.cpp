@@ -82,15 +82,17 @@ int EngineImpl::ensure_range(PredicateId predicate, std::uint32_t arg) {
   }
   RangeIndex r;
   r.arg = arg;
+  std::vector<RangeIndex::Entry> keys;
   for (FactId f : p.in_facts) {  // appended, then sorted once: inserting each would be O(n^2)
     double key = 0;
     if (ordered_number(args(f)[arg], key)) {
-      r.keys.emplace_back(key, f);
+      keys.emplace_back(key, f);
     } else {
       r.insert_other(f);
     }
   }
-  std::sort(r.keys.begin(), r.keys.end());
+  std::sort(keys.begin(), keys.end());
+  r.assign_sorted(keys);
   p.ranges.push_back(std::move(r));
   return static_cast<int>(p.ranges.size() - 1);
 }
@@ -157,6 +159,13 @@ const std::vector<FactId>* EngineImpl::bucket(PredicateId predicate, int index,
   return it == buckets.end() ? nullptr : &it->second;
 }
 
+void EngineImpl::reserve_for(std::size_t new_facts) {
+  // Geometric, so that a stream of big batches does not reallocate the node store each time.
+  if (new_facts < 1024) return;
+  const std::size_t want = nodes_.size() + new_facts;
+  if (want > nodes_.capacity()) nodes_.reserve(std::max(want, 2 * nodes_.capacity()));
+}
+
 void EngineImpl::maybe_collect_garbage() {
   // OUT facts are not in any join list, so they cost only memory until swept; sweeping when
   // they could outnumber the live ones keeps that bounded at O(1) amortised per fact.
@@ -182,6 +191,7 @@ void EngineImpl::collect_garbage() {
     }
   }
   if (!any) return;
+  free_nodes_.reserve(nodes_.size());  // may throw: before anything changes
   atom_table_.erase_if([&](FactId f) { return dead[f.value()] != 0; });
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     if (!dead[i]) continue;

@@ -3,6 +3,7 @@
 // and is rejected, naming the predicates on the cycle.
 #include <algorithm>
 #include <deque>
+#include <set>
 
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/strong_components.hpp>
@@ -57,21 +58,59 @@ void for_each_dependency(const CompiledRule& r, F f) {
 
 }  // namespace
 
-bool EngineImpl::strata_admit(std::size_t first) const {
+bool EngineImpl::strata_admit(std::size_t first) {
   // Every existing dependency satisfies stratum(body) + negated <= stratum(head). If the new
-  // ones do too, the strata stand as they are, and no cycle through negation can have
-  // formed: along any path strata never decrease, so a cycle has one stratum throughout,
-  // and a negated edge would need a higher one.
-  for (std::size_t i = first; i < rules_.size(); ++i) {
-    const CompiledRule& r = rules_[i];
-    const int head = pred(r.head).stratum;
-    bool ok = true;
+  // ones do too, the strata stand, and no cycle through negation can have formed: along any
+  // path strata never decrease, so a cycle has one stratum throughout, and a negated edge
+  // would need a higher one.
+  //
+  // A new rule's head that nothing reads yet and only new rules derive (the next link of a
+  // chain, the auxiliary predicate of a negation) may simply be raised to what its rule needs:
+  // raising a predicate breaks only dependencies out of it, and it has none. Rules added in
+  // dependency order thus never restratify; anything else falls back to stratify().
+  std::vector<std::pair<PredicateId, int>> raised;
+  std::set<std::uint32_t> read_earlier;  // predicates read by the new rules seen so far
+  auto required = [&](const CompiledRule& r) {
+    int need = 0;
     for_each_dependency(r, [&](PredicateId p, bool negated) {
-      ok = ok && pred(p).stratum + (negated ? 1 : 0) <= head;
+      need = std::max(need, pred(p).stratum + (negated ? 1 : 0));
     });
-    if (!ok) return false;
+    return need;
+  };
+  bool ok = true;
+  for (std::size_t i = first; i < rules_.size() && ok; ++i) {
+    const CompiledRule& r = rules_[i];
+    const int need = required(r);
+    PredicateData& head = pred(r.head);
+    if (need > head.stratum) {
+      const bool free = head.triggers.empty() && head.negated_by == 0 &&
+                        head.deriving_rules == 0 && read_earlier.count(r.head.value()) == 0;
+      if (!free) {
+        ok = false;
+        break;
+      }
+      raised.emplace_back(r.head, head.stratum);
+      head.stratum = need;
+    }
+    for_each_dependency(r, [&](PredicateId p, bool) { read_earlier.insert(p.value()); });
   }
-  return true;
+  // A rule that reads its own head (through negation, say) is still unsatisfied: re-check.
+  for (std::size_t i = first; i < rules_.size() && ok; ++i) {
+    ok = required(rules_[i]) <= pred(rules_[i].head).stratum;
+  }
+  if (ok) {
+    int top = 0;
+    for (auto [p, old] : raised) top = std::max(top, pred(p).stratum);
+    try {
+      ensure_strata(top);
+    } catch (...) {
+      ok = false;
+    }
+  }
+  if (!ok) {
+    for (auto it = raised.rbegin(); it != raised.rend(); ++it) pred(it->first).stratum = it->second;
+  }
+  return ok;
 }
 
 void EngineImpl::stratify() {

@@ -4,11 +4,14 @@ set(SCENEKB_ENGINE_TESTS
   change_set_test
   engine_premise_test
   explain_test
+  failure_injection_test
+  hostile_api_test
   functional_test
   negation_test
   program_test
   property_test
   quick_start_test
+  range_index_test
   recursion_test
   shaped_test_test
   rule_management_test
@@ -25,3 +28,4 @@ foreach(test ${SCENEKB_ENGINE_TESTS})
 endforeach()
 # White-box: the shaped-test fast path against the stack machine, through internal headers.
 target_include_directories(shaped_test_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_include_directories(range_index_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
