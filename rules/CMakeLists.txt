@@ -1,7 +1,10 @@
 # scenekb::rules — the rule language: YAML rule files (yaml-cpp) checked and compiled to
-# scenekb::engine rules, with diagnostics that point at the text. Depends on the engine and
-# yaml-cpp only (yaml-cpp stays private: no header here includes it).
+# scenekb::engine rules, with diagnostics that point at the text; facts files in YAML or JSON
+# lines (nlohmann/json). Depends on the engine, yaml-cpp and nlohmann/json, all private: no
+# header here includes them. The command line parses its arguments with CLI11.
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
 
 add_library(scenekb_rules
   src/compile.cpp
@@ -10,22 +13,25 @@ add_library(scenekb_rules
   src/diagnostics.cpp
   src/document.cpp
   src/facts_file.cpp
+  src/json_facts.cpp
   src/live_rules.cpp
   src/loader.cpp
   src/parser.cpp
+  src/read_file.cpp
 )
 add_library(scenekb::rules ALIAS scenekb_rules)
 target_include_directories(scenekb_rules PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(scenekb_rules PUBLIC scenekb::engine PRIVATE yaml-cpp scenekb_warnings)
+target_link_libraries(scenekb_rules PUBLIC scenekb::engine
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json scenekb_warnings)
 set_target_properties(scenekb_rules PROPERTIES OUTPUT_NAME scenekb_rules EXPORT_NAME rules)
 
 # The command line, as a library so that golden tests run it in-process, and its executable.
 add_library(scenekb_cli STATIC cli/cli.cpp)
 target_include_directories(scenekb_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(scenekb_cli PUBLIC scenekb::rules PRIVATE scenekb_warnings)
+target_link_libraries(scenekb_cli PUBLIC scenekb::rules PRIVATE CLI11::CLI11 scenekb_warnings)
 add_executable(scenekb cli/main.cpp)
 target_link_libraries(scenekb PRIVATE scenekb_cli scenekb_warnings)
 

@@ -7,7 +7,7 @@ SCENEKB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # Debian packages the build needs. Keep in sync with docs/building.md.
 SCENEKB_PACKAGES=(
   cmake make g++ pkg-config
-  libboost-graph-dev libyaml-cpp-dev
+  libboost-graph-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 SCENEKB_LINT_PACKAGES=(clang-format clang-tidy)

@@ -5,6 +5,7 @@
 #include <cctype>
 
 #include "compiler.h"
+#include "scenekb/engine/syntax.h"
 
 namespace scenekb::rules::internal {
 
@@ -69,6 +70,10 @@ std::vector<std::string> Compiler::predicate_names() const {
 
 void Compiler::declare_predicates() {
   for (const PredicateDecl& decl : m_.predicates) {
+    if (const std::string problem = engine::predicate_name_problem(decl.name); !problem.empty()) {
+      d_.error(decl.location, problem, decl.name.size());
+      continue;
+    }
     if (builtins_.find(decl.name) != nullptr) {
       d_.error(decl.location,
                "'" + decl.name + "' is the name of a built-in function; choose another name",
@@ -100,6 +105,11 @@ void Compiler::parse_heads() {
     auto it = preds_.find(h.name);
     const int arity = static_cast<int>(h.args.size());
     if (it == preds_.end()) {
+      if (const std::string problem = engine::predicate_name_problem(h.name); !problem.empty()) {
+        d_.error(h.location, problem, h.name.size());
+        heads_[i].reset();
+        continue;
+      }
       if (builtins_.find(h.name) != nullptr) {
         d_.error(h.location,
                  "'" + h.name + "' is a built-in function, not a predicate a rule can derive",
@@ -124,10 +134,14 @@ void Compiler::parse_heads() {
     } else if (p.arity != arity) {
       arity_error(h, p);
       heads_[i].reset();
-    } else if (p.role == PredicateInfo::Role::kPremise && p.key >= 0) {
+    } else if (p.role == PredicateInfo::Role::kPremise) {
+      // A predicate is either given (declared, asserted by facts and updates) or derived.
       d_.error(h.location,
-               "'" + h.name + "' is functional (one value per key) and cannot be derived",
+               "'" + h.name + "' is declared under 'predicates:' as a premise, so no rule can derive " +
+                   "it (a predicate is either asserted or derived)",
                h.name.size());
+      d_.note("declared at " + p.location.to_string() +
+              "; to derive it, remove the declaration (or derive a predicate of another name)");
       heads_[i].reset();
     }
   }

@@ -5,26 +5,31 @@
 
 namespace scenekb::rules {
 
-void SourceTexts::add(const std::string& file, std::string text) { texts_[file] = std::move(text); }
+void SourceTexts::add(const std::string& file, std::string text) {
+  Source source;
+  source.text = std::move(text);
+  source.line_starts.push_back(0);
+  for (std::size_t i = 0; i < source.text.size(); ++i) {
+    if (source.text[i] == '\n') source.line_starts.push_back(i + 1);
+  }
+  texts_[file] = std::move(source);
+}
 
 const std::string* SourceTexts::text(const std::string& file) const {
   auto it = texts_.find(file);
-  return it == texts_.end() ? nullptr : &it->second;
+  return it == texts_.end() ? nullptr : &it->second.text;
 }
 
 std::string SourceTexts::line(const std::string& file, int line) const {
-  const std::string* t = text(file);
-  if (t == nullptr || line < 1) return {};
-  std::size_t begin = 0;
-  for (int i = 1; i < line; ++i) {
-    begin = t->find('\n', begin);
-    if (begin == std::string::npos) return {};
-    ++begin;
-  }
-  std::size_t end = t->find('\n', begin);
-  if (end == std::string::npos) end = t->size();
-  if (end > begin && (*t)[end - 1] == '\r') --end;
-  return t->substr(begin, end - begin);
+  auto it = texts_.find(file);
+  if (it == texts_.end() || line < 1) return {};
+  const Source& s = it->second;
+  if (static_cast<std::size_t>(line) > s.line_starts.size()) return {};
+  const std::size_t begin = s.line_starts[static_cast<std::size_t>(line) - 1];
+  std::size_t end = s.text.find('\n', begin);
+  if (end == std::string::npos) end = s.text.size();
+  if (end > begin && s.text[end - 1] == '\r') --end;
+  return s.text.substr(begin, end - begin);
 }
 
 void Diagnostics::error(SourceLocation where, std::string message, std::size_t length) {
@@ -81,6 +86,8 @@ const char* severity_name(Severity s) {
   return "error";
 }
 
+constexpr std::size_t kMaxQuoted = 120;
+
 // Tabs would misplace the caret: show them as single spaces, which keeps columns aligned.
 std::string detab(std::string s) {
   std::replace(s.begin(), s.end(), '\t', ' ');
@@ -95,14 +102,24 @@ std::string format(const Diagnostic& d, const SourceTexts& sources) {
   if (!where.empty()) out += where + ": ";
   out += severity_name(d.severity);
   out += ": " + d.message + "\n";
-  const std::string line =
+  std::string line =
       d.location.line > 0 ? sources.line(d.location.file, d.location.line) : std::string();
   if (!line.empty()) {
     const std::string number = std::to_string(d.location.line);
     const std::string gutter(number.size(), ' ');
+    std::size_t column = d.location.column > 0 ? static_cast<std::size_t>(d.location.column) : 0;
+    // A long line (a 10 MB JSON line, say) is quoted as a window around the column.
+    if (line.size() > kMaxQuoted) {
+      const std::size_t at = column > 0 ? column - 1 : 0;
+      const std::size_t begin = at > kMaxQuoted / 2 ? at - kMaxQuoted / 2 : 0;
+      const std::size_t end = std::min(line.size(), begin + kMaxQuoted);
+      std::string window = (begin > 0 ? "..." : "") + line.substr(begin, end - begin) +
+                           (end < line.size() ? "..." : "");
+      if (column > 0) column = column - begin + (begin > 0 ? 3 : 0);
+      line = std::move(window);
+    }
     out += " " + number + " | " + detab(line) + "\n";
-    if (d.location.column > 0) {
-      const auto column = static_cast<std::size_t>(d.location.column);
+    if (column > 0) {
       const std::size_t room = line.size() >= column ? line.size() - column + 1 : 1;
       const std::size_t span = std::clamp<std::size_t>(d.length, 1, room);
       out += " " + gutter + " | " + std::string(column - 1, ' ') + "^" +

@@ -20,7 +20,12 @@ const std::vector<std::string> kDeclKeys = {"args", "key"};
 class Reader {
  public:
   Reader(const std::string& path, const std::string& text, Diagnostics& d)
-      : path_(path), text_(text), d_(d) {}
+      : path_(path), text_(text), d_(d) {
+    line_starts_.push_back(0);
+    for (std::size_t i = 0; i < text_.size(); ++i) {
+      if (text_[i] == '\n') line_starts_.push_back(i + 1);
+    }
+  }
 
   Document read() {
     Document doc;
@@ -30,8 +35,8 @@ class Reader {
       root = YAML::Load(text_);
     } catch (const YAML::ParserException& e) {
       d_.error(where(e.mark), "YAML syntax: " + e.msg);
-      const std::string line = source_line(e.mark.line);
-      if (line.find('[') != std::string::npos || line.find('{') != std::string::npos) {
+      const std::string_view line = source_line(e.mark.line);
+      if (line.find('[') != std::string_view::npos || line.find('{') != std::string_view::npos) {
         d_.note(
             "inside [...] or {...} YAML reads ',' and '?' itself: write conditions one per "
             "line, each starting with '- '");
@@ -78,15 +83,14 @@ class Reader {
     return {path_, m.line + 1, m.column + 1};
   }
 
-  std::string source_line(int line0) const {
-    std::size_t begin = 0;
-    for (int i = 0; i < line0; ++i) {
-      begin = text_.find('\n', begin);
-      if (begin == std::string::npos) return {};
-      ++begin;
-    }
+  // Line `line0` (0-based), found through the line index: every scalar asks for its line,
+  // and a scan from the top each time made big files quadratic.
+  std::string_view source_line(int line0) const {
+    if (line0 < 0 || static_cast<std::size_t>(line0) >= line_starts_.size()) return {};
+    const std::size_t begin = line_starts_[static_cast<std::size_t>(line0)];
     std::size_t end = text_.find('\n', begin);
-    return text_.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+    if (end == std::string::npos) end = text_.size();
+    return std::string_view(text_).substr(begin, end - begin);
   }
 
   // The scalar with the position of its first character. Quoted scalars start one column
@@ -96,7 +100,7 @@ class Reader {
     t.text = n.Scalar();
     const YAML::Mark m = n.Mark();
     t.location = where(m);
-    const std::string line = source_line(m.line);
+    const std::string_view line = source_line(m.line);
     const auto col = static_cast<std::size_t>(std::max(m.column, 0));
     const bool quoted = col < line.size() && (line[col] == '"' || line[col] == '\'');
     const std::size_t start = quoted ? col + 1 : col;
@@ -416,6 +420,7 @@ class Reader {
   const std::string& path_;
   const std::string& text_;
   Diagnostics& d_;
+  std::vector<std::size_t> line_starts_;
 };
 
 }  // namespace

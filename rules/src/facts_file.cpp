@@ -1,12 +1,17 @@
-// Facts files in YAML or JSON lines (both read with yaml-cpp: a JSON object is YAML too).
+// Facts files in YAML (yaml-cpp) or JSON lines (json_facts.cpp, nlohmann/json). Both follow
+// the rule language's value syntax (engine/syntax.h): a fact read back from `eval` output,
+// text or JSON, is the fact that was written.
 #include "scenekb/rules/facts_file.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
 #include <cmath>
+#include <map>
 #include <set>
 
+#include "json_facts.h"
+#include "scenekb/engine/syntax.h"
 #include "syntax.h"
 
 namespace scenekb::rules {
@@ -20,18 +25,31 @@ SourceLocation where(const std::string& path, const YAML::Mark& m, int line_offs
   return {path, m.line + 1 + line_offset, m.column + 1};
 }
 
-// A JSON/YAML scalar: quoted is a symbol; plain is an integer, a double, or a word.
-Constant scalar_constant(const YAML::Node& n) {
+// A YAML scalar: quoted is a symbol. Plain is a number if it is written as the rule language
+// writes numbers (an optional '-', digits, a fraction, an exponent), and then it must be a
+// finite double or a 64-bit integer; any other plain word is a symbol (`nan`, `inf` and
+// `0x10` too: the language has no such numbers, and writes such symbols quoted).
+std::optional<Constant> scalar_constant(const YAML::Node& n, std::string& error) {
   const std::string& s = n.Scalar();
-  if (n.Tag() != "!") {
-    std::int64_t i = 0;
-    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), i);
-    if (ec == std::errc() && end == s.data() + s.size()) return {i};
-    double d = 0;
-    auto [dend, dec] = std::from_chars(s.data(), s.data() + s.size(), d);
-    if (dec == std::errc() && dend == s.data() + s.size()) return {d};
+  if (n.Tag() == "!") return Constant::symbol(s);
+  const bool negative = !s.empty() && s[0] == '-';
+  const std::string_view digits = std::string_view(s).substr(negative ? 1 : 0);
+  const bool numeric = !digits.empty() && ((digits[0] >= '0' && digits[0] <= '9') ||
+                                           (digits[0] == '.' && digits.size() > 1 &&
+                                            digits[1] >= '0' && digits[1] <= '9'));
+  if (!numeric) return Constant::symbol(s);
+  const engine::NumberText number = engine::scan_number(digits);
+  if (!number.error.empty() || number.length != digits.size()) {
+    error = number.error.empty() ? "malformed number '" + internal::brief(s) + "'" : number.error;
+    return std::nullopt;
   }
-  return Constant::symbol(s);
+  if (number.is_float) return Constant(negative ? -number.value : number.value);
+  auto v = engine::signed_integer(number.magnitude, negative);
+  if (!v) {
+    error = "integer out of range (integers have 64 bits)";
+    return std::nullopt;
+  }
+  return Constant(*v);
 }
 
 class FactsReader {
@@ -60,6 +78,11 @@ class FactsReader {
           ok = false;
           continue;
         }
+        if (std::string problem = engine::predicate_name_problem(v.Scalar()); !problem.empty()) {
+          d_.error(where(path_, v.Mark(), line_offset), problem);
+          ok = false;
+          continue;
+        }
         e.predicate = v.Scalar();
         event = key == "event";
         named = true;
@@ -75,7 +98,13 @@ class FactsReader {
             ok = false;
             continue;
           }
-          e.args.push_back(scalar_constant(a));
+          std::string error;
+          if (auto c = scalar_constant(a, error)) {
+            e.args.push_back(std::move(*c));
+          } else {
+            d_.error(where(path_, a.Mark(), line_offset), error, a.Scalar().size());
+            ok = false;
+          }
         }
       } else {
         d_.error(kat, "unknown key '" + key + "'" + suggestion(key, {"pred", "args", "event"}),
@@ -97,6 +126,10 @@ class FactsReader {
     auto call = internal::parse_pattern(t, errors);
     for (const auto& e : errors) d_.error(e.location, e.message, e.length);
     if (!call) return;
+    if (std::string problem = engine::predicate_name_problem(call->name); !problem.empty()) {
+      d_.error(call->location, problem, call->name.size());
+      return;
+    }
     FactEntry e;
     e.predicate = call->name;
     e.location = call->location;
@@ -115,7 +148,7 @@ class FactsReader {
         default:
           d_.error(a.location,
                    "a fact's argument is a value (a word or a number), not '" +
-                       internal::to_text(a) + "'",
+                       internal::brief(internal::to_text(a)) + "'",
                    a.length);
           return;
       }
@@ -157,18 +190,23 @@ FactsFile parse_facts(const std::string& path, const std::string& text, Diagnost
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && text[first] == '{') {
     std::size_t begin = 0;
-    for (int line = 0; begin < text.size(); ++line) {
+    for (int line = 1; begin < text.size(); ++line) {
       std::size_t end = text.find('\n', begin);
       if (end == std::string::npos) end = text.size();
-      const std::string row = text.substr(begin, end - begin);
+      const std::string_view row(text.data() + begin, end - begin);
       begin = end + 1;
-      if (row.find_first_not_of(" \t\r") == std::string::npos) continue;
-      try {
-        reader.object(YAML::Load(row), line, out);
-      } catch (const YAML::Exception& e) {
-        diagnostics.error(where(path, e.mark, line), "JSON syntax: " + e.msg);
-      }
+      if (row.find_first_not_of(" \t\r") == std::string_view::npos) continue;
+      internal::read_json_fact(path, line, row, out, diagnostics);
     }
+    return out;
+  }
+  // YAML: yaml-cpp does not check the encoding, so check it first.
+  if (auto bad = engine::invalid_utf8_at(text)) {
+    const std::size_t line_start = text.rfind('\n', *bad);  // text[*bad] is not a newline
+    const std::size_t column0 = line_start == std::string::npos ? *bad : *bad - line_start - 1;
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(*bad), '\n');
+    diagnostics.error({path, static_cast<int>(line), static_cast<int>(column0) + 1},
+                      "the file is not UTF-8 text (a malformed byte here)");
     return out;
   }
   YAML::Node root;
@@ -202,14 +240,33 @@ FactsFile parse_facts(const std::string& path, const std::string& text, Diagnost
 }
 
 void check_facts(const FactsFile& facts, const RuleSet& rules, Diagnostics& diagnostics) {
-  std::set<std::string> warned;
+  // Predicates the rules do not know: the first use fixes the arity (and whether it is an
+  // event), as the engine will.
+  std::map<std::string, std::pair<const FactEntry*, bool>> unknown;
   auto check = [&](const FactEntry& e, bool event) {
     const PredicateInfo* p = rules.find_predicate(e.predicate);
     if (p == nullptr) {
-      if (warned.insert(e.predicate).second) {
+      auto [it, first] = unknown.emplace(e.predicate, std::make_pair(&e, event));
+      if (first) {
         diagnostics.warning(e.location, "'" + e.predicate + "' is not used by the rules",
                             e.predicate.size());
+      } else if (it->second.first->args.size() != e.args.size()) {
+        diagnostics.error(e.location,
+                          "'" + e.predicate + "' has " + std::to_string(e.args.size()) +
+                              " arguments here but " +
+                              std::to_string(it->second.first->args.size()) + " before",
+                          e.predicate.size());
+        diagnostics.note("first used at " + it->second.first->location.to_string());
       }
+      return;
+    }
+    if (p->role == PredicateInfo::Role::kDerived) {
+      diagnostics.error(e.location,
+                        "'" + e.predicate +
+                            "' is derived by the rules: a facts file gives premises, the rules "
+                            "derive the rest",
+                        e.predicate.size());
+      diagnostics.note("derived by the rule whose 'then:' is at " + p->location.to_string());
       return;
     }
     if (event != (p->role == PredicateInfo::Role::kEvent)) {

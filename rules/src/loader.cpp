@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "merged.h"
+#include "read_file.h"
 #include "scenekb/rules/rule_set.h"
 
 namespace scenekb::rules {
@@ -27,24 +28,9 @@ void RuleSet::declare(engine::Engine& engine) const {
 
 void RuleSet::install(engine::Engine& engine) const {
   declare(engine);
-  for (const engine::Rule& r : rules_) engine.add_rule(r);
+  engine.add_rules(rules_);  // one stratification for all of them
   for (const engine::UpdateRule& u : updates_) engine.add_update_rule(u);
 }
-
-namespace {
-
-// Regular files only: an include of a device or a directory is an error, not a hang.
-std::optional<std::string> read_from_disk(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
 
 /// Reads files and includes, merges, compiles. A friend of RuleSet.
 class Loader {
@@ -54,7 +40,10 @@ class Loader {
   LoadResult load(const std::vector<std::string>& paths,
                   const std::map<std::string, std::string>* texts = nullptr) {
     texts_ = texts;
-    for (const std::string& p : paths) read(p, {}, {});
+    for (const std::string& p : paths) {
+      std::vector<std::string> chain;
+      read(p, chain, {});
+    }
     internal::MergedProgram program = merge();
     RuleSet set;
     set.files_ = program.files;
@@ -70,24 +59,38 @@ class Loader {
 
  private:
   // Reads `path` and, first, what it includes. `chain` is the include path that led here, for
-  // cycle detection; `from` is where the include was written.
-  void read(const std::string& path, std::vector<std::string> chain, const SourceLocation& from) {
+  // cycle detection (one vector, pushed and popped: no copy per level); `from` is where the
+  // include was written. Recursion is bounded by kMaxIncludeDepth.
+  void read(const std::string& path, std::vector<std::string>& chain, const SourceLocation& from) {
     if (std::find(chain.begin(), chain.end(), path) != chain.end()) {
       std::string cycle;
       for (const std::string& c : chain) cycle += c + " -> ";
       result_.diagnostics.error(from, "include cycle: " + cycle + path);
       return;
     }
-    if (std::find(done_.begin(), done_.end(), path) != done_.end()) return;  // read already
+    if (chain.size() >= kMaxIncludeDepth) {
+      result_.diagnostics.error(from, "includes nested too deeply (more than " +
+                                          std::to_string(kMaxIncludeDepth) + " files deep)");
+      return;
+    }
+    if (done_.count(path) > 0) return;  // read already
     std::optional<std::string> text;
+    std::string why;
     if (texts_ != nullptr) {
       auto it = texts_->find(path);
       if (it != texts_->end()) text = it->second;
     }
-    if (!text) text = options_.read_file ? options_.read_file(path) : read_from_disk(path);
+    if (!text && options_.read_file) {
+      text = options_.read_file(path);
+    } else if (!text) {
+      internal::FileText file = internal::read_file(path, options_.max_file_bytes);
+      text = std::move(file.text);
+      why = std::move(file.error);
+    }
     if (!text) {
       result_.diagnostics.error(from.known() ? from : SourceLocation{path, 0, 0},
-                                "cannot read rule file '" + path + "'");
+                                "cannot read rule file '" + path + "'" +
+                                    (why.empty() ? "" : ": " + why));
       return;
     }
     result_.sources.add(path, *text);
@@ -98,9 +101,12 @@ class Loader {
       const std::string target = (base / inc.text).lexically_normal().string();
       read(target, chain, inc.location);
     }
-    done_.push_back(path);
+    chain.pop_back();
+    done_.insert(path);
     documents_.push_back(std::move(doc));
   }
+
+  static constexpr std::size_t kMaxIncludeDepth = 64;
 
   internal::MergedProgram merge() {
     internal::MergedProgram m;
@@ -186,7 +192,7 @@ class Loader {
 
   const LoadOptions& options_;
   const std::map<std::string, std::string>* texts_ = nullptr;
-  std::vector<std::string> done_;
+  std::set<std::string> done_;
   std::vector<internal::Document> documents_;
   LoadResult result_;
 };

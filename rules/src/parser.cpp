@@ -9,15 +9,21 @@
 //   product   := unary (('*'|'/') unary)* unary := '-' unary | primary
 //   primary   := NUMBER | STRING | VAR | PARAM | '_' | IDENT | IDENT '(' [expr (',' expr)*] ')'
 //              | '(' expr ')'
-#include <cerrno>
-#include <cstdlib>
+#include <algorithm>
 #include <stdexcept>
 
+#include "scenekb/engine/engine.h"
+#include "scenekb/engine/syntax.h"
 #include "syntax.h"
 
 namespace scenekb::rules::internal {
 
 namespace {
+
+// How deep parentheses, calls and prefix operators may nest, and how deep the tree of an
+// item may be (a flat sum of n terms is n deep). Every later stage recurses over the tree.
+constexpr int kMaxNesting = 100;
+constexpr std::size_t kMaxTreeDepth = engine::Engine::kMaxExpressionDepth;
 
 struct Token {
   enum class Kind { kEnd, kIdent, kVariable, kParam, kInt, kFloat, kString, kPunct };
@@ -25,7 +31,7 @@ struct Token {
   std::string text;  // identifier/variable/parameter name, string contents, or punctuation
   std::size_t offset = 0;
   std::size_t length = 0;
-  std::int64_t int_value = 0;
+  std::uint64_t magnitude = 0;  // kInt: the digits, so that -9223372036854775808 reads
   double float_value = 0;
 };
 
@@ -84,13 +90,11 @@ class Lexer {
     } else if (digit(c) || (c == '.' && i_ + 1 < s_.size() && digit(s_[i_ + 1]))) {
       number(t);
     } else if (c == '\'' || c == '"') {
-      ++i_;
-      const std::size_t begin = i_;
-      while (i_ < s_.size() && s_[i_] != c) ++i_;
-      if (i_ >= s_.size()) throw Failure{t.offset, 1, "unterminated quoted name"};
+      engine::QuotedText q = engine::scan_quoted(std::string_view(s_).substr(i_));
+      if (!q.error.empty()) throw Failure{i_ + q.error_at, 1, q.error};
       t.kind = Token::Kind::kString;
-      t.text = s_.substr(begin, i_ - begin);
-      ++i_;
+      t.text = std::move(q.value);
+      i_ += q.length;
     } else {
       static const char* const kTwo[] = {"<=", ">=", "==", "!=", "+=", "-="};
       t.kind = Token::Kind::kPunct;
@@ -112,37 +116,19 @@ class Lexer {
     return t;
   }
 
+  // The shared number syntax (engine/syntax.h), so that facts read back as written.
   void number(Token& t) {
     const std::size_t begin = i_;
-    bool is_float = false;
-    while (i_ < s_.size() && digit(s_[i_])) ++i_;
-    if (i_ < s_.size() && s_[i_] == '.') {
-      is_float = true;
-      ++i_;
-      while (i_ < s_.size() && digit(s_[i_])) ++i_;
-    }
-    if (i_ < s_.size() && (s_[i_] == 'e' || s_[i_] == 'E')) {
-      std::size_t j = i_ + 1;
-      if (j < s_.size() && (s_[j] == '+' || s_[j] == '-')) ++j;
-      if (j < s_.size() && digit(s_[j])) {
-        is_float = true;
-        i_ = j;
-        while (i_ < s_.size() && digit(s_[i_])) ++i_;
-      }
-    }
-    if (i_ < s_.size() && ident_char(s_[i_])) {
-      throw Failure{begin, i_ - begin + 1, "malformed number"};
-    }
-    const std::string text = s_.substr(begin, i_ - begin);
-    errno = 0;
-    if (is_float) {
+    const engine::NumberText n = engine::scan_number(std::string_view(s_).substr(i_));
+    i_ += n.length;
+    if (!n.error.empty()) throw Failure{begin, n.length, n.error};
+    if (n.is_float) {
       t.kind = Token::Kind::kFloat;
-      t.float_value = std::strtod(text.c_str(), nullptr);
+      t.float_value = n.value;
     } else {
       t.kind = Token::Kind::kInt;
-      t.int_value = std::strtoll(text.c_str(), nullptr, 10);
+      t.magnitude = n.magnitude;
     }
-    if (errno == ERANGE) throw Failure{begin, text.size(), "number out of range"};
   }
 
   const std::string& s_;
@@ -272,9 +258,44 @@ class Parser {
   void finish() {
     if (!at_end()) {
       const Token& t = peek();
-      fail(t,
-           "unexpected '" + text_.text.substr(t.offset, t.length) + "' after the end of the item");
+      fail(t, "unexpected '" + brief(text_.text.substr(t.offset, t.length)) +
+                  "' after the end of the item");
     }
+  }
+
+  // Counts one level of nesting for as long as it lives.
+  class Nest {
+   public:
+    Nest(Parser& p, const Token& at) : p_(p) {
+      if (++p_.nesting_ > kMaxNesting) {
+        p_.fail(at, "nested too deeply (more than " + std::to_string(kMaxNesting) +
+                        " levels of parentheses, calls or prefix operators)");
+      }
+    }
+    ~Nest() { --p_.nesting_; }
+    Nest(const Nest&) = delete;
+    Nest& operator=(const Nest&) = delete;
+
+   private:
+    Parser& p_;
+  };
+
+  // Every node records its depth; no item may be deeper than what the compilers recurse over.
+  void deepen(Node& n, const Token& at) const {
+    std::size_t depth = 0;
+    for (const Node& a : n.args) depth = std::max(depth, a.depth);
+    n.depth = depth + 1;
+    if (n.depth > kMaxTreeDepth) {
+      fail(at, "expression nested too deeply (more than " + std::to_string(kMaxTreeDepth) +
+                   " levels; a sum of that many terms counts as that deep)");
+    }
+  }
+
+  // An integer literal, negated if `negative`; only -9223372036854775808 needs the sign.
+  std::int64_t integer(const Token& t, bool negative) const {
+    auto v = engine::signed_integer(t.magnitude, negative);
+    if (!v) fail(t, "integer out of range (integers have 64 bits)");
+    return *v;
   }
 
   Node make(Node::Kind kind, const Token& t) const {
@@ -298,6 +319,7 @@ class Parser {
     n.args.push_back(std::move(a));
     n.args.push_back(std::move(b));
     span(n, begin);
+    deepen(n, tokens_[pos_ == 0 ? 0 : pos_ - 1]);
     return n;
   }
 
@@ -329,10 +351,12 @@ class Parser {
   Node negation() {
     if (is_word("not")) {
       const Token& t = next();
+      Nest nest(*this, t);
       Node n = make(Node::Kind::kCall, t);
       n.name = "not";
       n.args.push_back(negation());
       span(n, t.offset);
+      deepen(n, t);
       return n;
     }
     return comparison();
@@ -372,18 +396,30 @@ class Parser {
   Node unary() {
     if (is_punct("-")) {
       const Token& t = next();
-      Node operand = unary();
-      if (operand.kind == Node::Kind::kInt || operand.kind == Node::Kind::kFloat) {
-        operand.int_value = -operand.int_value;
-        operand.float_value = -operand.float_value;
+      Nest nest(*this, t);
+      // A number right after the minus is a negative literal (the only way to write
+      // -9223372036854775808, whose magnitude is no int64).
+      if (peek().kind == Token::Kind::kInt || peek().kind == Token::Kind::kFloat) {
+        const Token& number = next();
+        Node operand = make(number.kind == Token::Kind::kInt ? Node::Kind::kInt
+                                                              : Node::Kind::kFloat,
+                            number);
+        if (number.kind == Token::Kind::kInt) {
+          operand.int_value = integer(number, true);
+          operand.float_value = static_cast<double>(operand.int_value);
+        } else {
+          operand.float_value = -number.float_value;
+        }
         operand.location = text_.at(t.offset);
         span(operand, t.offset);
         return operand;
       }
+      Node operand = unary();
       Node n = make(Node::Kind::kCall, t);
       n.name = "neg";
       n.args.push_back(std::move(operand));
       span(n, t.offset);
+      deepen(n, t);
       return n;
     }
     return primary();
@@ -394,8 +430,8 @@ class Parser {
       case Token::Kind::kInt: {
         next();
         Node n = make(Node::Kind::kInt, t);
-        n.int_value = t.int_value;
-        n.float_value = static_cast<double>(t.int_value);
+        n.int_value = integer(t, false);
+        n.float_value = static_cast<double>(n.int_value);
         return n;
       }
       case Token::Kind::kFloat: {
@@ -429,6 +465,7 @@ class Parser {
         }
         Node n = make(Node::Kind::kCall, t);
         n.name = t.text;
+        Nest nest(*this, t);
         next();  // (
         if (!is_punct(")")) {
           while (true) {
@@ -446,10 +483,12 @@ class Parser {
         }
         next();
         span(n, t.offset);
+        deepen(n, t);
         return n;
       }
       case Token::Kind::kPunct:
         if (t.text == "(") {
+          Nest nest(*this, t);
           next();
           Node n = expr();
           if (!is_punct(")")) fail(peek(), "missing ')'");
@@ -468,6 +507,7 @@ class Parser {
   const Text& text_;
   std::vector<Token> tokens_;
   std::size_t pos_ = 0;
+  int nesting_ = 0;
 };
 
 template <class F>
@@ -530,6 +570,11 @@ std::string format_number(double v) {
 }
 
 }  // namespace
+
+std::string brief(const std::string& text, std::size_t limit) {
+  if (text.size() <= limit) return text;
+  return text.substr(0, limit) + "...";
+}
 
 std::string to_text(const Node& n) {
   switch (n.kind) {

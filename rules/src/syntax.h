@@ -39,6 +39,7 @@ struct Node {
   std::vector<Node> args;
   SourceLocation location;
   std::size_t length = 1;  // characters spanned, for the caret
+  std::size_t depth = 1;   // of the tree below and including this node
   bool infix = false;      // an operator written between its operands
 };
 
@@ -77,5 +78,9 @@ std::optional<Node> parse_expression(const Text& text, std::vector<SyntaxError>&
 
 /// The node as the language writes it (for messages and `explain`).
 std::string to_text(const Node& n);
+
+/// `text` cut to at most `limit` characters (with "..." when cut), for quoting input in a
+/// message: a 10 MB token must not become a 10 MB message.
+std::string brief(const std::string& text, std::size_t limit = 60);
 
 }  // namespace scenekb::rules::internal

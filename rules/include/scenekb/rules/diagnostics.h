@@ -35,7 +35,11 @@ class SourceTexts {
   [[nodiscard]] const std::string* text(const std::string& file) const;
 
  private:
-  std::map<std::string, std::string> texts_;
+  struct Source {
+    std::string text;
+    std::vector<std::size_t> line_starts;  // so that each diagnostic finds its line directly
+  };
+  std::map<std::string, Source> texts_;
 };
 
 /// Findings in the order they were made (the checker reports file by file, top to bottom).
@@ -66,6 +70,9 @@ class Diagnostics {
 ///     rules.yaml:7:9: error: unknown predicate 'pos' (did you mean 'pose'?)
 ///         7 |       - pos(?b, _, _, ?z)
 ///           |         ^~~
+///
+/// A line longer than 120 characters is shown as a window of it around the column, with
+/// "..." where it is cut.
 std::string format(const Diagnostic& d, const SourceTexts& sources);
 /// Every diagnostic, then "N errors, M warnings" when there is any.
 std::string format(const Diagnostics& ds, const SourceTexts& sources);

@@ -71,6 +71,8 @@ struct LoadOptions {
   const engine::Builtins* builtins = nullptr;
   /// Reads a file; null reads from disk. Tests and the fuzzer load from memory with it.
   std::function<std::optional<std::string>(const std::string& path)> read_file;
+  /// A rule file larger than this is an error, not read (read_file null only).
+  std::size_t max_file_bytes = std::size_t{64} << 20;
 };
 
 struct LoadResult {
