@@ -317,7 +317,8 @@ ChangeSet EngineImpl::finish_operation() {
   for (FactId f : touched_) {
     Node& n = node(f);
     n.touched = false;
-    if (n.label != n.label_before) {
+    // The engine's own facts (`__some:...`) are not part of the public state.
+    if (n.label != n.label_before && !pred(n.predicate).internal) {
       changes.add(f, n.label == Label::kIn, n.predicate, args(f));
     }
   }

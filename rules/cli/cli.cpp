@@ -1,17 +1,25 @@
-// scenekb check | eval | explain | why-not | graph.
+// scenekb check | eval | explain | why-not | graph. Arguments are parsed with CLI11 (typed
+// options, generated help, a usage error for anything it does not know); the commands work
+// on the rules library.
+//
+// Exit status: 0 success; 1 a problem with the files (or explain of an atom that does not
+// hold, or output that could not be written); 2 a wrong command line, including an atom or
+// query that does not parse or names what the rules do not know.
 #include "cli.h"
 
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
-#include <chrono>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
 #include <ostream>
-#include <sstream>
 #include <thread>
 
+#include "read_file.h"
 #include "scenekb/engine/dependency_graph.h"
 #include "scenekb/engine/engine.h"
 #include "scenekb/rules/facts_file.h"
@@ -23,78 +31,31 @@ namespace scenekb::cli {
 
 namespace {
 
-const WatchControl* watch_control_ = nullptr;  // set by run() for its duration
-
 namespace internal = rules::internal;
 using rules::Diagnostics;
 using rules::LoadResult;
 using rules::SourceTexts;
 
-const char* const kUsage = R"(usage:
-  scenekb check FILE...                      check rule files, report every problem
-  scenekb eval --rules FILE --facts FACTS    print the facts that hold
-               [--json] [--query 'on(?x, ?y)'] [--watch]
-               --watch: reload the rules on every save, print what changed
-  scenekb explain --rules FILE --facts FACTS 'ATOM'   why ATOM holds
-  scenekb why-not --rules FILE --facts FACTS 'ATOM'   why ATOM does not hold
-  scenekb graph --rules FILE --facts FACTS --dot      the dependency graph, as Graphviz DOT
---rules may be given several times: later files override parameters of earlier ones.
-FACTS is YAML (facts: [...], events: [...]) or JSON lines ({"pred": ..., "args": [...]}).
-)";
-
 struct Options {
-  std::string command;
+  std::vector<std::string> files;  // check
   std::vector<std::string> rules;
-  std::optional<std::string> facts;
+  std::string facts;
   std::optional<std::string> query;
+  std::string atom;  // explain, why-not
   bool json = false;
   bool dot = false;
   bool watch = false;
-  std::vector<std::string> positional;
+  std::size_t explain_depth = engine::EngineOptions{}.explain_depth;
+  std::size_t max_facts = engine::EngineOptions{}.max_facts;
+  std::size_t max_justifications = engine::EngineOptions{}.max_justifications;
+  std::size_t max_input_bytes = std::size_t{1} << 30;
 };
 
-struct UsageError {
-  std::string message;
-};
+// A command-line argument that is wrong in substance (an atom that does not parse, a query
+// naming an unknown predicate): already reported, exit 2.
+struct CommandLineError {};
 
-Options parse_options(const std::vector<std::string>& args) {
-  Options o;
-  if (args.empty()) throw UsageError{"no command"};
-  o.command = args[0];
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError{a + " needs a value"};
-      return args[++i];
-    };
-    if (a == "--rules") {
-      o.rules.push_back(value());
-    } else if (a == "--facts") {
-      o.facts = value();
-    } else if (a == "--query") {
-      o.query = value();
-    } else if (a == "--json") {
-      o.json = true;
-    } else if (a == "--dot") {
-      o.dot = true;
-    } else if (a == "--watch") {
-      o.watch = true;
-    } else if (a.size() > 1 && a[0] == '-' && a[1] == '-') {
-      throw UsageError{"unknown option " + a};
-    } else {
-      o.positional.push_back(a);
-    }
-  }
-  return o;
-}
-
-std::optional<std::string> read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+const WatchControl* watch_control_ = nullptr;  // set by run() for its duration
 
 std::string plural(std::size_t n, const char* word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
@@ -108,9 +69,14 @@ std::string summary(const rules::RuleSet& set) {
          ", " + std::to_string(set.strata()) + (set.strata() == 1 ? " stratum" : " strata") + "\n";
 }
 
+rules::LoadOptions load_options(const Options& o) {
+  rules::LoadOptions options;
+  options.max_file_bytes = o.max_input_bytes;
+  return options;
+}
+
 int check(const Options& o, std::ostream& out, std::ostream& err) {
-  if (o.positional.empty()) throw UsageError{"check needs at least one rule file"};
-  LoadResult r = rules::load_rule_files(o.positional);
+  LoadResult r = rules::load_rule_files(o.files, load_options(o));
   err << rules::format(r.diagnostics, r.sources);
   if (!r.rules) return 1;
   out << summary(*r.rules);
@@ -120,41 +86,90 @@ int check(const Options& o, std::ostream& out, std::ostream& err) {
 // The rules and facts of eval/explain/why-not/graph, loaded into an engine.
 // Not movable: `live` refers to `engine`.
 struct Loaded {
+  explicit Loaded(const Options& o)
+      : engine([&] {
+          engine::EngineOptions options;
+          options.max_facts = o.max_facts;
+          options.max_justifications = o.max_justifications;
+          options.explain_depth = o.explain_depth;
+          return options;
+        }()),
+        live(engine, load_options(o)) {}
   engine::Engine engine;
-  rules::LiveRules live{engine};
+  rules::LiveRules live;
+  SourceTexts sources;
 };
 
+// Runtime issues (a test that divided by zero, an action whose value was not a number) as
+// warnings at the condition's location, each distinct one once with how often it happened.
+void report_runtime_issues(const engine::Engine& e, const SourceTexts& sources,
+                           std::ostream& err) {
+  std::map<std::pair<std::string, std::string>, std::pair<const engine::RuntimeIssue*, std::size_t>>
+      seen;
+  std::vector<std::pair<std::string, std::string>> order;
+  for (const engine::RuntimeIssue& issue : e.runtime_issues()) {
+    auto key = std::make_pair(issue.location.to_string(), issue.rule + ": " + issue.message);
+    auto [it, fresh] = seen.emplace(key, std::make_pair(&issue, 0));
+    ++it->second.second;
+    if (fresh) order.push_back(key);
+  }
+  if (order.empty()) return;
+  Diagnostics d;
+  for (const auto& key : order) {
+    const auto& [issue, count] = seen.at(key);
+    d.warning(issue->location, "in '" + issue->rule + "': " + issue->message +
+                                   (count > 1 ? " (" + std::to_string(count) + " times)" : ""));
+  }
+  if (e.runtime_issues_dropped() > 0) {
+    d.note(std::to_string(e.runtime_issues_dropped()) + " more runtime issues were not kept");
+  }
+  d.sort();
+  err << rules::format(d, sources);
+}
+
 std::unique_ptr<Loaded> load(const Options& o, std::ostream& err) {
-  if (o.rules.empty()) throw UsageError{o.command + " needs --rules FILE"};
-  if (!o.facts) throw UsageError{o.command + " needs --facts FACTS"};
-  LoadResult r = rules::load_rule_files(o.rules);
+  auto loaded = std::make_unique<Loaded>(o);
+  LoadResult r = rules::load_rule_files(o.rules, load_options(o));
   Diagnostics facts_diagnostics;
   SourceTexts& sources = r.sources;
   std::optional<rules::FactsFile> facts;
-  if (auto text = read_text(*o.facts)) {
-    sources.add(*o.facts, *text);
-    facts = rules::parse_facts(*o.facts, *text, facts_diagnostics);
+  internal::FileText text = internal::read_file(o.facts, o.max_input_bytes);
+  if (text.text) {
+    sources.add(o.facts, *text.text);
+    facts = rules::parse_facts(o.facts, *text.text, facts_diagnostics);
     if (r.rules) rules::check_facts(*facts, *r.rules, facts_diagnostics);
   } else {
-    facts_diagnostics.error({*o.facts, 0, 0}, "cannot read facts file '" + *o.facts + "'");
+    facts_diagnostics.error({o.facts, 0, 0},
+                            "cannot read facts file '" + o.facts + "': " + text.error);
   }
   facts_diagnostics.sort();
   r.diagnostics.append(facts_diagnostics);
   err << rules::format(r.diagnostics, sources);
   if (!r.rules || r.diagnostics.has_errors()) return nullptr;
-  auto loaded = std::make_unique<Loaded>();
   rules::LiveRules::Result applied = loaded->live.apply(*r.rules);
   if (!applied.applied) {
     err << rules::format(applied.diagnostics, sources);
     return nullptr;
   }
-  rules::apply_facts(*facts, loaded->engine);
+  try {
+    rules::apply_facts(*facts, loaded->engine);
+  } catch (const engine::ResourceLimitError& e) {
+    Diagnostics d;
+    d.error(e.location(), e.detail());
+    d.note(std::string("raise the limit with --") +
+           (e.limit() == "max_facts" ? "max-facts" : "max-justifications") + " if this is meant");
+    err << rules::format(d, sources);
+    return nullptr;
+  } catch (const engine::EngineError& e) {
+    Diagnostics d;
+    d.error(e.location().known() ? e.location() : engine::SourceLocation{o.facts, 0, 0},
+            e.detail());
+    err << rules::format(d, sources);
+    return nullptr;
+  }
+  report_runtime_issues(loaded->engine, sources, err);
+  loaded->sources = std::move(sources);
   return loaded;
-}
-
-bool hidden(const engine::Engine& e, engine::FactId f) {
-  // Auxiliary predicates the engine makes for negations (`__some:...`).
-  return e.predicate_name(e.atom(f).predicate).starts_with("__");
 }
 
 // An atom written on the command line: a pattern over the engine's vocabulary.
@@ -163,19 +178,28 @@ struct CommandAtom {
   std::vector<internal::Node> args;
 };
 
-std::optional<CommandAtom> parse_command_atom(const std::string& text, const engine::Engine& e,
-                                              const rules::RuleSet* rules, const char* what,
-                                              std::ostream& err) {
+// Reports `message` at `at` inside the command-line text `what`, with a caret, and gives up.
+[[noreturn]] void command_line_error(const std::string& what, const std::string& text,
+                                     engine::SourceLocation at, const std::string& message,
+                                     std::size_t length, std::ostream& err) {
+  Diagnostics d;
+  d.error(std::move(at), message, length);
+  SourceTexts s;
+  s.add("<" + what + ">", text);
+  err << rules::format(d, s);
+  throw CommandLineError{};
+}
+
+// `values_only`: an atom to explain (values); otherwise a query (values, variables, _).
+CommandAtom parse_command_atom(const std::string& text, const engine::Engine& e,
+                               const rules::RuleSet* rules, const char* what, bool values_only,
+                               std::ostream& err) {
   internal::Text t{text, {"<" + std::string(what) + ">", 1, 1}, true};
   std::vector<internal::SyntaxError> errors;
   auto call = internal::parse_pattern(t, errors);
   if (!call) {
-    Diagnostics d;
-    for (const auto& x : errors) d.error(x.location, x.message, x.length);
-    SourceTexts s;
-    s.add(t.location.file, text);
-    err << rules::format(d, s);
-    return std::nullopt;
+    const internal::SyntaxError& x = errors.front();
+    command_line_error(what, text, x.location, x.message, x.length, err);
   }
   auto id = e.find_predicate(call->name);
   if (!id) {
@@ -184,44 +208,52 @@ std::optional<CommandAtom> parse_command_atom(const std::string& text, const eng
     if (rules != nullptr) {
       for (const rules::PredicateInfo& p : rules->predicates()) names.push_back(p.name);
     }
-    err << "<" << what << ">: error: unknown predicate '" << call->name << "'"
-        << rules::suggestion(call->name, names) << "\n";
-    return std::nullopt;
+    command_line_error(what, text, call->location,
+                       "unknown predicate '" + internal::brief(call->name) + "'" +
+                           rules::suggestion(call->name, names),
+                       call->name.size(), err);
   }
   if (e.arity(*id) != static_cast<int>(call->args.size())) {
-    err << "<" << what << ">: error: '" << call->name << "' takes " << e.arity(*id)
-        << " arguments, not " << call->args.size() << "\n";
-    return std::nullopt;
+    command_line_error(what, text, call->location,
+                       "'" + call->name + "' takes " + std::to_string(e.arity(*id)) +
+                           " arguments, not " + std::to_string(call->args.size()),
+                       call->name.size(), err);
+  }
+  for (const internal::Node& n : call->args) {
+    const bool value = n.kind == internal::Node::Kind::kInt ||
+                       n.kind == internal::Node::Kind::kFloat ||
+                       n.kind == internal::Node::Kind::kSymbol ||
+                       n.kind == internal::Node::Kind::kString;
+    const bool pattern =
+        n.kind == internal::Node::Kind::kVariable || n.kind == internal::Node::Kind::kWildcard;
+    if (value || (pattern && !values_only)) continue;
+    command_line_error(
+        what, text, n.location,
+        "'" + internal::brief(internal::to_text(n)) + "' is not " +
+            (values_only ? "a value: give a ground atom such as on(b3, b2)"
+                         : "a value, a variable or _: a query is a pattern such as on(?x, b1)"),
+        n.length, err);
   }
   return CommandAtom{call->name, call->args};
 }
 
-// A ground atom; false (and a message) if an argument is not a value.
-std::optional<engine::Atom> ground(const CommandAtom& a, engine::Engine& e, std::ostream& err) {
+engine::Atom ground(const CommandAtom& a, engine::Engine& e) {
   engine::Atom out;
   out.predicate = *e.find_predicate(a.predicate);
   for (const internal::Node& n : a.args) {
-    switch (n.kind) {
-      case internal::Node::Kind::kInt:
-        out.args.push_back(engine::Term::integer(n.int_value));
-        break;
-      case internal::Node::Kind::kFloat:
-        out.args.push_back(engine::Term::real(n.float_value));
-        break;
-      case internal::Node::Kind::kSymbol:
-      case internal::Node::Kind::kString:
-        out.args.push_back(e.symbol(n.name));
-        break;
-      default:
-        err << "error: '" << internal::to_text(n) << "' is not a value: give a ground atom such as "
-            << "on(b3, b2)\n";
-        return std::nullopt;
+    if (n.kind == internal::Node::Kind::kInt) {
+      out.args.push_back(engine::Term::integer(n.int_value));
+    } else if (n.kind == internal::Node::Kind::kFloat) {
+      out.args.push_back(engine::Term::real(n.float_value));
+    } else {
+      out.args.push_back(e.symbol(n.name));
     }
   }
   return out;
 }
 
 // Does the atom match the query pattern (constants equal, a variable the same everywhere)?
+// The pattern holds only values, variables and wildcards (parse_command_atom checked).
 bool matches_atom(const engine::Engine& e, engine::AtomView a, const CommandAtom& q) {
   if (e.predicate_name(a.predicate) != q.predicate) return false;
   std::map<std::string, engine::Term> bound;
@@ -236,25 +268,21 @@ bool matches_atom(const engine::Engine& e, engine::AtomView a, const CommandAtom
         if (!fresh && !(it->second == t)) return false;
         break;
       }
-      case internal::Node::Kind::kInt:
-        if (!t.is_number() || t.to_double() != static_cast<double>(n.int_value)) return false;
+      case internal::Node::Kind::kInt:  // 1 matches 1 and 1.0, as == does in rules
+        if (t.is_int() ? t.as_int() != n.int_value
+                       : !t.is_float() || t.as_float() != static_cast<double>(n.int_value)) {
+          return false;
+        }
         break;
       case internal::Node::Kind::kFloat:
         if (!t.is_number() || t.to_double() != n.float_value) return false;
         break;
-      case internal::Node::Kind::kSymbol:
-      case internal::Node::Kind::kString:
+      default:  // a symbol
         if (!t.is_symbol() || e.symbols().name(t.as_symbol()) != n.name) return false;
         break;
-      default:
-        return false;
     }
   }
   return true;
-}
-
-bool matches(const engine::Engine& e, engine::FactId f, const CommandAtom& q) {
-  return matches_atom(e, e.atom(f), q);
 }
 
 // What identifies a file's version: its modification time and size (either changes on save).
@@ -282,11 +310,21 @@ std::vector<std::string> watched(const Options& o, const rules::LiveRules& live)
   return files;
 }
 
+// False if `out` can no longer be written (a full disk, a closed pipe): reported on `err`.
+bool written(std::ostream& out, std::ostream& err) {
+  out.flush();
+  if (out) return true;
+  const int error = errno;
+  err << "scenekb: error: cannot write the output"
+      << (error != 0 ? std::string(": ") + std::strerror(error) : std::string()) << "\n";
+  return false;
+}
+
 // `eval --watch`: reloads the rules whenever a rule file changes and prints each reload's
 // change set (`+ fact` / `- fact`, or JSON lines with "change": "+" or "-"), or its
 // diagnostics, in which case the rules in effect stay.
-void watch(const Options& o, Loaded& l, const std::optional<CommandAtom>& query, std::ostream& out,
-           std::ostream& err) {
+int watch(const Options& o, Loaded& l, const std::optional<CommandAtom>& query, std::ostream& out,
+          std::ostream& err) {
   const WatchControl defaults;
   const WatchControl& control = watch_control_ != nullptr ? *watch_control_ : defaults;
   auto seen = stamps(watched(o, l.live));
@@ -304,7 +342,6 @@ void watch(const Options& o, Loaded& l, const std::optional<CommandAtom>& query,
     std::vector<std::string> lines;
     for (const engine::Change c : r.changes) {
       const engine::Engine& e = l.engine;
-      if (e.predicate_name(c.atom.predicate).starts_with("__")) continue;
       if (query && !matches_atom(e, c.atom, *query)) continue;
       if (o.json) {
         std::string j = rules::to_json_line(e, c.atom);
@@ -318,8 +355,9 @@ void watch(const Options& o, Loaded& l, const std::optional<CommandAtom>& query,
     out << "reload: " << r.added.size() << " added, " << r.replaced.size() << " changed, "
         << r.removed.size() << " removed, " << lines.size() << " facts changed\n";
     for (const std::string& s : lines) out << s << "\n";
-    out.flush();
+    if (!written(out, err)) return 1;
   }
+  return 0;
 }
 
 int eval(const Options& o, std::ostream& out, std::ostream& err) {
@@ -327,73 +365,162 @@ int eval(const Options& o, std::ostream& out, std::ostream& err) {
   if (!l) return 1;
   engine::Engine& e = l->engine;
   std::optional<CommandAtom> query;
-  if (o.query) {
-    query = parse_command_atom(*o.query, e, l->live.current(), "query", err);
-    if (!query) return 1;
-  }
+  if (o.query) query = parse_command_atom(*o.query, e, l->live.current(), "query", false, err);
   std::vector<std::string> lines;
   for (engine::FactId f : e.facts()) {
-    if (hidden(e, f) || (query && !matches(e, f, *query))) continue;
+    if (query && !matches_atom(e, e.atom(f), *query)) continue;
     lines.push_back(o.json ? rules::to_json_line(e, e.atom(f)) : e.format(e.atom(f)));
   }
   std::sort(lines.begin(), lines.end());
   for (const std::string& s : lines) out << s << "\n";
-  out.flush();
-  if (o.watch) watch(o, *l, query, out, err);
+  if (!written(out, err)) return 1;
+  if (o.watch) return watch(o, *l, query, out, err);
   return 0;
 }
 
 int explain_or_why_not(const Options& o, bool explain, std::ostream& out, std::ostream& err) {
-  if (o.positional.size() != 1) throw UsageError{o.command + " needs one atom, e.g. 'on(b3, b2)'"};
   std::unique_ptr<Loaded> l = load(o, err);
   if (!l) return 1;
   engine::Engine& e = l->engine;
-  auto parsed = parse_command_atom(o.positional[0], e, l->live.current(), "atom", err);
-  if (!parsed) return 1;
-  auto atom = ground(*parsed, e, err);
-  if (!atom) return 1;
+  const engine::Atom atom =
+      ground(parse_command_atom(o.atom, e, l->live.current(), "atom", true, err), e);
   if (!explain) {
-    out << e.why_not(*atom).to_string();
-    return 0;
+    out << e.why_not(atom).to_string();
+    return written(out, err) ? 0 : 1;
   }
-  auto f = e.find(*atom);
+  auto f = e.find(atom);
   if (!f || !e.is_in(*f)) {
-    out << e.format(*atom) << " does not hold; 'scenekb why-not' says which condition fails\n";
+    out << e.format(atom) << " does not hold; 'scenekb why-not' says which condition fails\n";
+    written(out, err);
     return 1;
   }
   out << e.explain(*f).to_string();
-  return 0;
+  return written(out, err) ? 0 : 1;
 }
 
 int graph(const Options& o, std::ostream& out, std::ostream& err) {
-  if (!o.dot) throw UsageError{"graph writes Graphviz DOT: add --dot"};
   std::unique_ptr<Loaded> l = load(o, err);
   if (!l) return 1;
   out << engine::to_dot(l->engine.dependency_graph());
-  return 0;
+  return written(out, err) ? 0 : 1;
 }
+
+// The command line's grammar. Options are typed, unknown ones and stray arguments are errors,
+// and an option given twice where one is meant is an error rather than "the last wins".
+struct Grammar {
+  CLI::App app{"scenekb: check, evaluate and explain the rule files of a tabletop world model",
+               "scenekb"};
+  CLI::App* check = nullptr;
+  CLI::App* eval = nullptr;
+  CLI::App* explain = nullptr;
+  CLI::App* why_not = nullptr;
+  CLI::App* graph = nullptr;
+  CLI::App* help = nullptr;
+
+  explicit Grammar(Options& o) {
+    app.require_subcommand(1, 1);
+    app.fallthrough(false);
+    check = app.add_subcommand("check", "check rule files and report every problem");
+    check->add_option("files", o.files, "rule files")->required()->type_name("FILE");
+    input_limit(check, o);
+    eval = app.add_subcommand("eval", "print the facts that hold");
+    inputs(eval, o);
+    eval->add_flag("--json", o.json, "one JSON object per fact, as facts files read them");
+    eval->add_option("--query", o.query, "only facts matching a pattern such as 'on(?x, b1)'")
+        ->type_name("PATTERN");
+    eval->add_flag("--watch", o.watch, "reload the rules on every save, print what changed");
+    explain = app.add_subcommand("explain", "why a fact holds");
+    inputs(explain, o);
+    explain->add_option("atom", o.atom, "a ground atom such as 'on(b2, b1)'")->required();
+    explain->add_option("--depth", o.explain_depth, "how many derivation steps deep to show")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    why_not = app.add_subcommand("why-not", "why an atom does not hold");
+    inputs(why_not, o);
+    why_not->add_option("atom", o.atom, "a ground atom such as 'on(b3, b1)'")->required();
+    graph = app.add_subcommand("graph", "the dependency graph of facts and justifications");
+    inputs(graph, o);
+    graph->add_flag("--dot", o.dot, "as Graphviz DOT (the only format)")->required();
+    help = app.add_subcommand("help", "this text");
+    app.footer(
+        "--rules may be given several times: later files override parameters of earlier ones.\n"
+        "FACTS is YAML (facts: [...], events: [...]) or JSON lines ({\"pred\": ..., \"args\": "
+        "[...]}).\n'scenekb COMMAND --help' describes one command. Exit status: 0 done, 1 "
+        "problems in the files, 2 a wrong command line.");
+  }
+
+  static void input_limit(CLI::App* sub, Options& o) {
+    sub->add_option("--max-input-bytes", o.max_input_bytes,
+                    "refuse a rule or facts file larger than this")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+  }
+
+  static void inputs(CLI::App* sub, Options& o) {
+    sub->add_option("--rules", o.rules, "a rule file (several: later ones override parameters)")
+        ->required()
+        ->type_name("FILE");
+    sub->add_option("--facts", o.facts, "the facts file: YAML or JSON lines")
+        ->required()
+        ->type_name("FACTS")
+        ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+    input_limit(sub, o);
+    sub->add_option("--max-facts", o.max_facts, "stop with an error past this many facts")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--max-justifications", o.max_justifications,
+                    "stop with an error past this many derivations")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+  }
+};
 
 }  // namespace
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
         const WatchControl* watch) {
   watch_control_ = watch;
+  Options o;
+  Grammar g(o);
+  const std::vector<std::string> commands{"check", "eval", "explain", "why-not", "graph", "help"};
+  if (!args.empty() && !args[0].starts_with("-") &&
+      std::find(commands.begin(), commands.end(), args[0]) == commands.end()) {
+    err << "scenekb: error: unknown command '" << internal::brief(args[0]) << "'"
+        << rules::suggestion(args[0], commands) << "\n"
+        << "Run 'scenekb --help' for the commands.\n";
+    return 2;
+  }
   try {
-    const Options o = parse_options(args);
-    if (o.command == "check") return check(o, out, err);
-    if (o.command == "eval") return eval(o, out, err);
-    if (o.command == "explain") return explain_or_why_not(o, true, out, err);
-    if (o.command == "why-not") return explain_or_why_not(o, false, out, err);
-    if (o.command == "graph") return graph(o, out, err);
-    if (o.command == "help" || o.command == "--help" || o.command == "-h") {
-      out << kUsage;
-      return 0;
+    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 parses from the back
+    g.app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    // `scenekb eval --help` describes eval; `scenekb --help` everything.
+    const CLI::App* asked = &g.app;
+    for (const CLI::App* sub : g.app.get_subcommands()) asked = sub;
+    out << asked->help();
+    return written(out, err) ? 0 : 1;
+  } catch (const CLI::ParseError& e) {
+    std::string message = e.what();
+    if (args.empty()) message = "no command given";
+    // CLI11 says "--facts: At Most 1 required but received 2".
+    if (auto at = message.find(": At Most 1 required but received"); at != std::string::npos) {
+      message = message.substr(0, at) + " is given more than once; give it once";
     }
-    throw UsageError{
-        "unknown command '" + o.command + "'" +
-        rules::suggestion(o.command, {"check", "eval", "explain", "why-not", "graph"})};
-  } catch (const UsageError& e) {
-    err << "scenekb: " << e.message << "\n" << kUsage;
+    err << "scenekb: error: " << message << "\n"
+        << "Run 'scenekb --help' for the commands, 'scenekb COMMAND --help' for one.\n";
+    return 2;
+  }
+  try {
+    if (g.app.got_subcommand(g.help)) {
+      out << g.app.help();
+      return written(out, err) ? 0 : 1;
+    }
+    if (g.app.got_subcommand(g.check)) return check(o, out, err);
+    if (g.app.got_subcommand(g.eval)) return eval(o, out, err);
+    if (g.app.got_subcommand(g.explain)) return explain_or_why_not(o, true, out, err);
+    if (g.app.got_subcommand(g.why_not)) return explain_or_why_not(o, false, out, err);
+    return graph(o, out, err);
+  } catch (const CommandLineError&) {
     return 2;
   } catch (const engine::EngineError& e) {
     err << "scenekb: error: " << e.what() << "\n";

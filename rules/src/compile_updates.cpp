@@ -230,6 +230,23 @@ bool Compiler::attribute_action(const ActionSyntax& a, Scope& scope,
       auto low = number(a.low);
       auto high = number(a.high);
       if (!low || !high) return false;
+      // Bounds known when the file is read (numbers, parameters) must be in order, or every
+      // value would end up at the upper one.
+      auto known = [](const Expr& e) -> std::optional<double> {
+        if (e.kind() != Expr::Kind::kConstant || e.constant_value().is_symbol()) return {};
+        const Constant& c = e.constant_value();
+        return c.is_int() ? static_cast<double>(c.int_value()) : c.float_value();
+      };
+      if (auto lo = known(*low), hi = known(*high); lo && hi && *lo > *hi) {
+        d_.error(a.low.location,
+                 "clamp between " + to_text(a.low) + " and " + to_text(a.high) +
+                     ": the lower bound is above the upper one",
+                 a.high.location.column > a.low.location.column
+                     ? static_cast<std::size_t>(a.high.location.column - a.low.location.column) +
+                           a.high.length
+                     : a.low.length);
+        return false;
+      }
       Expr b = before();
       attr->value = Expr::call("min", {Expr::call("max", {b, *low}), *high});
       return true;

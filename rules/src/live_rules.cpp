@@ -174,31 +174,58 @@ LiveRules::Result LiveRules::apply(const RuleSet& next) {
   const std::vector<std::string>& updates_to_remove = updates.remove;
 
   // Removals first: every intermediate rule set is then a subset of `next`, which is
-  // stratified, so no step can be refused for recursion through negation.
+  // stratified, so no step can be refused for recursion through negation. The additions go in
+  // as one batch: one stratification, all or nothing.
   next.declare(engine_);
   engine::ChangeSet changes;
   for (const std::string& name : to_remove) {
     changes = engine::ChangeSet::compose(changes, engine_.remove_rule(rule_ids_.at(name)));
     rule_ids_.erase(name);
   }
-  std::vector<std::string> added_now;
+  std::vector<engine::UpdateRule> removed_update_copies;  // to put back on failure
+  for (const std::string& name : updates_to_remove) {
+    removed_update_copies.push_back(engine_.update_rule(update_ids_.at(name)));
+  }
+  for (const std::string& name : updates_to_remove) {
+    engine_.remove_update_rule(update_ids_.at(name));
+    update_ids_.erase(name);
+  }
+  std::vector<std::string> added_rules;
+  std::vector<std::string> added_updates;
   try {
-    for (const engine::Rule* r : to_add) {
-      engine::Engine::RuleAdded added = engine_.add_rule(*r);
-      rule_ids_[r->name] = added.id;
-      added_now.push_back(r->name);
+    std::vector<engine::Rule> batch;
+    for (const engine::Rule* r : to_add) batch.push_back(*r);
+    if (!batch.empty()) {
+      engine::Engine::RulesAdded added = engine_.add_rules(batch);
+      for (std::size_t i = 0; i < batch.size(); ++i) {
+        rule_ids_[batch[i].name] = added.ids[i];
+        added_rules.push_back(batch[i].name);
+      }
       changes = engine::ChangeSet::compose(changes, added.changes);
+    }
+    for (const engine::UpdateRule* u : updates_to_add) {
+      update_ids_[u->name] = engine_.add_update_rule(*u);
+      added_updates.push_back(u->name);
     }
   } catch (const engine::EngineError& e) {
     // Put the old rules back: the engine ends as it began.
-    for (const std::string& name : added_now) {
+    for (const std::string& name : added_updates) {
+      engine_.remove_update_rule(update_ids_.at(name));
+      update_ids_.erase(name);
+    }
+    for (const std::string& name : added_rules) {
       changes = engine::ChangeSet::compose(changes, engine_.remove_rule(rule_ids_.at(name)));
       rule_ids_.erase(name);
     }
-    for (const std::string& name : to_remove) {
-      engine::Engine::RuleAdded back = engine_.add_rule(*old_rules.at(name));
-      rule_ids_[name] = back.id;
-      changes = engine::ChangeSet::compose(changes, back.changes);
+    std::vector<engine::Rule> back;
+    for (const std::string& name : to_remove) back.push_back(*old_rules.at(name));
+    if (!back.empty()) {
+      engine::Engine::RulesAdded restored = engine_.add_rules(back);
+      for (std::size_t i = 0; i < back.size(); ++i) rule_ids_[back[i].name] = restored.ids[i];
+      changes = engine::ChangeSet::compose(changes, restored.changes);
+    }
+    for (const engine::UpdateRule& u : removed_update_copies) {
+      update_ids_[u.name] = engine_.add_update_rule(u);
     }
     result.diagnostics.error(e.location(), e.detail());
     result.changes = std::move(changes);
@@ -207,12 +234,6 @@ LiveRules::Result LiveRules::apply(const RuleSet& next) {
     result.replaced.clear();
     return result;
   }
-  for (const std::string& name : updates_to_remove) {
-    engine_.remove_update_rule(update_ids_.at(name));
-    update_ids_.erase(name);
-  }
-  for (const engine::UpdateRule* u : updates_to_add)
-    update_ids_[u->name] = engine_.add_update_rule(*u);
   current_ = next;
   result.applied = true;
   result.changes = std::move(changes);
