@@ -161,8 +161,10 @@ const std::vector<FactId>* EngineImpl::bucket(PredicateId predicate, int index,
 
 void EngineImpl::reserve_for(std::size_t new_facts) {
   // Geometric, so that a stream of big batches does not reallocate the node store each time.
+  // An eighth more for what the batch derives, so that deriving does not double the store
+  // (moving every node, holding old and new at once) right after this reservation.
   if (new_facts < 1024) return;
-  const std::size_t want = nodes_.size() + new_facts;
+  const std::size_t want = nodes_.size() + new_facts + new_facts / 8;
   if (want > nodes_.capacity()) nodes_.reserve(std::max(want, 2 * nodes_.capacity()));
 }
 

@@ -133,18 +133,22 @@ std::unique_ptr<Loaded> load(const Options& o, std::ostream& err) {
   Diagnostics facts_diagnostics;
   SourceTexts& sources = r.sources;
   std::optional<rules::FactsFile> facts;
-  internal::FileText text = internal::read_file(o.facts, o.max_input_bytes);
-  if (text.text) {
-    sources.add(o.facts, *text.text);
-    facts = rules::parse_facts(o.facts, *text.text, facts_diagnostics);
-    if (r.rules) rules::check_facts(*facts, *r.rules, facts_diagnostics);
-  } else {
-    facts_diagnostics.error({o.facts, 0, 0},
-                            "cannot read facts file '" + o.facts + "': " + text.error);
+  {
+    // The facts' text is needed for their diagnostics only; it goes before the engine fills.
+    internal::FileText text = internal::read_file(o.facts, o.max_input_bytes);
+    if (text.text) {
+      facts = rules::parse_facts(o.facts, *text.text, facts_diagnostics);
+      if (r.rules) rules::check_facts(*facts, *r.rules, facts_diagnostics);
+      if (!facts_diagnostics.empty()) sources.add(o.facts, std::move(*text.text));
+    } else {
+      facts_diagnostics.error({o.facts, 0, 0},
+                              "cannot read facts file '" + o.facts + "': " + text.error);
+    }
+    facts_diagnostics.sort();
+    r.diagnostics.append(facts_diagnostics);
+    err << rules::format(r.diagnostics, sources);
+    sources.remove(o.facts);
   }
-  facts_diagnostics.sort();
-  r.diagnostics.append(facts_diagnostics);
-  err << rules::format(r.diagnostics, sources);
   if (!r.rules || r.diagnostics.has_errors()) return nullptr;
   rules::LiveRules::Result applied = loaded->live.apply(*r.rules);
   if (!applied.applied) {
@@ -152,7 +156,7 @@ std::unique_ptr<Loaded> load(const Options& o, std::ostream& err) {
     return nullptr;
   }
   try {
-    rules::apply_facts(*facts, loaded->engine);
+    rules::apply_facts(std::move(*facts), loaded->engine);
   } catch (const engine::ResourceLimitError& e) {
     Diagnostics d;
     d.error(e.location(), e.detail());

@@ -15,6 +15,8 @@ void SourceTexts::add(const std::string& file, std::string text) {
   texts_[file] = std::move(source);
 }
 
+void SourceTexts::remove(const std::string& file) { texts_.erase(file); }
+
 const std::string* SourceTexts::text(const std::string& file) const {
   auto it = texts_.find(file);
   return it == texts_.end() ? nullptr : &it->second.text;

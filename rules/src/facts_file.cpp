@@ -189,6 +189,7 @@ FactsFile parse_facts(const std::string& path, const std::string& text, Diagnost
   FactsReader reader(path, diagnostics);
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && text[first] == '{') {
+    out.facts.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
     std::size_t begin = 0;
     for (int line = 1; begin < text.size(); ++line) {
       std::size_t end = text.find('\n', begin);
@@ -320,12 +321,21 @@ engine::Atom to_atom(const FactEntry& e, engine::Engine& engine) {
 }  // namespace
 
 std::vector<engine::ChangeSet> apply_facts(const FactsFile& facts, engine::Engine& engine) {
+  FactsFile copy = facts;
+  return apply_facts(std::move(copy), engine);
+}
+
+std::vector<engine::ChangeSet> apply_facts(FactsFile&& facts, engine::Engine& engine) {
   std::vector<engine::ChangeSet> out;
   engine::Batch batch;
-  for (const FactEntry& e : facts.facts) {
+  batch.reserve(facts.facts.size());
+  for (FactEntry& e : facts.facts) {
     batch.assert_fact(to_atom(e, engine), {e.location.to_string(), std::nullopt});
+    e = FactEntry{};
   }
+  facts.facts = {};
   out.push_back(engine.apply(batch));
+  batch = engine::Batch{};
   for (const FactEntry& e : facts.events) {
     out.push_back(engine.fire(to_atom(e, engine), {e.location.to_string(), std::nullopt}));
   }

@@ -14,6 +14,7 @@
 #include <limits>
 #include <optional>
 
+#include "scenekb/engine/engine.h"
 #include "scenekb/engine/syntax.h"
 #include "syntax.h"
 
@@ -88,6 +89,7 @@ class FactHandler : public nlohmann::json_sax<Json> {
   bool string(string_t& s) override {
     const std::size_t at = start();
     if (depth_ == 2 && in_args_) {
+      if (!room(at)) return false;
       entry_.args.push_back(engine::Constant::symbol(s));
       return true;
     }
@@ -205,8 +207,16 @@ class FactHandler : public nlohmann::json_sax<Json> {
   }
   void mark() { previous_end_ = read; }
 
+  // A fact has at most Engine::kMaxArity arguments: a 10 MB line stops at the 65th.
+  bool room(std::size_t at) {
+    if (entry_.args.size() < static_cast<std::size_t>(engine::Engine::kMaxArity)) return true;
+    return fail(at, "more than " + std::to_string(engine::Engine::kMaxArity) +
+                        " arguments: no predicate takes that many");
+  }
+
   bool number(engine::Constant c, std::size_t at) {
     if (depth_ == 2 && in_args_) {
+      if (!room(at)) return false;
       entry_.args.push_back(std::move(c));
       return true;
     }

@@ -10,6 +10,7 @@
 //   primary   := NUMBER | STRING | VAR | PARAM | '_' | IDENT | IDENT '(' [expr (',' expr)*] ')'
 //              | '(' expr ')'
 #include <algorithm>
+#include <deque>
 #include <stdexcept>
 
 #include "scenekb/engine/engine.h"
@@ -50,20 +51,17 @@ class Lexer {
  public:
   explicit Lexer(const std::string& s) : s_(s) {}
 
-  std::vector<Token> run() {
-    std::vector<Token> out;
-    while (true) {
-      while (i_ < s_.size() &&
-             (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) {
-        ++i_;
-      }
-      if (i_ >= s_.size()) break;
-      out.push_back(next());
+  /// The next token, or kEnd at the end (again and again). Lexing on demand: a parse error
+  /// early in a 10 MB item stops the work there.
+  Token token() {
+    while (i_ < s_.size() &&
+           (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) {
+      ++i_;
     }
+    if (i_ < s_.size()) return next();
     Token end;
     end.offset = s_.size();
-    out.push_back(end);
-    return out;
+    return end;
   }
 
  private:
@@ -137,7 +135,7 @@ class Lexer {
 
 class Parser {
  public:
-  explicit Parser(const Text& text) : text_(text), tokens_(Lexer(text.text).run()) {}
+  explicit Parser(const Text& text) : text_(text), lexer_(text.text) {}
 
   Condition condition() {
     Condition c;
@@ -229,12 +227,17 @@ class Parser {
   }
 
  private:
-  const Token& peek(std::size_t ahead = 0) const {
-    return tokens_[std::min(pos_ + ahead, tokens_.size() - 1)];
+  // Token `i`, lexed if need be. A deque, so references to tokens stay valid as it grows.
+  const Token& at(std::size_t i) const {
+    while (tokens_.size() <= i && (tokens_.empty() || tokens_.back().kind != Token::Kind::kEnd)) {
+      tokens_.push_back(lexer_.token());
+    }
+    return tokens_[std::min(i, tokens_.size() - 1)];
   }
+  const Token& peek(std::size_t ahead = 0) const { return at(pos_ + ahead); }
   const Token& next() {
-    const Token& t = tokens_[pos_];
-    if (pos_ + 1 < tokens_.size()) ++pos_;
+    const Token& t = at(pos_);
+    if (t.kind != Token::Kind::kEnd) ++pos_;
     return t;
   }
   bool at_end() const { return peek().kind == Token::Kind::kEnd; }
@@ -469,6 +472,10 @@ class Parser {
         next();  // (
         if (!is_punct(")")) {
           while (true) {
+            if (n.args.size() == static_cast<std::size_t>(engine::Engine::kMaxArity)) {
+              fail(peek(), "more than " + std::to_string(engine::Engine::kMaxArity) +
+                               " arguments: no predicate or function takes that many");
+            }
             n.args.push_back(expr());
             if (is_punct(",")) {
               next();
@@ -505,7 +512,8 @@ class Parser {
   }
 
   const Text& text_;
-  std::vector<Token> tokens_;
+  mutable Lexer lexer_;
+  mutable std::deque<Token> tokens_;
   std::size_t pos_ = 0;
   int nesting_ = 0;
 };

@@ -44,6 +44,8 @@ class Batch {
     Atom atom;
     Provenance provenance;
   };
+  /// Room for `n` operations, for a caller that knows how many it will add.
+  void reserve(std::size_t n) { ops_.reserve(n); }
   [[nodiscard]] const std::vector<Op>& ops() const { return ops_; }
   [[nodiscard]] bool empty() const { return ops_.empty(); }
 

@@ -30,6 +30,7 @@ struct Diagnostic {
 class SourceTexts {
  public:
   void add(const std::string& file, std::string text);
+  void remove(const std::string& file);
   /// Line `line` (1-based) of `file` without its newline; empty if unknown.
   [[nodiscard]] std::string line(const std::string& file, int line) const;
   [[nodiscard]] const std::string* text(const std::string& file) const;

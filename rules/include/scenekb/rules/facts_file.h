@@ -45,6 +45,9 @@ void check_facts(const FactsFile& facts, const RuleSet& rules, Diagnostics& diag
 /// Asserts the facts as one batch, then fires the events one by one. Returns the change set
 /// of each step.
 std::vector<engine::ChangeSet> apply_facts(const FactsFile& facts, engine::Engine& engine);
+/// The same, freeing each entry as soon as its atom is in the batch: for big files, the
+/// entries and the batch are not held at once.
+std::vector<engine::ChangeSet> apply_facts(FactsFile&& facts, engine::Engine& engine);
 
 /// `{"pred": "on", "args": ["b3", "b2"]}`.
 std::string to_json_line(const engine::Engine& engine, engine::AtomView atom);
