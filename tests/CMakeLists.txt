@@ -1,6 +1,7 @@
 # Cross-component tests.
 
 add_subdirectory(rules)
+add_subdirectory(hostile)
 
 # The installed package works from a separate CMake project: install to a scratch prefix, then
 # configure, build and run tests/install/consumer against it. (Not in sanitizer builds: the

@@ -409,6 +409,16 @@ int graph(const Options& o, std::ostream& out, std::ostream& err) {
   return written(out, err) ? 0 : 1;
 }
 
+// A count such as a limit: digits, at least 1.
+const CLI::Validator kPositiveCount(
+    [](std::string& text) -> std::string {
+      const bool digits = !text.empty() && text.size() <= 19 &&
+                          std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (digits && std::stoull(text) > 0) return {};
+      return "expects a whole number of at least 1, not '" + internal::brief(text) + "'";
+    },
+    "N");
+
 // The command line's grammar. Options are typed, unknown ones and stray arguments are errors,
 // and an option given twice where one is meant is an error rather than "the last wins".
 struct Grammar {
@@ -438,7 +448,7 @@ struct Grammar {
     explain->add_option("atom", o.atom, "a ground atom such as 'on(b2, b1)'")->required();
     explain->add_option("--depth", o.explain_depth, "how many derivation steps deep to show")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(kPositiveCount);
     why_not = app.add_subcommand("why-not", "why an atom does not hold");
     inputs(why_not, o);
     why_not->add_option("atom", o.atom, "a ground atom such as 'on(b3, b1)'")->required();
@@ -457,7 +467,7 @@ struct Grammar {
     sub->add_option("--max-input-bytes", o.max_input_bytes,
                     "refuse a rule or facts file larger than this")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(kPositiveCount);
   }
 
   static void inputs(CLI::App* sub, Options& o) {
@@ -471,11 +481,11 @@ struct Grammar {
     input_limit(sub, o);
     sub->add_option("--max-facts", o.max_facts, "stop with an error past this many facts")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(kPositiveCount);
     sub->add_option("--max-justifications", o.max_justifications,
                     "stop with an error past this many derivations")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(kPositiveCount);
   }
 };
 

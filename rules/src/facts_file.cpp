@@ -79,7 +79,8 @@ class FactsReader {
           continue;
         }
         if (std::string problem = engine::predicate_name_problem(v.Scalar()); !problem.empty()) {
-          d_.error(where(path_, v.Mark(), line_offset), problem);
+          d_.error(where(path_, v.Mark(), line_offset), problem, v.Scalar().size());
+          named = true;  // named, badly: no second error for a missing name
           ok = false;
           continue;
         }
@@ -119,9 +120,18 @@ class FactsReader {
     if (ok) (event ? out.events : out.facts).push_back(std::move(e));
   }
 
-  // `block(b1)` in a YAML list.
+  // `block(b1)` in a YAML list; `reset` alone is a fact without arguments, as the engine
+  // writes it.
   void atom_text(const YAML::Node& n, std::vector<FactEntry>& out) {
     internal::Text t{n.Scalar(), where(path_, n.Mark()), true};
+    if (const std::string& word = n.Scalar(); engine::is_identifier(word) && !engine::is_keyword(word)) {
+      if (std::string problem = engine::predicate_name_problem(word); !problem.empty()) {
+        d_.error(t.location, problem, word.size());
+        return;
+      }
+      out.push_back({word, {}, t.location});
+      return;
+    }
     std::vector<internal::SyntaxError> errors;
     auto call = internal::parse_pattern(t, errors);
     for (const auto& e : errors) d_.error(e.location, e.message, e.length);

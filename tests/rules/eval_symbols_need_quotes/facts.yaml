@@ -1,0 +1,10 @@
+facts:
+  - label(b1, '_')
+  - label(b2, 'not')
+  - label(b3, 'a b')
+  - label(b4, "it's")
+  - label(b5, 'back\\slash')
+  - label(b6, 'line\nbreak')
+  - label(b7, 'on(x)')
+  - label(b8, '42')
+  - label(b9, nan)

@@ -1,0 +1,4 @@
+facts:
+  - mystery(a)
+  - block(b1)
+  - mystery(a, b)
