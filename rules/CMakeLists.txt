@@ -35,16 +35,20 @@ target_link_libraries(scenekb_cli PUBLIC scenekb::rules PRIVATE CLI11::CLI11 sce
 add_executable(scenekb cli/main.cpp)
 target_link_libraries(scenekb PRIVATE scenekb_cli scenekb_warnings)
 
-# libFuzzer target of the loader (clang only): configure with CC=clang CXX=clang++
-# -DSCENEKB_BUILD_FUZZERS=ON -DSCENEKB_SANITIZE=address,undefined.
+# libFuzzer targets (clang only): the rule loader, the facts reader, the atom and item parsers,
+# and the whole eval path. Configure with CC=clang CXX=clang++ -DSCENEKB_BUILD_FUZZERS=ON
+# -DSCENEKB_SANITIZE=address,undefined; scripts/fuzz builds and runs them.
 if(SCENEKB_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SCENEKB_BUILD_FUZZERS needs clang (libFuzzer)")
   endif()
-  add_executable(rules_loader_fuzzer fuzz/loader_fuzzer.cpp)
-  target_compile_options(rules_loader_fuzzer PRIVATE -fsanitize=fuzzer)
-  target_link_options(rules_loader_fuzzer PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(rules_loader_fuzzer PRIVATE scenekb::rules scenekb_warnings)
+  foreach(target loader facts atom eval)
+    add_executable(rules_${target}_fuzzer fuzz/${target}_fuzzer.cpp)
+    target_compile_options(rules_${target}_fuzzer PRIVATE -fsanitize=fuzzer)
+    target_link_options(rules_${target}_fuzzer PRIVATE -fsanitize=fuzzer)
+    target_include_directories(rules_${target}_fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    target_link_libraries(rules_${target}_fuzzer PRIVATE scenekb::rules scenekb_warnings)
+  endforeach()
 endif()
 
 if(SCENEKB_BUILD_TESTS)

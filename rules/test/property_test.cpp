@@ -5,10 +5,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <set>
 
 #include "scenekb/engine/engine.h"
+#include "scenekb/rules/facts_file.h"
 #include "scenekb/rules/live_rules.h"
 #include "scenekb/rules/rule_set.h"
 
@@ -260,6 +262,158 @@ TEST(RulePropertyTest, ReloadingAThenBGivesTheSameFactsAsLoadingBFresh) {
     for (const std::string& p : premises) fresh.assert_fact(fresh.parse_atom(p));
     ASSERT_EQ(in_set(reloaded), in_set(fresh)) << "seed " << seed << "\nA:\n" << a << "B:\n" << b;
   }
+  std::filesystem::remove_all(dir);
+}
+
+// --- Reloads under traffic -------------------------------------------------------------------
+// The random rule sets above, over premises of which some are functional (b0 with key 1, pos
+// with key 1, cell with key 2), with events firing two updates each, fed as facts files (the
+// path a user takes) and reloaded between operations. After every operation the engine must
+// equal a fresh one: for a batch, one given the premises of an independent model of batch
+// semantics; for an event, one given the premises before it and the same event; for a reload,
+// one loading the new rules with the same premises. Premises are compared too.
+
+const char* const kTrafficVocabulary = R"(version: 1
+predicates:
+  b0: {args: [symbol, symbol], key: 1}
+  b1: [symbol]
+  b2: [symbol, symbol]
+  pos: {args: [symbol, number], key: 1}
+  cell: {args: [symbol, symbol, number], key: 2}
+events:
+  seen: [symbol]
+updates:
+  seen_moves:
+    on: seen(?o)
+    when: pos(?o, ?x)
+    do: pos(?o) += 1
+  seen_clears:
+    on: seen(?o)
+    do: forget b2(?o, _)
+)";
+
+std::string traffic_yaml(const std::vector<RandomRule>& rules) {
+  const std::string base = as_yaml(rules);
+  return kTrafficVocabulary + base.substr(base.find("rules:\n"));
+}
+
+struct State {
+  std::set<std::string> in;
+  std::set<std::string> premises;
+  friend bool operator==(const State&, const State&) = default;
+};
+
+State state_of(const engine::Engine& e) {
+  State s;
+  for (engine::FactId f : e.facts()) {
+    const std::string text = e.format(e.atom(f));
+    s.in.insert(text);
+    if (e.is_premise(f)) s.premises.insert(text);
+  }
+  return s;
+}
+
+// A random premise of any of the five predicates, as JSON and as text.
+std::pair<std::string, std::string> random_traffic_premise(std::mt19937& rng) {
+  auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
+  const std::string o = "s" + std::to_string(pick(4));
+  const std::string p = "s" + std::to_string(pick(4));
+  const std::string n = std::to_string(pick(3));
+  switch (pick(5)) {
+    case 0:
+      return {"{\"pred\": \"b0\", \"args\": [\"" + o + "\", \"" + p + "\"]}", "b0(" + o + ", " + p + ")"};
+    case 1:
+      return {"{\"pred\": \"b1\", \"args\": [\"" + o + "\"]}", "b1(" + o + ")"};
+    case 2:
+      return {"{\"pred\": \"b2\", \"args\": [\"" + o + "\", \"" + p + "\"]}", "b2(" + o + ", " + p + ")"};
+    case 3:
+      return {"{\"pred\": \"pos\", \"args\": [\"" + o + "\", " + n + "]}", "pos(" + o + ", " + n + ")"};
+    default:
+      return {"{\"pred\": \"cell\", \"args\": [\"" + o + "\", \"" + p + "\", " + n + "]}",
+              "cell(" + o + ", " + p + ", " + n + ")"};
+  }
+}
+
+// The key of a premise under its declaration: `pos(s1, 2)` -> `pos(s1,`; non-functional: all.
+std::string key_of(const std::string& text) {
+  const std::size_t open = text.find('(');
+  const std::string name = text.substr(0, open);
+  const int key = name == "b0" || name == "pos" ? 1 : name == "cell" ? 2 : -1;
+  if (key < 0) return text;
+  std::size_t at = open;
+  for (int i = 0; i < key; ++i) at = text.find(',', at + 1);
+  return text.substr(0, at + 1);
+}
+
+State fresh_state(const std::string& rules_path, const std::set<std::string>& premises,
+                  const std::optional<std::string>& event) {
+  engine::Engine fresh;
+  LiveRules live(fresh);
+  if (!live.load({rules_path}).applied) return {};
+  engine::Batch b;
+  for (const std::string& p : premises) b.assert_fact(fresh.parse_atom(p));
+  fresh.apply(b);
+  if (event) fresh.fire(fresh.parse_atom(*event));
+  return state_of(fresh);
+}
+
+TEST(RulePropertyTest, ReloadsUnderTrafficOfFunctionalBatchesAndEventsMatchAFreshEngine) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "scenekb_traffic";
+  std::filesystem::create_directories(dir);
+  const std::string rules_path = (dir / "rules.yaml").string();
+  const std::string facts_path = (dir / "facts.jsonl").string();
+  int batches = 0;
+  int events = 0;
+  int reloads = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    std::mt19937 rng(seed * 104729U);
+    auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
+    std::ofstream(rules_path) << traffic_yaml(random_rules(rng));
+    engine::Engine e;
+    LiveRules live(e);
+    ASSERT_TRUE(live.load({rules_path}).applied);
+    std::set<std::string> model;  // premises, by an independent model of batch semantics
+    for (int op = 0; op < 40; ++op) {
+      const int kind = pick(6);
+      std::optional<std::string> event;
+      if (kind < 3) {  // a batch, mixing every functional predicate
+        std::string jsonl;
+        const int n = 1 + pick(12);
+        for (int i = 0; i < n; ++i) {
+          auto [json, text] = random_traffic_premise(rng);
+          jsonl += json + "\n";
+          const std::string key = key_of(text);
+          std::erase_if(model, [&](const std::string& m) { return m.starts_with(key); });
+          model.insert(text);
+        }
+        Diagnostics d;
+        FactsFile facts = parse_facts(facts_path, jsonl, d);
+        ASSERT_FALSE(d.has_errors()) << format(d, SourceTexts{});
+        apply_facts(std::move(facts), e);
+        ++batches;
+      } else if (kind < 5) {  // an event: two updates, both on the state before it
+        event = "seen(s" + std::to_string(pick(4)) + ")";
+        const std::set<std::string> before = state_of(e).premises;
+        e.fire(e.parse_atom(*event));
+        ASSERT_EQ(state_of(e), fresh_state(rules_path, before, event))
+            << "seed " << seed << " op " << op << " " << *event;
+        model = state_of(e).premises;
+        ++events;
+        continue;
+      } else {  // a reload to another random rule set
+        std::ofstream(rules_path) << traffic_yaml(random_rules(rng));
+        LiveRules::Result r = live.load({rules_path});
+        ASSERT_TRUE(r.applied) << format(r.diagnostics, r.sources);
+        ++reloads;
+      }
+      const State now = state_of(e);
+      ASSERT_EQ(now.premises, model) << "seed " << seed << " op " << op;
+      ASSERT_EQ(now, fresh_state(rules_path, model, std::nullopt)) << "seed " << seed << " op " << op;
+    }
+  }
+  EXPECT_GT(batches, 500);
+  EXPECT_GT(events, 300);
+  EXPECT_GT(reloads, 150);
   std::filesystem::remove_all(dir);
 }
 
