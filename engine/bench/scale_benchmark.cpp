@@ -37,8 +37,10 @@ void BM_BulkLoad(benchmark::State& state) {
     auto engine = std::make_unique<Engine>();
     const PredicateId p = engine->predicate("p", 2);
     if (rules >= 1) {
-      engine->add_rule(RuleBuilder("small").when("p", {var("A"), var("X")}).test(ev("X") < 0.001).then(
-          "small", {var("A")}));
+      engine->add_rule(RuleBuilder("small")
+                           .when("p", {var("A"), var("X")})
+                           .test(ev("X") < 0.001)
+                           .then("small", {var("A")}));
     }
     if (rules >= 2) {
       engine->add_rule(RuleBuilder("close")
@@ -52,8 +54,7 @@ void BM_BulkLoad(benchmark::State& state) {
     std::uniform_real_distribution<double> u(0, 1);
     Batch batch;
     for (std::size_t i = 0; i < n; ++i) {
-      batch.assert_fact(
-          Atom{p, {Term::integer(static_cast<std::int64_t>(i)), Term::real(u(rng))}});
+      batch.assert_fact(Atom{p, {Term::integer(static_cast<std::int64_t>(i)), Term::real(u(rng))}});
     }
     state.ResumeTiming();
     engine->apply(batch);

@@ -225,7 +225,8 @@ namespace {
 void count_references(EngineImpl& e, const CompiledRule& rule, int delta) {
   e.pred(rule.head).deriving_rules += static_cast<std::uint32_t>(delta);
   for (const Step& s : rule.full_plan.steps) {
-    if (s.kind == Step::Kind::kNegation) e.pred(s.predicate).negated_by += static_cast<std::uint32_t>(delta);
+    if (s.kind == Step::Kind::kNegation)
+      e.pred(s.predicate).negated_by += static_cast<std::uint32_t>(delta);
   }
 }
 
@@ -242,8 +243,8 @@ void EngineImpl::check_expression_depth(const Expr& e, const SourceLocation& whe
 void EngineImpl::check_derivable(const CompiledRule& rule) const {
   const PredicateData& head = pred(rule.head);
   const CompiledRule& shown = rule.auxiliary ? rules_[rule.parent.value()] : rule;
-  const SourceLocation& at = shown.source.head.location.known() ? shown.source.head.location
-                                                                : shown.source.location;
+  const SourceLocation& at =
+      shown.source.head.location.known() ? shown.source.head.location : shown.source.location;
   if (head.premises > 0) {
     throw RuleError("rule '" + shown.source.name + "' derives '" + head.name +
                         "', which has premises: a predicate is either asserted or derived",
@@ -279,8 +280,8 @@ std::vector<RuleId> EngineImpl::add_rules(std::span<const Rule> sources, ChangeS
     std::vector<Rule> aux = split_negations(main);
     const std::size_t base = first + compiled.size();
     for (std::size_t i = 0; i < aux.size(); ++i) {
-      compiled.push_back(compile_rule(*this, aux[i], aux[i],
-                                      RuleId(static_cast<RuleId::Underlying>(base + i))));
+      compiled.push_back(
+          compile_rule(*this, aux[i], aux[i], RuleId(static_cast<RuleId::Underlying>(base + i))));
       compiled.back().auxiliary = true;
     }
     const RuleId id(static_cast<RuleId::Underlying>(base + aux.size()));

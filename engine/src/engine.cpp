@@ -38,8 +38,7 @@ PredicateId EngineImpl::predicate(std::string_view name, int arity) {
   }
   if (arity > Engine::kMaxArity) {
     throw ArityError("predicate '" + key + "' would have " + std::to_string(arity) +
-                     " arguments; at most " + std::to_string(Engine::kMaxArity) +
-                     " are supported");
+                     " arguments; at most " + std::to_string(Engine::kMaxArity) + " are supported");
   }
   PredicateId id(static_cast<PredicateId::Underlying>(predicates_.size()));
   PredicateData data;
@@ -80,8 +79,7 @@ void EngineImpl::check_atom(const Atom& atom) const {
   }
   for (const Term& t : atom.args) {
     if (t.is_symbol() && t.as_symbol().value() >= symbols_.size()) {
-      throw InvalidIdError("atom of '" + p.name +
-                           "' has a symbol that this engine did not intern");
+      throw InvalidIdError("atom of '" + p.name + "' has a symbol that this engine did not intern");
     }
     if (t.is_float() && !std::isfinite(t.as_float())) {
       throw EngineError("atom of '" + p.name + "' has a number that is not finite (" +
@@ -239,7 +237,9 @@ std::vector<RuleId> Engine::rules() const {
 
 int Engine::stratum(PredicateId p) const { return impl().known_pred(p).stratum; }
 
-UpdateRuleId Engine::add_update_rule(const UpdateRule& rule) { return impl().add_update_rule(rule); }
+UpdateRuleId Engine::add_update_rule(const UpdateRule& rule) {
+  return impl().add_update_rule(rule);
+}
 
 void Engine::remove_update_rule(UpdateRuleId rule) {
   EngineImpl& e = impl();
@@ -404,8 +404,7 @@ std::string Engine::format(AtomView atom) const {
   }
   for (const Term& t : atom.args) {
     if (t.is_symbol() && t.as_symbol().value() >= e.symbols_.size()) {
-      throw InvalidIdError("atom of '" + p.name +
-                           "' has a symbol that this engine did not intern");
+      throw InvalidIdError("atom of '" + p.name + "' has a symbol that this engine did not intern");
     }
   }
   return e.format(atom.predicate, atom.args);

@@ -115,7 +115,7 @@ struct PredicateData {
   int functional_key = -1;  // >= 0: premises are functional in the first `functional_key` args
   int functional_index = -1;
   int stratum = 0;
-  bool internal = false;         // made by the engine (`__some:...`): never seen from outside
+  bool internal = false;             // made by the engine (`__some:...`): never seen from outside
   std::uint32_t deriving_rules = 0;  // live rules (user or auxiliary) with this head
   std::uint32_t negated_by = 0;      // live rules that negate it
   std::size_t premises = 0;          // facts of it that are premises
@@ -254,7 +254,7 @@ class EngineImpl {
   /// @throws ResourceLimitError naming `limit`, with the rule that made the most
   /// justifications as the likely culprit.
   [[noreturn]] void limit_exceeded(const char* limit, std::size_t value) const;
-  std::size_t listed_facts_ = 0;        // IN (and UNKNOWN) facts, against max_facts
+  std::size_t listed_facts_ = 0;         // IN (and UNKNOWN) facts, against max_facts
   std::size_t live_justifications_ = 0;  // against max_justifications
 
   // --- truth maintenance (propagate.cpp)
@@ -291,7 +291,7 @@ class EngineImpl {
   void record_runtime_issue(const CompiledRule& rule, std::uint32_t literal, std::string message);
   /// Keeps `issue` unless runtime_issue_limit are kept already; then only counts it.
   void record_issue(RuntimeIssue issue);
-  std::vector<Term> scratch_atom_;          // matching builds head and negated atoms here
+  std::vector<Term> scratch_atom_;  // matching builds head and negated atoms here
   // --- premises (premises.cpp)
   /// Engine::apply after its checks: premise changes in order, functional replacement,
   /// one propagation.

@@ -33,8 +33,7 @@ StratificationError::StratificationError(const std::string& message, std::vector
     : EngineError(message, std::move(location)), cycle_(std::move(cycle)) {}
 
 ResourceLimitError::ResourceLimitError(const std::string& message, std::string limit,
-                                       std::size_t value, std::string rule,
-                                       SourceLocation location)
+                                       std::size_t value, std::string rule, SourceLocation location)
     : EngineError(message, std::move(location)),
       limit_(std::move(limit)),
       value_(value),

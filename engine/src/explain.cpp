@@ -152,7 +152,9 @@ std::string Explanation::to_string() const {
   return out;
 }
 
-Explanation Engine::explain(FactId fact) const { return explain(fact, impl().options_.explain_depth); }
+Explanation Engine::explain(FactId fact) const {
+  return explain(fact, impl().options_.explain_depth);
+}
 
 Explanation Engine::explain(FactId fact, std::size_t max_depth) const {
   const EngineImpl& e = impl();

@@ -69,8 +69,7 @@ void EngineImpl::replace_same_key(FactId f, const PredicateData& p) {
     if (batch_functional_.size() == kLinearBatchKeys) {
       for (FactId g : batch_functional_) {
         const PredicateData& gp = pred(node(g).predicate);
-        batch_functional_index_.emplace(key_hash(node(g).predicate, args(g), gp.functional_key),
-                                        g);
+        batch_functional_index_.emplace(key_hash(node(g).predicate, args(g), gp.functional_key), g);
       }
     }
     return;

@@ -93,10 +93,9 @@ class RangeIndex {
           v.begin());
     }
     // The first chunk with an entry above `upper`, and in it the first such entry.
-    auto c = std::upper_bound(chunks_.begin() + static_cast<long>(b.begin_chunk), chunks_.end(),
-                              upper, [](double x, const std::vector<Entry>& v) {
-                                return x < v.back().first;
-                              });
+    auto c =
+        std::upper_bound(chunks_.begin() + static_cast<long>(b.begin_chunk), chunks_.end(), upper,
+                         [](double x, const std::vector<Entry>& v) { return x < v.back().first; });
     b.end_chunk = static_cast<std::size_t>(c - chunks_.begin());
     if (b.end_chunk < chunks_.size()) {
       const auto& v = chunks_[b.end_chunk];

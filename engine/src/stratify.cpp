@@ -83,8 +83,8 @@ bool EngineImpl::strata_admit(std::size_t first) {
     const int need = required(r);
     PredicateData& head = pred(r.head);
     if (need > head.stratum) {
-      const bool free = head.triggers.empty() && head.negated_by == 0 &&
-                        head.deriving_rules == 0 && read_earlier.count(r.head.value()) == 0;
+      const bool free = head.triggers.empty() && head.negated_by == 0 && head.deriving_rules == 0 &&
+                        read_earlier.count(r.head.value()) == 0;
       if (!free) {
         ok = false;
         break;

@@ -199,8 +199,8 @@ QuotedText scan_quoted(std::string_view s) {
         continue;
       }
       default:
-        q.error = std::string("unknown escape '\\") + e +
-                  "' (known: \\\\ \\' \\\" \\n \\t \\r \\xHH)";
+        q.error =
+            std::string("unknown escape '\\") + e + "' (known: \\\\ \\' \\\" \\n \\t \\r \\xHH)";
         q.error_at = i;
         return q;
     }

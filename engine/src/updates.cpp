@@ -65,12 +65,11 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
         }
         const std::vector<FactId>* candidates = e.bucket(
             action.predicate, action.index,
-            action.index < 0
-                ? 0
-                : internal::EngineImpl::index_key(
-                      atom.args, e.pred(action.predicate)
-                                     .indexes[static_cast<std::size_t>(action.index)]
-                                     .mask));
+            action.index < 0 ? 0
+                             : internal::EngineImpl::index_key(
+                                   atom.args, e.pred(action.predicate)
+                                                  .indexes[static_cast<std::size_t>(action.index)]
+                                                  .mask));
         if (candidates == nullptr) continue;
         for (FactId f : *candidates) {
           if (!e.node(f).premise) continue;

@@ -57,7 +57,8 @@ TEST_F(PremiseTest, AssertingAFactOfADerivedPredicateIsRefusedAndChangesNothing)
 TEST_F(PremiseTest, ARuleThatWouldDeriveAPredicateWithPremisesIsRefused) {
   engine.assert_fact(a("block(b1)"));
   EXPECT_THROW(
-      engine.add_rule(RuleBuilder("blocks_from_on").when("on", {var("X"), any()}).then("block", {var("X")})),
+      engine.add_rule(
+          RuleBuilder("blocks_from_on").when("on", {var("X"), any()}).then("block", {var("X")})),
       RuleError);
   EXPECT_FALSE(engine.find_rule("blocks_from_on"));
 }

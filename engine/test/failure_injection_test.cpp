@@ -80,8 +80,10 @@ constexpr PremiseSpec kPremises[] = {
 
 std::vector<Rule> rule_pool() {
   std::vector<Rule> r;
-  r.push_back(RuleBuilder("high").when("pose", {var("O"), var("X")}).test(ev("X") > 1).then(
-      "high", {var("O")}));
+  r.push_back(RuleBuilder("high")
+                  .when("pose", {var("O"), var("X")})
+                  .test(ev("X") > 1)
+                  .then("high", {var("O")}));
   r.push_back(RuleBuilder("pair")
                   .when("pose", {var("A"), var("X")})
                   .when("pose", {var("B"), var("Y")})
@@ -93,8 +95,9 @@ std::vector<Rule> rule_pool() {
                   .test(ev("C") >= 2)
                   .unless("rel", {var("O"), any()})
                   .then("trusted", {var("O")}));
-  r.push_back(
-      RuleBuilder("linked_base").when("rel", {var("A"), var("B")}).then("linked", {var("A"), var("B")}));
+  r.push_back(RuleBuilder("linked_base")
+                  .when("rel", {var("A"), var("B")})
+                  .then("linked", {var("A"), var("B")}));
   r.push_back(RuleBuilder("linked_step")
                   .when("linked", {var("A"), var("B")})
                   .when("rel", {var("B"), var("C")})
@@ -190,7 +193,9 @@ class Scenario {
     for (const UpdateRule& u : updates_) e.add_update_rule(u);
   }
 
-  std::size_t pick(std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_); }
+  std::size_t pick(std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_);
+  }
 
   Atom random_premise(Engine& e) {
     const PremiseSpec& p = kPremises[pick(std::size(kPremises))];

@@ -68,8 +68,8 @@ TEST_F(FunctionalTest, FunctionalPremisesOfDifferentPredicatesInOneBatchKeepEach
     batch.assert_fact(e.parse_atom(text));
   }
   e.apply(batch);
-  EXPECT_EQ(testing::in_facts(e), (std::set<std::string>{"a(x, 1)", "a(y, 1)", "a(z, 1)",
-                                                          "b(y, 5)", "c(z, 1)"}));
+  EXPECT_EQ(testing::in_facts(e),
+            (std::set<std::string>{"a(x, 1)", "a(y, 1)", "a(z, 1)", "b(y, 5)", "c(z, 1)"}));
 }
 
 TEST_F(FunctionalTest, TheLastValueOfAKeyInABatchWinsInSmallAndLargeBatches) {

@@ -83,7 +83,7 @@ TEST(MovedFrom, EveryCallOnAMovedFromEngineThrowsInsteadOfCrashing) {
   Engine e = tower_engine();
   Engine other = std::move(e);
   EXPECT_TRUE(other.holds(other.parse_atom("covered(b1)")));
-  EXPECT_THROW((void)e.facts(), EngineError);            // NOLINT(bugprone-use-after-move)
+  EXPECT_THROW((void)e.facts(), EngineError);  // NOLINT(bugprone-use-after-move)
   EXPECT_THROW((void)e.parse_atom("block(b1)"), EngineError);
   EXPECT_THROW((void)e.symbols(), EngineError);
   EXPECT_THROW((void)e.rules(), EngineError);
@@ -119,8 +119,10 @@ TEST(NonFiniteNumbers, AFactNeverHoldsOne) {
     EXPECT_THROW(e.assert_fact(Atom{p, {Term::real(v)}}), EngineError);
   }
   // A let that overflows is a runtime issue, not an infinite fact.
-  e.add_rule(RuleBuilder("square").when("x", {var("X")}).let("Y", ev("X") * ev("X")).then(
-      "sq", {var("Y")}));
+  e.add_rule(RuleBuilder("square")
+                 .when("x", {var("X")})
+                 .let("Y", ev("X") * ev("X"))
+                 .then("sq", {var("Y")}));
   e.assert_fact(Atom{p, {Term::real(1e200)}});
   EXPECT_FALSE(e.holds(Atom{*e.find_predicate("sq"), {Term::real(1e200 * 1e200)}}));
   ASSERT_EQ(e.runtime_issues().size(), 1U);
@@ -131,10 +133,13 @@ TEST(Limits, ARunawayClosureStopsAtMaxFactsNamesItsRuleAndIsUndone) {
   EngineOptions options;
   options.max_facts = 2000;
   Engine e(options);
-  e.add_rule(RuleBuilder("path_base").when("edge", {var("A"), var("B")}).then("path", {var("A"), var("B")}));
+  e.add_rule(RuleBuilder("path_base")
+                 .when("edge", {var("A"), var("B")})
+                 .then("path", {var("A"), var("B")}));
   Batch chain;
   for (int i = 0; i < 100; ++i) {
-    chain.assert_fact(e.parse_atom("edge(" + std::to_string(i) + ", " + std::to_string(i + 1) + ")"));
+    chain.assert_fact(
+        e.parse_atom("edge(" + std::to_string(i) + ", " + std::to_string(i + 1) + ")"));
   }
   e.apply(chain);
   const auto before = in_facts(e);
@@ -177,8 +182,10 @@ TEST(Limits, ACrossProductStopsAtMaxJustifications) {
 Engine deep_chain(int n) {
   Engine e;
   e.add_rule(RuleBuilder("start").when("seed", {var("X")}).then("reach", {var("X")}));
-  e.add_rule(RuleBuilder("next").when("reach", {var("X")}).when("succ", {var("X"), var("Y")}).then(
-      "reach", {var("Y")}));
+  e.add_rule(RuleBuilder("next")
+                 .when("reach", {var("X")})
+                 .when("succ", {var("X"), var("Y")})
+                 .then("reach", {var("Y")}));
   Batch b;
   b.assert_fact(e.parse_atom("seed(0)"));
   for (int i = 0; i < n; ++i) {
@@ -283,9 +290,9 @@ TEST(Expressions, ATestNestedDeeperThanTheLimitIsARuleError) {
   Expr deep = ev("X");
   for (std::size_t i = 0; i < Engine::kMaxExpressionDepth + 10; ++i) deep = deep + 1;
   Engine e;
-  EXPECT_THROW(e.add_rule(RuleBuilder("deep").when("a", {var("X")}).test(deep > 0).then(
-                   "b", {var("X")})),
-               RuleError);
+  EXPECT_THROW(
+      e.add_rule(RuleBuilder("deep").when("a", {var("X")}).test(deep > 0).then("b", {var("X")})),
+      RuleError);
 }
 
 }  // namespace

@@ -102,8 +102,7 @@ struct Loaded {
 
 // Runtime issues (a test that divided by zero, an action whose value was not a number) as
 // warnings at the condition's location, each distinct one once with how often it happened.
-void report_runtime_issues(const engine::Engine& e, const SourceTexts& sources,
-                           std::ostream& err) {
+void report_runtime_issues(const engine::Engine& e, const SourceTexts& sources, std::ostream& err) {
   std::map<std::pair<std::string, std::string>, std::pair<const engine::RuntimeIssue*, std::size_t>>
       seen;
   std::vector<std::pair<std::string, std::string>> order;
@@ -224,10 +223,9 @@ CommandAtom parse_command_atom(const std::string& text, const engine::Engine& e,
                        call->name.size(), err);
   }
   for (const internal::Node& n : call->args) {
-    const bool value = n.kind == internal::Node::Kind::kInt ||
-                       n.kind == internal::Node::Kind::kFloat ||
-                       n.kind == internal::Node::Kind::kSymbol ||
-                       n.kind == internal::Node::Kind::kString;
+    const bool value =
+        n.kind == internal::Node::Kind::kInt || n.kind == internal::Node::Kind::kFloat ||
+        n.kind == internal::Node::Kind::kSymbol || n.kind == internal::Node::Kind::kString;
     const bool pattern =
         n.kind == internal::Node::Kind::kVariable || n.kind == internal::Node::Kind::kWildcard;
     if (value || (pattern && !values_only)) continue;
@@ -412,8 +410,9 @@ int graph(const Options& o, std::ostream& out, std::ostream& err) {
 // A count such as a limit: digits, at least 1.
 const CLI::Validator kPositiveCount(
     [](std::string& text) -> std::string {
-      const bool digits = !text.empty() && text.size() <= 19 &&
-                          std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+      const bool digits =
+          !text.empty() && text.size() <= 19 &&
+          std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
       if (digits && std::stoull(text) > 0) return {};
       return "expects a whole number of at least 1, not '" + internal::brief(text) + "'";
     },

@@ -18,8 +18,7 @@ int main(int argc, char** argv) {
     const int error = errno;
     if (status == 0) {
       std::cerr << "scenekb: error: cannot write the output"
-                << (error != 0 ? std::string(": ") + std::strerror(error) : std::string())
-                << "\n";
+                << (error != 0 ? std::string(": ") + std::strerror(error) : std::string()) << "\n";
       status = 1;
     }
   }

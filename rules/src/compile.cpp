@@ -137,7 +137,8 @@ void Compiler::parse_heads() {
     } else if (p.role == PredicateInfo::Role::kPremise) {
       // A predicate is either given (declared, asserted by facts and updates) or derived.
       d_.error(h.location,
-               "'" + h.name + "' is declared under 'predicates:' as a premise, so no rule can derive " +
+               "'" + h.name +
+                   "' is declared under 'predicates:' as a premise, so no rule can derive " +
                    "it (a predicate is either asserted or derived)",
                h.name.size());
       d_.note("declared at " + p.location.to_string() +

@@ -34,9 +34,10 @@ std::optional<Constant> scalar_constant(const YAML::Node& n, std::string& error)
   if (n.Tag() == "!") return Constant::symbol(s);
   const bool negative = !s.empty() && s[0] == '-';
   const std::string_view digits = std::string_view(s).substr(negative ? 1 : 0);
-  const bool numeric = !digits.empty() && ((digits[0] >= '0' && digits[0] <= '9') ||
-                                           (digits[0] == '.' && digits.size() > 1 &&
-                                            digits[1] >= '0' && digits[1] <= '9'));
+  const bool numeric =
+      !digits.empty() &&
+      ((digits[0] >= '0' && digits[0] <= '9') ||
+       (digits[0] == '.' && digits.size() > 1 && digits[1] >= '0' && digits[1] <= '9'));
   if (!numeric) return Constant::symbol(s);
   const engine::NumberText number = engine::scan_number(digits);
   if (!number.error.empty() || number.length != digits.size()) {
@@ -124,7 +125,8 @@ class FactsReader {
   // writes it.
   void atom_text(const YAML::Node& n, std::vector<FactEntry>& out) {
     internal::Text t{n.Scalar(), where(path_, n.Mark()), true};
-    if (const std::string& word = n.Scalar(); engine::is_identifier(word) && !engine::is_keyword(word)) {
+    if (const std::string& word = n.Scalar();
+        engine::is_identifier(word) && !engine::is_keyword(word)) {
       if (std::string problem = engine::predicate_name_problem(word); !problem.empty()) {
         d_.error(t.location, problem, word.size());
         return;

@@ -119,8 +119,7 @@ class FactHandler : public nlohmann::json_sax<Json> {
   bool key(string_t& k) override {
     const std::size_t at = start();
     if (k != "pred" && k != "event" && k != "args") {
-      return fail(at,
-                  "unknown key '" + brief(k) + "'" + suggestion(k, {"pred", "event", "args"}),
+      return fail(at, "unknown key '" + brief(k) + "'" + suggestion(k, {"pred", "event", "args"}),
                   k.size() + 2);
     }
     if ((k == "args" && seen_args_) || (k != "args" && named_)) {
@@ -197,9 +196,8 @@ class FactHandler : public nlohmann::json_sax<Json> {
   // Where the value just reported begins: see the file comment.
   std::size_t start() {
     std::size_t i = previous_end_;
-    while (i < text_.size() &&
-           (text_[i] == ' ' || text_[i] == '\t' || text_[i] == '\r' || text_[i] == ',' ||
-            text_[i] == ':')) {
+    while (i < text_.size() && (text_[i] == ' ' || text_[i] == '\t' || text_[i] == '\r' ||
+                                text_[i] == ',' || text_[i] == ':')) {
       ++i;
     }
     mark();
@@ -227,9 +225,9 @@ class FactHandler : public nlohmann::json_sax<Json> {
   bool wrong_value(const char* what) {
     const std::size_t at = start();
     if (in_args_) return fail(at, std::string("an argument is a string or a number, not ") + what);
-    if (depth_ == 1) return fail(at, "'" + key_ + "' takes " +
-                                         (key_ == "args" ? "a list" : "a predicate name") +
-                                         ", not " + what);
+    if (depth_ == 1)
+      return fail(at, "'" + key_ + "' takes " + (key_ == "args" ? "a list" : "a predicate name") +
+                          ", not " + what);
     return fail(at, "a fact is an object {\"pred\": ..., \"args\": [...]}");
   }
 

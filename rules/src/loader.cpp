@@ -88,9 +88,9 @@ class Loader {
       why = std::move(file.error);
     }
     if (!text) {
-      result_.diagnostics.error(from.known() ? from : SourceLocation{path, 0, 0},
-                                "cannot read rule file '" + path + "'" +
-                                    (why.empty() ? "" : ": " + why));
+      result_.diagnostics.error(
+          from.known() ? from : SourceLocation{path, 0, 0},
+          "cannot read rule file '" + path + "'" + (why.empty() ? "" : ": " + why));
       return;
     }
     result_.sources.add(path, *text);

@@ -404,9 +404,8 @@ class Parser {
       // -9223372036854775808, whose magnitude is no int64).
       if (peek().kind == Token::Kind::kInt || peek().kind == Token::Kind::kFloat) {
         const Token& number = next();
-        Node operand = make(number.kind == Token::Kind::kInt ? Node::Kind::kInt
-                                                              : Node::Kind::kFloat,
-                            number);
+        Node operand =
+            make(number.kind == Token::Kind::kInt ? Node::Kind::kInt : Node::Kind::kFloat, number);
         if (number.kind == Token::Kind::kInt) {
           operand.int_value = integer(number, true);
           operand.float_value = static_cast<double>(operand.int_value);

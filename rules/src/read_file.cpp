@@ -37,8 +37,8 @@ FileText read_file(const std::string& path, std::size_t limit) {
     const std::size_t n = std::fread(buffer, 1, sizeof buffer, file.get());
     if (n > 0) {
       if (text.size() + n > limit) {
-        out.error = "holds more than the limit of " + std::to_string(limit) +
-                    " bytes (--max-input-bytes)";
+        out.error =
+            "holds more than the limit of " + std::to_string(limit) + " bytes (--max-input-bytes)";
         return out;
       }
       text.append(buffer, n);

@@ -321,13 +321,16 @@ std::pair<std::string, std::string> random_traffic_premise(std::mt19937& rng) {
   const std::string n = std::to_string(pick(3));
   switch (pick(5)) {
     case 0:
-      return {"{\"pred\": \"b0\", \"args\": [\"" + o + "\", \"" + p + "\"]}", "b0(" + o + ", " + p + ")"};
+      return {"{\"pred\": \"b0\", \"args\": [\"" + o + "\", \"" + p + "\"]}",
+              "b0(" + o + ", " + p + ")"};
     case 1:
       return {"{\"pred\": \"b1\", \"args\": [\"" + o + "\"]}", "b1(" + o + ")"};
     case 2:
-      return {"{\"pred\": \"b2\", \"args\": [\"" + o + "\", \"" + p + "\"]}", "b2(" + o + ", " + p + ")"};
+      return {"{\"pred\": \"b2\", \"args\": [\"" + o + "\", \"" + p + "\"]}",
+              "b2(" + o + ", " + p + ")"};
     case 3:
-      return {"{\"pred\": \"pos\", \"args\": [\"" + o + "\", " + n + "]}", "pos(" + o + ", " + n + ")"};
+      return {"{\"pred\": \"pos\", \"args\": [\"" + o + "\", " + n + "]}",
+              "pos(" + o + ", " + n + ")"};
     default:
       return {"{\"pred\": \"cell\", \"args\": [\"" + o + "\", \"" + p + "\", " + n + "]}",
               "cell(" + o + ", " + p + ", " + n + ")"};
@@ -408,7 +411,8 @@ TEST(RulePropertyTest, ReloadsUnderTrafficOfFunctionalBatchesAndEventsMatchAFres
       }
       const State now = state_of(e);
       ASSERT_EQ(now.premises, model) << "seed " << seed << " op " << op;
-      ASSERT_EQ(now, fresh_state(rules_path, model, std::nullopt)) << "seed " << seed << " op " << op;
+      ASSERT_EQ(now, fresh_state(rules_path, model, std::nullopt))
+          << "seed " << seed << " op " << op;
     }
   }
   EXPECT_GT(batches, 500);

@@ -52,17 +52,38 @@ class RandomFacts {
  public:
   explicit RandomFacts(std::uint64_t seed) : rng_(seed) {}
 
-  std::size_t pick(std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_); }
+  std::size_t pick(std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_);
+  }
 
   std::string symbol() {
     static const std::vector<std::string> kSpecial = {
-        "_", "not", "and", "or", "let", "nan", "inf", "1", "-1", "1e5", "", "on(x)", "a b",
-        "it's", "say \"hi\"", "back\\slash", "#comment", "key: value", "?x", "$p", "__x"};
+        "_",          "not",         "and",      "or",         "let",   "nan", "inf",
+        "1",          "-1",          "1e5",      "",           "on(x)", "a b", "it's",
+        "say \"hi\"", "back\\slash", "#comment", "key: value", "?x",    "$p",  "__x"};
     if (pick(3) == 0) return kSpecial[pick(kSpecial.size())];
-    static const std::vector<std::string> kPieces = {
-        "a", "Z", "_", "7", " ", "'", "\"", "\\", "\n", "\t", "\r", "#", ":", "-", "(", ")",
-        ",", "\x01", "\x7f", "\xc3\xa9" /* é */, "\xe2\x82\xac" /* € */,
-        "\xf0\x9f\x98\x80" /* 😀 */};
+    static const std::vector<std::string> kPieces = {"a",
+                                                     "Z",
+                                                     "_",
+                                                     "7",
+                                                     " ",
+                                                     "'",
+                                                     "\"",
+                                                     "\\",
+                                                     "\n",
+                                                     "\t",
+                                                     "\r",
+                                                     "#",
+                                                     ":",
+                                                     "-",
+                                                     "(",
+                                                     ")",
+                                                     ",",
+                                                     "\x01",
+                                                     "\x7f",
+                                                     "\xc3\xa9" /* é */,
+                                                     "\xe2\x82\xac" /* € */,
+                                                     "\xf0\x9f\x98\x80" /* 😀 */};
     std::string s;
     const std::size_t n = pick(8);
     for (std::size_t i = 0; i < n; ++i) s += kPieces[pick(kPieces.size())];
@@ -81,8 +102,9 @@ class RandomFacts {
       case 2:
         return Term::integer(static_cast<std::int64_t>(rng_()));
       case 3: {
-        static const double kDoubles[] = {0.0, -0.0, 1.0, -2.5, 5e-324, 2.2250738585072014e-308,
-                                          1.7976931348623157e308, 0.1, 1e21, 123456789.0};
+        static const double kDoubles[] = {
+            0.0, -0.0, 1.0,        -2.5, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308,
+            0.1, 1e21, 123456789.0};
         return Term::real(kDoubles[pick(10)]);
       }
       default: {
@@ -96,8 +118,8 @@ class RandomFacts {
   }
 
   std::string predicate() {
-    static const std::vector<std::string> kNames = {"p", "Pose", "on_top", "x9", "_private",
-                                                    "nan", "inf", "create", "table"};
+    static const std::vector<std::string> kNames = {"p",   "Pose", "on_top", "x9",   "_private",
+                                                    "nan", "inf",  "create", "table"};
     return kNames[pick(kNames.size())];
   }
 

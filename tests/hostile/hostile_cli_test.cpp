@@ -75,9 +75,9 @@ rules:
 
 TEST_F(Hostile, ParenthesesThousandsDeepInARuleAreALocatedError) {
   const std::string deep = std::string(5000, '(') + "?x" + std::string(5000, ')') + " > 0";
-  const std::string rules = file("rules.yaml", std::string(kBlocks) + "  deep:\n    when:\n" +
-                                                   "      - seed(?x)\n      - " + deep +
-                                                   "\n    then: deep(?x)\n");
+  const std::string rules =
+      file("rules.yaml", std::string(kBlocks) + "  deep:\n    when:\n" +
+                             "      - seed(?x)\n      - " + deep + "\n    then: deep(?x)\n");
   const Outcome r = run({"check", rules});
   EXPECT_EQ(r.status, 1);
   EXPECT_THAT(r.err, HasSubstr("rules.yaml:18:"));
@@ -87,9 +87,9 @@ TEST_F(Hostile, ParenthesesThousandsDeepInARuleAreALocatedError) {
 TEST_F(Hostile, ASumOfThousandsOfTermsIsALocatedError) {
   std::string sum = "?x";
   for (int i = 0; i < 5000; ++i) sum += " + 1";
-  const std::string rules = file("rules.yaml", std::string(kBlocks) + "  wide:\n    when:\n" +
-                                                   "      - seed(?x)\n      - " + sum +
-                                                   " > 0\n    then: wide(?x)\n");
+  const std::string rules =
+      file("rules.yaml", std::string(kBlocks) + "  wide:\n    when:\n" +
+                             "      - seed(?x)\n      - " + sum + " > 0\n    then: wide(?x)\n");
   const Outcome r = run({"check", rules});
   EXPECT_EQ(r.status, 1);
   EXPECT_THAT(r.err, HasSubstr("nested too deeply"));
@@ -158,8 +158,8 @@ TEST_F(Hostile, ATenMegabyteLineIsQuotedAsAWindowNotEchoed) {
 
 TEST_F(Hostile, AnEndlessDeviceAsFactsEndsAtTheInputLimit) {
   const std::string rules = file("rules.yaml", kBlocks);
-  const Outcome r = run({"eval", "--rules", rules, "--facts", "/dev/zero", "--max-input-bytes",
-                     "1000000"});
+  const Outcome r =
+      run({"eval", "--rules", rules, "--facts", "/dev/zero", "--max-input-bytes", "1000000"});
   EXPECT_EQ(r.status, 1);
   EXPECT_THAT(r.err, HasSubstr("more than the limit of 1000000 bytes"));
 }
@@ -182,8 +182,8 @@ rules:
   for (int i = 0; i < 2000; ++i) {
     facts += "  - edge(" + std::to_string(i) + ", " + std::to_string(i + 1) + ")\n";
   }
-  const Outcome r = run({"eval", "--rules", rules, "--facts", file("facts.yaml", facts),
-                     "--max-facts", "50000"});
+  const Outcome r =
+      run({"eval", "--rules", rules, "--facts", file("facts.yaml", facts), "--max-facts", "50000"});
   EXPECT_EQ(r.status, 1);
   EXPECT_THAT(r.err, HasSubstr("rules.yaml:8:3: error:"));
   EXPECT_THAT(r.err, HasSubstr("max_facts = 50000"));
@@ -201,7 +201,7 @@ TEST_F(Hostile, ATwelveWayCrossProductEndsAtMaxJustifications) {
   rules += "    then: " + head + ")\n";
   const std::string facts = "facts:\n  - v(1)\n  - v(2)\n  - v(3)\n  - v(4)\n";
   const Outcome r = run({"eval", "--rules", file("rules.yaml", rules), "--facts",
-                     file("facts.yaml", facts), "--max-justifications", "100000"});
+                         file("facts.yaml", facts), "--max-justifications", "100000"});
   EXPECT_EQ(r.status, 1);
   EXPECT_THAT(r.err, HasSubstr("max_justifications = 100000"));
   EXPECT_THAT(r.err, HasSubstr("'cross'"));
@@ -218,8 +218,8 @@ TEST_F(Hostile, TenThousandChainedRulesCheckAndEvaluate) {
   Outcome r = run({"check", path});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("10000 rules"));
-  r = run({"eval", "--rules", path, "--facts", file("facts.yaml", "facts:\n  - p0(a)\n"),
-           "--query", "p10000(?x)"});
+  r = run({"eval", "--rules", path, "--facts", file("facts.yaml", "facts:\n  - p0(a)\n"), "--query",
+           "p10000(?x)"});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out, "p10000(a)\n");
 }
@@ -234,8 +234,8 @@ TEST_F(Hostile, OutputThatCannotBeWrittenIsAnErrorWithTheSystemsReason) {
   const std::string rules = file("rules.yaml", kBlocks);
   const std::string facts = file("facts.yaml", "facts:\n  - seed(1)\n");
   const std::string err = (dir_ / "err.txt").string();
-  const std::string command = std::string(SCENEKB_BINARY) + " eval --rules " + rules +
-                              " --facts " + facts + " 2>" + err;
+  const std::string command =
+      std::string(SCENEKB_BINARY) + " eval --rules " + rules + " --facts " + facts + " 2>" + err;
   EXPECT_EQ(shell(command + " >/dev/full"), 1);
   std::ifstream in(err);
   const std::string full((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

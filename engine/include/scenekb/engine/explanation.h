@@ -25,9 +25,9 @@ struct TestTrace {
 /// One step of a justification tree.
 struct ExplanationNode {
   enum class Kind {
-    kPremise,    // asserted from outside (perception, an update rule, the caller)
-    kDerived,    // derived by `rule` from `children` (the in-list) and `absent` (the out-list)
-    kSeeAbove,   // already explained earlier in the tree (the support graph is a DAG)
+    kPremise,     // asserted from outside (perception, an update rule, the caller)
+    kDerived,     // derived by `rule` from `children` (the in-list) and `absent` (the out-list)
+    kSeeAbove,    // already explained earlier in the tree (the support graph is a DAG)
     kNotHolding,  // the fact is OUT: nothing to explain
     kTruncated    // derived, but deeper than the explanation goes: explain it to continue
   };

@@ -55,8 +55,8 @@ struct NumberText {
 struct QuotedText {
   std::string value;
   std::size_t length = 0;
-  std::string error;          // unterminated, or an unknown escape
-  std::size_t error_at = 0;   // offset of the problem
+  std::string error;         // unterminated, or an unknown escape
+  std::size_t error_at = 0;  // offset of the problem
 };
 
 /// Reads the quoted symbol at the start of `text` (`'...'` or `"..."`), undoing the escapes
