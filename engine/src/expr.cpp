@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "scenekb/engine/syntax.h"
+
 namespace scenekb::engine {
 
 Expr Expr::variable(std::string name) { return {Kind::kVariable, std::move(name), {}}; }
@@ -19,13 +21,23 @@ bool is_infix(const std::string& f) {
 }
 
 std::string constant_text(const Constant& c) {
-  if (c.is_symbol()) return c.symbol_name();
+  if (c.is_symbol()) return quote_symbol(c.symbol_name());
   if (c.is_int()) return std::to_string(c.int_value());
   char buf[64];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, c.float_value());
   std::string s(buf, end);
   if (std::isfinite(c.float_value()) && s.find_first_of(".eE") == std::string::npos) s += ".0";
   return s;
+}
+
+// Binding strength of an infix operator, as the rule language parses it (higher binds
+// tighter). Comparisons do not chain: `?a < ?b < ?c` does not parse.
+int precedence(const std::string& f) {
+  if (f == "or") return 1;
+  if (f == "and") return 2;
+  if (f == "<" || f == "<=" || f == ">" || f == ">=" || f == "==" || f == "!=") return 4;
+  if (f == "+" || f == "-") return 5;
+  return 6;  // * /
 }
 
 }  // namespace
@@ -39,15 +51,25 @@ std::string Expr::to_string() const {
     case Kind::kCall:
       break;
   }
-  auto operand = [](const Expr& e) {
-    bool wrap = e.kind_ == Kind::kCall && is_infix(e.name_);
+  // Parentheses only where the operators' precedence needs them: `?a - ?b - 0.05`, not
+  // `(?a - ?b) - 0.05`; the right operand of an operator of equal strength is wrapped, since
+  // the language reads left to right.
+  auto operand = [](const Expr& e, int parent, bool right) {
+    const bool infix = e.kind_ == Kind::kCall && is_infix(e.name_) && e.args_.size() == 2;
+    const int p = infix ? precedence(e.name_) : 7;
+    const bool wrap = infix && (p < parent || (p == parent && (right || p == 4)));
     return wrap ? "(" + e.to_string() + ")" : e.to_string();
   };
   if (is_infix(name_) && args_.size() == 2) {
-    return operand(args_[0]) + " " + name_ + " " + operand(args_[1]);
+    const int p = precedence(name_);
+    return operand(args_[0], p, false) + " " + name_ + " " + operand(args_[1], p, true);
   }
-  if (name_ == "neg" && args_.size() == 1) return "-" + operand(args_[0]);
-  if (name_ == "not" && args_.size() == 1) return "not " + operand(args_[0]);
+  auto prefix_operand = [](const Expr& e) {
+    const bool infix = e.kind_ == Kind::kCall && is_infix(e.name_);
+    return infix ? "(" + e.to_string() + ")" : e.to_string();
+  };
+  if (name_ == "neg" && args_.size() == 1) return "-" + prefix_operand(args_[0]);
+  if (name_ == "not" && args_.size() == 1) return "not " + prefix_operand(args_[0]);
   std::string s = name_ + "(";
   for (std::size_t i = 0; i < args_.size(); ++i) s += (i ? ", " : "") + args_[i].to_string();
   return s + ")";

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "scenekb/engine/engine.h"
 #include "scenekb/engine/errors.h"
 
 namespace scenekb::engine::internal {
@@ -94,6 +95,11 @@ class Compiler {
 
   void emit_call(const Expr& e) {
     const std::string& name = e.name();
+    // The instruction keeps its argument count in 16 bits; no function takes this many.
+    if (e.args().size() > static_cast<std::size_t>(Engine::kMaxArity)) {
+      fail(e, "'" + name + "' is called with " + std::to_string(e.args().size()) +
+                  " arguments; a call has at most " + std::to_string(Engine::kMaxArity));
+    }
     const auto argc = static_cast<int>(e.args().size());
     if (const CoreFunction* core = find_core_function(name)) {
       bool arity_ok = core->arity < 0 ? (argc == 2 || argc == 3) : argc == core->arity;

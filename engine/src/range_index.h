@@ -37,7 +37,7 @@ class RangeIndex {
       chunks_.emplace_back().push_back(e);
       return;
     }
-    std::size_t c = chunk_for(e);
+    std::size_t c = chunks_.size() == 1 ? 0 : chunk_for(e);  // one chunk: no search
     if (c == chunks_.size()) c = chunks_.size() - 1;
     std::vector<Entry>& v = chunks_[c];
     v.insert(std::lower_bound(v.begin(), v.end(), e), e);
@@ -50,7 +50,7 @@ class RangeIndex {
 
   void erase(double key, FactId f) {
     const Entry e{key, f};
-    const std::size_t c = chunk_for(e);
+    const std::size_t c = chunks_.size() == 1 ? 0 : chunk_for(e);
     if (c == chunks_.size()) return;
     std::vector<Entry>& v = chunks_[c];
     auto it = std::lower_bound(v.begin(), v.end(), e);
@@ -84,6 +84,16 @@ class RangeIndex {
 
   [[nodiscard]] Band band(double lower, double upper) const {
     Band b;
+    if (chunks_.size() == 1) {  // a scene's predicates: two binary searches, as a plain vector
+      const auto& v = chunks_.front();
+      const auto begin = std::lower_bound(v.begin(), v.end(), lower,
+                                          [](const Entry& e, double x) { return e.first < x; });
+      const auto end = std::upper_bound(begin, v.end(), upper,
+                                        [](double x, const Entry& e) { return x < e.first; });
+      b.begin_pos = static_cast<std::size_t>(begin - v.begin());
+      b.end_pos = static_cast<std::size_t>(end - v.begin());
+      return b;
+    }
     b.begin_chunk = first_chunk_reaching(lower);
     if (b.begin_chunk < chunks_.size()) {
       const auto& v = chunks_[b.begin_chunk];
@@ -125,6 +135,11 @@ class RangeIndex {
   /// Calls f(fact) for each entry of `b`, in key order.
   template <class F>
   void for_each(const Band& b, F f) const {
+    if (b.begin_chunk == b.end_chunk && b.begin_chunk < chunks_.size()) {  // within one chunk
+      const Entry* v = chunks_[b.begin_chunk].data();
+      for (std::size_t i = b.begin_pos; i < b.end_pos; ++i) f(v[i].second);
+      return;
+    }
     for (std::size_t c = b.begin_chunk; c < chunks_.size() && c <= b.end_chunk; ++c) {
       const auto& v = chunks_[c];
       const std::size_t from = c == b.begin_chunk ? b.begin_pos : 0;

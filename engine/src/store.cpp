@@ -46,6 +46,8 @@ FactId EngineImpl::find_or_create(PredicateId predicate, std::span<const Term> a
     free_nodes_.pop_back();
     nodes_[id.value()].recycle();
   } else {
+    // Fact ids are 32-bit; the last two values mean "none" and "premise".
+    if (nodes_.size() >= FactId::kInvalid - 1) limit_exceeded("fact ids", FactId::kInvalid - 1);
     id = FactId(static_cast<FactId::Underlying>(nodes_.size()));
     nodes_.emplace_back();
   }

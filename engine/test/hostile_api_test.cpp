@@ -286,6 +286,30 @@ TEST(RuleBatches, ABatchWithOneBadRuleAddsNone) {
   EXPECT_TRUE(e.rules().empty());
 }
 
+TEST(Queries, AnUnboundTestVariableIsARuleErrorWithNoLocationRatherThanGarbage) {
+  // The planner kept a reference to the query's temporary fallback location; the message
+  // then read freed stack (ASan with detect_stack_use_after_return shows it).
+  Engine e = tower_engine();
+  try {
+    (void)e.query({Literal::positive({"block", {var("X")}, {}}), Literal::test(ev("Y") > 1)});
+    FAIL() << "no RuleError";
+  } catch (const RuleError& error) {
+    EXPECT_FALSE(error.location().known());
+    EXPECT_THAT(error.what(), HasSubstr("?Y"));
+  }
+}
+
+TEST(Expressions, ACallWithMoreArgumentsThanAnyFunctionTakesIsARuleError) {
+  std::vector<Expr> args(70, Expr(1));
+  Engine e;
+  e.builtins().add("many", -1, [](std::span<const Term>) { return Term::integer(1); });
+  EXPECT_THROW(e.add_rule(RuleBuilder("wide")
+                              .when("a", {var("X")})
+                              .test(equal(Expr::call("many", args), 1))
+                              .then("b", {var("X")})),
+               RuleError);
+}
+
 TEST(Expressions, ATestNestedDeeperThanTheLimitIsARuleError) {
   Expr deep = ev("X");
   for (std::size_t i = 0; i < Engine::kMaxExpressionDepth + 10; ++i) deep = deep + 1;

@@ -89,9 +89,15 @@ TEST(ExpressionCompile, CoreBuiltinsCannotBeRedefined) {
                std::invalid_argument);
 }
 
-TEST(ExpressionText, PrintsInfixWithParentheses) {
-  EXPECT_EQ(Expr::call("abs", {ev("Z1") - ev("Z2") - 0.05}).to_string(), "abs((?Z1 - ?Z2) - 0.05)");
-  EXPECT_EQ((ev("A") < 1 && !(ev("B") > 2)).to_string(), "(?A < 1) and not (?B > 2)");
+TEST(ExpressionText, PrintsInfixWithTheParenthesesPrecedenceNeedsOnly) {
+  EXPECT_EQ(Expr::call("abs", {ev("Z1") - ev("Z2") - 0.05}).to_string(), "abs(?Z1 - ?Z2 - 0.05)");
+  EXPECT_EQ((ev("A") - (ev("B") - ev("C"))).to_string(), "?A - (?B - ?C)");
+  EXPECT_EQ(((ev("A") + ev("B")) * ev("C")).to_string(), "(?A + ?B) * ?C");
+  EXPECT_EQ((ev("A") < 1 && !(ev("B") > 2)).to_string(), "?A < 1 and not (?B > 2)");
+  EXPECT_EQ(((ev("A") || ev("B")) && ev("C")).to_string(), "(?A or ?B) and ?C");
+  // Comparisons do not chain in the language, so a comparison of comparisons keeps both.
+  EXPECT_EQ(equal(ev("A") < 1, ev("B") < 2).to_string(), "(?A < 1) == (?B < 2)");
+  EXPECT_EQ(equal(ev("S"), Expr(sym("a b"))).to_string(), "?S == 'a b'");
 }
 
 }  // namespace
