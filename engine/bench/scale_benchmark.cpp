@@ -118,6 +118,67 @@ void BM_WhyNotWideJoin(benchmark::State& state) {
 }
 BENCHMARK(BM_WhyNotWideJoin)->Unit(benchmark::kMillisecond);
 
+// One batch of N functional premises (pose and confidence of N/2 objects): each must find the
+// premise with its key among those of the batch. Was O(N^2): 2.6 s for 40 000.
+void BM_FunctionalBatch(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
+    state.PauseTiming();
+    Engine engine;
+    engine.declare_functional("pose", 2, 1);
+    engine.declare_functional("confidence", 2, 1);
+    const PredicateId pose = *engine.find_predicate("pose");
+    const PredicateId confidence = *engine.find_predicate("confidence");
+    Batch batch;
+    for (std::size_t i = 0; i < n / 2; ++i) {
+      const Term o = Term::integer(static_cast<std::int64_t>(i));
+      batch.assert_fact(Atom{pose, {o, Term::real(0.5)}});
+      batch.assert_fact(Atom{confidence, {o, Term::integer(50)}});
+    }
+    state.ResumeTiming();
+    engine.apply(batch);
+  }
+}
+BENCHMARK(BM_FunctionalBatch)->Arg(40'000)->Unit(benchmark::kMillisecond);
+
+// An update that forgets a block by key with wildcards, `forget block(?id, _, _, _)` (arg 0),
+// against one naming every argument (arg 1), among N = 1000 blocks; the block is put back,
+// untimed, after each. The wildcard forget used to walk every block.
+void BM_ForgetByKey(benchmark::State& state) {
+  Engine engine;
+  engine.declare_functional("block", 4, 1);
+  engine.predicate("gone", 1);
+  if (state.range(0) == 0) {
+    engine.add_update_rule(
+        UpdateRuleBuilder("forget_any")
+            .on("gone", {var("B")})
+            .retract_fact("block", {ev("B"), std::nullopt, std::nullopt, std::nullopt})
+            .build());
+  } else {
+    engine.add_update_rule(UpdateRuleBuilder("forget_exact")
+                               .on("gone", {var("B")})
+                               .retract_fact("block", {ev("B"), Expr(1), Expr(2), Expr(3)})
+                               .build());
+  }
+  const PredicateId block = *engine.find_predicate("block");
+  Batch all;
+  for (int i = 0; i < 1000; ++i) {
+    all.assert_fact(
+        Atom{block, {Term::integer(i), Term::integer(1), Term::integer(2), Term::integer(3)}});
+  }
+  engine.apply(all);
+  const Atom gone = engine.parse_atom("gone(500)");
+  const Atom back{block,
+                  {Term::integer(500), Term::integer(1), Term::integer(2), Term::integer(3)}};
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
+    engine.fire(gone);
+    state.PauseTiming();
+    engine.assert_fact(back);
+    state.ResumeTiming();
+  }
+}
+BENCHMARK(BM_ForgetByKey)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace scenekb::engine
 

@@ -30,16 +30,6 @@ std::string constant_text(const Constant& c) {
   return s;
 }
 
-// Binding strength of an infix operator, as the rule language parses it (higher binds
-// tighter). Comparisons do not chain: `?a < ?b < ?c` does not parse.
-int precedence(const std::string& f) {
-  if (f == "or") return 1;
-  if (f == "and") return 2;
-  if (f == "<" || f == "<=" || f == ">" || f == ">=" || f == "==" || f == "!=") return 4;
-  if (f == "+" || f == "-") return 5;
-  return 6;  // * /
-}
-
 }  // namespace
 
 std::string Expr::to_string() const {
@@ -56,12 +46,13 @@ std::string Expr::to_string() const {
   // the language reads left to right.
   auto operand = [](const Expr& e, int parent, bool right) {
     const bool infix = e.kind_ == Kind::kCall && is_infix(e.name_) && e.args_.size() == 2;
-    const int p = infix ? precedence(e.name_) : 7;
+    const int p = infix ? infix_precedence(e.name_) : 7;
+    // Comparisons (4) do not chain, so a comparison inside one is wrapped on either side.
     const bool wrap = infix && (p < parent || (p == parent && (right || p == 4)));
     return wrap ? "(" + e.to_string() + ")" : e.to_string();
   };
   if (is_infix(name_) && args_.size() == 2) {
-    const int p = precedence(name_);
+    const int p = infix_precedence(name_);
     return operand(args_[0], p, false) + " " + name_ + " " + operand(args_[1], p, true);
   }
   auto prefix_operand = [](const Expr& e) {

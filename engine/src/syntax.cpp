@@ -51,6 +51,15 @@ std::string predicate_name_problem(std::string_view name) {
   return {};
 }
 
+int infix_precedence(std::string_view op) {
+  if (op == "or") return 1;
+  if (op == "and") return 2;
+  if (op == "<" || op == "<=" || op == ">" || op == ">=" || op == "==" || op == "!=") return 4;
+  if (op == "+" || op == "-") return 5;
+  if (op == "*" || op == "/") return 6;
+  return 0;
+}
+
 std::string quote_symbol(std::string_view name) {
   if (is_identifier(name) && !is_keyword(name)) return std::string(name);
   std::string out = "'";

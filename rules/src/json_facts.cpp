@@ -20,9 +20,9 @@
 
 namespace scenekb::rules::internal {
 
-namespace {
-
 using Json = nlohmann::json;
+
+namespace {
 
 // A pointer into the line that counts how far the parser has read.
 class CountingIterator {
@@ -269,3 +269,30 @@ void read_json_fact(const std::string& path, int line, std::string_view text, Fa
 }
 
 }  // namespace scenekb::rules::internal
+
+namespace scenekb::rules {
+
+// The object is laid out here (a fixed key order and spacing, the form the docs show); every
+// value is written by nlohmann/json: strings escaped as JSON wants, doubles in the shortest
+// form that reads back to the same bits and always with a '.' or an exponent. A symbol that
+// is not UTF-8 (only the C++ API can make one) has its bad bytes replaced by U+FFFD.
+std::string to_json_line(const engine::Engine& engine, engine::AtomView atom) {
+  auto text = [](const internal::Json& j) {
+    return j.dump(-1, ' ', false, internal::Json::error_handler_t::replace);
+  };
+  std::string out = "{\"pred\": " + text(engine.predicate_name(atom.predicate)) + ", \"args\": [";
+  for (std::size_t i = 0; i < atom.args.size(); ++i) {
+    const engine::Term& t = atom.args[i];
+    if (i > 0) out += ", ";
+    if (t.is_symbol()) {
+      out += text(engine.symbols().name(t.as_symbol()));
+    } else if (t.is_int()) {
+      out += text(t.as_int());
+    } else {
+      out += text(t.as_float());
+    }
+  }
+  return out + "]}";
+}
+
+}  // namespace scenekb::rules

@@ -549,19 +549,11 @@ std::optional<Node> parse_expression(const Text& text, std::vector<SyntaxError>&
 
 namespace {
 
-int precedence(const std::string& op) {
-  if (op == "or") return 1;
-  if (op == "and") return 2;
-  if (op == "<" || op == "<=" || op == ">" || op == ">=" || op == "==" || op == "!=") return 4;
-  if (op == "+" || op == "-") return 5;
-  return 6;  // * /
-}
-
 std::string operand_text(const Node& n, int parent, bool right) {
   std::string s = to_text(n);
   if (n.kind == Node::Kind::kCall && n.infix) {
-    const int p = precedence(n.name);
-    if (p < parent || (right && p == parent)) return "(" + s + ")";
+    const int p = engine::infix_precedence(n.name);
+    if (p < parent || (p == parent && (right || p == 4))) return "(" + s + ")";
   }
   return s;
 }
@@ -603,7 +595,7 @@ std::string to_text(const Node& n) {
       break;
   }
   if (n.infix && n.args.size() == 2) {
-    const int p = precedence(n.name);
+    const int p = engine::infix_precedence(n.name);
     return operand_text(n.args[0], p, false) + " " + n.name + " " +
            operand_text(n.args[1], p, true);
   }

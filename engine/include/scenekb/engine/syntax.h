@@ -28,6 +28,11 @@ namespace scenekb::engine {
 /// Why `name` cannot name a predicate, or empty if it can.
 [[nodiscard]] std::string predicate_name_problem(std::string_view name);
 
+/// How tightly an infix operator binds, as the rule language parses it: `or` 1, `and` 2,
+/// comparisons 4 (which do not chain), `+ -` 5, `* /` 6; 0 for anything else. Writers use it
+/// to put parentheses exactly where reading needs them.
+[[nodiscard]] int infix_precedence(std::string_view op);
+
 /// A symbol as text: bare if it is an identifier and not a keyword, else in single quotes with
 /// `\\`, `\'`, `\n`, `\t`, `\r` and `\xHH` (other control bytes) escaped.
 [[nodiscard]] std::string quote_symbol(std::string_view name);
