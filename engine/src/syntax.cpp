@@ -94,7 +94,8 @@ std::string quote_symbol(std::string_view name) {
   return out + "'";
 }
 
-NumberText scan_number(std::string_view s) {
+NumberText scan_number(std::string_view text) {
+  const std::string_view s = text;
   NumberText n;
   std::size_t i = 0;
   while (i < s.size() && digit(s[i])) ++i;
@@ -132,9 +133,9 @@ NumberText scan_number(std::string_view s) {
   }
   // strtod rounds correctly and tells overflow (an infinity) from underflow (the nearest
   // double, kept: to_chars writes subnormals such as 5e-324, which must read back).
-  const std::string text(s.substr(0, i));
+  const std::string digits(s.substr(0, i));
   errno = 0;
-  n.value = std::strtod(text.c_str(), nullptr);
+  n.value = std::strtod(digits.c_str(), nullptr);
   if (!std::isfinite(n.value)) n.error = "number out of range (beyond a double's range)";
   return n;
 }
@@ -150,7 +151,8 @@ std::optional<std::int64_t> signed_integer(std::uint64_t magnitude, bool negativ
   return -static_cast<std::int64_t>(magnitude);
 }
 
-QuotedText scan_quoted(std::string_view s) {
+QuotedText scan_quoted(std::string_view text) {
+  const std::string_view s = text;
   QuotedText q;
   const char quote = s.front();
   std::size_t i = 1;
@@ -216,7 +218,8 @@ QuotedText scan_quoted(std::string_view s) {
   }
 }
 
-std::optional<std::size_t> invalid_utf8_at(std::string_view s) {
+std::optional<std::size_t> invalid_utf8_at(std::string_view text) {
+  const std::string_view s = text;
   std::size_t i = 0;
   while (i < s.size()) {
     const auto c = static_cast<unsigned char>(s[i]);

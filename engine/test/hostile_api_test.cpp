@@ -83,13 +83,15 @@ TEST(MovedFrom, EveryCallOnAMovedFromEngineThrowsInsteadOfCrashing) {
   Engine e = tower_engine();
   Engine other = std::move(e);
   EXPECT_TRUE(other.holds(other.parse_atom("covered(b1)")));
-  EXPECT_THROW((void)e.facts(), EngineError);  // NOLINT(bugprone-use-after-move)
+  // NOLINTBEGIN(bugprone-use-after-move,clang-analyzer-cplusplus.Move): the point of the test
+  EXPECT_THROW((void)e.facts(), EngineError);
   EXPECT_THROW((void)e.parse_atom("block(b1)"), EngineError);
   EXPECT_THROW((void)e.symbols(), EngineError);
   EXPECT_THROW((void)e.rules(), EngineError);
   EXPECT_THROW((void)e.fact_count(), EngineError);
   EXPECT_THROW((void)e.find_predicate("block"), EngineError);
   EXPECT_THROW((void)e.apply(Batch{}), EngineError);
+  // NOLINTEND(bugprone-use-after-move,clang-analyzer-cplusplus.Move)
 }
 
 TEST(ReservedNames, TheEnginesOwnPredicatesCannotBeNamedOrAssertedFromOutside) {

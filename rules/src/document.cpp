@@ -90,7 +90,7 @@ class Reader {
     const std::size_t begin = line_starts_[static_cast<std::size_t>(line0)];
     std::size_t end = text_.find('\n', begin);
     if (end == std::string::npos) end = text_.size();
-    return std::string_view(text_).substr(begin, end - begin);
+    return std::string_view{text_}.substr(begin, end - begin);
   }
 
   // The scalar with the position of its first character. Quoted scalars start one column

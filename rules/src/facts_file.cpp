@@ -33,7 +33,7 @@ std::optional<Constant> scalar_constant(const YAML::Node& n, std::string& error)
   const std::string& s = n.Scalar();
   if (n.Tag() == "!") return Constant::symbol(s);
   const bool negative = !s.empty() && s[0] == '-';
-  const std::string_view digits = std::string_view(s).substr(negative ? 1 : 0);
+  const std::string_view digits = std::string_view{s}.substr(negative ? 1 : 0);
   const bool numeric =
       !digits.empty() &&
       ((digits[0] >= '0' && digits[0] <= '9') ||

@@ -183,6 +183,7 @@ LiveRules::Result LiveRules::apply(const RuleSet& next) {
     rule_ids_.erase(name);
   }
   std::vector<engine::UpdateRule> removed_update_copies;  // to put back on failure
+  removed_update_copies.reserve(updates_to_remove.size());
   for (const std::string& name : updates_to_remove) {
     removed_update_copies.push_back(engine_.update_rule(update_ids_.at(name)));
   }
@@ -194,6 +195,7 @@ LiveRules::Result LiveRules::apply(const RuleSet& next) {
   std::vector<std::string> added_updates;
   try {
     std::vector<engine::Rule> batch;
+    batch.reserve(to_add.size());
     for (const engine::Rule* r : to_add) batch.push_back(*r);
     if (!batch.empty()) {
       engine::Engine::RulesAdded added = engine_.add_rules(batch);
@@ -218,6 +220,7 @@ LiveRules::Result LiveRules::apply(const RuleSet& next) {
       rule_ids_.erase(name);
     }
     std::vector<engine::Rule> back;
+    back.reserve(to_remove.size());
     for (const std::string& name : to_remove) back.push_back(*old_rules.at(name));
     if (!back.empty()) {
       engine::Engine::RulesAdded restored = engine_.add_rules(back);

@@ -88,7 +88,7 @@ class Lexer {
     } else if (digit(c) || (c == '.' && i_ + 1 < s_.size() && digit(s_[i_ + 1]))) {
       number(t);
     } else if (c == '\'' || c == '"') {
-      engine::QuotedText q = engine::scan_quoted(std::string_view(s_).substr(i_));
+      engine::QuotedText q = engine::scan_quoted(std::string_view{s_}.substr(i_));
       if (!q.error.empty()) throw Failure{i_ + q.error_at, 1, q.error};
       t.kind = Token::Kind::kString;
       t.text = std::move(q.value);
@@ -117,7 +117,7 @@ class Lexer {
   // The shared number syntax (engine/syntax.h), so that facts read back as written.
   void number(Token& t) {
     const std::size_t begin = i_;
-    const engine::NumberText n = engine::scan_number(std::string_view(s_).substr(i_));
+    const engine::NumberText n = engine::scan_number(std::string_view{s_}.substr(i_));
     i_ += n.length;
     if (!n.error.empty()) throw Failure{begin, n.length, n.error};
     if (n.is_float) {

@@ -369,7 +369,7 @@ TEST(RulePropertyTest, ReloadsUnderTrafficOfFunctionalBatchesAndEventsMatchAFres
   int events = 0;
   int reloads = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
-    std::mt19937 rng(seed * 104729U);
+    std::mt19937 rng(static_cast<std::mt19937::result_type>(seed) * 104729U);
     auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
     std::ofstream(rules_path) << traffic_yaml(random_rules(rng));
     engine::Engine e;

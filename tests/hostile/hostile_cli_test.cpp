@@ -22,7 +22,6 @@ namespace scenekb::cli {
 namespace {
 
 using ::testing::HasSubstr;
-using ::testing::Not;
 
 struct Outcome {
   int status;
@@ -42,7 +41,7 @@ class Hostile : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
   std::string file(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
+    std::string path = (dir_ / name).string();
     std::ofstream(path, std::ios::binary) << text;
     return path;
   }
@@ -143,11 +142,14 @@ TEST_F(Hostile, ExplainOfADerivationTwentyThousandStepsDeepIsTruncatedAndSaysSo)
 
 TEST_F(Hostile, ATenMegabyteLineIsQuotedAsAWindowNotEchoed) {
   const std::string rules = file("rules.yaml", kBlocks);
+  constexpr std::size_t kTenMegabytes = 10'000'000;
   std::string line = "block(a";
-  line.reserve(10'500'000);
-  while (line.size() < 10'000'000) line += ", a";
-  const std::string jsonl = file("facts.jsonl", "{\"pred\": \"block\", \"args\": [\"" +
-                                                    std::string(10'000'000, 'x') + "\", 1]}\n");
+  line.reserve(kTenMegabytes + 500'000);
+  while (line.size() < kTenMegabytes) line += ", a";
+  std::string symbol;
+  symbol.resize(kTenMegabytes, 'x');
+  const std::string jsonl =
+      file("facts.jsonl", "{\"pred\": \"block\", \"args\": [\"" + symbol + "\", 1]}\n");
   const std::string yaml = file("facts.yaml", "facts:\n  - " + line + ")\n");
   for (const std::string& facts : {yaml, jsonl}) {
     const Outcome r = run({"eval", "--rules", rules, "--facts", facts});
