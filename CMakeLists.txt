@@ -34,6 +34,7 @@ endif()
 # Fuzzing instruments every library for coverage, so libFuzzer can steer into the loader.
 if(SCENEKB_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Boost 1.74 REQUIRED)

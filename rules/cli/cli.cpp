@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <new>
 #include <optional>
 #include <ostream>
 #include <thread>
@@ -536,6 +537,12 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   } catch (const CommandLineError&) {
     return 2;
   } catch (const engine::EngineError& e) {
+    err << "scenekb: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    err << "scenekb: error: out of memory (see --max-facts and --max-justifications)\n";
+    return 1;
+  } catch (const std::exception& e) {  // a file system error while watching, say
     err << "scenekb: error: " << e.what() << "\n";
     return 1;
   }

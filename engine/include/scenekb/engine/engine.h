@@ -130,8 +130,9 @@ using Solution = std::map<std::string, Term>;
 /// the checks or in the middle of the change (ResourceLimitError, std::bad_alloc, an
 /// exception from a user's built-in that is not a failure of it), the engine is as it was
 /// before the call: the same premises with the same provenance, the same rules, the same IN
-/// facts (a fact may then be supported by another of its valid justifications). Should even
-/// that restoration fail, for want of memory, every later call throws EngineError.
+/// facts (a fact may then be supported by another of its valid justifications, and predicate
+/// names the call declared stay declared). Should even that restoration fail, for want of
+/// memory, every later call throws EngineError.
 ///
 /// Premises and derivations never share a predicate: asserting a fact of a predicate that a
 /// rule derives throws EngineError, and so does adding a rule that derives a predicate with
