@@ -161,13 +161,9 @@ std::vector<Rule> split_negations(Rule& rule) {
   return aux;
 }
 
-}  // namespace
-
-namespace {
-
-// Bounds that keep compilation and evaluation iterative-safe and every count in its field:
-// a justification stores its list lengths in 16 bits, and every recursion over an expression
-// is at most kMaxExpressionDepth deep.
+// Bounds that keep every recursion over a rule shallow and every count in its field: a
+// justification stores its list lengths in 16 bits, and compiling, printing and explaining
+// recurse over expressions at most kMaxExpressionDepth deep.
 constexpr std::size_t kMaxBodyLiterals = 4096;
 
 // The depth of `e`'s tree, without recursion (the tree may come from anywhere).
@@ -216,10 +212,6 @@ void check_source(const Rule& source) {
     }
   }
 }
-
-}  // namespace
-
-namespace {
 
 // Adds `delta` to the reference counts of what `rule` derives and negates.
 void count_references(EngineImpl& e, const CompiledRule& rule, int delta) {

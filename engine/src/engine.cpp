@@ -298,7 +298,7 @@ bool Engine::holds(const Atom& atom) const {
 bool Engine::is_in(FactId fact) const {
   const EngineImpl& e = impl();
   return fact.valid() && fact.value() < e.nodes_size() && e.node(fact).alive &&
-         e.node(fact).label == Label::kIn && !e.pred(e.node(fact).predicate).internal;
+         e.node(fact).label == Label::kIn;
 }
 
 bool Engine::is_premise(FactId fact) const {
