@@ -23,6 +23,8 @@ constexpr std::array kCore = {
     CoreFunction{"max", 2, OpCode::kMax},       CoreFunction{"sqrt", 1, OpCode::kSqrt},
     CoreFunction{"floor", 1, OpCode::kFloor},   CoreFunction{"ceil", 1, OpCode::kCeil},
     CoreFunction{"pow", 2, OpCode::kPow},       CoreFunction{"hypot", -1, OpCode::kHypot2},
+    CoreFunction{"sin", 1, OpCode::kSin},       CoreFunction{"cos", 1, OpCode::kCos},
+    CoreFunction{"atan2", 2, OpCode::kAtan2},
 };
 
 class Compiler {
@@ -32,6 +34,7 @@ class Compiler {
       : slot_of_(slot_of), symbols_(symbols), builtins_(builtins), fallback_(fallback) {}
 
   Program run(const Expr& e) {
+    program_.symbols = &symbols_;
     emit(e);
     return std::move(program_);
   }

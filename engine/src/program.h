@@ -43,6 +43,9 @@ enum class OpCode : std::uint8_t {
   kPow,
   kHypot2,
   kHypot3,
+  kSin,
+  kCos,
+  kAtan2,
   kCall,  // call functions[operand] with argc arguments
 };
 
@@ -75,6 +78,8 @@ class Program {
   std::vector<BuiltinFunction> functions;  // copies, so a later Builtins::add cannot dangle
   std::vector<std::string> function_names;
   int max_stack = 0;
+  /// The engine's symbols, to order two symbols by their names (`?a < ?b`).
+  const SymbolTable* symbols = nullptr;
 
   /// Evaluates with variables read from `slots`, using `stack` (at least max_stack terms) as
   /// scratch. Returns false (and sets *error) on a type error, a division by zero, or a

@@ -129,13 +129,17 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
           break;
         case OpCode::kSqrt:
         case OpCode::kFloor:
-        case OpCode::kCeil: {
+        case OpCode::kCeil:
+        case OpCode::kSin:
+        case OpCode::kCos: {
           if (a.is_symbol()) return fail(kNotANumber);
           const double x = a.to_double();
           if (in.op == OpCode::kSqrt && x < 0) return fail("sqrt of a negative number");
           r = Term::real(in.op == OpCode::kSqrt    ? std::sqrt(x)
                          : in.op == OpCode::kFloor ? std::floor(x)
-                                                   : std::ceil(x));
+                         : in.op == OpCode::kCeil  ? std::ceil(x)
+                         : in.op == OpCode::kSin   ? std::sin(x)
+                                                   : std::cos(x));
           break;
         }
         case OpCode::kNot:
@@ -160,11 +164,20 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
       case OpCode::kLe:
       case OpCode::kGt:
       case OpCode::kGe: {
-        if (a.is_symbol() || b.is_symbol()) {
-          return fail("symbols can only be compared with == or !=");
-        }
+        if (a.is_symbol() != b.is_symbol()) return fail("a symbol and a number have no order");
         bool t = false;
-        if (a.is_int() && b.is_int()) {  // exact, beyond 2^53 too
+        if (a.is_symbol()) {  // by spelling, byte by byte: deterministic tie-breaking
+          int c = 0;
+          if (!(a == b)) {
+            c = symbols != nullptr
+                    ? symbols->name(a.as_symbol()).compare(symbols->name(b.as_symbol()))
+                    : (a.as_symbol().value() < b.as_symbol().value() ? -1 : 1);
+          }
+          t = in.op == OpCode::kLt   ? c < 0
+              : in.op == OpCode::kLe ? c <= 0
+              : in.op == OpCode::kGt ? c > 0
+                                     : c >= 0;
+        } else if (a.is_int() && b.is_int()) {  // exact, beyond 2^53 too
           const int c = compare_numbers(a, b);
           t = in.op == OpCode::kLt   ? c < 0
               : in.op == OpCode::kLe ? c <= 0
@@ -183,7 +196,8 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
       }
       default: {
         if (a.is_symbol() || b.is_symbol()) return fail(kNotANumber);
-        if (a.is_int() && b.is_int() && in.op != OpCode::kDiv && in.op != OpCode::kPow) {
+        if (a.is_int() && b.is_int() && in.op != OpCode::kDiv && in.op != OpCode::kPow &&
+            in.op != OpCode::kAtan2) {
           const std::int64_t x = a.as_int();
           const std::int64_t y = b.as_int();
           std::int64_t v = 0;
@@ -236,6 +250,9 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
             break;
           case OpCode::kPow:
             v = std::pow(x, y);
+            break;
+          case OpCode::kAtan2:
+            v = std::atan2(x, y);
             break;
           default:
             return fail("internal error: bad binary operation");

@@ -61,11 +61,44 @@ TEST_F(ExpressionTest, MathFunctions) {
   EXPECT_EQ(eval(Expr::call("pow", {ev("X"), 3})), "result(8.0)");
 }
 
+TEST_F(ExpressionTest, TrigonometryIsInRadians) {
+  EXPECT_EQ(eval(Expr::call("sin", {ev("X") - 2})), "result(0.0)");
+  EXPECT_EQ(eval(Expr::call("cos", {ev("X") - 2})), "result(1.0)");
+  EXPECT_EQ(eval(Expr::call("atan2", {ev("X") - 2, 1})), "result(0.0)");
+  EXPECT_THAT(eval(Expr::call("sin", {ev("X")}), "b1"), HasSubstr("a symbol where a number"));
+  // atan2(y, x), as C's: a quarter turn for (2, 0), half a turn for (0, -2).
+  Engine e;
+  e.add_rule(RuleBuilder("angles")
+                 .when("v", {var("Y"), var("X")})
+                 .let("A", Expr::call("atan2", {ev("Y"), ev("X")}))
+                 .then("angle", {var("Y"), var("X"), var("A")}));
+  e.assert_fact(e.parse_atom("v(2, 0)"));
+  e.assert_fact(e.parse_atom("v(0, -2)"));
+  EXPECT_TRUE(e.holds(e.parse_atom("angle(2, 0, 1.5707963267948966)")));
+  EXPECT_TRUE(e.holds(e.parse_atom("angle(0, -2, 3.141592653589793)")));
+}
+
+TEST_F(ExpressionTest, SymbolsAreOrderedBySpelling) {
+  // Interned in the opposite order of their spelling: the order is not the interning order.
+  Engine e;
+  e.add_rule(RuleBuilder("first")
+                 .when("pair", {var("A"), var("B")})
+                 .test(ev("A") < ev("B"))
+                 .then("first", {var("A"), var("B")}));
+  e.assert_fact(e.parse_atom("pair(obj9, obj10)"));
+  e.assert_fact(e.parse_atom("pair(obj10, obj9)"));
+  e.assert_fact(e.parse_atom("pair(b, b)"));
+  EXPECT_FALSE(e.holds(e.parse_atom("first(obj9, obj10)")));  // '9' > '1': by bytes
+  EXPECT_TRUE(e.holds(e.parse_atom("first(obj10, obj9)")));
+  EXPECT_FALSE(e.holds(e.parse_atom("first(b, b)")));
+  EXPECT_TRUE(e.runtime_issues().empty());
+}
+
 TEST_F(ExpressionTest, ErrorsAreReportedNotSilent) {
   EXPECT_THAT(eval(ev("X") / 0), HasSubstr("division by zero"));
   EXPECT_THAT(eval(Expr::call("sqrt", {-ev("X")})), HasSubstr("sqrt of a negative number"));
   EXPECT_THAT(eval(ev("X") + 1, "b1"), HasSubstr("a symbol where a number is needed"));
-  EXPECT_THAT(eval(ev("X") < 1, "b1"), HasSubstr("symbols can only be compared"));
+  EXPECT_THAT(eval(ev("X") < 1, "b1"), HasSubstr("a symbol and a number have no order"));
   EXPECT_THAT(eval(ev("X") + 1, "9223372036854775807"), HasSubstr("integer overflow"));
 }
 

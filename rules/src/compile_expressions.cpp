@@ -224,7 +224,20 @@ std::optional<Expr> Compiler::call(const Node& n, Scope& scope, Type& type) {
   if (!ok) return std::nullopt;
   const bool core = builtins_.is_core(n.name);
   type = Type::kAny;
-  if (core && (is_arithmetic(n.name) || is_order(n.name))) {
+  if (core && is_order(n.name) && types.size() == 2 &&
+      (types[0] == Type::kSymbol || types[1] == Type::kSymbol)) {
+    // Symbols are ordered by spelling (tie-breaking); a symbol and a number have no order.
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (types[i] == Type::kNumber || types[i] == Type::kBool) {
+        d_.error(n.location,
+                 "type error: '" + to_text(n) + "' orders a symbol and " + type_name(types[i]) +
+                     ": symbols are ordered only among themselves",
+                 n.length);
+        ok = false;
+      }
+    }
+    type = Type::kBool;
+  } else if (core && (is_arithmetic(n.name) || is_order(n.name))) {
     for (std::size_t i = 0; i < types.size(); ++i) {
       if (types[i] == Type::kSymbol || types[i] == Type::kBool) {
         d_.error(n.args[i].location,

@@ -29,9 +29,11 @@ using BuiltinFunction = std::function<Term(std::span<const Term>)>;
 /// opcodes rather than called through std::function:
 ///
 ///   arithmetic   + - * / (binary), neg (unary minus), abs, min, max, sqrt, floor, ceil, pow,
-///                hypot (2 or 3 arguments)
+///                hypot (2 or 3 arguments), sin, cos (radians), atan2(y, x) (radians, as C's)
 ///   comparison   < <= > >= == !=   (numbers compare by value across int and double;
-///                                   symbols support only == and !=)
+///                                   symbols by their spelling, byte by byte, which gives a
+///                                   deterministic order for tie-breaking; a symbol and a
+///                                   number are equal to nothing and have no order)
 ///   logic        and or not        (non-zero numbers are true; results are the integers 0, 1)
 ///
 /// `+ - *` of two integers give an integer; `/` and everything involving a double give a double.
