@@ -16,6 +16,7 @@ add_library(scenekb_engine
   src/premises.cpp
   src/program.cpp
   src/program_eval.cpp
+  src/aggregates.cpp
   src/propagate.cpp
   src/rule.cpp
   src/shaped_test.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "aggregates.h"
 #include "atomically.h"
 #include "scenekb/engine/syntax.h"
 
@@ -121,6 +122,36 @@ CompiledRule compile_rule(EngineImpl& engine, const Rule& source, const Rule& wr
   return rule;
 }
 
+/// The auxiliary rule whose justifications support an aggregate's results. It is never
+/// matched; its one "negated" step on the contributors places the results in a stratum above
+/// them, so that every contributor is final when the results are computed.
+CompiledRule aggregate_rule(EngineImpl& engine, const SplitAggregate& split, AggregateState& state,
+                            RuleId id, int index) {
+  CompiledRule rule;
+  rule.id = id;
+  rule.auxiliary = true;
+  rule.aggregate = index;
+  rule.source.name = split.name;
+  rule.source.location = split.result.location;
+  rule.source.head = split.result;
+  try {
+    rule.head = engine.predicate(split.result.predicate, static_cast<int>(split.result.args.size()));
+  } catch (const ArityError& e) {
+    throw ArityError(e.detail(), split.result.location);
+  }
+  state.result = rule.head;
+  Step step;
+  step.kind = Step::Kind::kNegation;
+  step.predicate = state.contributors;
+  rule.full_plan.steps.push_back(step);
+  if (state.group_arity > 0) {
+    const std::uint64_t mask = ~std::uint64_t{0} >> (64 - state.group_arity);
+    state.group_index = engine.ensure_index(state.contributors, mask);
+    state.result_index = engine.ensure_index(state.result, mask);
+  }
+  return rule;
+}
+
 /// Rewrites negated conditions that have variables bound nowhere else (`not on(?other, ?x)`,
 /// `not on(_, ?x)`) into a negation of an auxiliary predicate derived by its own rule:
 /// `some(?x) :- on(?other, ?x)` and `not some(?x)`. The justification then names one ground
@@ -187,6 +218,17 @@ void check_name(const std::string& name, const SourceLocation& where) {
   }
 }
 
+// A pattern's name, an expression's depth.
+void check_literal(const Literal& l, const SourceLocation& at) {
+  if (l.kind == Literal::Kind::kPositive || l.kind == Literal::Kind::kNegated) {
+    check_name(l.pattern.predicate, at);
+  } else if (expression_depth(l.expr) > Engine::kMaxExpressionDepth) {
+    throw RuleError("expression nested too deeply (more than " +
+                        std::to_string(Engine::kMaxExpressionDepth) + " levels)",
+                    at);
+  }
+}
+
 // What a rule from outside may not contain, checked before anything is compiled.
 void check_source(const Rule& source) {
   if (source.name.empty()) throw RuleError("a rule needs a name", source.location);
@@ -203,12 +245,23 @@ void check_source(const Rule& source) {
              source.head.location.known() ? source.head.location : source.location);
   for (const Literal& l : source.body) {
     const SourceLocation& at = where(l, source.location);
-    if (l.kind == Literal::Kind::kPositive || l.kind == Literal::Kind::kNegated) {
-      check_name(l.pattern.predicate, at);
-    } else if (expression_depth(l.expr) > Engine::kMaxExpressionDepth) {
-      throw RuleError("expression nested too deeply (more than " +
-                          std::to_string(Engine::kMaxExpressionDepth) + " levels)",
+    if (l.kind != Literal::Kind::kAggregate) {
+      check_literal(l, at);
+      continue;
+    }
+    if (!l.aggregate) throw RuleError("an aggregate condition without its aggregate", at);
+    if (l.aggregate->body.size() > kMaxBodyLiterals) {
+      throw RuleError("an aggregate of rule '" + source.name + "' has more than " +
+                          std::to_string(kMaxBodyLiterals) + " conditions",
                       at);
+    }
+    if (l.aggregate->value) EngineImpl::check_expression_depth(*l.aggregate->value, at);
+    for (const Literal& inner : l.aggregate->body) {
+      const SourceLocation& inner_at = where(inner, at);
+      if (inner.kind == Literal::Kind::kAggregate) {
+        throw RuleError("an aggregate cannot contain another aggregate", inner_at);
+      }
+      check_literal(inner, inner_at);
     }
   }
 }
@@ -267,17 +320,39 @@ std::vector<RuleId> EngineImpl::add_rules(std::span<const Rule> sources, ChangeS
   const std::size_t first = rules_.size();
   std::vector<CompiledRule> compiled;
   std::vector<RuleId> ids;
+  std::vector<AggregateState> aggregates;
   for (const Rule& source : sources) {
     Rule main = source;
-    std::vector<Rule> aux = split_negations(main);
+    std::vector<SplitAggregate> split = split_aggregates(main);
+    const Rule written = main;  // negations as written, aggregates as patterns on results
+    std::vector<Rule> aux;
+    std::vector<std::size_t> solution_rule;  // in aux, for each aggregate
+    for (SplitAggregate& a : split) {
+      for (Rule& r : split_negations(a.contributors)) aux.push_back(std::move(r));
+      solution_rule.push_back(aux.size());
+      aux.push_back(a.contributors);
+    }
+    for (Rule& r : split_negations(main)) aux.push_back(std::move(r));
     const std::size_t base = first + compiled.size();
     for (std::size_t i = 0; i < aux.size(); ++i) {
       compiled.push_back(
           compile_rule(*this, aux[i], aux[i], RuleId(static_cast<RuleId::Underlying>(base + i))));
       compiled.back().auxiliary = true;
     }
-    const RuleId id(static_cast<RuleId::Underlying>(base + aux.size()));
-    compiled.push_back(compile_rule(*this, main, source, id));
+    for (std::size_t k = 0; k < split.size(); ++k) {
+      const RuleId rid(static_cast<RuleId::Underlying>(base + aux.size() + k));
+      AggregateState state = std::move(split[k].state);
+      state.rule = rid;
+      state.contributors = compiled[base - first + solution_rule[k]].head;
+      compiled.push_back(aggregate_rule(*this, split[k], state, rid,
+                                        static_cast<int>(aggregates_.size() + aggregates.size())));
+      aggregates.push_back(std::move(state));
+    }
+    const RuleId id(static_cast<RuleId::Underlying>(base + aux.size() + split.size()));
+    compiled.push_back(compile_rule(*this, main, written, id));
+    // Shown as written (Engine::rule, explain, why_not): the aggregates replaced in place, so
+    // every literal keeps its index.
+    compiled.back().source = source;
     for (std::size_t i = base - first; i + 1 < compiled.size(); ++i) compiled[i].parent = id;
     ids.push_back(id);
   }
@@ -287,14 +362,20 @@ std::vector<RuleId> EngineImpl::add_rules(std::span<const Rule> sources, ChangeS
   // Strata first: a set that recurses through negation is refused before anything else
   // changes. Most additions leave every stratum as it is and need no stratification.
   bool restratified = false;
+  const std::size_t first_aggregate = aggregates_.size();
+  const auto forget_new_aggregates = [&] {
+    aggregates_.erase(aggregates_.begin() + static_cast<long>(first_aggregate), aggregates_.end());
+  };
   try {
     for (CompiledRule& r : compiled) rules_.push_back(std::move(r));
+    for (AggregateState& a : aggregates) aggregates_.push_back(std::move(a));
     if (!strata_admit(first)) {
       stratify();
       restratified = true;
     }
   } catch (...) {
     rules_.erase(rules_.begin() + static_cast<long>(first), rules_.end());
+    forget_new_aggregates();
     stratify();  // the previous rule set was stratified
     throw;
   }
@@ -307,12 +388,15 @@ std::vector<RuleId> EngineImpl::add_rules(std::span<const Rule> sources, ChangeS
       if (!rules_[r].auxiliary) rule_names_.erase(rules_[r].source.name);
     }
     rules_.erase(rules_.begin() + static_cast<long>(first), rules_.end());
+    forget_new_aggregates();
+    relink_aggregates();
     recount_rule_references();
     stratify();
     update_trigger_strata({});
   };
   return atomically(
       [&] {
+        relink_aggregates();
         std::vector<PredicateId> triggered;
         for (std::size_t r = first; r < rules_.size(); ++r) {
           CompiledRule& rule = rules_[r];
@@ -366,6 +450,7 @@ ChangeSet EngineImpl::remove_rule(RuleId id) {
       }
       if (!rule.auxiliary) rule_names_.emplace(rule.source.name, r);
     }
+    relink_aggregates();
     recount_rule_references();
     stratify();
     update_trigger_strata({});
@@ -382,6 +467,7 @@ ChangeSet EngineImpl::remove_rule(RuleId id) {
             std::erase_if(pred(p).triggers, [&](const Trigger& t) { return t.rule == r; });
           }
         }
+        relink_aggregates();
         for (std::size_t j = 0; j < justification_slots(); ++j) {
           Justification& just = justs_[j];
           if (!just.alive || std::find(doomed.begin(), doomed.end(), just.rule) == doomed.end()) {

@@ -12,6 +12,9 @@ namespace {
 void check_conditions(const std::vector<Literal>& conditions, const SourceLocation& fallback) {
   for (const Literal& l : conditions) {
     const SourceLocation& at = where(l, fallback);
+    if (l.kind == Literal::Kind::kAggregate) {
+      throw RuleError("aggregates are allowed in rules only, not in queries or updates", at);
+    }
     if (l.kind == Literal::Kind::kPositive || l.kind == Literal::Kind::kNegated) {
       if (std::string problem = predicate_name_problem(l.pattern.predicate); !problem.empty()) {
         throw RuleError(problem, at);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,7 +93,8 @@ struct CompiledRule {
   Rule source;  // as written (auxiliary rules: generated)
   bool alive = true;
   bool auxiliary = false;
-  RuleId parent;  // auxiliary rules: the user rule whose negation they serve
+  RuleId parent;  // auxiliary rules: the user rule whose negation or aggregate they serve
+  int aggregate = -1;  // >= 0: not matched; the head is aggregates_[aggregate]'s result
   PredicateId head;
   std::vector<ArgOp> head_args;  // kCheckSlot / kCheckConst
   std::vector<Term> constants;
@@ -107,6 +109,25 @@ struct CompiledRule {
   std::vector<ArgOp> why_not_head;  // unify the asked atom with the head
   std::vector<TestTrace> tests;
   RuleStats stats;
+};
+
+/// One aggregate condition of a rule, compiled into an auxiliary rule that derives its
+/// solutions as facts of `contributors` (group values first, then the solution's other
+/// values), and a result predicate `result` (group values, then the result) whose facts the
+/// engine computes: see aggregates.cpp.
+struct AggregateState {
+  RuleId rule;  // the auxiliary rule whose justifications support the results
+  std::shared_ptr<const Aggregate> source;
+  std::string text;  // as written, for explain
+  PredicateId contributors;
+  PredicateId result;
+  std::size_t group_arity = 0;
+  int value_column = -1;    // of a contributor fact
+  int witness_column = -1;  // kArgMin, kArgMax
+  std::vector<std::string> columns;  // the variable of each contributor column
+  int group_index = -1;   // index of `contributors` on the group columns (none if no group)
+  int result_index = -1;  // index of `result` on them
+  std::vector<FactId> changed;  // contributors that went IN or OUT since the last refresh
 };
 
 struct CompiledAction {

@@ -116,6 +116,7 @@ struct PredicateData {
   int functional_index = -1;
   int stratum = 0;
   bool internal = false;             // made by the engine (`__some:...`): never seen from outside
+  int aggregate_of = -1;             // >= 0: the contributors of aggregates_[aggregate_of]
   std::uint32_t deriving_rules = 0;  // live rules (user or auxiliary) with this head
   std::uint32_t negated_by = 0;      // live rules that negate it
   std::size_t premises = 0;          // facts of it that are premises
@@ -224,6 +225,20 @@ class EngineImpl {
   std::vector<CompiledUpdate>& updates() { return updates_; }
   Plan compile_query(const std::vector<Literal>& conditions, SlotMap& slots,
                      std::vector<Term>& constants);
+
+  // --- aggregates (aggregates.cpp)
+  std::vector<AggregateState> aggregates_;
+  /// Points each live aggregate's contributor predicate at it (and no other predicate).
+  void relink_aggregates();
+  /// Recomputes the results of the aggregates of `stratum` whose contributors changed.
+  void refresh_aggregates(int stratum);
+  void refresh_aggregate(AggregateState& aggregate);
+  /// A contributor went IN or OUT: its aggregate's group is recomputed before its stratum.
+  void note_contributor(FactId f, const PredicateData& p) {
+    if (p.aggregate_of >= 0) {
+      aggregates_[static_cast<std::size_t>(p.aggregate_of)].changed.push_back(f);
+    }
+  }
 
   // --- matching (match.cpp)
   /// Runs a rule's delta plan for a fact that just became IN.

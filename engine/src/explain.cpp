@@ -2,6 +2,7 @@
 #include <set>
 
 #include "engine_impl.h"
+#include "planner.h"
 #include "store_inline.h"
 #include "text.h"
 
@@ -54,6 +55,12 @@ class Explainer {
     const internal::CompiledRule& rule = e_.rules()[j.rule.value()];
     out.rule = rule.source.name;
     out.rule_location = rule.source.location;
+    if (const internal::PredicateData& p = e_.pred(n.predicate); p.aggregate_of >= 0) {
+      out.atom = solution_text(e_.aggregates_[static_cast<std::size_t>(p.aggregate_of)], f);
+    }
+    if (rule.aggregate >= 0) {
+      return aggregate(out, e_.aggregates_[static_cast<std::size_t>(rule.aggregate)], f, j, depth);
+    }
     // Copies: recursion below reads other justifications.
     const auto values_view = e_.bindings(j);
     const std::vector<Term> values(values_view.begin(), values_view.end());
@@ -72,6 +79,38 @@ class Explainer {
   }
 
  private:
+  // A contributor of an aggregate: the values of one solution of its conditions.
+  std::string solution_text(const internal::AggregateState& a, FactId f) const {
+    const auto values = e_.args(f);
+    std::string s = "solution";
+    for (std::size_t c = 0; c < a.columns.size() && c < values.size(); ++c) {
+      if (a.columns[c].starts_with("#")) continue;  // the computed value, shown by the step
+      s += (c ? ", " : " ") + internal::var_text(a.columns[c]) + "=" +
+           format_term(values[c], e_.symbols_);
+    }
+    return s;
+  }
+
+  // An aggregate's result: the aggregate as written, its group and result, and every
+  // solution it ranged over (for min, max, argmin and argmax, best first).
+  ExplanationNode aggregate(ExplanationNode& out, const internal::AggregateState& a, FactId f,
+                            const internal::Justification& j, std::size_t depth) {
+    const auto values = e_.args(f);
+    const internal::CompiledRule& parent = e_.rules()[e_.rules()[j.rule.value()].parent.value()];
+    out.rule = parent.source.name;
+    out.atom = internal::aggregate_text(*a.source) + " = " +
+               format_term(values[a.group_arity], e_.symbols_);
+    for (std::size_t g = 0; g < a.group_arity; ++g) {
+      out.bindings.emplace_back(internal::var_text(a.columns[g]),
+                                format_term(values[g], e_.symbols_));
+    }
+    const auto in_view = e_.in_list(j);
+    const std::vector<FactId> in(in_view.begin(), in_view.end());
+    out.aggregated = in.size();
+    for (FactId c : in) out.children.push_back(explain(c, depth + 1));
+    return out;
+  }
+
   TestTrace trace(const internal::CompiledRule& rule, const internal::TestTrace& t,
                   const std::vector<Term>& values) const {
     TestTrace out;
@@ -122,6 +161,10 @@ void print(const ExplanationNode& n, int depth, std::string& out) {
   }
   out += "  [rule " + n.rule;
   if (n.rule_location.known()) out += " at " + n.rule_location.to_string();
+  if (n.aggregated) {
+    out += ", over " + std::to_string(*n.aggregated) + " solution" +
+           (*n.aggregated == 1 ? "" : "s");
+  }
   out += "]";
   if (!n.bindings.empty()) {
     out += " with ";

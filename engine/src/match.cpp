@@ -274,6 +274,7 @@ void EngineImpl::match_delta(RuleId id, int position, FactId delta) {
 
 void EngineImpl::match_full(RuleId id) {
   CompiledRule& rule = rules_[id.value()];
+  if (rule.aggregate >= 0) return;  // its results are computed, not matched
   ++rule.stats.activations;
   std::vector<Term> slots(rule.slots.names.size());
   std::vector<Term> stack;

@@ -39,6 +39,18 @@ inline std::vector<std::string> literal_variables(const Literal& l) {
       collect_variables(l.expr, vars);
       if (std::find(vars.begin(), vars.end(), l.variable) == vars.end()) vars.push_back(l.variable);
       break;
+    case Literal::Kind::kAggregate:
+      // Rules lose their aggregates before planning (split_aggregates); this serves
+      // callers that only collect names.
+      if (l.aggregate) {
+        for (const Literal& inner : l.aggregate->body) {
+          for (std::string& v : literal_variables(inner)) {
+            if (std::find(vars.begin(), vars.end(), v) == vars.end()) vars.push_back(std::move(v));
+          }
+        }
+      }
+      if (std::find(vars.begin(), vars.end(), l.variable) == vars.end()) vars.push_back(l.variable);
+      break;
   }
   return vars;
 }
@@ -283,6 +295,8 @@ class Planner {
     switch (l.kind) {
       case Literal::Kind::kPositive:
         return false;
+      case Literal::Kind::kAggregate:
+        throw RuleError("aggregates are allowed in rules only, not in queries or updates", loc);
       case Literal::Kind::kTest: {
         std::vector<std::string> vars;
         collect_variables(l.expr, vars);

@@ -139,6 +139,7 @@ void EngineImpl::make_in(FactId f, JustificationId support) {
   n.support = support;
   n.level = level;
   n.seq = ++seq_;
+  note_contributor(f, pred(n.predicate));
   for (int stratum : pred(n.predicate).trigger_strata) {
     deltas_[static_cast<std::size_t>(stratum)].push_back({f, n.seq});
   }
@@ -163,6 +164,7 @@ void EngineImpl::make_out(FactId first) {
     n.label = Label::kOut;
     n.support = JustificationId();
     ++garbage_candidates_;
+    note_contributor(f, pred(n.predicate));
     // Justifications that used this fact can never be valid again: delete them. (If it comes
     // back IN, matching it as a delta re-derives them.) A head left with no justification
     // and no premise flag has nothing that could hold it, so it goes OUT at once, whatever
@@ -304,6 +306,8 @@ void EngineImpl::loss_phase(int stratum) {
 
 void EngineImpl::propagate() {
   for (std::size_t s = 0; s < gain_.size(); ++s) {
+    // An aggregate's contributors are all of lower strata, so final by now.
+    if (!aggregates_.empty()) refresh_aggregates(static_cast<int>(s));
     gain_phase(static_cast<int>(s));
     loss_phase(static_cast<int>(s));
   }

@@ -36,6 +36,32 @@ Literal Literal::assign(std::string variable, Expr e) {
   return l;
 }
 
+Literal Literal::aggregated(std::string variable, Aggregate a) {
+  Literal l;
+  l.kind = Kind::kAggregate;
+  l.variable = std::move(variable);
+  l.aggregate = std::make_shared<const Aggregate>(std::move(a));
+  return l;
+}
+
+const char* aggregate_name(Aggregate::Op op) {
+  switch (op) {
+    case Aggregate::Op::kCount:
+      return "count";
+    case Aggregate::Op::kSum:
+      return "sum";
+    case Aggregate::Op::kMin:
+      return "min";
+    case Aggregate::Op::kMax:
+      return "max";
+    case Aggregate::Op::kArgMin:
+      return "argmin";
+    case Aggregate::Op::kArgMax:
+      break;
+  }
+  return "argmax";
+}
+
 RuleBuilder::RuleBuilder(std::string name) { rule_.name = std::move(name); }
 
 RuleBuilder& RuleBuilder::when(std::string predicate, std::vector<PatternArg> args) {
@@ -45,6 +71,11 @@ RuleBuilder& RuleBuilder::when(std::string predicate, std::vector<PatternArg> ar
 
 RuleBuilder& RuleBuilder::unless(std::string predicate, std::vector<PatternArg> args) {
   rule_.body.push_back(Literal::negated({std::move(predicate), std::move(args), {}}));
+  return *this;
+}
+
+RuleBuilder& RuleBuilder::aggregate(std::string variable, Aggregate a) {
+  rule_.body.push_back(Literal::aggregated(std::move(variable), std::move(a)));
   return *this;
 }
 

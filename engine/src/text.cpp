@@ -55,8 +55,22 @@ std::string literal_text(const Literal& literal) {
       return literal.expr.to_string();
     case Literal::Kind::kAssign:
       return var_name(literal.variable) + " = " + literal.expr.to_string();
+    case Literal::Kind::kAggregate:
+      return var_name(literal.variable) + " = " + aggregate_text(*literal.aggregate);
   }
   return {};
+}
+
+std::string aggregate_text(const Aggregate& a) {
+  std::string s = std::string(aggregate_name(a.op)) + "(";
+  if (a.op == Aggregate::Op::kArgMin || a.op == Aggregate::Op::kArgMax) {
+    s += var_name(a.witness) + ", ";
+  }
+  if (a.value) s += a.value->to_string() + " | ";
+  for (std::size_t i = 0; i < a.body.size(); ++i) {
+    s += (i ? ", " : "") + literal_text(a.body[i]);
+  }
+  return s + ")";
 }
 
 std::string evaluated_text(const Expr& test, const std::vector<std::string>& operands) {

@@ -18,6 +18,9 @@ std::string render_pattern(const Pattern& pattern, const SlotMap& slots,
 /// A body literal as the author wrote it: `on(?x, ?y)`, `not covered(?x)`, `?z < 0.5`.
 std::string literal_text(const Literal& literal);
 
+/// An aggregate as the author wrote it: `argmin(?o, ?d | candidate(?x, ?o, ?d))`.
+std::string aggregate_text(const Aggregate& aggregate);
+
 /// A test with its top-level operands replaced by their values: `0.3 < 0.05`, `abs(-0.3)`.
 std::string evaluated_text(const Expr& test, const std::vector<std::string>& operands);
 

@@ -27,6 +27,7 @@ void EngineImpl::rebuild() {
   work_.clear();
   doomed_.clear();
   in_gain_phase_ = false;
+  for (AggregateState& a : aggregates_) a.changed.clear();
   justs_.clear();
   free_justs_.clear();
   just_facts_.clear();

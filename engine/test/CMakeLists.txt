@@ -1,4 +1,5 @@
 set(SCENEKB_ENGINE_TESTS
+  aggregate_test
   atom_parser_test
   band_test
   change_set_test

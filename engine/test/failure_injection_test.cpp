@@ -119,6 +119,18 @@ std::vector<Rule> rule_pool() {
                   .when("high", {var("O")})
                   .unless("trusted", {var("O")})
                   .then("calm", {var("O")}));
+  // Aggregates: their results are recomputed, not matched, and must survive a rebuild.
+  Aggregate nearest;
+  nearest.op = Aggregate::Op::kArgMin;
+  nearest.body = {Literal::positive({"pose", {var("P"), var("X")}, {}}),
+                  Literal::positive({"rel", {var("O"), var("P")}, {}})};
+  nearest.value = ev("X");
+  nearest.witness = "P";
+  r.push_back(RuleBuilder("lowest_partner").aggregate("L", nearest).then("lowest", {var("O"), var("L")}));
+  Aggregate links;
+  links.op = Aggregate::Op::kCount;
+  links.body = {Literal::positive({"linked", {var("A"), var("B")}, {}})};
+  r.push_back(RuleBuilder("fan_out").aggregate("N", links).then("fan_out", {var("A"), var("N")}));
   return r;
 }
 

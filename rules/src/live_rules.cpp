@@ -54,6 +54,19 @@ std::string text_of(const engine::Literal& l) {
       s += l.variable + "=" + l.expr.to_string() + "[";
       constants_of(l.expr, s);
       return s + "]";
+    case engine::Literal::Kind::kAggregate: {
+      // Nested aggregates are not allowed, so this recursion is one level deep.
+      const engine::Aggregate& a = *l.aggregate;
+      s += l.variable + "=" + engine::aggregate_name(a.op) + "(" + a.witness + ",";
+      if (a.value) {
+        s += a.value->to_string() + "[";
+        constants_of(*a.value, s);
+        s += "]";
+      }
+      s += "|";
+      for (const engine::Literal& inner : a.body) s += text_of(inner) + ";";
+      return s + ")";
+    }
   }
   return s;
 }

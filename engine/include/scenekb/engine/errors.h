@@ -63,7 +63,7 @@ class ResourceLimitError : public EngineError {
  public:
   ResourceLimitError(const std::string& message, std::string limit, std::size_t value,
                      std::string rule, SourceLocation location);
-  /// "max_facts" or "max_justifications".
+  /// "max_facts", "max_justifications" or "aggregate group".
   [[nodiscard]] const std::string& limit() const { return limit_; }
   [[nodiscard]] std::size_t value() const { return value_; }
   [[nodiscard]] const std::string& rule() const { return rule_; }

@@ -47,6 +47,10 @@ struct ExplanationNode {
   std::vector<TestTrace> tests;
   std::vector<std::string> absent;  // negated atoms whose absence was used
   std::vector<ExplanationNode> children;
+  /// An aggregate's result (`atom` is then the aggregate as written, ` = ` its value, and
+  /// `bindings` its group): how many solutions it ranged over. They are the `children`, best
+  /// first for min, max, argmin and argmax, each shown as `solution ?var=value, ...`.
+  std::optional<std::size_t> aggregated;
   /// How many other justifications of this fact are also valid.
   std::size_t other_valid_justifications = 0;
 };

@@ -1,6 +1,7 @@
 // Rules as plain data: what a C++ caller or a rule-file loader hands to the engine.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,26 +48,62 @@ struct Pattern {
   SourceLocation location;
 };
 
+struct Aggregate;
+
 /// One condition of a rule body.
 ///  - kPositive: a fact matching the pattern must be IN; binds the pattern's new variables.
 ///  - kNegated: negation as failure; no fact matching the pattern may be IN. Variables must be
 ///    bound by earlier conditions, except wildcards (`not on(_, X)`: nothing is on X).
 ///  - kTest: a boolean expression over bound variables (non-zero numbers are true).
 ///  - kAssign: binds `variable` to the value of `expr` (or, if already bound, tests equality).
+///  - kAggregate: binds `variable` to an aggregate over the solutions of `aggregate->body`
+///    (see Aggregate). Rules only; queries and update conditions cannot aggregate.
 struct Literal {
-  enum class Kind { kPositive, kNegated, kTest, kAssign };
+  enum class Kind { kPositive, kNegated, kTest, kAssign, kAggregate };
 
   Kind kind = Kind::kPositive;
   Pattern pattern;       // kPositive, kNegated
   Expr expr = Expr(0);   // kTest, kAssign
-  std::string variable;  // kAssign
+  std::string variable;  // kAssign, kAggregate
+  std::shared_ptr<const Aggregate> aggregate;  // kAggregate
   SourceLocation location;
 
   static Literal positive(Pattern p);
   static Literal negated(Pattern p);
   static Literal test(Expr e);
   static Literal assign(std::string variable, Expr e);
+  static Literal aggregated(std::string variable, Aggregate a);
 };
+
+/// `?n = count(...)`, `?d = min(?dist | ...)`, `?o = argmin(?o, ?dist | ...)`: a value
+/// computed over every solution of a conjunction, and truth-maintained like any conclusion
+/// (a solution that appears, disappears or changes re-derives it).
+///
+/// The body's variables that the rest of the rule (its other conditions or its head) also
+/// uses are the *group*: there is one result per combination of their values, and the body
+/// must bind them itself (the aggregate then binds them for the rule, so a rule may rely on
+/// it to enumerate the groups). The other variables are local. A solution is one distinct
+/// combination of the values of every variable the body binds; the aggregate ranges over the
+/// solutions of its group:
+///  - kCount: how many there are (an integer);
+///  - kSum: the sum of `value` over them (an integer if every value is one and the sum fits);
+///  - kMin, kMax: the least or greatest `value` (numbers by value, symbols by spelling, every
+///    number before every symbol);
+///  - kArgMin, kArgMax: the `witness` of the solution with the least or greatest `value`;
+///    ties go to the least witness, then to the least remaining values, so the choice never
+///    depends on the order in which facts arrived.
+/// A group with no solution has no result: the condition fails (write `not` for "none").
+/// Aggregates are stratified like negation: a rule may not aggregate over what it derives.
+struct Aggregate {
+  enum class Op { kCount, kSum, kMin, kMax, kArgMin, kArgMax };
+  Op op = Op::kCount;
+  std::optional<Expr> value;  // every op but kCount
+  std::string witness;        // kArgMin, kArgMax: a variable the body binds
+  std::vector<Literal> body;  // patterns, negations, tests and lets; no aggregate
+};
+
+/// The operation's name as the rule language writes it: "count", "argmin", ...
+const char* aggregate_name(Aggregate::Op op);
 
 /// A derivation rule: `head :- body`. Its conclusions are truth-maintained (i-support): they
 /// hold exactly while some derivation of them is valid. Body order is the author's; the engine
@@ -113,6 +150,8 @@ class RuleBuilder {
   RuleBuilder& unless(std::string predicate, std::vector<PatternArg> args);
   RuleBuilder& test(Expr e);
   RuleBuilder& let(std::string variable, Expr e);
+  /// `variable` = the aggregate (see Aggregate).
+  RuleBuilder& aggregate(std::string variable, Aggregate a);
   RuleBuilder& at(SourceLocation location);
   /// Finishes the rule with its head.
   Rule then(std::string predicate, std::vector<PatternArg> args);

@@ -1,0 +1,29 @@
+// Aggregate conditions, compiled into an auxiliary rule and a computed result predicate (see
+// aggregates.cpp). Internal to the engine.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "compiled_rule.h"
+
+namespace scenekb::engine::internal {
+
+/// One aggregate condition taken out of a rule.
+struct SplitAggregate {
+  std::string name;   // of the auxiliary rule that supports the results
+  Rule contributors;  // derives one contributor fact per solution
+  Pattern result;     // group variables, then the result variable
+  AggregateState state;  // predicates, rule and indexes still to be filled in
+};
+
+/// Replaces each aggregate condition of `rule` by a pattern on its result predicate.
+/// @throws RuleError for an aggregate that cannot be computed (its group not bound inside
+/// it, its result used inside it, a nested aggregate, ...).
+std::vector<SplitAggregate> split_aggregates(Rule& rule);
+
+/// A total order on terms: numbers by value (an integer before an equal double), then
+/// symbols by spelling. -1, 0 or 1.
+int compare_terms(Term a, Term b, const SymbolTable& symbols);
+
+}  // namespace scenekb::engine::internal
