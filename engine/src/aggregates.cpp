@@ -44,8 +44,6 @@ int compare_terms(Term a, Term b, const SymbolTable& symbols) {
 
 namespace {
 
-constexpr const char* kValueVariable = "#value";  // no rule can spell it
-
 std::vector<std::string> expression_variables(const Expr& e) {
   std::vector<std::string> out;
   collect_variables(e, out);
@@ -83,9 +81,22 @@ std::vector<SplitAggregate> split_aggregates(Rule& rule) {
         throw RuleError("an aggregate cannot contain another aggregate", where(b, at));
       }
     }
+    // A solution is a combination of matching facts: a wildcard of a pattern tells two of them
+    // apart too (`count(on(_, ?b))` counts the blocks on ?b), so it becomes a variable that
+    // no rule can spell.
+    std::vector<Literal> body = a.body;
+    int wildcards = 0;
+    for (Literal& b : body) {
+      if (b.kind != Literal::Kind::kPositive) continue;
+      for (PatternArg& arg : b.pattern.args) {
+        if (arg.kind() == PatternArg::Kind::kWildcard) {
+          arg = var(std::string(kAggregateWildcard) + std::to_string(++wildcards));
+        }
+      }
+    }
     // Variables inside, and variables the rest of the rule uses.
     std::vector<std::string> inside;
-    for (const Literal& b : a.body) add_unique(inside, literal_variables(b));
+    for (const Literal& b : body) add_unique(inside, literal_variables(b));
     if (a.value) add_unique(inside, expression_variables(*a.value));
     if (by_witness) add_unique(inside, {a.witness});
     std::set<std::string> outside;
@@ -102,11 +113,10 @@ std::vector<SplitAggregate> split_aggregates(Rule& rule) {
       if (h.kind() == PatternArg::Kind::kVariable) outside.insert(h.variable_name());
     }
     if (std::find(inside.begin(), inside.end(), literal.variable) != inside.end()) {
-      throw RuleError("the result " + var_text(literal.variable) + " of " + op +
-                          " is used inside it",
-                      at);
+      throw RuleError(
+          "the result " + var_text(literal.variable) + " of " + op + " is used inside it", at);
     }
-    const std::set<std::string> binders = binding_variables(a.body);
+    const std::set<std::string> binders = binding_variables(body);
     std::vector<std::string> group;
     std::vector<std::string> local;
     for (const std::string& v : inside) {
@@ -143,40 +153,38 @@ std::vector<SplitAggregate> split_aggregates(Rule& rule) {
     state.columns = group;
     state.columns.insert(state.columns.end(), local.begin(), local.end());
     Rule& contributors = split.contributors;
-    contributors.body = a.body;
+    contributors.body = body;
     if (a.value) {
       const Expr& v = *a.value;
       if (v.kind() == Expr::Kind::kVariable) {
-        state.value_column = static_cast<int>(
-            std::find(state.columns.begin(), state.columns.end(), v.name()) -
-            state.columns.begin());
+        state.value_column =
+            static_cast<int>(std::find(state.columns.begin(), state.columns.end(), v.name()) -
+                             state.columns.begin());
       } else {
-        contributors.body.push_back(Literal::assign(kValueVariable, v));
+        contributors.body.push_back(Literal::assign(std::string(kAggregateValue), v));
         contributors.body.back().location = at;
-        state.columns.emplace_back(kValueVariable);
+        state.columns.emplace_back(kAggregateValue);
         state.value_column = static_cast<int>(state.columns.size()) - 1;
       }
     }
     if (by_witness) {
       state.witness_column = static_cast<int>(
-          std::find(state.columns.begin(), state.columns.end(), a.witness) -
-          state.columns.begin());
+          std::find(state.columns.begin(), state.columns.end(), a.witness) - state.columns.begin());
     }
     if (state.columns.size() > static_cast<std::size_t>(Engine::kMaxArity) ||
         group.size() + 1 > static_cast<std::size_t>(Engine::kMaxArity)) {
-      throw RuleError(std::string(op) + " has more than " + std::to_string(Engine::kMaxArity) +
-                          " variables",
-                      at);
+      throw RuleError(
+          std::string(op) + " has more than " + std::to_string(Engine::kMaxArity) + " variables",
+          at);
     }
     const std::string tag = rule.name + "#" + std::to_string(i);
     contributors.name = rule.name + "/" + op + "#" + std::to_string(i) + "/solutions";
     contributors.location = at;
-    contributors.head.predicate =
-        "__solutions:" + tag + "/" + std::to_string(state.columns.size());
+    contributors.head.predicate = "__solutions:" + tag + "/" + std::to_string(state.columns.size());
     contributors.head.location = at;
     for (const std::string& c : state.columns) contributors.head.args.push_back(var(c));
-    split.result.predicate = "__" + std::string(op) + ":" + tag + "/" +
-                             std::to_string(group.size() + 1);
+    split.result.predicate =
+        "__" + std::string(op) + ":" + tag + "/" + std::to_string(group.size() + 1);
     split.result.location = at;
     for (const std::string& g : group) split.result.args.push_back(var(g));
     split.result.args.push_back(var(literal.variable));
@@ -240,8 +248,10 @@ Outcome compute(const AggregateState& a, const std::vector<std::span<const Term>
           // The first value that is not an integer, or that overflows: go on in doubles.
           integral = false;
           real = static_cast<double>(whole);
-          if (v.is_int()) real += static_cast<double>(v.as_int());
-          else real += v.as_float();
+          if (v.is_int())
+            real += static_cast<double>(v.as_int());
+          else
+            real += v.as_float();
           continue;
         }
         real += v.to_double();
@@ -371,8 +381,8 @@ void EngineImpl::refresh_aggregate(AggregateState& a) {
       const Justification& j = just(old.front());
       const std::span<const Term> result = args(j.head);
       const std::span<const FactId> in = in_list(j);
-      if (result[g] == *outcome.value && std::equal(in.begin(), in.end(), solutions.begin(),
-                                                    solutions.end())) {
+      if (result[g] == *outcome.value &&
+          std::equal(in.begin(), in.end(), solutions.begin(), solutions.end())) {
         continue;
       }
     }

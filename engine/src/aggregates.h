@@ -3,17 +3,23 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "compiled_rule.h"
 
 namespace scenekb::engine::internal {
 
+/// Variables the engine adds to an aggregate's conditions, spelled so that no rule can: its
+/// value when that is an expression, and each wildcard of its patterns (numbered after it).
+inline constexpr std::string_view kAggregateValue = "#value";
+inline constexpr std::string_view kAggregateWildcard = "#_";
+
 /// One aggregate condition taken out of a rule.
 struct SplitAggregate {
-  std::string name;   // of the auxiliary rule that supports the results
-  Rule contributors;  // derives one contributor fact per solution
-  Pattern result;     // group variables, then the result variable
+  std::string name;      // of the auxiliary rule that supports the results
+  Rule contributors;     // derives one contributor fact per solution
+  Pattern result;        // group variables, then the result variable
   AggregateState state;  // predicates, rule and indexes still to be filled in
 };
 

@@ -1,6 +1,7 @@
 // explain(): the justification tree of a fact, down to premises.
 #include <set>
 
+#include "aggregates.h"
 #include "engine_impl.h"
 #include "planner.h"
 #include "store_inline.h"
@@ -84,8 +85,9 @@ class Explainer {
     const auto values = e_.args(f);
     std::string s = "solution";
     for (std::size_t c = 0; c < a.columns.size() && c < values.size(); ++c) {
-      if (a.columns[c].starts_with("#")) continue;  // the computed value, shown by the step
-      s += (c ? ", " : " ") + internal::var_text(a.columns[c]) + "=" +
+      const std::string& name = a.columns[c];
+      if (name == internal::kAggregateValue) continue;  // the step's tests show it
+      s += (c ? ", " : " ") + internal::binding_name(name) + "=" +
            format_term(values[c], e_.symbols_);
     }
     return s;
@@ -162,8 +164,8 @@ void print(const ExplanationNode& n, int depth, std::string& out) {
   out += "  [rule " + n.rule;
   if (n.rule_location.known()) out += " at " + n.rule_location.to_string();
   if (n.aggregated) {
-    out += ", over " + std::to_string(*n.aggregated) + " solution" +
-           (*n.aggregated == 1 ? "" : "s");
+    out +=
+        ", over " + std::to_string(*n.aggregated) + " solution" + (*n.aggregated == 1 ? "" : "s");
   }
   out += "]";
   if (!n.bindings.empty()) {

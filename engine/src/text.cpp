@@ -1,5 +1,7 @@
 #include "text.h"
 
+#include "aggregates.h"
+
 namespace scenekb::engine::internal {
 
 namespace {
@@ -88,12 +90,16 @@ std::string evaluated_text(const Expr& test, const std::vector<std::string>& ope
   return s + ")";
 }
 
+std::string binding_name(const std::string& variable) {
+  return variable.starts_with(kAggregateWildcard) ? "_" : var_name(variable);
+}
+
 std::vector<Binding> bindings_text(const SlotMap& slots, const std::vector<Term>& values,
                                    const std::vector<char>& bound, const SymbolTable& symbols) {
   std::vector<Binding> out;
   for (std::size_t i = 0; i < slots.names.size() && i < values.size(); ++i) {
     if (i < bound.size() && bound[i]) {
-      out.emplace_back(var_name(slots.names[i]), format_term(values[i], symbols));
+      out.emplace_back(binding_name(slots.names[i]), format_term(values[i], symbols));
     }
   }
   return out;

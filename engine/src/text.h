@@ -24,6 +24,10 @@ std::string aggregate_text(const Aggregate& aggregate);
 /// A test with its top-level operands replaced by their values: `0.3 < 0.05`, `abs(-0.3)`.
 std::string evaluated_text(const Expr& test, const std::vector<std::string>& operands);
 
+/// How a variable is shown: `?name`; the engine's own variables for an aggregate's wildcards
+/// as `_`.
+std::string binding_name(const std::string& variable);
+
 /// Name/value pairs of the bound slots.
 std::vector<Binding> bindings_text(const SlotMap& slots, const std::vector<Term>& values,
                                    const std::vector<char>& bound, const SymbolTable& symbols);

@@ -37,10 +37,10 @@ class AggregateTest : public ::testing::Test {
 };
 
 TEST_F(AggregateTest, CountFollowsItsSolutionsAsTheyComeAndGo) {
-  engine.add_rule(RuleBuilder("load")
-                      .aggregate("N", over(Aggregate::Op::kCount,
-                                           {pattern("on", {var("X"), var("B")})}))
-                      .then("load", {var("B"), var("N")}));
+  engine.add_rule(
+      RuleBuilder("load")
+          .aggregate("N", over(Aggregate::Op::kCount, {pattern("on", {var("X"), var("B")})}))
+          .then("load", {var("B"), var("N")}));
   engine.assert_fact(a("on(b2, b1)"));
   EXPECT_TRUE(engine.holds(a("load(b1, 1)")));
   ChangeSet cs = engine.assert_fact(a("on(b3, b1)"));
@@ -54,11 +54,21 @@ TEST_F(AggregateTest, CountFollowsItsSolutionsAsTheyComeAndGo) {
   EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"-on(b3, b1)", "-load(b1, 1)"}));
 }
 
+TEST_F(AggregateTest, AWildcardTellsTwoSolutionsApart) {
+  engine.add_rule(
+      RuleBuilder("load")
+          .aggregate("N", over(Aggregate::Op::kCount, {pattern("on", {any(), var("B")})}))
+          .then("load", {var("B"), var("N")}));
+  engine.assert_fact(a("on(b2, b1)"));
+  engine.assert_fact(a("on(b3, b1)"));
+  EXPECT_TRUE(engine.holds(a("load(b1, 2)")));
+}
+
 TEST_F(AggregateTest, AResultThatStaysTheSameIsNotReportedAsAChange) {
-  engine.add_rule(RuleBuilder("lowest")
-                      .aggregate("Z", over(Aggregate::Op::kMin, {pattern("z", {var("B"), var("V")})},
-                                           ev("V")))
-                      .then("lowest", {var("Z")}));
+  engine.add_rule(
+      RuleBuilder("lowest")
+          .aggregate("Z", over(Aggregate::Op::kMin, {pattern("z", {var("B"), var("V")})}, ev("V")))
+          .then("lowest", {var("Z")}));
   engine.assert_fact(a("z(b1, 0.0)"));
   ChangeSet cs = engine.assert_fact(a("z(b2, 0.05)"));
   EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"+z(b2, 0.05)"}));
@@ -123,25 +133,25 @@ TEST_F(AggregateTest, TwoSolutionsWithTheSameValueBothCount) {
 }
 
 TEST_F(AggregateTest, AValueExpressionIsComputedPerSolution) {
-  engine.add_rule(RuleBuilder("closest")
-                      .aggregate("D", over(Aggregate::Op::kMin,
-                                           {pattern("at", {var("B"), var("X"), var("Y")})},
-                                           Expr::call("hypot", {ev("X"), ev("Y")})))
-                      .then("closest", {var("D")}));
+  engine.add_rule(
+      RuleBuilder("closest")
+          .aggregate("D", over(Aggregate::Op::kMin, {pattern("at", {var("B"), var("X"), var("Y")})},
+                               Expr::call("hypot", {ev("X"), ev("Y")})))
+          .then("closest", {var("D")}));
   engine.assert_fact(a("at(b1, 3.0, 4.0)"));
   engine.assert_fact(a("at(b2, 6.0, 8.0)"));
   EXPECT_TRUE(engine.holds(a("closest(5.0)")));
 }
 
 TEST_F(AggregateTest, WhatFollowsFromAResultCascadesWhenTheResultChanges) {
-  engine.add_rule(RuleBuilder("nearest")
-                      .aggregate("O", over(Aggregate::Op::kArgMin,
-                                           {pattern("candidate", {var("D"), var("C"), var("Dist")})},
-                                           ev("Dist"), "C"))
-                      .then("nearest", {var("D"), var("O")}));
-  engine.add_rule(RuleBuilder("claimed")
-                      .when("nearest", {any(), var("O")})
-                      .then("claimed", {var("O")}));
+  engine.add_rule(
+      RuleBuilder("nearest")
+          .aggregate(
+              "O", over(Aggregate::Op::kArgMin,
+                        {pattern("candidate", {var("D"), var("C"), var("Dist")})}, ev("Dist"), "C"))
+          .then("nearest", {var("D"), var("O")}));
+  engine.add_rule(
+      RuleBuilder("claimed").when("nearest", {any(), var("O")}).then("claimed", {var("O")}));
   engine.assert_fact(a("candidate(d1, obj1, 0.02)"));
   engine.assert_fact(a("candidate(d1, obj2, 0.03)"));
   EXPECT_TRUE(engine.holds(a("claimed(obj1)")));
@@ -170,11 +180,12 @@ TEST_F(AggregateTest, TheGroupIsWhatTheAggregateSharesWithTheRestOfTheRule) {
 }
 
 TEST_F(AggregateTest, ExplainListsEverySolutionBestFirst) {
-  engine.add_rule(RuleBuilder("nearest")
-                      .aggregate("O", over(Aggregate::Op::kArgMin,
-                                           {pattern("candidate", {var("D"), var("C"), var("Dist")})},
-                                           ev("Dist"), "C"))
-                      .then("nearest", {var("D"), var("O")}));
+  engine.add_rule(
+      RuleBuilder("nearest")
+          .aggregate(
+              "O", over(Aggregate::Op::kArgMin,
+                        {pattern("candidate", {var("D"), var("C"), var("Dist")})}, ev("Dist"), "C"))
+          .then("nearest", {var("D"), var("O")}));
   engine.assert_fact(a("candidate(d1, obj5, 0.04)"));
   engine.assert_fact(a("candidate(d1, obj2, 0.01)"));
   const std::string text = engine.explain(*engine.find(a("nearest(d1, obj2)"))).to_string();
@@ -200,32 +211,32 @@ TEST_F(AggregateTest, RemovingTheRuleTakesItsResultsAndAddingItBackRestoresThem)
   engine.remove_rule(id);
   EXPECT_EQ(in_facts(engine), (std::set<std::string>{"on(b2, b1)"}));
   engine.assert_fact(a("on(b3, b1)"));
-  engine.add_rule(RuleBuilder("load")
-                      .aggregate("N", over(Aggregate::Op::kCount,
-                                           {pattern("on", {var("X"), var("B")})}))
-                      .then("load", {var("B"), var("N")}));
+  engine.add_rule(
+      RuleBuilder("load")
+          .aggregate("N", over(Aggregate::Op::kCount, {pattern("on", {var("X"), var("B")})}))
+          .then("load", {var("B"), var("N")}));
   EXPECT_TRUE(engine.holds(a("load(b1, 2)")));
 }
 
 TEST_F(AggregateTest, AggregatingOverWhatTheRuleDerivesIsRecursionThroughAnAggregate) {
-  EXPECT_THROW(engine.add_rule(RuleBuilder("grow")
-                                   .aggregate("N", over(Aggregate::Op::kCount,
-                                                        {pattern("size", {var("X")})}))
-                                   .then("size", {var("N")})),
+  EXPECT_THROW(engine.add_rule(
+                   RuleBuilder("grow")
+                       .aggregate("N", over(Aggregate::Op::kCount, {pattern("size", {var("X")})}))
+                       .then("size", {var("N")})),
                StratificationError);
   EXPECT_TRUE(engine.rules().empty());
 }
 
 TEST_F(AggregateTest, MisformedAggregatesAreRuleErrors) {
   // The group ?B is used outside but bound inside only by a test.
-  EXPECT_THROW(
-      engine.add_rule(RuleBuilder("bad")
-                          .when("block", {var("B")})
-                          .aggregate("N", over(Aggregate::Op::kCount,
-                                               {pattern("on", {var("X"), any()}),
-                                                Literal::test(Expr::call("!=", {ev("X"), ev("B")}))}))
-                          .then("bad", {var("B"), var("N")})),
-      RuleError);
+  EXPECT_THROW(engine.add_rule(
+                   RuleBuilder("bad")
+                       .when("block", {var("B")})
+                       .aggregate("N", over(Aggregate::Op::kCount,
+                                            {pattern("on", {var("X"), any()}),
+                                             Literal::test(Expr::call("!=", {ev("X"), ev("B")}))}))
+                       .then("bad", {var("B"), var("N")})),
+               RuleError);
   // The result inside itself.
   EXPECT_THROW(engine.add_rule(RuleBuilder("bad")
                                    .aggregate("N", over(Aggregate::Op::kCount,
@@ -233,12 +244,12 @@ TEST_F(AggregateTest, MisformedAggregatesAreRuleErrors) {
                                    .then("bad", {var("N")})),
                RuleError);
   // argmin without a witness; min without a value.
-  EXPECT_THROW(engine.add_rule(RuleBuilder("bad")
-                                   .aggregate("N", over(Aggregate::Op::kArgMin,
-                                                        {pattern("on", {var("X"), var("Y")})},
-                                                        ev("Y")))
-                                   .then("bad", {var("N")})),
-               RuleError);
+  EXPECT_THROW(
+      engine.add_rule(RuleBuilder("bad")
+                          .aggregate("N", over(Aggregate::Op::kArgMin,
+                                               {pattern("on", {var("X"), var("Y")})}, ev("Y")))
+                          .then("bad", {var("N")})),
+      RuleError);
   EXPECT_THROW(engine.add_rule(RuleBuilder("bad")
                                    .aggregate("N", over(Aggregate::Op::kMin,
                                                         {pattern("on", {var("X"), var("Y")})}))
@@ -307,20 +318,20 @@ TEST(AggregateProperty, EveryOperationAgreesWithABruteForceReference) {
                                              {pattern("candidate", {var("D"), var("C"), var("X")})},
                                              ev("X"), "C"))
                         .then("nearest", {var("D"), var("O")}));
-    engine.add_rule(RuleBuilder("farthest_distance")
-                        .aggregate("M", over(Aggregate::Op::kMax,
-                                             {pattern("candidate", {var("D"), any(), var("X")})},
-                                             ev("X")))
-                        .then("farthest_distance", {var("D"), var("M")}));
+    engine.add_rule(
+        RuleBuilder("farthest_distance")
+            .aggregate("M", over(Aggregate::Op::kMax,
+                                 {pattern("candidate", {var("D"), any(), var("X")})}, ev("X")))
+            .then("farthest_distance", {var("D"), var("M")}));
     engine.add_rule(RuleBuilder("known_options")
                         .aggregate("N", over(Aggregate::Op::kCount,
                                              {pattern("candidate", {var("D"), var("C"), any()}),
                                               pattern("kind", {var("C"), any()})}))
                         .then("known_options", {var("D"), var("N")}));
-    engine.add_rule(RuleBuilder("per_kind")
-                        .aggregate("N", over(Aggregate::Op::kCount,
-                                             {pattern("kind", {var("C"), var("K")})}))
-                        .then("per_kind", {var("K"), var("N")}));
+    engine.add_rule(
+        RuleBuilder("per_kind")
+            .aggregate("N", over(Aggregate::Op::kCount, {pattern("kind", {var("C"), var("K")})}))
+            .then("per_kind", {var("K"), var("N")}));
     Reference reference;
     for (int step = 0; step < 300; ++step) {
       Batch batch;
@@ -341,8 +352,8 @@ TEST(AggregateProperty, EveryOperationAgreesWithABruteForceReference) {
                                                    ")"));
             }
             reference.distance[{det, obj}] = tenths;
-            batch.assert_fact(
-                engine.parse_atom("candidate(" + d + ", " + o + ", " + distance_text(tenths) + ")"));
+            batch.assert_fact(engine.parse_atom("candidate(" + d + ", " + o + ", " +
+                                                distance_text(tenths) + ")"));
             break;
           }
           case 1: {

@@ -162,8 +162,7 @@ void Compiler::report(const std::vector<SyntaxError>& errors) {
   for (const SyntaxError& e : errors) d_.error(e.location, e.message, e.length);
 }
 
-// Parses and classifies `when:` items. A call alone is a pattern when its name is a
-// predicate, a test when it is a function.
+// Parses and classifies `when:` items.
 std::vector<Compiler::Item> Compiler::conditions(const std::vector<Text>& when, bool& ok) {
   std::vector<Item> out;
   for (const Text& t : when) {
@@ -174,62 +173,103 @@ std::vector<Compiler::Item> Compiler::conditions(const std::vector<Text>& when, 
       ok = false;
       continue;
     }
-    Item item{std::move(*c), nullptr};
-    Condition& cond = item.condition;
-    const bool lone_call = cond.node.kind == Node::Kind::kCall && !cond.node.infix &&
-                           cond.node.name != "not" && cond.node.name != "neg";
-    if (cond.kind == Condition::Kind::kTest && lone_call &&
-        builtins_.find(cond.node.name) == nullptr) {
-      cond.kind = Condition::Kind::kPattern;
-    }
-    if (cond.kind == Condition::Kind::kNegated && builtins_.find(cond.node.name) != nullptr) {
-      // `not f(...)`: logical not of a function's value.
-      Node negation;
-      negation.kind = Node::Kind::kCall;
-      negation.name = "not";
-      negation.location = cond.location;
-      negation.length = cond.node.length + 4;
-      negation.args.push_back(std::move(cond.node));
-      cond.node = std::move(negation);
-      cond.kind = Condition::Kind::kTest;
-    }
-    if (cond.kind == Condition::Kind::kPattern || cond.kind == Condition::Kind::kNegated) {
-      item.predicate = pattern_predicate(cond.node);
-      if (item.predicate == nullptr) {
-        ok = false;
-        // Its variables count as bound, so one unknown name is one error, not one per use.
-        if (cond.kind == Condition::Kind::kPattern) unknown_patterns_.push_back(cond.node);
-        continue;
-      }
-      if (item.predicate->role == PredicateInfo::Role::kEvent) {
-        d_.error(cond.node.location,
-                 "'" + cond.node.name +
-                     "' is an event: it triggers updates ('on:') and is "
-                     "never a fact to match",
-                 cond.node.name.size());
-        ok = false;
-        continue;
+    Item item{std::move(*c), nullptr, {}, {}};
+    if (classify(item, unknown_patterns_, false)) {
+      out.push_back(std::move(item));
+    } else {
+      ok = false;
+      // A faulty aggregate still gives its variable a value, so that the one error is not
+      // followed by one for each use of it.
+      if (item.condition.kind == Condition::Kind::kAggregate) {
+        unknown_patterns_.push_back(item.condition.witness);
+        unknown_patterns_.back().kind = Node::Kind::kCall;
+        Node result;
+        result.kind = Node::Kind::kVariable;
+        result.name = item.condition.variable;
+        unknown_patterns_.back().args = {result};
       }
     }
-    out.push_back(std::move(item));
   }
   return out;
 }
 
+// A call alone is a pattern when its name is a predicate, a test when it is a function. An
+// unknown pattern goes to `unknown` (its variables then count as bound, so one unknown name
+// is one error, not one per use).
+bool Compiler::classify(Item& item, std::vector<Node>& unknown, bool inside_aggregate) {
+  Condition& cond = item.condition;
+  if (cond.kind == Condition::Kind::kAggregate) {
+    if (inside_aggregate) {
+      d_.error(cond.location, "an aggregate cannot contain another aggregate", cond.length);
+      return false;
+    }
+    bool ok = true;
+    for (Condition& inner : cond.conditions) {
+      Item part{std::move(inner), nullptr, {}, {}};
+      if (classify(part, item.unknown, true)) {
+        item.inner.push_back(std::move(part));
+      } else {
+        ok = false;
+      }
+    }
+    cond.conditions.clear();
+    return ok;
+  }
+  const bool lone_call = cond.node.kind == Node::Kind::kCall && !cond.node.infix &&
+                         cond.node.name != "not" && cond.node.name != "neg";
+  if (cond.kind == Condition::Kind::kTest && lone_call &&
+      builtins_.find(cond.node.name) == nullptr) {
+    cond.kind = Condition::Kind::kPattern;
+  }
+  if (cond.kind == Condition::Kind::kNegated && builtins_.find(cond.node.name) != nullptr) {
+    // `not f(...)`: logical not of a function's value.
+    Node negation;
+    negation.kind = Node::Kind::kCall;
+    negation.name = "not";
+    negation.location = cond.location;
+    negation.length = cond.node.length + 4;
+    negation.args.push_back(std::move(cond.node));
+    cond.node = std::move(negation);
+    cond.kind = Condition::Kind::kTest;
+  }
+  if (cond.kind == Condition::Kind::kPattern || cond.kind == Condition::Kind::kNegated) {
+    item.predicate = pattern_predicate(cond.node);
+    if (item.predicate == nullptr) {
+      if (cond.kind == Condition::Kind::kPattern) unknown.push_back(cond.node);
+      return false;
+    }
+    if (item.predicate->role == PredicateInfo::Role::kEvent) {
+      d_.error(cond.node.location,
+               "'" + cond.node.name +
+                   "' is an event: it triggers updates ('on:') and is "
+                   "never a fact to match",
+               cond.node.name.size());
+      return false;
+    }
+  }
+  return true;
+}
+
 // Binds the variables of positive patterns and lets, then converts every item.
 bool Compiler::body(std::vector<Item>& items, Scope& scope, std::vector<engine::Literal>& out) {
+  const bool ok = body(items, unknown_patterns_, scope, out);
+  unknown_patterns_.clear();
+  return ok;
+}
+
+bool Compiler::body(std::vector<Item>& items, const std::vector<Node>& unknown, Scope& scope,
+                    std::vector<engine::Literal>& out) {
   // Every literal keeps the location of the item it came from, for explain and why-not.
   auto emit = [&out](engine::Literal l, const SourceLocation& at) {
     l.location = at;
     out.push_back(std::move(l));
   };
-  bool ok = unknown_patterns_.empty();
-  for (const Node& call : unknown_patterns_) {
+  bool ok = unknown.empty();
+  for (const Node& call : unknown) {
     for (const Node& a : call.args) {
       if (a.kind == Node::Kind::kVariable) scope[a.name].bound = true;
     }
   }
-  unknown_patterns_.clear();
   std::vector<std::optional<engine::Pattern>> positives(items.size());
   for (std::size_t i = 0; i < items.size(); ++i) {
     if (items[i].condition.kind != Condition::Kind::kPattern) continue;
@@ -237,8 +277,26 @@ bool Compiler::body(std::vector<Item>& items, Scope& scope, std::vector<engine::
     if (!positives[i]) ok = false;
   }
   // Lets bind in order of dependency; a let may use another let's variable.
+  // An aggregate binds its result, and the variables its patterns and lets bind: those the
+  // rest of the rule uses are its group, bound for the rule too.
+  for (Item& item : items) {
+    if (item.condition.kind != Condition::Kind::kAggregate) continue;
+    for (const Item& part : item.inner) {
+      const Condition& pc = part.condition;
+      if (pc.kind == Condition::Kind::kLet && !scope[pc.variable].bound) {
+        scope[pc.variable] = {Type::kAny, true, pc.variable_location};
+      }
+      if (pc.kind != Condition::Kind::kPattern) continue;
+      for (const Node& a : pc.node.args) {
+        if (a.kind == Node::Kind::kVariable && !scope[a.name].bound) {
+          scope[a.name] = {Type::kAny, true, a.location};
+        }
+      }
+    }
+  }
   for (std::size_t i = 0; i < items.size(); ++i) {
-    if (items[i].condition.kind == Condition::Kind::kLet) {
+    if (items[i].condition.kind == Condition::Kind::kLet ||
+        items[i].condition.kind == Condition::Kind::kAggregate) {
       VarInfo& v = scope[items[i].condition.variable];
       if (!v.bound) {
         v.bound = true;
@@ -286,9 +344,75 @@ bool Compiler::body(std::vector<Item>& items, Scope& scope, std::vector<engine::
         emit(engine::Literal::assign(c.variable, std::move(*e)), c.location);
         break;
       }
+      case Condition::Kind::kAggregate: {
+        auto l = aggregate(items[i], scope);
+        if (!l) {
+          ok = false;
+          break;
+        }
+        emit(std::move(*l), c.location);
+        break;
+      }
     }
   }
   return ok;
+}
+
+// `let ?v = op(...)`: its conditions have a scope of their own, so every variable they use
+// must get its value inside (the engine needs the group bound by the aggregate's own
+// patterns); the result is bound outside.
+std::optional<engine::Literal> Compiler::aggregate(Item& item, Scope& scope) {
+  const Condition& c = item.condition;
+  Scope inner;
+  engine::Aggregate a;
+  in_aggregate_ = true;
+  bool ok = body(item.inner, item.unknown, inner, a.body);
+  static const std::map<std::string, engine::Aggregate::Op> kOps = {
+      {"count", engine::Aggregate::Op::kCount},   {"sum", engine::Aggregate::Op::kSum},
+      {"min", engine::Aggregate::Op::kMin},       {"max", engine::Aggregate::Op::kMax},
+      {"argmin", engine::Aggregate::Op::kArgMin}, {"argmax", engine::Aggregate::Op::kArgMax}};
+  a.op = kOps.at(c.op);
+  Type value_type = Type::kAny;
+  if (c.has_value) {
+    context_ = "in the value of an aggregate";
+    auto e = expression(c.node, inner, value_type);
+    if (!e) {
+      ok = false;
+    } else {
+      a.value = std::move(*e);
+      if (a.op == engine::Aggregate::Op::kSum &&
+          (value_type == Type::kSymbol || value_type == Type::kBool)) {
+        d_.error(c.node.location,
+                 "sum adds numbers, and this is " + std::string(type_name(value_type)),
+                 c.node.length);
+        ok = false;
+      }
+    }
+  }
+  Type result_type = Type::kNumber;
+  if (a.op == engine::Aggregate::Op::kMin || a.op == engine::Aggregate::Op::kMax) {
+    result_type = value_type;
+  }
+  if (a.op == engine::Aggregate::Op::kArgMin || a.op == engine::Aggregate::Op::kArgMax) {
+    auto w = inner.find(c.witness.name);
+    if (w == inner.end() || !w->second.bound) {
+      unbound(c.witness, ("as the choice of " + c.op).c_str());
+      ok = false;
+    } else {
+      result_type = w->second.type;
+    }
+    a.witness = c.witness.name;
+  }
+  in_aggregate_ = false;
+  if (inner.count(c.variable) > 0) {
+    d_.error(c.variable_location,
+             "?" + c.variable + " is the result of " + c.op + ", so it cannot be used inside it",
+             c.variable.size() + 1);
+    ok = false;
+  }
+  scope[c.variable].type = result_type;
+  if (!ok) return std::nullopt;
+  return engine::Literal::aggregated(c.variable, std::move(a));
 }
 
 std::optional<engine::Pattern> Compiler::negated(const Node& call, const Pred& p, Scope& scope) {
@@ -337,10 +461,17 @@ std::optional<engine::Rule> Compiler::compile_rule(const RuleDef& r,
       }
     }
     for (const Item& item : items) {
+      // An aggregate reads its conditions' predicates as a negation does: all of them,
+      // final, before its rule's head.
+      for (const Item& part : item.inner) {
+        if (part.predicate == nullptr) continue;
+        edges_.push_back({head->name, part.predicate->name, true, item.condition.location,
+                          item.condition.length, item.condition.op.c_str()});
+      }
       if (item.predicate == nullptr) continue;
       edges_.push_back({head->name, item.predicate->name,
                         item.condition.kind == Condition::Kind::kNegated, item.condition.location,
-                        item.condition.node.length + 4});
+                        item.condition.node.length + 4, "not"});
     }
   }
   if (!ok) return std::nullopt;
@@ -358,12 +489,17 @@ void Compiler::check_negation_cycles() {
     // Is there a path from e.body back to e.head?
     std::vector<std::string> path = find_path(out, e.body, e.head);
     if (path.empty()) continue;
-    std::string cycle = e.head + " -> not " + e.body;
+    const bool negation = e.via == "not";
+    std::string cycle = e.head + " -> " + (negation ? "not " + e.body : e.via + "(" + e.body + ")");
     for (std::size_t i = 1; i < path.size(); ++i) cycle += " -> " + path[i];
-    d_.error(e.location, "recursion through negation: " + cycle, e.length);
-    d_.note(
-        "a rule may not depend, directly or through other rules, on the absence of what it "
-        "derives");
+    d_.error(
+        e.location,
+        std::string("recursion through ") + (negation ? "negation: " : "an aggregate: ") + cycle,
+        e.length);
+    d_.note(negation ? "a rule may not depend, directly or through other rules, on the absence "
+                       "of what it derives"
+                     : "a rule may not aggregate over what it derives, directly or through "
+                       "other rules: the result would change what it is computed from");
     for (const std::string& p : path) reported.insert(p);
     reported.insert(e.head);
   }

@@ -172,7 +172,9 @@ Expr Compiler::located(Expr e, const Node& n) {
 void Compiler::unbound(const Node& var, const char* where) {
   d_.error(var.location,
            "unbound variable '?" + var.name + "' " + where +
-               ": no pattern of the 'when:' gives it a value",
+               (in_aggregate_ ? ": no pattern of the aggregate gives it a value (an aggregate's "
+                                "conditions bind every variable they use)"
+                              : ": no pattern of the 'when:' gives it a value"),
            var.length);
 }
 

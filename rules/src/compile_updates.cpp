@@ -40,6 +40,14 @@ std::optional<engine::UpdateRule> Compiler::compile_update(const UpdateDef& u) {
     ok = false;
   }
   std::vector<Item> items = conditions(u.when, ok);
+  std::erase_if(items, [&](const Item& item) {
+    if (item.condition.kind != Condition::Kind::kAggregate) return false;
+    d_.error(item.condition.location,
+             "aggregates are for rules: derive the value with a rule, and read it here",
+             item.condition.length);
+    ok = false;
+    return true;
+  });
   if (!body(items, scope, out.conditions)) ok = false;
   if (!actions(u, scope, out)) ok = false;
   if (!ok) return std::nullopt;

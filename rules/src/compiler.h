@@ -147,14 +147,22 @@ class Compiler {
   struct Item {
     Condition condition;
     const Pred* predicate = nullptr;  // for patterns
+    std::vector<Item> inner;          // an aggregate's conditions
+    std::vector<Node> unknown;        // ... and the unknown patterns among them
   };
 
   // Parses and classifies `when:` items. A call alone is a pattern when its name is a
   // predicate, a test when it is a function.
   std::vector<Item> conditions(const std::vector<Text>& when, bool& ok);
 
+  bool classify(Item& item, std::vector<Node>& unknown, bool inside_aggregate);
+
   // Binds the variables of positive patterns and lets, then converts every item.
   bool body(std::vector<Item>& items, Scope& scope, std::vector<engine::Literal>& out);
+  bool body(std::vector<Item>& items, const std::vector<Node>& unknown, Scope& scope,
+            std::vector<engine::Literal>& out);
+
+  std::optional<engine::Literal> aggregate(Item& item, Scope& scope);
 
   std::optional<engine::Pattern> negated(const Node& call, const Pred& p, Scope& scope);
 
@@ -189,9 +197,10 @@ class Compiler {
   struct Edge {
     std::string head;
     std::string body;
-    bool negated;
+    bool negated;  // or aggregated
     SourceLocation location;
     std::size_t length;  // of the condition, for the caret
+    std::string via;     // "not", or the aggregate
   };
 
   // A negated edge inside a strongly connected component of the predicate graph is recursion
@@ -212,6 +221,7 @@ class Compiler {
   std::vector<Edge> edges_;
   std::vector<Node> unknown_patterns_;  // of the conditions being compiled
   const char* context_ = "in a test";   // where expressions being converted are, for messages
+  bool in_aggregate_ = false;           // converting an aggregate's conditions
 };
 
 }  // namespace scenekb::rules::internal

@@ -1,6 +1,9 @@
 // Recursive-descent parsing of the rule language's items: patterns, tests, lets and actions.
 //
-//   condition := 'not' call | 'let' VAR '=' expr | expr
+//   condition := 'not' call | 'let' VAR '=' aggregate | 'let' VAR '=' expr | expr
+//   aggregate := 'count' '(' conditions ')' | ('sum'|'min'|'max') '(' expr '|' conditions ')'
+//              | ('argmin'|'argmax') '(' VAR ',' expr '|' conditions ')'
+//   conditions := condition (',' condition)*     (min and max without '|' are functions)
 //   action    := ('create' | 'forget') call | call ('=' | '+=' | '-=') expr
 //              | 'clamp' call 'between' sum 'and' sum
 //   expr      := and ('or' and)*          and := not ('and' not)*
@@ -104,7 +107,7 @@ class Lexer {
           return t;
         }
       }
-      if (std::string("()<>+-*/,=").find(c) == std::string::npos) {
+      if (std::string("()<>+-*/,=|").find(c) == std::string::npos) {
         throw Failure{t.offset, 1, std::string("unexpected character '") + c + "'"};
       }
       t.text = std::string(1, c);
@@ -138,36 +141,7 @@ class Parser {
   explicit Parser(const Text& text) : text_(text), lexer_(text.text) {}
 
   Condition condition() {
-    Condition c;
-    c.location = text_.at(peek().offset);
-    if (is_word("let")) {
-      next();
-      const Token& v = peek();
-      if (v.kind != Token::Kind::kVariable)
-        fail(v, "expected a variable after 'let', e.g. let ?h = 0.05");
-      next();
-      c.kind = Condition::Kind::kLet;
-      c.variable = v.text;
-      c.variable_location = text_.at(v.offset);
-      expect("=", "expected '=' after the variable of 'let'");
-      c.node = expr();
-    } else if (is_word("not") && peek(1).kind == Token::Kind::kIdent && peek(2).text == "(" &&
-               !is_keyword(peek(1).text)) {
-      // `not name(...)` may be a negated pattern or logical not of a call; the checker
-      // decides by the name. A negated test with more after it is logical not.
-      const std::size_t mark = pos_;
-      next();
-      Node call = primary();
-      if (at_end()) {
-        c.kind = Condition::Kind::kNegated;
-        c.node = std::move(call);
-        return c;
-      }
-      pos_ = mark;
-      c.node = expr();
-    } else {
-      c.node = expr();
-    }
+    Condition c = condition_part();
     finish();
     return c;
   }
@@ -227,6 +201,98 @@ class Parser {
   }
 
  private:
+  // One condition, ending at the end of the item or (inside an aggregate) before the ',' or
+  // ')' that follows it.
+  Condition condition_part() {
+    Condition c;
+    c.location = text_.at(peek().offset);
+    if (is_word("let")) {
+      next();
+      const Token& v = peek();
+      if (v.kind != Token::Kind::kVariable)
+        fail(v, "expected a variable after 'let', e.g. let ?h = 0.05");
+      next();
+      c.kind = Condition::Kind::kLet;
+      c.variable = v.text;
+      c.variable_location = text_.at(v.offset);
+      expect("=", "expected '=' after the variable of 'let'");
+      if (aggregate_ahead()) {
+        aggregate(c);
+      } else {
+        c.node = expr();
+      }
+    } else if (is_word("not") && peek(1).kind == Token::Kind::kIdent && peek(2).text == "(" &&
+               !is_keyword(peek(1).text)) {
+      // `not name(...)` may be a negated pattern or logical not of a call; the checker
+      // decides by the name. A negated test with more after it is logical not.
+      const std::size_t mark = pos_;
+      next();
+      Node call = primary();
+      if (at_end() || is_punct(",") || is_punct(")")) {
+        c.kind = Condition::Kind::kNegated;
+        c.node = std::move(call);
+        return c;
+      }
+      pos_ = mark;
+      c.node = expr();
+    } else {
+      c.node = expr();
+    }
+    return c;
+  }
+
+  // After `let ?v =`: is this an aggregate? count, sum, argmin and argmax always are (they
+  // are not functions); min and max are when a '|' follows at the top level of their
+  // parentheses (else they are the functions of two numbers).
+  bool aggregate_ahead() const {
+    if (peek().kind != Token::Kind::kIdent || peek(1).text != "(") return false;
+    const std::string& name = peek().text;
+    if (name == "count" || name == "sum" || name == "argmin" || name == "argmax") return true;
+    if (name != "min" && name != "max") return false;
+    int depth = 0;
+    for (std::size_t i = 1;; ++i) {
+      const Token& t = peek(i);
+      if (t.kind == Token::Kind::kEnd) return false;
+      if (t.kind != Token::Kind::kPunct) continue;
+      if (t.text == "(") ++depth;
+      if (t.text == ")" && --depth == 0) return false;
+      if (t.text == "|" && depth == 1) return true;
+    }
+  }
+
+  void aggregate(Condition& c) {
+    const Token& name = next();
+    const Nest nest(*this, name);
+    c.kind = Condition::Kind::kAggregate;
+    c.op = name.text;
+    const std::size_t begin = name.offset;
+    next();  // '('
+    if (c.op == "argmin" || c.op == "argmax") {
+      const Token& w = peek();
+      if (w.kind != Token::Kind::kVariable) {
+        fail(w, "expected the variable that " + c.op + " chooses, e.g. " + c.op +
+                    "(?o, ?distance | candidate(?o, ?distance))");
+      }
+      c.witness = make(Node::Kind::kVariable, w);
+      c.witness.name = w.text;
+      next();
+      expect(",", "expected ',' after the variable that " + c.op + " chooses");
+    }
+    if (c.op != "count") {
+      c.has_value = true;
+      c.node = expr();
+      expect("|", "expected '|' after the value of " + c.op + ", then its conditions, e.g. " +
+                      c.op + "(?d | distance(?o, ?d))");
+    }
+    while (true) {
+      c.conditions.push_back(condition_part());
+      if (is_punct(")")) break;
+      expect(",", "expected ',' between the conditions of " + c.op + ", or ')' after them");
+    }
+    const Token& close = next();
+    c.length = close.offset + close.length - begin;
+  }
+
   // Token `i`, lexed if need be. A deque, so references to tokens stay valid as it grows.
   const Token& at(std::size_t i) const {
     while (tokens_.size() <= i && (tokens_.empty() || tokens_.back().kind != Token::Kind::kEnd)) {

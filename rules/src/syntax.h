@@ -43,14 +43,20 @@ struct Node {
   bool infix = false;      // an operator written between its operands
 };
 
-/// One `when:` item.
+/// One `when:` item, or one condition inside an aggregate.
 struct Condition {
-  enum class Kind { kPattern, kNegated, kTest, kLet };
+  enum class Kind { kPattern, kNegated, kTest, kLet, kAggregate };
   Kind kind = Kind::kTest;
-  Node node;             // the pattern (a call), or the test / the let's value
-  std::string variable;  // kLet
+  Node node;             // the pattern (a call), the test, the let's value, the aggregate's value
+  std::string variable;  // kLet, kAggregate: the variable given a value
   SourceLocation variable_location;
   SourceLocation location;  // the whole item
+  std::size_t length = 1;   // kAggregate: characters spanned by the aggregate, for the caret
+  // kAggregate: `let ?v = op(witness, value | conditions)`.
+  std::string op;  // count, sum, min, max, argmin, argmax
+  bool has_value = false;
+  Node witness;  // argmin, argmax: a variable
+  std::vector<Condition> conditions;
 };
 
 /// One `do:` item of an update.

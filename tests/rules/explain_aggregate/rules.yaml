@@ -1,0 +1,21 @@
+version: 1
+predicates:
+  detection: [symbol]
+  candidate: [symbol, symbol, number]
+  on: [symbol, symbol]
+params:
+  near: 0.05
+rules:
+  nearest:
+    when:
+      - detection(?d)
+      - let ?o = argmin(?c, ?dist | candidate(?d, ?c, ?dist), ?dist < $near)
+    then: nearest(?d, ?o)
+  load:
+    when: let ?n = count(on(_, ?b))
+    then: load(?b, ?n)
+  closest:
+    when:
+      - let ?m = min(?dist | candidate(?d, _, ?dist))
+      - let ?two = min(?m, 2)
+    then: closest(?d, ?m, ?two)
