@@ -270,14 +270,7 @@ ChangeSet Engine::apply(const Batch& batch) {
     if (op.assert_it) e.check_premise_predicate(op.atom.predicate);
   }
   e.premise_undo_.clear();
-  return e.atomically([&] { return e.apply_batch(batch); },
-                      [&] {
-                        // Newest first, so a fact changed twice ends with its first old flag.
-                        for (auto it = e.premise_undo_.rbegin(); it != e.premise_undo_.rend();
-                             ++it) {
-                          e.node(it->first).premise = it->second;
-                        }
-                      });
+  return e.atomically([&] { return e.apply_batch(batch); }, [&] { e.undo_premises(); });
 }
 
 std::optional<FactId> Engine::find(const Atom& atom) const {

@@ -262,6 +262,13 @@ class EngineImpl {
   void rebuild();
   /// Premise flags changed by the current batch, oldest first, to put back on failure.
   std::vector<std::pair<FactId, bool>> premise_undo_;
+  /// Puts the logged premise flags back, newest first (a fact changed twice ends with its
+  /// first old flag).
+  void undo_premises() {
+    for (auto it = premise_undo_.rbegin(); it != premise_undo_.rend(); ++it) {
+      node(it->first).premise = it->second;
+    }
+  }
   bool failed_ = false;
   std::string failure_;
   /// @throws EngineError if an earlier failure could not be undone.
@@ -311,6 +318,11 @@ class EngineImpl {
   /// Engine::apply after its checks: premise changes in order, functional replacement,
   /// one propagation.
   ChangeSet apply_batch(const Batch& batch);
+  /// The premise changes of `batch`, inside the current operation, with their provenance
+  /// copied aside; returns how many provenances were staged.
+  std::size_t stage_batch(const Batch& batch);
+  /// Swaps the staged provenance in, once the operation has succeeded. Cannot throw.
+  void commit_provenance(std::size_t staged);
   /// Sets the premise flag, remembering the old one in premise_undo_.
   void change_premise(FactId f, bool premise);
   /// `f` is asserted as a premise of a functional predicate: retract the premise with the same

@@ -84,6 +84,14 @@ void EngineImpl::replace_same_key(FactId f, const PredicateData& p) {
 
 ChangeSet EngineImpl::apply_batch(const Batch& batch) {
   begin_operation();
+  const std::size_t provenance_count = stage_batch(batch);
+  propagate();
+  ChangeSet changes = finish_operation();
+  commit_provenance(provenance_count);
+  return changes;
+}
+
+std::size_t EngineImpl::stage_batch(const Batch& batch) {
   batch_functional_.clear();
   batch_functional_index_.clear();
   std::size_t provenance_count = 0;
@@ -108,8 +116,10 @@ ChangeSet EngineImpl::apply_batch(const Batch& batch) {
     ++provenance_count;
   }
   if (provenance_.size() < nodes_size()) provenance_.resize(nodes_size());
-  propagate();
-  ChangeSet changes = finish_operation();
+  return provenance_count;
+}
+
+void EngineImpl::commit_provenance(std::size_t provenance_count) {
   // Nothing below throws. A premise retracted (or replaced) loses its provenance; an asserted
   // one takes the batch's, the last assert of a fact winning.
   for (auto [f, was_premise] : premise_undo_) {
@@ -122,7 +132,6 @@ ChangeSet EngineImpl::apply_batch(const Batch& batch) {
     const FactId f = batch_provenance_fact_[i];
     if (node(f).premise) std::swap(provenance_[f.value()], batch_provenance_[i]);
   }
-  return changes;
 }
 
 }  // namespace scenekb::engine::internal

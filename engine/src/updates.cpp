@@ -2,6 +2,7 @@
 // persist until something changes them, unlike derivations.
 #include <cmath>
 
+#include "atomically.h"
 #include "engine_impl.h"
 
 namespace scenekb::engine {
@@ -9,12 +10,14 @@ namespace scenekb::engine {
 using internal::ArgOp;
 using internal::EngineImpl;
 
-ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
-  EngineImpl& e = impl();
-  e.check_atom(event);
+namespace {
+
+// The premise changes that the update rules triggered by `event` make, matched against the
+// state now (during the event: the event holds, and so does what follows from it).
+Batch collect_updates(EngineImpl& e, const Atom& event, const std::string& event_text,
+                      const Provenance& provenance) {
   Batch batch;
-  const std::string event_text = format(event);
-  // Every rule sees the state before the event: all matches are computed first, then applied.
+  // Every update sees the same state: all matches are computed first, then applied.
   for (internal::CompiledUpdate& u : e.updates()) {
     if (!u.alive || u.trigger != event.predicate) continue;
     std::vector<Term> slots(u.slots.names.size());
@@ -83,7 +86,38 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
       }
     });
   }
-  return apply(batch);
+  return batch;
+}
+
+}  // namespace
+
+ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
+  EngineImpl& e = impl();
+  e.check_atom(event);
+  e.check_premise_predicate(event.predicate);
+  const std::string event_text = format(event);
+  e.premise_undo_.clear();
+  return e.atomically(
+      [&] {
+        // One operation: the event holds while the updates are matched, so rules can derive
+        // from what it carries; then it goes and the updates' changes are made, and the
+        // change set shows only what differs from before the event.
+        e.begin_operation();
+        const FactId held = e.find_or_create(event.predicate, event.args);
+        const bool standing = e.node(held).premise;  // asserted from outside as well
+        if (!standing) {
+          e.change_premise(held, true);
+          e.propagate();
+        }
+        const Batch batch = collect_updates(e, event, event_text, provenance);
+        if (!standing) e.change_premise(held, false);
+        const std::size_t staged = e.stage_batch(batch);
+        e.propagate();
+        ChangeSet changes = e.finish_operation();
+        e.commit_provenance(staged);
+        return changes;
+      },
+      [&] { e.undo_premises(); });
 }
 
 }  // namespace scenekb::engine

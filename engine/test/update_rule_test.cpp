@@ -85,6 +85,28 @@ TEST_F(UpdateRuleTest, AllRulesSeeTheStateBeforeTheEvent) {
   EXPECT_TRUE(testing::in_facts(engine).empty());
 }
 
+TEST_F(UpdateRuleTest, RulesDeriveFromAnEventWhileItIsFiredAndItsUpdatesSeeWhatTheyDerived) {
+  // `claims(?o)` holds only during a `seen` event for ?o; the update reads it.
+  engine.add_rule(RuleBuilder("claim").when("seen", {var("O")}).then("claims", {var("O")}));
+  engine.add_update_rule(UpdateRuleBuilder("claimed_is_known")
+                             .on("seen", {var("O")})
+                             .when("claims", {var("O")})
+                             .assert_fact("known", {ev("O")})
+                             .build());
+  const ChangeSet cs = engine.fire(a("seen(b1)"));
+  // Neither the event nor what followed from it holds afterwards, and the change set shows
+  // only what differs from before the event.
+  EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"+known(b1)"}));
+  EXPECT_FALSE(engine.holds(a("seen(b1)")));
+  EXPECT_FALSE(engine.holds(a("claims(b1)")));
+}
+
+TEST_F(UpdateRuleTest, AnEventThatIsAlsoAStandingFactStaysOneAfterTheEvent) {
+  engine.assert_fact(a("seen(b1)"));
+  engine.fire(a("seen(b1)"));
+  EXPECT_TRUE(engine.holds(a("seen(b1)")));
+}
+
 TEST_F(UpdateRuleTest, AnUpdatedPremiseRemembersWhichRuleMadeIt) {
   engine.assert_fact(a("confidence(b1, 50)"));
   engine.fire(a("seen(b1)"), {"linemod", 3.0});

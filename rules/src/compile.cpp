@@ -128,7 +128,7 @@ void Compiler::parse_heads() {
     Pred& p = it->second;
     if (p.role == PredicateInfo::Role::kEvent) {
       d_.error(h.location,
-               "'" + h.name + "' is an event: rules derive facts, events only trigger updates",
+               "'" + h.name + "' is an event: it is given by whoever fires it, never derived",
                h.name.size());
       heads_[i].reset();
     } else if (p.arity != arity) {
@@ -238,14 +238,8 @@ bool Compiler::classify(Item& item, std::vector<Node>& unknown, bool inside_aggr
       if (cond.kind == Condition::Kind::kPattern) unknown.push_back(cond.node);
       return false;
     }
-    if (item.predicate->role == PredicateInfo::Role::kEvent) {
-      d_.error(cond.node.location,
-               "'" + cond.node.name +
-                   "' is an event: it triggers updates ('on:') and is "
-                   "never a fact to match",
-               cond.node.name.size());
-      return false;
-    }
+    // An event holds while it is fired: rules may derive from what it carries, and the
+    // updates it triggers see those conclusions.
   }
   return true;
 }

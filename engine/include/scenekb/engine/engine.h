@@ -207,9 +207,12 @@ class Engine {
   ChangeSet retract_fact(const Atom& atom);
   /// Applies all operations in order to the premise set, then propagates once.
   ChangeSet apply(const Batch& batch);
-  /// Fires the update rules triggered by `event`. All of them are matched against the state
-  /// before the event; their actions are then applied as one batch (later actions win where two
-  /// assert different values for one functional key).
+  /// Fires the update rules triggered by `event`, as one operation: the event holds (as a
+  /// premise) and the rules derive what follows from it; every update it triggers is matched
+  /// against that state, all before any action; then the event goes (unless it was a premise
+  /// already) and the actions are applied as one batch (later actions win where two assert
+  /// different values for one functional key). The change set is the difference from before
+  /// the event: facts that held only during it are not in it.
   ChangeSet fire(const Atom& event, const Provenance& provenance = {});
 
   // --- Reading the state ----------------------------------------------------------------------

@@ -127,8 +127,9 @@ struct Action {
 };
 
 /// An event-triggered update rule (o-support). When an event matching `trigger` is fired, the
-/// conditions are matched against the facts that are IN at that moment, and for every match the
-/// actions change premises. Their effects persist until changed, unlike a derivation's.
+/// conditions are matched against the facts that are IN during the event (the event itself and
+/// what rules derive from it included: see Engine::fire), and for every match the actions
+/// change premises. Their effects persist until changed, unlike a derivation's.
 struct UpdateRule {
   std::string name;
   Pattern trigger;
