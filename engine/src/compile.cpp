@@ -135,7 +135,8 @@ CompiledRule aggregate_rule(EngineImpl& engine, const SplitAggregate& split, Agg
   rule.source.location = split.result.location;
   rule.source.head = split.result;
   try {
-    rule.head = engine.predicate(split.result.predicate, static_cast<int>(split.result.args.size()));
+    rule.head =
+        engine.predicate(split.result.predicate, static_cast<int>(split.result.args.size()));
   } catch (const ArityError& e) {
     throw ArityError(e.detail(), split.result.location);
   }
@@ -297,12 +298,14 @@ void EngineImpl::check_derivable(const CompiledRule& rule) const {
   }
   for (const CompiledUpdate& u : updates_) {
     if (!u.alive) continue;
-    for (const CompiledAction& a : u.actions) {
-      if (a.kind == Action::Kind::kAssert && a.predicate == rule.head) {
-        throw RuleError("rule '" + shown.source.name + "' derives '" + head.name +
-                            "', which update '" + u.source.name +
-                            "' asserts: a predicate is either asserted or derived",
-                        at);
+    for (const CompiledUpdate::Branch& b : u.branches) {
+      for (const CompiledAction& a : b.actions) {
+        if (a.kind == Action::Kind::kAssert && a.predicate == rule.head) {
+          throw RuleError("rule '" + shown.source.name + "' derives '" + head.name +
+                              "', which update '" + u.source.name +
+                              "' asserts: a predicate is either asserted or derived",
+                          at);
+        }
       }
     }
   }

@@ -25,6 +25,18 @@ void check_conditions(const std::vector<Literal>& conditions, const SourceLocati
   }
 }
 
+void check_actions(const std::vector<Action>& actions, const SourceLocation& fallback) {
+  for (const Action& a : actions) {
+    const SourceLocation& aloc = a.location.known() ? a.location : fallback;
+    if (std::string problem = predicate_name_problem(a.predicate); !problem.empty()) {
+      throw RuleError(problem, aloc);
+    }
+    for (const std::optional<Expr>& arg : a.args) {
+      if (arg) EngineImpl::check_expression_depth(*arg, aloc);
+    }
+  }
+}
+
 }  // namespace
 
 Plan EngineImpl::compile_query(const std::vector<Literal>& conditions, SlotMap& slots,
@@ -44,64 +56,25 @@ Plan EngineImpl::compile_query(const std::vector<Literal>& conditions, SlotMap& 
   return plan;
 }
 
-UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
-  if (source.name.empty()) throw RuleError("an update rule needs a name", source.location);
-  for (const CompiledUpdate& u : updates_) {
-    if (u.alive && u.source.name == source.name) {
-      throw RuleError("an update rule named '" + source.name + "' already exists", source.location);
-    }
-  }
-  const SourceLocation& loc = source.location;
-  if (std::string problem = predicate_name_problem(source.trigger.predicate); !problem.empty()) {
-    throw RuleError(problem, source.trigger.location.known() ? source.trigger.location : loc);
-  }
-  check_conditions(source.conditions, loc);
-  for (const Action& a : source.actions) {
-    const SourceLocation& aloc = a.location.known() ? a.location : loc;
-    if (std::string problem = predicate_name_problem(a.predicate); !problem.empty()) {
-      throw RuleError(problem, aloc);
-    }
-    for (const std::optional<Expr>& arg : a.args) {
-      if (arg) check_expression_depth(*arg, aloc);
-    }
-  }
-  PredicateCheckpoint checkpoint(*this);
-  CompiledUpdate u;
-  u.id = UpdateRuleId(static_cast<UpdateRuleId::Underlying>(updates_.size()));
-  u.source = source;
-  try {
-    u.trigger = predicate(source.trigger.predicate, static_cast<int>(source.trigger.args.size()));
-  } catch (const ArityError& e) {
-    throw ArityError(e.detail(), loc);
-  }
-  std::vector<std::string> trigger_vars;
-  for (const PatternArg& a : source.trigger.args) {
-    if (a.kind() == PatternArg::Kind::kConstant) {
-      u.constants.push_back(to_term(a.constant_value(), symbols_));
-      u.trigger_args.push_back(
-          {ArgOp::Kind::kCheckConst, static_cast<std::uint32_t>(u.constants.size() - 1)});
-    } else if (a.kind() == PatternArg::Kind::kWildcard) {
-      u.trigger_args.push_back({ArgOp::Kind::kSkip, 0});
-    } else {
-      bool repeated = u.slots.find(a.variable_name()) >= 0;
-      std::uint32_t s = u.slots.add(a.variable_name());
-      u.trigger_args.push_back({repeated ? ArgOp::Kind::kCheckSlot : ArgOp::Kind::kBind, s});
-      if (!repeated) trigger_vars.push_back(a.variable_name());
-    }
-  }
-  for (const Literal& l : source.conditions) {
+CompiledUpdate::Branch EngineImpl::compile_branch(CompiledUpdate& u,
+                                                  const std::vector<Literal>& conditions,
+                                                  const std::vector<Action>& actions,
+                                                  const std::vector<std::string>& trigger_vars,
+                                                  const SourceLocation& loc) {
+  for (const Literal& l : conditions) {
     for (const std::string& v : literal_variables(l)) u.slots.add(v);
   }
   std::vector<int> positive_number;
   std::vector<int> negated_number;
-  number_literals(source.conditions, positive_number, negated_number);
-  Planner planner(*this, source.conditions, u.slots, u.constants, false, loc, positive_number,
+  number_literals(conditions, positive_number, negated_number);
+  Planner planner(*this, conditions, u.slots, u.constants, false, loc, positive_number,
                   negated_number);
-  u.plan = planner.plan(-1, trigger_vars);
-  if (source.actions.empty()) {
-    throw RuleError("update rule '" + source.name + "' has no actions", loc);
+  CompiledUpdate::Branch branch;
+  branch.plan = planner.plan(-1, trigger_vars);
+  if (actions.empty()) {
+    throw RuleError("update rule '" + u.source.name + "' has no actions", loc);
   }
-  for (const Action& a : source.actions) {
+  for (const Action& a : actions) {
     const SourceLocation& aloc = a.location.known() ? a.location : loc;
     CompiledAction ca;
     ca.kind = a.kind;
@@ -111,7 +84,7 @@ UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
       throw ArityError(e.detail(), aloc);
     }
     if (a.kind == Action::Kind::kAssert && pred(ca.predicate).deriving_rules > 0) {
-      throw RuleError("update '" + source.name + "' asserts '" + a.predicate +
+      throw RuleError("update '" + u.source.name + "' asserts '" + a.predicate +
                           "', which a rule derives: a predicate is either asserted or derived",
                       aloc);
     }
@@ -141,7 +114,57 @@ UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
     if (a.kind == Action::Kind::kRetract && has_wildcard && mask != 0) {
       ca.index = ensure_index(ca.predicate, mask);
     }
-    u.actions.push_back(std::move(ca));
+    branch.actions.push_back(std::move(ca));
+  }
+  return branch;
+}
+
+UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
+  if (source.name.empty()) throw RuleError("an update rule needs a name", source.location);
+  for (const CompiledUpdate& u : updates_) {
+    if (u.alive && u.source.name == source.name) {
+      throw RuleError("an update rule named '" + source.name + "' already exists", source.location);
+    }
+  }
+  const SourceLocation& loc = source.location;
+  if (std::string problem = predicate_name_problem(source.trigger.predicate); !problem.empty()) {
+    throw RuleError(problem, source.trigger.location.known() ? source.trigger.location : loc);
+  }
+  check_conditions(source.conditions, loc);
+  check_actions(source.actions, loc);
+  for (const UpdateAlternative& alt : source.otherwise) {
+    const SourceLocation& at = alt.location.known() ? alt.location : loc;
+    check_conditions(alt.conditions, at);
+    check_actions(alt.actions, at);
+  }
+  PredicateCheckpoint checkpoint(*this);
+  CompiledUpdate u;
+  u.id = UpdateRuleId(static_cast<UpdateRuleId::Underlying>(updates_.size()));
+  u.source = source;
+  try {
+    u.trigger = predicate(source.trigger.predicate, static_cast<int>(source.trigger.args.size()));
+  } catch (const ArityError& e) {
+    throw ArityError(e.detail(), loc);
+  }
+  std::vector<std::string> trigger_vars;
+  for (const PatternArg& a : source.trigger.args) {
+    if (a.kind() == PatternArg::Kind::kConstant) {
+      u.constants.push_back(to_term(a.constant_value(), symbols_));
+      u.trigger_args.push_back(
+          {ArgOp::Kind::kCheckConst, static_cast<std::uint32_t>(u.constants.size() - 1)});
+    } else if (a.kind() == PatternArg::Kind::kWildcard) {
+      u.trigger_args.push_back({ArgOp::Kind::kSkip, 0});
+    } else {
+      bool repeated = u.slots.find(a.variable_name()) >= 0;
+      std::uint32_t s = u.slots.add(a.variable_name());
+      u.trigger_args.push_back({repeated ? ArgOp::Kind::kCheckSlot : ArgOp::Kind::kBind, s});
+      if (!repeated) trigger_vars.push_back(a.variable_name());
+    }
+  }
+  u.branches.push_back(compile_branch(u, u.source.conditions, u.source.actions, trigger_vars, loc));
+  for (const UpdateAlternative& alt : u.source.otherwise) {
+    u.branches.push_back(compile_branch(u, alt.conditions, alt.actions, trigger_vars,
+                                        alt.location.known() ? alt.location : loc));
   }
   checkpoint.commit();
   updates_.push_back(std::move(u));

@@ -93,7 +93,7 @@ struct CompiledRule {
   Rule source;  // as written (auxiliary rules: generated)
   bool alive = true;
   bool auxiliary = false;
-  RuleId parent;  // auxiliary rules: the user rule whose negation or aggregate they serve
+  RuleId parent;       // auxiliary rules: the user rule whose negation or aggregate they serve
   int aggregate = -1;  // >= 0: not matched; the head is aggregates_[aggregate]'s result
   PredicateId head;
   std::vector<ArgOp> head_args;  // kCheckSlot / kCheckConst
@@ -122,11 +122,11 @@ struct AggregateState {
   PredicateId contributors;
   PredicateId result;
   std::size_t group_arity = 0;
-  int value_column = -1;    // of a contributor fact
-  int witness_column = -1;  // kArgMin, kArgMax
+  int value_column = -1;             // of a contributor fact
+  int witness_column = -1;           // kArgMin, kArgMax
   std::vector<std::string> columns;  // the variable of each contributor column
-  int group_index = -1;   // index of `contributors` on the group columns (none if no group)
-  int result_index = -1;  // index of `result` on them
+  int group_index = -1;         // index of `contributors` on the group columns (none if no group)
+  int result_index = -1;        // index of `result` on them
   std::vector<FactId> changed;  // contributors that went IN or OUT since the last refresh
 };
 
@@ -146,8 +146,16 @@ struct CompiledUpdate {
   std::vector<ArgOp> trigger_args;
   std::vector<Term> constants;
   SlotMap slots;
-  Plan plan;  // query mode
-  std::vector<CompiledAction> actions;
+  /// The conditions and actions, then each alternative's (UpdateRule::otherwise).
+  struct Branch {
+    Plan plan;  // query mode
+    std::vector<CompiledAction> actions;
+  };
+  std::vector<Branch> branches;
+  /// The actions of branch `b` as written.
+  [[nodiscard]] const std::vector<Action>& written_actions(std::size_t b) const {
+    return b == 0 ? source.actions : source.otherwise[b - 1].actions;
+  }
 };
 
 }  // namespace scenekb::engine::internal

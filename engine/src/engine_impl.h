@@ -204,6 +204,12 @@ class EngineImpl {
   std::vector<RuleId> add_rules(std::span<const Rule> sources, ChangeSet& changes);
   ChangeSet remove_rule(RuleId id);
   UpdateRuleId add_update_rule(const UpdateRule& source);
+  /// One branch of an update: its conditions planned with the trigger's variables bound, and
+  /// its actions.
+  CompiledUpdate::Branch compile_branch(CompiledUpdate& u, const std::vector<Literal>& conditions,
+                                        const std::vector<Action>& actions,
+                                        const std::vector<std::string>& trigger_vars,
+                                        const SourceLocation& loc);
   /// Recomputes predicate strata from the live rules. @throws StratificationError.
   void stratify();
   /// True if the rules from `first` on can be added with no stratification: every new

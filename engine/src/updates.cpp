@@ -34,57 +34,66 @@ Batch collect_updates(EngineImpl& e, const Atom& event, const std::string& event
     }
     if (!matches) continue;
     Provenance source{"update " + u.source.name + " on " + event_text, provenance.time};
-    e.match_query(u.plan, u.constants, slots, [&](const std::vector<Term>& values) {
-      for (std::size_t a = 0; a < u.actions.size(); ++a) {
-        const internal::CompiledAction& action = u.actions[a];
-        Atom atom{action.predicate, std::vector<Term>(action.args.size())};
-        std::vector<bool> wild = action.wildcard;
-        bool ok = true;
-        for (std::size_t i = 0; i < action.args.size() && ok; ++i) {
-          if (wild[i]) continue;
-          std::string error;
-          bool evaluated = action.args[i].evaluate(values.data(), atom.args[i], &error);
-          if (evaluated && atom.args[i].is_float() && !std::isfinite(atom.args[i].as_float())) {
-            evaluated = false;
-            error = "the value is not a finite number";
+    // The first branch with a match fires; the alternatives after it are not tried.
+    for (std::size_t b = 0; b < u.branches.size(); ++b) {
+      const internal::CompiledUpdate::Branch& branch = u.branches[b];
+      std::vector<Term> branch_slots = slots;
+      bool matched = false;
+      e.match_query(branch.plan, u.constants, branch_slots, [&](const std::vector<Term>& values) {
+        matched = true;
+        for (std::size_t a = 0; a < branch.actions.size(); ++a) {
+          const internal::CompiledAction& action = branch.actions[a];
+          Atom atom{action.predicate, std::vector<Term>(action.args.size())};
+          std::vector<bool> wild = action.wildcard;
+          bool ok = true;
+          for (std::size_t i = 0; i < action.args.size() && ok; ++i) {
+            if (wild[i]) continue;
+            std::string error;
+            bool evaluated = action.args[i].evaluate(values.data(), atom.args[i], &error);
+            if (evaluated && atom.args[i].is_float() && !std::isfinite(atom.args[i].as_float())) {
+              evaluated = false;
+              error = "the value is not a finite number";
+            }
+            if (!evaluated) {
+              ok = false;
+              const Action& src = u.written_actions(b)[a];
+              e.record_issue({u.source.name,
+                              src.location.known() ? src.location : u.source.location,
+                              "action on '" + src.predicate + "': " + error});
+            }
           }
-          if (!evaluated) {
-            ok = false;
-            const Action& src = u.source.actions[a];
-            e.record_issue({u.source.name, src.location.known() ? src.location : u.source.location,
-                            "action on '" + src.predicate + "': " + error});
+          if (!ok) continue;
+          if (action.kind == Action::Kind::kAssert) {
+            batch.assert_fact(std::move(atom), source);
+            continue;
+          }
+          bool has_wildcard = false;
+          for (bool w : wild) has_wildcard = has_wildcard || w;
+          if (!has_wildcard) {
+            batch.retract_fact(std::move(atom));
+            continue;
+          }
+          const std::vector<FactId>* candidates = e.bucket(
+              action.predicate, action.index,
+              action.index < 0 ? 0
+                               : internal::EngineImpl::index_key(
+                                     atom.args, e.pred(action.predicate)
+                                                    .indexes[static_cast<std::size_t>(action.index)]
+                                                    .mask));
+          if (candidates == nullptr) continue;
+          for (FactId f : *candidates) {
+            if (!e.node(f).premise) continue;
+            std::span<const Term> args = e.args(f);
+            bool same = true;
+            for (std::size_t i = 0; i < args.size() && same; ++i) {
+              same = wild[i] || args[i] == atom.args[i];
+            }
+            if (same) batch.retract_fact(Atom{action.predicate, {args.begin(), args.end()}});
           }
         }
-        if (!ok) continue;
-        if (action.kind == Action::Kind::kAssert) {
-          batch.assert_fact(std::move(atom), source);
-          continue;
-        }
-        bool has_wildcard = false;
-        for (bool w : wild) has_wildcard = has_wildcard || w;
-        if (!has_wildcard) {
-          batch.retract_fact(std::move(atom));
-          continue;
-        }
-        const std::vector<FactId>* candidates = e.bucket(
-            action.predicate, action.index,
-            action.index < 0 ? 0
-                             : internal::EngineImpl::index_key(
-                                   atom.args, e.pred(action.predicate)
-                                                  .indexes[static_cast<std::size_t>(action.index)]
-                                                  .mask));
-        if (candidates == nullptr) continue;
-        for (FactId f : *candidates) {
-          if (!e.node(f).premise) continue;
-          std::span<const Term> args = e.args(f);
-          bool same = true;
-          for (std::size_t i = 0; i < args.size() && same; ++i) {
-            same = wild[i] || args[i] == atom.args[i];
-          }
-          if (same) batch.retract_fact(Atom{action.predicate, {args.begin(), args.end()}});
-        }
-      }
-    });
+      });
+      if (matched) break;
+    }
   }
   return batch;
 }

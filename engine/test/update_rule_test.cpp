@@ -101,6 +101,35 @@ TEST_F(UpdateRuleTest, RulesDeriveFromAnEventWhileItIsFiredAndItsUpdatesSeeWhatT
   EXPECT_FALSE(engine.holds(a("claims(b1)")));
 }
 
+TEST_F(UpdateRuleTest, OnlyTheFirstAlternativeWithAMatchFires) {
+  UpdateRule u = UpdateRuleBuilder("classify")
+                     .on("probe", {var("O")})
+                     .when("red", {var("O")})
+                     .assert_fact("kind", {ev("O"), Expr(Constant::symbol("hot"))})
+                     .build();
+  UpdateRule blue = UpdateRuleBuilder("")
+                        .when("blue", {var("O")})
+                        .assert_fact("kind", {ev("O"), Expr(Constant::symbol("cold"))})
+                        .build();
+  UpdateRule other = UpdateRuleBuilder("")
+                         .assert_fact("kind", {ev("O"), Expr(Constant::symbol("unknown"))})
+                         .build();
+  u.otherwise.push_back({blue.conditions, blue.actions, {}});
+  u.otherwise.push_back({other.conditions, other.actions, {}});
+  engine.add_update_rule(u);
+  engine.assert_fact(a("red(r)"));
+  engine.assert_fact(a("blue(r)"));  // red wins: the first branch matched
+  engine.assert_fact(a("blue(b)"));
+  engine.fire(a("probe(r)"));
+  engine.fire(a("probe(b)"));
+  engine.fire(a("probe(x)"));
+  EXPECT_TRUE(engine.holds(a("kind(r, hot)")));
+  EXPECT_FALSE(engine.holds(a("kind(r, cold)")));
+  EXPECT_TRUE(engine.holds(a("kind(b, cold)")));
+  EXPECT_FALSE(engine.holds(a("kind(b, unknown)")));
+  EXPECT_TRUE(engine.holds(a("kind(x, unknown)")));
+}
+
 TEST_F(UpdateRuleTest, AnEventThatIsAlsoAStandingFactStaysOneAfterTheEvent) {
   engine.assert_fact(a("seen(b1)"));
   engine.fire(a("seen(b1)"));

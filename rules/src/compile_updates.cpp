@@ -39,7 +39,24 @@ std::optional<engine::UpdateRule> Compiler::compile_update(const UpdateDef& u) {
   } else {
     ok = false;
   }
-  std::vector<Item> items = conditions(u.when, ok);
+  // Each branch has the trigger's variables and its own conditions' variables.
+  const Scope triggered = scope;
+  if (!branch(u.when, u.actions, scope, out)) ok = false;
+  for (const AlternativeDef& alt : u.otherwise) {
+    engine::UpdateRule compiled;  // only its conditions and actions
+    Scope own = triggered;
+    if (!branch(alt.when, alt.actions, own, compiled)) ok = false;
+    out.otherwise.push_back(
+        {std::move(compiled.conditions), std::move(compiled.actions), alt.location});
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
+bool Compiler::branch(const std::vector<Text>& when, const std::vector<Text>& actions_text,
+                      Scope& scope, engine::UpdateRule& out) {
+  bool ok = true;
+  std::vector<Item> items = conditions(when, ok);
   std::erase_if(items, [&](const Item& item) {
     if (item.condition.kind != Condition::Kind::kAggregate) return false;
     d_.error(item.condition.location,
@@ -49,16 +66,15 @@ std::optional<engine::UpdateRule> Compiler::compile_update(const UpdateDef& u) {
     return true;
   });
   if (!body(items, scope, out.conditions)) ok = false;
-  if (!actions(u, scope, out)) ok = false;
-  if (!ok) return std::nullopt;
-  return out;
+  if (!actions(actions_text, scope, out)) ok = false;
+  return ok;
 }
 
-bool Compiler::actions(const UpdateDef& u, Scope& scope, engine::UpdateRule& out) {
+bool Compiler::actions(const std::vector<Text>& texts, Scope& scope, engine::UpdateRule& out) {
   bool ok = true;
   context_ = "in an action";
   std::vector<Attribute> attributes;
-  for (const Text& t : u.actions) {
+  for (const Text& t : texts) {
     std::vector<SyntaxError> errors;
     auto a = parse_action(t, errors);
     report(errors);

@@ -183,7 +183,11 @@ class Compiler {
     SourceLocation location;
   };
 
-  bool actions(const UpdateDef& u, Scope& scope, engine::UpdateRule& out);
+  // The conditions and actions of the update or of one alternative, into `out`'s.
+  bool branch(const std::vector<Text>& when, const std::vector<Text>& actions, Scope& scope,
+              engine::UpdateRule& out);
+
+  bool actions(const std::vector<Text>& texts, Scope& scope, engine::UpdateRule& out);
 
   const Pred* premise_predicate(const Node& target, const char* verb);
 

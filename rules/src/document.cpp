@@ -14,7 +14,8 @@ namespace {
 const std::vector<std::string> kTopKeys = {"version", "include", "predicates", "events",
                                            "params",  "rules",   "updates"};
 const std::vector<std::string> kRuleKeys = {"when", "then", "replace", "description"};
-const std::vector<std::string> kUpdateKeys = {"on", "when", "do", "replace", "description"};
+const std::vector<std::string> kUpdateKeys = {"on", "when", "do", "else", "replace", "description"};
+const std::vector<std::string> kAlternativeKeys = {"when", "do", "description"};
 const std::vector<std::string> kDeclKeys = {"args", "key"};
 
 class Reader {
@@ -408,6 +409,7 @@ class Reader {
                        if (key == "on") u.on = single(value, "on", "seen(?o)");
                        if (key == "when") u.when = items(value, "when");
                        if (key == "do") u.actions = items(value, "do");
+                       if (key == "else") u.otherwise = alternatives(value);
                        if (key == "replace") u.replace = flag(value, "replace");
                      });
       if (!u.on) d_.error(u.location, "update '" + u.name + "' has no 'on:' event", u.name.size());
@@ -415,6 +417,32 @@ class Reader {
         d_.error(u.location, "update '" + u.name + "' has no 'do:' actions", u.name.size());
       }
     });
+  }
+
+  // `else:` - a list of {when, do}, tried in order.
+  std::vector<AlternativeDef> alternatives(const YAML::Node& v) {
+    std::vector<AlternativeDef> out;
+    if (!v.IsSequence()) {
+      d_.error(where(v.Mark()),
+               "'else:' takes a list of alternatives, each with 'do:' and perhaps 'when:'");
+      return out;
+    }
+    for (const YAML::Node& entry : v) {
+      AlternativeDef alt;
+      alt.location = where(entry.Mark());
+      if (!entry.IsMap()) {
+        d_.error(alt.location, "an alternative of 'else:' needs 'do:' (and perhaps 'when:')");
+        continue;
+      }
+      for_each_entry(entry, "alternative key", kAlternativeKeys,
+                     [&](const std::string& key, const YAML::Node&, const YAML::Node& value) {
+                       if (key == "when") alt.when = items(value, "when");
+                       if (key == "do") alt.actions = items(value, "do");
+                     });
+      if (alt.actions.empty()) d_.error(alt.location, "this alternative has no 'do:' actions");
+      out.push_back(std::move(alt));
+    }
+    return out;
   }
 
   const std::string& path_;

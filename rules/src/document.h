@@ -44,12 +44,20 @@ struct RuleDef {
   bool replace = false;
 };
 
+/// One entry of an update's `else:` list.
+struct AlternativeDef {
+  SourceLocation location;
+  std::vector<Text> when;
+  std::vector<Text> actions;
+};
+
 struct UpdateDef {
   std::string name;
   SourceLocation location;
   std::optional<Text> on;
   std::vector<Text> when;
   std::vector<Text> actions;
+  std::vector<AlternativeDef> otherwise;  // `else:`
   bool replace = false;
 };
 

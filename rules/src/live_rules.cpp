@@ -79,11 +79,12 @@ std::string fingerprint(const engine::Rule& rule) {
   return s + "=> " + text_of(rule.head) + "\n";
 }
 
-std::string fingerprint(const engine::UpdateRule& rule) {
-  std::string s = "update " + rule.name + "@" + rule.location.to_string() + "\non " +
-                  text_of(rule.trigger) + "\n";
-  for (const engine::Literal& l : rule.conditions) s += text_of(l) + "\n";
-  for (const engine::Action& a : rule.actions) {
+namespace {
+
+void append_branch(const std::vector<engine::Literal>& conditions,
+                   const std::vector<engine::Action>& actions, std::string& s) {
+  for (const engine::Literal& l : conditions) s += text_of(l) + "\n";
+  for (const engine::Action& a : actions) {
     s += std::to_string(static_cast<int>(a.kind)) + " " + a.predicate + "@" +
          a.location.to_string() + "(";
     for (const auto& arg : a.args) {
@@ -97,6 +98,18 @@ std::string fingerprint(const engine::UpdateRule& rule) {
       s += ",";
     }
     s += ")\n";
+  }
+}
+
+}  // namespace
+
+std::string fingerprint(const engine::UpdateRule& rule) {
+  std::string s = "update " + rule.name + "@" + rule.location.to_string() + "\non " +
+                  text_of(rule.trigger) + "\n";
+  append_branch(rule.conditions, rule.actions, s);
+  for (const engine::UpdateAlternative& alt : rule.otherwise) {
+    s += "else@" + alt.location.to_string() + "\n";
+    append_branch(alt.conditions, alt.actions, s);
   }
   return s;
 }

@@ -62,9 +62,9 @@ struct Literal {
   enum class Kind { kPositive, kNegated, kTest, kAssign, kAggregate };
 
   Kind kind = Kind::kPositive;
-  Pattern pattern;       // kPositive, kNegated
-  Expr expr = Expr(0);   // kTest, kAssign
-  std::string variable;  // kAssign, kAggregate
+  Pattern pattern;                             // kPositive, kNegated
+  Expr expr = Expr(0);                         // kTest, kAssign
+  std::string variable;                        // kAssign, kAggregate
   std::shared_ptr<const Aggregate> aggregate;  // kAggregate
   SourceLocation location;
 
@@ -130,11 +130,23 @@ struct Action {
 /// conditions are matched against the facts that are IN during the event (the event itself and
 /// what rules derive from it included: see Engine::fire), and for every match the actions
 /// change premises. Their effects persist until changed, unlike a derivation's.
+///
+/// `otherwise` are alternatives, tried in order for an event whose match of `conditions` found
+/// nothing: the first alternative whose conditions match fires (for each of its matches), and
+/// the rest are not tried. "An in-scene match, else a remembered one, else a new object" is
+/// one update with two alternatives. Every alternative sees the same state as the first.
+struct UpdateAlternative {
+  std::vector<Literal> conditions;
+  std::vector<Action> actions;
+  SourceLocation location;
+};
+
 struct UpdateRule {
   std::string name;
   Pattern trigger;
   std::vector<Literal> conditions;
   std::vector<Action> actions;
+  std::vector<UpdateAlternative> otherwise;
   SourceLocation location;
 };
 
