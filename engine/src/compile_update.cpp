@@ -37,7 +37,25 @@ void check_actions(const std::vector<Action>& actions, const SourceLocation& fal
   }
 }
 
+// A fresh identifier is the prefix and a number: an identifier, so it is written unquoted.
+std::string symbol_prefix_problem(const std::string& prefix) {
+  if (prefix.empty() || !is_identifier(prefix) || (prefix[0] >= '0' && prefix[0] <= '9')) {
+    return "the prefix of a fresh identifier must be a word of letters, digits and '_' "
+           "starting with a letter, not '" +
+           prefix + "'";
+  }
+  return {};
+}
+
 }  // namespace
+
+SymbolId EngineImpl::fresh_symbol(const std::string& prefix) {
+  std::uint64_t& n = fresh_counters_[prefix];
+  while (true) {
+    std::string name = prefix + std::to_string(++n);
+    if (!symbols_.find(name).valid()) return symbols_.intern(name);
+  }
+}
 
 Plan EngineImpl::compile_query(const std::vector<Literal>& conditions, SlotMap& slots,
                                std::vector<Term>& constants) {
@@ -59,6 +77,7 @@ Plan EngineImpl::compile_query(const std::vector<Literal>& conditions, SlotMap& 
 CompiledUpdate::Branch EngineImpl::compile_branch(CompiledUpdate& u,
                                                   const std::vector<Literal>& conditions,
                                                   const std::vector<Action>& actions,
+                                                  const std::vector<FreshId>& fresh,
                                                   const std::vector<std::string>& trigger_vars,
                                                   const SourceLocation& loc) {
   for (const Literal& l : conditions) {
@@ -74,6 +93,23 @@ CompiledUpdate::Branch EngineImpl::compile_branch(CompiledUpdate& u,
   if (actions.empty()) {
     throw RuleError("update rule '" + u.source.name + "' has no actions", loc);
   }
+  for (const FreshId& f : fresh) {
+    if (f.variable.empty() || planner.is_bound(f.variable) ||
+        std::any_of(branch.fresh.begin(), branch.fresh.end(),
+                    [&](const auto& b) { return u.slots.names[b.first] == f.variable; })) {
+      throw RuleError("a fresh identifier needs a variable of its own, and " +
+                          var_text(f.variable) + " already has a value here",
+                      loc);
+    }
+    if (std::string problem = symbol_prefix_problem(f.prefix); !problem.empty()) {
+      throw RuleError(problem, loc);
+    }
+    branch.fresh.emplace_back(u.slots.add(f.variable), f.prefix);
+  }
+  const auto is_fresh = [&](const std::string& v) {
+    return std::any_of(branch.fresh.begin(), branch.fresh.end(),
+                       [&](const auto& b) { return u.slots.names[b.first] == v; });
+  };
   for (const Action& a : actions) {
     const SourceLocation& aloc = a.location.known() ? a.location : loc;
     CompiledAction ca;
@@ -98,7 +134,7 @@ CompiledUpdate::Branch EngineImpl::compile_branch(CompiledUpdate& u,
         continue;
       }
       auto lookup = [&](const std::string& v) {
-        return planner.is_bound(v) ? u.slots.find(v) : -1;
+        return planner.is_bound(v) || is_fresh(v) ? u.slots.find(v) : -1;
       };
       ca.args.push_back(compile(*arg, lookup, symbols_, builtins_, aloc));
       ca.wildcard.push_back(false);
@@ -161,9 +197,10 @@ UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
       if (!repeated) trigger_vars.push_back(a.variable_name());
     }
   }
-  u.branches.push_back(compile_branch(u, u.source.conditions, u.source.actions, trigger_vars, loc));
+  u.branches.push_back(
+      compile_branch(u, u.source.conditions, u.source.actions, u.source.fresh, trigger_vars, loc));
   for (const UpdateAlternative& alt : u.source.otherwise) {
-    u.branches.push_back(compile_branch(u, alt.conditions, alt.actions, trigger_vars,
+    u.branches.push_back(compile_branch(u, alt.conditions, alt.actions, alt.fresh, trigger_vars,
                                         alt.location.known() ? alt.location : loc));
   }
   checkpoint.commit();

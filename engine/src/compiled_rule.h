@@ -150,6 +150,7 @@ struct CompiledUpdate {
   struct Branch {
     Plan plan;  // query mode
     std::vector<CompiledAction> actions;
+    std::vector<std::pair<std::uint32_t, std::string>> fresh;  // slot, prefix
   };
   std::vector<Branch> branches;
   /// The actions of branch `b` as written.

@@ -208,6 +208,7 @@ class EngineImpl {
   /// its actions.
   CompiledUpdate::Branch compile_branch(CompiledUpdate& u, const std::vector<Literal>& conditions,
                                         const std::vector<Action>& actions,
+                                        const std::vector<FreshId>& fresh,
                                         const std::vector<std::string>& trigger_vars,
                                         const SourceLocation& loc);
   /// Recomputes predicate strata from the live rules. @throws StratificationError.
@@ -314,6 +315,9 @@ class EngineImpl {
     const Provenance& p = provenance_[f.value()];
     return p.source.empty() && !p.time ? nullptr : &p;
   }
+  /// A symbol `prefix`N never interned before, N counting up per prefix (FreshId).
+  SymbolId fresh_symbol(const std::string& prefix);
+  std::unordered_map<std::string, std::uint64_t> fresh_counters_;
   std::vector<RuntimeIssue> runtime_issues_;
   std::uint64_t runtime_issues_dropped_ = 0;
   void record_runtime_issue(const CompiledRule& rule, std::uint32_t literal, std::string message);

@@ -135,6 +135,11 @@ UpdateRuleBuilder& UpdateRuleBuilder::assert_fact(std::string predicate, std::ve
   return *this;
 }
 
+UpdateRuleBuilder& UpdateRuleBuilder::fresh(std::string variable, std::string prefix) {
+  rule_.fresh.push_back({std::move(variable), std::move(prefix)});
+  return *this;
+}
+
 UpdateRuleBuilder& UpdateRuleBuilder::retract_fact(std::string predicate,
                                                    std::vector<std::optional<Expr>> args) {
   Action a;

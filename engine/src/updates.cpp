@@ -39,8 +39,13 @@ Batch collect_updates(EngineImpl& e, const Atom& event, const std::string& event
       const internal::CompiledUpdate::Branch& branch = u.branches[b];
       std::vector<Term> branch_slots = slots;
       bool matched = false;
-      e.match_query(branch.plan, u.constants, branch_slots, [&](const std::vector<Term>& values) {
+      e.match_query(branch.plan, u.constants, branch_slots, [&](const std::vector<Term>& found) {
         matched = true;
+        // Fresh identifiers first: every action of this match sees the same ones.
+        std::vector<Term> values = found;
+        for (const auto& [slot, prefix] : branch.fresh) {
+          values[slot] = Term::symbol(e.fresh_symbol(prefix));
+        }
         for (std::size_t a = 0; a < branch.actions.size(); ++a) {
           const internal::CompiledAction& action = branch.actions[a];
           Atom atom{action.predicate, std::vector<Term>(action.args.size())};

@@ -126,7 +126,8 @@ std::vector<Rule> rule_pool() {
                   Literal::positive({"rel", {var("O"), var("P")}, {}})};
   nearest.value = ev("X");
   nearest.witness = "P";
-  r.push_back(RuleBuilder("lowest_partner").aggregate("L", nearest).then("lowest", {var("O"), var("L")}));
+  r.push_back(
+      RuleBuilder("lowest_partner").aggregate("L", nearest).then("lowest", {var("O"), var("L")}));
   Aggregate links;
   links.op = Aggregate::Op::kCount;
   links.body = {Literal::positive({"linked", {var("A"), var("B")}, {}})};

@@ -114,8 +114,8 @@ TEST_F(UpdateRuleTest, OnlyTheFirstAlternativeWithAMatchFires) {
   UpdateRule other = UpdateRuleBuilder("")
                          .assert_fact("kind", {ev("O"), Expr(Constant::symbol("unknown"))})
                          .build();
-  u.otherwise.push_back({blue.conditions, blue.actions, {}});
-  u.otherwise.push_back({other.conditions, other.actions, {}});
+  u.otherwise.push_back({blue.conditions, blue.actions, {}, {}});
+  u.otherwise.push_back({other.conditions, other.actions, {}, {}});
   engine.add_update_rule(u);
   engine.assert_fact(a("red(r)"));
   engine.assert_fact(a("blue(r)"));  // red wins: the first branch matched
@@ -128,6 +128,48 @@ TEST_F(UpdateRuleTest, OnlyTheFirstAlternativeWithAMatchFires) {
   EXPECT_TRUE(engine.holds(a("kind(b, cold)")));
   EXPECT_FALSE(engine.holds(a("kind(b, unknown)")));
   EXPECT_TRUE(engine.holds(a("kind(x, unknown)")));
+}
+
+TEST_F(UpdateRuleTest, FreshIdentifiersAreUniqueEvenForTwoMatchesOfOneEvent) {
+  const UpdateRule u = UpdateRuleBuilder("new_objects")
+                           .on("frame", {any()})
+                           .when("detection", {var("D")})
+                           .fresh("O", "obj")
+                           .assert_fact("object", {ev("O")})
+                           .assert_fact("made_from", {ev("O"), ev("D")})
+                           .build();
+  auto run = [&](Engine& e) {
+    e.add_update_rule(u);
+    e.assert_fact(e.parse_atom("object(obj1)"));  // taken already: never made again
+    e.assert_fact(e.parse_atom("detection(d1)"));
+    e.assert_fact(e.parse_atom("detection(d2)"));
+    e.fire(e.parse_atom("frame(1)"));
+    return testing::in_facts(e);
+  };
+  const std::set<std::string> facts = run(engine);
+  EXPECT_EQ(facts.count("object(obj1)") + facts.count("object(obj2)") + facts.count("object(obj3)"),
+            3U);
+  const bool d1_first = facts.count("made_from(obj2, d1)") > 0;
+  EXPECT_EQ(facts.count(d1_first ? "made_from(obj3, d2)" : "made_from(obj3, d1)"), 1U);
+  Engine again;  // the same history gives the same identifiers
+  EXPECT_EQ(run(again), facts);
+  engine.fire(a("frame(2)"));
+  EXPECT_EQ(testing::in_facts(engine).count("object(obj5)"), 1U);
+}
+
+TEST_F(UpdateRuleTest, AFreshIdentifierNeedsAVariableOfItsOwn) {
+  EXPECT_THROW(engine.add_update_rule(UpdateRuleBuilder("bad")
+                                          .on("frame", {var("O")})
+                                          .fresh("O", "obj")
+                                          .assert_fact("object", {ev("O")})
+                                          .build()),
+               RuleError);
+  EXPECT_THROW(engine.add_update_rule(UpdateRuleBuilder("bad")
+                                          .on("frame", {any()})
+                                          .fresh("O", "9lives")
+                                          .assert_fact("object", {ev("O")})
+                                          .build()),
+               RuleError);
 }
 
 TEST_F(UpdateRuleTest, AnEventThatIsAlsoAStandingFactStaysOneAfterTheEvent) {

@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "compiler.h"
+#include "scenekb/engine/syntax.h"
 
 namespace scenekb::rules::internal {
 
@@ -46,8 +47,8 @@ std::optional<engine::UpdateRule> Compiler::compile_update(const UpdateDef& u) {
     engine::UpdateRule compiled;  // only its conditions and actions
     Scope own = triggered;
     if (!branch(alt.when, alt.actions, own, compiled)) ok = false;
-    out.otherwise.push_back(
-        {std::move(compiled.conditions), std::move(compiled.actions), alt.location});
+    out.otherwise.push_back({std::move(compiled.conditions), std::move(compiled.actions),
+                             alt.location, std::move(compiled.fresh)});
   }
   if (!ok) return std::nullopt;
   return out;
@@ -70,10 +71,50 @@ bool Compiler::branch(const std::vector<Text>& when, const std::vector<Text>& ac
   return ok;
 }
 
+// `new ?o` in an action: ?o becomes a fresh identifier of this match (named after the
+// variable: `new ?obj` makes obj1, obj2, ...), and a plain variable for every action.
+bool Compiler::fresh_identifiers(ActionSyntax& a, Scope& scope, engine::UpdateRule& out) {
+  bool ok = true;
+  std::vector<Node*> stack{&a.target, &a.value, &a.low, &a.high};
+  while (!stack.empty()) {
+    Node* n = stack.back();
+    stack.pop_back();
+    if (n->kind == Node::Kind::kCall && n->name == "new" && n->args.size() == 1 &&
+        n->args[0].kind == Node::Kind::kVariable) {
+      const Node v = n->args[0];
+      const bool creates = a.kind == ActionSyntax::Kind::kCreate && n != &a.target;
+      if (!creates || !engine::is_identifier(v.name) || (v.name[0] >= '0' && v.name[0] <= '9')) {
+        d_.error(n->location,
+                 creates ? "a fresh identifier is named after its variable, which must start "
+                           "with a letter"
+                         : "'new ?" + v.name +
+                               "' makes a fresh identifier, which only 'create' can introduce",
+                 n->length);
+        ok = false;
+        scope[v.name].bound = true;  // one mistake, one error
+      } else if (scope.count(v.name) > 0 && scope[v.name].bound) {
+        d_.error(v.location,
+                 "?" + v.name + " already has a value here: 'new' needs a variable of its own",
+                 v.length);
+        ok = false;
+      } else {
+        scope[v.name] = {Type::kSymbol, true, v.location};
+        out.fresh.push_back({v.name, v.name});
+      }
+      *n = v;
+      continue;
+    }
+    for (Node& child : n->args) stack.push_back(&child);
+  }
+  return ok;
+}
+
 bool Compiler::actions(const std::vector<Text>& texts, Scope& scope, engine::UpdateRule& out) {
   bool ok = true;
   context_ = "in an action";
   std::vector<Attribute> attributes;
+  // Parsed first: a fresh identifier may be introduced by any action and used by all.
+  std::vector<ActionSyntax> parsed;
   for (const Text& t : texts) {
     std::vector<SyntaxError> errors;
     auto a = parse_action(t, errors);
@@ -82,6 +123,11 @@ bool Compiler::actions(const std::vector<Text>& texts, Scope& scope, engine::Upd
       ok = false;
       continue;
     }
+    if (!fresh_identifiers(*a, scope, out)) ok = false;
+    parsed.push_back(std::move(*a));
+  }
+  for (const ActionSyntax& action : parsed) {
+    const ActionSyntax* a = &action;
     if (a->kind == ActionSyntax::Kind::kCreate || a->kind == ActionSyntax::Kind::kForget) {
       if (!fact_action(*a, scope, out)) ok = false;
     } else if (!attribute_action(*a, scope, attributes, out)) {

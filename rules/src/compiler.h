@@ -189,6 +189,8 @@ class Compiler {
 
   bool actions(const std::vector<Text>& texts, Scope& scope, engine::UpdateRule& out);
 
+  bool fresh_identifiers(ActionSyntax& a, Scope& scope, engine::UpdateRule& out);
+
   const Pred* premise_predicate(const Node& target, const char* verb);
 
   bool fact_action(const ActionSyntax& a, Scope& scope, engine::UpdateRule& out);

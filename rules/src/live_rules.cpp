@@ -82,7 +82,9 @@ std::string fingerprint(const engine::Rule& rule) {
 namespace {
 
 void append_branch(const std::vector<engine::Literal>& conditions,
-                   const std::vector<engine::Action>& actions, std::string& s) {
+                   const std::vector<engine::Action>& actions,
+                   const std::vector<engine::FreshId>& fresh, std::string& s) {
+  for (const engine::FreshId& f : fresh) s += "new " + f.variable + " " + f.prefix + "\n";
   for (const engine::Literal& l : conditions) s += text_of(l) + "\n";
   for (const engine::Action& a : actions) {
     s += std::to_string(static_cast<int>(a.kind)) + " " + a.predicate + "@" +
@@ -106,10 +108,10 @@ void append_branch(const std::vector<engine::Literal>& conditions,
 std::string fingerprint(const engine::UpdateRule& rule) {
   std::string s = "update " + rule.name + "@" + rule.location.to_string() + "\non " +
                   text_of(rule.trigger) + "\n";
-  append_branch(rule.conditions, rule.actions, s);
+  append_branch(rule.conditions, rule.actions, rule.fresh, s);
   for (const engine::UpdateAlternative& alt : rule.otherwise) {
     s += "else@" + alt.location.to_string() + "\n";
-    append_branch(alt.conditions, alt.actions, s);
+    append_branch(alt.conditions, alt.actions, alt.fresh, s);
   }
   return s;
 }

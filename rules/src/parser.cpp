@@ -526,6 +526,17 @@ class Parser {
         if (is_keyword(t.text)) fail(t, "expected a value before '" + t.text + "'");
         next();
         if (t.text == "_") return make(Node::Kind::kWildcard, t);
+        if (t.text == "new" && peek().kind == Token::Kind::kVariable) {
+          // `new ?o`: a fresh identifier (actions only; the compiler checks where it is).
+          Node n = make(Node::Kind::kCall, t);
+          n.name = "new";
+          const Token& v = next();
+          Node var = make(Node::Kind::kVariable, v);
+          var.name = v.text;
+          n.args.push_back(std::move(var));
+          span(n, t.offset);
+          return n;
+        }
         if (!is_punct("(")) {
           Node n = make(Node::Kind::kSymbol, t);
           n.name = t.text;

@@ -135,10 +135,21 @@ struct Action {
 /// nothing: the first alternative whose conditions match fires (for each of its matches), and
 /// the rest are not tried. "An in-scene match, else a remembered one, else a new object" is
 /// one update with two alternatives. Every alternative sees the same state as the first.
+///
+/// `fresh` gives each match new identifiers before the actions run: `variable` is bound to a
+/// symbol `prefix` + a number (`obj7`) that no fact, rule or earlier fresh identifier of the
+/// engine has used, so two matches of one event get two identifiers. The numbers count up
+/// per prefix over the engine's life, so the same history gives the same identifiers.
+struct FreshId {
+  std::string variable;
+  std::string prefix;
+};
+
 struct UpdateAlternative {
   std::vector<Literal> conditions;
   std::vector<Action> actions;
   SourceLocation location;
+  std::vector<FreshId> fresh;
 };
 
 struct UpdateRule {
@@ -148,6 +159,7 @@ struct UpdateRule {
   std::vector<Action> actions;
   std::vector<UpdateAlternative> otherwise;
   SourceLocation location;
+  std::vector<FreshId> fresh;
 };
 
 /// Builds a Rule step by step:
@@ -191,6 +203,8 @@ class UpdateRuleBuilder {
   UpdateRuleBuilder& assert_fact(std::string predicate, std::vector<Expr> args);
   /// Retracts every premise matching; std::nullopt arguments match anything.
   UpdateRuleBuilder& retract_fact(std::string predicate, std::vector<std::optional<Expr>> args);
+  /// Binds `variable` to a fresh identifier `prefix`N for each match (see FreshId).
+  UpdateRuleBuilder& fresh(std::string variable, std::string prefix);
   UpdateRuleBuilder& at(SourceLocation location);
   [[nodiscard]] UpdateRule build() const { return rule_; }
 
