@@ -329,8 +329,10 @@ class EngineImpl {
   /// one propagation.
   ChangeSet apply_batch(const Batch& batch);
   /// The premise changes of `batch`, inside the current operation, with their provenance
-  /// copied aside; returns how many provenances were staged.
-  std::size_t stage_batch(const Batch& batch);
+  /// copied aside after the `staged` ones already there; returns how many are staged now.
+  std::size_t stage_batch(const Batch& batch, std::size_t staged = 0);
+  /// The time of the latest event fired with one (EngineOptions::clock).
+  std::optional<double> now_;
   /// Swaps the staged provenance in, once the operation has succeeded. Cannot throw.
   void commit_provenance(std::size_t staged);
   /// Sets the premise flag, remembering the old one in premise_undo_.

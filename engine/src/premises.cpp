@@ -91,10 +91,10 @@ ChangeSet EngineImpl::apply_batch(const Batch& batch) {
   return changes;
 }
 
-std::size_t EngineImpl::stage_batch(const Batch& batch) {
+std::size_t EngineImpl::stage_batch(const Batch& batch, std::size_t staged) {
   batch_functional_.clear();
   batch_functional_index_.clear();
-  std::size_t provenance_count = 0;
+  std::size_t provenance_count = staged;
   reserve_for(batch.ops().size());
   for (const Batch::Op& op : batch.ops()) {
     if (!op.assert_it) {

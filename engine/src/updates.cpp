@@ -110,6 +110,27 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
   e.check_atom(event);
   e.check_premise_predicate(event.predicate);
   const std::string event_text = format(event);
+  // The clock's change, checked before anything changes.
+  Batch clock;
+  const bool ticks = provenance.time.has_value() && !e.options_.clock.empty();
+  if (ticks) {
+    const double t = *provenance.time;
+    if (!std::isfinite(t)) throw EngineError("an event's time must be a finite number");
+    if (e.now_ && t < *e.now_) {
+      throw EngineError("time goes backwards: an event at t=" + format_term(Term::real(t), {}) +
+                        " after one at t=" + format_term(Term::real(*e.now_), {}));
+    }
+    const PredicateId p = e.predicate(e.options_.clock, 1);
+    if (e.pred(p).functional_key != 0) {
+      if (e.pred(p).functional_key > 0 || e.pred(p).premises > 0 || e.pred(p).deriving_rules > 0) {
+        throw EngineError("the clock predicate '" + e.options_.clock +
+                          "' is in use as something else (EngineOptions::clock)");
+      }
+      declare_functional(e.options_.clock, 1, 0);
+    }
+    e.check_premise_predicate(p);
+    clock.assert_fact(Atom{p, {Term::real(t)}}, {"clock", t});
+  }
   e.premise_undo_.clear();
   return e.atomically(
       [&] {
@@ -117,21 +138,23 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
         // from what it carries; then it goes and the updates' changes are made, and the
         // change set shows only what differs from before the event.
         e.begin_operation();
+        const std::size_t clock_staged = e.stage_batch(clock);
         const FactId held = e.find_or_create(event.predicate, event.args);
         const bool standing = e.node(held).premise;  // asserted from outside as well
-        if (!standing) {
-          e.change_premise(held, true);
-          e.propagate();
-        }
+        if (!standing) e.change_premise(held, true);
+        e.propagate();
         const Batch batch = collect_updates(e, event, event_text, provenance);
         if (!standing) e.change_premise(held, false);
-        const std::size_t staged = e.stage_batch(batch);
+        const std::size_t staged = e.stage_batch(batch, clock_staged);
         e.propagate();
         ChangeSet changes = e.finish_operation();
         e.commit_provenance(staged);
+        if (ticks) e.now_ = provenance.time;
         return changes;
       },
       [&] { e.undo_premises(); });
 }
+
+std::optional<double> Engine::now() const { return impl().now_; }
 
 }  // namespace scenekb::engine

@@ -172,6 +172,29 @@ TEST_F(UpdateRuleTest, AFreshIdentifierNeedsAVariableOfItsOwn) {
                RuleError);
 }
 
+TEST_F(UpdateRuleTest, AnEventWithATimeSetsTheClockBeforeItsUpdatesAreMatched) {
+  engine.add_update_rule(UpdateRuleBuilder("stamp")
+                             .on("seen", {var("O")})
+                             .when("now", {var("T")})
+                             .assert_fact("stamped", {ev("O"), ev("T")})
+                             .build());
+  EXPECT_FALSE(engine.now());
+  const ChangeSet cs = engine.fire(a("seen(b1)"), {"linemod", 1.5});
+  EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"+now(1.5)", "+stamped(b1, 1.5)"}));
+  EXPECT_EQ(engine.now(), 1.5);
+  engine.fire(a("seen(b2)"), {"linemod", 2.0});
+  EXPECT_TRUE(engine.holds(a("now(2.0)")));
+  EXPECT_FALSE(engine.holds(a("now(1.5)")));  // one time at a time
+  // Backwards: refused, nothing changes.
+  const std::set<std::string> before = testing::in_facts(engine);
+  EXPECT_THROW(engine.fire(a("seen(b3)"), {"linemod", 1.0}), EngineError);
+  EXPECT_EQ(testing::in_facts(engine), before);
+  EXPECT_EQ(engine.now(), 2.0);
+  // No time: the clock stays.
+  engine.fire(a("seen(b4)"));
+  EXPECT_TRUE(engine.holds(a("stamped(b4, 2.0)")));
+}
+
 TEST_F(UpdateRuleTest, AnEventThatIsAlsoAStandingFactStaysOneAfterTheEvent) {
   engine.assert_fact(a("seen(b1)"));
   engine.fire(a("seen(b1)"));

@@ -160,8 +160,10 @@ std::unique_ptr<Loaded> load(const Options& o, std::ostream& err) {
   } catch (const engine::ResourceLimitError& e) {
     Diagnostics d;
     d.error(e.location(), e.detail());
-    d.note(std::string("raise the limit with --") +
-           (e.limit() == "max_facts" ? "max-facts" : "max-justifications") + " if this is meant");
+    if (e.limit() == "max_facts" || e.limit() == "max_justifications") {
+      d.note(std::string("raise the limit with --") +
+             (e.limit() == "max_facts" ? "max-facts" : "max-justifications") + " if this is meant");
+    }
     err << rules::format(d, sources);
     return nullptr;
   } catch (const engine::EngineError& e) {

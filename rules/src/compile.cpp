@@ -69,7 +69,21 @@ std::vector<std::string> Compiler::predicate_names() const {
 }
 
 void Compiler::declare_predicates() {
+  // The clock (EngineOptions::clock): every event with a time sets `now(t)` first.
+  Pred clock;
+  clock.name = kClock;
+  clock.arity = 1;
+  clock.key = 0;
+  clock.types = {ArgType::kNumber};
+  preds_[clock.name] = clock;
   for (const PredicateDecl& decl : m_.predicates) {
+    if (decl.name == kClock) {
+      d_.error(decl.location,
+               "'now' is the clock: each event with a time sets now(t), and rules read it; "
+               "choose another name",
+               decl.name.size());
+      continue;
+    }
     if (const std::string problem = engine::predicate_name_problem(decl.name); !problem.empty()) {
       d_.error(decl.location, problem, decl.name.size());
       continue;

@@ -149,6 +149,11 @@ bool Compiler::actions(const std::vector<Text>& texts, Scope& scope, engine::Upd
 const Pred* Compiler::premise_predicate(const Node& target, const char* verb) {
   const Pred* p = pattern_predicate(target);
   if (p == nullptr) return nullptr;
+  if (p->name == kClock) {
+    d_.error(target.location, "'now' is the clock: only an event's time sets it",
+             target.name.size());
+    return nullptr;
+  }
   if (p->role != PredicateInfo::Role::kPremise) {
     d_.error(target.location,
              "'" + target.name + "' is " +
@@ -209,6 +214,11 @@ bool Compiler::attribute_action(const ActionSyntax& a, Scope& scope,
     return false;
   }
   const Pred& p = it->second;
+  if (p.name == kClock) {
+    d_.error(target.location, "'now' is the clock: only an event's time sets it",
+             target.name.size());
+    return false;
+  }
   const auto keys = static_cast<int>(target.args.size());
   if (p.role != PredicateInfo::Role::kPremise || p.key != keys || p.arity != keys + 1) {
     d_.error(target.location,

@@ -57,6 +57,9 @@ inline bool is_order(const std::string& f) {
 inline bool is_equality(const std::string& f) { return f == "==" || f == "!="; }
 inline bool is_logic(const std::string& f) { return f == "and" || f == "or" || f == "not"; }
 
+/// The clock predicate every rule file has (EngineOptions::clock's default).
+inline constexpr const char* kClock = "now";
+
 struct Pred {
   std::string name;
   int arity = 0;

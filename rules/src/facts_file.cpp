@@ -108,14 +108,27 @@ class FactsReader {
             ok = false;
           }
         }
+      } else if (key == "t") {
+        std::string error;
+        auto c = v.IsScalar() ? scalar_constant(v, error) : std::nullopt;
+        if (!c || c->is_symbol()) {
+          d_.error(where(path_, v.Mark(), line_offset), "'t' is the event's time, a number");
+          ok = false;
+          continue;
+        }
+        e.time = c->is_int() ? static_cast<double>(c->int_value()) : c->float_value();
       } else {
-        d_.error(kat, "unknown key '" + key + "'" + suggestion(key, {"pred", "args", "event"}),
+        d_.error(kat, "unknown key '" + key + "'" + suggestion(key, {"pred", "args", "event", "t"}),
                  key.size());
         ok = false;
       }
     }
     if (!named) {
       d_.error(at, "missing \"pred\" (or \"event\")");
+      ok = false;
+    }
+    if (named && !event && e.time) {
+      d_.error(at, "only an event has a time ('t'): a fact holds until it is retracted");
       ok = false;
     }
     if (ok) (event ? out.events : out.facts).push_back(std::move(e));
@@ -131,7 +144,7 @@ class FactsReader {
         d_.error(t.location, problem, word.size());
         return;
       }
-      out.push_back({word, {}, t.location});
+      out.push_back({word, {}, t.location, std::nullopt});
       return;
     }
     std::vector<internal::SyntaxError> errors;
@@ -349,7 +362,15 @@ std::vector<engine::ChangeSet> apply_facts(FactsFile&& facts, engine::Engine& en
   out.push_back(engine.apply(batch));
   batch = engine::Batch{};
   for (const FactEntry& e : facts.events) {
-    out.push_back(engine.fire(to_atom(e, engine), {e.location.to_string(), std::nullopt}));
+    try {
+      out.push_back(engine.fire(to_atom(e, engine), {e.location.to_string(), e.time}));
+    } catch (const engine::ResourceLimitError&) {
+      throw;
+    } catch (const engine::EngineError& error) {
+      // An event the engine refuses (time going backwards, say) is the line's fault.
+      if (error.location().known()) throw;
+      throw engine::EngineError(error.detail(), e.location);
+    }
   }
   return out;
 }

@@ -118,11 +118,13 @@ class FactHandler : public nlohmann::json_sax<Json> {
   }
   bool key(string_t& k) override {
     const std::size_t at = start();
-    if (k != "pred" && k != "event" && k != "args") {
-      return fail(at, "unknown key '" + brief(k) + "'" + suggestion(k, {"pred", "event", "args"}),
+    if (k != "pred" && k != "event" && k != "args" && k != "t") {
+      return fail(at,
+                  "unknown key '" + brief(k) + "'" + suggestion(k, {"pred", "event", "args", "t"}),
                   k.size() + 2);
     }
-    if ((k == "args" && seen_args_) || (k != "args" && named_)) {
+    if (k == "t" && entry_.time) return fail(at, "\"t\" appears twice", 3);
+    if ((k == "args" && seen_args_) || ((k == "pred" || k == "event") && named_)) {
       return fail(at, k == "args" ? "\"args\" appears twice" : "the fact is named twice",
                   k.size() + 2);
     }
@@ -184,6 +186,12 @@ class FactHandler : public nlohmann::json_sax<Json> {
       d_.error(where(object_at_), "missing \"pred\" (or \"event\")");
       return std::nullopt;
     }
+    if (!event_ && entry_.time) {
+      d_.error(where(object_at_),
+               "only an event has a time (\"t\"): a fact holds until it is "
+               "retracted");
+      return std::nullopt;
+    }
     event = event_;
     return std::move(entry_);
   }
@@ -216,6 +224,10 @@ class FactHandler : public nlohmann::json_sax<Json> {
     if (depth_ == 2 && in_args_) {
       if (!room(at)) return false;
       entry_.args.push_back(std::move(c));
+      return true;
+    }
+    if (depth_ == 1 && key_ == "t") {
+      entry_.time = c.is_int() ? static_cast<double>(c.int_value()) : c.float_value();
       return true;
     }
     return fail(at, depth_ == 1 && key_ != "args" ? "'" + key_ + "' is a predicate name"

@@ -147,6 +147,15 @@ class Parser {
   }
 
   Node pattern() {
+    // A name alone is a pattern without arguments (`on: tick`, `then: alarm`).
+    const Token& t = peek();
+    if (t.kind == Token::Kind::kIdent && !is_keyword(t.text) && t.text != "_" &&
+        peek(1).kind == Token::Kind::kEnd) {
+      next();
+      Node n = make(Node::Kind::kCall, t);
+      n.name = t.text;
+      return n;
+    }
     Node n = call("expected a pattern such as on(?a, ?b)");
     finish();
     return n;

@@ -77,6 +77,11 @@ struct EngineOptions {
   /// `why_not` examines at most this many candidate facts per rule before it stops and says
   /// that it stopped (a wide join has more combinations than anyone could read).
   std::size_t why_not_budget = 100'000;
+  /// The clock: an event fired with a time (Provenance::time) first sets the functional
+  /// premise `clock(t)` (`now(12.5)`), in the same operation, so rules and updates can read
+  /// the current time (`now(?t), ?t - ?seen > 2.0`). Time never goes backwards: firing an
+  /// earlier time throws EngineError. Empty: no clock.
+  std::string clock = "now";
 };
 
 /// Counters per derivation rule, for profiling and for tests that check what was evaluated.
@@ -214,6 +219,8 @@ class Engine {
   /// different values for one functional key). The change set is the difference from before
   /// the event: facts that held only during it are not in it.
   ChangeSet fire(const Atom& event, const Provenance& provenance = {});
+  /// The time of the latest event fired with a time, if any (see EngineOptions::clock).
+  [[nodiscard]] std::optional<double> now() const;
 
   // --- Reading the state ----------------------------------------------------------------------
 

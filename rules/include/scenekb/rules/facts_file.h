@@ -12,6 +12,7 @@
 // double.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct FactEntry {
   std::string predicate;
   std::vector<engine::Constant> args;
   SourceLocation location;
+  std::optional<double> time;  // events only: `"t": 1.5`, the time it happens (the clock)
 };
 
 struct FactsFile {
