@@ -50,6 +50,8 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(rules)
+add_subdirectory(kb)
+add_subdirectory(cli)
 if(SCENEKB_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
@@ -57,15 +59,15 @@ if(SCENEKB_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Installed CMake package: find_package(scenekb) gives scenekb::engine and scenekb::rules,
-# and the `scenekb` command is installed to bin/.
+# Installed CMake package: find_package(scenekb) gives scenekb::engine, scenekb::rules and
+# scenekb::kb, and the `scenekb` command is installed to bin/.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS scenekb_engine scenekb_rules scenekb_warnings EXPORT scenekbTargets
+install(TARGETS scenekb_engine scenekb_rules scenekb_kb scenekb_warnings EXPORT scenekbTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS scenekb RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY engine/include/ rules/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY engine/include/ rules/include/ kb/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT scenekbTargets NAMESPACE scenekb::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scenekb)
 configure_package_config_file(cmake/scenekbConfig.cmake.in

@@ -1,10 +1,9 @@
 # scenekb::rules — the rule language: YAML rule files (yaml-cpp) checked and compiled to
 # scenekb::engine rules, with diagnostics that point at the text; facts files in YAML or JSON
 # lines (nlohmann/json). Depends on the engine, yaml-cpp and nlohmann/json, all private: no
-# header here includes them. The command line parses its arguments with CLI11.
+# header here includes them. The `scenekb` command is in ../cli.
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 2.1 REQUIRED)
 
 add_library(scenekb_rules
   src/compile.cpp
@@ -26,14 +25,6 @@ target_include_directories(scenekb_rules PUBLIC
 target_link_libraries(scenekb_rules PUBLIC scenekb::engine
                       PRIVATE yaml-cpp nlohmann_json::nlohmann_json scenekb_warnings)
 set_target_properties(scenekb_rules PROPERTIES OUTPUT_NAME scenekb_rules EXPORT_NAME rules)
-
-# The command line, as a library so that golden tests run it in-process, and its executable.
-add_library(scenekb_cli STATIC cli/cli.cpp)
-target_include_directories(scenekb_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(scenekb_cli PUBLIC scenekb::rules PRIVATE CLI11::CLI11 scenekb_warnings)
-add_executable(scenekb cli/main.cpp)
-target_link_libraries(scenekb PRIVATE scenekb_cli scenekb_warnings)
 
 # libFuzzer targets (clang only): the rule loader, the facts reader, the atom and item parsers,
 # and the whole eval path. Configure with CC=clang CXX=clang++ -DSCENEKB_BUILD_FUZZERS=ON

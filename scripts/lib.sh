@@ -7,7 +7,7 @@ SCENEKB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # Debian packages the build needs (README.md names the libraries).
 SCENEKB_PACKAGES=(
   cmake make g++ pkg-config
-  libboost-graph-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libboost-graph-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 SCENEKB_LINT_PACKAGES=(clang-format clang-tidy)

@@ -29,17 +29,25 @@ namespace scenekb::engine::internal {
 
 int compare_terms(Term a, Term b, const SymbolTable& symbols) {
   if (a.is_number() && b.is_number()) {
-    const double x = a.to_double();
-    const double y = b.to_double();
-    if (x < y) return -1;
-    if (x > y) return 1;
-    // Equal values of different kinds (1 and 1.0): integers first, so the order is total.
-    if (a.kind() != b.kind()) return a.is_int() ? -1 : 1;
-    return 0;
+    // long double holds every int64 exactly (x86's 64-bit mantissa), so 2^53 + 1 and 2^53
+    // are told apart as `==` tells them apart.
+    const auto value = [](Term t) {
+      return t.is_int() ? static_cast<long double>(t.as_int())
+                        : static_cast<long double>(t.as_float());
+    };
+    const long double x = value(a);
+    const long double y = value(b);
+    return x < y ? -1 : (x > y ? 1 : 0);
   }
   if (a.is_number() != b.is_number()) return a.is_number() ? -1 : 1;
   const int c = symbols.name(a.as_symbol()).compare(symbols.name(b.as_symbol()));
   return c < 0 ? -1 : (c > 0 ? 1 : 0);
+}
+
+int compare_exactly(Term a, Term b, const SymbolTable& symbols) {
+  const int c = compare_terms(a, b, symbols);
+  if (c != 0 || a.kind() == b.kind()) return c;
+  return a.is_int() ? -1 : 1;  // 1 before 1.0: a total order on distinct terms
 }
 
 namespace {
@@ -173,9 +181,9 @@ std::vector<SplitAggregate> split_aggregates(Rule& rule) {
     }
     if (state.columns.size() > static_cast<std::size_t>(Engine::kMaxArity) ||
         group.size() + 1 > static_cast<std::size_t>(Engine::kMaxArity)) {
-      throw RuleError(
-          std::string(op) + " has more than " + std::to_string(Engine::kMaxArity) + " variables",
-          at);
+      throw RuleError(std::string(op) + " has more than " + std::to_string(Engine::kMaxArity) +
+                          " variables (each '_' of its patterns counts: it tells solutions apart)",
+                      at);
     }
     const std::string tag = rule.name + "#" + std::to_string(i);
     contributors.name = rule.name + "/" + op + "#" + std::to_string(i) + "/solutions";
@@ -224,57 +232,64 @@ struct Outcome {
 Outcome compute(const AggregateState& a, const std::vector<std::span<const Term>>& solutions) {
   Outcome out;
   if (solutions.empty()) return out;
+  const Aggregate::Op op = a.source->op;
+  if (op == Aggregate::Op::kCount) {
+    out.value = Term::integer(static_cast<std::int64_t>(solutions.size()));
+    return out;
+  }
   const auto value = [&](std::size_t i) {
     return solutions[i][static_cast<std::size_t>(a.value_column)];
   };
-  switch (a.source->op) {
-    case Aggregate::Op::kCount:
-      out.value = Term::integer(static_cast<std::int64_t>(solutions.size()));
-      return out;
-    case Aggregate::Op::kSum: {
-      std::int64_t whole = 0;
-      double real = 0;
-      bool integral = true;
-      for (std::size_t i = 0; i < solutions.size(); ++i) {
-        const Term v = value(i);
-        if (!v.is_number()) {
-          out.problem = "sum over a value that is not a number";
-          return out;
-        }
-        if (integral && v.is_int() && !__builtin_add_overflow(whole, v.as_int(), &whole)) {
-          continue;
-        }
-        if (integral) {
-          // The first value that is not an integer, or that overflows: go on in doubles.
-          integral = false;
-          real = static_cast<double>(whole);
-          if (v.is_int())
-            real += static_cast<double>(v.as_int());
-          else
-            real += v.as_float();
-          continue;
-        }
-        real += v.to_double();
+  if (op == Aggregate::Op::kSum) {
+    // Integers are summed exactly (at most 65535 of them, each below 2^63 in size, fit in
+    // 128 bits); the sum is an integer if every value is one and the total fits in 64 bits.
+    __extension__ using Wide = __int128;
+    Wide whole = 0;
+    double real = 0;
+    bool integral = true;
+    for (std::size_t i = 0; i < solutions.size(); ++i) {
+      const Term v = value(i);
+      if (!v.is_number()) {
+        out.problem = "sum over a value that is not a number";
+        return out;
       }
-      if (integral) {
-        out.value = Term::integer(whole);
-      } else if (std::isfinite(real)) {
-        out.value = Term::real(real);
+      if (v.is_int()) {
+        whole += v.as_int();
       } else {
-        out.problem = "the sum is not a finite number";
+        integral = false;
+        real += v.as_float();
       }
+    }
+    const bool fits = whole >= std::numeric_limits<std::int64_t>::min() &&
+                      whole <= std::numeric_limits<std::int64_t>::max();
+    if (integral && fits) {
+      out.value = Term::integer(static_cast<std::int64_t>(whole));
       return out;
     }
-    case Aggregate::Op::kMin:
-    case Aggregate::Op::kMax:
-      // Solutions come sorted by value.
-      out.value = value(a.source->op == Aggregate::Op::kMin ? 0 : solutions.size() - 1);
-      return out;
-    case Aggregate::Op::kArgMin:
-    case Aggregate::Op::kArgMax:
-      // Sorted best first.
-      out.value = solutions.front()[static_cast<std::size_t>(a.witness_column)];
-      return out;
+    const double total = static_cast<double>(whole) + real;
+    if (std::isfinite(total)) {
+      out.value = Term::real(total);
+    } else {
+      out.problem = "the sum is not a finite number";
+    }
+    return out;
+  }
+  // An order needs values of one kind: a symbol and a number have none.
+  bool symbols = false;
+  bool numbers = false;
+  for (std::size_t i = 0; i < solutions.size(); ++i)
+    (value(i).is_symbol() ? symbols : numbers) = true;
+  if (symbols && numbers) {
+    out.problem = std::string(aggregate_name(op)) +
+                  " over symbols and numbers, which have no order between them";
+    return out;
+  }
+  if (op == Aggregate::Op::kMin || op == Aggregate::Op::kMax) {
+    // Solutions come sorted by value.
+    out.value = value(op == Aggregate::Op::kMin ? 0 : solutions.size() - 1);
+  } else {
+    // argmin, argmax: sorted best first.
+    out.value = solutions.front()[static_cast<std::size_t>(a.witness_column)];
   }
   return out;
 }
@@ -331,7 +346,7 @@ void EngineImpl::refresh_aggregate(AggregateState& a) {
     // (count/sum): a deterministic order for the in-list and for ties.
     const auto lexicographic = [&](std::span<const Term> x, std::span<const Term> y) {
       for (std::size_t c = 0; c < x.size(); ++c) {
-        const int r = compare_terms(x[c], y[c], symbols_);
+        const int r = compare_exactly(x[c], y[c], symbols_);
         if (r != 0) return r;
       }
       return 0;

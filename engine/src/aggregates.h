@@ -28,8 +28,11 @@ struct SplitAggregate {
 /// it, its result used inside it, a nested aggregate, ...).
 std::vector<SplitAggregate> split_aggregates(Rule& rule);
 
-/// A total order on terms: numbers by value (an integer before an equal double), then
-/// symbols by spelling. -1, 0 or 1.
+/// The order of the comparisons: numbers by value (1 and 1.0 are equal), then symbols by
+/// spelling, every number before every symbol. -1, 0 or 1.
 int compare_terms(Term a, Term b, const SymbolTable& symbols);
+
+/// compare_terms made total on distinct terms: of two equal numbers, the integer first.
+int compare_exactly(Term a, Term b, const SymbolTable& symbols);
 
 }  // namespace scenekb::engine::internal

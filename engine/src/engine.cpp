@@ -127,7 +127,7 @@ Batch& Batch::retract_fact(Atom atom) {
 }
 
 Engine::Engine() : Engine(EngineOptions{}) {}
-Engine::Engine(EngineOptions options) : impl_(std::make_unique<EngineImpl>(options)) {
+Engine::Engine(EngineOptions options) : impl_(std::make_unique<EngineImpl>(std::move(options))) {
   impl_->ensure_strata(0);
 }
 Engine::~Engine() = default;

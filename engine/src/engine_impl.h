@@ -135,7 +135,7 @@ std::uint64_t hash_atom(PredicateId predicate, std::span<const Term> args);
 
 class EngineImpl {
  public:
-  explicit EngineImpl(EngineOptions options) : options_(options) {}
+  explicit EngineImpl(EngineOptions options) : options_(std::move(options)) {}
 
   // --- vocabulary (engine.cpp)
   /// Declares or finds `name/arity`; no name check (the engine's own predicates use it too).
@@ -334,7 +334,7 @@ class EngineImpl {
   /// The time of the latest event fired with one (EngineOptions::clock).
   std::optional<double> now_;
   /// Swaps the staged provenance in, once the operation has succeeded. Cannot throw.
-  void commit_provenance(std::size_t staged);
+  void commit_provenance(std::size_t provenance_count);
   /// Sets the premise flag, remembering the old one in premise_undo_.
   void change_premise(FactId f, bool premise);
   /// `f` is asserted as a premise of a functional predicate: retract the premise with the same

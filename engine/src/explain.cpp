@@ -25,7 +25,7 @@ class Explainer {
     ExplanationNode out;
     out.fact = f;
     const internal::Node& n = e_.node(f);
-    out.atom = e_.format(n.predicate, e_.args(f));
+    out.atom = display(f);
     if (n.label != Label::kIn) {
       out.kind = ExplanationNode::Kind::kNotHolding;
       return out;
@@ -56,9 +56,6 @@ class Explainer {
     const internal::CompiledRule& rule = e_.rules()[j.rule.value()];
     out.rule = rule.source.name;
     out.rule_location = rule.source.location;
-    if (const internal::PredicateData& p = e_.pred(n.predicate); p.aggregate_of >= 0) {
-      out.atom = solution_text(e_.aggregates_[static_cast<std::size_t>(p.aggregate_of)], f);
-    }
     if (rule.aggregate >= 0) {
       return aggregate(out, e_.aggregates_[static_cast<std::size_t>(rule.aggregate)], f, j, depth);
     }
@@ -80,6 +77,24 @@ class Explainer {
   }
 
  private:
+  // A fact as the user knows it: the engine's own facts for an aggregate are shown as the
+  // aggregate and its value, or as one solution of it.
+  std::string display(FactId f) const {
+    const internal::Node& n = e_.node(f);
+    const internal::PredicateData& p = e_.pred(n.predicate);
+    if (p.aggregate_of >= 0) {
+      return solution_text(e_.aggregates_[static_cast<std::size_t>(p.aggregate_of)], f);
+    }
+    if (p.internal) {
+      for (const internal::AggregateState& a : e_.aggregates_) {
+        if (a.result != n.predicate) continue;
+        return internal::aggregate_text(*a.source) + " = " +
+               format_term(e_.args(f)[a.group_arity], e_.symbols_);
+      }
+    }
+    return e_.format(n.predicate, e_.args(f));
+  }
+
   // A contributor of an aggregate: the values of one solution of its conditions.
   std::string solution_text(const internal::AggregateState& a, FactId f) const {
     const auto values = e_.args(f);
@@ -100,8 +115,6 @@ class Explainer {
     const auto values = e_.args(f);
     const internal::CompiledRule& parent = e_.rules()[e_.rules()[j.rule.value()].parent.value()];
     out.rule = parent.source.name;
-    out.atom = internal::aggregate_text(*a.source) + " = " +
-               format_term(values[a.group_arity], e_.symbols_);
     for (std::size_t g = 0; g < a.group_arity; ++g) {
       out.bindings.emplace_back(internal::var_text(a.columns[g]),
                                 format_term(values[g], e_.symbols_));

@@ -91,6 +91,7 @@ std::string evaluated_text(const Expr& test, const std::vector<std::string>& ope
 }
 
 std::string binding_name(const std::string& variable) {
+  if (variable == kAggregateValue) return "value";
   return variable.starts_with(kAggregateWildcard) ? "_" : var_name(variable);
 }
 

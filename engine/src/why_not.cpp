@@ -89,6 +89,28 @@ class WhyNotSearch {
     return *bucket;
   }
 
+  // An aggregate's condition failed: say what its value is for the group, or that the group
+  // has no solution. Its result facts carry the group's values, then the value.
+  std::string aggregate_reason(const Step& s) const {
+    std::string values;
+    for (FactId f : e_.pred(s.predicate).in_facts) {
+      const auto args = e_.args(f);
+      bool same_group = true;
+      for (std::size_t i = 0; i + 1 < s.args.size() && same_group; ++i) {
+        const ArgOp& op = s.args[i];
+        if (op.kind == ArgOp::Kind::kCheckConst) {
+          same_group = args[i] == rule_.constants[op.value];
+        } else if (op.kind != ArgOp::Kind::kSkip && bound_[op.value]) {
+          same_group = args[i] == values_[op.value];
+        }
+      }
+      if (!same_group) continue;
+      if (!values.empty()) values += ", ";
+      values += format_term(args[args.size() - 1], e_.symbols_);
+    }
+    return values.empty() ? "it has no solution here" : "its value here is " + values;
+  }
+
   // False once the budget is spent: the search stops and says so.
   bool spend() {
     if (budget_ == 0) {
@@ -126,8 +148,11 @@ class WhyNotSearch {
           bound_ = saved_bound;
         }
         if (!any) {
-          fail(s, "no fact matches " + internal::render_pattern(l.pattern, rule_.slots, values_,
-                                                                bound_, e_.symbols_));
+          fail(s,
+               l.kind == Literal::Kind::kAggregate
+                   ? aggregate_reason(s)
+                   : "no fact matches " + internal::render_pattern(l.pattern, rule_.slots, values_,
+                                                                   bound_, e_.symbols_));
         }
         return;
       }

@@ -132,6 +132,50 @@ TEST_F(AggregateTest, TwoSolutionsWithTheSameValueBothCount) {
   EXPECT_TRUE(engine.holds(a("total(2)")));
 }
 
+TEST_F(AggregateTest, IntegerSumsAreExactAndBecomeADoubleOnlyWhenTheyDoNotFit) {
+  engine.add_rule(RuleBuilder("total")
+                      .aggregate("S", over(Aggregate::Op::kSum,
+                                           {pattern("w", {var("G"), any(), var("X")})}, ev("X")))
+                      .then("total", {var("G"), var("S")}));
+  engine.assert_fact(a("w(g1, a, 9223372036854775807)"));
+  engine.assert_fact(a("w(g1, b, 1)"));
+  engine.assert_fact(a("w(g3, a, -9223372036854775808)"));
+  engine.assert_fact(a("w(g3, b, -1)"));
+  engine.assert_fact(a("w(g3, c, 9223372036854775807)"));
+  EXPECT_TRUE(engine.holds(a("total(g3, -2)")));  // overflows on the way, fits at the end
+  EXPECT_TRUE(engine.holds(engine.parse_atom("total(g1, 9.223372036854775808e18)")));
+}
+
+TEST_F(AggregateTest, EqualIntegerAndDoubleValuesAreATieBrokenByTheWitness) {
+  engine.add_rule(RuleBuilder("lowest")
+                      .aggregate("O", over(Aggregate::Op::kArgMin,
+                                           {pattern("v", {var("C"), var("X")})}, ev("X"), "C"))
+                      .then("lowest", {var("O")}));
+  engine.add_rule(RuleBuilder("highest")
+                      .aggregate("O", over(Aggregate::Op::kArgMax,
+                                           {pattern("v", {var("C"), var("X")})}, ev("X"), "C"))
+                      .then("highest", {var("O")}));
+  engine.assert_fact(a("v(a, 1.0)"));
+  engine.assert_fact(a("v(b, 1)"));
+  EXPECT_TRUE(engine.holds(a("lowest(a)")));
+  EXPECT_TRUE(engine.holds(a("highest(a)")));
+}
+
+TEST_F(AggregateTest, MinOverSymbolsAndNumbersHasNoValueAndSaysWhy) {
+  engine.add_rule(
+      RuleBuilder("lowest")
+          .aggregate("M", over(Aggregate::Op::kMin, {pattern("v", {any(), var("X")})}, ev("X")))
+          .then("lowest", {var("M")}));
+  engine.assert_fact(a("v(a, 3)"));
+  engine.assert_fact(a("v(b, foo)"));
+  EXPECT_FALSE(engine.holds(a("lowest(3)")));
+  EXPECT_FALSE(engine.holds(a("lowest(foo)")));
+  ASSERT_FALSE(engine.runtime_issues().empty());
+  EXPECT_THAT(engine.runtime_issues().back().message, ::testing::HasSubstr("no order"));
+  engine.retract_fact(a("v(b, foo)"));
+  EXPECT_TRUE(engine.holds(a("lowest(3)")));
+}
+
 TEST_F(AggregateTest, AValueExpressionIsComputedPerSolution) {
   engine.add_rule(
       RuleBuilder("closest")
@@ -304,9 +348,17 @@ struct Reference {
   }
 };
 
-// Compares engine text with std::to_string's six decimals by writing distances as small
-// integers scaled to doubles that print exactly.
-std::string distance_text(int tenths) { return std::to_string(tenths) + ".0"; }
+// Distances are small whole numbers written as doubles, which print exactly.
+std::string candidate(const std::string& d, const std::string& o, int distance) {
+  std::string text = "candidate(";
+  text += d;
+  text += ", ";
+  text += o;
+  text += ", ";
+  text += std::to_string(distance);
+  text += ".0)";
+  return text;
+}
 
 TEST(AggregateProperty, EveryOperationAgreesWithABruteForceReference) {
   for (unsigned seed = 1; seed <= 12; ++seed) {
@@ -347,21 +399,16 @@ TEST(AggregateProperty, EveryOperationAgreesWithABruteForceReference) {
             const int tenths = static_cast<int>(rng() % 4);
             auto old = reference.distance.find({det, obj});
             if (old != reference.distance.end()) {
-              batch.retract_fact(engine.parse_atom("candidate(" + d + ", " + o + ", " +
-                                                   distance_text(static_cast<int>(old->second)) +
-                                                   ")"));
+              batch.retract_fact(engine.parse_atom(candidate(d, o, static_cast<int>(old->second))));
             }
             reference.distance[{det, obj}] = tenths;
-            batch.assert_fact(engine.parse_atom("candidate(" + d + ", " + o + ", " +
-                                                distance_text(tenths) + ")"));
+            batch.assert_fact(engine.parse_atom(candidate(d, o, tenths)));
             break;
           }
           case 1: {
             auto old = reference.distance.find({det, obj});
             if (old == reference.distance.end()) break;
-            batch.retract_fact(engine.parse_atom("candidate(" + d + ", " + o + ", " +
-                                                 distance_text(static_cast<int>(old->second)) +
-                                                 ")"));
+            batch.retract_fact(engine.parse_atom(candidate(d, o, static_cast<int>(old->second))));
             reference.distance.erase(old);
             break;
           }

@@ -195,6 +195,7 @@ std::vector<Compiler::Item> Compiler::conditions(const std::vector<Text>& when, 
       // A faulty aggregate still gives its variable a value, so that the one error is not
       // followed by one for each use of it.
       if (item.condition.kind == Condition::Kind::kAggregate) {
+        for (Node& call : item.unknown) unknown_patterns_.push_back(std::move(call));
         unknown_patterns_.push_back(item.condition.witness);
         unknown_patterns_.back().kind = Node::Kind::kCall;
         Node result;
@@ -289,6 +290,11 @@ bool Compiler::body(std::vector<Item>& items, const std::vector<Node>& unknown, 
   // rest of the rule uses are its group, bound for the rule too.
   for (Item& item : items) {
     if (item.condition.kind != Condition::Kind::kAggregate) continue;
+    for (const Node& call : item.unknown) {
+      for (const Node& a : call.args) {
+        if (a.kind == Node::Kind::kVariable) scope[a.name].bound = true;
+      }
+    }
     for (const Item& part : item.inner) {
       const Condition& pc = part.condition;
       if (pc.kind == Condition::Kind::kLet && !scope[pc.variable].bound) {
@@ -394,6 +400,11 @@ std::optional<engine::Literal> Compiler::aggregate(Item& item, Scope& scope) {
                  "sum adds numbers, and this is " + std::string(type_name(value_type)),
                  c.node.length);
         ok = false;
+      } else if (value_type == Type::kBool) {
+        d_.error(c.node.location,
+                 c.op + " orders numbers or symbols, and this is " + type_name(value_type),
+                 c.node.length);
+        ok = false;
       }
     }
   }
@@ -429,11 +440,13 @@ std::optional<engine::Pattern> Compiler::negated(const Node& call, const Pred& p
     if (a.kind != Node::Kind::kVariable) continue;
     auto it = scope.find(a.name);
     if (it == scope.end() || !it->second.bound) {
-      d_.error(a.location,
-               "unbound variable '?" + a.name +
-                   "' in a 'not': only patterns give variables values; write _ for "
-                   "'anything here'",
-               a.length);
+      d_.error(
+          a.location,
+          "unbound variable '?" + a.name + "' in a 'not': " +
+              (in_aggregate_ ? "no pattern of the aggregate gives it a value (an aggregate's "
+                               "conditions bind every variable they use)"
+                             : "only patterns give variables values; write _ for 'anything here'"),
+          a.length);
       ok = false;
     }
   }
@@ -474,7 +487,7 @@ std::optional<engine::Rule> Compiler::compile_rule(const RuleDef& r,
       for (const Item& part : item.inner) {
         if (part.predicate == nullptr) continue;
         edges_.push_back({head->name, part.predicate->name, true, item.condition.location,
-                          item.condition.length, item.condition.op.c_str()});
+                          item.condition.length, item.condition.op});
       }
       if (item.predicate == nullptr) continue;
       edges_.push_back({head->name, item.predicate->name,

@@ -181,6 +181,15 @@ void Compiler::unbound(const Node& var, const char* where) {
 std::optional<Expr> Compiler::call(const Node& n, Scope& scope, Type& type) {
   const engine::Builtins::Entry* entry = builtins_.find(n.name);
   if (entry == nullptr) {
+    if (n.name == "count" || n.name == "sum" || n.name == "argmin" || n.name == "argmax") {
+      // Its conditions are not expressions: checking them as such would only add noise.
+      d_.error(n.location,
+               "an aggregate is the whole value of a 'let' in a rule's 'when:', e.g. "
+               "let ?n = " +
+                   n.name + "(...); compute with its result in another condition",
+               n.name.size());
+      return std::nullopt;
+    }
     if (preds_.count(n.name) > 0) {
       d_.error(n.location,
                "'" + n.name +

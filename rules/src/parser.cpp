@@ -216,7 +216,7 @@ class Parser {
     Condition c;
     c.location = text_.at(peek().offset);
     if (is_word("let")) {
-      next();
+      const std::size_t let_offset = next().offset;
       const Token& v = peek();
       if (v.kind != Token::Kind::kVariable)
         fail(v, "expected a variable after 'let', e.g. let ?h = 0.05");
@@ -226,7 +226,7 @@ class Parser {
       c.variable_location = text_.at(v.offset);
       expect("=", "expected '=' after the variable of 'let'");
       if (aggregate_ahead()) {
-        aggregate(c);
+        aggregate(c, let_offset);
       } else {
         c.node = expr();
       }
@@ -269,12 +269,12 @@ class Parser {
     }
   }
 
-  void aggregate(Condition& c) {
+  // `begin`: where the condition starts (its `let`), for the caret.
+  void aggregate(Condition& c, std::size_t begin) {
     const Token& name = next();
     const Nest nest(*this, name);
     c.kind = Condition::Kind::kAggregate;
     c.op = name.text;
-    const std::size_t begin = name.offset;
     next();  // '('
     if (c.op == "argmin" || c.op == "argmax") {
       const Token& w = peek();

@@ -29,6 +29,20 @@ rules:
   grows:
     when: let ?n = count(size(?m))
     then: size(?n)
+  in_an_expression:
+    when: let ?n = abs(count(on(_, _))) + 1
+    then: n(?n)
+  group_only_in_a_not:
+    when:
+      - block(?t)
+      - let ?n = count(block(?b), not on(?b, ?t))
+    then: free(?t, ?n)
+  unknown_inside:
+    when: let ?n = count(r(?a, _))
+    then: degree(?a, ?n)
+  min_of_truth:
+    when: let ?m = min(?x == ?x | on(?x, _))
+    then: m(?m)
 updates:
   aggregate_in_update:
     on: seen(?o)

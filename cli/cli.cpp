@@ -23,6 +23,7 @@
 #include "read_file.h"
 #include "scenekb/engine/dependency_graph.h"
 #include "scenekb/engine/engine.h"
+#include "scenekb/kb/builtins.h"
 #include "scenekb/rules/facts_file.h"
 #include "scenekb/rules/live_rules.h"
 #include "scenekb/rules/rule_set.h"
@@ -70,9 +71,26 @@ std::string summary(const rules::RuleSet& set) {
          ", " + std::to_string(set.strata()) + (set.strata() == 1 ? " stratum" : " strata") + "\n";
 }
 
+// The functions rule files may call: the core ones and the tabletop domain's geometry.
+const engine::Builtins& domain_builtins() {
+  static const engine::Builtins builtins = [] {
+    engine::Builtins b;
+    kb::add_geometry(b);
+    return b;
+  }();
+  return builtins;
+}
+
+// `engine`, with the domain's functions registered (before any rule is compiled into it).
+engine::Engine& with_domain(engine::Engine& engine) {
+  kb::add_geometry(engine.builtins());
+  return engine;
+}
+
 rules::LoadOptions load_options(const Options& o) {
   rules::LoadOptions options;
   options.max_file_bytes = o.max_input_bytes;
+  options.builtins = &domain_builtins();
   return options;
 }
 
@@ -95,7 +113,7 @@ struct Loaded {
           options.explain_depth = o.explain_depth;
           return options;
         }()),
-        live(engine, load_options(o)) {}
+        live(with_domain(engine), load_options(o)) {}
   engine::Engine engine;
   rules::LiveRules live;
   SourceTexts sources;

@@ -1,0 +1,56 @@
+// What perception reports, as plain data: the inputs of the world model. No PCL or OpenCV:
+// perception/ fills these in, and so can any other detector (through the JSON-lines stream of
+// observation_stream.h).
+//
+// Frames: the world (table) frame, metres, z up, the table top at z = 0; orientations are
+// unit quaternions; extents are full edge lengths; times are seconds.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <variant>
+
+#include <Eigen/Geometry>
+
+namespace scenekb::kb {
+
+/// A recognised object: a detector's match of a known model.
+struct Recognition {
+  std::string source;  // "linemod" or "linemod_hs"
+  std::string type;    // e.g. "cube"
+  std::string color;   // e.g. "red"; "unknown" when the source cannot tell (linemod)
+  std::string size;    // e.g. "small"
+  std::string shape;   // e.g. "box"; "unknown" if not given
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // the box's centre
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d extents = Eigen::Vector3d::Zero();
+  double similarity = 0;  // 0..1
+};
+
+/// A cluster of points above the table, from depth segmentation.
+struct Segment {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // of its oriented box
+  Eigen::Vector3d extents = Eigen::Vector3d::Zero();
+  long points = 0;
+  Eigen::Vector3d hsv = Eigen::Vector3d::Zero();  // mean colour: hue in degrees, s and v 0..1
+};
+
+/// Where the camera is (the head pans and tilts). It looks along its own +z axis, x right,
+/// y down.
+struct CameraPose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  std::optional<double> horizontal_fov_deg;  // full angles; Kinect-like when not given
+  std::optional<double> vertical_fov_deg;
+};
+
+/// The end of a frame: time passes, unseen objects may lose confidence.
+struct Tick {};
+
+struct Observation {
+  double t = 0;
+  std::variant<CameraPose, Recognition, Segment, Tick> what;
+};
+
+}  // namespace scenekb::kb

@@ -1,0 +1,5 @@
+foreach(test geometry_test builtins_test observation_stream_test)
+  add_executable(${test} ${test}.cpp)
+  target_link_libraries(${test} PRIVATE scenekb::kb scenekb_warnings GTest::gtest GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
+endforeach()

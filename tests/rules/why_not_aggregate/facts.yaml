@@ -1,0 +1,4 @@
+facts:
+  - on(a, t)
+  - on(b, t)
+  - on(c, u)
