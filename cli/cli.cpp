@@ -6,6 +6,7 @@
 // hold, or output that could not be written); 2 a wrong command line, including an atom or
 // query that does not parse or names what the rules do not know.
 #include "cli.h"
+#include "replay.h"
 
 #include <CLI/CLI.hpp>
 
@@ -40,6 +41,7 @@ using rules::SourceTexts;
 
 struct Options {
   std::vector<std::string> files;  // check
+  ReplayOptions replay;
   std::vector<std::string> rules;
   std::string facts;
   std::optional<std::string> query;
@@ -449,6 +451,7 @@ struct Grammar {
   CLI::App* explain = nullptr;
   CLI::App* why_not = nullptr;
   CLI::App* graph = nullptr;
+  CLI::App* replay = nullptr;
   CLI::App* help = nullptr;
 
   explicit Grammar(Options& o) {
@@ -475,6 +478,25 @@ struct Grammar {
     graph = app.add_subcommand("graph", "the dependency graph of facts and justifications");
     inputs(graph, o);
     graph->add_flag("--dot", o.dot, "as Graphviz DOT (the only format)")->required();
+    replay = app.add_subcommand(
+        "replay", "run an observation stream (JSON lines) through a world model, step by step");
+    replay->add_option("--rules", o.replay.rules, "the world model's rule file")
+        ->required()
+        ->type_name("FILE")
+        ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+    replay->add_option("stream", o.replay.stream, "the observations, one JSON object a line")
+        ->required()
+        ->type_name("STREAM");
+    replay->add_flag("--json", o.replay.json, "one JSON object per step");
+    CLI::Option* replay_explain =
+        replay->add_option("--explain", o.replay.explain, "explain this fact ...")
+            ->type_name("FACT");
+    CLI::Option* replay_at =
+        replay->add_option("--at", o.replay.at, "... after this step (a line of the stream)")
+            ->type_name("STEP")
+            ->check(kPositiveCount);
+    replay_explain->needs(replay_at);
+    replay_at->needs(replay_explain);
     help = app.add_subcommand("help", "this text");
     app.footer(
         "--rules may be given several times: later files override parameters of earlier ones.\n"
@@ -516,7 +538,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   watch_control_ = watch;
   Options o;
   Grammar g(o);
-  const std::vector<std::string> commands{"check", "eval", "explain", "why-not", "graph", "help"};
+  const std::vector<std::string> commands{"check", "eval",   "explain", "why-not",
+                                          "graph", "replay", "help"};
   if (!args.empty() && !args[0].starts_with("-") &&
       std::find(commands.begin(), commands.end(), args[0]) == commands.end()) {
     err << "scenekb: error: unknown command '" << internal::brief(args[0]) << "'"
@@ -553,6 +576,12 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     if (g.app.got_subcommand(g.eval)) return eval(o, out, err);
     if (g.app.got_subcommand(g.explain)) return explain_or_why_not(o, true, out, err);
     if (g.app.got_subcommand(g.why_not)) return explain_or_why_not(o, false, out, err);
+    if (g.app.got_subcommand(g.replay)) {
+      o.replay.max_facts = o.max_facts;
+      o.replay.max_justifications = o.max_justifications;
+      const int status = replay(o.replay, out, err);
+      return written(out, err) ? status : 1;
+    }
     return graph(o, out, err);
   } catch (const CommandLineError&) {
     return 2;

@@ -1,7 +1,7 @@
 # scenekb::kb — the tabletop domain: geometry of oriented boxes and the camera's field of
 # view, registered as built-ins for rule files; the observations and their JSON-lines
-# stream. Depends on the engine, Eigen (public, header-only) and nlohmann/json (private); no
-# PCL or OpenCV here.
+# stream; the WorldModel facade over a rule file. Depends on the engine, the rule language,
+# Eigen (public, header-only) and nlohmann/json (private); no PCL or OpenCV here.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 
@@ -9,12 +9,13 @@ add_library(scenekb_kb
   src/builtins.cpp
   src/geometry.cpp
   src/observation_stream.cpp
+  src/world_model.cpp
 )
 add_library(scenekb::kb ALIAS scenekb_kb)
 target_include_directories(scenekb_kb PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(scenekb_kb PUBLIC scenekb::engine Eigen3::Eigen
+target_link_libraries(scenekb_kb PUBLIC scenekb::engine scenekb::rules Eigen3::Eigen
                       PRIVATE nlohmann_json::nlohmann_json scenekb_warnings)
 set_target_properties(scenekb_kb PROPERTIES OUTPUT_NAME scenekb_kb EXPORT_NAME kb)
 

@@ -58,6 +58,10 @@ void Compiler::mark_referenced_params() {
   for (const UpdateDef& u : m_.updates) {
     for (const Text& t : u.when) scan(t);
     for (const Text& t : u.actions) scan(t);
+    for (const AlternativeDef& alt : u.otherwise) {
+      for (const Text& t : alt.when) scan(t);
+      for (const Text& t : alt.actions) scan(t);
+    }
     if (u.on) scan(*u.on);
   }
 }

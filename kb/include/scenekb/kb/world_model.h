@@ -1,0 +1,96 @@
+// scenekb::kb::WorldModel: the tabletop world model a robot (or a planner) embeds. It loads a
+// rule file (rules/tabletop.yaml, or a user's copy) into an engine with the domain's
+// built-ins, turns each observation into an event fired at its time, and answers questions
+// about the scene: the objects, their relations, why a fact holds or does not.
+//
+//     kb::WorldModel model("rules/tabletop.yaml");
+//     engine::ChangeSet changes = model.observe(observation);
+//     for (const kb::ObjectState& o : model.objects()) ...
+//     std::cout << model.explain("on(obj2, obj1)");
+//
+// The rule file is the policy; this class only translates. Its contract with the file is
+// four events (docs/world-model.md): recognition/15, segment/14, camera_moved/9 and tick/0,
+// and the predicates it reads back (object, type, color, size, pose, confidence, in_scene,
+// inView, on, onTable, near). Not thread-safe, like the engine.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "scenekb/engine/engine.h"
+#include "scenekb/kb/observations.h"
+#include "scenekb/rules/live_rules.h"
+
+namespace scenekb::kb {
+
+/// A rule file that does not load, or does not declare what the model needs. what() is the
+/// diagnostics, formatted with their source lines.
+class RuleFileError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// What the model believes about one object.
+struct ObjectState {
+  std::string id;
+  std::string type, color, size;  // empty if the KB has none
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double confidence = 0;
+  bool in_scene = false;
+  bool in_view = false;
+};
+
+class WorldModel {
+ public:
+  /// Loads `rules_path` (and what it includes). @throws RuleFileError.
+  explicit WorldModel(const std::string& rules_path, engine::EngineOptions options = {});
+  ~WorldModel();
+  WorldModel(const WorldModel&) = delete;
+  WorldModel& operator=(const WorldModel&) = delete;
+
+  /// Fires the observation's event at its time and returns what changed. All or nothing:
+  /// @throws engine::EngineError (a time earlier than the last one, a resource limit), and
+  /// the model is then as it was.
+  engine::ChangeSet observe(const Observation& observation);
+  /// A frame's observations in order; the net change of all of them. If one throws, those
+  /// before it stay applied (each observation is one step), and the exception goes on.
+  engine::ChangeSet observe(std::span<const Observation> frame);
+
+  /// Every object the model knows (in the scene or remembered), by id.
+  [[nodiscard]] std::vector<ObjectState> objects() const;
+  /// The relations that hold, e.g. {"on", "obj2", "obj1"}, {"onTable", "obj1"}, sorted.
+  [[nodiscard]] std::vector<std::vector<std::string>> relations() const;
+
+  /// Called with the change set of every observation that changed something.
+  using Listener = std::function<void(const engine::ChangeSet&)>;
+  void subscribe(Listener listener);
+
+  /// Why `atom` (e.g. "on(obj2, obj1)") holds: its justification tree, as text; "X does not
+  /// hold" if it does not. @throws engine::ParseError for an atom that does not parse.
+  [[nodiscard]] std::string explain(std::string_view atom) const;
+  /// Why `atom` does not hold: for each rule that could derive it, what fails.
+  [[nodiscard]] std::string why_not(std::string_view atom) const;
+  /// The KB for a planner: {"t": ..., "objects": [...], "relations": [...]} (schema in
+  /// docs/world-model.md).
+  [[nodiscard]] std::string to_json() const;
+  /// The dependency graph of facts and justifications, as Graphviz DOT.
+  [[nodiscard]] std::string to_dot() const;
+
+  /// Reloads the rule file: only rules and updates that changed are touched (LiveRules).
+  rules::LiveRules::Result reload();
+
+  [[nodiscard]] engine::Engine& engine();
+  [[nodiscard]] const engine::Engine& engine() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace scenekb::kb

@@ -1,0 +1,204 @@
+version: 1
+# The tabletop world model (Inceoglu et al., "World Modeling for Tabletop Object
+# Construction"), as rules: relations from geometry, the field of view, the occlusion and
+# segmentation exemptions, confidence, and semi-closed-world identity. Every tolerance is a
+# parameter. docs/world-model.md explains each rule in the paper's terms.
+#
+# First version (issue 9, in progress): tested on a two-block stack through facts-file events
+# (tests/rules/tabletop_stack); the observation stream, `scenekb replay` and the scenario
+# tests of the issue come next.
+#
+# Frames: the table frame, metres, z up, the table top at z = 0; quaternions [w, x, y, z].
+
+predicates:
+  object: [symbol]          # every object the model knows, in the scene or remembered
+  in_scene: [symbol]        # believed to be on the table now
+  type: {args: [symbol, symbol], key: 1}
+  color: {args: [symbol, symbol], key: 1}
+  size: {args: [symbol, symbol], key: 1}
+  pose: {args: [symbol, number, number, number, number, number, number, number], key: 1}
+  extents: {args: [symbol, number, number, number], key: 1}
+  confidence: {args: [symbol, number], key: 1}
+  last_seen: {args: [symbol, number], key: 1}
+  last_segmented: {args: [symbol, number], key: 1}
+  camera: {args: [number, number, number, number, number, number, number, number, number], key: 0}
+
+events:
+  # source, type, color, size, position (3), orientation (4), extents (3), similarity
+  recognition: [symbol, symbol, symbol, symbol, number, number, number, number, number, number,
+                number, number, number, number, number]
+  # centroid (3), orientation (4), extents (3), points, hsv (3)
+  segment: [number, number, number, number, number, number, number, number, number, number,
+            number, number, number, number]
+  # position (3), orientation (4), field of view in degrees (horizontal, vertical)
+  camera_moved: [number, number, number, number, number, number, number, number, number]
+  tick: []
+
+params:
+  # Relations.
+  table_tolerance: 0.01     # a bottom this close to z = 0 rests on the table
+  contact_tolerance: 0.01   # a bottom this close to another's top rests on it
+  min_overlap: 0.2          # of the smaller footprint, for `on`
+  near_distance: 0.03       # footprints this close are near
+  level_tolerance: 0.02     # ... when their bottoms are this close in height
+  # Field of view: narrower than the camera's, so that objects at the edge are not expected.
+  view_margin_deg: 5.0
+  view_near: 0.3
+  view_far: 2.0
+  # Recognition and identity.
+  min_similarity: 0.95      # the paper's LINE-MOD threshold
+  match_radius: 0.04        # a recognition this close to an object in the scene is it
+  match_color: 1            # 1: a remembered object must have the recognised colour
+  match_size: 1             # 1: ... and size (the type always counts)
+  # Confidence, 0..100.
+  initial_confidence: 50
+  gain: 10                  # per consistent recognition
+  decay: 10                 # per tick while expected and unseen
+  unseen_grace: 0.5         # seconds unseen before the confidence decays
+  recent_segment: 1.0       # seconds a segment keeps an object counted as detected
+
+rules:
+  # --- Relations, from oriented boxes --------------------------------------------------------
+  on_table:
+    when:
+      - in_scene(?o)
+      - pose(?o, _, _, ?z, ?qw, ?qx, ?qy, ?qz)
+      - extents(?o, ?ex, ?ey, ?ez)
+      - abs(box_bottom(?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez)) < $table_tolerance
+    then: onTable(?o)
+  on:
+    when:
+      - in_scene(?a)
+      - in_scene(?b)
+      - ?a != ?b
+      - pose(?a, ?xa, ?ya, ?za, ?qwa, ?qxa, ?qya, ?qza)
+      - extents(?a, ?exa, ?eya, ?eza)
+      - pose(?b, ?xb, ?yb, ?zb, ?qwb, ?qxb, ?qyb, ?qzb)
+      - extents(?b, ?exb, ?eyb, ?ezb)
+      - abs(box_bottom(?za, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza) - box_top(?zb, ?qwb, ?qxb, ?qyb, ?qzb, ?exb, ?eyb, ?ezb)) < $contact_tolerance
+      - footprint_overlap(?xa, ?ya, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza, ?xb, ?yb, ?qwb, ?qxb, ?qyb, ?qzb, ?exb, ?eyb, ?ezb) > $min_overlap
+    then: on(?a, ?b)
+  near:
+    when:
+      - in_scene(?a)
+      - in_scene(?b)
+      - ?a != ?b
+      - pose(?a, ?xa, ?ya, ?za, ?qwa, ?qxa, ?qya, ?qza)
+      - extents(?a, ?exa, ?eya, ?eza)
+      - pose(?b, ?xb, ?yb, ?zb, ?qwb, ?qxb, ?qyb, ?qzb)
+      - extents(?b, ?exb, ?eyb, ?ezb)
+      - abs(box_bottom(?za, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza) - box_bottom(?zb, ?qwb, ?qxb, ?qyb, ?qzb, ?exb, ?eyb, ?ezb)) < $level_tolerance
+      - footprint_gap(?xa, ?ya, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza, ?xb, ?yb, ?qwb, ?qxb, ?qyb, ?qzb, ?exb, ?eyb, ?ezb) < $near_distance
+    then: near(?a, ?b)
+
+  # --- What the camera should see ------------------------------------------------------------
+  in_view:
+    when:
+      - in_scene(?o)
+      - pose(?o, ?x, ?y, ?z, _, _, _, _)
+      - camera(?cx, ?cy, ?cz, ?cqw, ?cqx, ?cqy, ?cqz, ?hfov, ?vfov)
+      - in_view(?x, ?y, ?z, ?cx, ?cy, ?cz, ?cqw, ?cqx, ?cqy, ?cqz, ?hfov, ?vfov, $view_margin_deg, $view_near, $view_far)
+    then: inView(?o)
+  # The occlusion exemption: an object under another is not expected to be recognised.
+  occluded:
+    when: on(_, ?o)
+    then: occluded(?o)
+  # The segmentation exemption (paper, Algorithm 2): a recent segment around the object
+  # counts as a detection.
+  segmented:
+    when:
+      - in_scene(?o)
+      - last_segmented(?o, ?ts)
+      - now(?t)
+      - ?t - ?ts <= $recent_segment
+    then: segmented(?o)
+  expected:
+    when:
+      - inView(?o)
+      - not occluded(?o)
+      - not segmented(?o)
+    then: expected(?o)
+
+  # --- Identity, during a recognition (paper, Algorithm 1, corrected) ------------------------
+  # The nearest object in the scene of the recognised type (or not yet recognised at all).
+  same_in_scene:
+    when: let ?o = argmin(?c, ?d | recognition(_, ?type, _, _, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, in_scene(?c), type(?c, ?t), ?t == ?type or ?t == unknown, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
+    then: same_in_scene(?o)
+  # Else a remembered object (out of the scene) whose attributes match: of those, the one
+  # last seen nearest.
+  same_remembered:
+    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, object(?c), not in_scene(?c), type(?c, ?type), color(?c, ?cc), $match_color == 0 or ?cc == ?color, size(?c, ?cs), $match_size == 0 or ?cs == ?size, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz))
+    then: same_remembered(?o)
+
+updates:
+  camera:
+    on: camera_moved(?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?hfov, ?vfov)
+    do: create camera(?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?hfov, ?vfov)
+
+  recognised:
+    on: recognition(?src, ?type, ?color, ?size, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez, ?sim)
+    when:
+      - same_in_scene(?o)
+      - now(?t)
+    do:
+      - type(?o) = ?type
+      - create pose(?o, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz)
+      - create extents(?o, ?ex, ?ey, ?ez)
+      - confidence(?o) += $gain
+      - clamp confidence(?o) between 0 and 100
+      - last_seen(?o) = ?t
+    else:
+      - when:
+          - same_remembered(?o)
+          - now(?t)
+        do:
+          - create in_scene(?o)
+          - create pose(?o, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz)
+          - create extents(?o, ?ex, ?ey, ?ez)
+          - confidence(?o) = $initial_confidence
+          - last_seen(?o) = ?t
+      - when:
+          - ?sim >= $min_similarity
+          - now(?t)
+        do:
+          - create object(new ?obj)
+          - create in_scene(?obj)
+          - type(?obj) = ?type
+          - color(?obj) = ?color
+          - size(?obj) = ?size
+          - create pose(?obj, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz)
+          - create extents(?obj, ?ex, ?ey, ?ez)
+          - confidence(?obj) = $initial_confidence
+          - last_seen(?obj) = ?t
+
+  segmented:
+    on: segment(?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez, ?points, ?h, ?s, ?v)
+    when:
+      - in_scene(?o)
+      - pose(?o, ?ox, ?oy, ?oz, _, _, _, _)
+      - in_box(?ox, ?oy, ?oz, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez) == 1
+      - now(?t)
+    do: last_segmented(?o) = ?t
+
+  unseen_loses_confidence:
+    on: tick
+    when:
+      - expected(?o)
+      - last_seen(?o, ?ts)
+      - now(?t)
+      - ?t - ?ts > $unseen_grace
+      - confidence(?o, ?c)
+      - ?c > $decay
+    do: confidence(?o) -= $decay
+  unseen_leaves_the_scene:
+    on: tick
+    when:
+      - expected(?o)
+      - last_seen(?o, ?ts)
+      - now(?t)
+      - ?t - ?ts > $unseen_grace
+      - confidence(?o, ?c)
+      - ?c <= $decay
+    do:
+      - confidence(?o) = 0
+      - forget in_scene(?o)
