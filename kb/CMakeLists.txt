@@ -22,3 +22,6 @@ set_target_properties(scenekb_kb PROPERTIES OUTPUT_NAME scenekb_kb EXPORT_NAME k
 if(SCENEKB_BUILD_TESTS)
   add_subdirectory(test)
 endif()
+if(SCENEKB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -13,14 +13,14 @@ version: 1
 predicates:
   object: [symbol]          # every object the model knows, in the scene or remembered
   in_scene: [symbol]        # believed to be on the table now
+  remembered: [symbol]      # known, but not in the scene (it left it)
   type: {args: [symbol, symbol], key: 1}
   color: {args: [symbol, symbol], key: 1}
   size: {args: [symbol, symbol], key: 1}
   pose: {args: [symbol, number, number, number, number, number, number, number], key: 1}
   extents: {args: [symbol, number, number, number], key: 1}
   confidence: {args: [symbol, number], key: 1}
-  last_seen: {args: [symbol, number], key: 1}
-  last_segmented: {args: [symbol, number], key: 1}
+  last_seen: {args: [symbol, number], key: 1}   # last recognised, or found in a segment
   camera: {args: [number, number, number, number, number, number, number, number, number], key: 0}
 
 events:
@@ -41,6 +41,9 @@ params:
   min_overlap: 0.2          # of the smaller footprint, for `on`
   near_distance: 0.03       # footprints this close are near
   level_tolerance: 0.02     # ... when their bottoms are this close in height
+  reach: 0.3                # objects farther apart than this in x or y are not compared at
+                            # all (it must exceed the largest object): it keeps the cost of a
+                            # change to the objects around it, not to the whole KB
   # Field of view: narrower than the camera's, so that objects at the edge are not expected.
   view_margin_deg: 5.0
   view_near: 0.3
@@ -54,8 +57,7 @@ params:
   initial_confidence: 50
   gain: 10                  # per consistent recognition
   decay: 10                 # per tick while expected and unseen
-  unseen_grace: 0.5         # seconds unseen before the confidence decays
-  recent_segment: 1.0       # seconds a segment keeps an object counted as detected
+  unseen_grace: 0.5         # seconds unseen (and unsegmented) before the confidence decays
 
 rules:
   # --- Relations, from oriented boxes --------------------------------------------------------
@@ -68,24 +70,28 @@ rules:
     then: onTable(?o)
   on:
     when:
+      - pose(?a, ?xa, ?ya, ?za, ?qwa, ?qxa, ?qya, ?qza)
+      - pose(?b, ?xb, ?yb, ?zb, ?qwb, ?qxb, ?qyb, ?qzb)
+      - abs(?xa - ?xb) < $reach
+      - abs(?ya - ?yb) < $reach
+      - ?a != ?b
       - in_scene(?a)
       - in_scene(?b)
-      - ?a != ?b
-      - pose(?a, ?xa, ?ya, ?za, ?qwa, ?qxa, ?qya, ?qza)
       - extents(?a, ?exa, ?eya, ?eza)
-      - pose(?b, ?xb, ?yb, ?zb, ?qwb, ?qxb, ?qyb, ?qzb)
       - extents(?b, ?exb, ?eyb, ?ezb)
       - abs(box_bottom(?za, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza) - box_top(?zb, ?qwb, ?qxb, ?qyb, ?qzb, ?exb, ?eyb, ?ezb)) < $contact_tolerance
       - footprint_overlap(?xa, ?ya, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza, ?xb, ?yb, ?qwb, ?qxb, ?qyb, ?qzb, ?exb, ?eyb, ?ezb) > $min_overlap
     then: on(?a, ?b)
   near:
     when:
+      - pose(?a, ?xa, ?ya, ?za, ?qwa, ?qxa, ?qya, ?qza)
+      - pose(?b, ?xb, ?yb, ?zb, ?qwb, ?qxb, ?qyb, ?qzb)
+      - abs(?xa - ?xb) < $reach
+      - abs(?ya - ?yb) < $reach
+      - ?a != ?b
       - in_scene(?a)
       - in_scene(?b)
-      - ?a != ?b
-      - pose(?a, ?xa, ?ya, ?za, ?qwa, ?qxa, ?qya, ?qza)
       - extents(?a, ?exa, ?eya, ?eza)
-      - pose(?b, ?xb, ?yb, ?zb, ?qwb, ?qxb, ?qyb, ?qzb)
       - extents(?b, ?exb, ?eyb, ?ezb)
       - abs(box_bottom(?za, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza) - box_bottom(?zb, ?qwb, ?qxb, ?qyb, ?qzb, ?exb, ?eyb, ?ezb)) < $level_tolerance
       - footprint_gap(?xa, ?ya, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza, ?xb, ?yb, ?qwb, ?qxb, ?qyb, ?qzb, ?exb, ?eyb, ?ezb) < $near_distance
@@ -103,31 +109,23 @@ rules:
   occluded:
     when: on(_, ?o)
     then: occluded(?o)
-  # The segmentation exemption (paper, Algorithm 2): a recent segment around the object
-  # counts as a detection.
-  segmented:
-    when:
-      - in_scene(?o)
-      - last_segmented(?o, ?ts)
-      - now(?t)
-      - ?t - ?ts <= $recent_segment
-    then: segmented(?o)
+  # Expected to be recognised: in view and not covered. (The segmentation exemption is the
+  # update `segment_counts_as_detection` below.)
   expected:
     when:
       - inView(?o)
       - not occluded(?o)
-      - not segmented(?o)
     then: expected(?o)
 
   # --- Identity, during a recognition (paper, Algorithm 1, corrected) ------------------------
   # The nearest object in the scene of the recognised type (or not yet recognised at all).
   same_in_scene:
-    when: let ?o = argmin(?c, ?d | recognition(_, ?type, _, _, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, in_scene(?c), type(?c, ?t), ?t == ?type or ?t == unknown, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
+    when: let ?o = argmin(?c, ?d | recognition(_, ?type, _, _, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, in_scene(?c), type(?c, ?t), ?t == ?type or ?t == unknown, let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
     then: same_in_scene(?o)
   # Else a remembered object (out of the scene) whose attributes match: of those, the one
   # last seen nearest.
   same_remembered:
-    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, object(?c), not in_scene(?c), type(?c, ?type), color(?c, ?cc), $match_color == 0 or ?cc == ?color, size(?c, ?cs), $match_size == 0 or ?cs == ?size, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz))
+    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, remembered(?c), type(?c, ?type), color(?c, ?cc), $match_color == 0 or ?cc == ?color, size(?c, ?cs), $match_size == 0 or ?cs == ?size, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz))
     then: same_remembered(?o)
 
 updates:
@@ -152,6 +150,7 @@ updates:
           - same_remembered(?o)
           - now(?t)
         do:
+          - forget remembered(?o)
           - create in_scene(?o)
           - create pose(?o, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz)
           - create extents(?o, ?ex, ?ey, ?ez)
@@ -171,14 +170,17 @@ updates:
           - confidence(?obj) = $initial_confidence
           - last_seen(?obj) = ?t
 
-  segmented:
+  # The segmentation exemption (paper, Algorithm 2): an object whose centre lies in a segment
+  # counts as detected, so it does not lose confidence, even if no recognition found it.
+  segment_counts_as_detection:
     on: segment(?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez, ?points, ?h, ?s, ?v)
     when:
-      - in_scene(?o)
       - pose(?o, ?ox, ?oy, ?oz, _, _, _, _)
+      - abs(?ox - ?x) < $reach
+      - in_scene(?o)
       - in_box(?ox, ?oy, ?oz, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez) == 1
       - now(?t)
-    do: last_segmented(?o) = ?t
+    do: last_seen(?o) = ?t
 
   unseen_loses_confidence:
     on: tick
@@ -202,3 +204,4 @@ updates:
     do:
       - confidence(?o) = 0
       - forget in_scene(?o)
+      - create remembered(?o)

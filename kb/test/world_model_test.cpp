@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "scenekb/kb/world_model.h"
 
@@ -132,6 +135,60 @@ TEST_F(WorldModelTest, ABlockPutBackGetsItsOldIdAndANewOneANewId) {
   see("green", -0.2, 0.1, 0);
   EXPECT_EQ(model.objects().size(), 2U);
   EXPECT_EQ(object("obj2")->color, "green");
+}
+
+// The paper's with/without comparison (Algorithm 2): a row of six touching blocks whose
+// recognition drops out while segments keep arriving.
+int blocks_left_in_a_row_seen_only_by_segments(WorldModel& model) {
+  double t = 0;
+  CameraPose c;
+  c.position = {0, -0.6, 0.5};
+  c.orientation = looking_at(c.position, {0, 0, 0});
+  model.observe(Observation{t, c});
+  for (int i = 0; i < 6; ++i) {
+    Recognition r;
+    r.source = "linemod_hs";
+    r.type = "cube";
+    r.color = "red";
+    r.size = "small";
+    r.position = {0.05 * (i - 2.5), 0, 0.025};  // touching: 5 cm cubes 5 cm apart
+    r.extents = {0.05, 0.05, 0.05};
+    r.similarity = 0.97;
+    model.observe(Observation{t, r});
+  }
+  for (int frame = 0; frame < 40; ++frame) {
+    t += 0.5;
+    for (int i = 0; i < 6; ++i) {
+      Segment s;
+      s.centroid = {0.05 * (i - 2.5), 0, 0.025};
+      s.extents = {0.052, 0.052, 0.052};
+      s.points = 700;
+      model.observe(Observation{t, s});
+    }
+    model.observe(Observation{t, Tick{}});
+  }
+  int in_scene = 0;
+  for (const ObjectState& o : model.objects()) in_scene += o.in_scene ? 1 : 0;
+  return in_scene;
+}
+
+TEST(WorldModelSegmentation, SegmentsKeepARowOfTouchingBlocksAndWithoutTheRuleTheyGo) {
+  WorldModel with(SCENEKB_TABLETOP_RULES);
+  EXPECT_EQ(blocks_left_in_a_row_seen_only_by_segments(with), 6);
+  // The same rule file with the segmentation exemption switched off.
+  std::ifstream in(SCENEKB_TABLETOP_RULES);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto begin = text.find("  segment_counts_as_detection:");
+  const auto end = text.find("  unseen_loses_confidence:");
+  ASSERT_NE(begin, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  text.erase(begin, end - begin);
+  const std::filesystem::path copy =
+      std::filesystem::temp_directory_path() / "scenekb_tabletop_without_segments.yaml";
+  std::ofstream(copy) << text;
+  WorldModel without(copy.string());
+  EXPECT_LT(blocks_left_in_a_row_seen_only_by_segments(without), 6);
+  std::filesystem::remove(copy);
 }
 
 TEST_F(WorldModelTest, TheKBExportsAsJsonForAPlanner) {
