@@ -66,6 +66,8 @@ std::string explain(const kb::WorldModel& model, const std::string& atom) {
     return model.explain(atom);
   } catch (const engine::ParseError&) {
     throw BadAtom{};
+  } catch (const engine::ArityError&) {
+    throw BadAtom{};
   }
 }
 

@@ -20,7 +20,8 @@ predicates:
   pose: {args: [symbol, number, number, number, number, number, number, number], key: 1}
   extents: {args: [symbol, number, number, number], key: 1}
   confidence: {args: [symbol, number], key: 1}
-  last_seen: {args: [symbol, number], key: 1}   # last recognised, or found in a segment
+  # Last recognised, found in a segment, or excused (not expected: out of view, covered).
+  last_seen: {args: [symbol, number], key: 1}
   camera: {args: [number, number, number, number, number, number, number, number, number], key: 0}
 
 events:
@@ -118,9 +119,10 @@ rules:
     then: expected(?o)
 
   # --- Identity, during a recognition (paper, Algorithm 1, corrected) ------------------------
-  # The nearest object in the scene of the recognised type (or not yet recognised at all).
+  # The nearest object in the scene of the recognised type (or not yet recognised at all)
+  # whose colour and size do not contradict the recognition's (`unknown` contradicts nothing).
   same_in_scene:
-    when: let ?o = argmin(?c, ?d | recognition(_, ?type, _, _, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, in_scene(?c), type(?c, ?t), ?t == ?type or ?t == unknown, let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
+    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, in_scene(?c), type(?c, ?t), ?t == ?type or ?t == unknown, color(?c, ?cc), ?cc == ?color or ?cc == unknown or ?color == unknown, size(?c, ?cs), ?cs == ?size or ?cs == unknown or ?size == unknown, let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
     then: same_in_scene(?o)
   # Else a remembered object (out of the scene) whose attributes match: of those, the one
   # last seen nearest.
@@ -182,6 +184,15 @@ updates:
       - now(?t)
     do: last_seen(?o) = ?t
 
+  # While an object is not expected (out of view, covered), its absence is no evidence: its
+  # clock stands still, so it loses confidence only after the grace time once expected again.
+  excused_while_not_expected:
+    on: tick
+    when:
+      - in_scene(?o)
+      - not expected(?o)
+      - now(?t)
+    do: last_seen(?o) = ?t
   unseen_loses_confidence:
     on: tick
     when:

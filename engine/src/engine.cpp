@@ -384,6 +384,24 @@ Atom Engine::parse_atom(std::string_view text) {
           std::move(parsed.args)};
 }
 
+std::optional<Atom> Engine::find_atom(std::string_view text) const {
+  const EngineImpl& e = impl();
+  // Parsed against a copy of the symbol table: a symbol it adds is one this engine lacks.
+  SymbolTable scratch = e.symbols_;
+  internal::ParsedAtom parsed = internal::parse_atom(text, scratch);
+  for (const Term& t : parsed.args) {
+    if (t.is_symbol() && t.as_symbol().value() >= e.symbols_.size()) return std::nullopt;
+  }
+  const std::optional<PredicateId> p = find_predicate(parsed.predicate);
+  if (!p) return std::nullopt;
+  if (static_cast<int>(parsed.args.size()) != e.pred(*p).arity) {
+    throw ArityError("predicate '" + parsed.predicate + "' has " +
+                     std::to_string(e.pred(*p).arity) + " argument(s), got " +
+                     std::to_string(parsed.args.size()));
+  }
+  return Atom{*p, std::move(parsed.args)};
+}
+
 std::string Engine::format(const Atom& atom) const {
   return format(AtomView{atom.predicate, atom.args});
 }

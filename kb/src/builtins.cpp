@@ -25,7 +25,9 @@ double number(Args args, std::size_t i) {
 Eigen::Quaterniond quaternion(Args args, std::size_t at) {
   const Eigen::Quaterniond q(number(args, at), number(args, at + 1), number(args, at + 2),
                              number(args, at + 3));
-  if (!(q.norm() > 1e-12)) throw BuiltinError("a zero quaternion is no orientation");
+  const double norm = q.norm();
+  if (!std::isfinite(norm)) throw BuiltinError("a quaternion too large to normalise");
+  if (!(norm > 1e-12)) throw BuiltinError("a zero quaternion is no orientation");
   return q.normalized();
 }
 

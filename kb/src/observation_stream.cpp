@@ -45,7 +45,9 @@ Eigen::Matrix<double, N, 1> numbers(const Json& v, const std::string& what) {
 Eigen::Quaterniond orientation(const Json& object, const std::string& where) {
   const Eigen::Vector4d q = numbers<4>(field(object, "orientation", where), where + " orientation");
   const Eigen::Quaterniond out(q[0], q[1], q[2], q[3]);
-  if (!(out.norm() > 1e-9)) throw Malformed(where + " orientation is a zero quaternion");
+  const double norm = out.norm();
+  if (!std::isfinite(norm)) throw Malformed(where + " orientation is too large to normalise");
+  if (!(norm > 1e-9)) throw Malformed(where + " orientation is a zero quaternion");
   return out.normalized();
 }
 
@@ -116,10 +118,11 @@ Segment segment(const Json& s) {
   out.orientation = orientation(s, "segment");
   out.extents = extents(s, "segment");
   const Json& points = field(s, "points", "segment");
-  if (!points.is_number_integer() || points.get<long>() < 1) {
+  const double count = number(points, "segment points");
+  if (count < 1 || count != std::floor(count) || count > 1e15) {
     throw Malformed("segment points must be a whole number of at least 1");
   }
-  out.points = points.get<long>();
+  out.points = static_cast<long>(count);
   out.hsv = numbers<3>(field(s, "hsv", "segment"), "segment hsv");
   return out;
 }

@@ -181,17 +181,20 @@ std::vector<std::vector<std::string>> WorldModel::relations() const {
 void WorldModel::subscribe(Listener listener) { state_->listeners.push_back(std::move(listener)); }
 
 std::string WorldModel::explain(std::string_view atom) const {
-  // Parsing may declare the atom's predicate (vocabulary, not state): the engine is not const.
-  engine::Engine& e = state_->engine;
-  const engine::Atom a = e.parse_atom(atom);
-  const std::optional<engine::FactId> f = e.find(a);
-  if (!f || !e.is_in(*f)) return e.format(a) + " does not hold\n";
+  // Looked up, not parsed into the engine: asking about obj7 must not take the name obj7
+  // from the next fresh identifier.
+  const engine::Engine& e = state_->engine;
+  const std::optional<engine::Atom> a = e.find_atom(atom);
+  const std::optional<engine::FactId> f = a ? e.find(*a) : std::nullopt;
+  if (!f || !e.is_in(*f)) return std::string(atom) + " does not hold\n";
   return e.explain(*f).to_string();
 }
 
 std::string WorldModel::why_not(std::string_view atom) const {
-  engine::Engine& e = state_->engine;  // as in explain
-  return e.why_not(e.parse_atom(atom)).to_string();
+  const engine::Engine& e = state_->engine;
+  const std::optional<engine::Atom> a = e.find_atom(atom);
+  if (!a) return std::string(atom) + " does not hold: nothing in the KB or the rules names it\n";
+  return e.why_not(*a).to_string();
 }
 
 std::string WorldModel::to_json() const {

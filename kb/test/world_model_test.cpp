@@ -9,6 +9,8 @@
 #include <fstream>
 #include <iterator>
 
+#include <unistd.h>
+
 #include "scenekb/kb/world_model.h"
 
 namespace scenekb::kb {
@@ -94,9 +96,9 @@ TEST_F(WorldModelTest, RemovingTheTopMakesTheBlockBelowExpectedAgain) {
   EXPECT_TRUE(holds({"on", "obj2", "obj1"}));
   // The top goes: no longer recognised, it loses confidence while expected, and leaves.
   for (int i = 0; i < 20 && object("obj2")->in_scene; ++i) tick(0.5);
+  ASSERT_NE(object("obj2"), nullptr);  // remembered
   EXPECT_FALSE(object("obj2")->in_scene);
   EXPECT_FALSE(holds({"on", "obj2", "obj1"}));
-  EXPECT_NE(object("obj2"), nullptr);  // remembered
   // The block below is expected again: unseen, it loses confidence too.
   const double before = object("obj1")->confidence;
   tick(1.0);
@@ -113,7 +115,9 @@ TEST_F(WorldModelTest, ABlockOutOfViewStaysUnchangedAndIsUpdatedWhenItReturns) {
   for (int i = 0; i < 20; ++i) tick(0.5);
   EXPECT_TRUE(object("obj1")->in_scene);
   EXPECT_EQ(object("obj1")->confidence, 50);
-  look_at({0, 0, 0});  // back
+  look_at({0, 0, 0});  // back: its time out of view is no evidence against it
+  tick(0.1);
+  EXPECT_EQ(object("obj1")->confidence, 50);
   see("red", 0.002, 0, 0);
   EXPECT_EQ(object("obj1")->confidence, 60);
   EXPECT_NEAR(object("obj1")->position.x(), 0.002, 1e-12);
@@ -131,10 +135,23 @@ TEST_F(WorldModelTest, ABlockPutBackGetsItsOldIdAndANewOneANewId) {
   EXPECT_EQ(model.objects().size(), 1U);
   const std::string why = model.explain("in_scene(obj1)");
   EXPECT_THAT(why, ::testing::HasSubstr("update recognised on recognition(linemod_hs, cube, red"));
+  // Asking about an id that does not exist yet changes nothing, not even the next id.
+  EXPECT_EQ(model.explain("in_scene(obj2)"), "in_scene(obj2) does not hold\n");
   // A green one is new.
   see("green", -0.2, 0.1, 0);
   EXPECT_EQ(model.objects().size(), 2U);
+  ASSERT_NE(object("obj2"), nullptr);
   EXPECT_EQ(object("obj2")->color, "green");
+}
+
+TEST_F(WorldModelTest, ARecognitionOfAnotherColourNextToAnObjectIsAnotherObject) {
+  look_at({0, 0, 0});
+  see("red", 0, 0, 0);
+  see("blue", 0.01, 0, 0);  // within the match radius, but blue is not red
+  EXPECT_EQ(model.objects().size(), 2U);
+  EXPECT_EQ(object("obj1")->confidence, 50);
+  see("red", 0.005, 0, 0);  // the red one again
+  EXPECT_EQ(object("obj1")->confidence, 60);
 }
 
 // The paper's with/without comparison (Algorithm 2): a row of six touching blocks whose
@@ -184,7 +201,8 @@ TEST(WorldModelSegmentation, SegmentsKeepARowOfTouchingBlocksAndWithoutTheRuleTh
   ASSERT_NE(end, std::string::npos);
   text.erase(begin, end - begin);
   const std::filesystem::path copy =
-      std::filesystem::temp_directory_path() / "scenekb_tabletop_without_segments.yaml";
+      std::filesystem::temp_directory_path() /
+      ("scenekb_tabletop_without_segments_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(copy) << text;
   WorldModel without(copy.string());
   EXPECT_LT(blocks_left_in_a_row_seen_only_by_segments(without), 6);

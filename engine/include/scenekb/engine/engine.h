@@ -264,6 +264,11 @@ class Engine {
   /// Parses a ground atom such as `on(b1, b2)`, `pose(b1, 0.1, -2, 3e-2)` or `label('a b')`,
   /// declaring the predicate if needed. @throws ParseError, ArityError.
   Atom parse_atom(std::string_view text);
+  /// Parses a ground atom as parse_atom does, but declares and interns nothing: empty if its
+  /// predicate or one of its symbols is unknown to this engine (then it names no fact). For
+  /// questions (explain, why-not) that must not change what later fresh identifiers are.
+  /// @throws ParseError, ArityError (a known predicate with another number of arguments).
+  [[nodiscard]] std::optional<Atom> find_atom(std::string_view text) const;
   [[nodiscard]] std::string format(const Atom& atom) const;
   [[nodiscard]] std::string format(AtomView atom) const;
 

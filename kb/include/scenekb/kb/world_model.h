@@ -56,7 +56,7 @@ class WorldModel {
 
   /// Fires the observation's event at its time and returns what changed. All or nothing:
   /// @throws engine::EngineError (a time earlier than the last one, a resource limit), and
-  /// the model is then as it was.
+  /// the model is then as it was; RuleFileError if a reload removed the observation's event.
   engine::ChangeSet observe(const Observation& observation);
   /// A frame's observations in order; the net change of all of them. If one throws, those
   /// before it stay applied (each observation is one step), and the exception goes on.
@@ -72,7 +72,9 @@ class WorldModel {
   void subscribe(Listener listener);
 
   /// Why `atom` (e.g. "on(obj2, obj1)") holds: its justification tree, as text; "X does not
-  /// hold" if it does not. @throws engine::ParseError for an atom that does not parse.
+  /// hold" if it does not. Asking changes nothing (not even which names fresh identifiers
+  /// get). @throws engine::ParseError for an atom that does not parse, engine::ArityError
+  /// for a known predicate with another number of arguments.
   [[nodiscard]] std::string explain(std::string_view atom) const;
   /// Why `atom` does not hold: for each rule that could derive it, what fails.
   [[nodiscard]] std::string why_not(std::string_view atom) const;
@@ -82,7 +84,9 @@ class WorldModel {
   /// The dependency graph of facts and justifications, as Graphviz DOT.
   [[nodiscard]] std::string to_dot() const;
 
-  /// Reloads the rule file: only rules and updates that changed are touched (LiveRules).
+  /// Reloads the rule file: only rules and updates that changed are touched (LiveRules). A
+  /// reloaded file that no longer declares one of the four events is applied, and observe()
+  /// then throws RuleFileError for that kind of observation.
   rules::LiveRules::Result reload();
 
   [[nodiscard]] engine::Engine& engine();
