@@ -488,6 +488,11 @@ struct Grammar {
         ->required()
         ->type_name("STREAM");
     replay->add_flag("--json", o.replay.json, "one JSON object per step");
+    replay
+        ->add_option("--max-input-bytes", o.replay.max_input_bytes,
+                     "refuse a stream larger than this")
+        ->capture_default_str()
+        ->check(kPositiveCount);
     CLI::Option* replay_explain =
         replay->add_option("--explain", o.replay.explain, "explain this fact ...")
             ->type_name("FACT");

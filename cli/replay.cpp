@@ -84,9 +84,17 @@ int replay_steps(const ReplayOptions& options, std::ostream& out, std::ostream& 
     err << e.what();
     return 1;
   }
+  // A regular file of bounded size: a directory, /dev/zero or a FIFO that never ends would
+  // otherwise hang the replay or exhaust memory in a line that never ends.
   std::error_code ec;
-  if (std::filesystem::is_directory(options.stream, ec)) {
-    err << options.stream << ": error: is a directory, not an observation stream\n";
+  if (!std::filesystem::is_regular_file(options.stream, ec)) {
+    err << options.stream << ": error: not a regular file, so not an observation stream\n";
+    return 1;
+  }
+  if (const auto size = std::filesystem::file_size(options.stream, ec);
+      !ec && size > options.max_input_bytes) {
+    err << options.stream << ": error: " << size << " bytes, more than --max-input-bytes ("
+        << options.max_input_bytes << ")\n";
     return 1;
   }
   std::ifstream in(options.stream);

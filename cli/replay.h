@@ -17,6 +17,7 @@ struct ReplayOptions {
   std::size_t max_facts = 0;           // 0: the engine's default
   std::size_t max_justifications = 0;
   std::size_t explain_depth = 0;
+  std::size_t max_input_bytes = std::size_t{1} << 30;  // a larger stream is refused
 };
 
 /// Replays the stream: for each observation line (a step, numbered by its line), the change

@@ -78,6 +78,18 @@ TEST_F(Replay, JsonGivesOneObjectPerStep) {
   EXPECT_THAT(out, HasSubstr(R"j("in":["color(obj2, blue)")j"));
 }
 
+TEST_F(Replay, RefusesWhatIsNotABoundedRegularFile) {
+  std::ostringstream out;
+  std::ostringstream err;
+  EXPECT_EQ(run({"replay", "--rules", SCENEKB_TABLETOP_RULES, "/dev/zero"}, out, err), 1);
+  EXPECT_THAT(err.str(), HasSubstr("/dev/zero: error: not a regular file"));
+  EXPECT_EQ(run({"replay", "--rules", SCENEKB_TABLETOP_RULES, dir_.string()}, out, err), 1);
+  std::string o;
+  std::string e;
+  EXPECT_EQ(run_replay({"--max-input-bytes", "100"}, o, e), 1);
+  EXPECT_THAT(e, HasSubstr("more than --max-input-bytes (100)"));
+}
+
 TEST_F(Replay, ExplainsAFactAfterTheStepAsked) {
   std::string out;
   std::string err;

@@ -30,6 +30,15 @@ Aggregate over(Aggregate::Op op, std::vector<Literal> body, std::optional<Expr> 
   return a;
 }
 
+// nearest(?D, ?O): the candidate ?O of detection ?D at the least distance.
+Rule nearest_rule() {
+  return RuleBuilder("nearest")
+      .aggregate("O",
+                 over(Aggregate::Op::kArgMin,
+                      {pattern("candidate", {var("D"), var("C"), var("Dist")})}, ev("Dist"), "C"))
+      .then("nearest", {var("D"), var("O")});
+}
+
 class AggregateTest : public ::testing::Test {
  protected:
   Atom a(const char* text) { return engine.parse_atom(text); }
@@ -79,11 +88,7 @@ TEST_F(AggregateTest, AResultThatStaysTheSameIsNotReportedAsAChange) {
 }
 
 TEST_F(AggregateTest, ArgminPicksTheNearestAndBreaksTiesByTheWitnessNotByArrival) {
-  auto nearest = RuleBuilder("nearest")
-                     .aggregate("O", over(Aggregate::Op::kArgMin,
-                                          {pattern("candidate", {var("D"), var("C"), var("Dist")})},
-                                          ev("Dist"), "C"))
-                     .then("nearest", {var("D"), var("O")});
+  const Rule nearest = nearest_rule();
   engine.add_rule(nearest);
   engine.assert_fact(a("candidate(d1, obj9, 0.02)"));
   engine.assert_fact(a("candidate(d1, obj2, 0.02)"));
@@ -188,12 +193,7 @@ TEST_F(AggregateTest, AValueExpressionIsComputedPerSolution) {
 }
 
 TEST_F(AggregateTest, WhatFollowsFromAResultCascadesWhenTheResultChanges) {
-  engine.add_rule(
-      RuleBuilder("nearest")
-          .aggregate(
-              "O", over(Aggregate::Op::kArgMin,
-                        {pattern("candidate", {var("D"), var("C"), var("Dist")})}, ev("Dist"), "C"))
-          .then("nearest", {var("D"), var("O")}));
+  engine.add_rule(nearest_rule());
   engine.add_rule(
       RuleBuilder("claimed").when("nearest", {any(), var("O")}).then("claimed", {var("O")}));
   engine.assert_fact(a("candidate(d1, obj1, 0.02)"));
@@ -224,12 +224,7 @@ TEST_F(AggregateTest, TheGroupIsWhatTheAggregateSharesWithTheRestOfTheRule) {
 }
 
 TEST_F(AggregateTest, ExplainListsEverySolutionBestFirst) {
-  engine.add_rule(
-      RuleBuilder("nearest")
-          .aggregate(
-              "O", over(Aggregate::Op::kArgMin,
-                        {pattern("candidate", {var("D"), var("C"), var("Dist")})}, ev("Dist"), "C"))
-          .then("nearest", {var("D"), var("O")}));
+  engine.add_rule(nearest_rule());
   engine.assert_fact(a("candidate(d1, obj5, 0.04)"));
   engine.assert_fact(a("candidate(d1, obj2, 0.01)"));
   const std::string text = engine.explain(*engine.find(a("nearest(d1, obj2)"))).to_string();
