@@ -4,9 +4,8 @@ version: 1
 # segmentation exemptions, confidence, and semi-closed-world identity. Every tolerance is a
 # parameter. docs/world-model.md explains each rule in the paper's terms.
 #
-# First version (issue 9, in progress): tested on a two-block stack through facts-file events
-# (tests/rules/tabletop_stack); the observation stream, `scenekb replay` and the scenario
-# tests of the issue come next.
+# The scenarios it is tested on: kb/test/world_model_test.cpp, cli/test/replay_test.cpp and
+# tests/rules/tabletop_*.
 #
 # Frames: the table frame, metres, z up, the table top at z = 0; quaternions [w, x, y, z].
 
@@ -22,6 +21,8 @@ predicates:
   confidence: {args: [symbol, number], key: 1}
   # Last recognised, found in a segment, or excused (not expected: out of view, covered).
   last_seen: {args: [symbol, number], key: 1}
+  # An unknown object (a segment nothing explained) that a recognition showed to be another.
+  resolved_as: {args: [symbol, symbol], key: 0}
   camera: {args: [number, number, number, number, number, number, number, number, number], key: 0}
 
 events:
@@ -59,6 +60,8 @@ params:
   gain: 10                  # per consistent recognition
   decay: 10                 # per tick while expected and unseen
   unseen_grace: 0.5         # seconds unseen (and unsegmented) before the confidence decays
+  # Unknown objects.
+  min_segment_points: 200   # a segment this large that no object explains is an unknown object
 
 rules:
   # --- Relations, from oriented boxes --------------------------------------------------------
@@ -119,11 +122,16 @@ rules:
     then: expected(?o)
 
   # --- Identity, during a recognition (paper, Algorithm 1, corrected) ------------------------
-  # The nearest object in the scene of the recognised type (or not yet recognised at all)
-  # whose colour and size do not contradict the recognition's (`unknown` contradicts nothing).
+  # The nearest object in the scene of the recognised type whose colour and size do not
+  # contradict the recognition's (`unknown` contradicts nothing).
   same_in_scene:
-    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, in_scene(?c), type(?c, ?t), ?t == ?type or ?t == unknown, color(?c, ?cc), ?cc == ?color or ?cc == unknown or ?color == unknown, size(?c, ?cs), ?cs == ?size or ?cs == unknown or ?size == unknown, let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
+    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, in_scene(?c), type(?c, ?type), color(?c, ?cc), ?cc == ?color or ?cc == unknown or ?color == unknown, size(?c, ?cs), ?cs == ?size or ?cs == unknown or ?size == unknown, let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
     then: same_in_scene(?o)
+  # The nearest unknown object (a segment nothing explained) at the recognition: what the
+  # recognition resolves.
+  unknown_here:
+    when: let ?o = argmin(?c, ?d | recognition(_, _, _, _, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, in_scene(?c), type(?c, unknown), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
+    then: unknown_here(?o)
   # Else a remembered object (out of the scene) whose attributes match: of those, the one
   # last seen nearest.
   same_remembered:
@@ -159,6 +167,18 @@ updates:
           - confidence(?o) = $initial_confidence
           - last_seen(?o) = ?t
       - when:
+          - unknown_here(?o)
+          - now(?t)
+        do:
+          - type(?o) = ?type
+          - color(?o) = ?color
+          - size(?o) = ?size
+          - create pose(?o, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz)
+          - create extents(?o, ?ex, ?ey, ?ez)
+          - confidence(?o) += $gain
+          - clamp confidence(?o) between 0 and 100
+          - last_seen(?o) = ?t
+      - when:
           - ?sim >= $min_similarity
           - now(?t)
         do:
@@ -172,8 +192,46 @@ updates:
           - confidence(?obj) = $initial_confidence
           - last_seen(?obj) = ?t
 
+  # A recognition also names what was not known of the object it is: its colour (`linemod`
+  # without HS reports `unknown`) and its size.
+  recognition_names_the_colour:
+    on: recognition(_, _, ?color, _, _, _, _, _, _, _, _, _, _, _, _)
+    when:
+      - same_in_scene(?o)
+      - color(?o, unknown)
+      - ?color != unknown
+    do: color(?o) = ?color
+  recognition_names_the_size:
+    on: recognition(_, _, _, ?size, _, _, _, _, _, _, _, _, _, _, _)
+    when:
+      - same_in_scene(?o)
+      - size(?o, unknown)
+      - ?size != unknown
+    do: size(?o) = ?size
+  # A recognition of a remembered object where an unknown one stands: the unknown object was
+  # the remembered one, and gives way to it.
+  unknown_gives_way_to_remembered:
+    on: recognition(_, _, _, _, _, _, _, _, _, _, _, _, _, _, _)
+    when:
+      - not same_in_scene(_)
+      - same_remembered(?r)
+      - unknown_here(?o)
+    do:
+      - create resolved_as(?o, ?r)
+      - forget object(?o)
+      - forget in_scene(?o)
+      - forget type(?o, _)
+      - forget color(?o, _)
+      - forget size(?o, _)
+      - forget pose(?o, _, _, _, _, _, _, _)
+      - forget extents(?o, _, _, _)
+      - forget confidence(?o, _)
+      - forget last_seen(?o, _)
+
   # The segmentation exemption (paper, Algorithm 2): an object whose centre lies in a segment
-  # counts as detected, so it does not lose confidence, even if no recognition found it.
+  # counts as detected, so it does not lose confidence, even if no recognition found it. A
+  # large segment that explains no object in the scene is an unknown object, with an id of
+  # its own, in relations like any other, until a recognition says what it is.
   segment_counts_as_detection:
     on: segment(?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez, ?points, ?h, ?s, ?v)
     when:
@@ -183,6 +241,20 @@ updates:
       - in_box(?ox, ?oy, ?oz, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez) == 1
       - now(?t)
     do: last_seen(?o) = ?t
+    else:
+      - when:
+          - ?points >= $min_segment_points
+          - now(?t)
+        do:
+          - create object(new ?obj)
+          - create in_scene(?obj)
+          - type(?obj) = unknown
+          - color(?obj) = unknown
+          - size(?obj) = unknown
+          - create pose(?obj, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz)
+          - create extents(?obj, ?ex, ?ey, ?ez)
+          - confidence(?obj) = $initial_confidence
+          - last_seen(?obj) = ?t
 
   # While an object is not expected (out of view, covered), its absence is no evidence: its
   # clock stands still, so it loses confidence only after the grace time once expected again.
@@ -212,7 +284,29 @@ updates:
       - ?t - ?ts > $unseen_grace
       - confidence(?o, ?c)
       - ?c <= $decay
+      - not type(?o, unknown)
     do:
       - confidence(?o) = 0
       - forget in_scene(?o)
       - create remembered(?o)
+  # An unknown object that goes was never identified: nothing to remember it by.
+  unseen_unknown_is_forgotten:
+    on: tick
+    when:
+      - expected(?o)
+      - last_seen(?o, ?ts)
+      - now(?t)
+      - ?t - ?ts > $unseen_grace
+      - confidence(?o, ?c)
+      - ?c <= $decay
+      - type(?o, unknown)
+    do:
+      - forget object(?o)
+      - forget in_scene(?o)
+      - forget type(?o, _)
+      - forget color(?o, _)
+      - forget size(?o, _)
+      - forget pose(?o, _, _, _, _, _, _, _)
+      - forget extents(?o, _, _, _)
+      - forget confidence(?o, _)
+      - forget last_seen(?o, _)

@@ -209,6 +209,181 @@ TEST(WorldModelSegmentation, SegmentsKeepARowOfTouchingBlocksAndWithoutTheRuleTh
   std::filesystem::remove(copy);
 }
 
+// A frame as perception would give it: the camera, a segment for each block on the table,
+// then a recognition of each (segments come first, so a block put back is an unknown object
+// for a moment), then a tick.
+struct Block {
+  const char* color;
+  const char* size;
+  double x, y;
+  double side() const { return std::string(size) == "large" ? 0.08 : 0.05; }
+};
+
+class Episode {
+ public:
+  explicit Episode(WorldModel& model) : model_(model) {}
+  void frame(const std::vector<Block>& on_table, double dt = 0.5) {
+    t_ += dt;
+    CameraPose c;
+    c.position = {0, -0.6, 0.5};
+    c.orientation = looking_at(c.position, {0, 0, 0});
+    model_.observe(Observation{t_, c});
+    for (const Block& b : on_table) {
+      Segment s;
+      s.centroid = {b.x, b.y, b.side() / 2};
+      s.extents = Eigen::Vector3d::Constant(b.side() + 0.004);
+      s.points = 600;
+      model_.observe(Observation{t_, s});
+    }
+    for (const Block& b : on_table) {
+      Recognition r;
+      r.source = "linemod_hs";
+      r.type = "cube";
+      r.color = b.color;
+      r.size = b.size;
+      r.position = {b.x, b.y, b.side() / 2};
+      r.extents = Eigen::Vector3d::Constant(b.side());
+      r.similarity = 0.97;
+      model_.observe(Observation{t_, r});
+    }
+    model_.observe(Observation{t_, Tick{}});
+  }
+  // Frames until nothing changes in which objects are in the scene (a removed block leaves).
+  void settle(const std::vector<Block>& on_table) {
+    for (int i = 0; i < 20; ++i) frame(on_table);
+  }
+
+ private:
+  WorldModel& model_;
+  double t_ = 0;
+};
+
+// Which object is at (x, y) in the scene, or "" if none.
+std::string id_at(const WorldModel& model, double x, double y) {
+  for (const ObjectState& o : model.objects()) {
+    if (o.in_scene && std::hypot(o.position.x() - x, o.position.y() - y) < 0.01) return o.id;
+  }
+  return "";
+}
+
+std::vector<std::string> ids_in_scene(const WorldModel& model) {
+  std::vector<std::string> out;
+  for (const ObjectState& o : model.objects()) {
+    if (o.in_scene) out.push_back(o.id);
+  }
+  return out;
+}
+
+// The paper's Fig. 7: small and large, blue and green cubes; two removed; one of those and a
+// third removed and put back; all put back in other places. Each keeps its id by its colour
+// and size; a red cube, never seen, is new.
+TEST(WorldModelFig7, ReturningCubesGetTheirOldIdsAndANewCubeANewId) {
+  WorldModel model(SCENEKB_TABLETOP_RULES);
+  Episode episode(model);
+  const Block small_blue{"blue", "small", -0.15, 0.0};
+  const Block small_green{"green", "small", -0.05, 0.0};
+  const Block large_blue{"blue", "large", 0.05, 0.0};
+  const Block large_green{"green", "large", 0.15, 0.0};
+  // (a) all four: each gets an id.
+  episode.settle({small_blue, small_green, large_blue, large_green});
+  const std::string sb = id_at(model, -0.15, 0);
+  const std::string sg = id_at(model, -0.05, 0);
+  const std::string lb = id_at(model, 0.05, 0);
+  const std::string lg = id_at(model, 0.15, 0);
+  ASSERT_THAT((std::vector<std::string>{sb, sg, lb, lg}),
+              ::testing::UnorderedElementsAre("obj1", "obj2", "obj3", "obj4"));
+  // (b) the small green and the large blue are removed: they leave the scene.
+  episode.settle({small_blue, large_green});
+  EXPECT_THAT(ids_in_scene(model), ::testing::UnorderedElementsAre(sb, lg));
+  // (c) the large green is removed, then the large blue is put back where the small green was.
+  episode.settle({small_blue});
+  EXPECT_THAT(ids_in_scene(model), ::testing::UnorderedElementsAre(sb));
+  episode.settle({small_blue, {"blue", "large", -0.05, 0.0}});
+  EXPECT_EQ(id_at(model, -0.05, 0), lb);
+  // (d) the two others back too, in other places, and a red cube that was never there.
+  episode.settle({small_blue,
+                  {"blue", "large", -0.05, 0.0},
+                  {"green", "large", -0.15, 0.15},
+                  {"green", "small", 0.05, 0.15},
+                  {"red", "small", 0.2, -0.1}});
+  EXPECT_EQ(id_at(model, -0.15, 0.0), sb);
+  EXPECT_EQ(id_at(model, -0.05, 0.0), lb);
+  EXPECT_EQ(id_at(model, -0.15, 0.15), lg);
+  EXPECT_EQ(id_at(model, 0.05, 0.15), sg);
+  EXPECT_THAT(id_at(model, 0.2, -0.1), ::testing::Not(::testing::AnyOf(sb, sg, lb, lg, "")));
+  EXPECT_EQ(model.objects().size(), 5U);  // no unknown object left behind
+  // Why each has its id: the update, and the alternative of it, that decided.
+  const std::string back = model.explain("in_scene(" + sg + ")");
+  EXPECT_THAT(back, ::testing::HasSubstr("update recognised"));
+  EXPECT_THAT(back, ::testing::HasSubstr("recognition(linemod_hs, cube, green, small"));
+}
+
+// The segment of a small cube standing on the table at (x, y).
+Segment block_segment(double x, double y, long points) {
+  Segment s;
+  s.centroid = {x, y, 0.025};
+  s.extents = {0.05, 0.05, 0.05};
+  s.points = points;
+  return s;
+}
+
+TEST(WorldModelUnknownObjects, ASegmentNothingExplainsIsAnUnknownObjectUntilARecognitionSaysWhat) {
+  WorldModel model(SCENEKB_TABLETOP_RULES);
+  Episode episode(model);
+  // Only segments: something is there, in relations like any object.
+  const Segment s = block_segment(0.1, 0, 600);
+  model.observe(Observation{0, s});
+  ASSERT_EQ(model.objects().size(), 1U);
+  const ObjectState unknown = model.objects()[0];
+  EXPECT_EQ(unknown.type, "unknown");
+  EXPECT_TRUE(unknown.in_scene);
+  EXPECT_THAT(model.relations(), ::testing::Contains(Relation{"onTable", unknown.id}));
+  // The same segment again explains it: no second object.
+  model.observe(Observation{0.1, s});
+  EXPECT_EQ(model.objects().size(), 1U);
+  // A recognition there resolves it: same id, now a red cube.
+  episode.frame({{"red", "small", 0.1, 0}});
+  ASSERT_EQ(model.objects().size(), 1U);
+  EXPECT_EQ(model.objects()[0].id, unknown.id);
+  EXPECT_EQ(model.objects()[0].type, "cube");
+  EXPECT_EQ(model.objects()[0].color, "red");
+  EXPECT_EQ(model.objects()[0].size, "small");
+}
+
+TEST(WorldModelUnknownObjects, ASmallSegmentIsNoObject) {
+  WorldModel model(SCENEKB_TABLETOP_RULES);
+  const Segment s = block_segment(0.1, 0, 20);  // below $min_segment_points
+  model.observe(Observation{0, s});
+  EXPECT_TRUE(model.objects().empty());
+}
+
+TEST(WorldModelUnknownObjects, AnUnknownObjectThatGoesIsForgottenNotRemembered) {
+  WorldModel model(SCENEKB_TABLETOP_RULES);
+  Episode episode(model);
+  const Segment s = block_segment(0.1, 0, 600);
+  episode.frame({});
+  model.observe(Observation{0.5, s});
+  ASSERT_EQ(model.objects().size(), 1U);
+  episode.settle({});  // in view, never segmented again
+  EXPECT_TRUE(model.objects().empty());
+}
+
+TEST(WorldModelUnknownObjects, ARememberedBlockPutBackIsItselfNotTheUnknownObjectItsSegmentMade) {
+  WorldModel model(SCENEKB_TABLETOP_RULES);
+  Episode episode(model);
+  episode.settle({{"red", "small", 0.0, 0.0}});
+  ASSERT_EQ(model.objects().size(), 1U);
+  const std::string red = model.objects()[0].id;
+  episode.settle({});
+  ASSERT_FALSE(model.objects()[0].in_scene);
+  // Back elsewhere: its segment comes first and makes an unknown object, which gives way.
+  episode.frame({{"red", "small", 0.1, 0.1}});
+  EXPECT_EQ(id_at(model, 0.1, 0.1), red);
+  EXPECT_EQ(model.objects().size(), 1U);
+  EXPECT_THAT(model.explain("resolved_as(obj2, " + red + ")"),
+              ::testing::HasSubstr("update unknown_gives_way_to_remembered"));
+}
+
 TEST_F(WorldModelTest, TheKBExportsAsJsonForAPlanner) {
   look_at({0, 0, 0});
   see("red", 0, 0, 0);
