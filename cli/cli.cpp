@@ -500,8 +500,11 @@ struct Grammar {
         replay->add_option("--at", o.replay.at, "... after this step (a line of the stream)")
             ->type_name("STEP")
             ->check(kPositiveCount);
+    replay
+        ->add_option("--history", o.replay.history,
+                     "what updates did to this object (after --at STEP, or the last step)")
+        ->type_name("ID");
     replay_explain->needs(replay_at);
-    replay_at->needs(replay_explain);
     help = app.add_subcommand("help", "this text");
     app.footer(
         "--rules may be given several times: later files override parameters of earlier ones.\n"

@@ -71,6 +71,33 @@ std::string explain(const kb::WorldModel& model, const std::string& atom) {
   }
 }
 
+std::string history_text(const kb::WorldModel& model, const std::string& id) {
+  const std::vector<engine::UpdateRecord> records = model.history(id);
+  std::string s = "history of " + id + ": " + std::to_string(records.size()) + " update" +
+                  (records.size() == 1 ? "" : "s") + "\n";
+  for (const engine::UpdateRecord& r : records) s += r.to_string();
+  return s;
+}
+
+nlohmann::ordered_json history_json(const kb::WorldModel& model, const std::string& id) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const engine::UpdateRecord& r : model.history(id)) {
+    nlohmann::ordered_json j;
+    j["update"] = r.update;
+    j["alternative"] = r.alternative;
+    j["at"] = r.location.to_string();
+    j["event"] = r.event;
+    j["source"] = r.event_source;
+    if (r.time) j["t"] = *r.time;
+    j["bindings"] = nlohmann::ordered_json::object();
+    for (const auto& [name, value] : r.bindings) j["bindings"][name] = value;
+    j["conditions"] = r.conditions;
+    j["actions"] = r.actions;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
 int replay_steps(const ReplayOptions& options, std::ostream& out, std::ostream& err) {
   engine::EngineOptions engine_options;
   if (options.max_facts > 0) engine_options.max_facts = options.max_facts;
@@ -127,6 +154,7 @@ int replay_steps(const ReplayOptions& options, std::ostream& out, std::ostream& 
     std::vector<std::string> out_atoms;
     split(*model, changes, in_atoms, out_atoms);
     const bool explain_here = options.explain && options.at && *options.at == line;
+    const bool history_here = options.history && options.at && *options.at == line;
     if (options.json) {
       nlohmann::ordered_json step = nlohmann::ordered_json::parse(model->to_json());
       nlohmann::ordered_json j;
@@ -137,14 +165,25 @@ int replay_steps(const ReplayOptions& options, std::ostream& out, std::ostream& 
       j["in"] = in_atoms;
       j["out"] = out_atoms;
       if (explain_here) j["explain"] = explain(*model, *options.explain);
+      if (history_here) j["history"] = history_json(*model, *options.history);
       out << j.dump() << "\n";
     } else {
       print_text(*model, line, *o, in_atoms, out_atoms, out);
       if (explain_here) out << explain(*model, *options.explain);
+      if (history_here) out << history_text(*model, *options.history);
     }
-    explained = explained || explain_here;
+    explained = explained || explain_here || history_here;
   }
-  if (options.explain && !explained) {
+  if (options.history && !options.at) {
+    if (options.json) {
+      nlohmann::ordered_json j;
+      j["history"] = history_json(*model, *options.history);
+      out << j.dump() << "\n";
+    } else {
+      out << history_text(*model, *options.history);
+    }
+  }
+  if (options.at && !explained) {
     err << options.stream << ": error: --at " << options.at.value_or(0)
         << ": no observation on that line, so nothing was explained\n";
     return 1;
@@ -159,6 +198,10 @@ int replay_steps(const ReplayOptions& options, std::ostream& out, std::ostream& 
 }  // namespace
 
 int replay(const ReplayOptions& options, std::ostream& out, std::ostream& err) {
+  if (options.at && !options.explain && !options.history) {
+    err << "scenekb: error: --at needs --explain or --history: there is nothing to show\n";
+    return 2;
+  }
   try {
     return replay_steps(options, out, err);
   } catch (const BadAtom&) {

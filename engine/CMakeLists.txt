@@ -26,6 +26,7 @@ add_library(scenekb_engine
   src/term.cpp
   src/text.cpp
   src/transaction.cpp
+  src/update_history.cpp
   src/updates.cpp
   src/why_not.cpp
 )

@@ -102,5 +102,79 @@ TEST_F(Replay, ExplainsAFactAfterTheStepAsked) {
   EXPECT_THAT(err, HasSubstr("--at 3: no observation on that line"));
 }
 
+TEST_F(Replay, ShowsWhatHappenedToAnObject) {
+  std::string out;
+  std::string err;
+  run_replay({"--history", "obj1"}, out, err);
+  // Made at line 2 (the last alternative: a new object); covered at the tick of line 5, so
+  // its absence is excused.
+  EXPECT_THAT(out, HasSubstr("history of obj1: 2 updates\n"
+                             "update recognised, else 3 (at "));
+  EXPECT_THAT(out, HasSubstr("  did +pose(obj1, 0.0, 0.0, 0.025, "));
+  EXPECT_THAT(out, HasSubstr("update excused_while_not_expected (at "));
+  EXPECT_THAT(out, HasSubstr("on tick from tick at t=0.4\n"));
+  EXPECT_THAT(out, HasSubstr("  saw not expected(obj1)\n"));
+  EXPECT_THAT(out, HasSubstr("  did +last_seen(obj1, 0.4)\n"));
+  std::string at_out;
+  run_replay({"--history", "obj2", "--at", "2", "--json"}, at_out, err);
+  EXPECT_THAT(at_out, HasSubstr(R"("history":[])"));  // obj2 did not exist yet
+  std::string bad;
+  EXPECT_EQ(run_replay({"--at", "2"}, bad, err), 2);
+  EXPECT_THAT(err, HasSubstr("--at needs --explain or --history"));
+}
+
+// Every kind of malformed line, between good ones: each reported with its line and skipped,
+// and the KB at the end is the KB of the good lines alone.
+TEST_F(Replay, MalformedLinesOfEveryKindAreReportedAndLoseNothing) {
+  std::ifstream good_in(dir_ / "stream.jsonl");
+  std::vector<std::string> good;
+  for (std::string line; std::getline(good_in, line);) good.push_back(line);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {R"({"t": 0.2, "recognition": {"source": "linemod_hs", "type": "cube", "position": [0.1, 0, 0.025], "orientation": [1, 0, 0, 0], "similarity": 0.97}})",
+       "has no \"extents\""},
+      {R"({"t": 0.2, "recognition": {"source": "linemod_hs", "type": "cube", "position": [NaN, 0, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "similarity": 0.97}})",
+       "not JSON"},
+      {R"({"t": 0.2, "recognition": {"source": "linemod_hs", "type": "cube", "position": [1e999, 0, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "similarity": 0.97}})",
+       "not JSON"},
+      {R"({"t": 0.2, "segment": {"centroid": [0, 0, 0.02], "orientation": [1, 0, 0, 0], "extents": [0.05, -0.05, 0.05], "points": 700, "hsv": [0, 0, 0]}})",
+       "extents cannot be negative"},
+      {R"({"t": 0.2, "recognition": {"source": "yolo", "type": "cube", "position": [0.1, 0, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "similarity": 0.97}})",
+       "unknown recognition source \"yolo\""},
+      {R"({"t": 0.05, "tick": {}})", "t goes backwards"},
+      {R"({"t": 0.2, "lidar": {"points": 3}})", "no observation: expected one of"},
+      {R"({"t": 0.2, "camera": {"position": [0, -0.6, 0.5], "orientation": [0, 0, 0, 0]}})",
+       "zero quaternion"},
+  };
+  // Good lines 1-3, then every bad one, then the rest of the good ones.
+  std::ofstream mixed(dir_ / "mixed.jsonl");
+  for (std::size_t i = 0; i < 3; ++i) mixed << good[i] << "\n";
+  for (const auto& [line, message] : bad) mixed << line << "\n";
+  for (std::size_t i = 3; i < good.size(); ++i) mixed << good[i] << "\n";
+  mixed.close();
+  std::ostringstream good_out;
+  std::ostringstream good_err;
+  run({"replay", "--rules", SCENEKB_TABLETOP_RULES, (dir_ / "stream.jsonl").string(), "--json"},
+      good_out, good_err);
+  std::ostringstream mixed_out;
+  std::ostringstream mixed_err;
+  EXPECT_EQ(
+      run({"replay", "--rules", SCENEKB_TABLETOP_RULES, (dir_ / "mixed.jsonl").string(), "--json"},
+          mixed_out, mixed_err),
+      1);
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    EXPECT_THAT(mixed_err.str(), HasSubstr("mixed.jsonl:" + std::to_string(4 + i) + ":"))
+        << bad[i].second;
+    EXPECT_THAT(mixed_err.str(), HasSubstr(bad[i].second));
+  }
+  // The last step's KB, without its step number: the same objects and relations.
+  const auto last_kb = [](const std::string& text) {
+    const std::string last = text.substr(text.rfind("{\"step\""));
+    return last.substr(last.find("\"objects\""), last.find("\"in\"") - last.find("\"objects\""));
+  };
+  ASSERT_FALSE(good_out.str().empty());
+  EXPECT_EQ(last_kb(mixed_out.str()), last_kb(good_out.str()));
+  EXPECT_THAT(last_kb(good_out.str()), HasSubstr(R"(["on","obj2","obj1"])"));
+}
+
 }  // namespace
 }  // namespace scenekb::cli

@@ -47,6 +47,14 @@ std::string symbol_prefix_problem(const std::string& prefix) {
   return {};
 }
 
+// A slot the records of an alternative show (UpdateMatch).
+void mark_bound(CompiledUpdate::Branch& branch, int slot) {
+  if (slot < 0) return;
+  const auto s = static_cast<std::size_t>(slot);
+  if (branch.bound.size() <= s) branch.bound.resize(s + 1, 0);
+  branch.bound[s] = 1;
+}
+
 }  // namespace
 
 SymbolId EngineImpl::fresh_symbol(const std::string& prefix) {
@@ -152,6 +160,13 @@ CompiledUpdate::Branch EngineImpl::compile_branch(CompiledUpdate& u,
     }
     branch.actions.push_back(std::move(ca));
   }
+  // What the records of this alternative show: the trigger's variables, its conditions'
+  // and its fresh identifiers (the slot map is the update's, so sized at the end).
+  for (const std::string& v : trigger_vars) mark_bound(branch, u.slots.find(v));
+  for (const Literal& l : conditions) {
+    for (const std::string& v : literal_variables(l)) mark_bound(branch, u.slots.find(v));
+  }
+  for (const auto& f : branch.fresh) mark_bound(branch, static_cast<int>(f.first));
   return branch;
 }
 
@@ -202,6 +217,18 @@ UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
   for (const UpdateAlternative& alt : u.source.otherwise) {
     u.branches.push_back(compile_branch(u, alt.conditions, alt.actions, alt.fresh, trigger_vars,
                                         alt.location.known() ? alt.location : loc));
+  }
+  for (std::size_t b = 0; b < u.branches.size(); ++b) {
+    auto info = std::make_shared<AlternativeInfo>();
+    info->update = u.source.name;
+    info->alternative = b;
+    const SourceLocation& at = b == 0 ? loc : u.source.otherwise[b - 1].location;
+    info->location = at.known() ? at : loc;
+    info->slots = u.slots;
+    info->bound = u.branches[b].bound;
+    info->bound.resize(u.slots.names.size(), 0);
+    info->conditions = b == 0 ? u.source.conditions : u.source.otherwise[b - 1].conditions;
+    u.branches[b].info = std::move(info);
   }
   checkpoint.commit();
   updates_.push_back(std::move(u));

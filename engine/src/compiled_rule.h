@@ -138,6 +138,8 @@ struct CompiledAction {
   int index = -1;              // kRetract with wildcards: index on the other arguments, if any
 };
 
+struct AlternativeInfo;  // update_history.h
+
 struct CompiledUpdate {
   UpdateRuleId id;
   UpdateRule source;
@@ -151,6 +153,8 @@ struct CompiledUpdate {
     Plan plan;  // query mode
     std::vector<CompiledAction> actions;
     std::vector<std::pair<std::uint32_t, std::string>> fresh;  // slot, prefix
+    std::vector<char> bound;                                   // by slot: given a value here
+    std::shared_ptr<const AlternativeInfo> info;               // what its records show
   };
   std::vector<Branch> branches;
   /// The actions of branch `b` as written.

@@ -19,6 +19,7 @@
 #include "range_index.h"
 #include "scenekb/engine/engine.h"
 #include "slot_arena.h"
+#include "update_history.h"
 
 namespace scenekb::engine::internal {
 
@@ -313,8 +314,10 @@ class EngineImpl {
   [[nodiscard]] const Provenance* provenance_of(FactId f) const {
     if (f.value() >= provenance_.size()) return nullptr;
     const Provenance& p = provenance_[f.value()];
-    return p.source.empty() && !p.time ? nullptr : &p;
+    return p.source.empty() && !p.time && !p.update ? nullptr : &p;
   }
+  /// What update matches did, per symbol (Engine::history).
+  UpdateHistory history_{options_.history_length};
   /// A symbol `prefix`N never interned before, N counting up per prefix (FreshId).
   SymbolId fresh_symbol(const std::string& prefix);
   std::unordered_map<std::string, std::uint64_t> fresh_counters_;

@@ -39,6 +39,11 @@ class Explainer {
       if (const Provenance* p = e_.provenance_of(f)) {
         out.source = p->source;
         out.time = p->time;
+        if (p->update) {
+          out.update = internal::describe(*p->update, e_);
+          out.source = out.update->heading();
+          out.time = out.update->time;
+        }
       }
       return out;
     }
@@ -168,8 +173,22 @@ void print(const ExplanationNode& n, int depth, std::string& out) {
     case ExplanationNode::Kind::kPremise:
       out += "  [premise";
       if (!n.source.empty()) out += " from " + n.source;
-      if (n.time) out += " at t=" + format_term(Term::real(*n.time), SymbolTable{});
-      out += "]\n";
+      if (n.time && !n.update) out += " at t=" + format_term(Term::real(*n.time), SymbolTable{});
+      out += "]";
+      if (n.update) {
+        // What the update saw when it made this premise.
+        if (!n.update->bindings.empty()) {
+          out += " with ";
+          for (std::size_t i = 0; i < n.update->bindings.size(); ++i) {
+            out +=
+                (i ? ", " : "") + n.update->bindings[i].first + "=" + n.update->bindings[i].second;
+          }
+        }
+        out += "\n";
+        for (const std::string& c : n.update->conditions) out += pad + "  saw " + c + "\n";
+        return;
+      }
+      out += "\n";
       return;
     case ExplanationNode::Kind::kDerived:
       break;

@@ -126,6 +126,7 @@ void EngineImpl::commit_provenance(std::size_t provenance_count) {
     if (was_premise && !node(f).premise) {
       provenance_[f.value()].source.clear();
       provenance_[f.value()].time.reset();
+      provenance_[f.value()].update.reset();
     }
   }
   for (std::size_t i = 0; i < provenance_count; ++i) {

@@ -12,11 +12,19 @@ using internal::EngineImpl;
 
 namespace {
 
-// The premise changes that the update rules triggered by `event` make, matched against the
-// state now (during the event: the event holds, and so does what follows from it).
-Batch collect_updates(EngineImpl& e, const Atom& event, const std::string& event_text,
-                      const Provenance& provenance) {
+// What the update rules triggered by an event do: the premise changes, and a record of each
+// match (what it saw and did) for explain and the history.
+struct Collected {
   Batch batch;
+  std::vector<std::shared_ptr<const internal::UpdateMatch>> matches;
+};
+
+// The updates triggered by `event`, matched against the state now (during the event: the
+// event holds, and so does what follows from it).
+Collected collect_updates(EngineImpl& e, const Atom& event, const Provenance& provenance) {
+  Collected out;
+  Batch& batch = out.batch;
+  std::shared_ptr<const internal::FiredEvent> fired;  // made at the first match
   // Every update sees the same state: all matches are computed first, then applied.
   for (internal::CompiledUpdate& u : e.updates()) {
     if (!u.alive || u.trigger != event.predicate) continue;
@@ -33,7 +41,6 @@ Batch collect_updates(EngineImpl& e, const Atom& event, const std::string& event
       }
     }
     if (!matches) continue;
-    Provenance source{"update " + u.source.name + " on " + event_text, provenance.time};
     // The first branch with a match fires; the alternatives after it are not tried.
     for (std::size_t b = 0; b < u.branches.size(); ++b) {
       const internal::CompiledUpdate::Branch& branch = u.branches[b];
@@ -41,6 +48,15 @@ Batch collect_updates(EngineImpl& e, const Atom& event, const std::string& event
       bool matched = false;
       e.match_query(branch.plan, u.constants, branch_slots, [&](const std::vector<Term>& found) {
         matched = true;
+        if (!fired) {
+          fired = std::make_shared<internal::FiredEvent>(
+              internal::FiredEvent{event, provenance.source, provenance.time});
+        }
+        auto record = std::make_shared<internal::UpdateMatch>();
+        record->alternative = branch.info;
+        record->event = fired;
+        // The source is the record; explain reads it from there.
+        const Provenance source{{}, provenance.time, record};
         // Fresh identifiers first: every action of this match sees the same ones.
         std::vector<Term> values = found;
         for (const auto& [slot, prefix] : branch.fresh) {
@@ -69,12 +85,14 @@ Batch collect_updates(EngineImpl& e, const Atom& event, const std::string& event
           }
           if (!ok) continue;
           if (action.kind == Action::Kind::kAssert) {
+            record->actions.push_back({true, atom});
             batch.assert_fact(std::move(atom), source);
             continue;
           }
           bool has_wildcard = false;
           for (bool w : wild) has_wildcard = has_wildcard || w;
           if (!has_wildcard) {
+            record->actions.push_back({false, atom});
             batch.retract_fact(std::move(atom));
             continue;
           }
@@ -93,14 +111,20 @@ Batch collect_updates(EngineImpl& e, const Atom& event, const std::string& event
             for (std::size_t i = 0; i < args.size() && same; ++i) {
               same = wild[i] || args[i] == atom.args[i];
             }
-            if (same) batch.retract_fact(Atom{action.predicate, {args.begin(), args.end()}});
+            if (same) {
+              Atom found_atom{action.predicate, {args.begin(), args.end()}};
+              record->actions.push_back({false, found_atom});
+              batch.retract_fact(std::move(found_atom));
+            }
           }
         }
+        record->values = std::move(values);
+        out.matches.push_back(std::move(record));
       });
       if (matched) break;
     }
   }
-  return batch;
+  return out;
 }
 
 }  // namespace
@@ -109,7 +133,6 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
   EngineImpl& e = impl();
   e.check_atom(event);
   e.check_premise_predicate(event.predicate);
-  const std::string event_text = format(event);
   // The clock's change, checked before anything changes.
   Batch clock;
   const bool ticks = provenance.time.has_value() && !e.options_.clock.empty();
@@ -143,12 +166,14 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
         const bool standing = e.node(held).premise;  // asserted from outside as well
         if (!standing) e.change_premise(held, true);
         e.propagate();
-        const Batch batch = collect_updates(e, event, event_text, provenance);
+        const Collected collected = collect_updates(e, event, provenance);
         if (!standing) e.change_premise(held, false);
-        const std::size_t staged = e.stage_batch(batch, clock_staged);
+        const std::size_t staged = e.stage_batch(collected.batch, clock_staged);
         e.propagate();
+        for (const auto& match : collected.matches) e.history_.reserve(*match);
         ChangeSet changes = e.finish_operation();
         e.commit_provenance(staged);
+        for (const auto& match : collected.matches) e.history_.record(match);
         if (ticks) e.now_ = provenance.time;
         return changes;
       },

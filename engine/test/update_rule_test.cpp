@@ -205,8 +205,55 @@ TEST_F(UpdateRuleTest, AnUpdatedPremiseRemembersWhichRuleMadeIt) {
   engine.assert_fact(a("confidence(b1, 50)"));
   engine.fire(a("seen(b1)"), {"linemod", 3.0});
   Explanation ex = engine.explain(*engine.find(a("confidence(b1, 60)")));
-  EXPECT_EQ(ex.root.source, "update seen_raises_confidence on seen(b1)");
+  EXPECT_EQ(ex.root.source, "update seen_raises_confidence on seen(b1) from linemod at t=3.0");
   EXPECT_EQ(ex.root.time, 3.0);
+  // What the update saw when it fired, long after the event has gone.
+  ASSERT_TRUE(ex.root.update.has_value());
+  const UpdateRecord& r = *ex.root.update;
+  EXPECT_EQ(r.update, "seen_raises_confidence");
+  EXPECT_EQ(r.alternative, 0U);
+  EXPECT_EQ(r.event, "seen(b1)");
+  EXPECT_EQ(r.event_source, "linemod");
+  EXPECT_EQ(r.bindings, (std::vector<Binding>{{"?O", "b1"}, {"?C", "50"}}));
+  EXPECT_EQ(r.conditions, std::vector<std::string>{"confidence(b1, 50)"});
+  EXPECT_EQ(r.actions, std::vector<std::string>{"+confidence(b1, 60)"});
+}
+
+TEST_F(UpdateRuleTest, TheHistoryOfASymbolListsWhatUpdatesDidToItOldestFirstAndBounded) {
+  EngineOptions options;
+  options.history_length = 3;
+  Engine small(options);
+  small.add_update_rule(UpdateRuleBuilder("seen")
+                            .on("seen", {var("O"), var("N")})
+                            .assert_fact("count", {ev("O"), ev("N")})
+                            .build());
+  small.declare_functional("count", 2, 1);
+  for (int i = 1; i <= 5; ++i) {
+    small.fire(small.parse_atom("seen(b1, " + std::to_string(i) + ")"), {"cam", double(i)});
+  }
+  small.fire(small.parse_atom("seen(b2, 9)"));
+  const std::vector<UpdateRecord> h = small.history("b1");
+  ASSERT_EQ(h.size(), 3U);  // the latest three of five
+  EXPECT_EQ(h[0].actions, std::vector<std::string>{"+count(b1, 3)"});
+  EXPECT_EQ(h[2].actions, std::vector<std::string>{"+count(b1, 5)"});
+  EXPECT_EQ(h[2].time, 5.0);
+  EXPECT_EQ(small.history("b2").size(), 1U);
+  EXPECT_TRUE(small.history("b3").empty());  // unknown: nothing, and not interned
+  EXPECT_FALSE(small.symbols().find("b3").valid());
+}
+
+TEST_F(UpdateRuleTest, AFailedFireRecordsNoHistory) {
+  EngineOptions options;
+  options.max_facts = 3;
+  Engine small(options);
+  small.add_update_rule(UpdateRuleBuilder("grow")
+                            .on("grow", {var("O")})
+                            .assert_fact("a", {ev("O")})
+                            .assert_fact("b", {ev("O")})
+                            .assert_fact("c", {ev("O")})
+                            .build());
+  EXPECT_THROW(small.fire(small.parse_atom("grow(x)")), ResourceLimitError);
+  EXPECT_TRUE(small.history("x").empty());
 }
 
 TEST_F(UpdateRuleTest, AnAssertWithAWildcardIsRejected) {

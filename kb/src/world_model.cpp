@@ -197,6 +197,10 @@ std::string WorldModel::why_not(std::string_view atom) const {
   return e.why_not(*a).to_string();
 }
 
+std::vector<engine::UpdateRecord> WorldModel::history(std::string_view id) const {
+  return state_->engine.history(id);
+}
+
 std::string WorldModel::to_json() const {
   nlohmann::ordered_json out;
   if (auto t = state_->engine.now()) out["t"] = *t;

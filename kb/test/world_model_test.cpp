@@ -133,8 +133,12 @@ TEST_F(WorldModelTest, ABlockPutBackGetsItsOldIdAndANewOneANewId) {
   see("red", 0.2, 0.1, 0);
   EXPECT_TRUE(object("obj1")->in_scene);
   EXPECT_EQ(model.objects().size(), 1U);
+  // Why: the remembered alternative of `recognised`, on that recognition, and what it saw.
   const std::string why = model.explain("in_scene(obj1)");
-  EXPECT_THAT(why, ::testing::HasSubstr("update recognised on recognition(linemod_hs, cube, red"));
+  EXPECT_THAT(why, ::testing::HasSubstr("update recognised, else 1 (at "));
+  EXPECT_THAT(why, ::testing::HasSubstr("on recognition(linemod_hs, cube, red"));
+  EXPECT_THAT(why, ::testing::HasSubstr("from linemod_hs at t="));
+  EXPECT_THAT(why, ::testing::HasSubstr("saw same_remembered(obj1)"));
   // Asking about an id that does not exist yet changes nothing, not even the next id.
   EXPECT_EQ(model.explain("in_scene(obj2)"), "in_scene(obj2) does not hold\n");
   // A green one is new.
@@ -278,7 +282,9 @@ std::vector<std::string> ids_in_scene(const WorldModel& model) {
 // third removed and put back; all put back in other places. Each keeps its id by its colour
 // and size; a red cube, never seen, is new.
 TEST(WorldModelFig7, ReturningCubesGetTheirOldIdsAndANewCubeANewId) {
-  WorldModel model(SCENEKB_TABLETOP_RULES);
+  engine::EngineOptions options;
+  options.history_length = 1000;  // the whole episode
+  WorldModel model(SCENEKB_TABLETOP_RULES, options);
   Episode episode(model);
   const Block small_blue{"blue", "small", -0.15, 0.0};
   const Block small_green{"green", "small", -0.05, 0.0};
@@ -312,10 +318,28 @@ TEST(WorldModelFig7, ReturningCubesGetTheirOldIdsAndANewCubeANewId) {
   EXPECT_EQ(id_at(model, 0.05, 0.15), sg);
   EXPECT_THAT(id_at(model, 0.2, -0.1), ::testing::Not(::testing::AnyOf(sb, sg, lb, lg, "")));
   EXPECT_EQ(model.objects().size(), 5U);  // no unknown object left behind
-  // Why each has its id: the update, and the alternative of it, that decided.
-  const std::string back = model.explain("in_scene(" + sg + ")");
-  EXPECT_THAT(back, ::testing::HasSubstr("update recognised"));
-  EXPECT_THAT(back, ::testing::HasSubstr("recognition(linemod_hs, cube, green, small"));
+  // Why each has its id: the alternative of `recognised` that decided, and what it saw.
+  for (const std::string& id : {sg, lg, lb}) {
+    const std::string why = model.explain("in_scene(" + id + ")");
+    EXPECT_THAT(why, ::testing::HasSubstr("update recognised, else 1")) << id;
+    EXPECT_THAT(why, ::testing::HasSubstr("saw same_remembered(" + id + ")")) << id;
+  }
+  // The red cube: its segment came first and made an unknown object, which the recognition
+  // then resolved.
+  const std::string red = id_at(model, 0.2, -0.1);
+  EXPECT_THAT(model.explain("object(" + red + ")"),
+              ::testing::HasSubstr("update segment_counts_as_detection, else 1"));
+  const std::vector<engine::UpdateRecord> red_history = model.history(red);
+  ASSERT_GE(red_history.size(), 2U);
+  EXPECT_EQ(red_history[0].update, "segment_counts_as_detection");
+  EXPECT_EQ(red_history[1].update, "recognised");
+  EXPECT_EQ(red_history[1].alternative, 2U);
+  EXPECT_THAT(red_history[1].conditions, ::testing::Contains("unknown_here(" + red + ")"));
+  // What happened to the small green cube: it left the scene in (b), and came back in (d).
+  std::vector<std::string> updates;
+  for (const engine::UpdateRecord& r : model.history(sg)) updates.push_back(r.update);
+  EXPECT_THAT(updates, ::testing::Contains("unseen_leaves_the_scene"));
+  EXPECT_EQ(updates.back(), "recognised");
 }
 
 // The segment of a small cube standing on the table at (x, y).
@@ -382,6 +406,106 @@ TEST(WorldModelUnknownObjects, ARememberedBlockPutBackIsItselfNotTheUnknownObjec
   EXPECT_EQ(model.objects().size(), 1U);
   EXPECT_THAT(model.explain("resolved_as(obj2, " + red + ")"),
               ::testing::HasSubstr("update unknown_gives_way_to_remembered"));
+}
+
+TEST_F(WorldModelTest, ARecognitionNamesAColourThatWasUnknown) {
+  look_at({0, 0, 0});
+  Recognition r;
+  r.source = "linemod";  // no HS histogram: it cannot tell the colour
+  r.type = "cube";
+  r.color = "unknown";
+  r.size = "small";
+  r.position = {0, 0, 0.025};
+  r.extents = {0.05, 0.05, 0.05};
+  r.similarity = 0.97;
+  model.observe(Observation{t, r});
+  EXPECT_EQ(object("obj1")->color, "unknown");
+  see("red", 0.002, 0, 0);
+  EXPECT_EQ(model.objects().size(), 1U);
+  EXPECT_EQ(object("obj1")->color, "red");
+  see("blue", 0.002, 0, 0);  // now known: blue is another object
+  EXPECT_EQ(model.objects().size(), 2U);
+}
+
+// A copy of rules/tabletop.yaml with one parameter's value replaced, in a file of its own.
+class RuleFileCopy {
+ public:
+  explicit RuleFileCopy(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() /
+              ("scenekb_" + name + "_" + std::to_string(::getpid()) + ".yaml")) {
+    std::ifstream in(SCENEKB_TABLETOP_RULES);
+    text_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    write();
+  }
+  ~RuleFileCopy() { std::filesystem::remove(path_); }
+  RuleFileCopy(const RuleFileCopy&) = delete;
+  RuleFileCopy& operator=(const RuleFileCopy&) = delete;
+
+  // `  name: old` becomes `  name: value`.
+  void set(const std::string& param, const std::string& value) {
+    const std::string key = "\n  " + param + ": ";
+    const auto at = text_.find(key);
+    ASSERT_NE(at, std::string::npos) << param;
+    const auto begin = at + key.size();
+    text_.replace(begin, text_.find_first_of(" \n", begin) - begin, value);
+    write();
+  }
+  [[nodiscard]] std::string path() const { return path_.string(); }
+
+ private:
+  void write() { std::ofstream(path_) << text_; }
+  std::filesystem::path path_;
+  std::string text_;
+};
+
+TEST(WorldModelRuleEdits, EditingAToleranceInACopyOfTheRuleFileChangesTheRelations) {
+  const auto near_pairs = [](const WorldModel& m) {
+    int n = 0;
+    for (const Relation& r : m.relations()) n += r[0] == "near" ? 1 : 0;
+    return n;
+  };
+  WorldModel original(SCENEKB_TABLETOP_RULES);
+  Episode a(original);
+  a.settle({{"red", "small", 0.0, 0.0}, {"blue", "small", 0.07, 0.0}});  // a 2 cm gap
+  EXPECT_EQ(near_pairs(original), 2);                                    // both ways
+  RuleFileCopy copy("near_tolerance");
+  copy.set("near_distance", "0.01");
+  WorldModel edited(copy.path());
+  Episode b(edited);
+  b.settle({{"red", "small", 0.0, 0.0}, {"blue", "small", 0.07, 0.0}});
+  EXPECT_EQ(near_pairs(edited), 0);
+  EXPECT_EQ(edited.objects().size(), 2U);
+}
+
+TEST(WorldModelRuleEdits, AReloadDuringAnEpisodeChangesOnlyWhatTheEditTouches) {
+  RuleFileCopy copy("live_reload");
+  WorldModel model(copy.path());
+  Episode episode(model);
+  const std::vector<Block> scene = {{"red", "small", 0.0, 0.0}, {"blue", "small", 0.07, 0.0}};
+  episode.settle(scene);
+  const std::vector<ObjectState> before = model.objects();
+  ASSERT_THAT(model.relations(), ::testing::Contains(Relation{"near", "obj1", "obj2"}));
+  // Edited while running: near needs a 1 cm gap now.
+  copy.set("near_distance", "0.01");
+  const rules::LiveRules::Result reloaded = model.reload();
+  ASSERT_TRUE(reloaded.applied);
+  std::vector<std::string> changed;
+  for (engine::Change c : reloaded.changes) {
+    changed.push_back((c.in ? "+" : "-") + model.engine().format(c.atom));
+  }
+  EXPECT_THAT(changed, ::testing::UnorderedElementsAre("-near(obj1, obj2)", "-near(obj2, obj1)"));
+  // Everything else as it was: ids, attributes, confidence; and the episode goes on.
+  const std::vector<ObjectState> after = model.objects();
+  ASSERT_EQ(after.size(), before.size());
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    EXPECT_EQ(after[i].id, before[i].id);
+    EXPECT_EQ(after[i].color, before[i].color);
+    EXPECT_EQ(after[i].confidence, before[i].confidence);
+  }
+  episode.settle(scene);
+  EXPECT_THAT(model.relations(),
+              ::testing::Not(::testing::Contains(Relation{"near", "obj1", "obj2"})));
+  EXPECT_EQ(model.objects().size(), 2U);
 }
 
 TEST_F(WorldModelTest, TheKBExportsAsJsonForAPlanner) {

@@ -84,6 +84,11 @@ class Lexer {
       }
       t.kind = c == '?' ? Token::Kind::kVariable : Token::Kind::kParam;
       t.text = s_.substr(begin, i_ - begin);
+      if (c == '?' && t.text.starts_with("__")) {
+        // The compiler names its own variables so (an attribute's old value, say).
+        throw Failure{t.offset, i_ - t.offset,
+                      "variables starting with '__' are reserved for the rule compiler"};
+      }
     } else if (ident_start(c)) {
       while (i_ < s_.size() && ident_char(s_[i_])) ++i_;
       t.kind = Token::Kind::kIdent;

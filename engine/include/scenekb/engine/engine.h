@@ -25,12 +25,22 @@ namespace scenekb::engine {
 
 namespace internal {
 class EngineImpl;
-}
+struct UpdateMatch;
+}  // namespace internal
 
 /// Where a premise came from; shown by `explain`.
 struct Provenance {
+  Provenance() = default;
+  // Not explicit, so that `{"linemod", 2.5}` reads as a provenance.
+  Provenance(std::string source, std::optional<double> time = std::nullopt,  // NOLINT
+             std::shared_ptr<const internal::UpdateMatch> update = nullptr)
+      : source(std::move(source)), time(time), update(std::move(update)) {}
+
   std::string source;  // e.g. "linemod", "update seen_raises_confidence", "user"
   std::optional<double> time;
+  /// Set by the engine for a premise an update made (then `source` is empty): the match that
+  /// made it, which `explain` shows as an UpdateRecord.
+  std::shared_ptr<const internal::UpdateMatch> update;
 };
 
 /// Several premise changes applied as one step: one propagation, one ChangeSet.
@@ -82,6 +92,9 @@ struct EngineOptions {
   /// the current time (`now(?t), ?t - ?seen > 2.0`). Time never goes backwards: firing an
   /// earlier time throws EngineError. Empty: no clock.
   std::string clock = "now";
+  /// Engine::history keeps, for each symbol, the latest this many update matches whose
+  /// actions made or removed a fact with that symbol as its first argument. 0: no history.
+  std::size_t history_length = 32;
 };
 
 /// Counters per derivation rule, for profiling and for tests that check what was evaluated.
@@ -253,6 +266,10 @@ class Engine {
   /// candidate binding, or that no candidate exists.
   [[nodiscard]] WhyNot why_not(const Atom& atom) const;
   [[nodiscard]] DependencyGraph dependency_graph() const;
+  /// What happened to `symbol` ("obj3"): the latest update matches (at most
+  /// EngineOptions::history_length) whose actions made or removed a fact with it as the
+  /// first argument, oldest first. Empty for a symbol the engine does not know.
+  [[nodiscard]] std::vector<UpdateRecord> history(std::string_view symbol) const;
 
   [[nodiscard]] const RuleStats& stats(RuleId rule) const;
   [[nodiscard]] const std::vector<RuntimeIssue>& runtime_issues() const;

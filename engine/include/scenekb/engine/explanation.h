@@ -22,6 +22,26 @@ struct TestTrace {
   std::string result;                 // "true", "false", or "error: ..."
 };
 
+/// What one match of an update rule did when its event fired: `explain` shows it for each
+/// premise the update made, and Engine::history lists it for the symbols it touched. So "why
+/// does this detection carry id obj3?" has an answer long after the event has gone.
+struct UpdateRecord {
+  std::string update;             // the update rule's name
+  std::size_t alternative = 0;    // 0: its own `when:`; k >= 1: its k-th `else:` alternative
+  SourceLocation location;        // where that alternative is written
+  std::string event;              // the event as text, e.g. `recognition(linemod_hs, cube, ...)`
+  std::string event_source;       // the event's own provenance (`linemod_hs`, `facts.yaml:3:5`)
+  std::optional<double> time;     // the event's time, if it had one
+  std::vector<Binding> bindings;  // every variable of the match, with its value
+  std::vector<std::string> conditions;  // the alternative's conditions, with those values
+  std::vector<std::string> actions;     // what it did: `+in_scene(obj2)`, `-remembered(obj2)`
+
+  /// `update recognised, else 1 (at f.yaml:12:9) on recognition(...) from linemod_hs at t=2`.
+  [[nodiscard]] std::string heading() const;
+  /// The heading, then the bindings, conditions and actions, each on an indented line.
+  [[nodiscard]] std::string to_string() const;
+};
+
 /// One step of a justification tree.
 struct ExplanationNode {
   enum class Kind {
@@ -35,9 +55,10 @@ struct ExplanationNode {
   FactId fact;
   std::string atom;  // e.g. `on(b4, b3)`
 
-  // kPremise: where it came from.
+  // kPremise: where it came from; for a premise an update made, what that update saw.
   std::string source;
   std::optional<double> time;
+  std::optional<UpdateRecord> update;
 
   // kDerived: the supporting justification.
   JustificationId justification;

@@ -78,6 +78,10 @@ class WorldModel {
   [[nodiscard]] std::string explain(std::string_view atom) const;
   /// Why `atom` does not hold: for each rule that could derive it, what fails.
   [[nodiscard]] std::string why_not(std::string_view atom) const;
+  /// What happened to `id` ("obj3"): the latest update matches that made or removed a fact
+  /// about it, oldest first, each with its event, source, time, bindings and what its
+  /// conditions saw (EngineOptions::history_length of them).
+  [[nodiscard]] std::vector<engine::UpdateRecord> history(std::string_view id) const;
   /// The KB for a planner: {"t": ..., "objects": [...], "relations": [...]} (schema in
   /// docs/world-model.md).
   [[nodiscard]] std::string to_json() const;

@@ -1,0 +1,126 @@
+// Update records as text, and the bounded history per symbol.
+#include "update_history.h"
+
+#include "engine_impl.h"
+#include "text.h"
+
+namespace scenekb::engine {
+
+std::string UpdateRecord::heading() const {
+  std::string s = "update " + update;
+  if (alternative > 0) s += ", else " + std::to_string(alternative);
+  if (location.known()) s += " (at " + location.to_string() + ")";
+  s += " on " + event;
+  if (!event_source.empty()) s += " from " + event_source;
+  if (time) s += " at t=" + format_term(Term::real(*time), SymbolTable{});
+  return s;
+}
+
+std::string UpdateRecord::to_string() const {
+  std::string s = heading() + "\n";
+  if (!bindings.empty()) {
+    s += "  with ";
+    for (std::size_t i = 0; i < bindings.size(); ++i) {
+      s += (i ? ", " : "") + bindings[i].first + "=" + bindings[i].second;
+    }
+    s += "\n";
+  }
+  for (const std::string& c : conditions) s += "  saw " + c + "\n";
+  for (const std::string& a : actions) s += "  did " + a + "\n";
+  return s;
+}
+
+namespace internal {
+
+UpdateRecord describe(const UpdateMatch& match, const EngineImpl& engine) {
+  const AlternativeInfo& alt = *match.alternative;
+  const SymbolTable& symbols = engine.symbols_;
+  UpdateRecord out;
+  out.update = alt.update;
+  out.alternative = alt.alternative;
+  out.location = alt.location;
+  out.event = engine.format(match.event->event.predicate, match.event->event.args);
+  out.event_source = match.event->source;
+  out.time = match.event->time;
+  out.bindings = bindings_text(alt.slots, match.values, alt.bound, symbols);
+  // The rule compiler's own variables (`confidence(?o) += 10` reads the old value into one)
+  // are not the author's: their values show in the conditions.
+  std::erase_if(out.bindings, [](const Binding& b) { return b.first.starts_with("?__"); });
+  for (const Literal& l : alt.conditions) {
+    switch (l.kind) {
+      case Literal::Kind::kPositive:
+        out.conditions.push_back(
+            render_pattern(l.pattern, alt.slots, match.values, alt.bound, symbols));
+        break;
+      case Literal::Kind::kNegated:
+        out.conditions.push_back(
+            "not " + render_pattern(l.pattern, alt.slots, match.values, alt.bound, symbols));
+        break;
+      default:  // tests and lets: their variables' values are in the bindings
+        out.conditions.push_back(literal_text(l));
+        break;
+    }
+  }
+  for (const UpdateMatch::Action& a : match.actions) {
+    out.actions.push_back((a.asserted ? "+" : "-") + engine.format(a.atom.predicate, a.atom.args));
+  }
+  return out;
+}
+
+template <typename F>
+void UpdateHistory::for_each_subject(const UpdateMatch& match, F&& f) {
+  // Few actions per match: a linear check for repeats beats a set.
+  for (std::size_t i = 0; i < match.actions.size(); ++i) {
+    const std::vector<Term>& args = match.actions[i].atom.args;
+    if (args.empty() || !args[0].is_symbol()) continue;
+    bool repeated = false;
+    for (std::size_t j = 0; j < i && !repeated; ++j) {
+      const std::vector<Term>& earlier = match.actions[j].atom.args;
+      repeated = !earlier.empty() && earlier[0] == args[0];
+    }
+    if (!repeated) f(args[0].as_symbol().value());
+  }
+}
+
+void UpdateHistory::reserve(const UpdateMatch& match) {
+  if (length_ == 0) return;
+  for_each_subject(match, [&](std::uint32_t symbol) {
+    Ring& ring = rings_[symbol];
+    if (ring.slots.size() != length_) ring.slots.resize(length_);
+  });
+}
+
+void UpdateHistory::record(const std::shared_ptr<const UpdateMatch>& match) noexcept {
+  if (length_ == 0) return;
+  for_each_subject(*match, [&](std::uint32_t symbol) {
+    auto it = rings_.find(symbol);
+    if (it == rings_.end()) return;  // not reserved: cannot happen, and must not throw
+    Ring& ring = it->second;
+    ring.slots[ring.next] = match;
+    ring.next = (ring.next + 1) % length_;
+    ring.count = std::min(ring.count + 1, length_);
+  });
+}
+
+std::vector<std::shared_ptr<const UpdateMatch>> UpdateHistory::of(SymbolId symbol) const {
+  std::vector<std::shared_ptr<const UpdateMatch>> out;
+  auto it = rings_.find(symbol.value());
+  if (it == rings_.end()) return out;
+  const Ring& ring = it->second;
+  const std::size_t first = (ring.next + length_ - ring.count) % length_;
+  for (std::size_t i = 0; i < ring.count; ++i) out.push_back(ring.slots[(first + i) % length_]);
+  return out;
+}
+
+}  // namespace internal
+
+std::vector<UpdateRecord> Engine::history(std::string_view symbol) const {
+  const internal::EngineImpl& e = impl();
+  const SymbolId id = e.symbols_.find(symbol);
+  std::vector<UpdateRecord> out;
+  if (!id.valid()) return out;
+  for (const auto& match : e.history_.of(id)) out.push_back(internal::describe(*match, e));
+  return out;
+}
+
+}  // namespace scenekb::engine
