@@ -19,7 +19,8 @@ predicates:
   pose: {args: [symbol, number, number, number, number, number, number, number], key: 1}
   extents: {args: [symbol, number, number, number], key: 1}
   confidence: {args: [symbol, number], key: 1}
-  # Last recognised, found in a segment, or excused (not expected: out of view, covered).
+  # Last recognised, found in a segment, or become expected again (after being out of view
+  # or covered).
   last_seen: {args: [symbol, number], key: 1}
   # An unknown object (a segment nothing explained) that a recognition showed to be another.
   resolved_as: {args: [symbol, symbol], key: 0}
@@ -43,9 +44,10 @@ params:
   min_overlap: 0.2          # of the smaller footprint, for `on`
   near_distance: 0.03       # footprints this close are near
   level_tolerance: 0.02     # ... when their bottoms are this close in height
-  reach: 0.3                # objects farther apart than this in x or y are not compared at
-                            # all (it must exceed the largest object): it keeps the cost of a
-                            # change to the objects around it, not to the whole KB
+  reach: 0.2                # objects farther apart than this in x or y are not compared at
+                            # all: it keeps the cost of a change to the objects around it, not
+                            # to the whole KB. It must exceed the footprint diagonal of the
+                            # largest object plus near_distance (0.2: objects up to 12 cm)
   # Field of view: narrower than the camera's, so that objects at the edge are not expected.
   view_margin_deg: 5.0
   view_near: 0.3
@@ -257,13 +259,12 @@ updates:
           - last_seen(?obj) = ?t
 
   # While an object is not expected (out of view, covered), its absence is no evidence: its
-  # clock stands still, so it loses confidence only after the grace time once expected again.
-  excused_while_not_expected:
-    on: tick
-    when:
-      - in_scene(?o)
-      - not expected(?o)
-      - now(?t)
+  # clock starts again when it becomes expected, so it loses confidence only if it then stays
+  # unseen for the grace time. (Triggered by the change, not checked at every tick: a tick
+  # costs what is expected, not what the KB holds.)
+  expected_again_restarts_the_clock:
+    on: +expected(?o)
+    when: now(?t)
     do: last_seen(?o) = ?t
   unseen_loses_confidence:
     on: tick

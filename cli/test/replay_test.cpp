@@ -106,15 +106,14 @@ TEST_F(Replay, ShowsWhatHappenedToAnObject) {
   std::string out;
   std::string err;
   run_replay({"--history", "obj1"}, out, err);
-  // Made at line 2 (the last alternative: a new object); covered at the tick of line 5, so
-  // its absence is excused.
+  // Made at line 2 (the last alternative: a new object), and so expected from then on: the
+  // change restarts its clock in the same step. Covered at line 4: nothing more.
   EXPECT_THAT(out, HasSubstr("history of obj1: 2 updates\n"
                              "update recognised, else 3 (at "));
   EXPECT_THAT(out, HasSubstr("  did +pose(obj1, 0.0, 0.0, 0.025, "));
-  EXPECT_THAT(out, HasSubstr("update excused_while_not_expected (at "));
-  EXPECT_THAT(out, HasSubstr("on tick from tick at t=0.4\n"));
-  EXPECT_THAT(out, HasSubstr("  saw not expected(obj1)\n"));
-  EXPECT_THAT(out, HasSubstr("  did +last_seen(obj1, 0.4)\n"));
+  EXPECT_THAT(out, HasSubstr("update expected_again_restarts_the_clock (at "));
+  EXPECT_THAT(out, HasSubstr("on +expected(obj1) at t=0.1\n"));
+  EXPECT_THAT(out, HasSubstr("  did +last_seen(obj1, 0.1)\n"));
   std::string at_out;
   run_replay({"--history", "obj2", "--at", "2", "--json"}, at_out, err);
   EXPECT_THAT(at_out, HasSubstr(R"("history":[])"));  // obj2 did not exist yet

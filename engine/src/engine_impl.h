@@ -316,6 +316,17 @@ class EngineImpl {
     const Provenance& p = provenance_[f.value()];
     return p.source.empty() && !p.time && !p.update ? nullptr : &p;
   }
+  /// The updates triggered by facts going IN or OUT in `changes` (UpdateRule::On), applied as
+  /// one more step of the current operation, their provenance staged after the `staged` ones.
+  /// `changes` becomes the net change of both steps; their matches are added to `matches`.
+  /// Returns how many provenances are staged now.
+  std::size_t run_change_updates(ChangeSet& changes, std::size_t staged, std::optional<double> time,
+                                 std::vector<std::shared_ptr<const UpdateMatch>>& matches);
+  /// Swaps the staged provenance in and records the matches in the history: the end of a
+  /// successful operation. Cannot throw once the matches have room (reserve_history).
+  void reserve_history(const std::vector<std::shared_ptr<const UpdateMatch>>& matches);
+  void commit(std::size_t provenance_count,
+              const std::vector<std::shared_ptr<const UpdateMatch>>& matches);
   /// What update matches did, per symbol (Engine::history).
   UpdateHistory history_{options_.history_length};
   /// A symbol `prefix`N never interned before, N counting up per prefix (FreshId).

@@ -84,11 +84,24 @@ void EngineImpl::replace_same_key(FactId f, const PredicateData& p) {
 
 ChangeSet EngineImpl::apply_batch(const Batch& batch) {
   begin_operation();
-  const std::size_t provenance_count = stage_batch(batch);
+  std::size_t provenance_count = stage_batch(batch);
   propagate();
   ChangeSet changes = finish_operation();
-  commit_provenance(provenance_count);
+  std::vector<std::shared_ptr<const UpdateMatch>> matches;
+  provenance_count = run_change_updates(changes, provenance_count, now_, matches);
+  reserve_history(matches);
+  commit(provenance_count, matches);
   return changes;
+}
+
+void EngineImpl::reserve_history(const std::vector<std::shared_ptr<const UpdateMatch>>& matches) {
+  for (const auto& match : matches) history_.reserve(*match);
+}
+
+void EngineImpl::commit(std::size_t provenance_count,
+                        const std::vector<std::shared_ptr<const UpdateMatch>>& matches) {
+  commit_provenance(provenance_count);
+  for (const auto& match : matches) history_.record(match);
 }
 
 std::size_t EngineImpl::stage_batch(const Batch& batch, std::size_t staged) {

@@ -106,6 +106,18 @@ UpdateRuleBuilder& UpdateRuleBuilder::on(std::string event, std::vector<PatternA
   return *this;
 }
 
+UpdateRuleBuilder& UpdateRuleBuilder::on_in(std::string predicate, std::vector<PatternArg> args) {
+  on(std::move(predicate), std::move(args));
+  rule_.on = UpdateRule::On::kIn;
+  return *this;
+}
+
+UpdateRuleBuilder& UpdateRuleBuilder::on_out(std::string predicate, std::vector<PatternArg> args) {
+  on(std::move(predicate), std::move(args));
+  rule_.on = UpdateRule::On::kOut;
+  return *this;
+}
+
 UpdateRuleBuilder& UpdateRuleBuilder::when(std::string predicate, std::vector<PatternArg> args) {
   rule_.conditions.push_back(Literal::positive({std::move(predicate), std::move(args), {}}));
   return *this;

@@ -39,7 +39,10 @@ UpdateRecord describe(const UpdateMatch& match, const EngineImpl& engine) {
   out.update = alt.update;
   out.alternative = alt.alternative;
   out.location = alt.location;
-  out.event = engine.format(match.event->event.predicate, match.event->event.args);
+  const char* change = match.event->on == UpdateRule::On::kIn    ? "+"
+                       : match.event->on == UpdateRule::On::kOut ? "-"
+                                                                 : "";
+  out.event = change + engine.format(match.event->event.predicate, match.event->event.args);
   out.event_source = match.event->source;
   out.time = match.event->time;
   out.bindings = bindings_text(alt.slots, match.values, alt.bound, symbols);

@@ -27,6 +27,7 @@ struct AlternativeInfo {
 
 /// An event as it was fired; shared by every match it caused.
 struct FiredEvent {
+  UpdateRule::On on = UpdateRule::On::kEvent;  // or the fact that went in or out
   Atom event;
   std::string source;
   std::optional<double> time;

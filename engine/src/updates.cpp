@@ -1,5 +1,6 @@
 // fire(): event-triggered update rules. Their effects are premise changes (o-support): they
 // persist until something changes them, unlike derivations.
+#include <algorithm>
 #include <cmath>
 
 #include "atomically.h"
@@ -19,15 +20,16 @@ struct Collected {
   std::vector<std::shared_ptr<const internal::UpdateMatch>> matches;
 };
 
-// The updates triggered by `event`, matched against the state now (during the event: the
-// event holds, and so does what follows from it).
-Collected collect_updates(EngineImpl& e, const Atom& event, const Provenance& provenance) {
-  Collected out;
+// The updates triggered by `event` (fired, or a fact that went `on` IN or OUT), matched
+// against the state now (during an event: the event holds, and so does what follows from
+// it), added to `out`.
+void collect_updates(EngineImpl& e, const Atom& event, UpdateRule::On on,
+                     const Provenance& provenance, Collected& out) {
   Batch& batch = out.batch;
   std::shared_ptr<const internal::FiredEvent> fired;  // made at the first match
   // Every update sees the same state: all matches are computed first, then applied.
   for (internal::CompiledUpdate& u : e.updates()) {
-    if (!u.alive || u.trigger != event.predicate) continue;
+    if (!u.alive || u.source.on != on || u.trigger != event.predicate) continue;
     std::vector<Term> slots(u.slots.names.size());
     bool matches = true;
     for (std::size_t i = 0; i < u.trigger_args.size() && matches; ++i) {
@@ -50,7 +52,7 @@ Collected collect_updates(EngineImpl& e, const Atom& event, const Provenance& pr
         matched = true;
         if (!fired) {
           fired = std::make_shared<internal::FiredEvent>(
-              internal::FiredEvent{event, provenance.source, provenance.time});
+              internal::FiredEvent{on, event, provenance.source, provenance.time});
         }
         auto record = std::make_shared<internal::UpdateMatch>();
         record->alternative = branch.info;
@@ -124,10 +126,32 @@ Collected collect_updates(EngineImpl& e, const Atom& event, const Provenance& pr
       if (matched) break;
     }
   }
-  return out;
 }
 
 }  // namespace
+
+std::size_t internal::EngineImpl::run_change_updates(
+    ChangeSet& changes, std::size_t staged, std::optional<double> time,
+    std::vector<std::shared_ptr<const internal::UpdateMatch>>& matches) {
+  const bool any =
+      std::any_of(updates_.begin(), updates_.end(), [](const internal::CompiledUpdate& u) {
+        return u.alive && u.source.on != UpdateRule::On::kEvent;
+      });
+  if (!any || changes.empty()) return staged;
+  Collected triggered;
+  for (const Change c : changes) {
+    collect_updates(*this, c.atom.to_atom(), c.in ? UpdateRule::On::kIn : UpdateRule::On::kOut,
+                    {{}, time}, triggered);
+  }
+  matches.insert(matches.end(), triggered.matches.begin(), triggered.matches.end());
+  if (triggered.batch.empty()) return staged;
+  // One more step of the same operation (no begin_operation: its garbage sweep could reclaim
+  // facts the undo log still names). What it changes is not looked at again: no loops.
+  const std::size_t now_staged = stage_batch(triggered.batch, staged);
+  propagate();
+  changes = ChangeSet::compose(changes, finish_operation());
+  return now_staged;
+}
 
 ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
   EngineImpl& e = impl();
@@ -166,14 +190,17 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
         const bool standing = e.node(held).premise;  // asserted from outside as well
         if (!standing) e.change_premise(held, true);
         e.propagate();
-        const Collected collected = collect_updates(e, event, provenance);
+        Collected collected;
+        collect_updates(e, event, UpdateRule::On::kEvent, provenance, collected);
         if (!standing) e.change_premise(held, false);
         const std::size_t staged = e.stage_batch(collected.batch, clock_staged);
         e.propagate();
-        for (const auto& match : collected.matches) e.history_.reserve(*match);
         ChangeSet changes = e.finish_operation();
-        e.commit_provenance(staged);
-        for (const auto& match : collected.matches) e.history_.record(match);
+        std::vector<std::shared_ptr<const internal::UpdateMatch>> matches = collected.matches;
+        const std::size_t all_staged =
+            e.run_change_updates(changes, staged, ticks ? provenance.time : e.now_, matches);
+        e.reserve_history(matches);
+        e.commit(all_staged, matches);
         if (ticks) e.now_ = provenance.time;
         return changes;
       },

@@ -265,5 +265,92 @@ TEST_F(UpdateRuleTest, AnAssertWithAWildcardIsRejected) {
   EXPECT_THROW(engine.add_update_rule(bad), RuleError);
 }
 
+// Updates triggered by a fact going IN or OUT.
+class ChangeTriggeredUpdates : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // covered(X) while something is on X; when X stops being covered, it is `uncovered_at`
+    // the current time; when it becomes covered, it is counted.
+    engine.add_rule(
+        RuleBuilder("covered").when("on", {any(), var("X")}).then("covered", {var("X")}));
+    engine.declare_functional("uncovered_at", 2, 1);
+    engine.declare_functional("times_covered", 2, 1);
+    engine.add_update_rule(UpdateRuleBuilder("stamp")
+                               .on_out("covered", {var("X")})
+                               .when("clock", {var("T")})
+                               .assert_fact("uncovered_at", {ev("X"), ev("T")})
+                               .build());
+    engine.add_update_rule(UpdateRuleBuilder("count")
+                               .on_in("covered", {var("X")})
+                               .when("times_covered", {var("X"), var("N")})
+                               .assert_fact("times_covered", {ev("X"), ev("N") + 1})
+                               .build());
+    engine.assert_fact(a("clock(7)"));
+    engine.assert_fact(a("times_covered(b1, 0)"));
+  }
+  Atom a(const std::string& text) { return engine.parse_atom(text); }
+  std::vector<std::string> texts(const ChangeSet& cs) {
+    std::vector<std::string> out;
+    for (Change c : cs) out.push_back((c.in ? "+" : "-") + engine.format(c.atom));
+    return out;
+  }
+  Engine engine;
+};
+
+TEST_F(ChangeTriggeredUpdates, AFactGoingInTriggersItsUpdateInTheSameOperation) {
+  const ChangeSet cs = engine.assert_fact(a("on(b2, b1)"));
+  EXPECT_THAT(texts(cs),
+              ::testing::UnorderedElementsAre("+on(b2, b1)", "+covered(b1)",
+                                              "-times_covered(b1, 0)", "+times_covered(b1, 1)"));
+  // Explained like any update's premise: the change that triggered it.
+  const Explanation ex = engine.explain(*engine.find(a("times_covered(b1, 1)")));
+  ASSERT_TRUE(ex.root.update.has_value());
+  EXPECT_EQ(ex.root.update->event, "+covered(b1)");
+}
+
+TEST_F(ChangeTriggeredUpdates, AFactGoingOutTriggersItsUpdateAgainstTheStateAfter) {
+  engine.assert_fact(a("on(b2, b1)"));
+  const ChangeSet cs = engine.retract_fact(a("on(b2, b1)"));
+  EXPECT_THAT(texts(cs), ::testing::UnorderedElementsAre("-on(b2, b1)", "-covered(b1)",
+                                                         "+uncovered_at(b1, 7)"));
+}
+
+TEST_F(ChangeTriggeredUpdates, AnEventsChangesTriggerThemToo) {
+  engine.add_update_rule(UpdateRuleBuilder("put")
+                             .on("put", {var("A"), var("B")})
+                             .assert_fact("on", {ev("A"), ev("B")})
+                             .build());
+  engine.fire(a("put(b3, b1)"), {"arm", 8.0});
+  EXPECT_TRUE(engine.holds(a("times_covered(b1, 1)")));
+}
+
+TEST_F(ChangeTriggeredUpdates, WhatTheyChangeTriggersNothingSoTheyCannotLoop) {
+  // Each new count triggers the count again, but only once per operation.
+  engine.add_update_rule(UpdateRuleBuilder("recount")
+                             .on_in("times_covered", {var("X"), var("N")})
+                             .assert_fact("times_covered", {ev("X"), ev("N") + 1})
+                             .build());
+  engine.assert_fact(a("times_covered(b1, 5)"));  // from outside: one round
+  EXPECT_TRUE(engine.holds(a("times_covered(b1, 6)")));
+  engine.assert_fact(a("on(b2, b1)"));  // `count` makes 7; that change triggers nothing
+  EXPECT_TRUE(engine.holds(a("times_covered(b1, 7)")));
+}
+
+TEST_F(ChangeTriggeredUpdates, AFailureInTheTriggeredStepUndoesTheWholeOperation) {
+  EngineOptions options;
+  options.max_facts = 3;  // p(a) fits; p(a) with q, r and s does not
+  Engine small(options);
+  small.add_update_rule(UpdateRuleBuilder("grow")
+                            .on_in("p", {var("X")})
+                            .assert_fact("q", {ev("X")})
+                            .assert_fact("r", {ev("X")})
+                            .assert_fact("s", {ev("X")})
+                            .build());
+  EXPECT_THROW(small.assert_fact(small.parse_atom("p(a)")), ResourceLimitError);
+  EXPECT_FALSE(small.holds(small.parse_atom("p(a)")));
+  EXPECT_EQ(small.fact_count(), 0U);
+  EXPECT_TRUE(small.history("a").empty());
+}
+
 }  // namespace
 }  // namespace scenekb::engine

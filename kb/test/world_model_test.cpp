@@ -330,11 +330,13 @@ TEST(WorldModelFig7, ReturningCubesGetTheirOldIdsAndANewCubeANewId) {
   EXPECT_THAT(model.explain("object(" + red + ")"),
               ::testing::HasSubstr("update segment_counts_as_detection, else 1"));
   const std::vector<engine::UpdateRecord> red_history = model.history(red);
-  ASSERT_GE(red_history.size(), 2U);
+  ASSERT_FALSE(red_history.empty());
   EXPECT_EQ(red_history[0].update, "segment_counts_as_detection");
-  EXPECT_EQ(red_history[1].update, "recognised");
-  EXPECT_EQ(red_history[1].alternative, 2U);
-  EXPECT_THAT(red_history[1].conditions, ::testing::Contains("unknown_here(" + red + ")"));
+  const auto resolved = std::find_if(red_history.begin(), red_history.end(),
+                                     [](const auto& r) { return r.update == "recognised"; });
+  ASSERT_NE(resolved, red_history.end());
+  EXPECT_EQ(resolved->alternative, 2U);
+  EXPECT_THAT(resolved->conditions, ::testing::Contains("unknown_here(" + red + ")"));
   // What happened to the small green cube: it left the scene in (b), and came back in (d).
   std::vector<std::string> updates;
   for (const engine::UpdateRecord& r : model.history(sg)) updates.push_back(r.update);

@@ -13,15 +13,33 @@ std::optional<engine::UpdateRule> Compiler::compile_update(const UpdateDef& u) {
   out.location = u.location;
   Scope scope;
   if (u.on) {
+    // `on: +p(...)` / `on: -p(...)`: a fact going IN or OUT, not an event.
+    Text on = *u.on;
+    const std::size_t sign = on.text.find_first_not_of(" \t");
+    if (sign != std::string::npos && (on.text[sign] == '+' || on.text[sign] == '-')) {
+      out.on = on.text[sign] == '+' ? engine::UpdateRule::On::kIn : engine::UpdateRule::On::kOut;
+      on.text[sign] = ' ';  // the pattern keeps its columns
+    }
     std::vector<SyntaxError> errors;
-    auto trigger = parse_pattern(*u.on, errors);
+    auto trigger = parse_pattern(on, errors);
     report(errors);
     const Pred* p = trigger ? pattern_predicate(*trigger) : nullptr;
-    if (p != nullptr && p->role != PredicateInfo::Role::kEvent) {
+    const bool change = out.on != engine::UpdateRule::On::kEvent;
+    if (p != nullptr && !change && p->role != PredicateInfo::Role::kEvent) {
       d_.error(trigger->location,
                "'" + trigger->name +
-                   "' is not an event; declare it under 'events:' to trigger "
-                   "updates with it",
+                   "' is not an event; declare it under 'events:' to trigger updates with "
+                   "it, or write '+" +
+                   trigger->name + "(...)' or '-" + trigger->name +
+                   "(...)' for a fact of it going in or out",
+               trigger->name.size());
+      p = nullptr;
+    } else if (p != nullptr && change && p->role == PredicateInfo::Role::kEvent) {
+      d_.error(trigger->location,
+               "'" + trigger->name +
+                   "' is an event: it triggers updates when fired (write it "
+                   "without '" +
+                   (out.on == engine::UpdateRule::On::kIn ? "+" : "-") + "')",
                trigger->name.size());
       p = nullptr;
     }

@@ -153,7 +153,13 @@ struct UpdateAlternative {
 };
 
 struct UpdateRule {
+  /// What triggers it: an event fired (Engine::fire), or a fact matching `trigger` going IN
+  /// or OUT as the net result of an operation (fire, assert, retract, apply). Updates
+  /// triggered by a change are matched after the operation's own changes and applied as one
+  /// more step of it; the changes they make trigger nothing, so they cannot loop.
+  enum class On { kEvent, kIn, kOut };
   std::string name;
+  On on = On::kEvent;
   Pattern trigger;
   std::vector<Literal> conditions;
   std::vector<Action> actions;
@@ -196,6 +202,10 @@ class UpdateRuleBuilder {
  public:
   explicit UpdateRuleBuilder(std::string name);
   UpdateRuleBuilder& on(std::string event, std::vector<PatternArg> args);
+  /// Triggered by a fact matching the pattern going IN (UpdateRule::On::kIn).
+  UpdateRuleBuilder& on_in(std::string predicate, std::vector<PatternArg> args);
+  /// Triggered by a fact matching the pattern going OUT.
+  UpdateRuleBuilder& on_out(std::string predicate, std::vector<PatternArg> args);
   UpdateRuleBuilder& when(std::string predicate, std::vector<PatternArg> args);
   UpdateRuleBuilder& unless(std::string predicate, std::vector<PatternArg> args);
   UpdateRuleBuilder& test(Expr e);
