@@ -1,8 +1,9 @@
 // Property test: random operations over a program that mixes every feature (functional
 // premises of several arities and key sizes in one batch, negation, recursion, band tests, a
 // user built-in that fails with std and non-std exceptions, events firing several updates,
-// rules added and removed in batches), with an allocation failure injected at a random point
-// of a random half of the operations. After every operation:
+// an update triggered by a derived fact going out, rules added and removed in batches), with an
+// allocation failure injected at a random point of a random half of the operations. After every
+// operation:
 //  - if it threw, the engine is exactly as before it: the same premises with the same
 //    provenance and the same IN facts;
 //  - if it succeeded, its premises equal an independent model of batch semantics (for
@@ -155,6 +156,16 @@ std::vector<UpdateRule> updates() {
                   .assert_fact("pose", {ev("O"), ev("X")})
                   .retract_fact("rel", {ev("O"), std::nullopt})
                   .build());
+  // Triggered by a change: a derived fact or a premise going OUT leaves a stamp (a rebuild
+  // from premises sees facts only go IN, so it stamps nothing: the fresh engine agrees).
+  u.push_back(UpdateRuleBuilder("unlonely_stamps")
+                  .on_out("lonely", {var("O")})
+                  .assert_fact("stamp", {ev("O")})
+                  .build());
+  u.push_back(UpdateRuleBuilder("unplaced_stamps")
+                  .on_out("pose", {var("O"), any()})
+                  .assert_fact("stamp", {ev("O")})
+                  .build());
   u.push_back(UpdateRuleBuilder("reset")
                   .on("reset", {})
                   .retract_fact("pose", {std::nullopt, std::nullopt})
@@ -203,6 +214,7 @@ class Scenario {
     e.predicate("seen", 1);
     e.predicate("move", 2);
     e.predicate("reset", 0);
+    e.predicate("stamp", 1);
     for (const UpdateRule& u : updates_) e.add_update_rule(u);
   }
 
@@ -311,9 +323,10 @@ class Scenario {
     }
     allocations = 0;
     bool threw = false;
+    ChangeSet applied;
     try {
       if (kind < 5) {
-        engine_.apply(batch);
+        applied = engine_.apply(batch);
       } else if (kind < 8) {
         engine_.fire(event, {"event", 1.5});
       } else if (kind == 8) {
@@ -337,6 +350,16 @@ class Scenario {
     }
     if (kind < 5) {
       model_batch(batch);
+      // ... and then a stamp for each `lonely` or `pose` fact the batch took OUT.
+      for (Change c : applied) {
+        const std::string& name = engine_.predicate_name(c.atom.predicate);
+        if (c.in || (name != "lonely" && name != "pose")) continue;
+        const std::string stamp = "stamp(" + format_term(c.atom.args[0], engine_.symbols()) + ")";
+        const auto made = after.premises.find(stamp);
+        ASSERT_NE(made, after.premises.end()) << stamp << " was not made";
+        model_[stamp] = made->second;
+        ++stamps_;
+      }
       ASSERT_EQ(after.premises, model_) << "premises differ from the model of the batch";
     } else {
       model_ = after.premises;  // events and rule changes: checked against the fresh engine
@@ -345,6 +368,7 @@ class Scenario {
   }
 
   std::size_t failed() const { return failed_; }
+  std::size_t stamps() const { return stamps_; }
   std::size_t succeeded() const { return succeeded_; }
 
  private:
@@ -355,6 +379,7 @@ class Scenario {
   std::map<std::string, std::string> model_;
   std::size_t failed_ = 0;
   std::size_t succeeded_ = 0;
+  std::size_t stamps_ = 0;  // change-triggered updates seen to fire in batches
   std::size_t typical_allocations_[4] = {};
 };
 
@@ -372,6 +397,7 @@ TEST_P(FailureInjection, EveryOperationIsAllOrNothingAndMatchesAFreshEngine) {
   // The injection must actually have hit operations, or the test proves nothing.
   EXPECT_GT(s.failed(), 10U);
   EXPECT_GT(s.succeeded(), 50U);
+  EXPECT_GT(s.stamps(), 0U);  // the change-triggered update was exercised
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, FailureInjection, ::testing::Range(1, 13));
