@@ -68,17 +68,20 @@ class WorldModelTest : public ::testing::Test {
   }
 };
 
-TEST_F(WorldModelTest, ATowerPlacedBlockByBlockKeepsEveryBlockAndEveryOn) {
+class Towers : public WorldModelTest, public ::testing::WithParamInterface<int> {};
+
+TEST_P(Towers, PlacedBlockByBlockKeepEveryBlockAndEveryOnAndLoseOnlyTheirTop) {
+  const int height = GetParam();
   look_at({0, 0, 0});
   const char* colors[] = {"red", "green", "blue", "yellow", "white", "black"};
-  for (int level = 0; level < 6; ++level) {
+  for (int level = 0; level < height; ++level) {
     // The new top block is seen; the ones below it are covered, and never recognised again.
     see(colors[level], 0.001 * level, 0, level);
     for (int i = 0; i < 5; ++i) tick();
   }
   const auto objects = model.objects();
-  ASSERT_EQ(objects.size(), 6U);
-  for (int level = 1; level < 6; ++level) {
+  ASSERT_EQ(objects.size(), static_cast<std::size_t>(height));
+  for (int level = 1; level < height; ++level) {
     EXPECT_TRUE(holds({"on", "obj" + std::to_string(level + 1), "obj" + std::to_string(level)}))
         << "level " << level;
   }
@@ -86,7 +89,21 @@ TEST_F(WorldModelTest, ATowerPlacedBlockByBlockKeepsEveryBlockAndEveryOn) {
   for (const ObjectState& o : objects) EXPECT_TRUE(o.in_scene) << o.id;
   // Covered blocks are exempt: they kept their first confidence.
   EXPECT_EQ(object("obj1")->confidence, 50);
+  // The top is taken away: unseen, it leaves; the one below is uncovered, and the rest stay.
+  const std::string top = "obj" + std::to_string(height);
+  const std::string below = "obj" + std::to_string(height - 1);
+  for (int i = 0; i < 20 && object(top)->in_scene; ++i) tick(0.5);
+  EXPECT_FALSE(object(top)->in_scene);
+  EXPECT_FALSE(holds({"on", top, below}));
+  for (int level = 1; level < height - 1; ++level) {
+    EXPECT_TRUE(holds({"on", "obj" + std::to_string(level + 1), "obj" + std::to_string(level)}));
+  }
+  for (int level = 1; level < height; ++level) {
+    EXPECT_TRUE(object("obj" + std::to_string(level))->in_scene) << level;
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(TwoToSix, Towers, ::testing::Range(2, 7));
 
 TEST_F(WorldModelTest, RemovingTheTopMakesTheBlockBelowExpectedAgain) {
   look_at({0, 0, 0});
