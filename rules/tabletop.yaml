@@ -23,7 +23,7 @@ predicates:
   # or covered).
   last_seen: {args: [symbol, number], key: 1}
   # An unknown object (a segment nothing explained) that a recognition showed to be another.
-  resolved_as: {args: [symbol, symbol], key: 0}
+  resolved_as: {args: [symbol, symbol], key: 1}
   camera: {args: [number, number, number, number, number, number, number, number, number], key: 0}
 
 events:

@@ -414,16 +414,21 @@ TEST(WorldModelUnknownObjects, AnUnknownObjectThatGoesIsForgottenNotRemembered) 
 TEST(WorldModelUnknownObjects, ARememberedBlockPutBackIsItselfNotTheUnknownObjectItsSegmentMade) {
   WorldModel model(SCENEKB_TABLETOP_RULES);
   Episode episode(model);
-  episode.settle({{"red", "small", 0.0, 0.0}});
-  ASSERT_EQ(model.objects().size(), 1U);
-  const std::string red = model.objects()[0].id;
+  episode.settle({{"red", "small", 0.0, 0.0}, {"green", "small", 0.15, 0.0}});
+  ASSERT_EQ(model.objects().size(), 2U);
+  const std::string red = id_at(model, 0.0, 0.0);
+  const std::string green = id_at(model, 0.15, 0.0);
   episode.settle({});
-  ASSERT_FALSE(model.objects()[0].in_scene);
-  // Back elsewhere: its segment comes first and makes an unknown object, which gives way.
-  episode.frame({{"red", "small", 0.1, 0.1}});
+  ASSERT_TRUE(ids_in_scene(model).empty());
+  // Back elsewhere: their segments come first and make unknown objects, which give way.
+  episode.frame({{"red", "small", 0.1, 0.1}, {"green", "small", -0.1, 0.1}});
   EXPECT_EQ(id_at(model, 0.1, 0.1), red);
-  EXPECT_EQ(model.objects().size(), 1U);
-  EXPECT_THAT(model.explain("resolved_as(obj2, " + red + ")"),
+  EXPECT_EQ(id_at(model, -0.1, 0.1), green);
+  EXPECT_EQ(model.objects().size(), 2U);
+  // Each unknown object is recorded as the one it was (obj3 and obj4: the segments' order).
+  EXPECT_THAT(model.explain("resolved_as(obj3, " + red + ")"),
+              ::testing::HasSubstr("update unknown_gives_way_to_remembered"));
+  EXPECT_THAT(model.explain("resolved_as(obj4, " + green + ")"),
               ::testing::HasSubstr("update unknown_gives_way_to_remembered"));
 }
 
