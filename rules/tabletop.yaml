@@ -134,11 +134,21 @@ rules:
   unknown_here:
     when: let ?o = argmin(?c, ?d | recognition(_, _, _, _, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, in_scene(?c), type(?c, unknown), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
     then: unknown_here(?o)
-  # Else a remembered object (out of the scene) whose attributes match: of those, the one
-  # last seen nearest.
+  # Else a remembered object (out of the scene) whose attributes match (`unknown` matches
+  # anything): of those, the one last seen nearest.
   same_remembered:
-    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, remembered(?c), type(?c, ?type), color(?c, ?cc), $match_color == 0 or ?cc == ?color, size(?c, ?cs), $match_size == 0 or ?cs == ?size, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz))
+    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, remembered(?c), type(?c, ?type), color(?c, ?cc), $match_color == 0 or ?cc == ?color or ?cc == unknown, size(?c, ?cs), $match_size == 0 or ?cs == ?size or ?cs == unknown, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz))
     then: same_remembered(?o)
+  # The known object a recognition is, in the scene or remembered (what an unknown object
+  # where it is gives way to).
+  known_here:
+    when: same_in_scene(?o)
+    then: known_here(?o)
+  remembered_here:
+    when:
+      - same_remembered(?o)
+      - not same_in_scene(_)
+    then: known_here(?o)
 
 updates:
   camera:
@@ -210,13 +220,13 @@ updates:
       - size(?o, unknown)
       - ?size != unknown
     do: size(?o) = ?size
-  # A recognition of a remembered object where an unknown one stands: the unknown object was
-  # the remembered one, and gives way to it.
-  unknown_gives_way_to_remembered:
+  # A recognition of a known object (in the scene, or remembered) where an unknown one
+  # stands: the unknown object was that object, seen by its segment first (put back, or
+  # pushed off its old place), and gives way to it.
+  unknown_gives_way:
     on: recognition(_, _, _, _, _, _, _, _, _, _, _, _, _, _, _)
     when:
-      - not same_in_scene(_)
-      - same_remembered(?r)
+      - known_here(?r)
       - unknown_here(?o)
     do:
       - create resolved_as(?o, ?r)
@@ -244,8 +254,11 @@ updates:
       - now(?t)
     do: last_seen(?o) = ?t
     else:
+      # Only in the (narrowed) field of view, where an object that goes is missed and decays.
       - when:
           - ?points >= $min_segment_points
+          - camera(?cx, ?cy, ?cz, ?cqw, ?cqx, ?cqy, ?cqz, ?hfov, ?vfov)
+          - in_view(?x, ?y, ?z, ?cx, ?cy, ?cz, ?cqw, ?cqx, ?cqy, ?cqz, ?hfov, ?vfov, $view_margin_deg, $view_near, $view_far)
           - now(?t)
         do:
           - create object(new ?obj)

@@ -127,7 +127,13 @@ Batch& Batch::retract_fact(Atom atom) {
 }
 
 Engine::Engine() : Engine(EngineOptions{}) {}
-Engine::Engine(EngineOptions options) : impl_(std::make_unique<EngineImpl>(std::move(options))) {
+Engine::Engine(EngineOptions options) {
+  if (options.history_length > EngineOptions::kMaxHistoryLength) {
+    throw EngineError("EngineOptions::history_length is " + std::to_string(options.history_length) +
+                      "; at most " + std::to_string(EngineOptions::kMaxHistoryLength) +
+                      " are kept per symbol");
+  }
+  impl_ = std::make_unique<EngineImpl>(std::move(options));
   impl_->ensure_strata(0);
 }
 Engine::~Engine() = default;

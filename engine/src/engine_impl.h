@@ -317,11 +317,12 @@ class EngineImpl {
     return p.source.empty() && !p.time && !p.update ? nullptr : &p;
   }
   /// The updates triggered by facts going IN or OUT in `changes` (UpdateRule::On), applied as
-  /// one more step of the current operation, their provenance staged after the `staged` ones.
-  /// `changes` becomes the net change of both steps; their matches are added to `matches`.
-  /// Returns how many provenances are staged now.
-  std::size_t run_change_updates(ChangeSet& changes, std::size_t staged, std::optional<double> time,
-                                 std::vector<std::shared_ptr<const UpdateMatch>>& matches);
+  /// one more step of the current operation, their provenance staged after the `staged` ones
+  /// (`staged` is updated). Returns that step's own change set (empty if nothing was
+  /// triggered); their matches are added to `matches`.
+  ChangeSet run_change_updates(const ChangeSet& changes, std::size_t& staged,
+                               std::optional<double> time,
+                               std::vector<std::shared_ptr<const UpdateMatch>>& matches);
   /// Swaps the staged provenance in and records the matches in the history: the end of a
   /// successful operation. Cannot throw once the matches have room (reserve_history).
   void reserve_history(const std::vector<std::shared_ptr<const UpdateMatch>>& matches);

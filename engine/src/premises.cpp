@@ -88,7 +88,8 @@ ChangeSet EngineImpl::apply_batch(const Batch& batch) {
   propagate();
   ChangeSet changes = finish_operation();
   std::vector<std::shared_ptr<const UpdateMatch>> matches;
-  provenance_count = run_change_updates(changes, provenance_count, now_, matches);
+  const ChangeSet step = run_change_updates(changes, provenance_count, now_, matches);
+  if (!step.empty()) changes = ChangeSet::compose(changes, step);
   reserve_history(matches);
   commit(provenance_count, matches);
   return changes;

@@ -88,8 +88,13 @@ void UpdateHistory::for_each_subject(const UpdateMatch& match, F&& f) {
 void UpdateHistory::reserve(const UpdateMatch& match) {
   if (length_ == 0) return;
   for_each_subject(match, [&](std::uint32_t symbol) {
+    // Several matches of one operation may name the symbol: room for all of them.
     Ring& ring = rings_[symbol];
-    if (ring.slots.size() != length_) ring.slots.resize(length_);
+    const std::size_t needed = std::min(length_, ring.slots.size() + ring.pending + 1);
+    if (needed > ring.slots.capacity()) {
+      ring.slots.reserve(std::min(length_, std::max(needed, ring.slots.capacity() * 2)));
+    }
+    ++ring.pending;
   });
 }
 
@@ -99,9 +104,14 @@ void UpdateHistory::record(const std::shared_ptr<const UpdateMatch>& match) noex
     auto it = rings_.find(symbol);
     if (it == rings_.end()) return;  // not reserved: cannot happen, and must not throw
     Ring& ring = it->second;
+    if (ring.pending > 0) --ring.pending;
+    if (ring.slots.size() < length_) {
+      if (ring.slots.size() == ring.slots.capacity()) return;  // reserved: cannot happen
+      ring.slots.push_back(match);  // within the reserved capacity: does not allocate
+      return;
+    }
     ring.slots[ring.next] = match;
     ring.next = (ring.next + 1) % length_;
-    ring.count = std::min(ring.count + 1, length_);
   });
 }
 
@@ -110,8 +120,9 @@ std::vector<std::shared_ptr<const UpdateMatch>> UpdateHistory::of(SymbolId symbo
   auto it = rings_.find(symbol.value());
   if (it == rings_.end()) return out;
   const Ring& ring = it->second;
-  const std::size_t first = (ring.next + length_ - ring.count) % length_;
-  for (std::size_t i = 0; i < ring.count; ++i) out.push_back(ring.slots[(first + i) % length_]);
+  const std::size_t n = ring.slots.size();
+  // Until full, in order; once full, from the oldest (the next to overwrite).
+  for (std::size_t i = 0; i < n; ++i) out.push_back(ring.slots[(ring.next + i) % n]);
   return out;
 }
 

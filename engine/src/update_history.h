@@ -55,16 +55,18 @@ class UpdateHistory {
   /// Makes room for `match` in the rings of its symbols (allocates; changes nothing anyone
   /// can read), so that record() cannot fail.
   void reserve(const UpdateMatch& match);
-  /// @pre reserve(*match) succeeded since the last record().
+  /// @pre reserve(*match) succeeded, and record() has not been called for it since.
   void record(const std::shared_ptr<const UpdateMatch>& match) noexcept;
   /// Oldest first.
   [[nodiscard]] std::vector<std::shared_ptr<const UpdateMatch>> of(SymbolId symbol) const;
 
  private:
   struct Ring {
-    std::vector<std::shared_ptr<const UpdateMatch>> slots;  // sized length_ once
-    std::size_t next = 0;
-    std::size_t count = 0;
+    // Grows (capacity reserved ahead, doubling) until length_, then is overwritten in turn:
+    // memory follows the records kept, not the bound.
+    std::vector<std::shared_ptr<const UpdateMatch>> slots;
+    std::size_t next = 0;     // the slot to overwrite once full
+    std::size_t pending = 0;  // reserved for records not yet made
   };
   // The symbols a match is about, each once.
   template <typename F>

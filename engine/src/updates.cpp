@@ -94,7 +94,10 @@ void collect_updates(EngineImpl& e, const Atom& event, UpdateRule::On on,
           bool has_wildcard = false;
           for (bool w : wild) has_wildcard = has_wildcard || w;
           if (!has_wildcard) {
-            record->actions.push_back({false, atom});
+            // What it removes, if anything: forgetting what is not there did nothing.
+            if (auto f = e.find(atom.predicate, atom.args); f && e.node(*f).premise) {
+              record->actions.push_back({false, atom});
+            }
             batch.retract_fact(std::move(atom));
             continue;
           }
@@ -130,27 +133,43 @@ void collect_updates(EngineImpl& e, const Atom& event, UpdateRule::On on,
 
 }  // namespace
 
-std::size_t internal::EngineImpl::run_change_updates(
-    ChangeSet& changes, std::size_t staged, std::optional<double> time,
+ChangeSet internal::EngineImpl::run_change_updates(
+    const ChangeSet& changes, std::size_t& staged, std::optional<double> time,
     std::vector<std::shared_ptr<const internal::UpdateMatch>>& matches) {
   const bool any =
       std::any_of(updates_.begin(), updates_.end(), [](const internal::CompiledUpdate& u) {
         return u.alive && u.source.on != UpdateRule::On::kEvent;
       });
-  if (!any || changes.empty()) return staged;
+  if (!any || changes.empty()) return {};
   Collected triggered;
   for (const Change c : changes) {
     collect_updates(*this, c.atom.to_atom(), c.in ? UpdateRule::On::kIn : UpdateRule::On::kOut,
                     {{}, time}, triggered);
   }
   matches.insert(matches.end(), triggered.matches.begin(), triggered.matches.end());
-  if (triggered.batch.empty()) return staged;
+  if (triggered.batch.empty()) return {};
   // One more step of the same operation (no begin_operation: its garbage sweep could reclaim
   // facts the undo log still names). What it changes is not looked at again: no loops.
-  const std::size_t now_staged = stage_batch(triggered.batch, staged);
+  staged = stage_batch(triggered.batch, staged);
   propagate();
-  changes = ChangeSet::compose(changes, finish_operation());
-  return now_staged;
+  return finish_operation();
+}
+
+ChangeSet Engine::react(const ChangeSet& changes) {
+  EngineImpl& e = impl();
+  for (const Change c : changes) e.check_atom(c.atom.to_atom());
+  e.premise_undo_.clear();
+  return e.atomically(
+      [&] {
+        e.begin_operation();
+        std::size_t staged = 0;
+        std::vector<std::shared_ptr<const internal::UpdateMatch>> matches;
+        ChangeSet step = e.run_change_updates(changes, staged, e.now_, matches);
+        e.reserve_history(matches);
+        e.commit(staged, matches);
+        return step;
+      },
+      [&] { e.undo_premises(); });
 }
 
 ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
@@ -197,8 +216,10 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
         e.propagate();
         ChangeSet changes = e.finish_operation();
         std::vector<std::shared_ptr<const internal::UpdateMatch>> matches = collected.matches;
-        const std::size_t all_staged =
-            e.run_change_updates(changes, staged, ticks ? provenance.time : e.now_, matches);
+        std::size_t all_staged = staged;
+        const ChangeSet step =
+            e.run_change_updates(changes, all_staged, ticks ? provenance.time : e.now_, matches);
+        if (!step.empty()) changes = ChangeSet::compose(changes, step);
         e.reserve_history(matches);
         e.commit(all_staged, matches);
         if (ticks) e.now_ = provenance.time;

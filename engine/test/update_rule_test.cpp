@@ -242,6 +242,30 @@ TEST_F(UpdateRuleTest, TheHistoryOfASymbolListsWhatUpdatesDidToItOldestFirstAndB
   EXPECT_FALSE(small.symbols().find("b3").valid());
 }
 
+TEST_F(UpdateRuleTest, EveryMatchOfOneOperationIsInTheHistoryAndForgettingNothingIsNot) {
+  Engine e;
+  e.add_update_rule(
+      UpdateRuleBuilder("tally")
+          .on("tally", {})
+          .when("item", {var("X")})
+          .assert_fact("counted", {Expr::constant(Constant::symbol("owner")), ev("X")})
+          .retract_fact("absent", {ev("X")})
+          .build());
+  e.predicate("absent", 1);
+  for (int i = 0; i < 7; ++i) e.assert_fact(e.parse_atom("item(i" + std::to_string(i) + ")"));
+  e.fire(e.parse_atom("tally"));
+  EXPECT_EQ(e.history("owner").size(), 7U);  // seven matches, one operation
+  // `forget absent(i0)` had nothing to forget: the record says only what it made.
+  const std::vector<UpdateRecord> h = e.history("owner");
+  EXPECT_EQ(h[0].actions, std::vector<std::string>{"+counted(owner, i0)"});
+}
+
+TEST(EngineOptionsCheck, AHistoryLengthBeyondTheLimitIsRefused) {
+  EngineOptions options;
+  options.history_length = EngineOptions::kMaxHistoryLength + 1;
+  EXPECT_THROW(Engine{options}, EngineError);
+}
+
 TEST_F(UpdateRuleTest, AFailedFireRecordsNoHistory) {
   EngineOptions options;
   options.max_facts = 3;

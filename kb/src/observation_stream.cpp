@@ -120,7 +120,7 @@ Segment segment(const Json& s) {
   const Json& points = field(s, "points", "segment");
   const double count = number(points, "segment points");
   if (count < 1 || count != std::floor(count) || count > 1e15) {
-    throw Malformed("segment points must be a whole number of at least 1");
+    throw Malformed("segment points must be a whole number from 1 to 10^15");
   }
   out.points = static_cast<long>(count);
   out.hsv = numbers<3>(field(s, "hsv", "segment"), "segment hsv");

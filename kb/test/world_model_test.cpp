@@ -373,16 +373,17 @@ Segment block_segment(double x, double y, long points) {
 TEST(WorldModelUnknownObjects, ASegmentNothingExplainsIsAnUnknownObjectUntilARecognitionSaysWhat) {
   WorldModel model(SCENEKB_TABLETOP_RULES);
   Episode episode(model);
+  episode.frame({});  // the camera looks at the table
   // Only segments: something is there, in relations like any object.
   const Segment s = block_segment(0.1, 0, 600);
-  model.observe(Observation{0, s});
+  model.observe(Observation{0.5, s});
   ASSERT_EQ(model.objects().size(), 1U);
   const ObjectState unknown = model.objects()[0];
   EXPECT_EQ(unknown.type, "unknown");
   EXPECT_TRUE(unknown.in_scene);
   EXPECT_THAT(model.relations(), ::testing::Contains(Relation{"onTable", unknown.id}));
   // The same segment again explains it: no second object.
-  model.observe(Observation{0.1, s});
+  model.observe(Observation{0.6, s});
   EXPECT_EQ(model.objects().size(), 1U);
   // A recognition there resolves it: same id, now a red cube.
   episode.frame({{"red", "small", 0.1, 0}});
@@ -393,11 +394,31 @@ TEST(WorldModelUnknownObjects, ASegmentNothingExplainsIsAnUnknownObjectUntilARec
   EXPECT_EQ(model.objects()[0].size, "small");
 }
 
-TEST(WorldModelUnknownObjects, ASmallSegmentIsNoObject) {
+TEST(WorldModelUnknownObjects, ASmallSegmentOrOneOutsideTheNarrowedViewIsNoObject) {
   WorldModel model(SCENEKB_TABLETOP_RULES);
-  const Segment s = block_segment(0.1, 0, 20);  // below $min_segment_points
-  model.observe(Observation{0, s});
+  Episode episode(model);
+  episode.frame({});
+  model.observe(Observation{0.5, block_segment(0.1, 0, 20)});  // below $min_segment_points
   EXPECT_TRUE(model.objects().empty());
+  // At the image's edge, outside the field of view narrowed by $view_margin_deg: there it
+  // would not be expected, so it could never be missed and go.
+  model.observe(Observation{0.5, block_segment(0.43, 0, 600)});
+  EXPECT_TRUE(model.objects().empty());
+  model.observe(Observation{0.5, block_segment(0.1, 0, 600)});  // the control: inside
+  EXPECT_EQ(model.objects().size(), 1U);
+}
+
+TEST(WorldModelUnknownObjects, ABlockPushedOffItsPlaceLeavesNoUnknownObjectBehind) {
+  WorldModel model(SCENEKB_TABLETOP_RULES);
+  Episode episode(model);
+  for (int i = 0; i < 3; ++i) episode.frame({{"red", "small", 0.0, 0.0}});
+  // Pushed 3 cm: the first segment there explains nothing (the centre it knows is outside
+  // it) and makes an unknown object; the recognition that follows is of the red block.
+  for (int i = 0; i < 20; ++i) episode.frame({{"red", "small", 0.03, 0.0}});
+  ASSERT_EQ(model.objects().size(), 1U);
+  EXPECT_EQ(model.objects()[0].color, "red");
+  EXPECT_NEAR(model.objects()[0].position.x(), 0.03, 1e-9);
+  EXPECT_THAT(model.relations(), ::testing::ElementsAre(Relation{"onTable", "obj1"}));
 }
 
 TEST(WorldModelUnknownObjects, AnUnknownObjectThatGoesIsForgottenNotRemembered) {
@@ -427,9 +448,9 @@ TEST(WorldModelUnknownObjects, ARememberedBlockPutBackIsItselfNotTheUnknownObjec
   EXPECT_EQ(model.objects().size(), 2U);
   // Each unknown object is recorded as the one it was (obj3 and obj4: the segments' order).
   EXPECT_THAT(model.explain("resolved_as(obj3, " + red + ")"),
-              ::testing::HasSubstr("update unknown_gives_way_to_remembered"));
+              ::testing::HasSubstr("update unknown_gives_way"));
   EXPECT_THAT(model.explain("resolved_as(obj4, " + green + ")"),
-              ::testing::HasSubstr("update unknown_gives_way_to_remembered"));
+              ::testing::HasSubstr("update unknown_gives_way"));
 }
 
 TEST_F(WorldModelTest, ARecognitionNamesAColourThatWasUnknown) {
@@ -530,6 +551,24 @@ TEST(WorldModelRuleEdits, AReloadDuringAnEpisodeChangesOnlyWhatTheEditTouches) {
   EXPECT_THAT(model.relations(),
               ::testing::Not(::testing::Contains(Relation{"near", "obj1", "obj2"})));
   EXPECT_EQ(model.objects().size(), 2U);
+}
+
+TEST(WorldModelRuleEdits, AReloadThatBringsAnObjectIntoViewRestartsItsClockLikeAHeadTurn) {
+  RuleFileCopy copy("reload_view");
+  copy.set("view_far", "0.5");  // the camera is 0.78 m from the block: out of view
+  WorldModel model(copy.path());
+  Episode episode(model);
+  episode.frame({{"red", "small", 0.0, 0.0}});
+  for (int i = 0; i < 6; ++i) episode.frame({});  // 3 s unseen, but not expected
+  ASSERT_FALSE(model.objects()[0].in_view);
+  ASSERT_EQ(model.objects()[0].confidence, 50);
+  copy.set("view_far", "2.0");
+  ASSERT_TRUE(model.reload().applied);
+  ASSERT_TRUE(model.objects()[0].in_view);
+  // Expected from the reload on: the grace time starts now, not 3 s ago.
+  episode.frame({});
+  EXPECT_EQ(model.objects()[0].confidence, 50);
+  EXPECT_THAT(model.history("obj1").back().event, ::testing::StartsWith("+expected(obj1)"));
 }
 
 TEST_F(WorldModelTest, TheKBExportsAsJsonForAPlanner) {

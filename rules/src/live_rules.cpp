@@ -106,7 +106,10 @@ void append_branch(const std::vector<engine::Literal>& conditions,
 }  // namespace
 
 std::string fingerprint(const engine::UpdateRule& rule) {
-  std::string s = "update " + rule.name + "@" + rule.location.to_string() + "\non " +
+  const char* change = rule.on == engine::UpdateRule::On::kIn    ? "+"
+                       : rule.on == engine::UpdateRule::On::kOut ? "-"
+                                                                 : "";
+  std::string s = "update " + rule.name + "@" + rule.location.to_string() + "\non " + change +
                   text_of(rule.trigger) + "\n";
   append_branch(rule.conditions, rule.actions, rule.fresh, s);
   for (const engine::UpdateAlternative& alt : rule.otherwise) {
@@ -221,6 +224,7 @@ LiveRules::Result LiveRules::apply(const RuleSet& next) {
   }
   std::vector<std::string> added_rules;
   std::vector<std::string> added_updates;
+  engine::ChangeSet reacted;
   try {
     std::vector<engine::Rule> batch;
     batch.reserve(to_add.size());
@@ -237,6 +241,10 @@ LiveRules::Result LiveRules::apply(const RuleSet& next) {
       update_ids_[u->name] = engine_.add_update_rule(*u);
       added_updates.push_back(u->name);
     }
+    // Updates triggered by facts going in or out react to the reload's net change, once, as
+    // they would to the world's: not to each step's transient one (a rule replaced takes its
+    // conclusions out and puts them back).
+    reacted = engine_.react(changes);
   } catch (const engine::EngineError& e) {
     // Put the old rules back: the engine ends as it began.
     for (const std::string& name : added_updates) {
@@ -267,7 +275,8 @@ LiveRules::Result LiveRules::apply(const RuleSet& next) {
   }
   current_ = next;
   result.applied = true;
-  result.changes = std::move(changes);
+  result.changes =
+      reacted.empty() ? std::move(changes) : engine::ChangeSet::compose(changes, reacted);
   return result;
 }
 

@@ -177,6 +177,49 @@ TEST_F(LiveRulesTest, AnArityThatContradictsLiveFactsIsRefused) {
   EXPECT_TRUE(engine_.rules().empty());
 }
 
+// An update that logs a block when it becomes covered (or, `sign` "-", uncovered).
+std::string tower_with_log(const std::string& tolerance, const std::string& sign) {
+  std::string text = tower(tolerance);
+  text.replace(text.find("predicates:\n"), 12, "predicates:\n  logged: [symbol]\n");
+  return text + R"(
+updates:
+  log:
+    on: )" +
+         sign + R"(covered(?b)
+    do: create logged(?b)
+)";
+}
+
+TEST_F(LiveRulesTest, AReloadsNetChangeTriggersChangeUpdatesOnceNotItsSteps) {
+  LiveRules live(engine_);
+  ASSERT_TRUE(live.load({write(tower_with_log("0.001", "-"))}).applied);
+  ASSERT_FALSE(holds("covered(b1)"));
+  // Loosened: covered(b1) goes in; nothing went out, so `-covered` logs nothing.
+  LiveRules::Result r = live.load({write(tower_with_log("0.01", "-"))});
+  ASSERT_TRUE(r.applied);
+  EXPECT_TRUE(holds("covered(b1)"));
+  EXPECT_FALSE(holds("logged(b1)"));
+  // Replaced by an equal rule (another tolerance that still holds): its conclusions go out
+  // and back in within the reload; the net change is none, so nothing is logged.
+  r = live.load({write(tower_with_log("0.02", "-"))});
+  ASSERT_TRUE(r.applied);
+  EXPECT_EQ(r.replaced, std::vector<std::string>{"on_top_of"});
+  EXPECT_FALSE(holds("logged(b1)"));
+  // Tightened: covered(b1) goes out, and that is logged, in the reload's change set.
+  r = live.load({write(tower_with_log("0.001", "-"))});
+  ASSERT_TRUE(r.applied);
+  EXPECT_TRUE(holds("logged(b1)"));
+  EXPECT_TRUE(r.changes.contains(engine_.parse_atom("logged(b1)"), true));
+}
+
+TEST_F(LiveRulesTest, TurningAnInTriggerIntoAnOutTriggerReplacesTheUpdate) {
+  LiveRules live(engine_);
+  ASSERT_TRUE(live.load({write(tower_with_log("0.01", "+"))}).applied);
+  LiveRules::Result r = live.load({write(tower_with_log("0.01", "-"))});
+  ASSERT_TRUE(r.applied);
+  EXPECT_EQ(r.replaced, std::vector<std::string>{"log"});
+}
+
 TEST(Fingerprint, DiffersWhenOnlyAConstantsLastDigitDiffers) {
   LoadResult a = load_rule_text("a.yaml", tower("0.01"));
   LoadResult b = load_rule_text("a.yaml", tower("0.0100000001"));

@@ -93,8 +93,10 @@ struct EngineOptions {
   /// earlier time throws EngineError. Empty: no clock.
   std::string clock = "now";
   /// Engine::history keeps, for each symbol, the latest this many update matches whose
-  /// actions made or removed a fact with that symbol as its first argument. 0: no history.
+  /// actions made or removed a fact with that symbol as its first argument. 0: no history;
+  /// at most kMaxHistoryLength. Memory grows with the records kept, not with this bound.
   std::size_t history_length = 32;
+  static constexpr std::size_t kMaxHistoryLength = 1'000'000;
 };
 
 /// Counters per derivation rule, for profiling and for tests that check what was evaluated.
@@ -232,6 +234,11 @@ class Engine {
   /// different values for one functional key). The change set is the difference from before
   /// the event: facts that held only during it are not in it.
   ChangeSet fire(const Atom& event, const Provenance& provenance = {});
+  /// Runs the updates that the facts going in or out in `changes` trigger (UpdateRule::On),
+  /// as one operation, and returns what they changed. Every other mutating call does this
+  /// itself; this is for a caller that changed the rules in several steps (LiveRules) and
+  /// wants their net change reacted to once, not each step's transient one.
+  ChangeSet react(const ChangeSet& changes);
   /// The time of the latest event fired with a time, if any (see EngineOptions::clock).
   [[nodiscard]] std::optional<double> now() const;
 
