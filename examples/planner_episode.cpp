@@ -69,8 +69,8 @@ void print_relations(const WorldModel& model, const std::string& phase) {
   }
   std::cout << "\n";
   for (const scenekb::kb::ObjectState& o : model.objects()) {
-    std::cout << "  " << o.id << ": " << o.color << " " << o.type << ", confidence "
-              << o.confidence << (o.in_scene ? ", in the scene" : ", remembered") << "\n";
+    std::cout << "  " << o.id << ": " << o.color << " " << o.type << ", confidence " << o.confidence
+              << (o.in_scene ? ", in the scene" : ", remembered") << "\n";
   }
 }
 

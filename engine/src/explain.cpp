@@ -185,7 +185,9 @@ void print(const ExplanationNode& n, int depth, std::string& out) {
           }
         }
         out += "\n";
-        for (const std::string& c : n.update->conditions) out += pad + "  saw " + c + "\n";
+        for (const std::string& c : n.update->conditions) {
+          out.append(pad).append("  saw ").append(c).append("\n");
+        }
         return;
       }
       out += "\n";

@@ -229,7 +229,7 @@ TEST_F(UpdateRuleTest, TheHistoryOfASymbolListsWhatUpdatesDidToItOldestFirstAndB
                             .build());
   small.declare_functional("count", 2, 1);
   for (int i = 1; i <= 5; ++i) {
-    small.fire(small.parse_atom("seen(b1, " + std::to_string(i) + ")"), {"cam", double(i)});
+    small.fire(small.parse_atom("seen(b1, " + std::to_string(i) + ")"), {"cam", static_cast<double>(i)});
   }
   small.fire(small.parse_atom("seen(b2, 9)"));
   const std::vector<UpdateRecord> h = small.history("b1");
