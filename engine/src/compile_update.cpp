@@ -163,7 +163,10 @@ CompiledUpdate::Branch EngineImpl::compile_branch(CompiledUpdate& u,
   // What the records of this alternative show: the trigger's variables, its conditions'
   // and its fresh identifiers (the slot map is the update's, so sized at the end).
   for (const std::string& v : trigger_vars) mark_bound(branch, u.slots.find(v));
+  // A variable only a negation names has no value in a match (the negation found nothing),
+  // so it is not shown; one that another condition names is marked there.
   for (const Literal& l : conditions) {
+    if (l.kind == Literal::Kind::kNegated) continue;
     for (const std::string& v : literal_variables(l)) mark_bound(branch, u.slots.find(v));
   }
   for (const auto& f : branch.fresh) mark_bound(branch, static_cast<int>(f.first));

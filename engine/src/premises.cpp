@@ -96,13 +96,13 @@ ChangeSet EngineImpl::apply_batch(const Batch& batch) {
 }
 
 void EngineImpl::reserve_history(const std::vector<std::shared_ptr<const UpdateMatch>>& matches) {
-  for (const auto& match : matches) history_.reserve(*match);
+  history_.reserve(matches);
 }
 
 void EngineImpl::commit(std::size_t provenance_count,
                         const std::vector<std::shared_ptr<const UpdateMatch>>& matches) {
   commit_provenance(provenance_count);
-  for (const auto& match : matches) history_.record(match);
+  history_.record(matches);
 }
 
 std::size_t EngineImpl::stage_batch(const Batch& batch, std::size_t staged) {

@@ -85,34 +85,39 @@ void UpdateHistory::for_each_subject(const UpdateMatch& match, F&& f) {
   }
 }
 
-void UpdateHistory::reserve(const UpdateMatch& match) {
-  if (length_ == 0) return;
-  for_each_subject(match, [&](std::uint32_t symbol) {
-    // Several matches of one operation may name the symbol: room for all of them.
-    Ring& ring = rings_[symbol];
-    const std::size_t needed = std::min(length_, ring.slots.size() + ring.pending + 1);
-    if (needed > ring.slots.capacity()) {
-      ring.slots.reserve(std::min(length_, std::max(needed, ring.slots.capacity() * 2)));
+void UpdateHistory::reserve(const std::vector<std::shared_ptr<const UpdateMatch>>& matches) {
+  if (length_ == 0 || matches.empty()) return;
+  // How many records each symbol gets in this operation (several matches may name one).
+  std::unordered_map<std::uint32_t, std::size_t> coming;
+  for (const auto& match : matches) {
+    for_each_subject(*match, [&](std::uint32_t symbol) { ++coming[symbol]; });
+  }
+  for (const auto& [symbol, n] : coming) {
+    std::vector<std::shared_ptr<const UpdateMatch>>& slots = rings_[symbol].slots;
+    const std::size_t needed = std::min(length_, slots.size() + n);
+    if (needed > slots.capacity()) {
+      slots.reserve(std::min(length_, std::max(needed, slots.capacity() * 2)));
     }
-    ++ring.pending;
-  });
+  }
 }
 
-void UpdateHistory::record(const std::shared_ptr<const UpdateMatch>& match) noexcept {
+void UpdateHistory::record(
+    const std::vector<std::shared_ptr<const UpdateMatch>>& matches) noexcept {
   if (length_ == 0) return;
-  for_each_subject(*match, [&](std::uint32_t symbol) {
-    auto it = rings_.find(symbol);
-    if (it == rings_.end()) return;  // not reserved: cannot happen, and must not throw
-    Ring& ring = it->second;
-    if (ring.pending > 0) --ring.pending;
-    if (ring.slots.size() < length_) {
-      if (ring.slots.size() == ring.slots.capacity()) return;  // reserved: cannot happen
-      ring.slots.push_back(match);  // within the reserved capacity: does not allocate
-      return;
-    }
-    ring.slots[ring.next] = match;
-    ring.next = (ring.next + 1) % length_;
-  });
+  for (const auto& match : matches) {
+    for_each_subject(*match, [&](std::uint32_t symbol) {
+      auto it = rings_.find(symbol);
+      if (it == rings_.end()) return;  // not reserved: cannot happen, and must not throw
+      Ring& ring = it->second;
+      if (ring.slots.size() < length_) {
+        if (ring.slots.size() == ring.slots.capacity()) return;  // reserved: cannot happen
+        ring.slots.push_back(match);  // within the reserved capacity: does not allocate
+        return;
+      }
+      ring.slots[ring.next] = match;
+      ring.next = (ring.next + 1) % length_;
+    });
+  }
 }
 
 std::vector<std::shared_ptr<const UpdateMatch>> UpdateHistory::of(SymbolId symbol) const {

@@ -52,11 +52,13 @@ UpdateRecord describe(const UpdateMatch& match, const EngineImpl& engine);
 class UpdateHistory {
  public:
   explicit UpdateHistory(std::size_t length) : length_(length) {}
-  /// Makes room for `match` in the rings of its symbols (allocates; changes nothing anyone
-  /// can read), so that record() cannot fail.
-  void reserve(const UpdateMatch& match);
-  /// @pre reserve(*match) succeeded, and record() has not been called for it since.
-  void record(const std::shared_ptr<const UpdateMatch>& match) noexcept;
+  /// Makes room for `matches` in the rings of their symbols (allocates; changes nothing
+  /// anyone can read), so that record() cannot fail. If it throws, rings may have more room
+  /// than they need, nothing else.
+  void reserve(const std::vector<std::shared_ptr<const UpdateMatch>>& matches);
+  /// Records `matches`, in order. @pre reserve(matches) succeeded, and nothing was recorded
+  /// since.
+  void record(const std::vector<std::shared_ptr<const UpdateMatch>>& matches) noexcept;
   /// Oldest first.
   [[nodiscard]] std::vector<std::shared_ptr<const UpdateMatch>> of(SymbolId symbol) const;
 
@@ -65,8 +67,7 @@ class UpdateHistory {
     // Grows (capacity reserved ahead, doubling) until length_, then is overwritten in turn:
     // memory follows the records kept, not the bound.
     std::vector<std::shared_ptr<const UpdateMatch>> slots;
-    std::size_t next = 0;     // the slot to overwrite once full
-    std::size_t pending = 0;  // reserved for records not yet made
+    std::size_t next = 0;  // the slot to overwrite once full
   };
   // The symbols a match is about, each once.
   template <typename F>

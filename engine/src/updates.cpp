@@ -136,15 +136,23 @@ void collect_updates(EngineImpl& e, const Atom& event, UpdateRule::On on,
 ChangeSet internal::EngineImpl::run_change_updates(
     const ChangeSet& changes, std::size_t& staged, std::optional<double> time,
     std::vector<std::shared_ptr<const internal::UpdateMatch>>& matches) {
-  const bool any =
-      std::any_of(updates_.begin(), updates_.end(), [](const internal::CompiledUpdate& u) {
-        return u.alive && u.source.on != UpdateRule::On::kEvent;
-      });
-  if (!any || changes.empty()) return {};
+  if (changes.empty()) return {};
+  // The predicates watched (few): a change of any other costs one comparison per watcher.
+  std::vector<std::pair<PredicateId, UpdateRule::On>> watched;
+  for (const internal::CompiledUpdate& u : updates_) {
+    if (u.alive && u.source.on != UpdateRule::On::kEvent)
+      watched.emplace_back(u.trigger, u.source.on);
+  }
+  if (watched.empty()) return {};
   Collected triggered;
+  // In the order the change set lists the changes.
   for (const Change c : changes) {
-    collect_updates(*this, c.atom.to_atom(), c.in ? UpdateRule::On::kIn : UpdateRule::On::kOut,
-                    {{}, time}, triggered);
+    const UpdateRule::On on = c.in ? UpdateRule::On::kIn : UpdateRule::On::kOut;
+    if (std::find(watched.begin(), watched.end(), std::make_pair(c.atom.predicate, on)) ==
+        watched.end()) {
+      continue;
+    }
+    collect_updates(*this, c.atom.to_atom(), on, {{}, time}, triggered);
   }
   matches.insert(matches.end(), triggered.matches.begin(), triggered.matches.end());
   if (triggered.batch.empty()) return {};

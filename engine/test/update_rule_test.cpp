@@ -229,7 +229,8 @@ TEST_F(UpdateRuleTest, TheHistoryOfASymbolListsWhatUpdatesDidToItOldestFirstAndB
                             .build());
   small.declare_functional("count", 2, 1);
   for (int i = 1; i <= 5; ++i) {
-    small.fire(small.parse_atom("seen(b1, " + std::to_string(i) + ")"), {"cam", static_cast<double>(i)});
+    small.fire(small.parse_atom("seen(b1, " + std::to_string(i) + ")"),
+               {"cam", static_cast<double>(i)});
   }
   small.fire(small.parse_atom("seen(b2, 9)"));
   const std::vector<UpdateRecord> h = small.history("b1");
@@ -258,6 +259,21 @@ TEST_F(UpdateRuleTest, EveryMatchOfOneOperationIsInTheHistoryAndForgettingNothin
   // `forget absent(i0)` had nothing to forget: the record says only what it made.
   const std::vector<UpdateRecord> h = e.history("owner");
   EXPECT_EQ(h[0].actions, std::vector<std::string>{"+counted(owner, i0)"});
+}
+
+TEST(UpdateRecords, AVariableOnlyANegationNamesHasNoValueInTheRecord) {
+  Engine e;
+  e.add_update_rule(UpdateRuleBuilder("free_hand")
+                        .on("check", {var("O")})
+                        .unless("held", {var("O"), var("Who"), Constant::symbol("left")})
+                        .assert_fact("free", {ev("O")})
+                        .build());
+  e.assert_fact(e.parse_atom("held(b1, alice, right)"));  // a near miss for the negation
+  e.fire(e.parse_atom("check(b1)"));
+  const std::vector<UpdateRecord> h = e.history("b1");
+  ASSERT_EQ(h.size(), 1U);
+  EXPECT_EQ(h[0].bindings, (std::vector<Binding>{{"?O", "b1"}}));
+  EXPECT_EQ(h[0].conditions, std::vector<std::string>{"not held(b1, ?Who, left)"});
 }
 
 TEST(EngineOptionsCheck, AHistoryLengthBeyondTheLimitIsRefused) {

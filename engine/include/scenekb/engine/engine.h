@@ -235,9 +235,10 @@ class Engine {
   /// the event: facts that held only during it are not in it.
   ChangeSet fire(const Atom& event, const Provenance& provenance = {});
   /// Runs the updates that the facts going in or out in `changes` trigger (UpdateRule::On),
-  /// as one operation, and returns what they changed. Every other mutating call does this
-  /// itself; this is for a caller that changed the rules in several steps (LiveRules) and
-  /// wants their net change reacted to once, not each step's transient one.
+  /// as one operation, and returns what they changed. fire, assert_fact, retract_fact and
+  /// apply do this themselves; rule changes (add_rule, add_rules, remove_rule) do not. This
+  /// is for a caller that changed the rules in several steps (LiveRules) and wants their net
+  /// change reacted to once, not each step's transient one.
   ChangeSet react(const ChangeSet& changes);
   /// The time of the latest event fired with a time, if any (see EngineOptions::clock).
   [[nodiscard]] std::optional<double> now() const;
