@@ -110,6 +110,9 @@ std::string format(const Diagnostic& d, const SourceTexts& sources) {
     const std::string number = std::to_string(d.location.line);
     const std::string gutter(number.size(), ' ');
     std::size_t column = d.location.column > 0 ? static_cast<std::size_t>(d.location.column) : 0;
+    // A column past the end of its line (a value YAML folded from several lines) points just
+    // after the line's end, so the line is still quoted, not dropped.
+    column = std::min(column, line.size() + 1);
     // A long line (a 10 MB JSON line, say) is quoted as a window around the column.
     if (line.size() > kMaxQuoted) {
       const std::size_t at = column > 0 ? column - 1 : 0;

@@ -17,6 +17,21 @@ TEST(DiagnosticsTest, AnErrorQuotesItsLineWithACaretUnderTheColumn) {
             "   |           ^~~\n");
 }
 
+// Found by the loader fuzzer: yaml-cpp may place an error past the end of a long line.
+TEST(DiagnosticsTest, AColumnPastTheEndOfALongLineStillQuotesTheLine) {
+  SourceTexts sources;
+  sources.add("r.yaml", std::string(135, 'b') + "\n");
+  Diagnostic d;
+  d.severity = Severity::kError;
+  d.location = {"r.yaml", 1, 285};
+  d.message = "YAML syntax: unknown escape character";
+  std::string text;
+  ASSERT_NO_THROW(text = format(d, sources));
+  EXPECT_NE(text.find("r.yaml:1:285: error: YAML syntax"), std::string::npos);
+  EXPECT_NE(text.find(" 1 | ..." + std::string(60, 'b')), std::string::npos) << text;
+  EXPECT_NE(text.find("^"), std::string::npos);
+}
+
 TEST(DiagnosticsTest, TheSummaryCountsErrorsAndWarnings) {
   Diagnostics ds;
   ds.error({"a.yaml", 1, 1}, "bad");
