@@ -29,7 +29,7 @@ TEST(DiagnosticsTest, AColumnPastTheEndOfALongLineStillQuotesTheLine) {
   ASSERT_NO_THROW(text = format(d, sources));
   EXPECT_NE(text.find("r.yaml:1:285: error: YAML syntax"), std::string::npos);
   EXPECT_NE(text.find(" 1 | ..." + std::string(60, 'b')), std::string::npos) << text;
-  EXPECT_NE(text.find("^"), std::string::npos);
+  EXPECT_NE(text.find('^'), std::string::npos);
 }
 
 TEST(DiagnosticsTest, TheSummaryCountsErrorsAndWarnings) {
