@@ -323,9 +323,13 @@ class EngineImpl {
   ChangeSet run_change_updates(const ChangeSet& changes, std::size_t& staged,
                                std::optional<double> time,
                                std::vector<std::shared_ptr<const UpdateMatch>>& matches);
-  /// Swaps the staged provenance in and records the matches in the history: the end of a
-  /// successful operation. Cannot throw once the matches have room (reserve_history).
-  void reserve_history(const std::vector<std::shared_ptr<const UpdateMatch>>& matches);
+  /// The change-triggered step of an operation whose own step changed `changes`: runs it
+  /// (run_change_updates) and makes `changes` the net change of both.
+  void add_change_updates(ChangeSet& changes, std::size_t& staged, std::optional<double> time,
+                          std::vector<std::shared_ptr<const UpdateMatch>>& matches);
+  /// The end of a successful operation: makes room for the matches in the history (this may
+  /// throw, and changes nothing anyone can read), then swaps the staged provenance in and
+  /// records the matches (this cannot throw).
   void commit(std::size_t provenance_count,
               const std::vector<std::shared_ptr<const UpdateMatch>>& matches);
   /// What update matches did, per symbol (Engine::history).

@@ -178,11 +178,7 @@ void print(const ExplanationNode& n, int depth, std::string& out) {
       if (n.update) {
         // What the update saw when it made this premise.
         if (!n.update->bindings.empty()) {
-          out += " with ";
-          for (std::size_t i = 0; i < n.update->bindings.size(); ++i) {
-            out +=
-                (i ? ", " : "") + n.update->bindings[i].first + "=" + n.update->bindings[i].second;
-          }
+          out.append(" with ").append(internal::bindings_joined(n.update->bindings));
         }
         out += "\n";
         for (const std::string& c : n.update->conditions) {
@@ -202,12 +198,7 @@ void print(const ExplanationNode& n, int depth, std::string& out) {
         ", over " + std::to_string(*n.aggregated) + " solution" + (*n.aggregated == 1 ? "" : "s");
   }
   out += "]";
-  if (!n.bindings.empty()) {
-    out += " with ";
-    for (std::size_t i = 0; i < n.bindings.size(); ++i) {
-      out += (i ? ", " : "") + n.bindings[i].first + "=" + n.bindings[i].second;
-    }
-  }
+  if (!n.bindings.empty()) out.append(" with ").append(internal::bindings_joined(n.bindings));
   if (n.other_valid_justifications > 0) {
     out += " (+" + std::to_string(n.other_valid_justifications) + " other valid derivation" +
            (n.other_valid_justifications > 1 ? "s" : "") + ")";

@@ -88,19 +88,21 @@ ChangeSet EngineImpl::apply_batch(const Batch& batch) {
   propagate();
   ChangeSet changes = finish_operation();
   std::vector<std::shared_ptr<const UpdateMatch>> matches;
-  const ChangeSet step = run_change_updates(changes, provenance_count, now_, matches);
-  if (!step.empty()) changes = ChangeSet::compose(changes, step);
-  reserve_history(matches);
+  add_change_updates(changes, provenance_count, now_, matches);
   commit(provenance_count, matches);
   return changes;
 }
 
-void EngineImpl::reserve_history(const std::vector<std::shared_ptr<const UpdateMatch>>& matches) {
-  history_.reserve(matches);
+void EngineImpl::add_change_updates(ChangeSet& changes, std::size_t& staged,
+                                    std::optional<double> time,
+                                    std::vector<std::shared_ptr<const UpdateMatch>>& matches) {
+  const ChangeSet step = run_change_updates(changes, staged, time, matches);
+  if (!step.empty()) changes = ChangeSet::compose(changes, step);
 }
 
 void EngineImpl::commit(std::size_t provenance_count,
                         const std::vector<std::shared_ptr<const UpdateMatch>>& matches) {
+  history_.reserve(matches);
   commit_provenance(provenance_count);
   history_.record(matches);
 }

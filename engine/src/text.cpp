@@ -95,6 +95,14 @@ std::string binding_name(const std::string& variable) {
   return variable.starts_with(kAggregateWildcard) ? "_" : var_name(variable);
 }
 
+std::string bindings_joined(const std::vector<Binding>& bindings) {
+  std::string s;
+  for (std::size_t i = 0; i < bindings.size(); ++i) {
+    s.append(i ? ", " : "").append(bindings[i].first).append("=").append(bindings[i].second);
+  }
+  return s;
+}
+
 std::vector<Binding> bindings_text(const SlotMap& slots, const std::vector<Term>& values,
                                    const std::vector<char>& bound, const SymbolTable& symbols) {
   std::vector<Binding> out;

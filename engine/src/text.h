@@ -28,6 +28,9 @@ std::string evaluated_text(const Expr& test, const std::vector<std::string>& ope
 /// as `_`.
 std::string binding_name(const std::string& variable);
 
+/// `?a=1, ?b=x`: bindings as explain, why-not and update records print them.
+std::string bindings_joined(const std::vector<Binding>& bindings);
+
 /// Name/value pairs of the bound slots.
 std::vector<Binding> bindings_text(const SlotMap& slots, const std::vector<Term>& values,
                                    const std::vector<char>& bound, const SymbolTable& symbols);

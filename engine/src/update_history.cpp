@@ -18,13 +18,7 @@ std::string UpdateRecord::heading() const {
 
 std::string UpdateRecord::to_string() const {
   std::string s = heading() + "\n";
-  if (!bindings.empty()) {
-    s += "  with ";
-    for (std::size_t i = 0; i < bindings.size(); ++i) {
-      s += (i ? ", " : "") + bindings[i].first + "=" + bindings[i].second;
-    }
-    s += "\n";
-  }
+  if (!bindings.empty()) s += "  with " + internal::bindings_joined(bindings) + "\n";
   for (const std::string& c : conditions) s += "  saw " + c + "\n";
   for (const std::string& a : actions) s += "  did " + a + "\n";
   return s;

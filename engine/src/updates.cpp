@@ -173,7 +173,6 @@ ChangeSet Engine::react(const ChangeSet& changes) {
         std::size_t staged = 0;
         std::vector<std::shared_ptr<const internal::UpdateMatch>> matches;
         ChangeSet step = e.run_change_updates(changes, staged, e.now_, matches);
-        e.reserve_history(matches);
         e.commit(staged, matches);
         return step;
       },
@@ -220,16 +219,11 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
         Collected collected;
         collect_updates(e, event, UpdateRule::On::kEvent, provenance, collected);
         if (!standing) e.change_premise(held, false);
-        const std::size_t staged = e.stage_batch(collected.batch, clock_staged);
+        std::size_t staged = e.stage_batch(collected.batch, clock_staged);
         e.propagate();
         ChangeSet changes = e.finish_operation();
-        std::vector<std::shared_ptr<const internal::UpdateMatch>> matches = collected.matches;
-        std::size_t all_staged = staged;
-        const ChangeSet step =
-            e.run_change_updates(changes, all_staged, ticks ? provenance.time : e.now_, matches);
-        if (!step.empty()) changes = ChangeSet::compose(changes, step);
-        e.reserve_history(matches);
-        e.commit(all_staged, matches);
+        e.add_change_updates(changes, staged, ticks ? provenance.time : e.now_, collected.matches);
+        e.commit(staged, collected.matches);
         if (ticks) e.now_ = provenance.time;
         return changes;
       },

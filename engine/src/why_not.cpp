@@ -264,11 +264,7 @@ std::string WhyNot::to_string() const {
     for (const WhyNotCandidate& c : r.failures) {
       s += "    ";
       if (!c.bindings.empty()) {
-        s += "with ";
-        for (std::size_t i = 0; i < c.bindings.size(); ++i) {
-          s += (i ? ", " : "") + c.bindings[i].first + "=" + c.bindings[i].second;
-        }
-        s += ": ";
+        s += "with " + internal::bindings_joined(c.bindings) + ": ";
       }
       s += c.condition;
       if (c.location.known()) s += " (" + c.location.to_string() + ")";
