@@ -17,7 +17,9 @@ add_library(scenekb_engine
   src/program.cpp
   src/program_eval.cpp
   src/aggregates.cpp
+  src/join_cost.cpp
   src/propagate.cpp
+  src/replan.cpp
   src/rule.cpp
   src/shaped_test.cpp
   src/store.cpp

@@ -63,6 +63,7 @@ CompiledRule compile_rule(EngineImpl& engine, const Rule& source, const Rule& wr
   Planner derive(engine, source.body, rule.slots, rule.constants, true, loc, positive_number,
                  negated_number);
   rule.full_plan = derive.plan(-1, {});
+  rule.stats.plans = 1;
   for (std::size_t i = 0; i < source.body.size(); ++i) {
     if (positive_number[i] < 0) continue;
     rule.delta_plans.push_back(derive.plan(static_cast<int>(i), {}));
@@ -95,6 +96,10 @@ CompiledRule compile_rule(EngineImpl& engine, const Rule& source, const Rule& wr
     }
   }
   rule.derived_slots = rule.slots.names.size();
+  rule.derive_body = source.body;
+  rule.positive_number = positive_number;
+  rule.negated_number = negated_number;
+  rule.location = loc;
   // Variables local to a written negation get slots after the derivation's, for why_not only.
   for (const Literal& l : written.body) {
     for (const std::string& v : literal_variables(l)) rule.slots.add(v);

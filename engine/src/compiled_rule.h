@@ -104,6 +104,12 @@ struct CompiledRule {
   std::vector<std::uint32_t> positive_literal;  // body literal of each positive pattern
   std::vector<std::uint32_t> negated_literal;   // body literal of each out-list entry
   std::vector<Plan> delta_plans;                // one per positive pattern
+  // What making the delta plans again needs (replan.cpp): the body they were planned from
+  // (negations rewritten) and its numbering.
+  std::vector<Literal> derive_body;
+  std::vector<int> positive_number;
+  std::vector<int> negated_number;
+  SourceLocation location;
   Plan full_plan;
   Plan why_not_plan;                // query mode, head variables pre-bound
   std::vector<ArgOp> why_not_head;  // unify the asked atom with the head

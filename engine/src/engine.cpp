@@ -45,6 +45,8 @@ PredicateId EngineImpl::predicate(std::string_view name, int arity) {
   data.name = key;
   data.arity = arity;
   data.internal = is_reserved_name(key);
+  data.replan_above = options_.replan_min_facts;
+  drifted_.reserve(predicates_.size() + 1);  // so that noting a drift never allocates
   predicates_.push_back(std::move(data));
   try {
     predicate_ids_.emplace(std::move(key), id);

@@ -129,6 +129,11 @@ struct PredicateData {
   std::vector<RangeIndex> ranges;
   std::vector<Trigger> triggers;    // derivation rules with a positive pattern on it
   std::vector<int> trigger_strata;  // sorted distinct strata of those rules
+  // The sizes the plans of `triggers` were made for (replan.cpp): outside them, the predicate
+  // is `drifted` and those plans are made again at the start of the next operation.
+  std::size_t replan_below = 0;
+  std::size_t replan_above = 0;  // EngineOptions::replan_min_facts when declared
+  bool drifted = false;
 };
 
 std::uint64_t hash_combine(std::uint64_t seed, std::uint64_t value);
@@ -289,6 +294,15 @@ class EngineImpl {
 
   // --- truth maintenance (propagate.cpp)
   void begin_operation();
+  /// The rules that read a predicate whose size drifted get new join plans (replan.cpp).
+  void refresh_plans();
+  void replan(CompiledRule& rule);
+  void note_drift(PredicateId p) {
+    PredicateData& data = pred(p);
+    if (data.drifted) return;
+    data.drifted = true;
+    drifted_.push_back(p);  // never allocates: reserved for every predicate (predicate())
+  }
   void set_premise(FactId f, bool premise);
   /// Called by matching for each new justification.
   void on_new_justification(JustificationId j);
@@ -405,6 +419,7 @@ class EngineImpl {
   std::vector<FactId> work_;
   std::vector<FactId> doomed_;  // make_out's worklist: facts with no justification left
   bool in_gain_phase_ = false;
+  std::vector<PredicateId> drifted_;  // predicates whose plans are stale (replan.cpp)
   void touch(FactId f);
   void make_in(FactId f, JustificationId support);
   void make_out(FactId f);

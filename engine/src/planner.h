@@ -10,6 +10,7 @@
 
 #include "bands.h"
 #include "engine_impl.h"
+#include "join_cost.h"
 
 namespace scenekb::engine::internal {
 
@@ -104,10 +105,18 @@ class Planner {
     while (true) {
       emit_ready(others, plan);
       if (positives.empty()) break;
-      auto best = std::max_element(positives.begin(), positives.end(),
-                                   [&](std::uint32_t a, std::uint32_t b) {
-                                     return bound_args(a) < bound_args(b);  // first max wins
-                                   });
+      // The scan expected to walk the fewest facts; then the most known arguments; then the
+      // order written. In an empty KB (a rule file loaded before any fact) every estimate is
+      // 0, so the order is the known arguments' and the author's.
+      auto best = positives.begin();
+      double best_cost = scan_cost(*best, others);
+      for (auto it = std::next(positives.begin()); it != positives.end(); ++it) {
+        const double cost = scan_cost(*it, others);
+        if (cost < best_cost || (cost == best_cost && bound_args(*it) > bound_args(*best))) {
+          best = it;
+          best_cost = cost;
+        }
+      }
       emit_scan(*best, plan, others);
       positives.erase(best);
     }
@@ -147,6 +156,61 @@ class Planner {
       }
     }
     return n;
+  }
+
+  // The facts a scan of `literal` would walk, in the KB as it is now (join_cost.h).
+  double scan_cost(std::uint32_t literal, const std::vector<std::uint32_t>& pending) {
+    const Pattern& p = body_[literal].pattern;
+    ScanShape shape;
+    shape.predicate = p.predicate;
+    shape.arity = static_cast<int>(p.args.size());
+    std::vector<Term> constants(p.args.size());
+    bool only_constants = true;
+    for (std::size_t i = 0; i < p.args.size(); ++i) {
+      const PatternArg& a = p.args[i];
+      if (a.kind() == PatternArg::Kind::kConstant) {
+        shape.known |= std::uint64_t{1} << i;
+        constants[i] = to_term(a.constant_value(), engine_.symbols_);
+      } else if (a.kind() == PatternArg::Kind::kVariable && is_bound(a.variable_name())) {
+        shape.known |= std::uint64_t{1} << i;
+        only_constants = false;
+      }
+    }
+    if (shape.known != 0 && only_constants) shape.constant_args = std::span<const Term>(constants);
+    shape.banded = shape.known == 0 && would_band(p, pending);
+    return estimated_scan_rows(engine_, shape);
+  }
+
+  // Whether a scan of `p` with no known argument would get a band from a pending test
+  // (add_bands, below, decides alike).
+  bool would_band(const Pattern& p, const std::vector<std::uint32_t>& pending) const {
+    auto binds = [&](const std::string& v) {
+      return std::any_of(p.args.begin(), p.args.end(), [&](const PatternArg& a) {
+        return a.kind() == PatternArg::Kind::kVariable && a.variable_name() == v;
+      });
+    };
+    auto known = [&](const std::string& v) { return is_bound(v); };
+    for (std::uint32_t literal : pending) {
+      const Literal& test = body_[literal];
+      if (test.kind != Literal::Kind::kTest) continue;
+      std::vector<std::string> vars;
+      collect_variables(test.expr, vars);
+      if (!std::all_of(vars.begin(), vars.end(),
+                       [&](auto& x) { return is_bound(x) || binds(x); })) {
+        continue;
+      }
+      for (const PatternArg& a : p.args) {
+        if (a.kind() != PatternArg::Kind::kVariable) continue;
+        for (const BandSpec& spec : extract_bands(test.expr, a.variable_name(), known)) {
+          std::vector<std::string> bound_vars;
+          if (spec.lower) collect_variables(*spec.lower, bound_vars);
+          if (spec.upper) collect_variables(*spec.upper, bound_vars);
+          if (delta_ < 0 && derive_ && bound_vars.empty()) continue;
+          return true;
+        }
+      }
+    }
+    return false;
   }
 
   std::uint32_t constant(const Constant& c) {

@@ -47,6 +47,7 @@ void EngineImpl::ensure_strata(int stratum) {
 
 void EngineImpl::begin_operation() {
   maybe_collect_garbage();
+  if (!drifted_.empty()) refresh_plans();
   touched_.clear();
 }
 

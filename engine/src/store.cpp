@@ -107,6 +107,7 @@ void EngineImpl::list_fact(FactId f) {
   p.in_facts.push_back(f);
   n.listed_at = static_cast<std::uint32_t>(p.in_facts.size() - 1);
   ++listed_facts_;
+  if (p.in_facts.size() > p.replan_above) note_drift(n.predicate);
   n.buckets.resize(p.indexes.size());
   const std::span<const Term> a = args(f);
   for (std::size_t i = 0; i < p.indexes.size(); ++i) {

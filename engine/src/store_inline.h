@@ -18,6 +18,7 @@ inline void EngineImpl::unlist_fact(FactId f) {
   p.in_facts[n.listed_at] = last;
   nodes_[last.value()].listed_at = n.listed_at;
   p.in_facts.pop_back();
+  if (p.in_facts.size() < p.replan_below) note_drift(n.predicate);
   n.listed_at = Node::kNotListed;
   --listed_facts_;
   for (std::size_t i = 0; i < p.indexes.size(); ++i) {

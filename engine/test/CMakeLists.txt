@@ -7,6 +7,7 @@ set(SCENEKB_ENGINE_TESTS
   explain_test
   failure_injection_test
   hostile_api_test
+  join_order_test
   functional_test
   negation_test
   program_test

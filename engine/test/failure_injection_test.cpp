@@ -1,7 +1,8 @@
 // Property test: random operations over a program that mixes every feature (functional
 // premises of several arities and key sizes in one batch, negation, recursion, band tests, a
 // user built-in that fails with std and non-std exceptions, events firing several updates,
-// an update triggered by a derived fact going out, rules added and removed in batches), with an
+// an update triggered by a derived fact going out, rules added and removed in batches, join
+// plans made again as the KB grows and shrinks), with an
 // allocation failure injected at a random point of a random half of the operations. After every
 // operation:
 //  - if it threw, the engine is exactly as before it: the same premises with the same
@@ -198,8 +199,24 @@ State state_of(const Engine& e) {
 
 class Scenario {
  public:
-  explicit Scenario(std::uint64_t seed) : rng_(seed), pool_(rule_pool()), updates_(updates()) {
+  explicit Scenario(std::uint64_t seed)
+      : rng_(seed), pool_(rule_pool()), updates_(updates()), engine_(replanning_often()) {
     setup(engine_);
+  }
+
+  // Join plans are made again from the first fact on, so allocation failures also hit
+  // replanning, and the fresh engine (default options, other plans) checks that plans change
+  // only the order of matching.
+  static EngineOptions replanning_often() {
+    EngineOptions o;
+    o.replan_min_facts = 0;
+    return o;
+  }
+
+  std::uint64_t replans() const {
+    std::uint64_t n = 0;
+    for (RuleId id : engine_.rules()) n += engine_.stats(id).plans - 1;
+    return n;
   }
 
   void setup(Engine& e) const {
@@ -397,7 +414,8 @@ TEST_P(FailureInjection, EveryOperationIsAllOrNothingAndMatchesAFreshEngine) {
   // The injection must actually have hit operations, or the test proves nothing.
   EXPECT_GT(s.failed(), 10U);
   EXPECT_GT(s.succeeded(), 50U);
-  EXPECT_GT(s.stamps(), 0U);  // the change-triggered update was exercised
+  EXPECT_GT(s.stamps(), 0U);   // the change-triggered update was exercised
+  EXPECT_GT(s.replans(), 0U);  // and so was replanning
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, FailureInjection, ::testing::Range(1, 13));

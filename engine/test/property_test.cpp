@@ -277,12 +277,16 @@ std::set<int> as_set(const std::vector<char>& model) {
 }
 
 // Parameters: the seed, and whether joins use ordered-index ranges for every bounded scan
-// (range_scan_min_facts = 0) or, as by default, only for large predicates (never, here).
+// (range_scan_min_facts = 0) and are planned again each time a predicate doubles or halves
+// (replan_min_facts = 0), or, as by default, only for large predicates (never, here).
 class RandomOperations : public ::testing::TestWithParam<std::tuple<int, bool>> {
  protected:
   static EngineOptions options() {
     EngineOptions o;
-    if (std::get<1>(GetParam())) o.range_scan_min_facts = 0;
+    if (std::get<1>(GetParam())) {
+      o.range_scan_min_facts = 0;
+      o.replan_min_facts = 0;
+    }
     return o;
   }
   static int seed() { return std::get<0>(GetParam()); }
@@ -354,6 +358,11 @@ TEST_P(RandomOperations, InSetEqualsTheFixpointAfterEveryOperation) {
   }
   EXPECT_GT(derived_changes, 20U) << "seed " << seed() << " derived almost nothing";
   EXPECT_GT(derived_outs, 5U) << "seed " << seed() << " never retracted a derivation";
+  std::uint64_t replans = 0;
+  for (RuleId id : engine.rules()) replans += engine.stats(id).plans - 1;
+  if (std::get<1>(GetParam())) {
+    EXPECT_GT(replans, 0U) << "seed " << seed() << " never replanned";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, RandomOperations,

@@ -75,6 +75,11 @@ struct EngineOptions {
   /// when a test bounds the argument (`abs(?xa - ?xb) < 0.05`); smaller ones are scanned
   /// whole, which is faster. 0 always uses ranges (tests use it to check both paths agree).
   std::size_t range_scan_min_facts = 8;
+  /// Join order follows the KB's sizes: the rules that read a predicate are planned again
+  /// when its IN facts have doubled or halved since their plans were made, once it has more
+  /// than this many. Plans change the order in which matches are found, never which are
+  /// found. 0 replans from the first fact (tests use it so that small KBs replan too).
+  std::size_t replan_min_facts = 64;
   /// At most this many facts may be IN at once. An operation that would go past it (a
   /// runaway rule, a huge batch) throws ResourceLimitError and is undone. The default keeps
   /// a full engine to a few gigabytes.
@@ -105,6 +110,8 @@ struct RuleStats {
   std::uint64_t candidates = 0;     // facts examined by its joins
   std::uint64_t derivations = 0;    // justifications recorded
   std::uint64_t test_failures = 0;  // tests that raised an error (counted as false)
+  std::uint64_t plans = 0;          // times its join order was chosen: once when it was added,
+                                    // again each time a predicate it reads doubled or halved
 };
 
 /// A built-in failure met while matching, e.g. `sqrt` of a negative number.
