@@ -476,6 +476,11 @@ ChangeSet EngineImpl::remove_rule(RuleId id) {
           }
         }
         relink_aggregates();
+        // Strata before candidates: a candidate is queued in its predicate's stratum. Queued
+        // in the old one, a head that drops a stratum (its last rule gone) went OUT after the
+        // gain phase of the facts that negate it, and those were never derived.
+        stratify();
+        update_trigger_strata({});
         for (std::size_t j = 0; j < justification_slots(); ++j) {
           Justification& just = justs_[j];
           if (!just.alive || std::find(doomed.begin(), doomed.end(), just.rule) == doomed.end()) {
@@ -485,8 +490,6 @@ ChangeSet EngineImpl::remove_rule(RuleId id) {
           delete_justification(JustificationId(static_cast<JustificationId::Underlying>(j)));
           note_loss_candidate(head);
         }
-        stratify();
-        update_trigger_strata({});
         propagate();
         return finish_operation();
       },

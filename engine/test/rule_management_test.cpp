@@ -61,6 +61,27 @@ TEST_F(RuleManagementTest, RemovingARuleWithANegationAlsoRemovesItsAuxiliaryRule
   EXPECT_TRUE(testing::in_facts(engine) == (std::set<std::string>{"block(b1)", "on(b2, b1)"}));
 }
 
+// Found by the failure-injection test: `trusted` loses its only rule, so its stratum drops
+// below that of `calm`, which negates it. The fact going OUT must still come before calm's
+// derivation is judged.
+TEST_F(RuleManagementTest, RemovingTheOnlyRuleOfANegatedPredicateDerivesWhatItBlocked) {
+  auto trusted = engine.add_rule(RuleBuilder("trusted")
+                                     .when("conf", {var("O")})
+                                     .unless("rel", {var("O"), any()})
+                                     .then("trusted", {var("O")}));
+  engine.add_rule(RuleBuilder("calm")
+                      .when("high", {var("O")})
+                      .unless("trusted", {var("O")})
+                      .then("calm", {var("O")}));
+  engine.assert_fact(a("conf(o1)"));
+  engine.assert_fact(a("high(o1)"));
+  ASSERT_TRUE(engine.holds(a("trusted(o1)")));
+  ASSERT_FALSE(engine.holds(a("calm(o1)")));
+  ChangeSet cs = engine.remove_rule(trusted.id);
+  EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"-trusted(o1)", "+calm(o1)"}));
+  EXPECT_TRUE(engine.holds(a("calm(o1)")));
+}
+
 TEST_F(RuleManagementTest, ARuleReAddedUnderItsNameMayNegateAPatternOfAnotherShape) {
   // As a reload does: the old rule's negation had one free-standing variable, the new one none.
   auto old = engine.add_rule(RuleBuilder("r")
