@@ -249,6 +249,7 @@ updates:
     when:
       - pose(?o, ?ox, ?oy, ?oz, _, _, _, _)
       - abs(?ox - ?x) < $reach
+      - abs(?oy - ?y) < $reach
       - in_scene(?o)
       - in_box(?ox, ?oy, ?oz, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez) == 1
       - now(?t)

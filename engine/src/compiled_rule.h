@@ -31,7 +31,8 @@ struct ArgOp {
 /// scan may then walk an ordered index range instead of every fact. Bounds read only variables
 /// bound before the scan. The test itself still runs, so a band only has to be conservative.
 struct Band {
-  int range = -1;  // the predicate's RangeIndex
+  int range = -1;         // the predicate's RangeIndex
+  std::uint32_t arg = 0;  // the argument it bounds
   bool has_lower = false;
   bool has_upper = false;
   Program lower;
@@ -56,10 +57,15 @@ struct Step {
   int index = -1;
   static constexpr int kScanAll = -1;
   static constexpr int kProbeAtom = -2;
-  std::vector<ArgOp> key;            // kScan: ops giving the index key, in argument order
-  std::vector<ArgOp> args;           // kScan, kNegation: one op per argument
-  int position = -1;                 // kScan: positive-pattern number; kNegation: out-list number
-  std::vector<Band> bands;           // kScan without a hash key: ranges it may scan instead
+  std::vector<ArgOp> key;   // kScan: ops giving the index key, in argument order
+  std::vector<ArgOp> args;  // kScan, kNegation: one op per argument
+  int position = -1;        // kScan: positive-pattern number; kNegation: out-list number
+  std::vector<Band> bands;  // kScan without a hash key: ranges it may scan instead
+  // kScan whose bands bound two arguments over a constant width: the grid index (an ArgIndex
+  // of the predicate) it may scan instead, and the bands giving its x and y bounds.
+  int grid = -1;
+  std::uint32_t grid_x_band = 0;
+  std::uint32_t grid_y_band = 0;
   Program program;                   // kTest, kAssign
   std::optional<ShapedTest> shaped;  // kTest: a faster form of `program`, when it has one
   std::uint32_t slot = 0;            // kAssign

@@ -16,6 +16,7 @@
 
 #include "atom_table.h"
 #include "compiled_rule.h"
+#include "grid_cells.h"
 #include "range_index.h"
 #include "scenekb/engine/engine.h"
 #include "slot_arena.h"
@@ -99,9 +100,11 @@ struct Justification {
 
 /// A hash index over some argument positions of one predicate's IN facts. Buckets are keyed by
 /// the hash of the indexed arguments only; joins check every argument, so collisions cost
-/// time, not correctness.
+/// time, not correctness. With `grid`, the key is instead the cell of two numeric arguments
+/// (grid_cells.h), and `mask` is 0: no equality lookup finds it.
 struct ArgIndex {
   std::uint64_t mask = 0;  // bit i: argument i is part of the key (arity <= 64)
+  std::optional<GridCells> grid;
   std::unordered_map<std::uint64_t, std::vector<FactId>> buckets;
 };
 
@@ -182,11 +185,18 @@ class EngineImpl {
   /// Strong guarantee: if it throws, no index and no node is changed.
   int ensure_index(PredicateId predicate, std::uint64_t mask);
   int ensure_range(PredicateId predicate, std::uint32_t arg);
+  /// The grid index (an ArgIndex) with these cells, made if missing; as ensure_index.
+  int ensure_grid(PredicateId predicate, const GridCells& cells);
   void list_fact(FactId f);
   void unlist_fact(FactId f);  // inline, in store_inline.h, like the next two
   void unlist_from_ranges(PredicateData& p, FactId f, std::span<const Term> args);
   const std::vector<FactId>* bucket(PredicateId predicate, int index, std::uint64_t key) const;
   static std::uint64_t index_key(std::span<const Term> args, std::uint64_t mask);
+  /// The bucket of `index` a fact with `args` belongs in.
+  static std::uint64_t bucket_key(const ArgIndex& index, std::span<const Term> args) {
+    return index.grid ? index.grid->key(args) : index_key(args, index.mask);
+  }
+  int add_index(PredicateData& p, ArgIndex index);
   Justification& just(JustificationId j) { return justs_[j.value()]; }
   const Justification& just(JustificationId j) const { return justs_[j.value()]; }
   bool live(JustRef r) const {
@@ -387,6 +397,8 @@ class EngineImpl {
     if (scratch_bands_.size() <= k) scratch_bands_.resize(k + 1);
     return scratch_bands_[k];
   }
+  /// Matching's list of the grid buckets it is about to walk (used before recursing only).
+  std::vector<const std::vector<FactId>*>& grid_scratch() { return scratch_grid_; }
 
  private:
   std::vector<Node> nodes_;
@@ -412,6 +424,7 @@ class EngineImpl {
   std::vector<FactId> unknown_;
   std::vector<FactId> retry_;  // UNKNOWN facts that had a valid justification of too high level
   std::vector<std::vector<FactId>> scratch_bands_;
+  std::vector<const std::vector<FactId>*> scratch_grid_;
   std::vector<Term> scratch_slots_;  // match_delta's bindings, reused
   std::vector<Term> scratch_stack_;
   std::vector<FactId> scratch_in_;

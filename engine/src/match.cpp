@@ -165,7 +165,10 @@ class Matcher {
     const RangeIndex* best = nullptr;
     RangeIndex::Band best_band;
     std::size_t best_count = 0;
-    for (const Band& band : s.bands) {
+    double grid_bounds[4] = {};  // x lower, x upper, y lower, y upper
+    int grid_sides = 0;          // of the two grid bands, how many have finite bounds
+    for (std::uint32_t b = 0; b < s.bands.size(); ++b) {
+      const Band& band = s.bands[b];
       double lower = -std::numeric_limits<double>::infinity();
       double upper = std::numeric_limits<double>::infinity();
       if ((band.has_lower && !bound(band.lower, band.lower_linear, lower)) ||
@@ -176,6 +179,12 @@ class Matcher {
       // fact to rounding. The test filters exactly.
       lower -= 1e-9 * std::max(1.0, std::fabs(lower));
       upper += 1e-9 * std::max(1.0, std::fabs(upper));
+      if (s.grid >= 0 && (b == s.grid_x_band || b == s.grid_y_band)) {
+        const int side = b == s.grid_x_band ? 0 : 2;
+        grid_bounds[side] = lower;
+        grid_bounds[side + 1] = upper;
+        grid_sides += std::isfinite(lower) && std::isfinite(upper) ? 1 : 0;
+      }
       const RangeIndex& r = p.ranges[static_cast<std::size_t>(band.range)];
       const RangeIndex::Band candidate = r.band(lower, upper);
       const std::size_t n = r.count(candidate, best == nullptr ? SIZE_MAX : best_count);
@@ -184,6 +193,9 @@ class Matcher {
         best_band = candidate;
         best_count = n;
       }
+    }
+    if (grid_sides == 2 && scan_grid(s, k, grid_bounds, best == nullptr ? SIZE_MAX : best_count)) {
+      return true;
     }
     if (best == nullptr) return false;
     if constexpr (kDerive) {
@@ -198,6 +210,62 @@ class Matcher {
       best->for_each(best_band, [&](FactId f) { candidate(s, k, f); });
       for (FactId f : best->others) candidate(s, k, f);
     }
+    return true;
+  }
+
+  // Scans the cells of the step's grid that the rectangle `bounds` covers, and the facts with
+  // no cell, if they hold fewer than `cap` facts (the best band's count). Returns false
+  // (nothing scanned) otherwise.
+  bool scan_grid(const Step& s, std::size_t k, const double (&bounds)[4], std::size_t cap) {
+    const ArgIndex& grid = engine_.pred(s.predicate).indexes[static_cast<std::size_t>(s.grid)];
+    const GridCells& cells = *grid.grid;
+    std::int64_t i0 = 0, i1 = 0, j0 = 0, j1 = 0;
+    if (!GridCells::cell(bounds[0], cells.x_size, i0) ||
+        !GridCells::cell(bounds[1], cells.x_size, i1) ||
+        !GridCells::cell(bounds[2], cells.y_size, j0) ||
+        !GridCells::cell(bounds[3], cells.y_size, j1)) {
+      return false;
+    }
+    // A rectangle far wider than the cells (bounds that are not the planned ones) would cost
+    // more lookups than the band's walk.
+    constexpr std::int64_t kMaxCells = 64;
+    if (i1 < i0 || j1 < j0 || (i1 - i0 + 1) * (j1 - j0 + 1) > kMaxCells) return false;
+    std::vector<const std::vector<FactId>*>& buckets = engine_.grid_scratch();
+    buckets.clear();
+    std::size_t count = 0;
+    auto visit = [&](std::uint64_t key) {
+      auto it = grid.buckets.find(key);
+      if (it == grid.buckets.end() || it->second.empty()) return;
+      // Colliding keys share a bucket: walk each bucket once.
+      if (std::find(buckets.begin(), buckets.end(), &it->second) != buckets.end()) return;
+      buckets.push_back(&it->second);
+      count += it->second.size();
+    };
+    for (std::int64_t i = i0; i <= i1 && count < cap; ++i) {
+      for (std::int64_t j = j0; j <= j1 && count < cap; ++j) visit(GridCells::key(i, j));
+    }
+    visit(GridCells::kElsewhere);
+    if (count >= cap) return false;
+    // Deeper levels may make facts of this predicate IN, which grows these buckets (derive
+    // mode); walk a copy, as scan_band does.
+    // The cells hold a few times the rectangle's facts: drop the others here, before the
+    // join reads their nodes. (Bounds are widened; the tests still decide.)
+    std::vector<FactId>& facts = engine_.band_scratch(k);
+    facts.clear();
+    for (const std::vector<FactId>* b : buckets) {
+      for (FactId f : *b) {
+        const std::span<const Term> a = engine_.args(f);
+        const Term& x = a[cells.x_arg];
+        const Term& y = a[cells.y_arg];
+        if (x.is_number() && y.is_number()) {
+          const double xv = x.to_double();
+          const double yv = y.to_double();
+          if (xv < bounds[0] || xv > bounds[1] || yv < bounds[2] || yv > bounds[3]) continue;
+        }
+        facts.push_back(f);
+      }
+    }
+    for (FactId f : facts) candidate(s, k, f);
     return true;
   }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <set>
 #include <string>
 #include <vector>
@@ -315,6 +316,7 @@ class Planner {
           if (spec.upper) collect_variables(*spec.upper, bound_vars);
           if (delta_ < 0 && derive_ && bound_vars.empty()) continue;
           Band band;
+          band.arg = arg;
           band.range = create_indexes ? engine_.ensure_range(step.predicate, arg)
                                       : existing_range(step.predicate, arg);
           if (band.range < 0) continue;
@@ -333,6 +335,45 @@ class Planner {
         }
       }
     }
+    add_grid(step);
+  }
+
+  // A band of constant width (`?xa - r <= ?xb <= ?xa + r`: both bounds the same sum of
+  // variables, constants apart) on each of two arguments makes a grid of cells half that
+  // wide: a scan then visits 3x3 cells (up to 4x4) around the point, a few times the
+  // rectangle's own facts, however large the KB. Plans that make no indexes use a grid on the
+  // same arguments if one exists, whatever its cells.
+  void add_grid(Step& step) {
+    auto width = [](const Band& b) {
+      if (!b.lower_linear || !b.upper_linear || b.lower_linear->terms != b.upper_linear->terms) {
+        return 0.0;
+      }
+      const double w = b.upper_linear->constant - b.lower_linear->constant;
+      return std::isfinite(w) && w > 0 ? w : 0.0;
+    };
+    for (std::uint32_t x = 0; x < step.bands.size(); ++x) {
+      if (width(step.bands[x]) == 0) continue;
+      for (std::uint32_t y = x + 1; y < step.bands.size(); ++y) {
+        if (width(step.bands[y]) == 0 || step.bands[y].arg == step.bands[x].arg) continue;
+        GridCells cells{step.bands[x].arg, step.bands[y].arg, width(step.bands[x]) / 2,
+                        width(step.bands[y]) / 2};
+        step.grid = create_indexes ? engine_.ensure_grid(step.predicate, cells)
+                                   : existing_grid(step.predicate, cells);
+        if (step.grid < 0) continue;
+        step.grid_x_band = x;
+        step.grid_y_band = y;
+        return;
+      }
+    }
+  }
+
+  int existing_grid(PredicateId predicate, const GridCells& cells) const {
+    const PredicateData& p = engine_.pred(predicate);
+    for (std::size_t i = 0; i < p.indexes.size(); ++i) {
+      const std::optional<GridCells>& g = p.indexes[i].grid;
+      if (g && g->x_arg == cells.x_arg && g->y_arg == cells.y_arg) return static_cast<int>(i);
+    }
+    return -1;
   }
 
   // Emits every test, assignment and negation whose variables are bound, until none is left

@@ -111,7 +111,7 @@ void EngineImpl::list_fact(FactId f) {
   n.buckets.resize(p.indexes.size());
   const std::span<const Term> a = args(f);
   for (std::size_t i = 0; i < p.indexes.size(); ++i) {
-    std::vector<FactId>& bucket = p.indexes[i].buckets[index_key(a, p.indexes[i].mask)];
+    std::vector<FactId>& bucket = p.indexes[i].buckets[bucket_key(p.indexes[i], a)];
     n.buckets[i] = {&bucket, static_cast<std::uint32_t>(bucket.size())};
     bucket.push_back(f);
   }
@@ -132,17 +132,31 @@ void EngineImpl::unlist_from_ranges(PredicateData& p, FactId f, std::span<const 
 int EngineImpl::ensure_index(PredicateId predicate, std::uint64_t mask) {
   PredicateData& p = pred(predicate);
   for (std::size_t i = 0; i < p.indexes.size(); ++i) {
-    if (p.indexes[i].mask == mask) return static_cast<int>(i);
+    if (p.indexes[i].mask == mask && !p.indexes[i].grid) return static_cast<int>(i);
   }
+  ArgIndex index;
+  index.mask = mask;
+  return add_index(p, std::move(index));
+}
+
+int EngineImpl::ensure_grid(PredicateId predicate, const GridCells& cells) {
+  PredicateData& p = pred(predicate);
+  for (std::size_t i = 0; i < p.indexes.size(); ++i) {
+    if (p.indexes[i].grid == cells) return static_cast<int>(i);
+  }
+  ArgIndex index;
+  index.grid = cells;
+  return add_index(p, std::move(index));
+}
+
+int EngineImpl::add_index(PredicateData& p, ArgIndex index) {
   // Strong guarantee: everything that can throw happens before the first node is touched.
   p.indexes.reserve(p.indexes.size() + 1);
   for (FactId f : p.in_facts) nodes_[f.value()].buckets.reserve(p.indexes.size() + 1);
-  ArgIndex index;
-  index.mask = mask;
   std::vector<std::pair<std::vector<FactId>*, std::uint32_t>> slots;
   slots.reserve(p.in_facts.size());
   for (FactId f : p.in_facts) {
-    std::vector<FactId>& bucket = index.buckets[index_key(args(f), mask)];
+    std::vector<FactId>& bucket = index.buckets[bucket_key(index, args(f))];
     slots.emplace_back(&bucket, static_cast<std::uint32_t>(bucket.size()));
     bucket.push_back(f);
   }

@@ -9,6 +9,7 @@ set(SCENEKB_ENGINE_TESTS
   hostile_api_test
   join_order_test
   functional_test
+  grid_scan_test
   negation_test
   program_test
   property_test

@@ -2,7 +2,7 @@
 // premises of several arities and key sizes in one batch, negation, recursion, band tests, a
 // user built-in that fails with std and non-std exceptions, events firing several updates,
 // an update triggered by a derived fact going out, rules added and removed in batches, join
-// plans made again as the KB grows and shrinks), with an
+// plans made again as the KB grows and shrinks, band and grid scans), with an
 // allocation failure injected at a random point of a random half of the operations. After every
 // operation:
 //  - if it threw, the engine is exactly as before it: the same premises with the same
@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <map>
 #include <new>
+#include <ostream>
 #include <random>
 #include <set>
 #include <string>
@@ -92,6 +93,13 @@ std::vector<Rule> rule_pool() {
                   .test(not_equal(ev("A"), ev("B")))
                   .test(Expr::call("abs", {ev("X") - ev("Y")}) < 1.5)
                   .then("pair", {var("A"), var("B")}));
+  r.push_back(RuleBuilder("close")  // two bands: a grid scan
+                  .when("cell", {var("A"), var("I"), var("V")})
+                  .when("cell", {var("B"), var("J"), var("W")})
+                  .test(not_equal(ev("A"), ev("B")))
+                  .test(Expr::call("abs", {ev("I") - ev("J")}) < 1.5)
+                  .test(Expr::call("abs", {ev("V") - ev("W")}) < 1.5)
+                  .then("close", {var("A"), var("B")}));
   r.push_back(RuleBuilder("trusted")
                   .when("conf", {var("O"), var("C")})
                   .test(ev("C") >= 2)
@@ -180,6 +188,13 @@ struct State {
   std::set<std::string> in;
   std::map<std::string, std::string> premises;
   friend bool operator==(const State&, const State&) = default;
+  // So that a failed comparison shows the facts, not bytes.
+  friend void PrintTo(const State& s, std::ostream* os) {
+    *os << "IN:";
+    for (const std::string& f : s.in) *os << " " << f;
+    *os << "\n  premises:";
+    for (const auto& [f, p] : s.premises) *os << " " << f << "[" << p << "]";
+  }
 };
 
 std::string provenance_text(const Engine& e, FactId f) {
@@ -205,11 +220,12 @@ class Scenario {
   }
 
   // Join plans are made again from the first fact on, so allocation failures also hit
-  // replanning, and the fresh engine (default options, other plans) checks that plans change
-  // only the order of matching.
+  // replanning, and the fresh engine (default options, other plans, full scans of small
+  // predicates) checks that plans and indexes change only the order of matching.
   static EngineOptions replanning_often() {
     EngineOptions o;
     o.replan_min_facts = 0;
+    o.range_scan_min_facts = 0;  // and every bounded scan walks a band or a grid
     return o;
   }
 

@@ -1,0 +1,126 @@
+// Grid scans: tests that bound two joined arguments over a constant width (`abs(?xa - ?xb) <
+// r` and the same in y) let the join visit the grid cells around the point, where one ordered
+// index walks a strip across the whole KB. The results must be those of a full scan.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "test_support.h"
+
+namespace scenekb::engine {
+namespace {
+
+using testing::in_facts;
+
+// A 40 x 40 field of points 0.1 apart, one at a time.
+Engine field(std::size_t range_scan_min_facts, const Rule& rule) {
+  EngineOptions options;
+  options.range_scan_min_facts = range_scan_min_facts;
+  Engine engine(options);
+  engine.add_rule(rule);
+  for (int i = 0; i < 40; ++i) {
+    for (int j = 0; j < 40; ++j) {
+      engine.assert_fact(engine.parse_atom("p(n" + std::to_string(i) + "_" + std::to_string(j) +
+                                           ", " + std::to_string(i * 0.1) + ", " +
+                                           std::to_string(j * 0.1) + ")"));
+    }
+  }
+  return engine;
+}
+
+Rule near_rule(Expr y_test) {
+  return RuleBuilder("near")
+      .when("p", {var("A"), var("XA"), var("YA")})
+      .when("p", {var("B"), var("XB"), var("YB")})
+      .test(not_equal(ev("A"), ev("B")))
+      .test(Expr::call("abs", {ev("XA") - ev("XB")}) < 0.15)
+      .test(std::move(y_test))
+      .then("near", {var("A"), var("B")});
+}
+
+Expr y_band() { return Expr::call("abs", {ev("YA") - ev("YB")}) < 0.15; }
+// The same condition in a form no band is read from: only x bounds the scan (a strip).
+Expr y_unbanded() {
+  return Expr::call("sqrt", {(ev("YA") - ev("YB")) * (ev("YA") - ev("YB"))}) < 0.15;
+}
+
+TEST(GridScan, TwoBandsGiveTheFactsOfAFullScanWalkingOnlyTheCellsAroundThePoint) {
+  Engine grid = field(0, near_rule(y_band()));
+  Engine strip = field(0, near_rule(y_unbanded()));
+  Engine full = field(1'000'000, near_rule(y_band()));
+  EXPECT_EQ(in_facts(grid), in_facts(full));
+  EXPECT_EQ(in_facts(strip), in_facts(full));
+  // Each point is near its 8 neighbours, fewer at the edges: both ways along the 2 * 39 * 40
+  // rows and columns and the 2 * 39 * 39 diagonals.
+  EXPECT_EQ(grid.facts(*grid.find_predicate("near")).size(), 4U * 39 * 40 + 4U * 39 * 39);
+  const std::uint64_t g = grid.stats(*grid.find_rule("near")).candidates;
+  const std::uint64_t s = strip.stats(*strip.find_rule("near")).candidates;
+  // A strip holds 3 columns of 40 points; the cells around a point, 9 points.
+  EXPECT_LT(g * 3, s);
+}
+
+TEST(GridScan, FactsWithoutACellAreStillTried) {
+  Engine grid = field(0, near_rule(y_band()));
+  Engine full = field(1'000'000, near_rule(y_band()));
+  for (Engine* e : {&grid, &full}) {
+    // Too far out to number a cell, yet near each other; and a symbol, which the test rejects
+    // with a runtime issue.
+    e->assert_fact(e->parse_atom("p(far, 1e300, 0.0)"));
+    e->assert_fact(e->parse_atom("p(farther, 1e300, 0.05)"));
+    e->assert_fact(e->parse_atom("p(odd, here, 0.0)"));
+  }
+  EXPECT_EQ(in_facts(grid), in_facts(full));
+  EXPECT_TRUE(grid.holds(grid.parse_atom("near(far, farther)")));
+  EXPECT_FALSE(grid.runtime_issues().empty());
+}
+
+TEST(GridScan, FactsThatMoveChangeCells) {
+  Engine grid = field(0, near_rule(y_band()));
+  grid.retract_fact(grid.parse_atom("p(n5_5, 0.5, 0.5)"));
+  grid.assert_fact(grid.parse_atom("p(n5_5, 2.0, 2.05)"));
+  EXPECT_FALSE(grid.holds(grid.parse_atom("near(n5_5, n5_6)")));
+  EXPECT_TRUE(grid.holds(grid.parse_atom("near(n5_5, n20_20)")));
+  EXPECT_TRUE(grid.holds(grid.parse_atom("near(n20_21, n5_5)")));
+}
+
+// v(?x + ?x2, ?y + ?y2) for close pairs: the join derives facts into the very grid it walks.
+Engine sums(std::size_t range_scan_min_facts) {
+  EngineOptions options;
+  options.range_scan_min_facts = range_scan_min_facts;
+  Engine engine(options);
+  engine.add_rule(RuleBuilder("sum_of_close")
+                      .when("v", {var("X"), var("Y")})
+                      .when("v", {var("X2"), var("Y2")})
+                      .test(Expr::call("abs", {ev("X") - ev("X2")}) < 1.5)
+                      .test(Expr::call("abs", {ev("Y") - ev("Y2")}) < 1.5)
+                      .let("Z", ev("X") + ev("X2"))
+                      .let("W", ev("Y") + ev("Y2"))
+                      .test(ev("Z") < 40.0)
+                      .then("v", {var("Z"), var("W")}));
+  engine.add_rule(
+      RuleBuilder("seeded").when("seed", {var("X"), var("Y")}).then("v", {var("X"), var("Y")}));
+  engine.assert_fact(engine.parse_atom("seed(1, 1)"));
+  engine.assert_fact(engine.parse_atom("seed(2, 1)"));
+  return engine;
+}
+
+TEST(GridScan, DerivingIntoTheGridBeingWalkedLosesNothing) {
+  Engine grid = sums(0);
+  Engine full = sums(1'000'000);
+  EXPECT_EQ(in_facts(grid), in_facts(full));
+  EXPECT_GT(grid.facts(*grid.find_predicate("v")).size(), 10U);
+}
+
+TEST(GridScan, AQueryScansTheGridARuleMade) {
+  Engine grid = field(0, near_rule(y_band()));
+  const std::vector<Literal> close_to_n3_4 = {
+      Literal::positive({"p", {sym("n3_4"), var("XA"), var("YA")}, {}}),
+      Literal::positive({"p", {var("B"), var("XB"), var("YB")}, {}}),
+      Literal::test(Expr::call("abs", {ev("XA") - ev("XB")}) < 0.15),
+      Literal::test(Expr::call("abs", {ev("YA") - ev("YB")}) < 0.15)};
+  EXPECT_EQ(grid.query(close_to_n3_4).size(), 9U);  // itself and its 8 neighbours
+}
+
+}  // namespace
+}  // namespace scenekb::engine
