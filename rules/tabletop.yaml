@@ -127,12 +127,12 @@ rules:
   # The nearest object in the scene of the recognised type whose colour and size do not
   # contradict the recognition's (`unknown` contradicts nothing).
   same_in_scene:
-    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, in_scene(?c), type(?c, ?type), color(?c, ?cc), ?cc == ?color or ?cc == unknown or ?color == unknown, size(?c, ?cs), ?cs == ?size or ?cs == unknown or ?size == unknown, let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
+    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, abs(?y - ?cy) < $match_radius, in_scene(?c), type(?c, ?type), color(?c, ?cc), ?cc == ?color or ?cc == unknown or ?color == unknown, size(?c, ?cs), ?cs == ?size or ?cs == unknown or ?size == unknown, let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
     then: same_in_scene(?o)
   # The nearest unknown object (a segment nothing explained) at the recognition: what the
   # recognition resolves.
   unknown_here:
-    when: let ?o = argmin(?c, ?d | recognition(_, _, _, _, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, in_scene(?c), type(?c, unknown), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
+    when: let ?o = argmin(?c, ?d | recognition(_, _, _, _, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, abs(?y - ?cy) < $match_radius, in_scene(?c), type(?c, unknown), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
     then: unknown_here(?o)
   # Else a remembered object (out of the scene) whose attributes match (`unknown` matches
   # anything): of those, the one last seen nearest.

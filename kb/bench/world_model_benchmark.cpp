@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "scenekb/kb/world_model.h"
@@ -49,6 +50,26 @@ Recognition recognition(const Eigen::Vector3d& at, int i) {
   return r;
 }
 
+// Frame `step` of the stream: the camera, then 10 consecutive objects of the grid, each
+// recognised a little moved (a jitter of -2, 0 or +2 mm in x, so poses really change) and
+// covered by a segment, then a tick.
+void make_frame(std::vector<Observation>& frame, int step, int n, double t) {
+  frame.clear();
+  frame.push_back({t, overhead_camera()});
+  for (int k = 0; k < 10; ++k) {
+    const int i = (step * 10 + k) % n;
+    Eigen::Vector3d at = grid(i, n);
+    at.x() += 0.002 * ((step + k) % 3 - 1);
+    frame.push_back({t, recognition(at, i)});
+    Segment s;
+    s.centroid = at;
+    s.extents = {0.06, 0.06, 0.06};
+    s.points = 800;
+    frame.push_back({t, s});
+  }
+  frame.push_back({t, Tick{}});
+}
+
 void BM_Frame(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   WorldModel model(SCENEKB_TABLETOP_RULES);
@@ -57,28 +78,31 @@ void BM_Frame(benchmark::State& state) {
   for (int i = 0; i < n; ++i) model.observe(Observation{t += 0.001, recognition(grid(i, n), i)});
   std::vector<Observation> frame;
   int step = 0;
+  // Warm-up: every object observed three times, so that the timed frames are the steady state
+  // (an object's first observations move it less often: it starts on its grid point).
+  for (; step < 3 * n / 10; ++step) {
+    make_frame(frame, step, n, t += 0.033);
+    model.observe(frame);
+  }
+  // The work a frame does: facts the rules' joins examine (rules as written; the auxiliary
+  // rules of aggregates are not listed). Flat in the KB's size is the goal, as is the time.
+  auto candidates = [&model] {
+    std::uint64_t total = 0;
+    for (scenekb::engine::RuleId r : model.engine().rules()) {
+      total += model.engine().stats(r).candidates;
+    }
+    return total;
+  };
+  const std::uint64_t candidates_before = candidates();
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
     state.PauseTiming();
-    frame.clear();
-    t += 0.033;
-    frame.push_back({t, overhead_camera()});
-    for (int k = 0; k < 10; ++k) {
-      const int i = (step * 10 + k) % n;
-      Eigen::Vector3d at = grid(i, n);
-      at.x() += 0.002 * ((step + k) % 3 - 1);  // a little jitter: poses really change
-      frame.push_back({t, recognition(at, i)});
-      Segment s;
-      s.centroid = at;
-      s.extents = {0.06, 0.06, 0.06};
-      s.points = 800;
-      frame.push_back({t, s});
-    }
-    frame.push_back({t, Tick{}});
-    ++step;
+    make_frame(frame, step++, n, t += 0.033);
     state.ResumeTiming();
     benchmark::DoNotOptimize(model.observe(frame));
   }
   state.counters["objects"] = static_cast<double>(model.objects().size());
+  state.counters["candidates"] = benchmark::Counter(
+      static_cast<double>(candidates() - candidates_before), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_Frame)->Arg(20)->Arg(200)->Arg(2000)->Unit(benchmark::kMicrosecond);
 
