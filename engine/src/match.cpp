@@ -229,7 +229,10 @@ class Matcher {
     // A rectangle far wider than the cells (bounds that are not the planned ones) would cost
     // more lookups than the band's walk.
     constexpr std::int64_t kMaxCells = 64;
-    if (i1 < i0 || j1 < j0 || (i1 - i0 + 1) * (j1 - j0 + 1) > kMaxCells) return false;
+    if (i1 < i0 || j1 < j0 || i1 - i0 >= kMaxCells || j1 - j0 >= kMaxCells ||
+        (i1 - i0 + 1) * (j1 - j0 + 1) > kMaxCells) {
+      return false;
+    }
     std::vector<const std::vector<FactId>*>& buckets = engine_.grid_scratch();
     buckets.clear();
     std::size_t count = 0;
@@ -246,10 +249,10 @@ class Matcher {
     }
     visit(GridCells::kElsewhere);
     if (count >= cap) return false;
-    // Deeper levels may make facts of this predicate IN, which grows these buckets (derive
-    // mode); walk a copy, as scan_band does.
-    // The cells hold a few times the rectangle's facts: drop the others here, before the
-    // join reads their nodes. (Bounds are widened; the tests still decide.)
+    // Walk a copy, as scan_band does: deeper levels may make facts of this predicate IN,
+    // which grows these buckets. The cells hold a few times the rectangle's facts; the copy
+    // leaves out the others, before the join reads their nodes (the bounds are widened, and
+    // the tests still decide).
     std::vector<FactId>& facts = engine_.band_scratch(k);
     facts.clear();
     for (const std::vector<FactId>* b : buckets) {

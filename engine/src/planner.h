@@ -349,7 +349,7 @@ class Planner {
         return 0.0;
       }
       const double w = b.upper_linear->constant - b.lower_linear->constant;
-      return std::isfinite(w) && w > 0 ? w : 0.0;
+      return std::isfinite(w) && w / 2 > 0 ? w : 0.0;  // half of it is a cell's size
     };
     for (std::uint32_t x = 0; x < step.bands.size(); ++x) {
       if (width(step.bands[x]) == 0) continue;
