@@ -3,6 +3,7 @@
 // (?xa - 0.05, ?xa + 0.05); `hypot(?dx, ?dy) < d` bounds each term; `and` combines.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -29,14 +30,19 @@ struct LinearForm {
   /// The linear form of `e` (sums, differences, negation, products with a constant), if any.
   static std::optional<LinearForm> of(const Expr& e,
                                       const std::function<int(const std::string&)>& slot_of);
-  /// False if a slot does not hold a number.
-  bool evaluate(const Term* slots, double& out) const {
+  /// False if a slot does not hold a number. `size`, if given, is the sum of the absolute
+  /// values added, which bounds the rounding error of `out`.
+  bool evaluate(const Term* slots, double& out, double* size = nullptr) const {
     double v = constant;
+    double s = std::fabs(constant);
     for (const auto& [slot, coefficient] : terms) {
       if (!slots[slot].is_number()) return false;
-      v += coefficient * slots[slot].to_double();
+      const double term = coefficient * slots[slot].to_double();
+      v += term;
+      s += std::fabs(term);
     }
     out = v;
+    if (size != nullptr) *size = s;
     return true;
   }
 };

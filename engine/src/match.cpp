@@ -171,14 +171,18 @@ class Matcher {
       const Band& band = s.bands[b];
       double lower = -std::numeric_limits<double>::infinity();
       double upper = std::numeric_limits<double>::infinity();
-      if ((band.has_lower && !bound(band.lower, band.lower_linear, lower)) ||
-          (band.has_upper && !bound(band.upper, band.upper_linear, upper))) {
+      double lower_size = 0;
+      double upper_size = 0;
+      if ((band.has_lower && !bound(band.lower, band.lower_linear, lower, lower_size)) ||
+          (band.has_upper && !bound(band.upper, band.upper_linear, upper, upper_size))) {
         continue;  // the test will report the problem; scan normally
       }
-      // Widen a little: the band is computed differently from the test and must not lose a
-      // fact to rounding. The test filters exactly.
-      lower -= 1e-9 * std::max(1.0, std::fabs(lower));
-      upper += 1e-9 * std::max(1.0, std::fabs(upper));
+      // Widen: the band is computed differently from the test and must not lose a fact to
+      // rounding. Both round relative to the size of the numbers they add (|-1e8 + 0.25| is
+      // exactly 1e8 in doubles, yet 0.25 + 1e-8 differs from 0.25), not to the size of the
+      // result, so the margin is relative to those. The test filters exactly.
+      lower -= 1e-9 * std::max(1.0, lower_size);
+      upper += 1e-9 * std::max(1.0, upper_size);
       if (s.grid >= 0 && (b == s.grid_x_band || b == s.grid_y_band)) {
         const int side = b == s.grid_x_band ? 0 : 2;
         grid_bounds[side] = lower;
@@ -284,12 +288,15 @@ class Matcher {
     return {atom_.data(), ops.size()};
   }
 
-  bool bound(const Program& program, const std::optional<LinearForm>& linear, double& value) {
-    if (linear && linear->evaluate(slots_, value)) return value == value;
+  // A band's bound, and the size of the numbers it was computed from (for the margin).
+  bool bound(const Program& program, const std::optional<LinearForm>& linear, double& value,
+             double& size) {
+    if (linear && linear->evaluate(slots_, value, &size)) return value == value;
     Term t;
     if (!program.evaluate(slots_, stack_.data(), t, nullptr) || !t.is_number()) return false;
     value = t.to_double();
-    return value == value;  // NaN bounds nothing
+    size = std::fabs(value);  // not known: a non-linear bound is rare
+    return value == value;    // NaN bounds nothing
   }
 
   void fail_test(const Step& s, const std::string& error) {

@@ -72,6 +72,27 @@ TEST(BandScan, RetractedFactsLeaveTheRange) {
   EXPECT_FALSE(banded.holds(banded.parse_atom("near(extra, n3)")));
 }
 
+// |-99999999.75 - 0.250000007| is 100000000.000000007, which rounds to exactly 1e8: the test
+// `<= 1e8` holds. The band's bound for ?xb, -99999999.75 + 1e8 = 0.25, is off by more than a
+// margin relative to 0.25 would cover (found by a hostile differential test).
+TEST(BandScan, AFactTheTestAcceptsOnlyThroughRoundingIsStillScanned) {
+  Rule wide = RuleBuilder("wide")
+                  .when("p", {var("A"), var("XA")})
+                  .when("p", {var("B"), var("XB")})
+                  .test(Expr::call("abs", {ev("XA") - ev("XB")}) <= 1e8)
+                  .then("wide", {var("A"), var("B")});
+  for (std::size_t min_facts : {std::size_t{0}, std::size_t{1'000'000}}) {
+    EngineOptions options;
+    options.range_scan_min_facts = min_facts;
+    Engine e(options);
+    e.add_rule(wide);
+    e.assert_fact(Atom{e.predicate("p", 2), {e.symbol("b"), Term::real(0.250000007)}});
+    e.assert_fact(Atom{e.predicate("p", 2), {e.symbol("a"), Term::real(-99999999.75)}});
+    EXPECT_TRUE(e.holds(e.parse_atom("wide(a, b)"))) << "range_scan_min_facts " << min_facts;
+    EXPECT_TRUE(e.holds(e.parse_atom("wide(b, a)"))) << "range_scan_min_facts " << min_facts;
+  }
+}
+
 // v(?z) :- v(?x), v(?y), |?x - ?y| < 1.5, ?z = ?x + ?y, ?z < 60: the join over v derives new
 // v facts, which go into the very range index the join is walking. v starts from seed.
 Engine sums(std::size_t range_scan_min_facts) {

@@ -84,6 +84,25 @@ TEST(GridScan, FactsThatMoveChangeCells) {
   EXPECT_TRUE(grid.holds(grid.parse_atom("near(n20_21, n5_5)")));
 }
 
+TEST(GridScan, AFactTheTestsAcceptOnlyThroughRoundingIsStillScanned) {
+  // As in band_test: |-99999999.75 - 0.250000007| rounds to exactly 1e8.
+  Rule wide = RuleBuilder("wide")
+                  .when("p", {var("A"), var("XA"), var("YA")})
+                  .when("p", {var("B"), var("XB"), var("YB")})
+                  .test(Expr::call("abs", {ev("XA") - ev("XB")}) <= 1e8)
+                  .test(Expr::call("abs", {ev("YA") - ev("YB")}) <= 1e8)
+                  .then("wide", {var("A"), var("B")});
+  EngineOptions options;
+  options.range_scan_min_facts = 0;
+  Engine e(options);
+  e.add_rule(wide);
+  const PredicateId p = e.predicate("p", 3);
+  e.assert_fact(Atom{p, {e.symbol("b"), Term::real(0.250000007), Term::real(0)}});
+  e.assert_fact(Atom{p, {e.symbol("a"), Term::real(-99999999.75), Term::real(0)}});
+  EXPECT_TRUE(e.holds(e.parse_atom("wide(a, b)")));
+  EXPECT_TRUE(e.holds(e.parse_atom("wide(b, a)")));
+}
+
 // v(?x + ?x2, ?y + ?y2) for close pairs: the join derives facts into the very grid it walks.
 Engine sums(std::size_t range_scan_min_facts) {
   EngineOptions options;
