@@ -141,5 +141,28 @@ TEST(GridScan, AQueryScansTheGridARuleMade) {
   EXPECT_EQ(grid.query(close_to_n3_4).size(), 9U);  // itself and its 8 neighbours
 }
 
+// A query's rectangle can be far wider than the cells a rule made its grid with (1e-12 here,
+// 0.25 there): about 10^11 cells a side. It must fall back to the strip, not count cells (the
+// product of the sides overflowed, and the scan walked them all; found by a hostile test).
+TEST(GridScan, AQueryMuchWiderThanTheCellsFallsBackToTheStrip) {
+  Engine e;
+  e.add_rule(RuleBuilder("same")
+                 .when("p", {var("A"), var("XA"), var("YA")})
+                 .when("p", {var("B"), var("XB"), var("YB")})
+                 .test(Expr::call("abs", {ev("XA") - ev("XB")}) < 1e-12)
+                 .test(Expr::call("abs", {ev("YA") - ev("YB")}) < 1e-12)
+                 .then("same", {var("A"), var("B")}));
+  for (int i = 0; i < 8; ++i) {
+    e.assert_fact(
+        e.parse_atom("p(n" + std::to_string(i) + ", " + std::to_string(i * 10) + ".0, 0.0)"));
+  }
+  const std::vector<Literal> around_n0 = {
+      Literal::positive({"p", {sym("n0"), var("XA"), var("YA")}, {}}),
+      Literal::positive({"p", {var("B"), var("XB"), var("YB")}, {}}),
+      Literal::test(Expr::call("abs", {ev("XA") - ev("XB")}) < 0.25),
+      Literal::test(Expr::call("abs", {ev("YA") - ev("YB")}) < 0.25)};
+  EXPECT_EQ(e.query(around_n0).size(), 1U);
+}
+
 }  // namespace
 }  // namespace scenekb::engine
