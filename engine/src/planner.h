@@ -182,6 +182,17 @@ class Planner {
     return estimated_scan_rows(engine_, shape);
   }
 
+  // A full plan runs once, when its rule is added: a band with constant bounds (`?x < 0.001`
+  // on the first scan) would save that one scan but make the predicate keep an ordered index
+  // forever. Bands of joins (bounds that read variables) pay for themselves.
+  bool pays(const BandSpec& spec) const {
+    if (delta_ >= 0 || !derive_) return true;
+    std::vector<std::string> bound_vars;
+    if (spec.lower) collect_variables(*spec.lower, bound_vars);
+    if (spec.upper) collect_variables(*spec.upper, bound_vars);
+    return !bound_vars.empty();
+  }
+
   // Whether a scan of `p` with no known argument would get a band from a pending test
   // (add_bands, below, decides alike).
   bool would_band(const Pattern& p, const std::vector<std::uint32_t>& pending) const {
@@ -203,11 +214,7 @@ class Planner {
       for (const PatternArg& a : p.args) {
         if (a.kind() != PatternArg::Kind::kVariable) continue;
         for (const BandSpec& spec : extract_bands(test.expr, a.variable_name(), known)) {
-          std::vector<std::string> bound_vars;
-          if (spec.lower) collect_variables(*spec.lower, bound_vars);
-          if (spec.upper) collect_variables(*spec.upper, bound_vars);
-          if (delta_ < 0 && derive_ && bound_vars.empty()) continue;
-          return true;
+          if (pays(spec)) return true;
         }
       }
     }
@@ -307,14 +314,7 @@ class Planner {
         collect_variables(test.expr, vars);
         if (!std::all_of(vars.begin(), vars.end(), [&](auto& x) { return is_bound(x); })) continue;
         for (const BandSpec& spec : extract_bands(test.expr, v, known)) {
-          // A full plan runs once, when its rule is added: a band with constant bounds
-          // (`?x < 0.001` on the first scan) would save that one scan but make the
-          // predicate keep an ordered index forever. Bands of joins (bounds that read
-          // variables) pay for themselves.
-          std::vector<std::string> bound_vars;
-          if (spec.lower) collect_variables(*spec.lower, bound_vars);
-          if (spec.upper) collect_variables(*spec.upper, bound_vars);
-          if (delta_ < 0 && derive_ && bound_vars.empty()) continue;
+          if (!pays(spec)) continue;
           Band band;
           band.arg = arg;
           band.range = create_indexes ? engine_.ensure_range(step.predicate, arg)

@@ -5,22 +5,27 @@
 // an operation, never while a join runs. Only sizes decide, so the same operations give the
 // same plans. Plans change the order in which a rule finds its matches, never which it finds.
 #include <algorithm>
+#include <cstdint>
 
 #include "planner.h"
 
 namespace scenekb::engine::internal {
 
 void EngineImpl::refresh_plans() {
+  // Collect first (this may throw, and changes nothing), then mark the predicates planned.
   std::vector<std::uint32_t> stale;
   for (PredicateId id : drifted_) {
     if (id.value() >= predicates_.size()) continue;  // declared by an operation rolled back
+    for (const Trigger& t : pred(id).triggers) stale.push_back(t.rule.value());
+  }
+  for (PredicateId id : drifted_) {
+    if (id.value() >= predicates_.size()) continue;
     PredicateData& p = pred(id);
     p.drifted = false;
     const std::size_t n = p.in_facts.size();
-    const std::size_t floor = options_.replan_min_facts;
-    p.replan_above = std::max(2 * n, floor);
-    p.replan_below = n >= 2 * floor ? n / 2 : 0;
-    for (const Trigger& t : p.triggers) stale.push_back(t.rule.value());
+    const std::size_t floor = options_.replan_min_facts;  // SIZE_MAX: never
+    p.replan_above = std::max(n > SIZE_MAX / 2 ? SIZE_MAX : 2 * n, floor);
+    p.replan_below = n / 2 >= floor ? n / 2 : 0;
   }
   drifted_.clear();
   std::sort(stale.begin(), stale.end());

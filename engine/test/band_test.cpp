@@ -11,9 +11,7 @@ namespace {
 using testing::in_facts;
 
 Engine line_of_points(std::size_t range_scan_min_facts, const Rule& rule) {
-  EngineOptions options;
-  options.range_scan_min_facts = range_scan_min_facts;
-  Engine engine(options);
+  Engine engine = testing::engine_scanning_ranges_from(range_scan_min_facts);
   engine.add_rule(rule);
   for (int i = 0; i < 200; ++i) {
     engine.assert_fact(
@@ -82,9 +80,7 @@ TEST(BandScan, AFactTheTestAcceptsOnlyThroughRoundingIsStillScanned) {
                   .test(Expr::call("abs", {ev("XA") - ev("XB")}) <= 1e8)
                   .then("wide", {var("A"), var("B")});
   for (std::size_t min_facts : {std::size_t{0}, std::size_t{1'000'000}}) {
-    EngineOptions options;
-    options.range_scan_min_facts = min_facts;
-    Engine e(options);
+    Engine e = testing::engine_scanning_ranges_from(min_facts);
     e.add_rule(wide);
     e.assert_fact(Atom{e.predicate("p", 2), {e.symbol("b"), Term::real(0.250000007)}});
     e.assert_fact(Atom{e.predicate("p", 2), {e.symbol("a"), Term::real(-99999999.75)}});
@@ -96,9 +92,7 @@ TEST(BandScan, AFactTheTestAcceptsOnlyThroughRoundingIsStillScanned) {
 // v(?z) :- v(?x), v(?y), |?x - ?y| < 1.5, ?z = ?x + ?y, ?z < 60: the join over v derives new
 // v facts, which go into the very range index the join is walking. v starts from seed.
 Engine sums(std::size_t range_scan_min_facts) {
-  EngineOptions options;
-  options.range_scan_min_facts = range_scan_min_facts;
-  Engine engine(options);
+  Engine engine = testing::engine_scanning_ranges_from(range_scan_min_facts);
   engine.add_rule(RuleBuilder("sum_of_close")
                       .when("v", {var("X")})
                       .when("v", {var("Y")})

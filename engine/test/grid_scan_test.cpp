@@ -15,9 +15,7 @@ using testing::in_facts;
 
 // A 40 x 40 field of points 0.1 apart, one at a time.
 Engine field(std::size_t range_scan_min_facts, const Rule& rule) {
-  EngineOptions options;
-  options.range_scan_min_facts = range_scan_min_facts;
-  Engine engine(options);
+  Engine engine = testing::engine_scanning_ranges_from(range_scan_min_facts);
   engine.add_rule(rule);
   for (int i = 0; i < 40; ++i) {
     for (int j = 0; j < 40; ++j) {
@@ -92,9 +90,7 @@ TEST(GridScan, AFactTheTestsAcceptOnlyThroughRoundingIsStillScanned) {
                   .test(Expr::call("abs", {ev("XA") - ev("XB")}) <= 1e8)
                   .test(Expr::call("abs", {ev("YA") - ev("YB")}) <= 1e8)
                   .then("wide", {var("A"), var("B")});
-  EngineOptions options;
-  options.range_scan_min_facts = 0;
-  Engine e(options);
+  Engine e = testing::engine_scanning_ranges_from(0);
   e.add_rule(wide);
   const PredicateId p = e.predicate("p", 3);
   e.assert_fact(Atom{p, {e.symbol("b"), Term::real(0.250000007), Term::real(0)}});
@@ -105,9 +101,7 @@ TEST(GridScan, AFactTheTestsAcceptOnlyThroughRoundingIsStillScanned) {
 
 // v(?x + ?x2, ?y + ?y2) for close pairs: the join derives facts into the very grid it walks.
 Engine sums(std::size_t range_scan_min_facts) {
-  EngineOptions options;
-  options.range_scan_min_facts = range_scan_min_facts;
-  Engine engine(options);
+  Engine engine = testing::engine_scanning_ranges_from(range_scan_min_facts);
   engine.add_rule(RuleBuilder("sum_of_close")
                       .when("v", {var("X"), var("Y")})
                       .when("v", {var("X2"), var("Y2")})
