@@ -9,12 +9,14 @@ SCENEKB_PACKAGES=(
   cmake make g++ pkg-config
   libboost-graph-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libpcl-dev libopencv-dev
 )
 SCENEKB_LINT_PACKAGES=(clang-format clang-tidy)
 # libFuzzer comes with clang's runtime libraries.
 SCENEKB_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
 
-scenekb_log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
+# Each line carries the wall-clock time, so a CI log shows what each step cost.
+scenekb_log() { printf '\033[1m==> [%s] %s\033[0m\n' "$(date +%T)" "$*" >&2; }
 
 # Installs the given Debian packages that are not installed yet.
 scenekb_ensure_packages() {

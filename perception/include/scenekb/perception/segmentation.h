@@ -1,0 +1,92 @@
+// Depth segmentation of a tabletop (PCL): the table plane by RANSAC, the points above it
+// inside the table's outline, and clusters of them as kb::Segment observations.
+//
+//     perception::Segmentation s = perception::segment_tabletop(frame);
+//     if (s.table) for (const auto& found : s.segments) model.observe({t, found.segment});
+//
+// Segments are expressed in the table frame that the fitted plane defines (z up, the table
+// top at z = 0, kb/observations.h), so a rule file reads them as it reads any observation;
+// `table->camera_pose` is where the camera is in that frame.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "scenekb/kb/observations.h"
+#include "scenekb/perception/rgbd_frame.h"
+
+namespace scenekb::perception {
+
+/// How points above the table are grouped into objects.
+enum class Clustering {
+  /// Euclidean clusters (PCL): objects that touch become one segment.
+  euclidean,
+  /// Euclidean clusters, each split where its surface is concave: supervoxels joined by
+  /// locally convex connections (PCL's LCCP). Separates a box standing on a box.
+  convex,
+};
+
+struct SegmenterOptions {
+  // The table plane.
+  double voxel_size = 0.01;        // leaf of the downsampled cloud RANSAC sees, metres
+  double plane_threshold = 0.012;  // a point this close to the plane is on it
+  int ransac_iterations = 1000;
+  // Objects: points between these heights above the plane, inside its outline.
+  double min_height = 0.008;
+  double max_height = 0.5;
+  // Clusters.
+  Clustering clustering = Clustering::convex;
+  double cluster_tolerance = 0.015;  // Euclidean neighbour distance, metres
+  int min_points = 150;              // smaller clusters are noise
+  int max_points = 200000;
+  // Supervoxels and convexity (Clustering::convex).
+  double voxel_resolution = 0.008;
+  double seed_resolution = 0.03;
+  double concavity_tolerance_deg = 10.0;
+  double min_segment_share = 0.05;  // a convex part smaller than this share of its cluster
+                                    // is merged into its neighbour
+  // Boxes.
+  double height_quantile = 0.02;  // a box spans its points' heights from this quantile to
+                                  // 1 - it: stray points at an edge do not stretch it
+  /// A segment whose low end lies within cluster_tolerance of the removed band (min_height)
+  /// would have joined the table's points under the clustering's own rule: its box goes
+  /// down to the plane, where its removed points were. Off: boxes start at their lowest kept
+  /// point.
+  bool complete_to_table = true;
+};
+
+/// The table the objects stand on.
+struct Table {
+  /// In the camera frame: n . p + d = 0, with n a unit vector pointing towards the camera.
+  Eigen::Vector4d plane = Eigen::Vector4d::Zero();
+  /// Maps camera coordinates to table coordinates (z up from the plane, origin under the
+  /// centre of the table's points, x along the camera's x projected on the plane).
+  Eigen::Isometry3d table_from_camera = Eigen::Isometry3d::Identity();
+  /// The camera in the table frame, with its field of view when the frame has intrinsics.
+  kb::CameraPose camera_pose;
+  /// Indices (into the frame's points) of the plane's inliers.
+  std::vector<int> inliers;
+};
+
+struct FoundSegment {
+  int id = 0;  // 1, 2, ... in the order the segments are reported (by camera-frame x)
+  /// The observation: an oriented box in the table frame, its point count and mean colour.
+  kb::Segment segment;
+  /// Mean of its points in the camera frame, metres.
+  Eigen::Vector3d camera_centroid = Eigen::Vector3d::Zero();
+  /// Indices into the frame's points.
+  std::vector<int> indices;
+};
+
+struct Segmentation {
+  std::optional<Table> table;  // none if no plane was found; then there are no segments
+  std::vector<FoundSegment> segments;
+};
+
+/// Segments the frame. Deterministic: the same frame and options give the same result.
+/// @throws std::invalid_argument for options out of range (named in the message).
+Segmentation segment_tabletop(const RgbdFrame& frame, const SegmenterOptions& options = {});
+
+}  // namespace scenekb::perception

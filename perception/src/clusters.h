@@ -1,0 +1,22 @@
+// Grouping the points above the table into objects: Euclidean clusters, and the split of a
+// cluster at its concave edges (supervoxels + LCCP). Internal to perception/.
+#pragma once
+
+#include <vector>
+
+#include "pcl_cloud.h"
+#include "scenekb/perception/segmentation.h"
+
+namespace scenekb::perception::detail {
+
+/// Clusters of `indices` (into `cloud`), each a list of indices into `cloud`, largest first.
+std::vector<std::vector<int>> euclidean_clusters(const Cloud::Ptr& cloud,
+                                                 const std::vector<int>& indices,
+                                                 const SegmenterOptions& options);
+
+/// The parts of one cluster that meet at concave edges. Every point of the cluster is in
+/// exactly one part; a cluster that does not split comes back whole.
+std::vector<std::vector<int>> convex_parts(const Cloud& cloud, const std::vector<int>& cluster,
+                                           const SegmenterOptions& options);
+
+}  // namespace scenekb::perception::detail

@@ -1,0 +1,69 @@
+#include "scenekb/perception/segmentation.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "clusters.h"
+#include "pcl_cloud.h"
+#include "segment_box.h"
+#include "table_plane.h"
+
+namespace scenekb::perception {
+
+namespace {
+
+void require(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("SegmenterOptions: ") + what);
+}
+
+void check(const SegmenterOptions& o) {
+  require(o.voxel_size > 0, "voxel_size must be positive");
+  require(o.plane_threshold > 0, "plane_threshold must be positive");
+  require(o.ransac_iterations > 0, "ransac_iterations must be positive");
+  require(o.min_height >= 0 && o.max_height > o.min_height, "need 0 <= min_height < max_height");
+  require(o.cluster_tolerance > 0, "cluster_tolerance must be positive");
+  require(o.min_points > 0 && o.max_points >= o.min_points, "need 0 < min_points <= max_points");
+  require(o.voxel_resolution > 0 && o.seed_resolution > o.voxel_resolution,
+          "need 0 < voxel_resolution < seed_resolution");
+  require(o.concavity_tolerance_deg >= 0, "concavity_tolerance_deg must not be negative");
+  require(o.min_segment_share >= 0 && o.min_segment_share < 1,
+          "min_segment_share must be in [0, 1)");
+  require(o.height_quantile >= 0 && o.height_quantile < 0.5, "height_quantile must be in [0, 0.5)");
+}
+
+}  // namespace
+
+Segmentation segment_tabletop(const RgbdFrame& frame, const SegmenterOptions& options) {
+  check(options);
+  if (frame.colors.size() != frame.points.size())
+    throw std::invalid_argument("segment_tabletop: " + std::to_string(frame.points.size()) +
+                                " points but " + std::to_string(frame.colors.size()) + " colours");
+  Segmentation out;
+  const detail::Cloud::Ptr cloud = detail::to_pcl(frame);
+  out.table = detail::find_table(*cloud, frame, options);
+  if (!out.table) return out;
+
+  const std::vector<int> above = detail::points_above(frame, *out.table, options);
+  std::vector<std::vector<int>> parts;
+  for (std::vector<int>& cluster : detail::euclidean_clusters(cloud, above, options)) {
+    if (options.clustering == Clustering::euclidean) {
+      parts.push_back(std::move(cluster));
+      continue;
+    }
+    for (std::vector<int>& part : detail::convex_parts(*cloud, cluster, options))
+      if (static_cast<int>(part.size()) >= options.min_points) parts.push_back(std::move(part));
+  }
+  for (std::vector<int>& part : parts)
+    out.segments.push_back(detail::describe_segment(frame, *out.table, std::move(part), options));
+  // Reported left to right in the image, so that ids read like the picture.
+  std::sort(out.segments.begin(), out.segments.end(),
+            [](const FoundSegment& a, const FoundSegment& b) {
+              return a.camera_centroid.x() < b.camera_centroid.x();
+            });
+  for (std::size_t k = 0; k < out.segments.size(); ++k)
+    out.segments[k].id = static_cast<int>(k) + 1;
+  return out;
+}
+
+}  // namespace scenekb::perception

@@ -1,0 +1,114 @@
+#include "table_plane.h"
+
+#include <cmath>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <opencv2/imgproc.hpp>
+
+namespace scenekb::perception::detail {
+
+namespace {
+
+// x along the camera's x as seen on the table (so that images and table maps agree), z the
+// plane's normal, origin under the centre of the inliers.
+Eigen::Isometry3d table_frame(const Eigen::Vector3d& normal, const Eigen::Vector3d& centre) {
+  Eigen::Vector3d x = Eigen::Vector3d::UnitX() - normal * normal.x();
+  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitY() - normal * normal.y();
+  x.normalize();
+  const Eigen::Vector3d y = normal.cross(x);
+  Eigen::Matrix3d table_from_camera_rotation;
+  table_from_camera_rotation.row(0) = x;
+  table_from_camera_rotation.row(1) = y;
+  table_from_camera_rotation.row(2) = normal;
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = table_from_camera_rotation;
+  t.translation() = -(table_from_camera_rotation * centre);
+  return t;
+}
+
+}  // namespace
+
+std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
+                                const SegmenterOptions& options) {
+  Cloud downsampled;
+  pcl::VoxelGrid<Point> grid;
+  grid.setInputCloud(std::make_shared<Cloud>(cloud));
+  const auto leaf = static_cast<float>(options.voxel_size);
+  grid.setLeafSize(leaf, leaf, leaf);
+  grid.filter(downsampled);
+  if (downsampled.size() < 3) return std::nullopt;
+
+  pcl::SACSegmentation<Point> ransac;
+  ransac.setOptimizeCoefficients(true);
+  ransac.setModelType(pcl::SACMODEL_PLANE);
+  ransac.setMethodType(pcl::SAC_RANSAC);
+  ransac.setDistanceThreshold(options.plane_threshold);
+  ransac.setMaxIterations(options.ransac_iterations);
+  ransac.setInputCloud(std::make_shared<Cloud>(downsampled));
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  ransac.segment(inliers, coefficients);
+  if (inliers.indices.size() < 3 || coefficients.values.size() != 4) return std::nullopt;
+
+  Table table;
+  Eigen::Vector4d plane(coefficients.values[0], coefficients.values[1], coefficients.values[2],
+                        coefficients.values[3]);
+  plane /= plane.head<3>().norm();
+  if (plane[3] < 0) plane = -plane;  // the camera (the origin) on the positive side
+  table.plane = plane;
+
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < frame.points.size(); ++i) {
+    const Eigen::Vector3f& p = frame.points[i];
+    if (!p.allFinite()) continue;
+    if (std::abs(height_above(table, p)) < options.plane_threshold) {
+      table.inliers.push_back(static_cast<int>(i));
+      sum += p.cast<double>();
+    }
+  }
+  if (table.inliers.size() < 3) return std::nullopt;
+  const Eigen::Vector3d normal = plane.head<3>();
+  Eigen::Vector3d centre = sum / static_cast<double>(table.inliers.size());
+  centre -= normal * (normal.dot(centre) + plane[3]);
+  table.table_from_camera = table_frame(normal, centre);
+
+  const Eigen::Isometry3d camera_in_table = table.table_from_camera;
+  table.camera_pose.position = camera_in_table.translation();
+  table.camera_pose.orientation = Eigen::Quaterniond(camera_in_table.linear()).normalized();
+  if (frame.intrinsics) {
+    table.camera_pose.horizontal_fov_deg = frame.intrinsics->horizontal_fov_deg();
+    table.camera_pose.vertical_fov_deg = frame.intrinsics->vertical_fov_deg();
+  }
+  return table;
+}
+
+std::vector<int> points_above(const RgbdFrame& frame, const Table& table,
+                              const SegmenterOptions& options) {
+  std::vector<cv::Point2f> outline_points;
+  outline_points.reserve(table.inliers.size());
+  for (int i : table.inliers) {
+    const Eigen::Vector3d q = table.table_from_camera * frame.points[i].cast<double>();
+    outline_points.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
+  }
+  std::vector<cv::Point2f> outline;
+  cv::convexHull(outline_points, outline);
+
+  std::vector<int> above;
+  for (std::size_t i = 0; i < frame.points.size(); ++i) {
+    const Eigen::Vector3f& p = frame.points[i];
+    if (!p.allFinite()) continue;
+    const double h = height_above(table, p);
+    if (h <= options.min_height || h > options.max_height) continue;
+    const Eigen::Vector3d q = table.table_from_camera * p.cast<double>();
+    const cv::Point2f on_table(static_cast<float>(q.x()), static_cast<float>(q.y()));
+    if (cv::pointPolygonTest(outline, on_table, false) >= 0) above.push_back(static_cast<int>(i));
+  }
+  return above;
+}
+
+}  // namespace scenekb::perception::detail

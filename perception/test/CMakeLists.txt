@@ -1,0 +1,11 @@
+# Real-data tests find ../shared/data (or $SCENEKB_DATA) at run time and skip when it is absent.
+set(SCENEKB_PERCEPTION_TESTS segmentation_test mosd_relations_test mosd_segmentation_test)
+foreach(test ${SCENEKB_PERCEPTION_TESTS})
+  add_executable(${test} ${test}.cpp)
+  target_link_libraries(${test} PRIVATE scenekb::perception scenekb_warnings GTest::gtest
+                        GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${test} PRIVATE
+    SCENEKB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
+endforeach()

@@ -1,0 +1,71 @@
+// The segmenter against the labels of every mOSD capture in ../shared/data: the table plane's
+// inliers are the table's points, and splitting clusters at concave edges finds objects that
+// Euclidean clusters merge. The per-scene figures are in docs/perception.md
+// (perception/bench/mosd_report prints them).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mosd_test_support.h"
+#include "scenekb/perception/label_score.h"
+#include "scenekb/perception/pcd.h"
+
+namespace scenekb::perception {
+namespace {
+
+std::vector<std::filesystem::path> captures(const std::filesystem::path& data) {
+  std::vector<std::filesystem::path> out;
+  for (const char* dir : {"mOSD/test", "mOSD/learn"}) {
+    if (!std::filesystem::is_directory(data / dir)) continue;
+    for (const auto& entry : std::filesystem::directory_iterator(data / dir))
+      if (entry.path().extension() == ".pcd") out.push_back(entry.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(MosdSegmentation, TheTablePlaneIsTheTablesLabelledPointsInEveryCapture) {
+  const auto data = testing::shared_data();
+  if (!data) GTEST_SKIP() << testing::kNoDataMessage;
+  const auto files = captures(*data);
+  ASSERT_GE(files.size(), 10U);
+  for (const auto& file : files) {
+    SCOPED_TRACE(file.string());
+    const LabelledFrame input = read_pcd(file.string());
+    const Segmentation s = segment_tabletop(input.frame);
+    ASSERT_TRUE(s.table.has_value());
+    const SegmentationScore score = score_segmentation(s, input.frame, input.labels);
+    EXPECT_GE(score.table_precision, 0.98);
+    EXPECT_GE(score.table_recall, 0.99);
+  }
+}
+
+TEST(MosdSegmentation, SplittingAtConcaveEdgesSeparatesObjectsThatEuclideanClustersMerge) {
+  const auto data = testing::shared_data();
+  if (!data) GTEST_SKIP() << testing::kNoDataMessage;
+  SegmenterOptions euclidean;
+  euclidean.clustering = Clustering::euclidean;
+  int objects = 0, found_convex = 0, found_euclidean = 0, merged_convex = 0, merged_euclidean = 0;
+  for (const auto& file : captures(*data)) {
+    const LabelledFrame input = read_pcd(file.string());
+    const SegmentationScore convex =
+        score_segmentation(segment_tabletop(input.frame), input.frame, input.labels);
+    const SegmentationScore plain =
+        score_segmentation(segment_tabletop(input.frame, euclidean), input.frame, input.labels);
+    objects += static_cast<int>(convex.objects.size());
+    found_convex += convex.found;
+    found_euclidean += plain.found;
+    merged_convex += convex.merged_segments;
+    merged_euclidean += plain.merged_segments;
+  }
+  ASSERT_GT(objects, 30);
+  // Measured when written: 34 of 37 objects found against 12, 1 merge against 11.
+  EXPECT_GE(found_convex, objects * 8 / 10);
+  EXPECT_LT(found_euclidean, objects / 2);
+  EXPECT_LT(merged_convex, merged_euclidean);
+}
+
+}  // namespace
+}  // namespace scenekb::perception

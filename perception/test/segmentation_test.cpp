@@ -1,0 +1,153 @@
+// The segmenter on small clouds built here (no data files): what it reports and what it
+// refuses.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "scenekb/perception/errors.h"
+#include "scenekb/perception/pcd.h"
+#include "scenekb/perception/segmentation.h"
+
+namespace scenekb::perception {
+namespace {
+
+// A table (z = 1 m in front of the camera, facing it) of 60 x 60 cm sampled every 5 mm, and
+// on it, towards the camera, a box of the given size centred at (x, y) on the table.
+RgbdFrame table_with_box(double x, double y, double w, double d, double h) {
+  RgbdFrame f;
+  auto add = [&](float px, float py, float pz, Rgb c) {
+    f.points.emplace_back(px, py, pz);
+    f.colors.push_back(c);
+  };
+  for (double u = -0.3; u <= 0.3; u += 0.005)
+    for (double v = -0.3; v <= 0.3; v += 0.005)
+      if (std::abs(u - x) > w / 2 || std::abs(v - y) > d / 2)
+        add(static_cast<float>(u), static_cast<float>(v), 1.0F, Rgb{200, 200, 200});
+  // The box's top face (the camera looks along +z, so "up" from the table is -z).
+  for (double u = x - w / 2; u <= x + w / 2; u += 0.004)
+    for (double v = y - d / 2; v <= y + d / 2; v += 0.004)
+      add(static_cast<float>(u), static_cast<float>(v), static_cast<float>(1.0 - h),
+          Rgb{220, 30, 30});
+  // Two side faces.
+  for (double t = 0; t <= h; t += 0.004) {
+    for (double u = x - w / 2; u <= x + w / 2; u += 0.004)
+      add(static_cast<float>(u), static_cast<float>(y - d / 2), static_cast<float>(1.0 - t),
+          Rgb{180, 20, 20});
+    for (double v = y - d / 2; v <= y + d / 2; v += 0.004)
+      add(static_cast<float>(x - w / 2), static_cast<float>(v), static_cast<float>(1.0 - t),
+          Rgb{180, 20, 20});
+  }
+  f.width = static_cast<int>(f.points.size());
+  f.height = 1;
+  return f;
+}
+
+TEST(Segmentation, ABoxOnATableIsOneSegmentWithTheBoxsSizeRestingOnThePlane) {
+  const Segmentation s = segment_tabletop(table_with_box(0.05, -0.02, 0.08, 0.06, 0.05));
+  ASSERT_TRUE(s.table.has_value());
+  ASSERT_EQ(s.segments.size(), 1U);
+  const kb::Segment& box = s.segments[0].segment;
+  // Sorted extents: the footprint's rectangle may be turned by 90 degrees.
+  const double a = std::min(box.extents.x(), box.extents.y());
+  const double b = std::max(box.extents.x(), box.extents.y());
+  EXPECT_NEAR(a, 0.06, 0.01);
+  EXPECT_NEAR(b, 0.08, 0.01);
+  EXPECT_NEAR(box.extents.z(), 0.05, 0.006);
+  EXPECT_NEAR(box.centroid.z() - box.extents.z() / 2, 0.0, 1e-9);  // completed to the table
+  EXPECT_NEAR(s.segments[0].camera_centroid.x(), 0.05, 0.02);
+  // Red: hue near 0 (or 360), saturated.
+  EXPECT_TRUE(box.hsv.x() < 10 || box.hsv.x() > 350) << box.hsv.x();
+  EXPECT_GT(box.hsv.y(), 0.7);
+  // The table frame has z towards the camera: the camera is 1 m above the table.
+  EXPECT_NEAR(s.table->camera_pose.position.z(), 1.0, 0.01);
+}
+
+TEST(Segmentation, WithoutCompletionABoxStartsAtItsLowestKeptPoint) {
+  SegmenterOptions options;
+  options.complete_to_table = false;
+  const Segmentation s = segment_tabletop(table_with_box(0, 0, 0.08, 0.06, 0.05), options);
+  ASSERT_EQ(s.segments.size(), 1U);
+  const kb::Segment& box = s.segments[0].segment;
+  EXPECT_GT(box.centroid.z() - box.extents.z() / 2, options.min_height);
+}
+
+TEST(Segmentation, AFrameWithoutDepthHasNoTableAndNoSegments) {
+  RgbdFrame f;
+  f.width = 64;
+  f.height = 48;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  f.points.assign(std::size_t{64} * 48, Eigen::Vector3f(nan, nan, nan));
+  f.colors.assign(std::size_t{64} * 48, Rgb{0, 0, 0});
+  const Segmentation s = segment_tabletop(f);
+  EXPECT_FALSE(s.table.has_value());
+  EXPECT_TRUE(s.segments.empty());
+  EXPECT_FALSE(segment_tabletop(RgbdFrame{}).table.has_value());
+}
+
+TEST(Segmentation, OptionsOutOfRangeAreRefusedByName) {
+  SegmenterOptions o;
+  o.voxel_size = 0;
+  EXPECT_THAT([&] { (void)segment_tabletop(RgbdFrame{}, o); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("voxel_size")));
+  o = {};
+  o.seed_resolution = o.voxel_resolution;
+  EXPECT_THAT(
+      [&] { (void)segment_tabletop(RgbdFrame{}, o); },
+      ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("seed_resolution")));
+}
+
+TEST(Segmentation, PointsAndColoursOfDifferentCountsAreRefused) {
+  RgbdFrame f = table_with_box(0, 0, 0.05, 0.05, 0.05);
+  f.colors.pop_back();
+  EXPECT_THROW((void)segment_tabletop(f), std::invalid_argument);
+}
+
+TEST(Pcd, AFileThatIsNotAPointCloudIsAnErrorNamingIt) {
+  const auto path = std::filesystem::temp_directory_path() / "scenekb_not_a_cloud.pcd";
+  std::ofstream(path) << "this is not a PCD file\n";
+  EXPECT_THAT([&] { (void)read_pcd(path.string()); },
+              ::testing::ThrowsMessage<PerceptionError>(::testing::HasSubstr(path.string())));
+  std::filesystem::remove(path);
+  EXPECT_THROW((void)read_pcd("/nonexistent/cloud.pcd"), PerceptionError);
+}
+
+TEST(Pcd, AnOrganizedKinectCloudGetsTheKinectsIntrinsics) {
+  const auto path = std::filesystem::temp_directory_path() / "scenekb_small.pcd";
+  {
+    std::ofstream out(path);
+    out << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+           "WIDTH 320\nHEIGHT 240\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 76800\nDATA ascii\n";
+    for (int i = 0; i < 320 * 240; ++i) out << "0 0 " << (i % 2 == 0 ? "1" : "0") << "\n";
+  }
+  const LabelledFrame f = read_pcd(path.string());
+  std::filesystem::remove(path);
+  ASSERT_TRUE(f.frame.intrinsics.has_value());
+  EXPECT_DOUBLE_EQ(f.frame.intrinsics->fx, 262.5);
+  EXPECT_TRUE(f.labels.empty());
+  EXPECT_TRUE(f.frame.points[0].allFinite());
+  EXPECT_FALSE(f.frame.points[1].allFinite());  // zero depth is no depth
+}
+
+TEST(RgbdFrame, ADepthImageBackProjectsThroughTheIntrinsics) {
+  Intrinsics k;
+  k.width = 4;
+  k.height = 2;
+  k.fx = k.fy = 2;
+  k.cx = 1.5;
+  k.cy = 0.5;
+  std::vector<float> depth = {1, 2, 0, std::numeric_limits<float>::quiet_NaN(), 1, 1, 1, 1};
+  const RgbdFrame f = frame_from_depth(k, depth, std::vector<Rgb>(8, Rgb{1, 2, 3}));
+  EXPECT_TRUE(f.organized());
+  EXPECT_FLOAT_EQ(f.points[0].x(), -0.75F);  // (0 - 1.5) * 1 / 2
+  EXPECT_FLOAT_EQ(f.points[1].x(), -0.5F);   // (1 - 1.5) * 2 / 2
+  EXPECT_FALSE(f.points[2].allFinite());
+  EXPECT_FALSE(f.points[3].allFinite());
+  EXPECT_THROW((void)frame_from_depth(k, depth, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace scenekb::perception
