@@ -68,6 +68,8 @@ install(TARGETS scenekb_engine scenekb_rules scenekb_kb scenekb_warnings EXPORT 
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS scenekb RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The rule file `scenekb perceive` uses when none is given (cli/perceive.h).
+install(FILES rules/tabletop.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/scenekb/rules)
 install(DIRECTORY engine/include/ rules/include/ kb/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT scenekbTargets NAMESPACE scenekb::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scenekb)

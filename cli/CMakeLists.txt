@@ -5,20 +5,26 @@
 find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
-add_library(scenekb_cli STATIC cli.cpp replay.cpp)
+add_library(scenekb_cli STATIC cli.cpp perceive.cpp replay.cpp)
 target_include_directories(scenekb_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            PRIVATE ${PROJECT_SOURCE_DIR}/rules/src)
-target_link_libraries(scenekb_cli PUBLIC scenekb::rules scenekb::kb
+target_link_libraries(scenekb_cli PUBLIC scenekb::rules scenekb::kb scenekb::perception
                       PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json scenekb_warnings)
+# `perceive` falls back to the installed rule file when rules/tabletop.yaml is not at hand.
+include(GNUInstallDirs)
+target_compile_definitions(scenekb_cli PRIVATE
+  SCENEKB_INSTALLED_RULES_DIR="${CMAKE_INSTALL_FULL_DATADIR}/scenekb/rules")
 add_executable(scenekb main.cpp)
 target_link_libraries(scenekb PRIVATE scenekb_cli scenekb_warnings)
 
 if(SCENEKB_BUILD_TESTS)
   add_executable(cli_test test/cli_watch_test.cpp test/domain_builtins_test.cpp
-                 test/replay_test.cpp)
+                 test/perceive_test.cpp test/replay_test.cpp)
   target_link_libraries(cli_test PRIVATE scenekb_cli scenekb_warnings GTest::gtest
                         GTest::gtest_main GTest::gmock)
+  target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_test PRIVATE
-    SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")
+    SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml"
+    SCENEKB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60)
 endif()

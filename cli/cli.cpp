@@ -6,6 +6,7 @@
 // hold, or output that could not be written); 2 a wrong command line, including an atom or
 // query that does not parse or names what the rules do not know.
 #include "cli.h"
+#include "perceive.h"
 #include "replay.h"
 
 #include <CLI/CLI.hpp>
@@ -42,6 +43,7 @@ using rules::SourceTexts;
 struct Options {
   std::vector<std::string> files;  // check
   ReplayOptions replay;
+  PerceiveOptions perceive;
   std::vector<std::string> rules;
   std::string facts;
   std::optional<std::string> query;
@@ -452,6 +454,7 @@ struct Grammar {
   CLI::App* why_not = nullptr;
   CLI::App* graph = nullptr;
   CLI::App* replay = nullptr;
+  CLI::App* perceive = nullptr;
   CLI::App* help = nullptr;
 
   explicit Grammar(Options& o) {
@@ -505,12 +508,52 @@ struct Grammar {
                      "what updates did to this object (after --at STEP, or the last step)")
         ->type_name("ID");
     replay_explain->needs(replay_at);
+    add_perceive(o.perceive);
     help = app.add_subcommand("help", "this text");
     app.footer(
         "--rules may be given several times: later files override parameters of earlier ones.\n"
         "FACTS is YAML (facts: [...], events: [...]) or JSON lines ({\"pred\": ..., \"args\": "
         "[...]}).\n'scenekb COMMAND --help' describes one command. Exit status: 0 done, 1 "
         "problems in the files, 2 a wrong command line.");
+  }
+
+  void add_perceive(PerceiveOptions& p) {
+    perceive = app.add_subcommand(
+        "perceive", "segment one frame and print the segments and the relations they are in");
+    CLI::Option* cloud =
+        perceive->add_option("cloud", p.cloud, "a point cloud (PCD)")->type_name("FILE.pcd");
+    CLI::Option* depth =
+        perceive->add_option("--depth", p.depth, "a depth image (16-bit, see --depth-scale)")
+            ->type_name("IMAGE");
+    CLI::Option* color =
+        perceive->add_option("--color", p.color, "its registered colour image")->type_name("IMAGE");
+    depth->needs(color);
+    color->needs(depth);
+    cloud->excludes(depth);
+    cloud->excludes(color);
+    perceive->add_option("--depth-scale", p.depth_scale, "metres per depth unit")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    perceive->add_option("--fx", p.fx, "focal length in pixels (image pair)")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    perceive->add_option("--fy", p.fy, "focal length in pixels (image pair)")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    CLI::Option* cx =
+        perceive->add_option("--cx", p.cx, "principal point (default: the image's centre)");
+    CLI::Option* cy = perceive->add_option("--cy", p.cy, "principal point");
+    cx->needs(cy);
+    cy->needs(cx);
+    perceive->add_option("--rules", p.rules, "the rule file (default: rules/tabletop.yaml)")
+        ->type_name("FILE")
+        ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+    perceive->add_option("--clustering", p.clustering, "how touching objects are parted")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"convex", "euclidean"}));
+    perceive->add_flag("--json", p.json, "one JSON document");
+    perceive->add_option("--annotate", p.annotate, "write the colour image with the segments")
+        ->type_name("OUT.png");
   }
 
   static void input_limit(CLI::App* sub, Options& o) {
@@ -546,8 +589,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   watch_control_ = watch;
   Options o;
   Grammar g(o);
-  const std::vector<std::string> commands{"check", "eval",   "explain", "why-not",
-                                          "graph", "replay", "help"};
+  const std::vector<std::string> commands{"check", "eval",   "explain",  "why-not",
+                                          "graph", "replay", "perceive", "help"};
   if (!args.empty() && !args[0].starts_with("-") &&
       std::find(commands.begin(), commands.end(), args[0]) == commands.end()) {
     err << "scenekb: error: unknown command '" << internal::brief(args[0]) << "'"
@@ -588,6 +631,14 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       o.replay.max_facts = o.max_facts;
       o.replay.max_justifications = o.max_justifications;
       const int status = replay(o.replay, out, err);
+      return written(out, err) ? status : 1;
+    }
+    if (g.app.got_subcommand(g.perceive)) {
+      if (o.perceive.cloud.empty() && o.perceive.depth.empty()) {
+        err << "scenekb: error: perceive needs a cloud (FILE.pcd) or --depth and --color\n";
+        return 2;
+      }
+      const int status = perceive(o.perceive, out, err);
       return written(out, err) ? status : 1;
     }
     return graph(o, out, err);

@@ -7,12 +7,17 @@
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.12 REQUIRED COMPONENTS common io filters sample_consensus search kdtree
              segmentation)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(scenekb_perception
   src/clusters.cpp
   src/frame_relations.cpp
+  src/images.cpp
   src/label_score.cpp
+  src/mesh.cpp
+  src/ply.cpp
+  src/rasterizer.cpp
+  src/synthetic_camera.cpp
   src/pcd.cpp
   src/pcl_cloud.cpp
   src/rgbd_frame.cpp
@@ -28,7 +33,8 @@ target_include_directories(scenekb_perception PUBLIC
 target_include_directories(scenekb_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(scenekb_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(scenekb_perception PUBLIC scenekb::kb
-                      PRIVATE ${PCL_LIBRARIES} opencv_core opencv_imgproc scenekb_warnings)
+                      PRIVATE ${PCL_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs
+                      scenekb_warnings)
 set_target_properties(scenekb_perception PROPERTIES OUTPUT_NAME scenekb_perception
                       EXPORT_NAME perception)
 

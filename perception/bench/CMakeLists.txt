@@ -1,2 +1,8 @@
 add_executable(mosd_report mosd_report.cpp)
 target_link_libraries(mosd_report PRIVATE scenekb::perception scenekb_warnings)
+add_executable(perception_benchmark perception_benchmark.cpp)
+target_link_libraries(perception_benchmark PRIVATE scenekb::perception scenekb_warnings
+                      benchmark::benchmark)
+target_compile_definitions(perception_benchmark PRIVATE
+  SCENEKB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")

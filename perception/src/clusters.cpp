@@ -5,16 +5,67 @@
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/search/kdtree.h>
+#include <pcl/segmentation/comparator.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/lccp_segmentation.h>
+#include <pcl/segmentation/organized_connected_component_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
 
 namespace scenekb::perception::detail {
+
+namespace {
+
+// Neighbouring pixels join when both are candidates and their points are close. (PCL's
+// EuclideanClusterComparator would do, but in PCL 1.13 its "exclude" labels are the ones it
+// keeps.)
+class CloseCandidates : public pcl::Comparator<Point> {
+ public:
+  CloseCandidates(std::vector<char> candidate, float tolerance)
+      : candidate_(std::move(candidate)), squared_tolerance_(tolerance * tolerance) {}
+  bool compare(int a, int b) const override {
+    return candidate_[a] != 0 && candidate_[b] != 0 &&
+           ((*input_)[a].getVector3fMap() - (*input_)[b].getVector3fMap()).squaredNorm() <
+               squared_tolerance_;
+  }
+
+ private:
+  std::vector<char> candidate_;
+  float squared_tolerance_;
+};
+
+std::vector<std::vector<int>> organized_clusters(const Cloud::Ptr& cloud,
+                                                 const std::vector<int>& indices,
+                                                 const SegmenterOptions& options) {
+  std::vector<char> candidate(cloud->size(), 0);
+  for (int i : indices) candidate[i] = 1;
+  auto comparator = std::make_shared<CloseCandidates>(
+      std::move(candidate), static_cast<float>(options.cluster_tolerance));
+  comparator->setInputCloud(cloud);
+  pcl::OrganizedConnectedComponentSegmentation<Point, pcl::Label> components(comparator);
+  components.setInputCloud(cloud);
+  pcl::PointCloud<pcl::Label> labels;
+  std::vector<pcl::PointIndices> found;
+  components.segment(labels, found);
+  std::vector<std::vector<int>> clusters;
+  for (const pcl::PointIndices& c : found) {
+    const auto n = static_cast<int>(c.indices.size());
+    // A component of one pixel that is no candidate (the background) is not a cluster.
+    if (n < options.min_points || n > options.max_points) continue;
+    clusters.emplace_back(c.indices.begin(), c.indices.end());
+    std::sort(clusters.back().begin(), clusters.back().end());
+  }
+  std::sort(clusters.begin(), clusters.end(),
+            [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return clusters;
+}
+
+}  // namespace
 
 std::vector<std::vector<int>> euclidean_clusters(const Cloud::Ptr& cloud,
                                                  const std::vector<int>& indices,
                                                  const SegmenterOptions& options) {
   if (indices.empty()) return {};
+  if (cloud->isOrganized()) return organized_clusters(cloud, indices, options);
   auto index_set = std::make_shared<pcl::Indices>(indices.begin(), indices.end());
   auto tree = std::make_shared<pcl::search::KdTree<Point>>();
   tree->setInputCloud(cloud, index_set);

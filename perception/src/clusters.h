@@ -9,7 +9,10 @@
 
 namespace scenekb::perception::detail {
 
-/// Clusters of `indices` (into `cloud`), each a list of indices into `cloud`, largest first.
+/// Clusters of `indices` (into `cloud`): sets of points joined by steps shorter than the
+/// cluster tolerance, each a sorted list of indices into `cloud`, those of fewer than
+/// min_points (or more than max_points) left out. An organized cloud is clustered over its
+/// pixel grid (neighbouring pixels, linear in the image); an unorganized one with a k-d tree.
 std::vector<std::vector<int>> euclidean_clusters(const Cloud::Ptr& cloud,
                                                  const std::vector<int>& indices,
                                                  const SegmenterOptions& options);

@@ -1,5 +1,6 @@
 #include "table_plane.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <pcl/ModelCoefficients.h>
@@ -35,13 +36,26 @@ Eigen::Isometry3d table_frame(const Eigen::Vector3d& normal, const Eigen::Vector
 
 std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
                                 const SegmenterOptions& options) {
-  Cloud downsampled;
-  pcl::VoxelGrid<Point> grid;
-  grid.setInputCloud(std::make_shared<Cloud>(cloud));
-  const auto leaf = static_cast<float>(options.voxel_size);
-  grid.setLeafSize(leaf, leaf, leaf);
-  grid.filter(downsampled);
-  if (downsampled.size() < 3) return std::nullopt;
+  // RANSAC sees a sparse sample. An organized cloud is sampled on its pixel grid, every
+  // `stride` pixels (at 1 m a Kinect pixel is 2 mm, so stride 4 is about the voxel size of
+  // 1 cm at 2 m): a voxel grid over 300 000 points costs more than the fit itself.
+  auto downsampled = std::make_shared<Cloud>();
+  if (cloud.isOrganized() && frame.intrinsics) {
+    const int stride =
+        std::max(1, static_cast<int>(options.voxel_size * frame.intrinsics->fx / 2.0));  // at 2 m
+    for (std::uint32_t v = 0; v < cloud.height; v += stride)
+      for (std::uint32_t u = 0; u < cloud.width; u += stride) {
+        const Point& p = cloud.at(u, v);
+        if (std::isfinite(p.z)) downsampled->push_back(p);
+      }
+  } else {
+    pcl::VoxelGrid<Point> grid;
+    grid.setInputCloud(std::make_shared<Cloud>(cloud));
+    const auto leaf = static_cast<float>(options.voxel_size);
+    grid.setLeafSize(leaf, leaf, leaf);
+    grid.filter(*downsampled);
+  }
+  if (downsampled->size() < 3) return std::nullopt;
 
   pcl::SACSegmentation<Point> ransac;
   ransac.setOptimizeCoefficients(true);
@@ -49,7 +63,7 @@ std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
   ransac.setMethodType(pcl::SAC_RANSAC);
   ransac.setDistanceThreshold(options.plane_threshold);
   ransac.setMaxIterations(options.ransac_iterations);
-  ransac.setInputCloud(std::make_shared<Cloud>(downsampled));
+  ransac.setInputCloud(downsampled);
   pcl::PointIndices inliers;
   pcl::ModelCoefficients coefficients;
   ransac.segment(inliers, coefficients);
@@ -89,9 +103,12 @@ std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
 
 std::vector<int> points_above(const RgbdFrame& frame, const Table& table,
                               const SegmenterOptions& options) {
+  // The outline from at most about 20 000 inliers: a hull does not need them all.
+  const std::size_t step = std::max<std::size_t>(1, table.inliers.size() / 20000);
   std::vector<cv::Point2f> outline_points;
-  outline_points.reserve(table.inliers.size());
-  for (int i : table.inliers) {
+  outline_points.reserve(table.inliers.size() / step + 1);
+  for (std::size_t k = 0; k < table.inliers.size(); k += step) {
+    const int i = table.inliers[k];
     const Eigen::Vector3d q = table.table_from_camera * frame.points[i].cast<double>();
     outline_points.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
   }

@@ -51,8 +51,9 @@ std::map<int, int> object_of_segments(const Segmentation& s,
 }
 
 constexpr const char* kContactGap =
-    "the upper object's segment starts 1-1.5 cm above the lower one's top (the supervoxels "
-    "at the edge where they meet went to the lower segment), beyond contact_tolerance";
+    "the upper object's box starts 1-1.5 cm above the lower one's top, beyond "
+    "contact_tolerance (1 cm): box heights are 2% quantiles of the segments' heights, which "
+    "for a tall object lie several mm above its lowest points";
 
 class MosdStack : public ::testing::TestWithParam<Scene> {};
 
@@ -104,7 +105,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         Scene{"test/test16.pcd", {{3, 2}, {4, 3}}, {2}, kContactGap},
         Scene{"test/test18.pcd", {{3, 2}}, {2}}, Scene{"test/test19.pcd", {{3, 2}}, {2}},
-        Scene{"test/test20.pcd", {{3, 2}}, {2}, kContactGap},
+        Scene{"test/test20.pcd", {{3, 2}}, {2}},
         Scene{"test/test21.pcd",
               {{3, 2}, {4, 2}},
               {2},

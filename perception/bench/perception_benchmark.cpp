@@ -1,0 +1,100 @@
+// Time per 640x480 frame: rendering a tabletop of N objects, segmenting it (synthetic, and a
+// real mOSD capture when ../shared/data is there), and the whole single-frame pipeline
+// (segments through the rule file). The camera's rate is 30 Hz: 33 ms a frame.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+
+#include "scenekb/kb/world_model.h"
+#include "scenekb/perception/frame_relations.h"
+#include "scenekb/perception/pcd.h"
+#include "scenekb/perception/segmentation.h"
+#include "scenekb/perception/synthetic_camera.h"
+
+namespace sp = scenekb::perception;
+
+namespace {
+
+// N blocks (5 cm cubes and cylinders) in rows on the table, every third on another.
+sp::TabletopScene blocks(int n) {
+  sp::TabletopScene scene;
+  const auto cube = std::make_shared<const sp::TriangleMesh>(sp::make_box({0.05, 0.05, 0.05}));
+  const auto can = std::make_shared<const sp::TriangleMesh>(sp::make_cylinder(0.025, 0.06));
+  for (int i = 0; i < n; ++i) {
+    const int column = i / 3 % 4, row = i / 12;
+    const bool stacked = i % 3 == 2;
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(
+        0.1 * row - 0.05, 0.1 * column - 0.15 + 0.06 * (i % 3 == 1), stacked ? 0.075 : 0.025);
+    pose.rotate(Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d::UnitZ()));
+    scene.objects.push_back({i + 1, i % 4 == 3 ? can : cube, pose,
+                             sp::Rgb{static_cast<std::uint8_t>(60 * (i % 4)), 120,
+                                     static_cast<std::uint8_t>(200 - 40 * (i % 5))}});
+  }
+  return scene;
+}
+
+void Render(benchmark::State& state) {
+  const sp::TabletopScene scene = blocks(static_cast<int>(state.range(0)));
+  sp::SyntheticCamera camera;
+  const auto pose = sp::Head{}.camera_pose();
+  sp::RenderedFrame frame;
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
+    camera.render(scene, pose, frame);
+    benchmark::DoNotOptimize(frame.frame.points.data());
+  }
+}
+BENCHMARK(Render)->Arg(3)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
+
+void SegmentSynthetic(benchmark::State& state) {
+  const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(static_cast<int>(state.range(0))),
+                                                           sp::Head{}.camera_pose());
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
+    benchmark::DoNotOptimize(sp::segment_tabletop(f.frame));
+  }
+}
+BENCHMARK(SegmentSynthetic)->Arg(10)->Unit(benchmark::kMillisecond);
+
+std::filesystem::path mosd(const char* name) {
+  const char* env = std::getenv("SCENEKB_DATA");
+  const std::filesystem::path data =
+      env != nullptr && *env != '\0'
+          ? std::filesystem::path(env)
+          : std::filesystem::path(SCENEKB_SOURCE_DIR) / ".." / "shared" / "data";
+  return data / "mOSD" / "test" / name;
+}
+
+void SegmentRealCapture(benchmark::State& state, sp::Clustering clustering) {
+  const auto path = mosd("test45.pcd");
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("no mOSD data (SCENEKB_DATA or ../shared/data)");
+    return;
+  }
+  const sp::LabelledFrame input = sp::read_pcd(path.string());
+  sp::SegmenterOptions options;
+  options.clustering = clustering;
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
+    benchmark::DoNotOptimize(sp::segment_tabletop(input.frame, options));
+  }
+}
+BENCHMARK_CAPTURE(SegmentRealCapture, convex, sp::Clustering::convex)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(SegmentRealCapture, euclidean, sp::Clustering::euclidean)
+    ->Unit(benchmark::kMillisecond);
+
+// Segmentation and one frame through a fresh world model of the rule file.
+void SingleFramePipeline(benchmark::State& state) {
+  const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(10), sp::Head{}.camera_pose());
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
+    const sp::Segmentation s = sp::segment_tabletop(f.frame);
+    scenekb::kb::WorldModel model(SCENEKB_TABLETOP_RULES);
+    benchmark::DoNotOptimize(sp::relate_segments(s, model));
+  }
+}
+BENCHMARK(SingleFramePipeline)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,54 @@
+// PLY meshes through PCL's reader (pcl/io/ply_io.h, no VTK).
+#include <filesystem>
+
+#include <pcl/PolygonMesh.h>
+#include <pcl/common/io.h>
+#include <pcl/conversions.h>
+#include <pcl/io/ply_io.h>
+#include <pcl/point_types.h>
+
+#include "scenekb/perception/errors.h"
+#include "scenekb/perception/mesh.h"
+
+namespace scenekb::perception {
+
+TriangleMesh load_ply(const std::string& path, double scale) {
+  if (!std::filesystem::is_regular_file(path)) throw PerceptionError(path, "no such file");
+  pcl::PolygonMesh polygons;
+  pcl::PLYReader reader;
+  if (reader.read(path, polygons) < 0) throw PerceptionError(path, "cannot read it as a PLY mesh");
+  if (polygons.polygons.empty()) throw PerceptionError(path, "the mesh has no faces");
+
+  TriangleMesh mesh;
+  const bool colored = pcl::getFieldIndex(polygons.cloud, "rgb") >= 0 ||
+                       pcl::getFieldIndex(polygons.cloud, "rgba") >= 0;
+  if (colored) {
+    pcl::PointCloud<pcl::PointXYZRGB> cloud;
+    pcl::fromPCLPointCloud2(polygons.cloud, cloud);
+    for (const auto& p : cloud.points) {
+      mesh.vertices.push_back(p.getVector3fMap() * static_cast<float>(scale));
+      mesh.vertex_colors.push_back(Rgb{p.r, p.g, p.b});
+    }
+  } else {
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    pcl::fromPCLPointCloud2(polygons.cloud, cloud);
+    for (const auto& p : cloud.points)
+      mesh.vertices.push_back(p.getVector3fMap() * static_cast<float>(scale));
+  }
+  const auto n = static_cast<long>(mesh.vertices.size());
+  auto vertex = [&](long i) {
+    if (i < 0 || i >= n)
+      throw PerceptionError(
+          path, "a face names vertex " + std::to_string(i) + " of " + std::to_string(n));
+    return static_cast<int>(i);
+  };
+  for (const pcl::Vertices& face : polygons.polygons) {
+    const auto& v = face.vertices;
+    for (std::size_t k = 2; k < v.size(); ++k)  // a fan: faces are convex in PLY files
+      mesh.triangles.emplace_back(vertex(v[0]), vertex(v[k - 1]), vertex(v[k]));
+  }
+  if (mesh.triangles.empty()) throw PerceptionError(path, "the mesh has no triangles");
+  return mesh;
+}
+
+}  // namespace scenekb::perception
