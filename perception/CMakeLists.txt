@@ -7,13 +7,14 @@
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.12 REQUIRED COMPONENTS common io filters sample_consensus search kdtree
              segmentation)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs rgbd)
 
 add_library(scenekb_perception
   src/clusters.cpp
   src/frame_relations.cpp
   src/images.cpp
   src/label_score.cpp
+  src/linemod.cpp
   src/mesh.cpp
   src/ply.cpp
   src/rasterizer.cpp
@@ -33,7 +34,7 @@ target_include_directories(scenekb_perception PUBLIC
 target_include_directories(scenekb_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(scenekb_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(scenekb_perception PUBLIC scenekb::kb
-                      PRIVATE ${PCL_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs
+                      PRIVATE ${PCL_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs opencv_rgbd
                       scenekb_warnings)
 set_target_properties(scenekb_perception PROPERTIES OUTPUT_NAME scenekb_perception
                       EXPORT_NAME perception)

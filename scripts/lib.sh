@@ -9,7 +9,7 @@ SCENEKB_PACKAGES=(
   cmake make g++ pkg-config
   libboost-graph-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libpcl-dev libopencv-dev
+  libpcl-dev libopencv-dev ccache
 )
 SCENEKB_LINT_PACKAGES=(clang-format clang-tidy)
 # libFuzzer comes with clang's runtime libraries.
@@ -44,6 +44,13 @@ scenekb_build() {
   shift
   local options=("$@")
   if [ "${SCENEKB_WERROR:-OFF}" = "ON" ]; then options+=(-DSCENEKB_WERROR=ON); fi
+  # ccache: a rebuild of what did not change, here or in another clone (CI clones afresh),
+  # costs a lookup. Paths under the repository are made relative, so clones share entries;
+  # a unit whose compile command embeds an absolute path (tests' data paths) is rebuilt.
+  if command -v ccache >/dev/null; then
+    export CCACHE_BASEDIR="$SCENEKB_ROOT" CCACHE_NOHASHDIR=1
+    options+=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  fi
   scenekb_log "configuring $dir"
   cmake -S "$SCENEKB_ROOT" -B "$SCENEKB_ROOT/$dir" "${options[@]}" >/dev/null
   scenekb_log "building $dir"

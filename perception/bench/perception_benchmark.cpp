@@ -6,9 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "scenekb/kb/world_model.h"
 #include "scenekb/perception/frame_relations.h"
+#include "scenekb/perception/linemod.h"
 #include "scenekb/perception/pcd.h"
 #include "scenekb/perception/segmentation.h"
 #include "scenekb/perception/synthetic_camera.h"
@@ -94,6 +97,39 @@ void SingleFramePipeline(benchmark::State& state) {
   }
 }
 BENCHMARK(SingleFramePipeline)->Unit(benchmark::kMillisecond);
+
+// LINE-MOD over a frame of 10 blocks, with 3, 6 or 12 trained models (blocks of four sizes
+// and three colours, 72 views each), and LINE-MOD&HS.
+std::vector<sp::ObjectModel> block_models(int n) {
+  std::vector<sp::ObjectModel> models;
+  const double sizes[] = {0.04, 0.05, 0.06, 0.07};
+  const sp::Rgb colors[] = {{200, 30, 30}, {30, 180, 30}, {30, 30, 200}};
+  for (int i = 0; i < n; ++i) {
+    const double e = sizes[i / 3 % 4];
+    sp::ObjectModel m;
+    m.name = "block" + std::to_string(i);
+    m.type = "cube";
+    m.color = std::to_string(i % 3);
+    m.size = std::to_string(e);
+    m.mesh = std::make_shared<const sp::TriangleMesh>(sp::make_box({e, e, e}));
+    m.rgb = colors[i % 3];
+    m.extents = Eigen::Vector3d(e, e, e);
+    models.push_back(m);
+  }
+  return models;
+}
+
+void Linemod(benchmark::State& state, bool with_hs) {
+  const sp::LinemodRecognizer recognizer(block_models(static_cast<int>(state.range(0))));
+  const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(10), sp::Head{}.camera_pose());
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
+    benchmark::DoNotOptimize(with_hs ? recognizer.detect_with_hs(f.frame, 0.85)
+                                     : recognizer.detect(f.frame, 0.85));
+  }
+  state.counters["templates"] = recognizer.templates();
+}
+BENCHMARK_CAPTURE(Linemod, plain, false)->Arg(3)->Arg(6)->Arg(12)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Linemod, hs, true)->Arg(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -37,12 +37,12 @@ Eigen::Isometry3d table_frame(const Eigen::Vector3d& normal, const Eigen::Vector
 std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
                                 const SegmenterOptions& options) {
   // RANSAC sees a sparse sample. An organized cloud is sampled on its pixel grid, every
-  // `stride` pixels (at 1 m a Kinect pixel is 2 mm, so stride 4 is about the voxel size of
-  // 1 cm at 2 m): a voxel grid over 300 000 points costs more than the fit itself.
+  // `stride` pixels: as many as a voxel of voxel_size spans seen from 2 m (2 for the Kinect
+  // and 1 cm). A voxel grid over 300 000 points costs more than the fit itself.
   auto downsampled = std::make_shared<Cloud>();
   if (cloud.isOrganized() && frame.intrinsics) {
     const int stride =
-        std::max(1, static_cast<int>(options.voxel_size * frame.intrinsics->fx / 2.0));  // at 2 m
+        std::max(1, static_cast<int>(options.voxel_size * frame.intrinsics->fx / 2.0));
     for (std::uint32_t v = 0; v < cloud.height; v += stride)
       for (std::uint32_t u = 0; u < cloud.width; u += stride) {
         const Point& p = cloud.at(u, v);

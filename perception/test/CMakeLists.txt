@@ -1,5 +1,5 @@
 # Real-data tests find ../shared/data (or $SCENEKB_DATA) at run time and skip when it is absent.
-set(SCENEKB_PERCEPTION_TESTS mesh_test segmentation_test synthetic_camera_test mosd_relations_test mosd_segmentation_test)
+set(SCENEKB_PERCEPTION_TESTS linemod_test mesh_test segmentation_test synthetic_camera_test mosd_relations_test mosd_segmentation_test)
 foreach(test ${SCENEKB_PERCEPTION_TESTS})
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE scenekb::perception scenekb_warnings GTest::gtest

@@ -1,0 +1,112 @@
+// Recognising known objects with LINE-MOD (OpenCV's cv::linemod: quantized colour gradients
+// and, optionally, depth normals), trained from views of each object's mesh rendered by the
+// synthetic camera over a sphere of viewpoints; and LINE-MOD&HS, which accepts a match only
+// if the hue-saturation histogram under it agrees with the model's (what tells a red block
+// from a green one: their gradients are the same).
+//
+//     perception::LinemodRecognizer recognizer(models);     // renders and trains
+//     recognizer.save("templates.yml.gz");
+//     for (const perception::Detection& d : recognizer.detect(frame, 0.95)) ...
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "scenekb/kb/observations.h"
+#include "scenekb/perception/mesh.h"
+#include "scenekb/perception/rgbd_frame.h"
+
+namespace scenekb::perception {
+
+/// A known object: its name (LINE-MOD's class id), the attributes a recognition reports, and
+/// its shape.
+struct ObjectModel {
+  std::string name;  // unique, e.g. "cube_red"
+  std::string type, color, size, shape;
+  std::shared_ptr<const TriangleMesh> mesh;           // model frame: centred, metres
+  Rgb rgb{200, 200, 200};                             // for a mesh without vertex colours
+  Eigen::Vector3d extents = Eigen::Vector3d::Zero();  // of its box, for kb::Recognition
+};
+
+/// Where the training views are taken from: every azimuth step at each elevation (above the
+/// table's plane) and distance, the camera looking at the object's centre.
+struct ViewSphere {
+  int azimuths = 12;
+  std::vector<double> elevations_deg{30.0, 50.0, 70.0};
+  std::vector<double> distances_m{0.8, 1.1};
+};
+
+struct RecognizerOptions {
+  /// LINE-MOD proper (gradients and depth normals), or colour gradients only (LINE), for
+  /// images without depth.
+  bool use_depth = true;
+  /// LINE-MOD&HS: the least histogram correlation (OpenCV's HISTCMP_CORREL, -1..1) between
+  /// a match's region and its model for the match to be accepted.
+  double min_hs_agreement = 0.5;
+  int hue_bins = 30, saturation_bins = 32;
+  /// Matches of the same model whose boxes overlap by more than this (intersection over
+  /// union) are one detection: the best is kept.
+  double suppression_iou = 0.3;
+};
+
+struct Detection {
+  std::string model;      // ObjectModel::name
+  double similarity = 0;  // LINE-MOD's, 0..1
+  int template_id = 0;
+  int x = 0, y = 0, width = 0, height = 0;  // the matched template's box in the image
+  /// The pose of the model in the camera frame: the template's view, placed where the
+  /// match's centre is, at the depth the frame has there.
+  Eigen::Isometry3d camera_from_model = Eigen::Isometry3d::Identity();
+  /// LINE-MOD&HS only: the histogram correlation with the model.
+  std::optional<double> hs_agreement;
+};
+
+class LinemodRecognizer {
+ public:
+  /// Renders every model from every view of `views` and trains LINE-MOD on the renderings.
+  /// @throws std::invalid_argument for no models, a model without a mesh, or two models of
+  /// one name.
+  LinemodRecognizer(std::vector<ObjectModel> models, const ViewSphere& views = {},
+                    const Intrinsics& intrinsics = {}, RecognizerOptions options = {});
+  ~LinemodRecognizer();
+  LinemodRecognizer(LinemodRecognizer&&) noexcept;
+  LinemodRecognizer& operator=(LinemodRecognizer&&) noexcept;
+
+  /// Writes the trained templates, their poses and the models' histograms (OpenCV
+  /// FileStorage: YAML, .gz for compressed). @throws PerceptionError naming the file.
+  void save(const std::string& path) const;
+  /// Reads what save() wrote. The models give the attributes and shapes, by name; every
+  /// model must be in the file and every class of the file among the models.
+  /// @throws PerceptionError naming the file.
+  static LinemodRecognizer load(const std::string& path, std::vector<ObjectModel> models,
+                                RecognizerOptions options = {});
+
+  /// LINE-MOD matches of at least `threshold` similarity (0..1; the paper's default is
+  /// 0.95), the best per place. Needs an organized frame with intrinsics.
+  [[nodiscard]] std::vector<Detection> detect(const RgbdFrame& frame, double threshold) const;
+  /// LINE-MOD&HS: those of detect() whose region's hue-saturation histogram agrees with the
+  /// model's.
+  [[nodiscard]] std::vector<Detection> detect_with_hs(const RgbdFrame& frame,
+                                                      double threshold) const;
+
+  /// The detection as the world model's observation, in the world frame of `camera`.
+  /// `source` is "linemod" or "linemod_hs"; plain LINE-MOD cannot tell colours apart, so
+  /// its colour is "unknown".
+  [[nodiscard]] kb::Recognition to_recognition(const Detection& detection,
+                                               const kb::CameraPose& camera,
+                                               const std::string& source) const;
+
+  [[nodiscard]] const std::vector<ObjectModel>& models() const;
+  [[nodiscard]] int templates() const;
+
+ private:
+  struct Impl;
+  explicit LinemodRecognizer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace scenekb::perception

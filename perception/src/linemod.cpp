@@ -1,0 +1,381 @@
+#include "scenekb/perception/linemod.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/rgbd/linemod.hpp>
+
+#include "scenekb/perception/errors.h"
+#include "scenekb/perception/synthetic_camera.h"
+
+namespace scenekb::perception {
+
+namespace {
+
+// What a template knows beyond LINE-MOD's features: the view it was taken from.
+struct TemplateView {
+  Eigen::Isometry3d camera_from_model = Eigen::Isometry3d::Identity();
+  // The model's origin in the template's box, pixels from its top-left corner.
+  Eigen::Vector2d centre_offset = Eigen::Vector2d::Zero();
+  // How much farther the model's origin is than the median depth of its visible surface.
+  double centre_behind_surface = 0;
+};
+
+cv::Mat bgr_image(const RgbdFrame& frame) {
+  cv::Mat image(frame.height, frame.width, CV_8UC3);
+  for (int v = 0; v < frame.height; ++v)
+    for (int u = 0; u < frame.width; ++u) {
+      const Rgb& c = frame.colors[static_cast<std::size_t>(v) * frame.width + u];
+      image.at<cv::Vec3b>(v, u) = cv::Vec3b(c[2], c[1], c[0]);
+    }
+  return image;
+}
+
+// Depth in millimetres, 0 where there is none: what cv::linemod's depth modality reads.
+cv::Mat depth_mm(const RgbdFrame& frame) {
+  cv::Mat depth(frame.height, frame.width, CV_16UC1);
+  for (int v = 0; v < frame.height; ++v)
+    for (int u = 0; u < frame.width; ++u) {
+      const float z = frame.points[static_cast<std::size_t>(v) * frame.width + u].z();
+      depth.at<std::uint16_t>(v, u) =
+          std::isfinite(z) ? cv::saturate_cast<std::uint16_t>(z * 1000.0F) : 0;
+    }
+  return depth;
+}
+
+// The camera at `distance` from the origin, at `azimuth` around z and `elevation` above the
+// xy plane, looking at the origin with the image's "down" towards -z.
+kb::CameraPose view_from(double azimuth_deg, double elevation_deg, double distance) {
+  const double az = azimuth_deg * std::numbers::pi / 180,
+               el = elevation_deg * std::numbers::pi / 180;
+  const Eigen::Vector3d position =
+      distance *
+      Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  const Eigen::Vector3d forward = -position.normalized();
+  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d down = forward.cross(right);
+  Eigen::Matrix3d r;
+  r.col(0) = right;
+  r.col(1) = down;
+  r.col(2) = forward;
+  kb::CameraPose pose;
+  pose.position = position;
+  pose.orientation = Eigen::Quaterniond(r).normalized();
+  return pose;
+}
+
+cv::Mat hs_histogram(const cv::Mat& bgr, const cv::Mat& mask, const RecognizerOptions& o) {
+  cv::Mat hsv;
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+  const int channels[] = {0, 1};
+  const int sizes[] = {o.hue_bins, o.saturation_bins};
+  const float hue_range[] = {0, 180}, saturation_range[] = {0, 256};
+  const float* ranges[] = {hue_range, saturation_range};
+  cv::Mat histogram;
+  cv::calcHist(&hsv, 1, channels, mask, histogram, 2, sizes, ranges);
+  cv::normalize(histogram, histogram, 1.0, 0.0, cv::NORM_L1);
+  return histogram;
+}
+
+double iou(const Detection& a, const Detection& b) {
+  const int x0 = std::max(a.x, b.x), y0 = std::max(a.y, b.y);
+  const int x1 = std::min(a.x + a.width, b.x + b.width),
+            y1 = std::min(a.y + a.height, b.y + b.height);
+  if (x1 <= x0 || y1 <= y0) return 0;
+  const double inter = static_cast<double>(x1 - x0) * (y1 - y0);
+  return inter / (static_cast<double>(a.width) * a.height +
+                  static_cast<double>(b.width) * b.height - inter);
+}
+
+double median(std::vector<float>& values) {
+  if (values.empty()) return 0;
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+}  // namespace
+
+struct LinemodRecognizer::Impl {
+  std::vector<ObjectModel> models;
+  std::map<std::string, std::size_t> model_index;
+  RecognizerOptions options;
+  Intrinsics intrinsics;
+  cv::Ptr<cv::linemod::Detector> detector;
+  std::map<std::string, std::map<int, TemplateView>> views;  // by class, template id
+  std::map<std::string, cv::Mat> histograms;
+
+  void index_models() {
+    if (models.empty()) throw std::invalid_argument("LinemodRecognizer: no models");
+    for (std::size_t k = 0; k < models.size(); ++k) {
+      if (!models[k].mesh)
+        throw std::invalid_argument("LinemodRecognizer: model '" + models[k].name +
+                                    "' has no mesh");
+      if (!model_index.emplace(models[k].name, k).second)
+        throw std::invalid_argument("LinemodRecognizer: two models are named '" + models[k].name +
+                                    "'");
+    }
+  }
+
+  std::vector<cv::Mat> sources(const RgbdFrame& frame) const {
+    std::vector<cv::Mat> s{bgr_image(frame)};
+    if (options.use_depth) s.push_back(depth_mm(frame));
+    return s;
+  }
+
+  void train(const ViewSphere& sphere) {
+    RenderOptions clean;
+    clean.noise_scale = 0;
+    clean.edge_dropout = 0;
+    clean.color_noise = 0;
+    SyntheticCamera camera(intrinsics, clean);
+    RenderedFrame view;
+    for (const ObjectModel& model : models) {
+      TabletopScene scene;
+      scene.table_size.reset();
+      scene.objects.push_back({1, model.mesh, Eigen::Isometry3d::Identity(), model.rgb});
+      cv::Mat histogram_sum;
+      for (double distance : sphere.distances_m)
+        for (double elevation : sphere.elevations_deg)
+          for (int a = 0; a < sphere.azimuths; ++a) {
+            const kb::CameraPose pose = view_from(360.0 * a / sphere.azimuths, elevation, distance);
+            camera.render(scene, pose, view);
+            cv::Mat mask(view.frame.height, view.frame.width, CV_8UC1);
+            std::vector<float> surface;
+            for (int i = 0; i < static_cast<int>(view.object_at.size()); ++i) {
+              const bool on = view.object_at[i] == 1;
+              mask.at<std::uint8_t>(i / view.frame.width, i % view.frame.width) = on ? 255 : 0;
+              if (on) surface.push_back(view.frame.points[i].z());
+            }
+            if (surface.empty()) continue;
+            const std::vector<cv::Mat> s = sources(view.frame);
+            cv::Rect box;
+            const int id = detector->addTemplate(s, model.name, mask, &box);
+            if (id < 0) continue;  // too few features in this view
+            TemplateView t;
+            Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+            world_from_camera.linear() = pose.orientation.toRotationMatrix();
+            world_from_camera.translation() = pose.position;
+            t.camera_from_model = world_from_camera.inverse();
+            // The camera looks at the origin: it projects to the principal point.
+            t.centre_offset = Eigen::Vector2d(intrinsics.cx - box.x, intrinsics.cy - box.y);
+            t.centre_behind_surface = distance - median(surface);
+            views[model.name][id] = t;
+            const cv::Mat h = hs_histogram(s[0], mask, options);
+            histogram_sum = histogram_sum.empty() ? h.clone() : histogram_sum + h;
+          }
+      if (histogram_sum.empty())
+        throw std::invalid_argument("LinemodRecognizer: no view of model '" + model.name +
+                                    "' gave a template (is it too small to see?)");
+      cv::normalize(histogram_sum, histogram_sum, 1.0, 0.0, cv::NORM_L1);
+      histograms[model.name] = histogram_sum;
+    }
+  }
+
+  Detection to_detection(const cv::linemod::Match& m, const RgbdFrame& frame) const {
+    Detection d;
+    d.model = m.class_id;
+    d.similarity = m.similarity / 100.0;
+    d.template_id = m.template_id;
+    const std::vector<cv::linemod::Template>& t = detector->getTemplates(m.class_id, m.template_id);
+    d.x = m.x;
+    d.y = m.y;
+    d.width = t.front().width;
+    d.height = t.front().height;
+    const TemplateView& view = views.at(m.class_id).at(m.template_id);
+    // The depth of the surface under the box, then the model's centre behind it.
+    std::vector<float> depths;
+    for (int v = std::max(0, d.y); v < std::min(frame.height, d.y + d.height); ++v)
+      for (int u = std::max(0, d.x); u < std::min(frame.width, d.x + d.width); ++u) {
+        const float z = frame.points[static_cast<std::size_t>(v) * frame.width + u].z();
+        if (std::isfinite(z)) depths.push_back(z);
+      }
+    const Intrinsics& k = *frame.intrinsics;
+    const double centre_u = d.x + view.centre_offset.x(), centre_v = d.y + view.centre_offset.y();
+    const Eigen::Vector3d ray =
+        Eigen::Vector3d((centre_u - k.cx) / k.fx, (centre_v - k.cy) / k.fy, 1.0).normalized();
+    const double distance = depths.empty() ? view.camera_from_model.translation().norm()
+                                           : median(depths) / ray.z() + view.centre_behind_surface;
+    // The template saw the model along the optical axis; here it is along `ray`.
+    const Eigen::Matrix3d turn =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), ray).toRotationMatrix();
+    d.camera_from_model.linear() = turn * view.camera_from_model.linear();
+    d.camera_from_model.translation() = ray * distance;
+    return d;
+  }
+};
+
+LinemodRecognizer::LinemodRecognizer(std::vector<ObjectModel> models, const ViewSphere& views,
+                                     const Intrinsics& intrinsics, RecognizerOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  if (views.azimuths < 1 || views.elevations_deg.empty() || views.distances_m.empty())
+    throw std::invalid_argument("LinemodRecognizer: the view sphere has no views");
+  impl_->models = std::move(models);
+  impl_->options = options;
+  impl_->intrinsics = intrinsics;
+  impl_->index_models();
+  impl_->detector =
+      options.use_depth ? cv::linemod::getDefaultLINEMOD() : cv::linemod::getDefaultLINE();
+  impl_->train(views);
+}
+
+LinemodRecognizer::LinemodRecognizer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+LinemodRecognizer::~LinemodRecognizer() = default;
+LinemodRecognizer::LinemodRecognizer(LinemodRecognizer&&) noexcept = default;
+LinemodRecognizer& LinemodRecognizer::operator=(LinemodRecognizer&&) noexcept = default;
+
+const std::vector<ObjectModel>& LinemodRecognizer::models() const { return impl_->models; }
+int LinemodRecognizer::templates() const { return impl_->detector->numTemplates(); }
+
+std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double threshold) const {
+  if (!frame.organized() || !frame.intrinsics)
+    throw std::invalid_argument(
+        "LinemodRecognizer::detect: needs an organized frame with intrinsics");
+  if (frame.colors.size() != frame.points.size())
+    throw std::invalid_argument("LinemodRecognizer::detect: points and colours differ in number");
+  std::vector<cv::linemod::Match> matches;
+  impl_->detector->match(impl_->sources(frame), static_cast<float>(threshold * 100.0), matches);
+  std::sort(matches.begin(), matches.end(),
+            [](const auto& a, const auto& b) { return a.similarity > b.similarity; });
+  std::vector<Detection> kept;
+  for (const cv::linemod::Match& m : matches) {
+    Detection d = impl_->to_detection(m, frame);
+    const bool overlaps = std::any_of(kept.begin(), kept.end(), [&](const Detection& k) {
+      return k.model == d.model && iou(k, d) > impl_->options.suppression_iou;
+    });
+    if (!overlaps) kept.push_back(std::move(d));
+  }
+  return kept;
+}
+
+std::vector<Detection> LinemodRecognizer::detect_with_hs(const RgbdFrame& frame,
+                                                         double threshold) const {
+  std::vector<Detection> found = detect(frame, threshold);
+  const cv::Mat image = bgr_image(frame);
+  std::vector<Detection> accepted;
+  for (Detection& d : found) {
+    const cv::Rect box =
+        cv::Rect(d.x, d.y, d.width, d.height) & cv::Rect(0, 0, frame.width, frame.height);
+    if (box.empty()) continue;
+    cv::Mat mask = cv::Mat::zeros(frame.height, frame.width, CV_8UC1);
+    mask(box).setTo(255);
+    const cv::Mat h = hs_histogram(image, mask, impl_->options);
+    d.hs_agreement = cv::compareHist(h, impl_->histograms.at(d.model), cv::HISTCMP_CORREL);
+    if (*d.hs_agreement >= impl_->options.min_hs_agreement) accepted.push_back(std::move(d));
+  }
+  return accepted;
+}
+
+kb::Recognition LinemodRecognizer::to_recognition(const Detection& d, const kb::CameraPose& camera,
+                                                  const std::string& source) const {
+  const ObjectModel& m = impl_->models.at(impl_->model_index.at(d.model));
+  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+  world_from_camera.linear() = camera.orientation.normalized().toRotationMatrix();
+  world_from_camera.translation() = camera.position;
+  const Eigen::Isometry3d world_from_model = world_from_camera * d.camera_from_model;
+  kb::Recognition r;
+  r.source = source;
+  r.type = m.type;
+  r.color = source == "linemod_hs" ? m.color : "unknown";
+  r.size = m.size;
+  r.shape = m.shape.empty() ? "unknown" : m.shape;
+  r.position = world_from_model.translation();
+  r.orientation = Eigen::Quaterniond(world_from_model.linear()).normalized();
+  r.extents = m.extents;
+  r.similarity = d.similarity;
+  return r;
+}
+
+void LinemodRecognizer::save(const std::string& path) const {
+  try {
+    cv::FileStorage fs(path, cv::FileStorage::WRITE);
+    if (!fs.isOpened()) throw PerceptionError(path, "cannot write it");
+    impl_->detector->write(fs);
+    fs << "use_depth" << static_cast<int>(impl_->options.use_depth);
+    fs << "classes"
+       << "[";
+    for (const ObjectModel& m : impl_->models) {
+      fs << "{";
+      impl_->detector->writeClass(m.name, fs);
+      fs << "}";
+    }
+    fs << "]";
+    fs << "views"
+       << "[";
+    for (const auto& [name, by_id] : impl_->views)
+      for (const auto& [id, v] : by_id) {
+        cv::Mat pose(4, 4, CV_64F);
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < 4; ++c) pose.at<double>(r, c) = v.camera_from_model.matrix()(r, c);
+        fs << "{"
+           << "class" << name << "id" << id << "pose" << pose << "cx" << v.centre_offset.x() << "cy"
+           << v.centre_offset.y() << "behind" << v.centre_behind_surface << "}";
+      }
+    fs << "]";
+    fs << "histograms"
+       << "[";
+    for (const auto& [name, h] : impl_->histograms)
+      fs << "{"
+         << "class" << name << "h" << h << "}";
+    fs << "]";
+  } catch (const cv::Exception& e) {
+    throw PerceptionError(path, e.what());
+  }
+}
+
+LinemodRecognizer LinemodRecognizer::load(const std::string& path, std::vector<ObjectModel> models,
+                                          RecognizerOptions options) {
+  auto impl = std::make_unique<Impl>();
+  impl->models = std::move(models);
+  impl->index_models();
+  try {
+    cv::FileStorage fs(path, cv::FileStorage::READ);
+    if (!fs.isOpened()) throw PerceptionError(path, "cannot read it as templates");
+    options.use_depth = static_cast<int>(fs["use_depth"]) != 0;
+    impl->options = options;
+    impl->detector = cv::makePtr<cv::linemod::Detector>();
+    impl->detector->read(fs.root());
+    std::set<std::string> classes;
+    for (const cv::FileNode& c : fs["classes"]) classes.insert(impl->detector->readClass(c));
+    for (const cv::FileNode& v : fs["views"]) {
+      TemplateView t;
+      cv::Mat pose;
+      v["pose"] >> pose;
+      if (pose.rows != 4 || pose.cols != 4) throw PerceptionError(path, "a view's pose is not 4x4");
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) t.camera_from_model.matrix()(r, c) = pose.at<double>(r, c);
+      t.centre_offset = Eigen::Vector2d(static_cast<double>(v["cx"]), static_cast<double>(v["cy"]));
+      t.centre_behind_surface = static_cast<double>(v["behind"]);
+      impl->views[static_cast<std::string>(v["class"])][static_cast<int>(v["id"])] = t;
+    }
+    for (const cv::FileNode& h : fs["histograms"]) {
+      cv::Mat m;
+      h["h"] >> m;
+      impl->histograms[static_cast<std::string>(h["class"])] = m;
+    }
+    for (const ObjectModel& m : impl->models) {
+      if (classes.count(m.name) == 0 || impl->histograms.count(m.name) == 0)
+        throw PerceptionError(path, "has no templates for model '" + m.name + "'");
+    }
+    for (const std::string& c : classes) {
+      if (impl->model_index.count(c) == 0)
+        throw PerceptionError(path, "has templates of '" + c + "', which is not among the models");
+      const int n = impl->detector->numTemplates(c);
+      for (int id = 0; id < n; ++id)
+        if (impl->views[c].count(id) == 0)
+          throw PerceptionError(path,
+                                "template " + std::to_string(id) + " of '" + c + "' has no view");
+    }
+  } catch (const cv::Exception& e) {
+    throw PerceptionError(path, e.what());
+  }
+  return LinemodRecognizer(std::move(impl));
+}
+
+}  // namespace scenekb::perception
