@@ -1,6 +1,7 @@
-# The `scenekb` command: check, eval, explain, why-not and graph over rule files, with the
-# tabletop domain's built-ins known. It spans components (rules, kb), so it lives apart from
-# them; as a library too, so that golden tests run it in-process. Arguments are parsed with
+# The `scenekb` command: check, eval, explain, why-not, graph and replay over rule files, with
+# the tabletop domain's built-ins known, and perceive over camera frames. It spans components
+# (rules, kb, perception), so it lives apart from them; as a library too, so that golden tests
+# run it in-process. Arguments are parsed with
 # CLI11.
 find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -70,8 +70,8 @@ class LinemodRecognizer {
   /// Renders every model from every view of `views` and trains LINE-MOD on the renderings.
   /// @throws std::invalid_argument for no models, a model without a mesh, or two models of
   /// one name.
-  LinemodRecognizer(std::vector<ObjectModel> models, const ViewSphere& views = {},
-                    const Intrinsics& intrinsics = {}, RecognizerOptions options = {});
+  explicit LinemodRecognizer(std::vector<ObjectModel> models, const ViewSphere& views = {},
+                             const Intrinsics& intrinsics = {}, RecognizerOptions options = {});
   ~LinemodRecognizer();
   LinemodRecognizer(LinemodRecognizer&&) noexcept;
   LinemodRecognizer& operator=(LinemodRecognizer&&) noexcept;
