@@ -11,6 +11,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs rgbd)
 
 add_library(scenekb_perception
   src/clusters.cpp
+  src/cv_images.cpp
   src/frame_relations.cpp
   src/images.cpp
   src/label_score.cpp

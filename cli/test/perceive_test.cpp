@@ -95,6 +95,12 @@ TEST_F(Perceive, AMissingFileIsAnErrorNamingIt) {
       perceive({"--depth", (dir_ / "none.png").string(), "--color", (dir_ / "color.png").string()}),
       1);
   EXPECT_THAT(err_, HasSubstr("none.png"));
+  // A directory made PCL's reader loop forever; /dev/zero would be read until memory ends.
+  EXPECT_EQ(perceive({dir_.string()}), 1);
+  EXPECT_THAT(err_, HasSubstr("not a regular file"));
+  EXPECT_EQ(perceive({"/dev/zero"}), 1);
+  EXPECT_EQ(perceive({"--depth", "/dev/zero", "--color", (dir_ / "color.png").string()}), 1);
+  EXPECT_THAT(err_, HasSubstr("/dev/zero"));
 }
 
 TEST_F(Perceive, AWrongCommandLineIsAUsageError) {

@@ -1,16 +1,21 @@
 #include "scenekb/perception/images.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cv_images.h"
 #include "scenekb/perception/errors.h"
 
 namespace scenekb::perception {
 
 RgbdFrame read_rgbd_images(const std::string& depth_path, const std::string& color_path,
                            const PinholeCamera& camera) {
+  for (const std::string* path : {&depth_path, &color_path})
+    if (!std::filesystem::is_regular_file(*path))
+      throw PerceptionError(*path, "is not a regular file");
   const cv::Mat depth = cv::imread(depth_path, cv::IMREAD_ANYDEPTH);
   if (depth.empty()) throw PerceptionError(depth_path, "cannot read it as an image");
   if (depth.channels() != 1 || (depth.depth() != CV_16U && depth.depth() != CV_32F))
@@ -48,16 +53,6 @@ RgbdFrame read_rgbd_images(const std::string& depth_path, const std::string& col
 
 namespace {
 
-cv::Mat color_image(const RgbdFrame& frame) {
-  cv::Mat image(frame.height, frame.width, CV_8UC3);
-  for (int v = 0; v < frame.height; ++v)
-    for (int u = 0; u < frame.width; ++u) {
-      const Rgb& c = frame.colors[static_cast<std::size_t>(v) * frame.width + u];
-      image.at<cv::Vec3b>(v, u) = cv::Vec3b(c[2], c[1], c[0]);
-    }
-  return image;
-}
-
 void write_image(const std::string& path, const cv::Mat& image) {
   bool written = false;
   try {
@@ -74,15 +69,8 @@ void write_rgbd_images(const std::string& depth_path, const std::string& color_p
                        const RgbdFrame& frame, double depth_scale) {
   if (!frame.organized()) throw PerceptionError(depth_path, "an unorganized cloud is no image");
   if (!(depth_scale > 0)) throw PerceptionError(depth_path, "the depth scale must be positive");
-  cv::Mat depth(frame.height, frame.width, CV_16UC1);
-  for (int v = 0; v < frame.height; ++v)
-    for (int u = 0; u < frame.width; ++u) {
-      const float z = frame.points[static_cast<std::size_t>(v) * frame.width + u].z();
-      depth.at<std::uint16_t>(v, u) =
-          std::isfinite(z) ? cv::saturate_cast<std::uint16_t>(z / depth_scale) : 0;
-    }
-  write_image(depth_path, depth);
-  write_image(color_path, color_image(frame));
+  write_image(depth_path, detail::depth_image(frame, depth_scale));
+  write_image(color_path, detail::bgr_image(frame));
 }
 
 void write_annotated(const std::string& path, const RgbdFrame& frame,
@@ -90,7 +78,7 @@ void write_annotated(const std::string& path, const RgbdFrame& frame,
                      const std::vector<SegmentRelation>& relations) {
   if (!frame.organized())
     throw PerceptionError(path, "an unorganized cloud has no image to draw on");
-  cv::Mat image = color_image(frame);
+  cv::Mat image = detail::bgr_image(frame);
   const cv::Scalar palette[] = {{0, 0, 255},   {0, 200, 0},   {255, 0, 0},   {0, 200, 255},
                                 {255, 0, 255}, {255, 255, 0}, {0, 128, 255}, {128, 0, 255}};
   for (const FoundSegment& s : segmentation.segments) {

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/rgbd/linemod.hpp>
 
+#include "cv_images.h"
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/synthetic_camera.h"
 
@@ -26,28 +27,6 @@ struct TemplateView {
   // How much farther the model's origin is than the median depth of its visible surface.
   double centre_behind_surface = 0;
 };
-
-cv::Mat bgr_image(const RgbdFrame& frame) {
-  cv::Mat image(frame.height, frame.width, CV_8UC3);
-  for (int v = 0; v < frame.height; ++v)
-    for (int u = 0; u < frame.width; ++u) {
-      const Rgb& c = frame.colors[static_cast<std::size_t>(v) * frame.width + u];
-      image.at<cv::Vec3b>(v, u) = cv::Vec3b(c[2], c[1], c[0]);
-    }
-  return image;
-}
-
-// Depth in millimetres, 0 where there is none: what cv::linemod's depth modality reads.
-cv::Mat depth_mm(const RgbdFrame& frame) {
-  cv::Mat depth(frame.height, frame.width, CV_16UC1);
-  for (int v = 0; v < frame.height; ++v)
-    for (int u = 0; u < frame.width; ++u) {
-      const float z = frame.points[static_cast<std::size_t>(v) * frame.width + u].z();
-      depth.at<std::uint16_t>(v, u) =
-          std::isfinite(z) ? cv::saturate_cast<std::uint16_t>(z * 1000.0F) : 0;
-    }
-  return depth;
-}
 
 // The camera at `distance` from the origin, at `azimuth` around z and `elevation` above the
 // xy plane, looking at the origin with the image's "down" towards -z.
@@ -124,8 +103,8 @@ struct LinemodRecognizer::Impl {
   }
 
   std::vector<cv::Mat> sources(const RgbdFrame& frame) const {
-    std::vector<cv::Mat> s{bgr_image(frame)};
-    if (options.use_depth) s.push_back(depth_mm(frame));
+    std::vector<cv::Mat> s{detail::bgr_image(frame)};
+    if (options.use_depth) s.push_back(detail::depth_image(frame));
     return s;
   }
 
@@ -257,7 +236,7 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
 std::vector<Detection> LinemodRecognizer::detect_with_hs(const RgbdFrame& frame,
                                                          double threshold) const {
   std::vector<Detection> found = detect(frame, threshold);
-  const cv::Mat image = bgr_image(frame);
+  const cv::Mat image = detail::bgr_image(frame);
   std::vector<Detection> accepted;
   for (Detection& d : found) {
     const cv::Rect box =

@@ -1,6 +1,7 @@
 #include "scenekb/perception/pcd.h"
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include <pcl/PCLPointCloud2.h>
@@ -39,6 +40,8 @@ std::optional<Intrinsics> kinect_intrinsics_for(int width, int height) {
 }  // namespace
 
 LabelledFrame read_pcd(const std::string& path) {
+  // PCL's reader loops forever on a directory, and would read /dev/zero until memory ends.
+  if (!std::filesystem::is_regular_file(path)) throw PerceptionError(path, "is not a regular file");
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   // PCL's reader goes on after a header it could not parse and crashes on some (a text file
