@@ -519,7 +519,9 @@ struct Grammar {
 
   void add_perceive(PerceiveOptions& p) {
     perceive = app.add_subcommand(
-        "perceive", "segment one frame and print the segments and the relations they are in");
+        "perceive",
+        "segment one frame (and recognise known objects in it) and print what was found "
+        "and the relations it is in");
     CLI::Option* cloud =
         perceive->add_option("cloud", p.cloud, "a point cloud (PCD)")->type_name("FILE.pcd");
     CLI::Option* depth =
@@ -554,6 +556,27 @@ struct Grammar {
     perceive->add_flag("--json", p.json, "one JSON document");
     perceive->add_option("--annotate", p.annotate, "write the colour image with the segments")
         ->type_name("OUT.png");
+    CLI::Option* models =
+        perceive
+            ->add_option("--models", p.models,
+                         "recognise these objects (a model file: docs/perception.md)")
+            ->type_name("FILE.yaml");
+    perceive
+        ->add_option("--templates", p.templates,
+                     "LINE-MOD templates saved before, instead of training from the models")
+        ->type_name("FILE.yml.gz")
+        ->needs(models);
+    perceive->add_option("--save-templates", p.save_templates, "save the templates used")
+        ->type_name("FILE.yml.gz")
+        ->needs(models);
+    perceive->add_option("--threshold", p.threshold, "LINE-MOD's least similarity, 0..1")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0))
+        ->needs(models);
+    perceive->add_option("--source", p.source, "linemod_hs (shape and colour) or linemod (shape)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"linemod", "linemod_hs"}))
+        ->needs(models);
   }
 
   static void input_limit(CLI::App* sub, Options& o) {

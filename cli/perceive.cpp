@@ -9,7 +9,9 @@
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/frame_relations.h"
 #include "scenekb/perception/images.h"
+#include "scenekb/perception/model_file.h"
 #include "scenekb/perception/pcd.h"
+#include "scenekb/perception/perception.h"
 #include "scenekb/perception/segmentation.h"
 
 namespace scenekb::cli {
@@ -20,8 +22,16 @@ namespace sp = scenekb::perception;
 
 nlohmann::json array3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-nlohmann::json to_json(const sp::Segmentation& s, const std::vector<sp::SegmentRelation>& r,
-                       const std::string& input) {
+// What a recognition is, where in the image and where in the camera's and the table's frames.
+struct Recognized {
+  sp::Detection detection;
+  kb::Recognition recognition;  // in the table frame
+};
+
+nlohmann::json quaternion(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+
+nlohmann::json to_json(const sp::Segmentation& s, const std::vector<Recognized>& recognized,
+                       const std::vector<sp::SegmentRelation>& r, const std::string& input) {
   nlohmann::json out;
   out["input"] = input;
   if (s.table) {
@@ -49,8 +59,25 @@ nlohmann::json to_json(const sp::Segmentation& s, const std::vector<sp::SegmentR
                                  {"extents", array3(g.extents)}}},
                                {"hsv", array3(g.hsv)}});
   }
-  // Recognition (LINE-MOD) is not part of perceive yet.
   out["recognitions"] = nlohmann::json::array();
+  for (const Recognized& x : recognized) {
+    const sp::Detection& d = x.detection;
+    const kb::Recognition& g = x.recognition;
+    nlohmann::json item = {{"model", d.model},
+                           {"source", g.source},
+                           {"type", g.type},
+                           {"color", g.color},
+                           {"size", g.size},
+                           {"similarity", d.similarity},
+                           {"image_box", {d.x, d.y, d.width, d.height}},
+                           {"centre", array3(d.camera_from_model.translation())},
+                           {"pose",
+                            {{"position", array3(g.position)},
+                             {"orientation", quaternion(g.orientation)},
+                             {"extents", array3(g.extents)}}}};
+    if (d.hs_agreement) item["hs_agreement"] = *d.hs_agreement;
+    out["recognitions"].push_back(item);
+  }
   out["relations"] = nlohmann::json::array();
   for (const sp::SegmentRelation& relation : r) {
     nlohmann::json item = {relation.name};
@@ -61,6 +88,7 @@ nlohmann::json to_json(const sp::Segmentation& s, const std::vector<sp::SegmentR
 }
 
 void print_text(std::ostream& out, const sp::Segmentation& s,
+                const std::vector<Recognized>& recognized,
                 const std::vector<sp::SegmentRelation>& relations) {
   if (!s.table) {
     out << "no table plane found\n";
@@ -77,7 +105,15 @@ void print_text(std::ostream& out, const sp::Segmentation& s,
         << e.x() << " x " << e.y() << " x " << e.z() << " m, " << f.segment.points
         << " points, hue " << f.segment.hsv.x() << "\n";
   }
-  out << "recognitions: 0 (recognition is not part of perceive yet)\n";
+  out << "recognitions: " << recognized.size() << "\n";
+  for (const Recognized& x : recognized) {
+    const Eigen::Vector3d& c = x.detection.camera_from_model.translation();
+    out << "  " << x.detection.model << " (" << x.recognition.type << ", " << x.recognition.color
+        << "): similarity " << x.detection.similarity << ", centre (" << c.x() << ", " << c.y()
+        << ", " << c.z() << ") m";
+    if (x.detection.hs_agreement) out << ", hs " << *x.detection.hs_agreement;
+    out << "\n";
+  }
   out << "relations: " << relations.size() << "\n";
   for (const sp::SegmentRelation& r : relations) {
     out << "  " << r.name << "(";
@@ -85,6 +121,8 @@ void print_text(std::ostream& out, const sp::Segmentation& s,
     out << ")\n";
   }
 }
+
+std::string input_name(const PerceiveOptions& o) { return o.cloud.empty() ? o.depth : o.cloud; }
 
 }  // namespace
 
@@ -117,19 +155,57 @@ int perceive(const PerceiveOptions& o, std::ostream& out, std::ostream& err) {
       camera.depth_scale = o.depth_scale;
       frame = sp::read_rgbd_images(o.depth, o.color, camera);
     }
-    sp::SegmenterOptions options;
-    options.clustering =
+    std::shared_ptr<const sp::LinemodRecognizer> recognizer;
+    if (!o.models.empty()) {
+      if (!frame.organized() || !frame.intrinsics) {
+        err << "scenekb: error: " << input_name(o)
+            << ": recognition needs an organized frame (an image), this cloud is not one\n";
+        return 1;
+      }
+      const sp::ModelFile models = sp::read_model_file(o.models);
+      recognizer = o.templates.empty()
+                       ? std::make_shared<const sp::LinemodRecognizer>(models.models, models.views,
+                                                                       *frame.intrinsics)
+                       : std::make_shared<const sp::LinemodRecognizer>(
+                             sp::LinemodRecognizer::load(o.templates, models.models));
+      if (!o.save_templates.empty()) recognizer->save(o.save_templates);
+    }
+    sp::PerceptionOptions options;
+    options.segmenter.clustering =
         o.clustering == "euclidean" ? sp::Clustering::euclidean : sp::Clustering::convex;
-    const sp::Segmentation segmentation = sp::segment_tabletop(frame, options);
+    options.threshold = o.threshold;
+    options.linemod.enabled = recognizer && o.source == "linemod";
+    options.linemod_hs.enabled = recognizer && o.source == "linemod_hs";
+    sp::Perception perception(options, recognizer);
+    // No camera pose: the fitted table is the world frame.
+    sp::FrameResult result = perception.process(frame, std::nullopt, 0.0);
+    const sp::Segmentation segmentation{result.table, std::move(result.segments)};
+    std::vector<Recognized> recognized;
+    if (result.table)
+      for (const sp::Detection& d : o.source == "linemod" ? result.linemod : result.linemod_hs)
+        recognized.push_back(
+            {d, recognizer->to_recognition(d, result.table->camera_pose, o.source)});
     kb::WorldModel model(rules);
     const std::vector<sp::SegmentRelation> relations = sp::relate_segments(segmentation, model);
-    if (!o.annotate.empty()) sp::write_annotated(o.annotate, frame, segmentation, relations);
+    std::vector<sp::Detection> drawn;
+    drawn.reserve(recognized.size());
+    for (const Recognized& x : recognized) drawn.push_back(x.detection);
+    if (!o.annotate.empty()) sp::write_annotated(o.annotate, frame, segmentation, relations, drawn);
     if (o.json) {
-      out << to_json(segmentation, relations, o.cloud.empty() ? o.depth : o.cloud).dump() << "\n";
+      out << to_json(segmentation, recognized, relations, input_name(o)).dump() << "\n";
     } else {
-      print_text(out, segmentation, relations);
+      print_text(out, segmentation, recognized, relations);
     }
   } catch (const sp::PerceptionError& e) {
+    err << "scenekb: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    // The inputs are checked against their own headers, but a model file may still ask for
+    // more than the machine has.
+    err << "scenekb: error: out of memory perceiving " << input_name(o) << "\n";
+    return 1;
+  } catch (const std::invalid_argument& e) {
+    // A model file whose models give no templates (too small to see from the views), say.
     err << "scenekb: error: " << e.what() << "\n";
     return 1;
   } catch (const kb::RuleFileError& e) {

@@ -1,5 +1,6 @@
 // `scenekb perceive`: one frame (a PCD cloud, or a depth + colour image pair) through
-// perception: the table, the segments, and the relations the rule file derives from them.
+// perception: the table, the segments, the recognitions of the models of a model file (when
+// one is given), and the relations the rule file derives from the segments.
 #pragma once
 
 #include <iosfwd>
@@ -18,6 +19,12 @@ struct PerceiveOptions {
   std::string clustering = "convex";  // or "euclidean"
   bool json = false;
   std::string annotate;  // write the colour image with the segments drawn
+  // Recognition: none without a model file.
+  std::string models;                 // the model file (perception/model_file.h)
+  std::string templates;              // trained templates to load instead of training
+  std::string save_templates;         // where to save the templates trained
+  double threshold = 0.95;            // LINE-MOD's similarity, 0..1
+  std::string source = "linemod_hs";  // or "linemod" (shape only, colour unknown)
 };
 
 /// Exit status: 0 done (even when no table is found: that is reported), 1 an input that

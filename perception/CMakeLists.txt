@@ -1,31 +1,41 @@
-# scenekb::perception — images and clouds to observations: readers for PCD files, depth
-# segmentation of a tabletop (PCL), and (later) the synthetic camera and LINE-MOD (OpenCV).
+# scenekb::perception — images and clouds to observations: readers (PCD, image pairs, PLY,
+# BOP scenes), depth segmentation of a tabletop (PCL), the synthetic camera, LINE-MOD and
+# LINE-MOD&HS (OpenCV), pose refinement (PCL's ICP) and the runner that schedules them.
 # PCL and OpenCV are private: their headers stay in src/, and the public headers need only
 # Eigen and kb/observations.h.
 #
 # Debian's PCL config loads VTK's, which needs FindMPI's C component: find it first.
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.12 REQUIRED COMPONENTS common io filters sample_consensus search kdtree
-             segmentation)
+             registration segmentation)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs rgbd)
 
 add_library(scenekb_perception
+  src/bop.cpp
   src/clusters.cpp
   src/cv_images.cpp
+  src/detection_score.cpp
   src/frame_relations.cpp
   src/images.cpp
   src/label_score.cpp
   src/linemod.cpp
   src/mesh.cpp
+  src/model_file.cpp
   src/ply.cpp
   src/rasterizer.cpp
   src/synthetic_camera.cpp
   src/pcd.cpp
+  src/pcd_header.cpp
+  src/perception.cpp
+  src/pose_refinement.cpp
   src/pcl_cloud.cpp
   src/rgbd_frame.cpp
   src/segment_box.cpp
   src/segmentation.cpp
   src/table_plane.cpp
+  src/template_checks.cpp
 )
 add_library(scenekb::perception ALIAS scenekb_perception)
 target_include_directories(scenekb_perception PUBLIC
@@ -36,7 +46,7 @@ target_include_directories(scenekb_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
 target_compile_definitions(scenekb_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(scenekb_perception PUBLIC scenekb::kb
                       PRIVATE ${PCL_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs opencv_rgbd
-                      scenekb_warnings)
+                      nlohmann_json::nlohmann_json yaml-cpp scenekb_warnings)
 set_target_properties(scenekb_perception PROPERTIES OUTPUT_NAME scenekb_perception
                       EXPORT_NAME perception)
 

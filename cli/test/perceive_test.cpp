@@ -7,6 +7,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <sstream>
 
 #include "cli.h"
@@ -103,6 +105,14 @@ TEST_F(Perceive, AMissingFileIsAnErrorNamingIt) {
   EXPECT_THAT(err_, HasSubstr("/dev/zero"));
 }
 
+TEST_F(Perceive, ASixteenBitImageAsTheColourOneIsRefused) {
+  // Read as colour, OpenCV would scale the depth image down to 8 bits without a word.
+  EXPECT_EQ(perceive({"--depth", (dir_ / "depth.png").string(), "--color",
+                      (dir_ / "depth.png").string()}),
+            1);
+  EXPECT_THAT(err_, HasSubstr("depth.png: a colour image must have 8-bit channels"));
+}
+
 TEST_F(Perceive, AWrongCommandLineIsAUsageError) {
   EXPECT_EQ(perceive({}), 2);
   EXPECT_THAT(err_, HasSubstr("needs a cloud"));
@@ -110,6 +120,68 @@ TEST_F(Perceive, AWrongCommandLineIsAUsageError) {
   std::vector<std::string> args = pair();
   args.insert(args.end(), {"--clustering", "magic"});
   EXPECT_EQ(perceive(args), 2);
+}
+
+// The two boxes of the scene as models, with few training views (a second of training).
+constexpr const char* kModels = R"(version: 1
+models:
+  - {name: box_red, type: box, color: red, size: large, box: [0.08, 0.08, 0.06], rgb: [200, 40, 40]}
+  - {name: box_blue, type: box, color: blue, size: large, box: [0.08, 0.08, 0.06], rgb: [40, 40, 200]}
+views: {azimuths: 8, elevations_deg: [35, 45], distances_m: [0.85, 1.0]}
+)";
+
+TEST_F(Perceive, GivenAModelFileItRecognisesTheBoxesAndTellsTheirColours) {
+  std::ofstream(dir_ / "models.yaml") << kModels;
+  std::vector<std::string> args = pair();
+  args.insert(args.end(),
+              {"--json", "--models", (dir_ / "models.yaml").string(), "--threshold", "0.9"});
+  ASSERT_EQ(perceive(args), 0) << err_;
+  const nlohmann::json doc = nlohmann::json::parse(out_);
+  std::map<std::string, nlohmann::json> by_model;
+  for (const auto& r : doc["recognitions"]) by_model[r["model"].get<std::string>()] = r;
+  ASSERT_EQ(by_model.size(), 2U) << doc["recognitions"].dump();
+  for (const auto& [name, r] : by_model) {
+    EXPECT_EQ(r["color"], name == "box_red" ? "red" : "blue");
+    EXPECT_GE(r["similarity"].get<double>(), 0.9);
+    EXPECT_GE(r["hs_agreement"].get<double>(), 0.5);
+    // In the fitted table's frame: the box's centre is 3 cm above the table.
+    EXPECT_NEAR(r["pose"]["position"][2].get<double>(), 0.03, 0.006) << name;
+  }
+  // The red box is at y = +0.12, to the head's left: left of the blue one in the image.
+  EXPECT_LT(by_model["box_red"]["image_box"][0].get<int>(),
+            by_model["box_blue"]["image_box"][0].get<int>());
+}
+
+TEST_F(Perceive, SavedTemplatesLoadAndRecogniseTheSame) {
+  std::ofstream(dir_ / "models.yaml") << kModels;
+  const std::string models = (dir_ / "models.yaml").string(),
+                    templates = (dir_ / "templates.yml.gz").string();
+  std::vector<std::string> args = pair();
+  args.insert(args.end(), {"--json", "--models", models, "--save-templates", templates});
+  ASSERT_EQ(perceive(args), 0) << err_;
+  const nlohmann::json trained = nlohmann::json::parse(out_)["recognitions"];
+  args = pair();
+  args.insert(args.end(), {"--json", "--models", models, "--templates", templates});
+  ASSERT_EQ(perceive(args), 0) << err_;
+  EXPECT_EQ(nlohmann::json::parse(out_)["recognitions"], trained);
+  EXPECT_FALSE(trained.empty());
+}
+
+TEST_F(Perceive, RecognitionOptionsWithoutAModelFileAreAUsageError) {
+  std::vector<std::string> args = pair();
+  args.insert(args.end(), {"--templates", "t.yml.gz"});
+  EXPECT_EQ(perceive(args), 2);
+  args = pair();
+  args.insert(args.end(), {"--threshold", "0.9"});
+  EXPECT_EQ(perceive(args), 2);
+}
+
+TEST_F(Perceive, ABadModelFileIsAnErrorAtItsLine) {
+  std::ofstream(dir_ / "models.yaml") << "version: 1\nmodels:\n  - {name: a, shape: box}\n";
+  std::vector<std::string> args = pair();
+  args.insert(args.end(), {"--models", (dir_ / "models.yaml").string()});
+  EXPECT_EQ(perceive(args), 1);
+  EXPECT_THAT(err_, HasSubstr("models.yaml: 3:5: missing 'type'"));
 }
 
 TEST_F(Perceive, OnARealCaptureOfABoxOnABoxTheUpperIsOnTheLower) {

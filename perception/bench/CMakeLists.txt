@@ -6,3 +6,8 @@ target_link_libraries(perception_benchmark PRIVATE scenekb::perception scenekb_w
 target_compile_definitions(perception_benchmark PRIVATE
   SCENEKB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")
+add_executable(linemod_threshold_study linemod_threshold_study.cpp)
+target_link_libraries(linemod_threshold_study PRIVATE scenekb::perception scenekb_warnings)
+add_executable(bop_lmo_report bop_lmo_report.cpp)
+target_link_libraries(bop_lmo_report PRIVATE scenekb::perception scenekb_warnings)
+target_compile_definitions(bop_lmo_report PRIVATE SCENEKB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

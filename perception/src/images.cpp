@@ -1,6 +1,7 @@
 #include "scenekb/perception/images.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include <opencv2/imgcodecs.hpp>
@@ -11,31 +12,84 @@
 
 namespace scenekb::perception {
 
+namespace {
+
+void check_regular_file(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw PerceptionError(path, "is not a regular file");
+}
+
+// OpenCV's errors (an image too large to decode, say) carry no file name: these do.
+cv::Mat read_image(const std::string& path, int flags) {
+  check_regular_file(path);
+  cv::Mat image;
+  try {
+    image = cv::imread(path, flags);
+  } catch (const cv::Exception& e) {
+    throw PerceptionError(path, e.what());
+  }
+  if (image.empty()) throw PerceptionError(path, "cannot read it as an image");
+  return image;
+}
+
+cv::Mat read_color(const std::string& path) {
+  // Unchanged first: IMREAD_COLOR would quietly scale a 16-bit image (a depth image given
+  // as the colour one) down to 8 bits.
+  const cv::Mat stored = read_image(path, cv::IMREAD_UNCHANGED);
+  if (stored.depth() != CV_8U)
+    throw PerceptionError(path, "a colour image must have 8-bit channels");
+  cv::Mat color;
+  switch (stored.channels()) {
+    case 1:
+      cv::cvtColor(stored, color, cv::COLOR_GRAY2BGR);
+      break;
+    case 3:
+      color = stored;
+      break;
+    case 4:
+      cv::cvtColor(stored, color, cv::COLOR_BGRA2BGR);
+      break;
+    default:
+      throw PerceptionError(path, "a colour image must have 1, 3 or 4 channels");
+  }
+  return color;
+}
+
+Intrinsics intrinsics_of(const PinholeCamera& camera, const cv::Size& size,
+                         const std::string& path) {
+  Intrinsics intrinsics;
+  intrinsics.fx = camera.fx;
+  intrinsics.fy = camera.fy;
+  intrinsics.width = size.width;
+  intrinsics.height = size.height;
+  intrinsics.cx = camera.principal_point ? camera.principal_point->x() : (size.width - 1) / 2.0;
+  intrinsics.cy = camera.principal_point ? camera.principal_point->y() : (size.height - 1) / 2.0;
+  if (!(intrinsics.fx > 0) || !(intrinsics.fy > 0) || !(camera.depth_scale > 0))
+    throw PerceptionError(path, "focal lengths and the depth scale must be positive");
+  return intrinsics;
+}
+
+Rgb rgb_at(const cv::Mat& bgr_image, int u, int v) {
+  const cv::Vec3b& bgr = bgr_image.at<cv::Vec3b>(v, u);
+  return Rgb{bgr[2], bgr[1], bgr[0]};
+}
+
+}  // namespace
+
 RgbdFrame read_rgbd_images(const std::string& depth_path, const std::string& color_path,
                            const PinholeCamera& camera) {
-  for (const std::string* path : {&depth_path, &color_path})
-    if (!std::filesystem::is_regular_file(*path))
-      throw PerceptionError(*path, "is not a regular file");
-  const cv::Mat depth = cv::imread(depth_path, cv::IMREAD_ANYDEPTH);
-  if (depth.empty()) throw PerceptionError(depth_path, "cannot read it as an image");
+  check_regular_file(color_path);
+  // Unchanged: IMREAD_ANYDEPTH would turn a 3-channel 16-bit image into grey, a weighted
+  // sum of its channels, and call that depth.
+  const cv::Mat depth = read_image(depth_path, cv::IMREAD_UNCHANGED);
   if (depth.channels() != 1 || (depth.depth() != CV_16U && depth.depth() != CV_32F))
     throw PerceptionError(depth_path, "a depth image must have one 16-bit or float channel");
-  const cv::Mat color = cv::imread(color_path, cv::IMREAD_COLOR);
-  if (color.empty()) throw PerceptionError(color_path, "cannot read it as an image");
+  const cv::Mat color = read_color(color_path);
   if (color.size() != depth.size())
     throw PerceptionError(color_path, "is " + std::to_string(color.cols) + "x" +
                                           std::to_string(color.rows) + ", its depth image " +
                                           std::to_string(depth.cols) + "x" +
                                           std::to_string(depth.rows));
-  Intrinsics intrinsics;
-  intrinsics.fx = camera.fx;
-  intrinsics.fy = camera.fy;
-  intrinsics.width = depth.cols;
-  intrinsics.height = depth.rows;
-  intrinsics.cx = camera.principal_point ? camera.principal_point->x() : (depth.cols - 1) / 2.0;
-  intrinsics.cy = camera.principal_point ? camera.principal_point->y() : (depth.rows - 1) / 2.0;
-  if (!(intrinsics.fx > 0) || !(intrinsics.fy > 0) || !(camera.depth_scale > 0))
-    throw PerceptionError(depth_path, "focal lengths and the depth scale must be positive");
+  const Intrinsics intrinsics = intrinsics_of(camera, depth.size(), depth_path);
   cv::Mat metres;
   depth.convertTo(metres, CV_32F, depth.depth() == CV_16U ? camera.depth_scale : 1.0);
   std::vector<float> z(static_cast<std::size_t>(depth.total()));
@@ -44,11 +98,21 @@ RgbdFrame read_rgbd_images(const std::string& depth_path, const std::string& col
     for (int u = 0; u < depth.cols; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * depth.cols + u;
       z[i] = metres.at<float>(v, u);
-      const cv::Vec3b& bgr = color.at<cv::Vec3b>(v, u);
-      rgb[i] = Rgb{bgr[2], bgr[1], bgr[0]};
+      rgb[i] = rgb_at(color, u, v);
     }
   }
   return frame_from_depth(intrinsics, z, std::move(rgb));
+}
+
+RgbdFrame read_color_image(const std::string& color_path, const PinholeCamera& camera) {
+  const cv::Mat color = read_color(color_path);
+  const Intrinsics intrinsics = intrinsics_of(camera, color.size(), color_path);
+  std::vector<float> no_depth(static_cast<std::size_t>(color.total()), 0.0F);
+  std::vector<Rgb> rgb(no_depth.size());
+  for (int v = 0; v < color.rows; ++v)
+    for (int u = 0; u < color.cols; ++u)
+      rgb[static_cast<std::size_t>(v) * color.cols + u] = rgb_at(color, u, v);
+  return frame_from_depth(intrinsics, no_depth, std::move(rgb));
 }
 
 namespace {
@@ -75,7 +139,8 @@ void write_rgbd_images(const std::string& depth_path, const std::string& color_p
 
 void write_annotated(const std::string& path, const RgbdFrame& frame,
                      const Segmentation& segmentation,
-                     const std::vector<SegmentRelation>& relations) {
+                     const std::vector<SegmentRelation>& relations,
+                     const std::vector<Detection>& recognitions) {
   if (!frame.organized())
     throw PerceptionError(path, "an unorganized cloud has no image to draw on");
   cv::Mat image = detail::bgr_image(frame);
@@ -91,6 +156,17 @@ void write_annotated(const std::string& path, const RgbdFrame& frame,
     const cv::Rect box = cv::boundingRect(mask);
     cv::putText(image, std::to_string(s.id), cv::Point(box.x, std::max(12, box.y - 4)),
                 cv::FONT_HERSHEY_SIMPLEX, 0.6, color, 2);
+  }
+  // Recognitions in white with a dark edge, so that they read over the segments' colours.
+  for (const Detection& d : recognitions) {
+    const cv::Rect box(d.x, d.y, d.width, d.height);
+    cv::rectangle(image, box, cv::Scalar(0, 0, 0), 3);
+    cv::rectangle(image, box, cv::Scalar(255, 255, 255), 1);
+    char label[96];
+    std::snprintf(label, sizeof label, "%s %.2f", d.model.c_str(), d.similarity);
+    const cv::Point at(box.x, std::min(frame.height - 4, box.y + box.height + 14));
+    cv::putText(image, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 3);
+    cv::putText(image, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1);
   }
   int line = 18;
   for (const SegmentRelation& r : relations) {

@@ -14,6 +14,7 @@
 #include "cv_images.h"
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/synthetic_camera.h"
+#include "template_checks.h"
 
 namespace scenekb::perception {
 
@@ -210,6 +211,12 @@ LinemodRecognizer::LinemodRecognizer(LinemodRecognizer&&) noexcept = default;
 LinemodRecognizer& LinemodRecognizer::operator=(LinemodRecognizer&&) noexcept = default;
 
 const std::vector<ObjectModel>& LinemodRecognizer::models() const { return impl_->models; }
+const ObjectModel& LinemodRecognizer::model(const std::string& name) const {
+  const auto found = impl_->model_index.find(name);
+  if (found == impl_->model_index.end())
+    throw std::out_of_range("LinemodRecognizer: no model '" + name + "'");
+  return impl_->models[found->second];
+}
 int LinemodRecognizer::templates() const { return impl_->detector->numTemplates(); }
 
 std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double threshold) const {
@@ -235,17 +242,27 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
 
 std::vector<Detection> LinemodRecognizer::detect_with_hs(const RgbdFrame& frame,
                                                          double threshold) const {
-  std::vector<Detection> found = detect(frame, threshold);
+  return accept_by_hs(frame, detect(frame, threshold));
+}
+
+std::vector<Detection> LinemodRecognizer::accept_by_hs(const RgbdFrame& frame,
+                                                       std::vector<Detection> detections) const {
+  if (!frame.organized() ||
+      frame.colors.size() != static_cast<std::size_t>(frame.width) * frame.height)
+    throw std::invalid_argument("LinemodRecognizer::accept_by_hs: needs an organized frame");
   const cv::Mat image = detail::bgr_image(frame);
   std::vector<Detection> accepted;
-  for (Detection& d : found) {
+  for (Detection& d : detections) {
     const cv::Rect box =
         cv::Rect(d.x, d.y, d.width, d.height) & cv::Rect(0, 0, frame.width, frame.height);
     if (box.empty()) continue;
     cv::Mat mask = cv::Mat::zeros(frame.height, frame.width, CV_8UC1);
     mask(box).setTo(255);
     const cv::Mat h = hs_histogram(image, mask, impl_->options);
-    d.hs_agreement = cv::compareHist(h, impl_->histograms.at(d.model), cv::HISTCMP_CORREL);
+    const auto model = impl_->histograms.find(d.model);
+    if (model == impl_->histograms.end())
+      throw std::invalid_argument("LinemodRecognizer::accept_by_hs: no model '" + d.model + "'");
+    d.hs_agreement = cv::compareHist(h, model->second, cv::HISTCMP_CORREL);
     if (*d.hs_agreement >= impl_->options.min_hs_agreement) accepted.push_back(std::move(d));
   }
   return accepted;
@@ -316,28 +333,33 @@ LinemodRecognizer LinemodRecognizer::load(const std::string& path, std::vector<O
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw PerceptionError(path, "cannot read it as templates");
-    options.use_depth = static_cast<int>(fs["use_depth"]) != 0;
+    const cv::FileNode use_depth = fs["use_depth"];
+    if (!use_depth.isInt() ||
+        (static_cast<int>(use_depth) != 0 && static_cast<int>(use_depth) != 1))
+      throw PerceptionError(path, "'use_depth' must be 0 or 1");
+    options.use_depth = static_cast<int>(use_depth) != 0;
     impl->options = options;
+    detail::check_detector_node(fs.root(), options.use_depth, path);
     impl->detector = cv::makePtr<cv::linemod::Detector>();
     impl->detector->read(fs.root());
     std::set<std::string> classes;
-    for (const cv::FileNode& c : fs["classes"]) classes.insert(impl->detector->readClass(c));
+    for (const cv::FileNode& c : fs["classes"]) {
+      const std::string name = impl->detector->readClass(c);
+      if (!classes.insert(name).second)
+        throw PerceptionError(path, "has class '" + name + "' twice");
+    }
+    detail::check_templates(*impl->detector, path);
     for (const cv::FileNode& v : fs["views"]) {
       TemplateView t;
-      cv::Mat pose;
-      v["pose"] >> pose;
-      if (pose.rows != 4 || pose.cols != 4) throw PerceptionError(path, "a view's pose is not 4x4");
-      for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) t.camera_from_model.matrix()(r, c) = pose.at<double>(r, c);
-      t.centre_offset = Eigen::Vector2d(static_cast<double>(v["cx"]), static_cast<double>(v["cy"]));
-      t.centre_behind_surface = static_cast<double>(v["behind"]);
+      t.camera_from_model = detail::view_pose(v["pose"], path);
+      t.centre_offset = Eigen::Vector2d(detail::finite_number(v["cx"], "cx", 1e4, path),
+                                        detail::finite_number(v["cy"], "cy", 1e4, path));
+      t.centre_behind_surface = detail::finite_number(v["behind"], "behind", 10, path);
       impl->views[static_cast<std::string>(v["class"])][static_cast<int>(v["id"])] = t;
     }
-    for (const cv::FileNode& h : fs["histograms"]) {
-      cv::Mat m;
-      h["h"] >> m;
-      impl->histograms[static_cast<std::string>(h["class"])] = m;
-    }
+    for (const cv::FileNode& h : fs["histograms"])
+      impl->histograms[static_cast<std::string>(h["class"])] =
+          detail::histogram(h["h"], options.hue_bins, options.saturation_bins, path);
     for (const ObjectModel& m : impl->models) {
       if (classes.count(m.name) == 0 || impl->histograms.count(m.name) == 0)
         throw PerceptionError(path, "has no templates for model '" + m.name + "'");

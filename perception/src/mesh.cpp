@@ -1,6 +1,7 @@
 #include "scenekb/perception/mesh.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -50,6 +51,19 @@ TriangleMesh make_cylinder(double radius, double height, int sides) {
     m.triangles.emplace_back(bottom, 2 * n, 2 * k);
   }
   return m;
+}
+
+Eigen::Vector3d extents_of(const TriangleMesh& mesh) {
+  if (mesh.triangles.empty()) return Eigen::Vector3d::Zero();
+  Eigen::Vector3f low = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+  Eigen::Vector3f high = -low;
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3f& v = mesh.vertices.at(static_cast<std::size_t>(t[k]));
+      low = low.cwiseMin(v);
+      high = high.cwiseMax(v);
+    }
+  return (high - low).cast<double>();
 }
 
 }  // namespace scenekb::perception

@@ -10,6 +10,7 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include "pcd_header.h"
 #include "scenekb/perception/errors.h"
 
 namespace scenekb::perception {
@@ -42,24 +43,15 @@ std::optional<Intrinsics> kinect_intrinsics_for(int width, int height) {
 LabelledFrame read_pcd(const std::string& path) {
   // PCL's reader loops forever on a directory, and would read /dev/zero until memory ends.
   if (!std::filesystem::is_regular_file(path)) throw PerceptionError(path, "is not a regular file");
+  // PCL's reader goes on after much that it cannot parse, and crashes or returns garbage on
+  // some of it: the file is checked first (pcd_header.h).
+  const detail::PcdLayout layout = detail::check_pcd_file(path);
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
-  // PCL's reader goes on after a header it could not parse and crashes on some (a text file
-  // with no fields): the header is read and checked first.
-  {
-    Eigen::Vector4f origin;
-    Eigen::Quaternionf orientation;
-    int version = 0, data_type = 0;
-    unsigned int data_index = 0;
-    if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_index) < 0)
-      throw PerceptionError(path, "cannot read its PCD header");
-    if (!has_field(blob, "x") || !has_field(blob, "y") || !has_field(blob, "z"))
-      throw PerceptionError(path, "the cloud has no x, y, z fields");
-    if (static_cast<std::size_t>(blob.width) * blob.height == 0)
-      throw PerceptionError(path, "the cloud has no points");
-  }
   if (reader.read(path, blob) < 0) throw PerceptionError(path, "cannot read it as a PCD file");
   const std::size_t n = static_cast<std::size_t>(blob.width) * blob.height;
+  if (n != static_cast<std::size_t>(layout.points) || blob.data.size() != n * blob.point_step)
+    throw PerceptionError(path, "PCL read another cloud than the header describes");
 
   LabelledFrame out;
   RgbdFrame& frame = out.frame;

@@ -1,5 +1,7 @@
 // PLY meshes through PCL's reader (pcl/io/ply_io.h, no VTK).
+#include <cmath>
 #include <filesystem>
+#include <string>
 
 #include <pcl/PolygonMesh.h>
 #include <pcl/common/io.h>
@@ -18,6 +20,17 @@ TriangleMesh load_ply(const std::string& path, double scale) {
   pcl::PLYReader reader;
   if (reader.read(path, polygons) < 0) throw PerceptionError(path, "cannot read it as a PLY mesh");
   if (polygons.polygons.empty()) throw PerceptionError(path, "the mesh has no faces");
+
+  // PCL converts only float coordinates; others would be read as zeros.
+  for (const char* axis : {"x", "y", "z"}) {
+    const int f = pcl::getFieldIndex(polygons.cloud, axis);
+    if (f < 0) throw PerceptionError(path, std::string("the vertices have no '") + axis + "'");
+    if (polygons.cloud.fields[static_cast<std::size_t>(f)].datatype != pcl::PCLPointField::FLOAT32)
+      throw PerceptionError(path,
+                            std::string("vertex property '") + axis + "' must be a float (32-bit)");
+  }
+  if (!(std::isfinite(scale) && scale > 0))
+    throw PerceptionError(path, "the scale must be positive");
 
   TriangleMesh mesh;
   const bool colored = pcl::getFieldIndex(polygons.cloud, "rgb") >= 0 ||
@@ -48,6 +61,12 @@ TriangleMesh load_ply(const std::string& path, double scale) {
       mesh.triangles.emplace_back(vertex(v[0]), vertex(v[k - 1]), vertex(v[k]));
   }
   if (mesh.triangles.empty()) throw PerceptionError(path, "the mesh has no triangles");
+  // A NaN or infinite vertex would make every box, extent and template built from the mesh
+  // meaningless (a NaN is also skipped by min/max, so the result would depend on order).
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    if (!mesh.vertices[i].allFinite())
+      throw PerceptionError(path, "vertex " + std::to_string(i) + " is not finite" +
+                                      " (after scaling by " + std::to_string(scale) + ")");
   return mesh;
 }
 

@@ -1,9 +1,10 @@
 # Real-data tests find ../shared/data (or $SCENEKB_DATA) at run time and skip when it is absent.
-set(SCENEKB_PERCEPTION_TESTS linemod_test mesh_test segmentation_test synthetic_camera_test mosd_relations_test mosd_segmentation_test)
+set(SCENEKB_PERCEPTION_TESTS bop_test detection_score_test linemod_test mesh_test model_file_test pcd_test perception_test pose_refinement_test
+    segmentation_test synthetic_camera_test mosd_relations_test mosd_segmentation_test)
 foreach(test ${SCENEKB_PERCEPTION_TESTS})
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE scenekb::perception scenekb_warnings GTest::gtest
-                        GTest::gtest_main GTest::gmock)
+                        GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json)
   target_compile_definitions(${test} PRIVATE
     SCENEKB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")

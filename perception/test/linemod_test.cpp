@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
+#include "block_models.h"
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/linemod.h"
 #include "scenekb/perception/synthetic_camera.h"
@@ -13,34 +16,14 @@
 namespace scenekb::perception {
 namespace {
 
-ObjectModel cube(const std::string& color, Rgb rgb) {
-  ObjectModel m;
-  m.name = "cube_" + color;
-  m.type = "cube";
-  m.color = color;
-  m.size = "small";
-  m.shape = "box";
-  m.mesh = std::make_shared<const TriangleMesh>(make_box({0.05, 0.05, 0.05}));
-  m.rgb = rgb;
-  m.extents = Eigen::Vector3d(0.05, 0.05, 0.05);
-  return m;
-}
-
-// Few views, so that training takes a second: the head's default view of the table's centre
-// is at about 40 degrees of elevation and 0.93 m.
-ViewSphere test_views() {
-  ViewSphere v;
-  v.azimuths = 8;
-  v.elevations_deg = {35.0, 45.0};
-  v.distances_m = {0.85, 1.0};
-  return v;
-}
+using testing::cube;
+using testing::quick_views;
 
 class Linemod : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     recognizer_ = new LinemodRecognizer({cube("red", {200, 30, 30}), cube("green", {30, 180, 30})},
-                                        test_views());
+                                        quick_views());
   }
   static void TearDownTestSuite() {
     delete recognizer_;
@@ -119,13 +102,59 @@ TEST_F(Linemod, SavedTemplatesLoadAndFindTheSame) {
                PerceptionError);
 }
 
+// A saved template file with one edit: what OpenCV would divide by or index with.
+class DamagedTemplates : public Linemod {
+ protected:
+  // Loads the saved file with the text between `open` and `close` after the first `anchor`
+  // replaced by `with`; returns the error, or "loaded".
+  static std::string load_edited(const std::string& anchor, const std::string& open,
+                                 const std::string& close, const std::string& with) {
+    const auto path = std::filesystem::temp_directory_path() / "scenekb_damaged_templates.yml";
+    recognizer_->save(path.string());
+    std::stringstream text;
+    text << std::ifstream(path).rdbuf();
+    std::string s = text.str();
+    const std::size_t a = s.find(anchor);
+    const std::size_t from = a == std::string::npos ? a : s.find(open, a);
+    const std::size_t to = from == std::string::npos ? from : s.find(close, from + open.size());
+    if (to == std::string::npos) return "'" + anchor + "' is not in the file";
+    s.replace(from + open.size(), to - from - open.size(), with);
+    std::ofstream(path) << s;
+    try {
+      (void)LinemodRecognizer::load(path.string(), recognizer_->models());
+    } catch (const PerceptionError& e) {
+      std::filesystem::remove(path);
+      return e.what();
+    }
+    std::filesystem::remove(path);
+    return "loaded";
+  }
+};
+
+TEST_F(DamagedTemplates, AZeroSpreadIsRefusedNotDividedBy) {
+  EXPECT_THAT(load_edited("T: [", "[", "]", " 0, 8 "),
+              ::testing::HasSubstr("'T' must be within 1..16, not 0"));
+}
+
+TEST_F(DamagedTemplates, AFeatureLabelOutOfRangeIsRefusedNotIndexedWith) {
+  // The first feature of the first template: [ x, y, label ].
+  EXPECT_THAT(load_edited("features:", "- [", "]", " 1, 1, 100000 "),
+              ::testing::HasSubstr("has a feature outside it or of a label out of 0..7"));
+}
+
+TEST_F(DamagedTemplates, AViewPoseThatIsNotARigidMotionIsRefused) {
+  // The first entry of the first view's rotation, 1 or less, made 2.
+  EXPECT_THAT(load_edited("pose:", "data: [", ",", " 2."),
+              ::testing::HasSubstr("a view's pose is not a rigid motion"));
+}
+
 TEST(LinemodModels, NoModelsOrTwoOfOneNameAreRefused) {
-  EXPECT_THROW(LinemodRecognizer({}, test_views()), std::invalid_argument);
-  EXPECT_THROW(LinemodRecognizer({cube("red", {}), cube("red", {})}, test_views()),
+  EXPECT_THROW(LinemodRecognizer({}, quick_views()), std::invalid_argument);
+  EXPECT_THROW(LinemodRecognizer({cube("red", {}), cube("red", {})}, quick_views()),
                std::invalid_argument);
   ObjectModel no_mesh = cube("red", {});
   no_mesh.mesh = nullptr;
-  EXPECT_THROW(LinemodRecognizer({no_mesh}, test_views()), std::invalid_argument);
+  EXPECT_THROW(LinemodRecognizer({no_mesh}, quick_views()), std::invalid_argument);
 }
 
 }  // namespace

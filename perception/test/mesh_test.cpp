@@ -76,6 +76,34 @@ TEST(Ply, AFaceNamingAMissingVertexIsAnErrorNamingTheFile) {
       ::testing::ThrowsMessage<PerceptionError>(::testing::HasSubstr("/nonexistent/model.ply")));
 }
 
+TEST(Ply, ANonFiniteVertexOrNonFloatCoordinatesAreRefused) {
+  // A NaN vertex made every extent and template of the model NaN.
+  const auto nan_path = write("scenekb_nan_vertex.ply",
+                              "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                              "property float y\nproperty float z\nelement face 1\n"
+                              "property list uchar int vertex_indices\nend_header\n"
+                              "nan 0 0\n1 0 0\n1 1 0\n3 0 1 2\n");
+  EXPECT_THAT(
+      [&] { (void)load_ply(nan_path.string()); },
+      ::testing::ThrowsMessage<PerceptionError>(::testing::HasSubstr("vertex 0 is not finite")));
+  std::filesystem::remove(nan_path);
+  // Double coordinates: PCL's conversion would leave them all zero.
+  const auto double_path = write("scenekb_double_vertex.ply",
+                                 "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\n"
+                                 "property double y\nproperty double z\nelement face 1\n"
+                                 "property list uchar int vertex_indices\nend_header\n"
+                                 "0 0 0\n1 0 0\n1 1 0\n3 0 1 2\n");
+  EXPECT_THAT([&] { (void)load_ply(double_path.string()); },
+              ::testing::ThrowsMessage<PerceptionError>(::testing::HasSubstr("must be a float")));
+  std::filesystem::remove(double_path);
+}
+
+TEST(Mesh, ExtentsCountOnlyTheVerticesFacesUse) {
+  TriangleMesh m = make_box({0.1, 0.2, 0.3});
+  m.vertices.emplace_back(1e30F, 1e30F, 1e30F);  // no face names it
+  EXPECT_TRUE(extents_of(m).isApprox(Eigen::Vector3d(0.1, 0.2, 0.3), 1e-6));
+}
+
 TEST(Ply, TheLinemodOccludedModelsLoadInMetresWithTheirColours) {
   const auto data = testing::shared_data();
   if (!data) GTEST_SKIP() << testing::kNoDataMessage;

@@ -92,6 +92,10 @@ class LinemodRecognizer {
   /// model's.
   [[nodiscard]] std::vector<Detection> detect_with_hs(const RgbdFrame& frame,
                                                       double threshold) const;
+  /// The HS test alone: those of `detections` (of detect() on the same frame) that pass it,
+  /// each with its hs_agreement. What detect_with_hs() does after matching.
+  [[nodiscard]] std::vector<Detection> accept_by_hs(const RgbdFrame& frame,
+                                                    std::vector<Detection> detections) const;
 
   /// The detection as the world model's observation, in the world frame of `camera`.
   /// `source` is "linemod" or "linemod_hs"; plain LINE-MOD cannot tell colours apart, so
@@ -101,6 +105,8 @@ class LinemodRecognizer {
                                                const std::string& source) const;
 
   [[nodiscard]] const std::vector<ObjectModel>& models() const;
+  /// The model of that name. @throws std::out_of_range if there is none.
+  [[nodiscard]] const ObjectModel& model(const std::string& name) const;
   [[nodiscard]] int templates() const;
 
  private:

@@ -30,7 +30,13 @@ TriangleMesh make_cylinder(double radius, double height, int sides = 32);
 /// Reads a PLY mesh (vertices, faces, optional vertex colours), multiplying coordinates by
 /// `scale` (0.001 for the BOP models, which are in millimetres). Faces of more than three
 /// vertices are split into triangles.
-/// @throws PerceptionError naming the file if it cannot be read or has no faces.
+/// @throws PerceptionError naming the file if it cannot be read, has no faces, has
+/// coordinates that are not 32-bit floats, a face naming a vertex it does not have, or a
+/// vertex that is not finite.
 TriangleMesh load_ply(const std::string& path, double scale = 1.0);
+
+/// The full edge lengths of the axis-aligned box around the vertices the triangles use (a
+/// vertex no face uses does not count). Zero for a mesh without triangles.
+Eigen::Vector3d extents_of(const TriangleMesh& mesh);
 
 }  // namespace scenekb::perception

@@ -1,0 +1,79 @@
+// The perception runner: one camera frame (colour, depth, camera pose, time) in, the world
+// model's observations out, from every source that is enabled and due. Sources run at their
+// own rates, as on the paper's robot, where segmentation is cheap and LINE-MOD is not: a
+// source with a period runs on the first frame at least that long after its last run.
+//
+//     perception::Perception perception(options, recognizer);
+//     for (each frame)
+//       model.observe(perception.process(frame, head_pose, t).observations);
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "scenekb/kb/observations.h"
+#include "scenekb/perception/linemod.h"
+#include "scenekb/perception/pose_refinement.h"
+#include "scenekb/perception/rgbd_frame.h"
+#include "scenekb/perception/segmentation.h"
+
+namespace scenekb::perception {
+
+struct SourceSchedule {
+  bool enabled = true;
+  double period_s = 0;  // 0: every frame
+};
+
+struct PerceptionOptions {
+  SourceSchedule segmentation;
+  /// Plain LINE-MOD (colour unknown) and LINE-MOD&HS. When both are due on a frame, the
+  /// matching runs once and the histogram test filters its detections.
+  SourceSchedule linemod{false, 0};
+  SourceSchedule linemod_hs;
+  double threshold = 0.95;  // LINE-MOD's similarity, 0..1 (the paper's default)
+  /// Each detection's template pose refined with ICP against the depth; a detection whose
+  /// refinement does not converge keeps its template pose.
+  bool refine_poses = true;
+  SegmenterOptions segmenter;
+  RefinementOptions refinement;
+};
+
+struct FrameResult {
+  /// In the order the world model takes them: the camera pose, the recognitions, the
+  /// segments, then a tick. Empty when no source was due (a tick would lower the confidence
+  /// of objects that no source looked for) or when no world frame could be found.
+  std::vector<kb::Observation> observations;
+  bool segmented = false, matched = false;  // which sources ran
+  /// What they found, in the camera frame, for drawing and debugging.
+  std::optional<Table> table;
+  std::vector<FoundSegment> segments;
+  std::vector<Detection> linemod, linemod_hs;
+};
+
+class Perception {
+ public:
+  /// Recognition needs a recognizer; without one, the LINE-MOD sources must be disabled.
+  /// @throws std::invalid_argument for a negative period, a threshold outside 0..1, or an
+  /// enabled LINE-MOD source without a recognizer.
+  explicit Perception(PerceptionOptions options,
+                      std::shared_ptr<const LinemodRecognizer> recognizer = nullptr);
+
+  /// The observations of `frame`, taken at time `t` (seconds, never decreasing) from
+  /// `camera`, in the world frame. Without a camera pose the world frame is the table's
+  /// that segmentation fits (segmentation.h): the table is then fitted on every frame where
+  /// a source is due (its segments reported only when segmentation is), and a frame where
+  /// no table is found gives no observations.
+  /// @throws std::invalid_argument for a time earlier than the last frame's.
+  FrameResult process(const RgbdFrame& frame, const std::optional<kb::CameraPose>& camera,
+                      double t);
+
+  [[nodiscard]] const PerceptionOptions& options() const { return options_; }
+
+ private:
+  PerceptionOptions options_;
+  std::shared_ptr<const LinemodRecognizer> recognizer_;
+  std::optional<double> last_t_, last_segmentation_, last_linemod_, last_linemod_hs_;
+};
+
+}  // namespace scenekb::perception

@@ -1,0 +1,217 @@
+#include "pcd_header.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "scenekb/perception/errors.h"
+
+namespace scenekb::perception::detail {
+
+namespace {
+
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+class HeaderReader {
+ public:
+  explicit HeaderReader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(int line, const std::string& message) const {
+    throw PerceptionError(path_, "line " + std::to_string(line) + ": " + message);
+  }
+
+  long integer(const std::string& word, int line, const char* what, long low, long high) const {
+    long value = 0;
+    const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
+    if (error != std::errc() || end != word.data() + word.size())
+      fail(line, std::string(what) + " must be a whole number, not '" + word + "'");
+    if (value < low || value > high)
+      fail(line, std::string(what) + " must be within " + std::to_string(low) + ".." +
+                     std::to_string(high) + ", not " + word);
+    return value;
+  }
+
+  PcdLayout read() const {
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) throw PerceptionError(path_, "cannot read it");
+    PcdLayout layout;
+    std::map<std::string, std::vector<std::string>> values;
+    std::map<std::string, int> lines;
+    int line = 0;
+    std::string text;
+    while (true) {
+      if (!std::getline(in, text)) throw PerceptionError(path_, "the header has no DATA line");
+      ++line;
+      if (text.size() > 65536) fail(line, "a header line longer than 64 KiB");
+      if (!text.empty() && text.back() == '\r') text.pop_back();
+      if (text.find('\0') != std::string::npos) fail(line, "a NUL byte in the header");
+      const std::vector<std::string> w = words(text);
+      if (w.empty() || w[0][0] == '#') continue;
+      static const char* const kKeys[] = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
+                                          "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+      if (std::none_of(std::begin(kKeys), std::end(kKeys),
+                       [&](const char* k) { return w[0] == k; }))
+        fail(line, "unknown header line '" + w[0] + "'");
+      if (values.count(w[0]) != 0) fail(line, "a second " + w[0] + " line");
+      values[w[0]].assign(w.begin() + 1, w.end());
+      lines[w[0]] = line;
+      if (w[0] == "DATA") break;
+    }
+    layout.data_offset = static_cast<std::size_t>(in.tellg());
+
+    for (const char* key : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "POINTS"})
+      if (values.count(key) == 0) fail(line, std::string("the header has no ") + key + " line");
+    const std::vector<std::string>& names = values["FIELDS"];
+    if (names.empty()) fail(lines["FIELDS"], "no fields");
+    for (const char* key : {"SIZE", "TYPE", "COUNT"}) {
+      if (values.count(key) != 0 && values[key].size() != names.size())
+        fail(lines[key], std::string(key) + " has " + std::to_string(values[key].size()) +
+                             " values for " + std::to_string(names.size()) + " fields");
+    }
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      PcdField f;
+      f.name = names[k];
+      f.size = static_cast<int>(integer(values["SIZE"][k], lines["SIZE"], "SIZE", 1, 8));
+      if (f.size != 1 && f.size != 2 && f.size != 4 && f.size != 8)
+        fail(lines["SIZE"], "SIZE must be 1, 2, 4 or 8");
+      const std::string& type = values["TYPE"][k];
+      if (type != "I" && type != "U" && type != "F") fail(lines["TYPE"], "TYPE must be I, U or F");
+      f.type = type[0];
+      if (f.type == 'F' && f.size != 4 && f.size != 8)
+        fail(lines["TYPE"], "a float field (" + f.name + ") must have SIZE 4 or 8");
+      if (values.count("COUNT") != 0)
+        f.count =
+            static_cast<int>(integer(values["COUNT"][k], lines["COUNT"], "COUNT", 1, 1 << 20));
+      for (const PcdField& g : layout.fields)
+        if (g.name == f.name && f.name != "_")
+          fail(lines["FIELDS"], "field '" + f.name + "' twice");
+      layout.fields.push_back(f);
+    }
+    // What read_pcd converts: float coordinates, 4-byte colours and labels.
+    for (const PcdField& f : layout.fields) {
+      const bool coordinate = f.name == "x" || f.name == "y" || f.name == "z";
+      if (coordinate && (f.type != 'F' || f.size != 4 || f.count != 1))
+        fail(lines["FIELDS"],
+             "field '" + f.name + "' must be one 4-byte float (TYPE F, SIZE 4, COUNT 1)");
+      if ((f.name == "rgb" || f.name == "rgba" || f.name == "label") &&
+          (f.size != 4 || f.count != 1))
+        fail(lines["FIELDS"], "field '" + f.name + "' must be one 4-byte value");
+    }
+    for (const char* axis : {"x", "y", "z"})
+      if (std::none_of(layout.fields.begin(), layout.fields.end(),
+                       [&](const PcdField& f) { return f.name == axis; }))
+        fail(lines["FIELDS"], "the cloud has no x, y, z fields");
+
+    auto single = [&](const char* key) -> const std::string& {
+      if (values[key].size() != 1) fail(lines[key], std::string(key) + " takes one value");
+      return values[key][0];
+    };
+    layout.width = integer(single("WIDTH"), lines["WIDTH"], "WIDTH", 1, kMostPcdPoints);
+    layout.height = integer(single("HEIGHT"), lines["HEIGHT"], "HEIGHT", 1, kMostPcdPoints);
+    layout.points = integer(single("POINTS"), lines["POINTS"], "POINTS", 1, kMostPcdPoints);
+    if (layout.width * layout.height != layout.points)
+      fail(lines["POINTS"], "POINTS is " + std::to_string(layout.points) + ", WIDTH x HEIGHT " +
+                                std::to_string(layout.width * layout.height));
+    if (values.count("VIEWPOINT") != 0) {
+      if (values["VIEWPOINT"].size() != 7) fail(lines["VIEWPOINT"], "VIEWPOINT takes 7 numbers");
+      for (const std::string& v : values["VIEWPOINT"]) {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (*end != '\0' || !std::isfinite(x))
+          fail(lines["VIEWPOINT"], "VIEWPOINT takes 7 numbers");
+      }
+    }
+    const std::string& data = single("DATA");
+    if (data == "ascii") {
+      layout.data = PcdLayout::Data::ascii;
+    } else if (data == "binary") {
+      layout.data = PcdLayout::Data::binary;
+    } else if (data == "binary_compressed") {
+      layout.data = PcdLayout::Data::binary_compressed;
+    } else {
+      fail(lines["DATA"], "DATA must be ascii, binary or binary_compressed, not '" + data + "'");
+    }
+    check_body(in, layout, line);
+    return layout;
+  }
+
+ private:
+  void check_body(std::ifstream& in, const PcdLayout& layout, int header_lines) const {
+    const auto file_size = static_cast<std::size_t>(std::filesystem::file_size(path_));
+    const std::size_t expected = static_cast<std::size_t>(layout.points) * layout.point_step();
+    if (layout.data == PcdLayout::Data::binary) {
+      if (file_size - layout.data_offset != expected)
+        throw PerceptionError(
+            path_, "the binary body has " + std::to_string(file_size - layout.data_offset) +
+                       " bytes, the header describes " + std::to_string(expected));
+    } else if (layout.data == PcdLayout::Data::binary_compressed) {
+      std::uint32_t sizes[2] = {0, 0};
+      if (file_size - layout.data_offset < sizeof sizes ||
+          !in.read(reinterpret_cast<char*>(sizes), sizeof sizes))  // NOLINT: raw bytes
+        throw PerceptionError(path_, "the compressed body has no sizes");
+      if (sizes[1] != expected)
+        throw PerceptionError(path_, "the compressed body unpacks to " + std::to_string(sizes[1]) +
+                                         " bytes, the header describes " +
+                                         std::to_string(expected));
+      if (sizes[0] == 0 || layout.data_offset + sizeof sizes + sizes[0] > file_size)
+        throw PerceptionError(path_,
+                              "the compressed body is " + std::to_string(sizes[0]) +
+                                  " bytes by its own count, the file has " +
+                                  std::to_string(file_size - layout.data_offset - sizeof sizes));
+    } else {
+      check_ascii(in, layout, header_lines);
+    }
+  }
+
+  void check_ascii(std::ifstream& in, const PcdLayout& layout, int line) const {
+    std::size_t values_per_point = 0;
+    for (const PcdField& f : layout.fields) values_per_point += static_cast<std::size_t>(f.count);
+    long points = 0;
+    std::string text;
+    while (std::getline(in, text)) {
+      ++line;
+      const std::vector<std::string> w = words(text);
+      if (w.empty()) continue;
+      if (points == layout.points)
+        fail(line, "more points than POINTS (" + std::to_string(layout.points) + ")");
+      if (w.size() != values_per_point)
+        fail(line, std::to_string(w.size()) + " values, the fields take " +
+                       std::to_string(values_per_point));
+      for (const std::string& v : w) {
+        char* end = nullptr;
+        (void)std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0') fail(line, "'" + v + "' is not a number");
+      }
+      ++points;
+    }
+    if (points != layout.points)
+      throw PerceptionError(path_, "the ascii body has " + std::to_string(points) +
+                                       " points, POINTS says " + std::to_string(layout.points));
+  }
+
+  std::string path_;
+};
+
+}  // namespace
+
+std::size_t PcdLayout::point_step() const {
+  std::size_t step = 0;
+  for (const PcdField& f : fields) step += static_cast<std::size_t>(f.size) * f.count;
+  return step;
+}
+
+PcdLayout check_pcd_file(const std::string& path) { return HeaderReader(path).read(); }
+
+}  // namespace scenekb::perception::detail

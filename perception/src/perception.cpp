@@ -1,0 +1,126 @@
+#include "scenekb/perception/perception.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace scenekb::perception {
+
+namespace {
+
+Eigen::Isometry3d isometry(const kb::CameraPose& pose) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = pose.orientation.normalized().toRotationMatrix();
+  t.translation() = pose.position;
+  return t;
+}
+
+// A segment of the fitted table's frame, in the world frame of `world_from_table`.
+kb::Segment in_world(const kb::Segment& segment, const Eigen::Isometry3d& world_from_table) {
+  kb::Segment s = segment;
+  s.centroid = world_from_table * segment.centroid;
+  s.orientation = Eigen::Quaterniond(world_from_table.linear() *
+                                     segment.orientation.normalized().toRotationMatrix())
+                      .normalized();
+  return s;
+}
+
+void check(const SourceSchedule& s, const char* name) {
+  if (!(s.period_s >= 0))
+    throw std::invalid_argument(std::string("Perception: the ") + name +
+                                " period must be >= 0 seconds");
+}
+
+// Whether the source runs at `t`; if it does, `t` becomes its last run.
+bool take_if_due(const SourceSchedule& schedule, std::optional<double>& last_run, double t) {
+  if (!schedule.enabled) return false;
+  // A period of 0.1 s must run at t = 0.3 after 0.2, which floating point may put a hair
+  // short of 0.1 apart.
+  const bool is_due = !last_run || t - *last_run >= schedule.period_s - 1e-9;
+  if (is_due) last_run = t;
+  return is_due;
+}
+
+}  // namespace
+
+Perception::Perception(PerceptionOptions options,
+                       std::shared_ptr<const LinemodRecognizer> recognizer)
+    : options_(std::move(options)), recognizer_(std::move(recognizer)) {
+  check(options_.segmentation, "segmentation");
+  check(options_.linemod, "linemod");
+  check(options_.linemod_hs, "linemod_hs");
+  if (!(options_.threshold >= 0 && options_.threshold <= 1))
+    throw std::invalid_argument("Perception: the threshold must be within 0..1");
+  if ((options_.linemod.enabled || options_.linemod_hs.enabled) && !recognizer_)
+    throw std::invalid_argument(
+        "Perception: a LINE-MOD source is enabled but there is no recognizer");
+}
+
+FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::CameraPose>& camera,
+                                double t) {
+  if (!std::isfinite(t)) throw std::invalid_argument("Perception::process: the time is not finite");
+  if (last_t_ && t < *last_t_)
+    throw std::invalid_argument("Perception::process: time " + std::to_string(t) +
+                                " is earlier than the last frame's, " + std::to_string(*last_t_));
+  last_t_ = t;
+
+  FrameResult result;
+  const bool segment_due = take_if_due(options_.segmentation, last_segmentation_, t);
+  const bool linemod_due = take_if_due(options_.linemod, last_linemod_, t);
+  const bool hs_due = take_if_due(options_.linemod_hs, last_linemod_hs_, t);
+  if (!segment_due && !linemod_due && !hs_due) return result;
+
+  // The world frame: the caller's, or the table's.
+  std::optional<Segmentation> segmentation;
+  if (segment_due || !camera) {
+    segmentation = segment_tabletop(frame, options_.segmenter);
+    result.table = segmentation->table;
+  }
+  kb::CameraPose pose;
+  if (camera)
+    pose = *camera;
+  else if (result.table)
+    pose = result.table->camera_pose;
+  else
+    return result;
+  const Eigen::Isometry3d world_from_camera = isometry(pose);
+
+  result.observations.push_back({t, pose});
+  if (linemod_due || hs_due) {
+    result.matched = true;
+    std::vector<Detection> found = recognizer_->detect(frame, options_.threshold);
+    // The table the objects stand on, in the camera frame: fitted, or the world's z = 0.
+    RefinementOptions refinement = options_.refinement;
+    if (result.table) {
+      refinement.support_plane = result.table->plane;
+    } else {
+      const Eigen::Vector3d up = world_from_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d origin = world_from_camera.inverse().translation();
+      refinement.support_plane = Eigen::Vector4d(up.x(), up.y(), up.z(), -up.dot(origin));
+    }
+    if (options_.refine_poses)
+      for (Detection& d : found) {
+        const RefinedPose r =
+            refine_pose(frame, *recognizer_->model(d.model).mesh, d.camera_from_model, refinement);
+        if (r.converged) d.camera_from_model = r.camera_from_model;
+      }
+    if (hs_due) result.linemod_hs = recognizer_->accept_by_hs(frame, found);
+    if (linemod_due) result.linemod = std::move(found);
+    for (const Detection& d : result.linemod)
+      result.observations.push_back({t, recognizer_->to_recognition(d, pose, "linemod")});
+    for (const Detection& d : result.linemod_hs)
+      result.observations.push_back({t, recognizer_->to_recognition(d, pose, "linemod_hs")});
+  }
+  result.segmented = segment_due;
+  if (segment_due && segmentation->table) {
+    const Eigen::Isometry3d world_from_table =
+        world_from_camera * segmentation->table->table_from_camera.inverse();
+    for (const FoundSegment& s : segmentation->segments)
+      result.observations.push_back({t, in_world(s.segment, world_from_table)});
+    result.segments = std::move(segmentation->segments);
+  }
+  result.observations.push_back({t, kb::Tick{}});
+  return result;
+}
+
+}  // namespace scenekb::perception

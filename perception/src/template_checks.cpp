@@ -1,0 +1,116 @@
+#include "template_checks.h"
+
+#include <cmath>
+
+#include "scenekb/perception/errors.h"
+
+namespace scenekb::perception::detail {
+
+namespace {
+
+int whole(const cv::FileNode& node, const char* name, int low, int high, const std::string& path) {
+  if (!node.isInt())
+    throw PerceptionError(path, std::string("'") + name + "' must be a whole number");
+  const int value = static_cast<int>(node);
+  if (value < low || value > high)
+    throw PerceptionError(path, std::string("'") + name + "' must be within " +
+                                    std::to_string(low) + ".." + std::to_string(high) + ", not " +
+                                    std::to_string(value));
+  return value;
+}
+
+}  // namespace
+
+void check_detector_node(const cv::FileNode& root, bool use_depth, const std::string& path) {
+  const int levels = whole(root["pyramid_levels"], "pyramid_levels", 1, 4, path);
+  const cv::FileNode t = root["T"];
+  if (!t.isSeq() || static_cast<int>(t.size()) != levels)
+    throw PerceptionError(path, "'T' must list one spread per pyramid level");
+  for (const cv::FileNode& level : t) (void)whole(level, "T", 1, 16, path);
+  const cv::FileNode modalities = root["modalities"];
+  const std::vector<std::string> expected =
+      use_depth ? std::vector<std::string>{"ColorGradient", "DepthNormal"}
+                : std::vector<std::string>{"ColorGradient"};
+  if (!modalities.isSeq() || modalities.size() != expected.size())
+    throw PerceptionError(path, "the modalities do not fit use_depth");
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    const cv::FileNode m = modalities[static_cast<int>(k)];
+    if (!m.isMap() || static_cast<std::string>(m["type"]) != expected[k])
+      throw PerceptionError(path, "modality " + std::to_string(k) + " must be " + expected[k]);
+    (void)whole(m["num_features"], "num_features", 1, 8191, path);
+  }
+}
+
+void check_templates(const cv::linemod::Detector& detector, const std::string& path) {
+  const int levels = detector.pyramidLevels();
+  const std::size_t parts = detector.getModalities().size() * static_cast<std::size_t>(levels);
+  for (const cv::String& name : detector.classIds()) {
+    const int n = detector.numTemplates(name);
+    for (int id = 0; id < n; ++id) {
+      const std::vector<cv::linemod::Template>& ts = detector.getTemplates(name, id);
+      const std::string which = "template " + std::to_string(id) + " of '" + name + "'";
+      if (ts.size() != parts)
+        throw PerceptionError(path, which + " has " + std::to_string(ts.size()) + " parts, not " +
+                                        std::to_string(parts));
+      for (const cv::linemod::Template& t : ts) {
+        if (t.width < 1 || t.height < 1 || t.width > 4096 || t.height > 4096)
+          throw PerceptionError(path, which + " has a size out of 1..4096");
+        if (t.pyramid_level < 0 || t.pyramid_level >= levels)
+          throw PerceptionError(path, which + " is on a pyramid level that does not exist");
+        if (t.features.empty()) throw PerceptionError(path, which + " has no features");
+        for (const cv::linemod::Feature& f : t.features)
+          // OpenCV puts features on the box's far edges too: x == width is inside.
+          if (f.x < 0 || f.y < 0 || f.x > t.width || f.y > t.height || f.label < 0 || f.label > 7)
+            throw PerceptionError(path,
+                                  which + " has a feature outside it or of a label out of 0..7");
+      }
+    }
+  }
+}
+
+double finite_number(const cv::FileNode& node, const char* name, double bound,
+                     const std::string& path) {
+  if (!node.isReal() && !node.isInt())
+    throw PerceptionError(path, std::string("a view's '") + name + "' must be a number");
+  const double value = static_cast<double>(node);
+  if (!std::isfinite(value) || std::abs(value) > bound)
+    throw PerceptionError(path, std::string("a view's '") + name + "' must be finite, within +-" +
+                                    std::to_string(bound));
+  return value;
+}
+
+Eigen::Isometry3d view_pose(const cv::FileNode& node, const std::string& path) {
+  cv::Mat pose;
+  node >> pose;
+  if (pose.rows != 4 || pose.cols != 4 || pose.type() != CV_64F)
+    throw PerceptionError(path, "a view's pose is not a 4x4 matrix of doubles");
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = pose.at<double>(r, c);
+  const Eigen::Matrix3d rotation = m.topLeftCorner<3, 3>();
+  if (!m.allFinite() || !m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)) ||
+      !(rotation.transpose() * rotation).isApprox(Eigen::Matrix3d::Identity(), 1e-6) ||
+      !(rotation.determinant() > 0) || m.topRightCorner<3, 1>().norm() > 100)
+    throw PerceptionError(path, "a view's pose is not a rigid motion");
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = rotation;
+  t.translation() = m.topRightCorner<3, 1>();
+  return t;
+}
+
+cv::Mat histogram(const cv::FileNode& node, int hue_bins, int saturation_bins,
+                  const std::string& path) {
+  cv::Mat h;
+  node >> h;
+  if (h.type() != CV_32F || h.rows != hue_bins || h.cols != saturation_bins)
+    throw PerceptionError(path, "a histogram is not " + std::to_string(hue_bins) + "x" +
+                                    std::to_string(saturation_bins) + " floats");
+  for (int r = 0; r < h.rows; ++r)
+    for (int c = 0; c < h.cols; ++c) {
+      const float v = h.at<float>(r, c);
+      if (!std::isfinite(v) || v < 0) throw PerceptionError(path, "a histogram has a bad bin");
+    }
+  return h;
+}
+
+}  // namespace scenekb::perception::detail

@@ -1,0 +1,105 @@
+// PCD files are checked to the letter before PCL reads them: what PCL would crash on, read
+// out of bounds or turn into a garbage cloud is refused with the file and the line.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+
+#include "scenekb/perception/errors.h"
+#include "scenekb/perception/pcd.h"
+
+namespace scenekb::perception {
+namespace {
+
+using ::testing::HasSubstr;
+
+class PcdFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = std::filesystem::temp_directory_path() /
+            ("scenekb_pcd_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".pcd");
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+
+  // A header of x y z floats, with `lines` replacing the defaults of the same key.
+  static std::string header(const std::string& count = "1 1 1", long width = 3,
+                            const std::string& data = "ascii", const std::string& type = "F F F") {
+    return "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE " + type + "\nCOUNT " + count +
+           "\nWIDTH " + std::to_string(width) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+           std::to_string(width) + "\nDATA " + data + "\n";
+  }
+  void write(const std::string& text) { std::ofstream(path_, std::ios::binary) << text; }
+  std::string error() {
+    try {
+      (void)read_pcd(path_.string());
+    } catch (const PerceptionError& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+  std::filesystem::path path_;
+};
+
+constexpr const char* kThreePoints = "0 0 1\n1 0 1\n0 1 1\n";
+
+TEST_F(PcdFiles, AGoodAsciiCloudIsRead) {
+  write(header() + kThreePoints);
+  const LabelledFrame f = read_pcd(path_.string());
+  ASSERT_EQ(f.frame.size(), 3U);
+  EXPECT_FLOAT_EQ(f.frame.points[1].x(), 1.0F);
+}
+
+TEST_F(PcdFiles, ANegativeCountIsRefusedAtItsLine) {
+  // PCL drops the field with a warning, then crashes.
+  write(header("-1 1 1") + kThreePoints);
+  EXPECT_THAT(error(), HasSubstr(path_.string() + ": line 6: COUNT must be within 1.."));
+}
+
+TEST_F(PcdFiles, ACompressedBodyWhoseSizesDisagreeWithTheHeaderIsRefused) {
+  // Both size words 0: PCL warns "data corruption?" and reads out of bounds.
+  write(header("1 1 1", 100, "binary_compressed") + std::string(8, '\0'));
+  EXPECT_THAT(error(), HasSubstr("unpacks to 0 bytes, the header describes 1200"));
+}
+
+TEST_F(PcdFiles, ABinaryBodyOfAnotherSizeThanTheHeaderIsRefused) {
+  write(header("1 1 1", 4, "binary") + std::string(3 * 12, '\0'));
+  EXPECT_THAT(error(), HasSubstr("the binary body has 36 bytes, the header describes 48"));
+}
+
+TEST_F(PcdFiles, CoordinatesThatAreNotFourByteFloatsAreRefused) {
+  // PCL would find no float x and leave every coordinate zero.
+  write(header("1 1 1", 3, "ascii", "U F F") + kThreePoints);
+  EXPECT_THAT(error(), HasSubstr("field 'x' must be one 4-byte float"));
+}
+
+TEST_F(PcdFiles, AsciiValuesThatAreNotNumbersOrTooFewAreRefusedAtTheirLine) {
+  write(header() + "0 0 1\nabc 0 1\n0 1 1\n");
+  EXPECT_THAT(error(), HasSubstr("line 13: 'abc' is not a number"));
+  write(header() + "0 0 1\n0 1\n0 1 1\n");
+  EXPECT_THAT(error(), HasSubstr("line 13: 2 values, the fields take 3"));
+  write(header() + "0 0 1\n0 1 1\n");
+  EXPECT_THAT(error(), HasSubstr("the ascii body has 2 points, POINTS says 3"));
+}
+
+TEST_F(PcdFiles, AnUnknownDataKindOrHeaderLineIsRefused) {
+  write(header("1 1 1", 3, "foo") + kThreePoints);
+  EXPECT_THAT(error(), HasSubstr("DATA must be ascii, binary or binary_compressed"));
+  write(
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOLOUR red\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA "
+      "ascii\n" +
+      std::string(kThreePoints));
+  EXPECT_THAT(error(), HasSubstr("line 4: unknown header line 'COLOUR'"));
+}
+
+TEST_F(PcdFiles, ASizeTooLargeForMemoryIsRefusedBeforeAnythingIsAllocated) {
+  write(
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 65536\nHEIGHT 65536\nPOINTS 4294967296\nDATA "
+      "binary\n");
+  EXPECT_THAT(error(), HasSubstr("line 6: POINTS must be within 1..33554432"));
+}
+
+}  // namespace
+}  // namespace scenekb::perception

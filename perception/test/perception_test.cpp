@@ -1,0 +1,192 @@
+// The perception runner on rendered tabletops: each source runs at its own rate, its
+// observations come in the order the world model takes them and in the world frame, the
+// recognitions' poses are refined with the depth, and a tower seen through the runner and the
+// real rule file gives `on`.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "block_models.h"
+#include "scenekb/kb/world_model.h"
+#include "scenekb/perception/perception.h"
+#include "scenekb/perception/synthetic_camera.h"
+
+namespace scenekb::perception {
+namespace {
+
+constexpr double kEdge = 0.05;  // testing::cube's
+
+using testing::cube;
+
+constexpr Rgb kRed{200, 30, 30}, kGreen{30, 180, 30};
+
+// The sparse training views below find a block at 85%, not at the paper's 95%.
+PerceptionOptions with_threshold(PerceptionOptions o = {}) {
+  o.threshold = 0.85;
+  return o;
+}
+
+std::shared_ptr<const LinemodRecognizer> recognizer() {
+  static const auto trained = std::make_shared<const LinemodRecognizer>(
+      std::vector<ObjectModel>{cube("red", kRed), cube("green", kGreen)}, testing::quick_views());
+  return trained;
+}
+
+Eigen::Isometry3d block_at(const Eigen::Vector3d& where, double yaw) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = where;
+  pose.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  return pose;
+}
+
+RenderedFrame render(const std::vector<std::pair<Eigen::Isometry3d, Rgb>>& blocks) {
+  TabletopScene scene;
+  for (std::size_t k = 0; k < blocks.size(); ++k)
+    scene.objects.push_back(
+        {static_cast<int>(k) + 1, cube("red", kRed).mesh, blocks[k].first, blocks[k].second});
+  SyntheticCamera camera;
+  return camera.render(scene, Head{}.camera_pose());
+}
+
+template <typename T>
+std::vector<T> all_of_kind(const std::vector<kb::Observation>& observations) {
+  std::vector<T> found;
+  for (const kb::Observation& o : observations)
+    if (const T* x = std::get_if<T>(&o.what)) found.push_back(*x);
+  return found;
+}
+
+TEST(PerceptionRunner, EachSourceRunsAtItsOwnRate) {
+  const RenderedFrame f = render({{block_at({0.02, 0.03, kEdge / 2}, 0.3), kRed}});
+  PerceptionOptions options;
+  options.linemod_hs.period_s = 0.3;  // segmentation every frame
+  Perception perception(options, recognizer());
+  std::vector<double> segmented, matched;
+  for (int k = 0; k <= 6; ++k) {
+    const double t = 0.1 * k;
+    const FrameResult r = perception.process(f.frame, f.camera, t);
+    if (r.segmented) segmented.push_back(t);
+    if (r.matched) matched.push_back(t);
+  }
+  EXPECT_EQ(segmented.size(), 7U);
+  EXPECT_THAT(matched, ::testing::ElementsAre(::testing::DoubleNear(0.0, 1e-12),
+                                              ::testing::DoubleNear(0.3, 1e-12),
+                                              ::testing::DoubleNear(0.6, 1e-12)));
+}
+
+TEST(PerceptionRunner, AFrameNoSourceIsDueForGivesNoObservationsNotEvenATick) {
+  const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
+  PerceptionOptions options;
+  options.segmentation.period_s = 1.0;
+  options.linemod_hs.enabled = false;
+  Perception perception(options);
+  EXPECT_FALSE(perception.process(f.frame, f.camera, 0.0).observations.empty());
+  const FrameResult r = perception.process(f.frame, f.camera, 0.5);
+  EXPECT_FALSE(r.segmented);
+  EXPECT_TRUE(r.observations.empty());
+}
+
+TEST(PerceptionRunner, ObservationsComeAsCameraRecognitionsSegmentsThenTick) {
+  const RenderedFrame f = render({{block_at({0.02, 0.03, kEdge / 2}, 0.3), kRed}});
+  Perception perception(with_threshold(), recognizer());
+  const std::vector<kb::Observation> o = perception.process(f.frame, f.camera, 2.0).observations;
+  ASSERT_GE(o.size(), 4U);
+  EXPECT_TRUE(std::holds_alternative<kb::CameraPose>(o.front().what));
+  EXPECT_TRUE(std::holds_alternative<kb::Tick>(o.back().what));
+  // Ranks of the kinds must not decrease along the list.
+  int last = 0;
+  for (const kb::Observation& x : o) {
+    EXPECT_EQ(x.t, 2.0);
+    const int rank = static_cast<int>(x.what.index());  // CameraPose, Recognition, Segment, Tick
+    EXPECT_GE(rank, last);
+    last = rank;
+  }
+  EXPECT_EQ(all_of_kind<kb::Recognition>(o).size(), 1U);
+  EXPECT_EQ(all_of_kind<kb::Segment>(o).size(), 1U);
+}
+
+TEST(PerceptionRunner, SegmentsAndRecognitionsAreInTheCallersWorldFrame) {
+  const Eigen::Vector3d truth(0.02, 0.03, kEdge / 2);
+  const RenderedFrame f = render({{block_at(truth, 0.3), kRed}});
+  Perception perception(with_threshold(), recognizer());
+  const std::vector<kb::Observation> o = perception.process(f.frame, f.camera, 0.0).observations;
+  const auto segments = all_of_kind<kb::Segment>(o);
+  ASSERT_EQ(segments.size(), 1U);
+  EXPECT_LT((segments[0].centroid - truth).norm(), 0.01) << segments[0].centroid.transpose();
+  const auto recognitions = all_of_kind<kb::Recognition>(o);
+  ASSERT_EQ(recognitions.size(), 1U);
+  EXPECT_EQ(recognitions[0].color, "red");
+  // Refined against the depth: millimetres, where the template's pose alone is within 3 cm.
+  EXPECT_LT((recognitions[0].position - truth).norm(), 0.005)
+      << recognitions[0].position.transpose();
+}
+
+TEST(PerceptionRunner, WithoutACameraPoseTheFittedTableIsTheWorldFrame) {
+  const RenderedFrame f = render({{block_at({0.1, -0.05, kEdge / 2}, 0.0), kGreen}});
+  Perception perception(with_threshold(), recognizer());
+  const FrameResult r = perception.process(f.frame, std::nullopt, 0.0);
+  ASSERT_TRUE(r.table.has_value());
+  const auto cameras = all_of_kind<kb::CameraPose>(r.observations);
+  ASSERT_EQ(cameras.size(), 1U);
+  EXPECT_TRUE(cameras[0].position.isApprox(r.table->camera_pose.position));
+  // The table frame's origin is not the world's, but heights above the table are the same.
+  const auto segments = all_of_kind<kb::Segment>(r.observations);
+  ASSERT_EQ(segments.size(), 1U);
+  EXPECT_NEAR(segments[0].centroid.z(), kEdge / 2, 0.006);
+  EXPECT_NEAR(cameras[0].position.z(), f.camera.position.z(), 0.01);
+}
+
+TEST(PerceptionRunner, HueAndSaturationKeepTheGreenModelOffARedBlock) {
+  const RenderedFrame f = render({{block_at({0.02, 0.03, kEdge / 2}, 0.3), kRed}});
+  PerceptionOptions options;
+  options.linemod.enabled = true;  // both sources, one matching
+  Perception perception(with_threshold(options), recognizer());
+  const FrameResult r = perception.process(f.frame, f.camera, 0.0);
+  ASSERT_FALSE(r.linemod_hs.empty());
+  for (const Detection& d : r.linemod_hs) EXPECT_EQ(d.model, "cube_red");
+  EXPECT_GE(r.linemod.size(), r.linemod_hs.size());
+}
+
+TEST(PerceptionRunner, ATowerSeenThroughTheRunnerGivesOnThroughTheRuleFile) {
+  // A cube on a larger slab: the step between them is the concave edge segmentation splits
+  // at. (Two equal cubes stacked flush show no such edge and merge: docs/perception.md.)
+  TabletopScene scene;
+  scene.objects.push_back({1, std::make_shared<const TriangleMesh>(make_box({0.1, 0.08, 0.04})),
+                           block_at({0.0, 0.0, 0.02}, 0.2), kRed});
+  scene.objects.push_back(
+      {2, cube("green", kGreen).mesh, block_at({0.004, -0.003, 0.04 + kEdge / 2}, 0.6), kGreen});
+  const RenderedFrame f = SyntheticCamera().render(scene, Head{}.camera_pose());
+  PerceptionOptions options;
+  options.linemod_hs.enabled = false;  // segments alone
+  Perception perception(options);
+  kb::WorldModel model(SCENEKB_TABLETOP_RULES);
+  const FrameResult r = perception.process(f.frame, f.camera, 0.0);
+  model.observe(r.observations);
+  const std::vector<std::vector<std::string>> relations = model.relations();
+
+  EXPECT_THAT(relations,
+              ::testing::Contains(::testing::ElementsAre("on", ::testing::_, ::testing::_)));
+  EXPECT_EQ(std::count_if(relations.begin(), relations.end(),
+                          [](const auto& r) { return r.front() == "onTable"; }),
+            1);
+}
+
+TEST(PerceptionRunner, ABackwardsTimeABadPeriodOrLinemodWithoutARecognizerAreRefused) {
+  const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
+  PerceptionOptions segments_only;
+  segments_only.linemod_hs.enabled = false;
+  Perception perception(segments_only);
+  (void)perception.process(f.frame, f.camera, 1.0);
+  EXPECT_THROW((void)perception.process(f.frame, f.camera, 0.5), std::invalid_argument);
+  EXPECT_THROW(Perception(PerceptionOptions{}), std::invalid_argument);  // linemod_hs is on
+  PerceptionOptions bad = segments_only;
+  bad.segmentation.period_s = -1;
+  EXPECT_THROW(Perception{bad}, std::invalid_argument);
+  bad = segments_only;
+  bad.threshold = 1.5;
+  EXPECT_THROW(Perception{bad}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace scenekb::perception
