@@ -1,6 +1,7 @@
 // Time per 640x480 frame: rendering a tabletop of N objects, segmenting it (synthetic, and a
 // real mOSD capture when ../shared/data is there), and the whole single-frame pipeline
-// (segments through the rule file). The camera's rate is 30 Hz: 33 ms a frame.
+// (segments through the rule file); LINE-MOD, pose refinement and the runner with every
+// source. The camera's rate is 30 Hz: 33 ms a frame.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -13,6 +14,8 @@
 #include "scenekb/perception/frame_relations.h"
 #include "scenekb/perception/linemod.h"
 #include "scenekb/perception/pcd.h"
+#include "scenekb/perception/perception.h"
+#include "scenekb/perception/pose_refinement.h"
 #include "scenekb/perception/segmentation.h"
 #include "scenekb/perception/synthetic_camera.h"
 
@@ -130,6 +133,47 @@ void Linemod(benchmark::State& state, bool with_hs) {
 }
 BENCHMARK_CAPTURE(Linemod, plain, false)->Arg(3)->Arg(6)->Arg(12)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Linemod, hs, true)->Arg(3)->Unit(benchmark::kMillisecond);
+
+// Refining one block's pose against the depth, from 2 cm and 8 degrees off, with the table
+// plane known.
+void RefinePose(benchmark::State& state) {
+  const sp::TabletopScene scene = blocks(10);
+  const sp::RenderedFrame f = sp::SyntheticCamera().render(scene, sp::Head{}.camera_pose());
+  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+  world_from_camera.linear() = f.camera.orientation.toRotationMatrix();
+  world_from_camera.translation() = f.camera.position;
+  const Eigen::Isometry3d camera_from_world = world_from_camera.inverse();
+  Eigen::Isometry3d start = camera_from_world * scene.objects[0].pose;
+  start.translation() += Eigen::Vector3d(0.015, -0.01, 0.012);
+  start.linear() =
+      Eigen::AngleAxisd(0.14, Eigen::Vector3d::UnitY()).toRotationMatrix() * start.linear();
+  sp::RefinementOptions options;
+  const Eigen::Vector3d up = camera_from_world.linear() * Eigen::Vector3d::UnitZ();
+  options.support_plane =
+      Eigen::Vector4d(up.x(), up.y(), up.z(), -up.dot(camera_from_world.translation()));
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
+    benchmark::DoNotOptimize(sp::refine_pose(f.frame, *scene.objects[0].mesh, start, options));
+  }
+}
+BENCHMARK(RefinePose)->Unit(benchmark::kMillisecond);
+
+// The whole runner on a frame of 10 blocks: segmentation, LINE-MOD&HS with 3 models, each
+// detection's pose refined.
+void PerceptionRunner(benchmark::State& state) {
+  auto recognizer = std::make_shared<const sp::LinemodRecognizer>(block_models(3));
+  const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(10), sp::Head{}.camera_pose());
+  sp::PerceptionOptions options;
+  options.threshold = 0.85;
+  sp::Perception perception(options, recognizer);
+  double t = 0;
+  std::size_t observations = 0;
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
+    observations = perception.process(f.frame, f.camera, t).observations.size();
+    t += 1.0 / 30;
+  }
+  state.counters["observations"] = static_cast<double>(observations);
+}
+BENCHMARK(PerceptionRunner)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

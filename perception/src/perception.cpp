@@ -98,13 +98,21 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
       const Eigen::Vector3d origin = world_from_camera.inverse().translation();
       refinement.support_plane = Eigen::Vector4d(up.x(), up.y(), up.z(), -up.dot(origin));
     }
-    if (options_.refine_poses)
-      for (Detection& d : found) {
-        const RefinedPose r =
-            refine_pose(frame, *recognizer_->model(d.model).mesh, d.camera_from_model, refinement);
+    auto refine = [&](std::vector<Detection>& detections) {
+      if (!options_.refine_poses) return;
+      for (Detection& d : detections) {
+        const RefinedPose r = refine_pose(frame, *recognizer_->model(d.model).mesh,
+                                          d.camera_from_model, refinement);
         if (r.converged) d.camera_from_model = r.camera_from_model;
       }
-    if (hs_due) result.linemod_hs = recognizer_->accept_by_hs(frame, found);
+    };
+    // Refining costs more than the HS test, which needs only the image box: when only
+    // LINE-MOD&HS is due, only what it accepts is refined.
+    if (linemod_due) refine(found);
+    if (hs_due) {
+      result.linemod_hs = recognizer_->accept_by_hs(frame, found);
+      if (!linemod_due) refine(result.linemod_hs);
+    }
     if (linemod_due) result.linemod = std::move(found);
     for (const Detection& d : result.linemod)
       result.observations.push_back({t, recognizer_->to_recognition(d, pose, "linemod")});

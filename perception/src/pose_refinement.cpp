@@ -156,12 +156,19 @@ std::optional<Eigen::Isometry3d> icp(const std::vector<Eigen::Vector3d>& scene,
   points.reserve(target.size());
   for (const SurfaceSample& t : target) points.push_back(t.point);
   const NeighbourGrid grid(points, cell);
+  // Frame points with no surface within twice the distance (the table, a neighbour) cannot
+  // pair within it after a step or two, and each would cost a full search every iteration.
+  std::vector<Eigen::Vector3d> near;
+  for (const Eigen::Vector3d& p : scene) {
+    double squared = 0;
+    if (grid.nearest(p, 2 * distance, squared) >= 0) near.push_back(p);
+  }
   Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
   for (int it = 0; it < iterations; ++it) {
     Eigen::Matrix<double, 6, 6> normal_matrix = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
     int pairs = 0;
-    for (const Eigen::Vector3d& p : scene) {
+    for (const Eigen::Vector3d& p : near) {
       const Eigen::Vector3d moved = motion * p;
       double squared = 0;
       const int k = grid.nearest(moved, distance, squared);
@@ -183,8 +190,9 @@ std::optional<Eigen::Isometry3d> icp(const std::vector<Eigen::Vector3d>& scene,
       step.linear() = Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
     step.translation() = centre + shift - step.linear() * centre;
     motion = step * motion;
-    // Converged: a step of a micrometre and a thousandth of a degree.
-    if (shift.norm() < 1e-6 && omega.norm() < 1e-3 * std::numbers::pi / 180) break;
+    // Converged: a step of 10 micrometres and a hundredth of a degree, far below the depth
+    // noise.
+    if (shift.norm() < 1e-5 && omega.norm() < 1e-2 * std::numbers::pi / 180) break;
   }
   return motion;
 }

@@ -65,7 +65,7 @@ TEST_F(PcdFiles, ACompressedBodyWhoseSizesDisagreeWithTheHeaderIsRefused) {
 }
 
 TEST_F(PcdFiles, ABinaryBodyOfAnotherSizeThanTheHeaderIsRefused) {
-  write(header("1 1 1", 4, "binary") + std::string(3 * 12, '\0'));
+  write(header("1 1 1", 4, "binary") + std::string(36, '\0'));  // 3 points of 12 bytes
   EXPECT_THAT(error(), HasSubstr("the binary body has 36 bytes, the header describes 48"));
 }
 
