@@ -101,8 +101,8 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
     auto refine = [&](std::vector<Detection>& detections) {
       if (!options_.refine_poses) return;
       for (Detection& d : detections) {
-        const RefinedPose r = refine_pose(frame, *recognizer_->model(d.model).mesh,
-                                          d.camera_from_model, refinement);
+        const RefinedPose r =
+            refine_pose(frame, *recognizer_->model(d.model).mesh, d.camera_from_model, refinement);
         if (r.converged) d.camera_from_model = r.camera_from_model;
       }
     };
