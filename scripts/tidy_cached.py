@@ -48,8 +48,12 @@ def unit_key(entry, root, tool_id, options):
     if pre.returncode != 0:
         return None  # let clang-tidy report the problem
     h = hashlib.sha256()
-    for part in (tool_id, " ".join(options), entry["command"] if "command" in entry else
-                 " ".join(entry["arguments"])):
+    command = entry["command"] if "command" in entry else " ".join(entry["arguments"])
+    # -Werror cannot change whether a unit passes: .clang-tidy has WarningsAsErrors: '*', so
+    # a compiler warning fails the unit either way. Leaving it out of the key lets a local
+    # lint (build/release without SCENEKB_WERROR) warm the cache for CI (with it).
+    command = command.replace(" -Werror ", " ")
+    for part in (tool_id, " ".join(options), command):
         h.update(part.replace(root, "<root>").encode())
         h.update(b"\0")
     h.update(pre.stdout.replace(root.encode(), b"<root>"))
