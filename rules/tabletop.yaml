@@ -42,6 +42,7 @@ params:
   table_tolerance: 0.01     # a bottom this close to z = 0 rests on the table
   contact_tolerance: 0.01   # a bottom this close to another's top rests on it
   min_overlap: 0.2          # of the smaller footprint, for `on`
+  support_gap: 0.04         # an unsupported object is on the highest object this far below it
   near_distance: 0.03       # footprints this close are near
   level_tolerance: 0.02     # ... when their bottoms are this close in height
   reach: 0.2                # objects farther apart than this in x or y are not compared at
@@ -74,7 +75,8 @@ rules:
       - extents(?o, ?ex, ?ey, ?ez)
       - abs(box_bottom(?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez)) < $table_tolerance
     then: onTable(?o)
-  on:
+  # Contact: a's bottom at b's top, over a share of the smaller footprint.
+  rests_on:
     when:
       - pose(?a, ?xa, ?ya, ?za, ?qwa, ?qxa, ?qya, ?qza)
       - pose(?b, ?xb, ?yb, ?zb, ?qwb, ?qxb, ?qyb, ?qzb)
@@ -87,6 +89,20 @@ rules:
       - extents(?b, ?exb, ?eyb, ?ezb)
       - abs(box_bottom(?za, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza) - box_top(?zb, ?qwb, ?qxb, ?qyb, ?qzb, ?exb, ?eyb, ?ezb)) < $contact_tolerance
       - footprint_overlap(?xa, ?ya, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza, ?xb, ?yb, ?qwb, ?qxb, ?qyb, ?qzb, ?exb, ?eyb, ?ezb) > $min_overlap
+    then: rests_on(?a, ?b)
+  on:
+    when: rests_on(?a, ?b)
+    then: on(?a, ?b)
+  # Support: nothing hangs in the air. An object on neither the table nor anything by contact
+  # is on the highest object below it whose footprint meets its own. Seen boxes fall short of
+  # the contact where the camera cannot see: an upper box that overhangs hides the top of the
+  # one below, and a lower box mostly covered shows a sliver of its footprint.
+  supported:
+    when:
+      - in_scene(?a)
+      - not onTable(?a)
+      - not rests_on(?a, _)
+      - let ?b = argmax(?c, ?top | pose(?a, ?xa, ?ya, ?za, ?qwa, ?qxa, ?qya, ?qza), extents(?a, ?exa, ?eya, ?eza), pose(?c, ?xc, ?yc, ?zc, ?qwc, ?qxc, ?qyc, ?qzc), abs(?xa - ?xc) < $reach, abs(?ya - ?yc) < $reach, ?a != ?c, in_scene(?c), extents(?c, ?exc, ?eyc, ?ezc), let ?top = box_top(?zc, ?qwc, ?qxc, ?qyc, ?qzc, ?exc, ?eyc, ?ezc), let ?bottom = box_bottom(?za, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza), ?top < ?bottom + $contact_tolerance, ?bottom - ?top < $support_gap, footprint_gap(?xa, ?ya, ?qwa, ?qxa, ?qya, ?qza, ?exa, ?eya, ?eza, ?xc, ?yc, ?qwc, ?qxc, ?qyc, ?qzc, ?exc, ?eyc, ?ezc) < $near_distance)
     then: on(?a, ?b)
   near:
     when:

@@ -40,14 +40,14 @@ class WorldModelTest : public ::testing::Test {
     c.orientation = looking_at(c.position, target);
     return model.observe(Observation{t, c});
   }
-  engine::ChangeSet see(const char* color, double x, double y, int level,
-                        double similarity = 0.97) {
+  engine::ChangeSet see(const char* color, double x, double y, int level, double similarity = 0.97,
+                        double lift = 0) {
     Recognition r;
     r.source = "linemod_hs";
     r.type = "cube";
     r.color = color;
     r.size = "small";
-    r.position = {x, y, 0.025 + 0.05 * level};
+    r.position = {x, y, 0.025 + 0.05 * level + lift};
     r.extents = {0.05, 0.05, 0.05};
     r.similarity = similarity;
     return model.observe(Observation{t, r});
@@ -65,6 +65,13 @@ class WorldModelTest : public ::testing::Test {
   bool holds(const Relation& r) {
     const auto rs = model.relations();
     return std::find(rs.begin(), rs.end(), r) != rs.end();
+  }
+  // Any fact of the KB, written as `explain` writes it: "occluded(obj1)".
+  bool kb_has(const std::string& fact) {
+    const engine::Engine& e = model.engine();
+    const auto facts = e.facts();
+    return std::any_of(facts.begin(), facts.end(),
+                       [&](engine::FactId f) { return e.format(e.atom(f)) == fact; });
   }
 };
 
@@ -104,6 +111,40 @@ TEST_P(Towers, PlacedBlockByBlockKeepEveryBlockAndEveryOnAndLoseOnlyTheirTop) {
 }
 
 INSTANTIATE_TEST_SUITE_P(TwoToSix, Towers, ::testing::Range(2, 7));
+
+// Seen boxes fall short of the contact where the camera cannot see (the top of a box under an
+// overhang, the bottom of a box whose lowest rows went to the box below): the `supported`
+// rule puts an object that rests on nothing on the highest object just below it.
+TEST_F(WorldModelTest, ABlockAGapAboveAnotherThatRestsOnNothingElseIsOnIt) {
+  look_at({0, 0, 0});
+  see("red", 0, 0, 0);
+  see("blue", 0.01, 0, 1, 0.97, 0.025);  // its bottom 2.5 cm above the red one's top
+  tick();
+  EXPECT_TRUE(holds({"on", "obj2", "obj1"}));
+  EXPECT_FALSE(kb_has("rests_on(obj2, obj1)"));  // not by contact
+  EXPECT_TRUE(kb_has("occluded(obj1)"));
+}
+
+TEST_F(WorldModelTest, ABlockFarAboveAnotherOrBesideItIsOnNothing) {
+  look_at({0, 0, 0});
+  see("red", 0, 0, 0);
+  see("blue", 0, 0, 1, 0.97, 0.06);      // 6 cm above: beyond support_gap, held, not resting
+  see("green", 0.12, 0, 1, 0.97, 0.01);  // beside the red one, footprints 7 cm apart
+  tick();
+  EXPECT_FALSE(holds({"on", "obj2", "obj1"}));
+  EXPECT_FALSE(holds({"on", "obj3", "obj1"}));
+  EXPECT_FALSE(kb_has("occluded(obj1)"));
+}
+
+TEST_F(WorldModelTest, ABlockInContactIsOnWhatItTouchesNotOnAHigherNeighbour) {
+  look_at({0, 0, 0});
+  see("red", 0, 0, 0);
+  see("green", 0.07, 0, 0, 0.97, 0.02);  // a taller neighbour: its top 2 cm above the red one's
+  see("blue", 0.02, 0, 1);               // on the red one, its footprint 1 cm from the green one
+  tick();
+  EXPECT_TRUE(holds({"on", "obj3", "obj1"}));
+  EXPECT_FALSE(holds({"on", "obj3", "obj2"}));
+}
 
 TEST_F(WorldModelTest, RemovingTheTopMakesTheBlockBelowExpectedAgain) {
   look_at({0, 0, 0});

@@ -11,3 +11,7 @@ target_link_libraries(linemod_threshold_study PRIVATE scenekb::perception scenek
 add_executable(bop_lmo_report bop_lmo_report.cpp)
 target_link_libraries(bop_lmo_report PRIVATE scenekb::perception scenekb_warnings)
 target_compile_definitions(bop_lmo_report PRIVATE SCENEKB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(stack_study stack_study.cpp)
+target_link_libraries(stack_study PRIVATE scenekb::perception scenekb_warnings)
+target_compile_definitions(stack_study PRIVATE
+  SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")

@@ -1,8 +1,12 @@
 // Prints, for each mOSD capture given, how the segmenter does against its labels: table
 // precision and recall, objects found, segments that merged objects. The figures of
-// docs/perception.md. Usage: mosd_report [--euclidean] FILE.pcd...
+// docs/perception.md. Usage: mosd_report [--euclidean] [--boxes] FILE.pcd...
+// --boxes adds each segment's box (bottom, top, footprint) and, for each labelled object, the
+// heights of its labelled points above the fitted plane: what a box's bottom should be.
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -12,12 +16,59 @@
 
 namespace sp = scenekb::perception;
 
+namespace {
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(q * static_cast<double>(values.size() - 1))];
+}
+
+void print_boxes(const sp::Segmentation& s, const sp::LabelledFrame& input) {
+  for (const sp::FoundSegment& f : s.segments) {
+    std::map<unsigned, long> count;
+    for (int i : f.indices) ++count[input.labels[i] / 10];
+    const auto most = std::max_element(count.begin(), count.end(),
+                                       [](auto a, auto b) { return a.second < b.second; });
+    const scenekb::kb::Segment& g = f.segment;
+    std::vector<double> hs;
+    for (int i : f.indices)
+      hs.push_back((s.table->table_from_camera * input.frame.points[i].cast<double>()).z());
+    std::printf("      heights min %.4f 0.5%% %.4f 2%% %.4f 98%% %.4f max %.4f\n", quantile(hs, 0),
+                quantile(hs, 0.005), quantile(hs, 0.02), quantile(hs, 0.98), quantile(hs, 1));
+    std::printf(
+        "    segment %d (object %u): bottom %.4f top %.4f footprint %.3f x %.3f at (%.3f, %.3f)\n",
+        f.id, most == count.end() ? 0U : most->first, g.centroid.z() - g.extents.z() / 2,
+        g.centroid.z() + g.extents.z() / 2, g.extents.x(), g.extents.y(), g.centroid.x(),
+        g.centroid.y());
+  }
+  std::map<unsigned, std::vector<double>> heights;
+  for (std::size_t i = 0; i < input.labels.size(); ++i) {
+    if (input.labels[i] < 10 || !input.frame.points[i].allFinite()) continue;
+    const Eigen::Vector3d q = s.table->table_from_camera * input.frame.points[i].cast<double>();
+    heights[input.labels[i] / 10].push_back(q.z());
+  }
+  for (const auto& [object, h] : heights)
+    std::printf("    object %u labelled heights: min %.4f 1%% %.4f 2%% %.4f 98%% %.4f max %.4f\n",
+                object, quantile(h, 0), quantile(h, 0.01), quantile(h, 0.02), quantile(h, 0.98),
+                quantile(h, 1));
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   sp::SegmenterOptions options;
   std::vector<std::string> files;
+  bool boxes = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--euclidean") == 0) {
       options.clustering = sp::Clustering::euclidean;
+    } else if (std::strcmp(argv[i], "--seed") == 0 && i + 1 < argc) {
+      options.seed_resolution = std::stod(argv[++i]);
+    } else if (std::strcmp(argv[i], "--voxel") == 0 && i + 1 < argc) {
+      options.voxel_resolution = std::stod(argv[++i]);
+    } else if (std::strcmp(argv[i], "--boxes") == 0) {
+      boxes = true;
     } else {
       files.emplace_back(argv[i]);
     }
@@ -37,6 +88,7 @@ int main(int argc, char** argv) {
         std::printf("    object %d: %ld points, segment %d covers %.2f, foreign %.2f%s\n", o.object,
                     o.points, o.best_segment, o.coverage, o.foreign,
                     o.found ? "" : "  (not found)");
+      if (boxes && s.table) print_boxes(s, input);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s\n", e.what());
       return 1;

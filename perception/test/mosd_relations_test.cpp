@@ -50,11 +50,6 @@ std::map<int, int> object_of_segments(const Segmentation& s,
   return out;
 }
 
-constexpr const char* kContactGap =
-    "the upper object's box starts 1-1.5 cm above the lower one's top, beyond "
-    "contact_tolerance (1 cm): box heights are 2% quantiles of the segments' heights, which "
-    "for a tall object lie several mm above its lowest points";
-
 class MosdStack : public ::testing::TestWithParam<Scene> {};
 
 TEST_P(MosdStack, SegmentsThroughTheRuleFileGiveTheStacksOnAndOnTableRelations) {
@@ -103,22 +98,15 @@ INSTANTIATE_TEST_SUITE_P(
 INSTANTIATE_TEST_SUITE_P(
     ReportedCaptures, MosdStack,
     ::testing::Values(
-        Scene{"test/test16.pcd", {{3, 2}, {4, 3}}, {2}, kContactGap},
-        Scene{"test/test18.pcd", {{3, 2}}, {2}}, Scene{"test/test19.pcd", {{3, 2}}, {2}},
-        Scene{"test/test20.pcd", {{3, 2}}, {2}},
+        Scene{"test/test16.pcd", {{3, 2}, {4, 3}}, {2}}, Scene{"test/test18.pcd", {{3, 2}}, {2}},
+        Scene{"test/test19.pcd", {{3, 2}}, {2}}, Scene{"test/test20.pcd", {{3, 2}}, {2}},
         Scene{"test/test21.pcd",
               {{3, 2}, {4, 2}},
               {2},
               "box 3 lies on box 2 and overhangs it: no concave edge parts them, and they "
               "make one segment"},
-        Scene{"test/test22.pcd",
-              {{3, 2}, {2, 4}},
-              {4},
-              "box 4 shows only two thin strips beside box 2; their footprints overlap box "
-              "2's by less than min_overlap"},
-        Scene{"learn/learn20.pcd", {{3, 2}}, {2}, kContactGap},
-        Scene{"test/test31.pcd", {{4, 2}}, {2, 3}, kContactGap},
-        Scene{"test/test40.pcd", {{4, 3}}, {2, 3}}),
+        Scene{"test/test22.pcd", {{3, 2}, {2, 4}}, {4}}, Scene{"learn/learn20.pcd", {{3, 2}}, {2}},
+        Scene{"test/test31.pcd", {{4, 2}}, {2, 3}}, Scene{"test/test40.pcd", {{4, 3}}, {2, 3}}),
     scene_name);
 
 }  // namespace
