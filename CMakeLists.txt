@@ -61,7 +61,9 @@ if(SCENEKB_BUILD_TESTS)
 endif()
 
 # Installed CMake package: find_package(scenekb) gives scenekb::engine, scenekb::rules and
-# scenekb::kb, and the `scenekb` command is installed to bin/.
+# scenekb::kb, and the `scenekb` command is installed to bin/. scenekb::perception is a
+# component of its own (find_package(scenekb COMPONENTS perception)), in its own export set,
+# so that a consumer of the reasoning core does not need PCL and OpenCV.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS scenekb_engine scenekb_rules scenekb_kb scenekb_warnings EXPORT scenekbTargets
@@ -70,8 +72,13 @@ install(TARGETS scenekb_engine scenekb_rules scenekb_kb scenekb_warnings EXPORT 
 install(TARGETS scenekb RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The rule file `scenekb perceive` uses when none is given (cli/perceive.h).
 install(FILES rules/tabletop.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/scenekb/rules)
-install(DIRECTORY engine/include/ rules/include/ kb/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS scenekb_perception EXPORT scenekbPerceptionTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY engine/include/ rules/include/ kb/include/ perception/include/
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT scenekbTargets NAMESPACE scenekb::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scenekb)
+install(EXPORT scenekbPerceptionTargets NAMESPACE scenekb::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scenekb)
 configure_package_config_file(cmake/scenekbConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/scenekbConfig.cmake

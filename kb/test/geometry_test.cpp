@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "scenekb/kb/geometry.h"
+#include "scenekb/kb/observations.h"
 
 namespace scenekb::kb {
 namespace {
@@ -91,6 +92,20 @@ TEST(Geometry, AViewContainsWhatIsInFrontWithinItsAnglesAndDepths) {
   EXPECT_TRUE(in_view(v, {0.1, 0, 0}));
   v.far = 0.5;
   EXPECT_FALSE(in_view(v, {0, 0, 0}));  // 0.78 m away
+}
+
+TEST(CameraPose, MapsCameraCoordinatesToTheWorldAndNormalisesItsQuaternion) {
+  CameraPose c;
+  c.position = {1, 2, 3};
+  c.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(c.world_from_camera().isApprox(
+      Eigen::Translation3d(1, 2, 3) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ())));
+  EXPECT_TRUE(
+      (c.world_from_camera() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d(1, 3, 3)));
+  CameraPose scaled = c;
+  scaled.orientation.coeffs() *= 2;  // off unit length: still the same rotation
+  EXPECT_TRUE(scaled.world_from_camera().isApprox(c.world_from_camera()));
+  EXPECT_NEAR(scaled.world_from_camera().linear().determinant(), 1.0, 1e-12);
 }
 
 }  // namespace

@@ -108,13 +108,6 @@ std::vector<Placed> draw_scene(const std::vector<sp::ObjectModel>& models, std::
   return placed;
 }
 
-Eigen::Isometry3d camera_from_world(const scenekb::kb::CameraPose& camera) {
-  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
-  world_from_camera.linear() = camera.orientation.toRotationMatrix();
-  world_from_camera.translation() = camera.position;
-  return world_from_camera.inverse();
-}
-
 // Plain LINE-MOD names a shape: the red and the green cube models matching one place are
 // one detection of a cube, the surer one.
 std::vector<sp::LabelledBox> one_per_place(std::vector<sp::LabelledBox> boxes) {
@@ -180,8 +173,8 @@ int main(int argc, char** argv) {
     std::vector<sp::LabelledBox> by_type, by_name;
     for (const Placed& p : placed) {
       const sp::ObjectModel& m = models[p.model];
-      const sp::ImageBox box =
-          sp::projected_box(*m.mesh, camera_from_world(frame.camera) * p.pose, camera.intrinsics());
+      const sp::ImageBox box = sp::projected_box(
+          *m.mesh, frame.camera.world_from_camera().inverse() * p.pose, camera.intrinsics());
       by_type.push_back({m.type, box, 0});
       by_name.push_back({m.name, box, 0});
     }

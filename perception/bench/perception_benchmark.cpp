@@ -139,10 +139,7 @@ BENCHMARK_CAPTURE(Linemod, hs, true)->Arg(3)->Unit(benchmark::kMillisecond);
 void RefinePose(benchmark::State& state) {
   const sp::TabletopScene scene = blocks(10);
   const sp::RenderedFrame f = sp::SyntheticCamera().render(scene, sp::Head{}.camera_pose());
-  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
-  world_from_camera.linear() = f.camera.orientation.toRotationMatrix();
-  world_from_camera.translation() = f.camera.position;
-  const Eigen::Isometry3d camera_from_world = world_from_camera.inverse();
+  const Eigen::Isometry3d camera_from_world = f.camera.world_from_camera().inverse();
   Eigen::Isometry3d start = camera_from_world * scene.objects[0].pose;
   start.translation() += Eigen::Vector3d(0.015, -0.01, 0.012);
   start.linear() =

@@ -139,10 +139,7 @@ struct LinemodRecognizer::Impl {
             const int id = detector->addTemplate(s, model.name, mask, &box);
             if (id < 0) continue;  // too few features in this view
             TemplateView t;
-            Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
-            world_from_camera.linear() = pose.orientation.toRotationMatrix();
-            world_from_camera.translation() = pose.position;
-            t.camera_from_model = world_from_camera.inverse();
+            t.camera_from_model = pose.world_from_camera().inverse();
             // The camera looks at the origin: it projects to the principal point.
             t.centre_offset = Eigen::Vector2d(intrinsics.cx - box.x, intrinsics.cy - box.y);
             t.centre_behind_surface = distance - median(surface);
@@ -271,10 +268,7 @@ std::vector<Detection> LinemodRecognizer::accept_by_hs(const RgbdFrame& frame,
 kb::Recognition LinemodRecognizer::to_recognition(const Detection& d, const kb::CameraPose& camera,
                                                   const std::string& source) const {
   const ObjectModel& m = impl_->models.at(impl_->model_index.at(d.model));
-  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
-  world_from_camera.linear() = camera.orientation.normalized().toRotationMatrix();
-  world_from_camera.translation() = camera.position;
-  const Eigen::Isometry3d world_from_model = world_from_camera * d.camera_from_model;
+  const Eigen::Isometry3d world_from_model = camera.world_from_camera() * d.camera_from_model;
   kb::Recognition r;
   r.source = source;
   r.type = m.type;

@@ -8,13 +8,6 @@ namespace scenekb::perception {
 
 namespace {
 
-Eigen::Isometry3d isometry(const kb::CameraPose& pose) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = pose.orientation.normalized().toRotationMatrix();
-  t.translation() = pose.position;
-  return t;
-}
-
 // A segment of the fitted table's frame, in the world frame of `world_from_table`.
 kb::Segment in_world(const kb::Segment& segment, const Eigen::Isometry3d& world_from_table) {
   kb::Segment s = segment;
@@ -83,7 +76,7 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
     pose = result.table->camera_pose;
   else
     return result;
-  const Eigen::Isometry3d world_from_camera = isometry(pose);
+  const Eigen::Isometry3d world_from_camera = pose.world_from_camera();
 
   result.observations.push_back({t, pose});
   if (linemod_due || hs_due) {

@@ -26,7 +26,11 @@ class NeighbourGrid {
       high = high.cwiseMax(p);
     }
     origin_ = low;
-    dims_ = ((high - low) / cell).array().floor().cast<int>().matrix() + Eigen::Vector3i::Ones();
+    // A dense grid: over a large mesh or a spread of points, cells grow until there are at
+    // most kMostCells of them (the search stays exact; it visits more points per cell).
+    const Eigen::Array3d span = (high - low).array();
+    while (((span / cell_).floor() + 1).prod() > kMostCells) cell_ *= 2;
+    dims_ = ((span / cell_).floor() + 1).cast<int>().matrix();
     std::vector<int> count(cells() + 1, 0);
     for (const Eigen::Vector3d& p : points) ++count[cell_of(p) + 1];
     for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
@@ -35,6 +39,8 @@ class NeighbourGrid {
     for (std::size_t k = 0; k < points.size(); ++k)
       items_[static_cast<std::size_t>(count[cell_of(points[k])]++)] = static_cast<int>(k);
   }
+
+  static constexpr double kMostCells = 1 << 22;
 
   /// The nearest point within `max_distance` of `q` (its index and squared distance), or
   /// -1. Looks ring by ring outwards and stops when no farther ring can hold a nearer point:
@@ -108,6 +114,28 @@ struct SurfaceSample {
 // outward normal (triangles are counter-clockwise seen from outside). A grid, not random
 // draws: the same mesh gives the same samples.
 std::vector<SurfaceSample> sample_surface(const TriangleMesh& mesh, double spacing) {
+  // A mesh large against the spacing (metres of surface at millimetres) would give millions
+  // of samples: the spacing grows until there are at most kMostSamples, or each triangle
+  // gives only its corners.
+  constexpr double kMostSamples = 200000;
+  auto longest_edge = [&](const Eigen::Vector3i& t) {
+    const Eigen::Vector3f a = mesh.vertices.at(static_cast<std::size_t>(t[0])),
+                          b = mesh.vertices.at(static_cast<std::size_t>(t[1])),
+                          c = mesh.vertices.at(static_cast<std::size_t>(t[2]));
+    return static_cast<double>(std::max({(b - a).norm(), (c - a).norm(), (c - b).norm()}));
+  };
+  auto samples_at = [&](double s) {
+    double n = 0;
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      const double k = std::max(1.0, std::ceil(longest_edge(t) / s));
+      n += (k + 1) * (k + 2) / 2;
+    }
+    return n;
+  };
+  double longest = 0;
+  for (const Eigen::Vector3i& t : mesh.triangles) longest = std::max(longest, longest_edge(t));
+  // (Past the longest edge each triangle gives its three corners, the least there can be.)
+  while (spacing < longest && samples_at(spacing) > kMostSamples) spacing *= 1.5;
   std::vector<SurfaceSample> samples;
   for (const Eigen::Vector3i& t : mesh.triangles) {
     const Eigen::Vector3d a = mesh.vertices.at(static_cast<std::size_t>(t[0])).cast<double>(),
@@ -115,8 +143,7 @@ std::vector<SurfaceSample> sample_surface(const TriangleMesh& mesh, double spaci
                           c = mesh.vertices.at(static_cast<std::size_t>(t[2])).cast<double>();
     const Eigen::Vector3d cross = (b - a).cross(c - a);
     if (cross.norm() == 0) continue;  // degenerate: no surface, no normal
-    const double longest = std::max({(b - a).norm(), (c - a).norm(), (c - b).norm()});
-    const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
+    const int n = std::max(1, static_cast<int>(std::ceil(longest_edge(t) / spacing)));
     for (int i = 0; i <= n; ++i)
       for (int j = 0; i + j <= n; ++j) {
         const double u = static_cast<double>(i) / n, v = static_cast<double>(j) / n;
@@ -176,8 +203,9 @@ std::optional<Eigen::Isometry3d> icp(const std::vector<Eigen::Vector3d>& scene,
       const SurfaceSample& t = target[static_cast<std::size_t>(k)];
       Eigen::Matrix<double, 6, 1> row;
       row << (moved - centre).cross(t.normal), t.normal;
+      const double residual = (moved - t.point).dot(t.normal);
       normal_matrix += row * row.transpose();
-      rhs -= row * (moved - t.point).dot(t.normal);
+      rhs -= row * residual;
       ++pairs;
     }
     if (pairs < min_pairs) return std::nullopt;
@@ -199,14 +227,19 @@ std::optional<Eigen::Isometry3d> icp(const std::vector<Eigen::Vector3d>& scene,
 
 void check(const TriangleMesh& mesh, const RefinementOptions& o) {
   if (mesh.triangles.empty()) throw std::invalid_argument("refine_pose: the mesh has no triangles");
+  for (const Eigen::Vector3f& v : mesh.vertices)
+    if (!v.allFinite()) throw std::invalid_argument("refine_pose: a mesh vertex is not finite");
   if (!(o.sample_spacing > 0)) throw std::invalid_argument("refine_pose: sample_spacing <= 0");
   if (!(o.search_margin >= 0)) throw std::invalid_argument("refine_pose: search_margin < 0");
   if (o.correspondence_distances.empty())
     throw std::invalid_argument("refine_pose: no correspondence distances");
   for (double d : o.correspondence_distances)
     if (!(d > 0)) throw std::invalid_argument("refine_pose: a correspondence distance <= 0");
-  if (o.iterations < 1) throw std::invalid_argument("refine_pose: iterations < 1");
+  if (o.iterations < 1 || o.coarse_iterations < 1)
+    throw std::invalid_argument("refine_pose: iterations or coarse_iterations < 1");
   if (o.min_points < 3) throw std::invalid_argument("refine_pose: min_points < 3");
+  if (o.max_points < o.min_points)
+    throw std::invalid_argument("refine_pose: max_points < min_points");
   if (!(o.support_margin >= 0)) throw std::invalid_argument("refine_pose: support_margin < 0");
   if (o.support_plane && !(std::abs(o.support_plane->head<3>().norm() - 1) < 1e-6))
     throw std::invalid_argument("refine_pose: the support plane's normal is not a unit vector");
@@ -234,6 +267,10 @@ RefinedPose refine_pose(const RgbdFrame& frame, const TriangleMesh& mesh,
   }
   result.points = static_cast<int>(scene.size());
   if (result.points < options.min_points) return result;
+  std::vector<Eigen::Vector3d> spread;
+  const std::size_t stride = (scene.size() + static_cast<std::size_t>(options.max_points) - 1) /
+                             static_cast<std::size_t>(options.max_points);
+  for (std::size_t k = 0; k < scene.size(); k += stride) spread.push_back(scene[k]);
 
   // The frame's points move onto the mesh (each of them is somewhere on its surface, while
   // much of the mesh is not seen), so the motion found maps the true pose to the current
@@ -242,11 +279,15 @@ RefinedPose refine_pose(const RgbdFrame& frame, const TriangleMesh& mesh,
   // Cells of a few sample spacings: a handful of samples each.
   const double cell = 2 * options.sample_spacing;
   Eigen::Isometry3d pose = initial;
-  for (double distance : options.correspondence_distances) {
+  const std::vector<double>& distances = options.correspondence_distances;
+  for (std::size_t run = 0; run < distances.size(); ++run) {
+    const double distance = distances[run];
     const std::vector<SurfaceSample> target = facing_samples(samples, pose);
     if (target.size() < 3) return result;
-    const std::optional<Eigen::Isometry3d> motion = icp(
-        scene, target, pose.translation(), distance, cell, options.iterations, options.min_points);
+    const bool finest = run + 1 == distances.size();
+    const std::optional<Eigen::Isometry3d> motion =
+        icp(spread, target, pose.translation(), distance, cell,
+            finest ? options.iterations : options.coarse_iterations, options.min_points);
     if (!motion) return result;
     pose = motion->inverse() * pose;
   }

@@ -152,10 +152,7 @@ void SyntheticCamera::render(const TabletopScene& scene, const kb::CameraPose& c
                              RenderedFrame& out) {
   validate(scene);
   const Intrinsics& k = intrinsics_;
-  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
-  world_from_camera.linear() = camera.orientation.normalized().toRotationMatrix();
-  world_from_camera.translation() = camera.position;
-  const Eigen::Isometry3d camera_from_world = world_from_camera.inverse();
+  const Eigen::Isometry3d camera_from_world = camera.world_from_camera().inverse();
 
   detail::Raster& raster = buffers_->raster;
   raster.clear();

@@ -3,6 +3,7 @@
 // too little depth, or a pose nowhere near the object, leaves the pose as it was.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <numbers>
 
 #include "scenekb/perception/pose_refinement.h"
@@ -14,10 +15,7 @@ namespace {
 constexpr double kEdge = 0.05;
 
 Eigen::Isometry3d camera_from_world(const kb::CameraPose& camera) {
-  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
-  world_from_camera.linear() = camera.orientation.toRotationMatrix();
-  world_from_camera.translation() = camera.position;
-  return world_from_camera.inverse();
+  return camera.world_from_camera().inverse();
 }
 
 Eigen::Isometry3d block_at(const Eigen::Vector3d& where, double yaw) {
@@ -147,6 +145,23 @@ TEST(PoseRefinement, OptionsOutOfRangeAndAnEmptyMeshAreRefused) {
                std::invalid_argument);
   EXPECT_THROW((void)refine_pose(s.frame.frame, TriangleMesh{}, s.camera_from_block[0]),
                std::invalid_argument);
+  bad = {};
+  bad.coarse_iterations = 0;
+  EXPECT_THROW((void)refine_pose(s.frame.frame, block_mesh(), s.camera_from_block[0], bad),
+               std::invalid_argument);
+  TriangleMesh broken = block_mesh();
+  broken.vertices[0].x() = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW((void)refine_pose(s.frame.frame, broken, s.camera_from_block[0]),
+               std::invalid_argument);
+}
+
+// At the default 4 mm spacing a 20 m box would be 300 million surface samples and its dense
+// neighbour grid 15 billion cells: both grow coarser instead, and the fit just fails.
+TEST(PoseRefinement, AMeshOfTensOfMetresIsSampledAndGriddedCoarselyNotExhaustively) {
+  const Scene s = render({block_at({0.0, 0.0, kEdge / 2}, 0.0)});
+  const RefinedPose r = refine_pose(s.frame.frame, make_box({20, 20, 20}), s.camera_from_block[0]);
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(r.camera_from_model.isApprox(s.camera_from_block[0]));
 }
 
 }  // namespace

@@ -21,6 +21,24 @@ execute_process(COMMAND "${SCENEKB_SCRATCH}/consumer/consumer" RESULT_VARIABLE r
 if(NOT rc EQUAL 0 OR NOT out MATCHES "covered\\(b1\\)" OR NOT out MATCHES "known\\(b7\\)")
   message(FATAL_ERROR "the consumer did not derive covered(b1) and known(b7): ${out}")
 endif()
+# The perception component, from a project that enables C as its config asks.
+execute_process(COMMAND ${CMAKE_COMMAND} -S "${PERCEPTION_CONSUMER_DIR}"
+                        -B "${SCENEKB_SCRATCH}/perception_consumer"
+                        "-DCMAKE_PREFIX_PATH=${SCENEKB_SCRATCH}/prefix"
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "configuring the perception consumer failed")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build "${SCENEKB_SCRATCH}/perception_consumer"
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "building the perception consumer failed")
+endif()
+execute_process(COMMAND "${SCENEKB_SCRATCH}/perception_consumer/perception_consumer"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "segments 1")
+  message(FATAL_ERROR "the perception consumer did not segment its cube: ${out}")
+endif()
 if(NOT EXISTS "${SCENEKB_SCRATCH}/prefix/bin/scenekb")
   message(FATAL_ERROR "the scenekb command was not installed")
 endif()

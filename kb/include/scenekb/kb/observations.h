@@ -43,6 +43,15 @@ struct CameraPose {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   std::optional<double> horizontal_fov_deg;  // full angles; Kinect-like when not given
   std::optional<double> vertical_fov_deg;
+
+  /// The pose as a rigid transform from camera to world coordinates (the orientation is
+  /// normalised first, so a quaternion off unit length still gives a rotation).
+  [[nodiscard]] Eigen::Isometry3d world_from_camera() const {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = orientation.normalized().toRotationMatrix();
+    t.translation() = position;
+    return t;
+  }
 };
 
 /// The end of a frame: time passes, unseen objects may lose confidence.
