@@ -113,6 +113,20 @@ TEST_F(Perceive, ASixteenBitImageAsTheColourOneIsRefused) {
   EXPECT_THAT(err_, HasSubstr("depth.png: a colour image must have 8-bit channels"));
 }
 
+TEST_F(Perceive, APngWhoseHeaderClaimsAHugeImageIsRefusedBeforeDecoding) {
+  // 5000 x 5000: a few bytes on disc that would decode into 75 MB (a real bomb: gigabytes).
+  const std::filesystem::path huge = dir_ / "huge.png";
+  {
+    std::ofstream out(huge, std::ios::binary);
+    const unsigned char head[] = {0x89, 'P',  'N', 'G', '\r', '\n', 0x1a, '\n', 0,    0, 0,
+                                  13,   'I',  'H', 'D', 'R',  0,    0,    0x13, 0x88, 0, 0,
+                                  0x13, 0x88, 8,   2,   0,    0,    0,    0,    0,    0, 0};
+    out.write(reinterpret_cast<const char*>(head), sizeof head);
+  }
+  EXPECT_EQ(perceive({"--depth", (dir_ / "depth.png").string(), "--color", huge.string()}), 1);
+  EXPECT_THAT(err_, HasSubstr("huge.png: is 5000x5000, more than the 16777216 pixels"));
+}
+
 TEST_F(Perceive, AWrongCommandLineIsAUsageError) {
   EXPECT_EQ(perceive({}), 2);
   EXPECT_THAT(err_, HasSubstr("needs a cloud"));

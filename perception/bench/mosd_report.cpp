@@ -1,6 +1,7 @@
 // Prints, for each mOSD capture given, how the segmenter does against its labels: table
 // precision and recall, objects found, segments that merged objects. The figures of
-// docs/perception.md. Usage: mosd_report [--euclidean] [--boxes] FILE.pcd...
+// docs/perception.md. Usage: mosd_report [--euclidean] [--boxes] [--seed R] [--voxel R]
+// [--colour-split DEG] [--colour-importance W] FILE.pcd...
 // --boxes adds each segment's box (bottom, top, footprint) and, for each labelled object, the
 // heights of its labelled points above the fitted plane: what a box's bottom should be.
 #include <algorithm>
@@ -67,6 +68,10 @@ int main(int argc, char** argv) {
       options.seed_resolution = std::stod(argv[++i]);
     } else if (std::strcmp(argv[i], "--voxel") == 0 && i + 1 < argc) {
       options.voxel_resolution = std::stod(argv[++i]);
+    } else if (std::strcmp(argv[i], "--colour-importance") == 0 && i + 1 < argc) {
+      options.supervoxel_colour_importance = std::stod(argv[++i]);
+    } else if (std::strcmp(argv[i], "--colour-split") == 0 && i + 1 < argc) {
+      options.colour_split_hue_deg = std::stod(argv[++i]);
     } else if (std::strcmp(argv[i], "--boxes") == 0) {
       boxes = true;
     } else {

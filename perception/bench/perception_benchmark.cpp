@@ -72,22 +72,30 @@ std::filesystem::path mosd(const char* name) {
   return data / "mOSD" / "test" / name;
 }
 
-void SegmentRealCapture(benchmark::State& state, sp::Clustering clustering) {
+// `convex_shape_only`: the convex split without colour (no hue cut, supervoxels blind to
+// colour), to show what colour costs.
+void SegmentRealCapture(benchmark::State& state, sp::SegmenterOptions options) {
   const auto path = mosd("test45.pcd");
   if (!std::filesystem::exists(path)) {
     state.SkipWithError("no mOSD data (SCENEKB_DATA or ../shared/data)");
     return;
   }
   const sp::LabelledFrame input = sp::read_pcd(path.string());
-  sp::SegmenterOptions options;
-  options.clustering = clustering;
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
     benchmark::DoNotOptimize(sp::segment_tabletop(input.frame, options));
   }
 }
-BENCHMARK_CAPTURE(SegmentRealCapture, convex, sp::Clustering::convex)
+sp::SegmenterOptions with(sp::Clustering clustering, bool colour = true) {
+  sp::SegmenterOptions o;
+  o.clustering = clustering;
+  if (!colour) o.colour_split_hue_deg = o.supervoxel_colour_importance = 0;
+  return o;
+}
+BENCHMARK_CAPTURE(SegmentRealCapture, convex, with(sp::Clustering::convex))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(SegmentRealCapture, euclidean, sp::Clustering::euclidean)
+BENCHMARK_CAPTURE(SegmentRealCapture, convex_shape_only, with(sp::Clustering::convex, false))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(SegmentRealCapture, euclidean, with(sp::Clustering::euclidean))
     ->Unit(benchmark::kMillisecond);
 
 // Segmentation and one frame through a fresh world model of the rule file.

@@ -3,9 +3,15 @@
 // segments' bottoms and tops are from the truth. The study the segmenter's box options are
 // chosen on (docs/perception.md), so that the real mOSD stacks stay a holdout.
 //
-// Usage: stack_study [--scenes N] [--first-seed S] [--seed-resolution R] [--quantile Q]
+// Usage: stack_study [--scenes N] [--first-seed S] [--seed-resolution R]
+//                    [--voxel-resolution R] [--concavity DEG] [--colour-split DEG]
+//                    [--colour-importance W]
+//                    [--quantile Q]
+//                    [--max-widening F] [--verbose]
 // Each seed draws a stack of two or three boxes (random sizes, offsets and turns), one box
-// alone, the colours and the head's pan and tilt.
+// alone, the colours and the head's pan and tilt. With --max-widening F an upper box is at
+// most F times as wide (each way) as the one below: stacks of blocks of similar size, whose
+// faces are often nearly flush.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "scenekb/kb/geometry.h"
 #include "scenekb/kb/world_model.h"
 #include "scenekb/perception/frame_relations.h"
 #include "scenekb/perception/images.h"
@@ -46,7 +53,7 @@ Eigen::Isometry3d at(double x, double y, double z, double yaw) {
   return p;
 }
 
-Stack draw(std::uint64_t seed) {
+Stack draw(std::uint64_t seed, double max_widening) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> side(0.04, 0.14), height(0.03, 0.15),
       yaw(0, std::numbers::pi), turn(-0.4, 0.4), offset(-0.3, 0.3), unit(0, 1);
@@ -61,6 +68,10 @@ Stack draw(std::uint64_t seed) {
     if (k > 0) {
       // On the box below, shifted by up to 30% of its size, turned by up to 0.4 rad.
       const Box& below = s.boxes.back();
+      if (max_widening > 0) {
+        b.size.x() = std::min(b.size.x(), max_widening * below.size.x());
+        b.size.y() = std::min(b.size.y(), max_widening * below.size.y());
+      }
       const Eigen::Vector3d shift(offset(rng) * below.size.x(), offset(rng) * below.size.y(), 0);
       const Eigen::Vector3d c = below.pose * Eigen::Vector3d(shift.x(), shift.y(), 0);
       bx = c.x(), by = c.y(), ba = a + turn(rng);
@@ -79,9 +90,11 @@ Stack draw(std::uint64_t seed) {
   return s;
 }
 
+constexpr double kViewMarginDeg = 5.0;  // rules/tabletop.yaml's view_margin_deg
+
 struct Tally {
   int scenes = 0, right = 0, on_expected = 0, on_found = 0, on_false = 0, table_wrong = 0,
-      unsegmented = 0;
+      unsegmented = 0, wrong_near_border = 0;
   std::vector<double> bottom_error, top_error, gap;
 };
 
@@ -103,6 +116,7 @@ int main(int argc, char** argv) {
   std::uint64_t first_seed = 0;
   sp::SegmenterOptions options;
   bool verbose = false;
+  double max_widening = 0;  // no bound
   for (int i = 1; i < argc; i += 2) {
     if (std::strcmp(argv[i], "--verbose") == 0) {
       verbose = true;
@@ -116,12 +130,24 @@ int main(int argc, char** argv) {
       first_seed = std::strtoull(argv[i + 1], nullptr, 10);
     } else if (std::strcmp(argv[i], "--seed-resolution") == 0) {
       options.seed_resolution = std::atof(argv[i + 1]);
+    } else if (std::strcmp(argv[i], "--voxel-resolution") == 0) {
+      options.voxel_resolution = std::atof(argv[i + 1]);
+    } else if (std::strcmp(argv[i], "--concavity") == 0) {
+      options.concavity_tolerance_deg = std::atof(argv[i + 1]);
+    } else if (std::strcmp(argv[i], "--colour-importance") == 0) {
+      options.supervoxel_colour_importance = std::atof(argv[i + 1]);
+    } else if (std::strcmp(argv[i], "--colour-split") == 0) {
+      options.colour_split_hue_deg = std::atof(argv[i + 1]);
     } else if (std::strcmp(argv[i], "--quantile") == 0) {
       options.height_quantile = std::atof(argv[i + 1]);
+    } else if (std::strcmp(argv[i], "--max-widening") == 0) {
+      max_widening = std::atof(argv[i + 1]);
     } else {
       std::fprintf(stderr,
                    "usage: %s [--scenes N] [--first-seed S] [--seed-resolution R] "
-                   "[--quantile Q]\n",
+                   "[--voxel-resolution R] [--concavity DEG] [--colour-split DEG] "
+                   "[--colour-importance W] [--quantile Q] "
+                   "[--max-widening F] [--verbose]\n",
                    argv[0]);
       return 2;
     }
@@ -133,7 +159,7 @@ int main(int argc, char** argv) {
   Tally t;
   for (int n = 0; n < scenes; ++n) {
     const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(n);
-    const Stack stack = draw(seed);
+    const Stack stack = draw(seed, max_widening);
     sp::TabletopScene scene;
     for (std::size_t k = 0; k < stack.boxes.size(); ++k)
       scene.objects.push_back(
@@ -177,7 +203,21 @@ int main(int argc, char** argv) {
     t.on_expected += static_cast<int>(expected_on.size());
     for (const auto& r : on) (expected_on.contains(r) ? t.on_found : t.on_false) += 1;
     if (on_table != expected_table) ++t.table_wrong;
-    if (on == expected_on && on_table == expected_table) {
+    // The rule file makes objects only of segments inside its narrowed field of view
+    // (view_margin_deg, 5 degrees in rules/tabletop.yaml): a box near the image's border
+    // is seen and segmented, and left out of the relations on purpose.
+    scenekb::kb::FieldOfView view;
+    view.position = segmentation.table->camera_pose.position;
+    view.orientation = segmentation.table->camera_pose.orientation;
+    view.horizontal_deg = segmentation.table->camera_pose.horizontal_fov_deg.value_or(58.0);
+    view.vertical_deg = segmentation.table->camera_pose.vertical_fov_deg.value_or(45.0);
+    view.margin_deg = kViewMarginDeg;
+    std::set<int> near_border;
+    for (const sp::FoundSegment& f : segmentation.segments)
+      if (!scenekb::kb::in_view(view, f.segment.centroid)) near_border.insert(f.id);
+    const bool right = on == expected_on && on_table == expected_table;
+    if (!right && !near_border.empty()) ++t.wrong_near_border;
+    if (right) {
       ++t.right;
     } else if (verbose) {
       std::printf("seed %llu: %zu stacked, %zu segments; on", static_cast<unsigned long long>(seed),
@@ -187,9 +227,17 @@ int main(int argc, char** argv) {
       for (int o : on_table) std::printf(" %d", o);
       std::printf("; segments:");
       for (const sp::FoundSegment& f : segmentation.segments)
-        std::printf(" %d->%d [%.3f..%.3f]", f.id, object_of[f.id],
+        std::printf(" %d->%d [%.3f..%.3f] %zu points%s", f.id, object_of[f.id],
                     f.segment.centroid.z() - f.segment.extents.z() / 2,
-                    f.segment.centroid.z() + f.segment.extents.z() / 2);
+                    f.segment.centroid.z() + f.segment.extents.z() / 2, f.indices.size(),
+                    near_border.contains(f.id) ? " (near the border)" : "");
+      std::printf("; relations:");
+      for (const sp::SegmentRelation& r : relations) {
+        std::printf(" %s(", r.name.c_str());
+        for (std::size_t k = 0; k < r.segments.size(); ++k)
+          std::printf(k == 0 ? "%d" : ",%d", r.segments[k]);
+        std::printf(")");
+      }
       std::printf("\n");
       if (std::getenv("STACK_STUDY_DUMP") != nullptr)
         sp::write_annotated("/tmp/stack_" + std::to_string(seed) + ".png", frame.frame,
@@ -221,6 +269,8 @@ int main(int argc, char** argv) {
       "  scenes entirely right %d of %d; on found %d of %d, false on %d; onTable wrong "
       "in %d; no table %d\n",
       t.right, t.scenes, t.on_found, t.on_expected, t.on_false, t.table_wrong, t.unsegmented);
+  std::printf("  wrong scenes with a segment outside the rule file's narrowed view: %d\n",
+              t.wrong_near_border);
   print("bottom of stacked boxes", t.bottom_error);
   print("gap to the box below", t.gap);
   print("top of every box", t.top_error);

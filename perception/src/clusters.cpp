@@ -1,6 +1,7 @@
 #include "clusters.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -59,6 +60,62 @@ std::vector<std::vector<int>> organized_clusters(const Cloud::Ptr& cloud,
   return clusters;
 }
 
+// Hue (degrees) and saturation (0..1), HSV's, of a colour of 0..255 channels.
+struct HueSaturation {
+  double hue = 0, saturation = 0, value = 0;
+};
+
+HueSaturation hue_saturation(double r, double g, double b) {
+  const double high = std::max({r, g, b}), low = std::min({r, g, b}), chroma = high - low;
+  if (high <= 0 || chroma <= 0) return {0, 0, high / 255};
+  double hue = 0;
+  if (high == r)
+    hue = std::fmod((g - b) / chroma + 6, 6);
+  else if (high == g)
+    hue = (b - r) / chroma + 2;
+  else
+    hue = (r - g) / chroma + 4;
+  return {hue * 60, chroma / high, high / 255};
+}
+
+// Whether two supervoxels' mean colours are of clearly different hues: both saturated and
+// bright enough to have a hue, and that far apart on the colour wheel. Shading changes a
+// face's value, not its hue, so faces of one block in different light stay together.
+bool hues_differ(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b,
+                 const SegmenterOptions& options) {
+  const HueSaturation x = hue_saturation(a.r, a.g, a.b), y = hue_saturation(b.r, b.g, b.b);
+  constexpr double kLeastValue = 0.15;  // darker than this, a hue is mostly noise
+  if (x.saturation < options.colour_split_min_saturation ||
+      y.saturation < options.colour_split_min_saturation || x.value < kLeastValue ||
+      y.value < kLeastValue)
+    return false;
+  const double apart = std::abs(x.hue - y.hue);
+  return std::min(apart, 360 - apart) > options.colour_split_hue_deg;
+}
+
+// LCCP whose grouping also stops at edges of strong hue contrast. The cut is made where
+// LCCP marks an edge concave, before its grouping, so that its last step still merges a part
+// too small to stand alone (a strip of printed colour, say) into its largest neighbour,
+// across a colour edge too. The steps are LCCPSegmentation::segment()'s, with the cut added.
+class ColourAwareLccp : public pcl::LCCPSegmentation<Point> {
+ public:
+  void segment_with_colour_cuts(const SegmenterOptions& options) {
+    calculateConvexConnections(sv_adjacency_list_);
+    if (options.colour_split_hue_deg > 0)
+      for (auto [edge, end] = boost::edges(sv_adjacency_list_); edge != end; ++edge) {
+        const std::uint32_t a = sv_adjacency_list_[boost::source(*edge, sv_adjacency_list_)];
+        const std::uint32_t b = sv_adjacency_list_[boost::target(*edge, sv_adjacency_list_)];
+        if (hues_differ(sv_label_to_supervoxel_map_.at(a)->centroid_,
+                        sv_label_to_supervoxel_map_.at(b)->centroid_, options))
+          sv_adjacency_list_[*edge].is_valid = false;
+      }
+    applyKconvexity(k_factor_);
+    doGrouping();
+    grouping_data_valid_ = true;
+    mergeSmallSegments();
+  }
+};
+
 }  // namespace
 
 std::vector<std::vector<int>> euclidean_clusters(const Cloud::Ptr& cloud,
@@ -97,7 +154,7 @@ std::vector<std::vector<int>> convex_parts(const Cloud& cloud, const std::vector
                                                static_cast<float>(options.seed_resolution));
   supervoxels.setUseSingleCameraTransform(false);
   supervoxels.setInputCloud(points);
-  supervoxels.setColorImportance(0.0F);
+  supervoxels.setColorImportance(static_cast<float>(options.supervoxel_colour_importance));
   supervoxels.setSpatialImportance(1.0F);
   supervoxels.setNormalImportance(4.0F);
   std::map<std::uint32_t, pcl::Supervoxel<Point>::Ptr> voxels;
@@ -106,7 +163,9 @@ std::vector<std::vector<int>> convex_parts(const Cloud& cloud, const std::vector
   std::multimap<std::uint32_t, std::uint32_t> adjacency;
   supervoxels.getSupervoxelAdjacency(adjacency);
 
-  pcl::LCCPSegmentation<Point> lccp;
+  // Two blocks stacked flush have coplanar faces and no concave edge between them: a strong
+  // change of hue cuts them apart where convexity cannot.
+  ColourAwareLccp lccp;
   lccp.setConcavityToleranceThreshold(static_cast<float>(options.concavity_tolerance_deg));
   lccp.setSanityCheck(true);
   lccp.setSmoothnessCheck(true, static_cast<float>(options.voxel_resolution),
@@ -116,19 +175,21 @@ std::vector<std::vector<int>> convex_parts(const Cloud& cloud, const std::vector
       std::max(1.0, options.min_segment_share * static_cast<double>(voxels.size())));
   lccp.setMinSegmentSize(min_voxels);
   lccp.setInputSupervoxels(voxels, adjacency);
-  lccp.segment();
+  lccp.segment_with_colour_cuts(options);
 
   pcl::PointCloud<pcl::PointXYZL>::Ptr labelled = supervoxels.getLabeledCloud();
   lccp.relabelCloud(*labelled);
 
   // Points that no supervoxel took (label 0) go with their nearest labelled neighbour.
+  // The tree is built only when some point needs it: its construction is dear.
   std::vector<int> labelled_positions;
   for (std::size_t i = 0; i < labelled->size(); ++i)
     if ((*labelled)[i].label != 0) labelled_positions.push_back(static_cast<int>(i));
   if (labelled_positions.empty()) return {cluster};
   pcl::KdTreeFLANN<pcl::PointXYZL> nearest;
-  nearest.setInputCloud(labelled, std::make_shared<pcl::Indices>(labelled_positions.begin(),
-                                                                 labelled_positions.end()));
+  if (labelled_positions.size() < labelled->size())
+    nearest.setInputCloud(labelled, std::make_shared<pcl::Indices>(labelled_positions.begin(),
+                                                                   labelled_positions.end()));
   std::map<std::uint32_t, std::vector<int>> parts;
   pcl::Indices found(1);
   std::vector<float> distances(1);

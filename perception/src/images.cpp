@@ -1,8 +1,13 @@
 #include "scenekb/perception/images.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <string_view>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -18,9 +23,33 @@ void check_regular_file(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw PerceptionError(path, "is not a regular file");
 }
 
+// A camera image has a few million pixels at most. A PNG's header says its size before
+// anything is decoded, so a small file that would inflate into gigabytes (OpenCV's own limit
+// is 2^30 pixels) is refused first. Other formats are left to OpenCV's limit.
+constexpr std::uint64_t kMostPixels = std::uint64_t{1} << 24;  // 4096 x 4096
+
+void check_png_size(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::array<unsigned char, 24> head{};
+  if (!in.read(reinterpret_cast<char*>(head.data()), head.size())) return;
+  constexpr std::array<unsigned char, 8> kSignature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!std::equal(kSignature.begin(), kSignature.end(), head.begin())) return;
+  if (std::string_view(reinterpret_cast<const char*>(&head[12]), 4) != "IHDR") return;
+  auto big_endian = [&](std::size_t at) {
+    return (std::uint64_t{head[at]} << 24) | (std::uint64_t{head[at + 1]} << 16) |
+           (std::uint64_t{head[at + 2]} << 8) | std::uint64_t{head[at + 3]};
+  };
+  const std::uint64_t width = big_endian(16), height = big_endian(20);
+  if (width * height > kMostPixels)
+    throw PerceptionError(path, "is " + std::to_string(width) + "x" + std::to_string(height) +
+                                    ", more than the " + std::to_string(kMostPixels) +
+                                    " pixels an image may have");
+}
+
 // OpenCV's errors (an image too large to decode, say) carry no file name: these do.
 cv::Mat read_image(const std::string& path, int flags) {
   check_regular_file(path);
+  check_png_size(path);
   cv::Mat image;
   try {
     image = cv::imread(path, flags);

@@ -69,7 +69,10 @@ class HeaderReader {
       lines[w[0]] = line;
       if (w[0] == "DATA") break;
     }
-    layout.data_offset = static_cast<std::size_t>(in.tellg());
+    // A DATA line that ends the file without a newline leaves the stream at its end, where
+    // tellg() answers -1: the data (none) starts at the file's end.
+    layout.data_offset = in.eof() ? static_cast<std::size_t>(std::filesystem::file_size(path_))
+                                  : static_cast<std::size_t>(in.tellg());
 
     for (const char* key : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "POINTS"})
       if (values.count(key) == 0) fail(line, std::string("the header has no ") + key + " line");

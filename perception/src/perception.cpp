@@ -24,14 +24,13 @@ void check(const SourceSchedule& s, const char* name) {
                                 " period must be >= 0 seconds");
 }
 
-// Whether the source runs at `t`; if it does, `t` becomes its last run.
-bool take_if_due(const SourceSchedule& schedule, std::optional<double>& last_run, double t) {
+// Whether the source runs at `t`. Its last run is recorded by the caller once the work is done,
+// so that a frame whose processing throws leaves the source due.
+bool is_due(const SourceSchedule& schedule, const std::optional<double>& last_run, double t) {
   if (!schedule.enabled) return false;
   // A period of 0.1 s must run at t = 0.3 after 0.2, which floating point may put a hair
   // short of 0.1 apart.
-  const bool is_due = !last_run || t - *last_run >= schedule.period_s - 1e-9;
-  if (is_due) last_run = t;
-  return is_due;
+  return !last_run || t - *last_run >= schedule.period_s - 1e-9;
 }
 
 }  // namespace
@@ -55,13 +54,15 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
   if (last_t_ && t < *last_t_)
     throw std::invalid_argument("Perception::process: time " + std::to_string(t) +
                                 " is earlier than the last frame's, " + std::to_string(*last_t_));
-  last_t_ = t;
 
   FrameResult result;
-  const bool segment_due = take_if_due(options_.segmentation, last_segmentation_, t);
-  const bool linemod_due = take_if_due(options_.linemod, last_linemod_, t);
-  const bool hs_due = take_if_due(options_.linemod_hs, last_linemod_hs_, t);
-  if (!segment_due && !linemod_due && !hs_due) return result;
+  const bool segment_due = is_due(options_.segmentation, last_segmentation_, t);
+  const bool linemod_due = is_due(options_.linemod, last_linemod_, t);
+  const bool hs_due = is_due(options_.linemod_hs, last_linemod_hs_, t);
+  if (!segment_due && !linemod_due && !hs_due) {
+    last_t_ = t;
+    return result;
+  }
 
   // The world frame: the caller's, or the table's.
   std::optional<Segmentation> segmentation;
@@ -70,12 +71,18 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
     result.table = segmentation->table;
   }
   kb::CameraPose pose;
-  if (camera)
+  if (camera) {
     pose = *camera;
-  else if (result.table)
+  } else if (result.table) {
     pose = result.table->camera_pose;
-  else
+  } else {
+    // No world frame: the recognizers did not run, and stay due; the segmenter did (and found
+    // no table).
+    last_t_ = t;
+    if (segment_due) last_segmentation_ = t;
+    result.segmented = segment_due;
     return result;
+  }
   const Eigen::Isometry3d world_from_camera = pose.world_from_camera();
 
   result.observations.push_back({t, pose});
@@ -121,6 +128,10 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
     result.segments = std::move(segmentation->segments);
   }
   result.observations.push_back({t, kb::Tick{}});
+  last_t_ = t;
+  if (segment_due) last_segmentation_ = t;
+  if (linemod_due) last_linemod_ = t;
+  if (hs_due) last_linemod_hs_ = t;
   return result;
 }
 

@@ -29,6 +29,11 @@ void check(const SegmenterOptions& o) {
   require(o.concavity_tolerance_deg >= 0, "concavity_tolerance_deg must not be negative");
   require(o.min_segment_share >= 0 && o.min_segment_share < 1,
           "min_segment_share must be in [0, 1)");
+  require(o.colour_split_hue_deg >= 0 && o.colour_split_hue_deg <= 180,
+          "colour_split_hue_deg must be in [0, 180]");
+  require(o.colour_split_min_saturation >= 0 && o.colour_split_min_saturation <= 1,
+          "colour_split_min_saturation must be in [0, 1]");
+  require(o.supervoxel_colour_importance >= 0, "supervoxel_colour_importance must not be negative");
   require(o.height_quantile >= 0 && o.height_quantile < 0.5, "height_quantile must be in [0, 0.5)");
 }
 

@@ -58,11 +58,17 @@ void check_templates(const cv::linemod::Detector& detector, const std::string& p
         if (t.pyramid_level < 0 || t.pyramid_level >= levels)
           throw PerceptionError(path, which + " is on a pyramid level that does not exist");
         if (t.features.empty()) throw PerceptionError(path, which + " has no features");
-        for (const cv::linemod::Feature& f : t.features)
+        for (const cv::linemod::Feature& f : t.features) {
+          const std::string feature = " has a feature at (" + std::to_string(f.x) + ", " +
+                                      std::to_string(f.y) + ") of label " + std::to_string(f.label);
           // OpenCV puts features on the box's far edges too: x == width is inside.
-          if (f.x < 0 || f.y < 0 || f.x > t.width || f.y > t.height || f.label < 0 || f.label > 7)
-            throw PerceptionError(path,
-                                  which + " has a feature outside it or of a label out of 0..7");
+          if (f.x < 0 || f.y < 0 || f.x > t.width || f.y > t.height)
+            throw PerceptionError(path, which + feature + ", outside its " +
+                                            std::to_string(t.width) + "x" +
+                                            std::to_string(t.height) + " box");
+          if (f.label < 0 || f.label > 7)
+            throw PerceptionError(path, which + feature + ": labels are 0..7");
+        }
       }
     }
   }

@@ -139,7 +139,12 @@ TEST_F(DamagedTemplates, AZeroSpreadIsRefusedNotDividedBy) {
 TEST_F(DamagedTemplates, AFeatureLabelOutOfRangeIsRefusedNotIndexedWith) {
   // The first feature of the first template: [ x, y, label ].
   EXPECT_THAT(load_edited("features:", "- [", "]", " 1, 1, 100000 "),
-              ::testing::HasSubstr("has a feature outside it or of a label out of 0..7"));
+              ::testing::HasSubstr("has a feature at (1, 1) of label 100000: labels are 0..7"));
+}
+
+TEST_F(DamagedTemplates, AFeatureOutsideItsTemplateIsRefusedNotReadOutOfBounds) {
+  EXPECT_THAT(load_edited("features:", "- [", "]", " 100000, 1, 0 "),
+              ::testing::HasSubstr("has a feature at (100000, 1) of label 0, outside its"));
 }
 
 TEST_F(DamagedTemplates, AViewPoseThatIsNotARigidMotionIsRefused) {

@@ -61,7 +61,8 @@ TEST(MosdSegmentation, SplittingAtConcaveEdgesSeparatesObjectsThatEuclideanClust
     merged_euclidean += plain.merged_segments;
   }
   ASSERT_GT(objects, 30);
-  // Measured when written: 34 of 37 objects found against 12, 1 merge against 11.
+  // Measured: 34 of 37 objects found against 12 and 1 merge against 11 when written; 35 of 37
+  // since supervoxels weigh colour and strong hue edges cut (test45's split object whole).
   EXPECT_GE(found_convex, objects * 8 / 10);
   EXPECT_LT(found_euclidean, objects / 2);
   EXPECT_LT(merged_convex, merged_euclidean);

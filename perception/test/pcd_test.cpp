@@ -69,6 +69,13 @@ TEST_F(PcdFiles, ABinaryBodyOfAnotherSizeThanTheHeaderIsRefused) {
   EXPECT_THAT(error(), HasSubstr("the binary body has 36 bytes, the header describes 48"));
 }
 
+TEST_F(PcdFiles, AHeaderWhoseDataLineEndsTheFileHasAnEmptyBody) {
+  std::string text = header("1 1 1", 3, "binary");
+  text.pop_back();  // no newline after DATA: the stream ends inside the header's last line
+  write(text);
+  EXPECT_THAT(error(), HasSubstr("the binary body has 0 bytes, the header describes 36"));
+}
+
 TEST_F(PcdFiles, CoordinatesThatAreNotFourByteFloatsAreRefused) {
   // PCL would find no float x and leave every coordinate zero.
   write(header("1 1 1", 3, "ascii", "U F F") + kThreePoints);

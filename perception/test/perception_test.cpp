@@ -9,6 +9,7 @@
 
 #include "block_models.h"
 #include "scenekb/kb/world_model.h"
+#include "scenekb/perception/frame_relations.h"
 #include "scenekb/perception/perception.h"
 #include "scenekb/perception/synthetic_camera.h"
 
@@ -149,8 +150,8 @@ TEST(PerceptionRunner, HueAndSaturationKeepTheGreenModelOffARedBlock) {
 }
 
 TEST(PerceptionRunner, ATowerSeenThroughTheRunnerGivesOnThroughTheRuleFile) {
-  // A cube on a larger slab: the step between them is the concave edge segmentation splits
-  // at. (Two equal cubes stacked flush show no such edge and merge: docs/perception.md.)
+  // A cube on a larger slab: the step between them is a concave edge, which the convex split
+  // parts whatever the colours (FlushStack below has no such edge).
   TabletopScene scene;
   scene.objects.push_back({1, std::make_shared<const TriangleMesh>(make_box({0.1, 0.08, 0.04})),
                            block_at({0.0, 0.0, 0.02}, 0.2), kRed});
@@ -170,6 +171,61 @@ TEST(PerceptionRunner, ATowerSeenThroughTheRunnerGivesOnThroughTheRuleFile) {
   EXPECT_EQ(std::count_if(relations.begin(), relations.end(),
                           [](const auto& r) { return r.front() == "onTable"; }),
             1);
+}
+
+// Two 5 cm cubes, one flush on the other: their side faces are coplanar, so there is no
+// concave edge between them for the convex split.
+Segmentation flush_stack(Rgb lower, Rgb upper, const SegmenterOptions& options = {}) {
+  TabletopScene scene;
+  scene.objects.push_back({1, cube("a", lower).mesh, block_at({0.0, 0.0, kEdge / 2}, 0.3), lower});
+  scene.objects.push_back(
+      {2, cube("b", upper).mesh, block_at({0.0, 0.0, 1.5 * kEdge}, 0.3), upper});
+  const RenderedFrame f = SyntheticCamera().render(scene, Head{}.camera_pose());
+  return segment_tabletop(f.frame, options);
+}
+
+TEST(FlushStack, TwoEqualCubesOfDifferentHuesArePartedByColourAndTheUpperIsOnTheLower) {
+  const Segmentation s = flush_stack(kGreen, kRed);
+  ASSERT_EQ(s.segments.size(), 2U);
+  const auto by_height = [](const FoundSegment& a, const FoundSegment& b) {
+    return a.segment.centroid.z() < b.segment.centroid.z();
+  };
+  const FoundSegment& lower = *std::min_element(s.segments.begin(), s.segments.end(), by_height);
+  const FoundSegment& upper = *std::max_element(s.segments.begin(), s.segments.end(), by_height);
+  EXPECT_NEAR(lower.segment.centroid.z(), kEdge / 2, 0.01);
+  EXPECT_NEAR(upper.segment.centroid.z(), 1.5 * kEdge, 0.01);
+  kb::WorldModel model(SCENEKB_TABLETOP_RULES);
+  const std::vector<SegmentRelation> relations = relate_segments(s, model);
+  EXPECT_THAT(relations, ::testing::Contains(SegmentRelation{"on", {upper.id, lower.id}}));
+  EXPECT_THAT(relations, ::testing::Contains(SegmentRelation{"onTable", {lower.id}}));
+  EXPECT_THAT(relations,
+              ::testing::Not(::testing::Contains(SegmentRelation{"onTable", {upper.id}})));
+}
+
+TEST(FlushStack, WithoutTheColourCutOrInOneColourTheCubesMakeOneSegment) {
+  SegmenterOptions no_colour;
+  no_colour.colour_split_hue_deg = 0;
+  EXPECT_EQ(flush_stack(kGreen, kRed, no_colour).segments.size(), 1U);
+  EXPECT_EQ(flush_stack(kRed, kRed).segments.size(), 1U);  // what shape and hue cannot tell
+}
+
+TEST(PerceptionRunner, AFrameThatThrowsLeavesItsSourcesDueForTheNextFrame) {
+  const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
+  PerceptionOptions options = with_threshold();
+  options.segmentation.period_s = 10;
+  options.linemod_hs.period_s = 10;
+  Perception perception(options, recognizer());
+  RgbdFrame broken = f.frame;
+  broken.colors.pop_back();  // one colour short of the points: the segmenter refuses it
+  EXPECT_THROW((void)perception.process(broken, f.camera, 0.0), std::invalid_argument);
+  const FrameResult r = perception.process(f.frame, f.camera, 0.1);
+  EXPECT_TRUE(r.segmented);
+  EXPECT_TRUE(r.matched);
+  EXPECT_EQ(all_of_kind<kb::Segment>(r.observations).size(), 1U);
+  // Now that they have run, neither is due again within its period.
+  const FrameResult again = perception.process(f.frame, f.camera, 0.2);
+  EXPECT_FALSE(again.segmented);
+  EXPECT_FALSE(again.matched);
 }
 
 TEST(PerceptionRunner, ABackwardsTimeABadPeriodOrLinemodWithoutARecognizerAreRefused) {

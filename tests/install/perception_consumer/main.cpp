@@ -13,7 +13,9 @@ int main() {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(0, 0, 0.025);
   scene.objects.push_back(
-      {1, std::make_shared<const sp::TriangleMesh>(sp::make_box({0.05, 0.05, 0.05})), pose,
+      {1,
+       std::make_shared<const sp::TriangleMesh>(sp::make_box({0.05, 0.05, 0.05})),
+       pose,
        {200, 30, 30}});
   sp::SyntheticCamera camera;
   sp::RenderedFrame frame;

@@ -47,6 +47,15 @@ struct SegmenterOptions {
   double concavity_tolerance_deg = 10.0;
   double min_segment_share = 0.05;  // a convex part smaller than this share of its cluster
                                     // is merged into its neighbour
+  /// Neighbouring supervoxels whose mean hues differ by more than this (degrees) are kept
+  /// apart, as if their edge were concave, when both are at least this saturated: two
+  /// blocks stacked flush have no concave edge between them. 0: colour is not used.
+  double colour_split_hue_deg = 40;
+  double colour_split_min_saturation = 0.25;
+  /// How much a voxel's colour counts, against its position and normal, when supervoxels
+  /// grow: above 0, a supervoxel keeps to one side of a colour edge on a flat face, so that
+  /// the colour cut above has a boundary to cut at.
+  double supervoxel_colour_importance = 1;
   // Boxes.
   double height_quantile = 0.02;  // a box spans its points' heights from this quantile to
                                   // 1 - it: stray points at an edge do not stretch it
