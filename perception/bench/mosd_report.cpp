@@ -1,6 +1,7 @@
 // Prints, for each mOSD capture given, how the segmenter does against its labels: table
 // precision and recall, objects found, segments that merged objects. The figures of
 // docs/perception.md. Usage: mosd_report [--euclidean] [--boxes] [--seed R] [--voxel R]
+// [--ransac-voxel R]
 // [--colour-split DEG] [--colour-importance W] FILE.pcd...
 // --boxes adds each segment's box (bottom, top, footprint) and, for each labelled object, the
 // heights of its labelled points above the fitted plane: what a box's bottom should be.
@@ -66,6 +67,8 @@ int main(int argc, char** argv) {
       options.clustering = sp::Clustering::euclidean;
     } else if (std::strcmp(argv[i], "--seed") == 0 && i + 1 < argc) {
       options.seed_resolution = std::stod(argv[++i]);
+    } else if (std::strcmp(argv[i], "--ransac-voxel") == 0 && i + 1 < argc) {
+      options.voxel_size = std::stod(argv[++i]);
     } else if (std::strcmp(argv[i], "--voxel") == 0 && i + 1 < argc) {
       options.voxel_resolution = std::stod(argv[++i]);
     } else if (std::strcmp(argv[i], "--colour-importance") == 0 && i + 1 < argc) {

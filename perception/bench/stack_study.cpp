@@ -90,7 +90,8 @@ Stack draw(std::uint64_t seed, double max_widening) {
   return s;
 }
 
-constexpr double kViewMarginDeg = 5.0;  // rules/tabletop.yaml's view_margin_deg
+// rules/tabletop.yaml's view_margin_deg, view_near and view_far.
+constexpr double kViewMarginDeg = 5.0, kViewNear = 0.3, kViewFar = 2.0;
 
 struct Tally {
   int scenes = 0, right = 0, on_expected = 0, on_found = 0, on_false = 0, table_wrong = 0,
@@ -212,6 +213,8 @@ int main(int argc, char** argv) {
     view.horizontal_deg = segmentation.table->camera_pose.horizontal_fov_deg.value_or(58.0);
     view.vertical_deg = segmentation.table->camera_pose.vertical_fov_deg.value_or(45.0);
     view.margin_deg = kViewMarginDeg;
+    view.near = kViewNear;
+    view.far = kViewFar;
     std::set<int> near_border;
     for (const sp::FoundSegment& f : segmentation.segments)
       if (!scenekb::kb::in_view(view, f.segment.centroid)) near_border.insert(f.id);

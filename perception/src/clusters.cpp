@@ -93,10 +93,12 @@ bool hues_differ(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b,
   return std::min(apart, 360 - apart) > options.colour_split_hue_deg;
 }
 
-// LCCP whose grouping also stops at edges of strong hue contrast. The cut is made where
-// LCCP marks an edge concave, before its grouping, so that its last step still merges a part
-// too small to stand alone (a strip of printed colour, say) into its largest neighbour,
-// across a colour edge too. The steps are LCCPSegmentation::segment()'s, with the cut added.
+// LCCP whose grouping also stops at edges of strong hue contrast. The cut clears the edge's
+// `is_valid`, which LCCP's grouping follows, after LCCP has set it from convexity and before
+// the grouping, so that its last step still merges a part too small to stand alone (a strip
+// of printed colour, say) into its largest neighbour, across a colour edge too. The steps
+// are LCCPSegmentation::segment()'s, with the cut added. `is_convex` is left alone: with a
+// k-factor above 0 (we use 0) a cut edge would still count as convex support.
 class ColourAwareLccp : public pcl::LCCPSegmentation<Point> {
  public:
   void segment_with_colour_cuts(const SegmenterOptions& options) {

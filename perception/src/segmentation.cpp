@@ -1,6 +1,7 @@
 #include "scenekb/perception/segmentation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -33,7 +34,8 @@ void check(const SegmenterOptions& o) {
           "colour_split_hue_deg must be in [0, 180]");
   require(o.colour_split_min_saturation >= 0 && o.colour_split_min_saturation <= 1,
           "colour_split_min_saturation must be in [0, 1]");
-  require(o.supervoxel_colour_importance >= 0, "supervoxel_colour_importance must not be negative");
+  require(o.supervoxel_colour_importance >= 0 && std::isfinite(o.supervoxel_colour_importance),
+          "supervoxel_colour_importance must be finite and not negative");
   require(o.height_quantile >= 0 && o.height_quantile < 0.5, "height_quantile must be in [0, 0.5)");
 }
 

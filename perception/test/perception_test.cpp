@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "block_models.h"
 #include "scenekb/kb/world_model.h"
@@ -202,11 +203,33 @@ TEST(FlushStack, TwoEqualCubesOfDifferentHuesArePartedByColourAndTheUpperIsOnThe
               ::testing::Not(::testing::Contains(SegmentRelation{"onTable", {upper.id}})));
 }
 
-TEST(FlushStack, WithoutTheColourCutOrInOneColourTheCubesMakeOneSegment) {
+// The limits of the colour cut, pinned down so that a change to them is noticed.
+TEST(FlushStack, WithoutTheColourCutInOneColourOrOnAWhiteCubeTheCubesMakeOneSegment) {
   SegmenterOptions no_colour;
   no_colour.colour_split_hue_deg = 0;
   EXPECT_EQ(flush_stack(kGreen, kRed, no_colour).segments.size(), 1U);
-  EXPECT_EQ(flush_stack(kRed, kRed).segments.size(), 1U);  // what shape and hue cannot tell
+  EXPECT_EQ(flush_stack(kRed, kRed).segments.size(), 1U);
+  // White has no hue to differ by.
+  EXPECT_EQ(flush_stack(Rgb{220, 220, 220}, kRed).segments.size(), 1U);
+}
+
+TEST(PerceptionRunner, WithoutACameraPoseAFrameWithNoTableRunsTheSegmenterAndNotTheRecognizers) {
+  const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
+  PerceptionOptions options = with_threshold();
+  options.segmentation.period_s = 10;
+  options.linemod_hs.period_s = 10;
+  Perception perception(options, recognizer());
+  RgbdFrame no_depth = f.frame;
+  for (Eigen::Vector3f& p : no_depth.points) p.setConstant(std::nanf(""));
+  const FrameResult blind = perception.process(no_depth, std::nullopt, 0.0);
+  EXPECT_TRUE(blind.segmented);  // it ran, and found no table: no world frame
+  EXPECT_FALSE(blind.matched);
+  EXPECT_TRUE(blind.observations.empty());
+  // The recognizers never ran, so they are due; the segmenter ran, so it is not.
+  const FrameResult next = perception.process(f.frame, std::nullopt, 0.1);
+  EXPECT_FALSE(next.segmented);
+  EXPECT_TRUE(next.matched);
+  EXPECT_FALSE(all_of_kind<kb::Recognition>(next.observations).empty());
 }
 
 TEST(PerceptionRunner, AFrameThatThrowsLeavesItsSourcesDueForTheNextFrame) {

@@ -98,6 +98,16 @@ TEST(Segmentation, OptionsOutOfRangeAreRefusedByName) {
   EXPECT_THAT(
       [&] { (void)segment_tabletop(RgbdFrame{}, o); },
       ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("seed_resolution")));
+  o = {};
+  o.colour_split_hue_deg = 200;
+  EXPECT_THAT([&] { (void)segment_tabletop(RgbdFrame{}, o); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("colour_split_hue_deg")));
+  o = {};
+  o.supervoxel_colour_importance = std::numeric_limits<double>::infinity();
+  EXPECT_THAT([&] { (void)segment_tabletop(RgbdFrame{}, o); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("supervoxel_colour_importance")));
 }
 
 TEST(Segmentation, PointsAndColoursOfDifferentCountsAreRefused) {

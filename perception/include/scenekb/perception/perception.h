@@ -63,10 +63,12 @@ class Perception {
   /// `camera`, in the world frame. Without a camera pose the world frame is the table's
   /// that segmentation fits (segmentation.h): the table is then fitted on every frame where
   /// a source is due (its segments reported only when segmentation is), and a frame where
-  /// no table is found gives no observations. A source's run counts only once the frame is
-  /// done: when processing throws, every source that was due stays due for the next frame.
-  /// @throws std::invalid_argument for a time earlier than the last frame's, or what the
-  /// segmenter throws for a malformed frame.
+  /// no table is found gives no observations: the segmenter has run (`segmented`, if it was
+  /// due), the recognizers have not, and stay due. A source's run counts only once the
+  /// frame is done: when processing throws, every source that was due stays due, and the
+  /// frame does not count as the last one.
+  /// @throws std::invalid_argument for a time earlier than the last frame processed without
+  /// an error, or what the segmenter throws for a malformed frame.
   FrameResult process(const RgbdFrame& frame, const std::optional<kb::CameraPose>& camera,
                       double t);
 

@@ -30,7 +30,7 @@ enum class Clustering {
 
 struct SegmenterOptions {
   // The table plane.
-  double voxel_size = 0.01;        // leaf of the downsampled cloud RANSAC sees, metres
+  double voxel_size = 0.02;        // leaf of the downsampled cloud RANSAC sees, metres
   double plane_threshold = 0.012;  // a point this close to the plane is on it
   int ransac_iterations = 1000;
   // Objects: points between these heights above the plane, inside its outline.
@@ -45,11 +45,13 @@ struct SegmenterOptions {
   double voxel_resolution = 0.008;
   double seed_resolution = 0.03;
   double concavity_tolerance_deg = 10.0;
-  double min_segment_share = 0.05;  // a convex part smaller than this share of its cluster
-                                    // is merged into its neighbour
-  /// Neighbouring supervoxels whose mean hues differ by more than this (degrees) are kept
-  /// apart, as if their edge were concave, when both are at least this saturated: two
-  /// blocks stacked flush have no concave edge between them. 0: colour is not used.
+  double min_segment_share = 0.05;  // a convex part of at most this share of its cluster's
+                                    // supervoxels is merged into its largest neighbour
+  /// Neighbouring supervoxels whose mean hues differ by more than this (degrees) are not
+  /// grouped together by the convex split, when both have a hue: HSV saturation at least
+  /// colour_split_min_saturation and value at least 0.15. Two blocks stacked flush have no
+  /// concave edge between them; of clearly different hues, they part. A block on a white,
+  /// grey or dark one still merges with it. 0: hue is not used.
   double colour_split_hue_deg = 40;
   double colour_split_min_saturation = 0.25;
   /// How much a voxel's colour counts, against its position and normal, when supervoxels
