@@ -39,10 +39,11 @@ void print_boxes(const sp::Segmentation& s, const sp::LabelledFrame& input) {
     std::printf("      heights min %.4f 0.5%% %.4f 2%% %.4f 98%% %.4f max %.4f\n", quantile(hs, 0),
                 quantile(hs, 0.005), quantile(hs, 0.02), quantile(hs, 0.98), quantile(hs, 1));
     std::printf(
-        "    segment %d (object %u): bottom %.4f top %.4f footprint %.3f x %.3f at (%.3f, %.3f)\n",
+        "    segment %d (object %u): bottom %.4f top %.4f footprint %.3f x %.3f at (%.3f, %.3f) "
+        "hsv %.0f %.2f %.2f\n",
         f.id, most == count.end() ? 0U : most->first, g.centroid.z() - g.extents.z() / 2,
         g.centroid.z() + g.extents.z() / 2, g.extents.x(), g.extents.y(), g.centroid.x(),
-        g.centroid.y());
+        g.centroid.y(), g.hsv.x(), g.hsv.y(), g.hsv.z());
   }
   std::map<unsigned, std::vector<double>> heights;
   for (std::size_t i = 0; i < input.labels.size(); ++i) {
