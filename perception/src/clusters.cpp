@@ -60,7 +60,7 @@ std::vector<std::vector<int>> organized_clusters(const Cloud::Ptr& cloud,
   return clusters;
 }
 
-// Hue (degrees) and saturation (0..1), HSV's, of a colour of 0..255 channels.
+// Hue (degrees), saturation and value (0..1), HSV's, of a colour of 0..255 channels.
 struct HueSaturation {
   double hue = 0, saturation = 0, value = 0;
 };

@@ -59,8 +59,16 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
   const bool segment_due = is_due(options_.segmentation, last_segmentation_, t);
   const bool linemod_due = is_due(options_.linemod, last_linemod_, t);
   const bool hs_due = is_due(options_.linemod_hs, last_linemod_hs_, t);
-  if (!segment_due && !linemod_due && !hs_due) {
+  // Called on the way out of a frame done: what ran, ran at `t`.
+  auto done = [&](bool recognizers_ran) {
     last_t_ = t;
+    if (segment_due) last_segmentation_ = t;
+    if (recognizers_ran && linemod_due) last_linemod_ = t;
+    if (recognizers_ran && hs_due) last_linemod_hs_ = t;
+    result.segmented = segment_due;
+  };
+  if (!segment_due && !linemod_due && !hs_due) {
+    done(false);
     return result;
   }
 
@@ -78,9 +86,7 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
   } else {
     // No world frame: the recognizers did not run, and stay due; the segmenter did (and found
     // no table).
-    last_t_ = t;
-    if (segment_due) last_segmentation_ = t;
-    result.segmented = segment_due;
+    done(false);
     return result;
   }
   const Eigen::Isometry3d world_from_camera = pose.world_from_camera();
@@ -119,7 +125,6 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
     for (const Detection& d : result.linemod_hs)
       result.observations.push_back({t, recognizer_->to_recognition(d, pose, "linemod_hs")});
   }
-  result.segmented = segment_due;
   if (segment_due && segmentation->table) {
     const Eigen::Isometry3d world_from_table =
         world_from_camera * segmentation->table->table_from_camera.inverse();
@@ -128,10 +133,7 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
     result.segments = std::move(segmentation->segments);
   }
   result.observations.push_back({t, kb::Tick{}});
-  last_t_ = t;
-  if (segment_due) last_segmentation_ = t;
-  if (linemod_due) last_linemod_ = t;
-  if (hs_due) last_linemod_hs_ = t;
+  done(true);
   return result;
 }
 

@@ -59,15 +59,17 @@ void check_templates(const cv::linemod::Detector& detector, const std::string& p
           throw PerceptionError(path, which + " is on a pyramid level that does not exist");
         if (t.features.empty()) throw PerceptionError(path, which + " has no features");
         for (const cv::linemod::Feature& f : t.features) {
-          const std::string feature = " has a feature at (" + std::to_string(f.x) + ", " +
-                                      std::to_string(f.y) + ") of label " + std::to_string(f.label);
+          // Built only for an error: a file holds about a hundred thousand features.
+          auto feature = [&] {
+            return which + " has a feature at (" + std::to_string(f.x) + ", " +
+                   std::to_string(f.y) + ") of label " + std::to_string(f.label);
+          };
           // OpenCV puts features on the box's far edges too: x == width is inside.
           if (f.x < 0 || f.y < 0 || f.x > t.width || f.y > t.height)
-            throw PerceptionError(path, which + feature + ", outside its " +
-                                            std::to_string(t.width) + "x" +
-                                            std::to_string(t.height) + " box");
+            throw PerceptionError(path, feature() + ", outside its " + std::to_string(t.width) +
+                                            "x" + std::to_string(t.height) + " box");
           if (f.label < 0 || f.label > 7)
-            throw PerceptionError(path, which + feature + ": labels are 0..7");
+            throw PerceptionError(path, feature() + ": labels are 0..7");
         }
       }
     }
