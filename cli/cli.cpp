@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -20,6 +21,8 @@
 #include <new>
 #include <optional>
 #include <ostream>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "read_file.h"
@@ -432,6 +435,46 @@ int graph(const Options& o, std::ostream& out, std::ostream& err) {
   return written(out, err) ? 0 : 1;
 }
 
+// A finite number, all of the text (std::stod alone takes "525abc" for 525 and "nan").
+std::optional<double> finite_number(const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::logic_error&) {
+    return std::nullopt;
+  }
+  if (used != text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+const CLI::Validator kFiniteNumber(
+    [](std::string& text) -> std::string {
+      if (finite_number(text)) return {};
+      return "expects a finite number, not '" + internal::brief(text) + "'";
+    },
+    "NUMBER");
+
+const CLI::Validator kPositiveNumber(
+    [](std::string& text) -> std::string {
+      if (const auto v = finite_number(text); v && *v > 0) return {};
+      return "expects a finite number above 0, not '" + internal::brief(text) + "'";
+    },
+    "NUMBER");
+
+const CLI::Validator kUnitInterval(
+    [](std::string& text) -> std::string {
+      if (const auto v = finite_number(text); v && *v >= 0 && *v <= 1) return {};
+      return "expects a number within 0..1, not '" + internal::brief(text) + "'";
+    },
+    "NUMBER");
+
+const CLI::Validator kNotEmpty(
+    [](std::string& text) -> std::string {
+      return text.empty() ? std::string("expects a path, not an empty one") : std::string();
+    },
+    "PATH");
+
 // A count such as a limit: digits, at least 1.
 const CLI::Validator kPositiveCount(
     [](std::string& text) -> std::string {
@@ -533,20 +576,26 @@ struct Grammar {
     color->needs(depth);
     cloud->excludes(depth);
     cloud->excludes(color);
-    perceive->add_option("--depth-scale", p.depth_scale, "metres per depth unit")
-        ->capture_default_str()
-        ->check(CLI::PositiveNumber);
-    perceive->add_option("--fx", p.fx, "focal length in pixels (image pair)")
-        ->capture_default_str()
-        ->check(CLI::PositiveNumber);
-    perceive->add_option("--fy", p.fy, "focal length in pixels (image pair)")
-        ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+    // The camera of an image pair. A PCD file says nothing of its camera but its size, and
+    // a 640x480 cloud gets the Kinect's (pcd.h): these are refused with one rather than
+    // silently ignored.
+    CLI::Option* depth_scale =
+        perceive->add_option("--depth-scale", p.depth_scale, "metres per depth unit")
+            ->capture_default_str()
+            ->check(kPositiveNumber);
+    CLI::Option* fx = perceive->add_option("--fx", p.fx, "focal length in pixels (image pair)")
+                          ->capture_default_str()
+                          ->check(kPositiveNumber);
+    CLI::Option* fy = perceive->add_option("--fy", p.fy, "focal length in pixels (image pair)")
+                          ->capture_default_str()
+                          ->check(kPositiveNumber);
     CLI::Option* cx =
-        perceive->add_option("--cx", p.cx, "principal point (default: the image's centre)");
-    CLI::Option* cy = perceive->add_option("--cy", p.cy, "principal point");
+        perceive->add_option("--cx", p.cx, "principal point (default: the image's centre)")
+            ->check(kFiniteNumber);
+    CLI::Option* cy = perceive->add_option("--cy", p.cy, "principal point")->check(kFiniteNumber);
     cx->needs(cy);
     cy->needs(cx);
+    for (CLI::Option* camera : {depth_scale, fx, fy, cx, cy}) cloud->excludes(camera);
     perceive->add_option("--rules", p.rules, "the rule file (default: rules/tabletop.yaml)")
         ->type_name("FILE")
         ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
@@ -555,7 +604,8 @@ struct Grammar {
         ->check(CLI::IsMember({"convex", "euclidean"}));
     perceive->add_flag("--json", p.json, "one JSON document");
     perceive->add_option("--annotate", p.annotate, "write the colour image with the segments")
-        ->type_name("OUT.png");
+        ->type_name("OUT.png")
+        ->check(kNotEmpty);
     CLI::Option* models =
         perceive
             ->add_option("--models", p.models,
@@ -571,7 +621,7 @@ struct Grammar {
         ->needs(models);
     perceive->add_option("--threshold", p.threshold, "LINE-MOD's least similarity, 0..1")
         ->capture_default_str()
-        ->check(CLI::Range(0.0, 1.0))
+        ->check(kUnitInterval)
         ->needs(models);
     perceive->add_option("--source", p.source, "linemod_hs (shape and colour) or linemod (shape)")
         ->capture_default_str()

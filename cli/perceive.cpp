@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <ostream>
+#include <string>
+#include <system_error>
 
 #include "scenekb/kb/world_model.h"
 #include "scenekb/perception/errors.h"
@@ -144,6 +146,18 @@ int perceive(const PerceiveOptions& o, std::ostream& out, std::ostream& err) {
     return 1;
   }
   try {
+    // The rule file first: a bad one is an error before the frame is segmented (or models
+    // trained), not after.
+    kb::WorldModel model(rules);
+    // The annotated image must not overwrite an input.
+    for (const std::string& input : {o.cloud, o.depth, o.color}) {
+      std::error_code ec;
+      if (!o.annotate.empty() && !input.empty() &&
+          std::filesystem::equivalent(o.annotate, input, ec)) {
+        err << "scenekb: error: " << o.annotate << ": --annotate would overwrite an input\n";
+        return 1;
+      }
+    }
     sp::RgbdFrame frame;
     if (!o.cloud.empty()) {
       frame = sp::read_pcd(o.cloud).frame;
@@ -185,14 +199,16 @@ int perceive(const PerceiveOptions& o, std::ostream& out, std::ostream& err) {
       for (const sp::Detection& d : o.source == "linemod" ? result.linemod : result.linemod_hs)
         recognized.push_back(
             {d, recognizer->to_recognition(d, result.table->camera_pose, o.source)});
-    kb::WorldModel model(rules);
     const std::vector<sp::SegmentRelation> relations = sp::relate_segments(segmentation, model);
     std::vector<sp::Detection> drawn;
     drawn.reserve(recognized.size());
     for (const Recognized& x : recognized) drawn.push_back(x.detection);
     if (!o.annotate.empty()) sp::write_annotated(o.annotate, frame, segmentation, relations, drawn);
     if (o.json) {
-      out << to_json(segmentation, recognized, relations, input_name(o)).dump() << "\n";
+      // A file name need not be UTF-8; JSON must be: bytes that are not become U+FFFD.
+      out << to_json(segmentation, recognized, relations, input_name(o))
+                 .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+          << "\n";
     } else {
       print_text(out, segmentation, recognized, relations);
     }

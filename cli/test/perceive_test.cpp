@@ -136,6 +136,56 @@ TEST_F(Perceive, AWrongCommandLineIsAUsageError) {
   EXPECT_EQ(perceive(args), 2);
 }
 
+TEST_F(Perceive, ACameraNumberThatIsNotFiniteOrNotAllNumberIsAUsageError) {
+  for (const char* bad : {"nan", "inf", "-inf", "525abc", "", "0"}) {
+    std::vector<std::string> args = pair();
+    args.insert(args.end(), {"--fx", bad});
+    EXPECT_EQ(perceive(args), 2) << bad;
+    EXPECT_THAT(err_, HasSubstr("expects a finite number above 0")) << bad;
+  }
+  std::vector<std::string> args = pair();
+  args.insert(args.end(), {"--cx", "nan", "--cy", "240"});
+  EXPECT_EQ(perceive(args), 2);
+  EXPECT_THAT(err_, HasSubstr("expects a finite number"));
+}
+
+TEST_F(Perceive, ACameraGivenWithACloudIsAUsageErrorNotIgnored) {
+  // A PCD file's camera comes from its size (pcd.h): --fx would be silently ignored.
+  EXPECT_EQ(perceive({(dir_ / "cloud.pcd").string(), "--fx", "1050"}), 2);
+  EXPECT_THAT(err_, HasSubstr("excludes"));
+}
+
+TEST_F(Perceive, AnAnnotatedImageThatWouldOverwriteAnInputIsRefused) {
+  std::vector<std::string> args = pair();
+  args.insert(args.end(), {"--annotate", (dir_ / "depth.png").string()});
+  EXPECT_EQ(perceive(args), 1);
+  EXPECT_THAT(err_, HasSubstr("--annotate would overwrite an input"));
+  EXPECT_EQ(perceive({"--depth", (dir_ / "depth.png").string(), "--color",
+                      (dir_ / "color.png").string(), "--annotate", ""}),
+            2);
+}
+
+TEST_F(Perceive, AFileNameThatIsNotUtf8StillGivesValidJson) {
+  const std::filesystem::path odd = dir_ / "d\xff\xfe.png";
+  std::filesystem::copy_file(dir_ / "depth.png", odd);
+  EXPECT_EQ(perceive({"--json", "--depth", odd.string(), "--color", (dir_ / "color.png").string()}),
+            0)
+      << err_;
+  const nlohmann::json doc = nlohmann::json::parse(out_);  // throws if it is not JSON
+  EXPECT_EQ(doc["segments"].size(), 2U);
+}
+
+TEST_F(Perceive, ABadRuleFileIsReportedBeforeTheFrameIsRead) {
+  std::ofstream(dir_ / "bad.yaml") << "rules: [\n";
+  std::ostringstream out, err;
+  const int status = run({"perceive", "--rules", (dir_ / "bad.yaml").string(), "--depth",
+                          "/dev/zero", "--color", (dir_ / "color.png").string()},
+                         out, err);
+  EXPECT_EQ(status, 1);
+  EXPECT_THAT(err.str(), HasSubstr("bad.yaml"));
+  EXPECT_THAT(err.str(), ::testing::Not(HasSubstr("/dev/zero")));
+}
+
 // The two boxes of the scene as models, with few training views (a second of training).
 constexpr const char* kModels = R"(version: 1
 models:

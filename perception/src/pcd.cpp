@@ -48,7 +48,11 @@ LabelledFrame read_pcd(const std::string& path) {
   const detail::PcdLayout layout = detail::check_pcd_file(path);
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
-  if (reader.read(path, blob) < 0) throw PerceptionError(path, "cannot read it as a PCD file");
+  Eigen::Vector4f origin = Eigen::Vector4f::Zero();
+  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
+  int version = 0;
+  if (reader.read(path, blob, origin, orientation, version) < 0)
+    throw PerceptionError(path, "cannot read it as a PCD file");
   const std::size_t n = static_cast<std::size_t>(blob.width) * blob.height;
   if (n != static_cast<std::size_t>(layout.points) || blob.data.size() != n * blob.point_step)
     throw PerceptionError(path, "PCL read another cloud than the header describes");
@@ -75,7 +79,14 @@ LabelledFrame read_pcd(const std::string& path) {
     pcl::fromPCLPointCloud2(blob, cloud);
     for (std::size_t i = 0; i < n; ++i) frame.points[i] = cloud.points[i].getVector3fMap();
   }
+  // VIEWPOINT is the sensor's pose in the points' frame: the points are brought into the
+  // sensor's own frame, the camera frame the segmenter works in (z along the view).
+  const Eigen::Vector3f sensor_origin = origin.head<3>();
+  const Eigen::Quaternionf sensor_orientation = orientation.normalized();
+  const bool moved =
+      !sensor_origin.isZero() || !sensor_orientation.isApprox(Eigen::Quaternionf::Identity());
   for (Eigen::Vector3f& p : frame.points) {
+    if (moved) p = sensor_orientation.conjugate() * (p - sensor_origin);
     if (!(p.z() > 0) || !p.allFinite()) p = Eigen::Vector3f(nan, nan, nan);
   }
   if (has_field(blob, "label")) {

@@ -17,10 +17,19 @@ namespace scenekb::perception::detail {
 
 namespace {
 
+// Words split as PCL's reader splits them: at spaces, tabs and carriage returns only. Any
+// other byte (a vertical tab, say) is part of a word, so that a line PCL would skip is a
+// bad word here, not a good line.
 std::vector<std::string> words(const std::string& line) {
-  std::istringstream in(line);
   std::vector<std::string> out;
-  for (std::string w; in >> w;) out.push_back(w);
+  std::size_t start = 0;
+  while (start < line.size()) {
+    const std::size_t begin = line.find_first_not_of(" \t\r", start);
+    if (begin == std::string::npos) break;
+    const std::size_t end = std::min(line.find_first_of(" \t\r", begin), line.size());
+    out.push_back(line.substr(begin, end - begin));
+    start = end;
+  }
   return out;
 }
 
@@ -111,6 +120,12 @@ class HeaderReader {
       if ((f.name == "rgb" || f.name == "rgba" || f.name == "label") &&
           (f.size != 4 || f.count != 1))
         fail(lines["FIELDS"], "field '" + f.name + "' must be one 4-byte value");
+      // PCL takes a colour only of these types; of another it drops the colour with a
+      // warning, and every point would be black.
+      if (f.name == "rgb" && f.type != 'F' && f.type != 'U')
+        fail(lines["TYPE"], "field 'rgb' must be of TYPE F or U, not " + std::string(1, f.type));
+      if (f.name == "rgba" && f.type != 'U')
+        fail(lines["TYPE"], "field 'rgba' must be of TYPE U, not " + std::string(1, f.type));
     }
     for (const char* axis : {"x", "y", "z"})
       if (std::none_of(layout.fields.begin(), layout.fields.end(),

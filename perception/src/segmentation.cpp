@@ -63,11 +63,16 @@ Segmentation segment_tabletop(const RgbdFrame& frame, const SegmenterOptions& op
   }
   for (std::vector<int>& part : parts)
     out.segments.push_back(detail::describe_segment(frame, *out.table, std::move(part), options));
-  // Reported left to right in the image, so that ids read like the picture.
+  // Reported left to right in the image, so that ids read like the picture: by the image
+  // column of the centroid, x / z (camera x alone orders near and far ones wrongly). A
+  // cloud in some other frame may put a centroid at z <= 0: x then, so that the order is
+  // still a total one.
+  auto column = [](const FoundSegment& s) {
+    const Eigen::Vector3d& c = s.camera_centroid;
+    return c.z() > 1e-9 ? c.x() / c.z() : c.x();
+  };
   std::sort(out.segments.begin(), out.segments.end(),
-            [](const FoundSegment& a, const FoundSegment& b) {
-              return a.camera_centroid.x() < b.camera_centroid.x();
-            });
+            [&](const FoundSegment& a, const FoundSegment& b) { return column(a) < column(b); });
   for (std::size_t k = 0; k < out.segments.size(); ++k)
     out.segments[k].id = static_cast<int>(k) + 1;
   return out;

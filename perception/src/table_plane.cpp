@@ -5,7 +5,6 @@
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
-#include <pcl/filters/voxel_grid.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/segmentation/sac_segmentation.h>
@@ -36,25 +35,30 @@ Eigen::Isometry3d table_frame(const Eigen::Vector3d& normal, const Eigen::Vector
 
 std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
                                 const SegmenterOptions& options) {
-  // RANSAC sees a sparse sample. An organized cloud is sampled on its pixel grid, every
-  // `stride` pixels: as many as a voxel of voxel_size spans seen from 2 m (2 for the Kinect
-  // and 1 cm). A voxel grid over 300 000 points costs more than the fit itself.
-  auto downsampled = std::make_shared<Cloud>();
+  // RANSAC sees a sparse sample of the finite points, taken evenly along the cloud: for an
+  // organized cloud every stride^2-th, stride being the pixels a voxel of voxel_size spans
+  // seen from 2 m (5 for the Kinect and 2 cm); for an unorganized one at most about
+  // kMostUnorganizedSample. Every stride-th pixel of every stride-th row would be cheaper,
+  // but a sensor's dead columns or rows can fall exactly on those and hide the table. (A
+  // voxel grid costs more than the fit itself, and one point 1e30 away makes PCL's give up.)
+  std::size_t finite = 0;
+  for (const Point& p : cloud.points)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) ++finite;
+  std::size_t every = 1;
   if (cloud.isOrganized() && frame.intrinsics) {
-    const int stride =
-        std::max(1, static_cast<int>(options.voxel_size * frame.intrinsics->fx / 2.0));
-    for (std::uint32_t v = 0; v < cloud.height; v += stride)
-      for (std::uint32_t u = 0; u < cloud.width; u += stride) {
-        const Point& p = cloud.at(u, v);
-        if (std::isfinite(p.z)) downsampled->push_back(p);
-      }
+    const auto stride = static_cast<std::size_t>(
+        std::max(1, static_cast<int>(options.voxel_size * frame.intrinsics->fx / 2.0)));
+    every = stride * stride;
   } else {
-    pcl::VoxelGrid<Point> grid;
-    grid.setInputCloud(std::make_shared<Cloud>(cloud));
-    const auto leaf = static_cast<float>(options.voxel_size);
-    grid.setLeafSize(leaf, leaf, leaf);
-    grid.filter(*downsampled);
+    constexpr std::size_t kMostUnorganizedSample = 20000;
+    every = std::max<std::size_t>(1, finite / kMostUnorganizedSample);
   }
+  auto downsampled = std::make_shared<Cloud>();
+  downsampled->reserve(finite / every + 1);
+  std::size_t k = 0;
+  for (const Point& p : cloud.points)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && k++ % every == 0)
+      downsampled->push_back(p);
   if (downsampled->size() < 3) return std::nullopt;
 
   pcl::SACSegmentation<Point> ransac;

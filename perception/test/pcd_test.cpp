@@ -52,6 +52,17 @@ TEST_F(PcdFiles, AGoodAsciiCloudIsRead) {
   EXPECT_FLOAT_EQ(f.frame.points[1].x(), 1.0F);
 }
 
+TEST_F(PcdFiles, PointsComeInTheSensorsFrameWhicheverViewpointTheFileHas) {
+  // The sensor 2 m up the file's z axis, turned half a turn about x: it looks down.
+  write(
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 2 0 1 0 "
+      "0\nPOINTS 1\nDATA ascii\n0.1 0.2 0.5\n");
+  const LabelledFrame f = read_pcd(path_.string());
+  ASSERT_EQ(f.frame.size(), 1U);
+  EXPECT_TRUE(f.frame.points[0].isApprox(Eigen::Vector3f(0.1F, -0.2F, 1.5F)))
+      << f.frame.points[0].transpose();
+}
+
 TEST_F(PcdFiles, ANegativeCountIsRefusedAtItsLine) {
   // PCL drops the field with a warning, then crashes.
   write(header("-1 1 1") + kThreePoints);
@@ -76,6 +87,17 @@ TEST_F(PcdFiles, AHeaderWhoseDataLineEndsTheFileHasAnEmptyBody) {
   EXPECT_THAT(error(), HasSubstr("the binary body has 0 bytes, the header describes 36"));
 }
 
+TEST_F(PcdFiles, AColourOfATypePclWouldDropIsRefusedNotBlackened) {
+  write(
+      "FIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F I\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA "
+      "ascii\n0 0 1 255\n");
+  EXPECT_THAT(error(), HasSubstr("line 3: field 'rgb' must be of TYPE F or U, not I"));
+  write(
+      "FIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA "
+      "ascii\n0 0 1 255\n");
+  EXPECT_THAT(error(), HasSubstr("line 3: field 'rgba' must be of TYPE U, not F"));
+}
+
 TEST_F(PcdFiles, CoordinatesThatAreNotFourByteFloatsAreRefused) {
   // PCL would find no float x and leave every coordinate zero.
   write(header("1 1 1", 3, "ascii", "U F F") + kThreePoints);
@@ -89,6 +111,9 @@ TEST_F(PcdFiles, AsciiValuesThatAreNotNumbersOrTooFewAreRefusedAtTheirLine) {
   EXPECT_THAT(error(), HasSubstr("line 13: 2 values, the fields take 3"));
   write(header() + "0 0 1\n0 1 1\n");
   EXPECT_THAT(error(), HasSubstr("the ascii body has 2 points, POINTS says 3"));
+  // PCL splits at spaces, tabs and carriage returns only: it would skip this line.
+  write(header() + "0 0 1\n1\v0\v1\n0 1 1\n");
+  EXPECT_THAT(error(), HasSubstr("line 13: 1 values, the fields take 3"));
 }
 
 TEST_F(PcdFiles, AnUnknownDataKindOrHeaderLineIsRefused) {

@@ -18,7 +18,9 @@ struct LabelledFrame {
 
 /// Reads a PCD file with x, y, z and (optionally) rgb or rgba and label fields. A cloud of
 /// 640x480 (or 320x240) points gets the Kinect's intrinsics scaled to its size; other
-/// organized sizes get none. Points with a zero depth are made NaN.
+/// organized sizes get none. The points come in the sensor's frame: a VIEWPOINT other than
+/// the identity (the sensor's pose in the file's frame) is undone. Points at zero depth or
+/// behind the sensor are made NaN.
 /// @throws PerceptionError naming the file if it cannot be read or has no x, y, z.
 LabelledFrame read_pcd(const std::string& path);
 

@@ -9,6 +9,7 @@
 // `table->camera_pose` is where the camera is in that frame.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -30,7 +31,8 @@ enum class Clustering {
 
 struct SegmenterOptions {
   // The table plane.
-  double voxel_size = 0.02;        // leaf of the downsampled cloud RANSAC sees, metres
+  double voxel_size = 0.02;        // spacing of the sample RANSAC sees in an organized cloud,
+                                   // as seen from 2 m, metres
   double plane_threshold = 0.012;  // a point this close to the plane is on it
   int ransac_iterations = 1000;
   // Objects: points between these heights above the plane, inside its outline.
@@ -40,7 +42,9 @@ struct SegmenterOptions {
   Clustering clustering = Clustering::convex;
   double cluster_tolerance = 0.015;  // Euclidean neighbour distance, metres
   int min_points = 150;              // smaller clusters are noise
-  int max_points = 200000;
+  /// Larger clusters are dropped. Not a bound a tabletop needs (a near object at a high
+  /// resolution has hundreds of thousands of points): a caller's filter for walls and such.
+  int max_points = std::numeric_limits<int>::max();
   // Supervoxels and convexity (Clustering::convex).
   double voxel_resolution = 0.008;
   double seed_resolution = 0.03;
@@ -82,7 +86,7 @@ struct Table {
 };
 
 struct FoundSegment {
-  int id = 0;  // 1, 2, ... in the order the segments are reported (by camera-frame x)
+  int id = 0;  // 1, 2, ... left to right in the image (by the centroid's x / z)
   /// The observation: an oriented box in the table frame, its point count and mean colour.
   kb::Segment segment;
   /// Mean of its points in the camera frame, metres.
