@@ -40,7 +40,7 @@ std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
   // seen from 2 m (5 for the Kinect and 2 cm); for an unorganized one at most about
   // kMostUnorganizedSample. Every stride-th pixel of every stride-th row would be cheaper,
   // but a sensor's dead columns or rows can fall exactly on those and hide the table. (A
-  // voxel grid costs more than the fit itself, and one point 1e30 away makes PCL's give up.)
+  // voxel grid costs more than the fit itself.)
   std::size_t finite = 0;
   for (const Point& p : cloud.points)
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) ++finite;
