@@ -31,11 +31,20 @@ Eigen::Isometry3d table_frame(const Eigen::Vector3d& normal, const Eigen::Vector
   return t;
 }
 
+// A point the table can be made of: finite, and within a kilometre of the frame's origin. A
+// point on the table's plane 1e30 m away is an inlier, and PCL's refinement of the plane,
+// in floats, squares its coordinates into infinities: no table was found.
+constexpr float kFarthest = 1000.0F;
+
+bool usable(const Eigen::Vector3f& p) {
+  return p.allFinite() && p.squaredNorm() < kFarthest * kFarthest;
+}
+
 }  // namespace
 
 std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
                                 const SegmenterOptions& options) {
-  // RANSAC sees a sparse sample of the finite points, taken evenly along the cloud: for an
+  // RANSAC sees a sparse sample of the usable points, taken evenly along the cloud: for an
   // organized cloud every stride^2-th, stride being the pixels a voxel of voxel_size spans
   // seen from 2 m (5 for the Kinect and 2 cm); for an unorganized one at most about
   // kMostUnorganizedSample. Every stride-th pixel of every stride-th row would be cheaper,
@@ -43,7 +52,7 @@ std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
   // voxel grid costs more than the fit itself.)
   std::size_t finite = 0;
   for (const Point& p : cloud.points)
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) ++finite;
+    if (usable(p.getVector3fMap())) ++finite;
   std::size_t every = 1;
   if (cloud.isOrganized() && frame.intrinsics) {
     const auto stride = static_cast<std::size_t>(
@@ -57,8 +66,7 @@ std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
   downsampled->reserve(finite / every + 1);
   std::size_t k = 0;
   for (const Point& p : cloud.points)
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && k++ % every == 0)
-      downsampled->push_back(p);
+    if (usable(p.getVector3fMap()) && k++ % every == 0) downsampled->push_back(p);
   if (downsampled->size() < 3) return std::nullopt;
 
   pcl::SACSegmentation<Point> ransac;
@@ -83,7 +91,7 @@ std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < frame.points.size(); ++i) {
     const Eigen::Vector3f& p = frame.points[i];
-    if (!p.allFinite()) continue;
+    if (!usable(p)) continue;
     if (std::abs(height_above(table, p)) < options.plane_threshold) {
       table.inliers.push_back(static_cast<int>(i));
       sum += p.cast<double>();

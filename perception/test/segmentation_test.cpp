@@ -75,6 +75,18 @@ TEST(Segmentation, WithoutCompletionABoxStartsAtItsLowestKeptPoint) {
   EXPECT_GT(box.centroid.z() - box.extents.z() / 2, options.min_height);
 }
 
+TEST(Segmentation, APointOnThePlaneFarBeyondAnySensorDoesNotHideTheTable) {
+  // An inlier 1e30 m away once made PCL's plane refinement overflow: no table was found.
+  RgbdFrame f = table_with_box(0, 0, 0.08, 0.06, 0.05);
+  f.points.emplace_back(1e30F, 0.0F, 1.0F);
+  f.colors.push_back(Rgb{200, 200, 200});
+  f.width = static_cast<int>(f.points.size());
+  const Segmentation s = segment_tabletop(f);
+  ASSERT_TRUE(s.table.has_value());
+  EXPECT_EQ(s.segments.size(), 1U);
+  EXPECT_NEAR(s.table->camera_pose.position.z(), 1.0, 0.01);
+}
+
 TEST(Segmentation, AFrameWithoutDepthHasNoTableAndNoSegments) {
   RgbdFrame f;
   f.width = 64;
