@@ -33,6 +33,25 @@ std::vector<std::string> words(const std::string& line) {
   return out;
 }
 
+// A word as a message may quote it: control bytes (a vertical tab, say) as \xNN, and at
+// most 40 bytes of it.
+std::string quoted(const std::string& word) {
+  std::string out;
+  for (const char c : word.substr(0, 40)) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) {
+      constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  if (word.size() > 40) out += "...";
+  return "'" + out + "'";
+}
+
 class HeaderReader {
  public:
   explicit HeaderReader(std::string path) : path_(std::move(path)) {}
@@ -72,7 +91,7 @@ class HeaderReader {
                                           "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
       if (std::none_of(std::begin(kKeys), std::end(kKeys),
                        [&](const char* k) { return w[0] == k; }))
-        fail(line, "unknown header line '" + w[0] + "'");
+        fail(line, "unknown header line " + quoted(w[0]));
       if (values.count(w[0]) != 0) fail(line, "a second " + w[0] + " line");
       values[w[0]].assign(w.begin() + 1, w.end());
       lines[w[0]] = line;
@@ -210,7 +229,7 @@ class HeaderReader {
       for (const std::string& v : w) {
         char* end = nullptr;
         (void)std::strtod(v.c_str(), &end);
-        if (end == v.c_str() || *end != '\0') fail(line, "'" + v + "' is not a number");
+        if (end == v.c_str() || *end != '\0') fail(line, quoted(v) + " is not a number");
       }
       ++points;
     }

@@ -114,6 +114,8 @@ TEST_F(PcdFiles, AsciiValuesThatAreNotNumbersOrTooFewAreRefusedAtTheirLine) {
   // PCL splits at spaces, tabs and carriage returns only: it would skip this line.
   write(header() + "0 0 1\n1\v0\v1\n0 1 1\n");
   EXPECT_THAT(error(), HasSubstr("line 13: 1 values, the fields take 3"));
+  write(header() + "0 0 1\n1\v 0 1\n0 1 1\n");
+  EXPECT_THAT(error(), HasSubstr("line 13: '1\\x0b' is not a number"));
 }
 
 TEST_F(PcdFiles, AnUnknownDataKindOrHeaderLineIsRefused) {
