@@ -171,9 +171,16 @@ int perceive(const PerceiveOptions& o, std::ostream& out, std::ostream& err) {
     }
     std::shared_ptr<const sp::LinemodRecognizer> recognizer;
     if (!o.models.empty()) {
-      if (!frame.organized() || !frame.intrinsics) {
+      if (!frame.organized()) {
         err << "scenekb: error: " << input_name(o)
             << ": recognition needs an organized frame (an image), this cloud is not one\n";
+        return 1;
+      }
+      if (!frame.intrinsics) {
+        err << "scenekb: error: " << input_name(o) << ": recognition needs the camera, and a "
+            << frame.width << "x" << frame.height
+            << " cloud has none known (only 640x480 and its halves and quarters get the "
+               "Kinect's; give the frame as an image pair with --fx, --fy)\n";
         return 1;
       }
       const sp::ModelFile models = sp::read_model_file(o.models);
@@ -218,7 +225,8 @@ int perceive(const PerceiveOptions& o, std::ostream& out, std::ostream& err) {
   } catch (const std::bad_alloc&) {
     // The inputs are checked against their own headers, but a model file may still ask for
     // more than the machine has.
-    err << "scenekb: error: out of memory perceiving " << input_name(o) << "\n";
+    err << "scenekb: error: out of memory perceiving " << input_name(o)
+        << (o.models.empty() ? std::string() : " with the models of " + o.models) << "\n";
     return 1;
   } catch (const std::invalid_argument& e) {
     // A model file whose models give no templates (too small to see from the views), say.

@@ -15,7 +15,9 @@
 namespace scenekb::perception {
 
 TriangleMesh load_ply(const std::string& path, double scale) {
-  if (!std::filesystem::is_regular_file(path)) throw PerceptionError(path, "no such file");
+  if (!std::filesystem::is_regular_file(path))
+    throw PerceptionError(path,
+                          std::filesystem::exists(path) ? "is not a regular file" : "no such file");
   pcl::PolygonMesh polygons;
   pcl::PLYReader reader;
   if (reader.read(path, polygons) < 0) throw PerceptionError(path, "cannot read it as a PLY mesh");

@@ -71,9 +71,12 @@ TEST(Ply, AFaceNamingAMissingVertexIsAnErrorNamingTheFile) {
               ::testing::ThrowsMessage<PerceptionError>(::testing::AllOf(
                   ::testing::HasSubstr(path.string()), ::testing::HasSubstr("vertex 7"))));
   std::filesystem::remove(path);
-  EXPECT_THAT(
-      [] { (void)load_ply("/nonexistent/model.ply"); },
-      ::testing::ThrowsMessage<PerceptionError>(::testing::HasSubstr("/nonexistent/model.ply")));
+  EXPECT_THAT([] { (void)load_ply("/nonexistent/model.ply"); },
+              ::testing::ThrowsMessage<PerceptionError>(
+                  ::testing::HasSubstr("/nonexistent/model.ply: no such file")));
+  EXPECT_THAT([] { (void)load_ply("/dev/zero"); },
+              ::testing::ThrowsMessage<PerceptionError>(
+                  ::testing::HasSubstr("/dev/zero: is not a regular file")));
 }
 
 TEST(Ply, ANonFiniteVertexOrNonFloatCoordinatesAreRefused) {
