@@ -6,7 +6,7 @@
 find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
-add_library(scenekb_cli STATIC cli.cpp perceive.cpp replay.cpp)
+add_library(scenekb_cli STATIC cli.cpp perceive.cpp replay.cpp validators.cpp)
 target_include_directories(scenekb_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            PRIVATE ${PROJECT_SOURCE_DIR}/rules/src)
 target_link_libraries(scenekb_cli PUBLIC scenekb::rules scenekb::kb scenekb::perception

@@ -213,12 +213,18 @@ TEST(FlushStack, WithoutTheColourCutInOneColourOrOnAWhiteCubeTheCubesMakeOneSegm
   EXPECT_EQ(flush_stack(Rgb{220, 220, 220}, kRed).segments.size(), 1U);
 }
 
-TEST(PerceptionRunner, WithoutACameraPoseAFrameWithNoTableRunsTheSegmenterAndNotTheRecognizers) {
-  const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
+// Segmentation and LINE-MOD&HS once in ten seconds: a source that has run is not due again
+// within a test.
+Perception once_in_ten_seconds() {
   PerceptionOptions options = with_threshold();
   options.segmentation.period_s = 10;
   options.linemod_hs.period_s = 10;
-  Perception perception(options, recognizer());
+  return Perception(options, recognizer());
+}
+
+TEST(PerceptionRunner, WithoutACameraPoseAFrameWithNoTableRunsTheSegmenterAndNotTheRecognizers) {
+  const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
+  Perception perception = once_in_ten_seconds();
   RgbdFrame no_depth = f.frame;
   for (Eigen::Vector3f& p : no_depth.points) p.setConstant(std::nanf(""));
   const FrameResult blind = perception.process(no_depth, std::nullopt, 0.0);
@@ -234,10 +240,7 @@ TEST(PerceptionRunner, WithoutACameraPoseAFrameWithNoTableRunsTheSegmenterAndNot
 
 TEST(PerceptionRunner, AFrameThatThrowsLeavesItsSourcesDueForTheNextFrame) {
   const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
-  PerceptionOptions options = with_threshold();
-  options.segmentation.period_s = 10;
-  options.linemod_hs.period_s = 10;
-  Perception perception(options, recognizer());
+  Perception perception = once_in_ten_seconds();
   RgbdFrame broken = f.frame;
   broken.colors.pop_back();  // one colour short of the points: the segmenter refuses it
   EXPECT_THROW((void)perception.process(broken, f.camera, 0.0), std::invalid_argument);

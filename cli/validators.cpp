@@ -1,0 +1,69 @@
+#include "validators.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "syntax.h"
+
+namespace scenekb::cli {
+
+namespace {
+
+namespace internal = rules::internal;
+
+// A finite number, all of the text (std::stod alone takes "525abc" for 525 and "nan").
+std::optional<double> finite_number(const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::logic_error&) {
+    return std::nullopt;
+  }
+  if (used != text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+}  // namespace
+
+const CLI::Validator kFiniteNumber(
+    [](std::string& text) -> std::string {
+      if (finite_number(text)) return {};
+      return "expects a finite number, not '" + internal::brief(text) + "'";
+    },
+    "NUMBER");
+
+const CLI::Validator kPositiveNumber(
+    [](std::string& text) -> std::string {
+      if (const auto v = finite_number(text); v && *v > 0) return {};
+      return "expects a finite number above 0, not '" + internal::brief(text) + "'";
+    },
+    "NUMBER");
+
+const CLI::Validator kUnitInterval(
+    [](std::string& text) -> std::string {
+      if (const auto v = finite_number(text); v && *v >= 0 && *v <= 1) return {};
+      return "expects a number within 0..1, not '" + internal::brief(text) + "'";
+    },
+    "NUMBER");
+
+const CLI::Validator kNotEmpty(
+    [](std::string& text) -> std::string {
+      return text.empty() ? std::string("expects a path, not an empty one") : std::string();
+    },
+    "PATH");
+
+const CLI::Validator kPositiveCount(
+    [](std::string& text) -> std::string {
+      const bool digits =
+          !text.empty() && text.size() <= 19 &&
+          std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (digits && std::stoull(text) > 0) return {};
+      return "expects a whole number of at least 1, not '" + internal::brief(text) + "'";
+    },
+    "N");
+
+}  // namespace scenekb::cli
