@@ -210,8 +210,10 @@ int main(int argc, char** argv) {
     scenekb::kb::FieldOfView view;
     view.position = segmentation.table->camera_pose.position;
     view.orientation = segmentation.table->camera_pose.orientation;
-    view.horizontal_deg = segmentation.table->camera_pose.horizontal_fov_deg.value_or(58.0);
-    view.vertical_deg = segmentation.table->camera_pose.vertical_fov_deg.value_or(45.0);
+    view.horizontal_deg =
+        segmentation.table->camera_pose.horizontal_fov_deg.value_or(view.horizontal_deg);
+    view.vertical_deg =
+        segmentation.table->camera_pose.vertical_fov_deg.value_or(view.vertical_deg);
     view.margin_deg = kViewMarginDeg;
     view.near = kViewNear;
     view.far = kViewFar;
