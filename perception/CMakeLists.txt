@@ -31,6 +31,7 @@ add_library(scenekb_perception
   src/perception.cpp
   src/pose_refinement.cpp
   src/pcl_cloud.cpp
+  src/tiling_consensus.cpp
   src/rgbd_frame.cpp
   src/segment_box.cpp
   src/segmentation.cpp

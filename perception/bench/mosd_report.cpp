@@ -2,7 +2,7 @@
 // precision and recall, objects found, segments that merged objects. The figures of
 // docs/perception.md. Usage: mosd_report [--euclidean] [--boxes] [--seed R] [--voxel R]
 // [--ransac-voxel R]
-// [--colour-split DEG] [--colour-importance W] FILE.pcd...
+// [--colour-split DEG] [--colour-importance W] [--tilings 1|2] FILE.pcd...
 // --boxes adds each segment's box (bottom, top, footprint) and, for each labelled object, the
 // heights of its labelled points above the fitted plane: what a box's bottom should be.
 #include <algorithm>
@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
       options.supervoxel_colour_importance = std::stod(argv[++i]);
     } else if (std::strcmp(argv[i], "--colour-split") == 0 && i + 1 < argc) {
       options.colour_split_hue_deg = std::stod(argv[++i]);
+    } else if (std::strcmp(argv[i], "--tilings") == 0 && i + 1 < argc) {
+      options.second_tiling = std::stoi(argv[++i]) == 2;
     } else if (std::strcmp(argv[i], "--boxes") == 0) {
       boxes = true;
     } else {

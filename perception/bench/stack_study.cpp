@@ -5,7 +5,7 @@
 //
 // Usage: stack_study [--scenes N] [--first-seed S] [--seed-resolution R]
 //                    [--voxel-resolution R] [--concavity DEG] [--colour-split DEG]
-//                    [--colour-importance W]
+//                    [--colour-importance W] [--tilings 1|2]
 //                    [--quantile Q]
 //                    [--max-widening F] [--verbose]
 // Each seed draws a stack of two or three boxes (random sizes, offsets and turns), one box
@@ -139,6 +139,8 @@ int main(int argc, char** argv) {
       options.supervoxel_colour_importance = std::atof(argv[i + 1]);
     } else if (std::strcmp(argv[i], "--colour-split") == 0) {
       options.colour_split_hue_deg = std::atof(argv[i + 1]);
+    } else if (std::strcmp(argv[i], "--tilings") == 0) {
+      options.second_tiling = std::atoi(argv[i + 1]) == 2;
     } else if (std::strcmp(argv[i], "--quantile") == 0) {
       options.height_quantile = std::atof(argv[i + 1]);
     } else if (std::strcmp(argv[i], "--max-widening") == 0) {
@@ -147,7 +149,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: %s [--scenes N] [--first-seed S] [--seed-resolution R] "
                    "[--voxel-resolution R] [--concavity DEG] [--colour-split DEG] "
-                   "[--colour-importance W] [--quantile Q] "
+                   "[--colour-importance W] [--tilings 1|2] [--quantile Q] "
                    "[--max-widening F] [--verbose]\n",
                    argv[0]);
       return 2;

@@ -12,6 +12,8 @@
 #include <pcl/segmentation/organized_connected_component_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
 
+#include "tiling_consensus.h"
+
 namespace scenekb::perception::detail {
 
 namespace {
@@ -116,7 +118,35 @@ class ColourAwareLccp : public pcl::LCCPSegmentation<Point> {
     grouping_data_valid_ = true;
     mergeSmallSegments();
   }
+
+  // The supervoxel graph's edges, with supervoxels numbered by `index` (label -> 0..n-1).
+  std::vector<Tiling::Edge> edges(const std::map<std::uint32_t, int>& index) const {
+    std::vector<Tiling::Edge> out;
+    for (auto [edge, end] = boost::edges(sv_adjacency_list_); edge != end; ++edge) {
+      const std::uint32_t a = sv_adjacency_list_[boost::source(*edge, sv_adjacency_list_)];
+      const std::uint32_t b = sv_adjacency_list_[boost::target(*edge, sv_adjacency_list_)];
+      const auto& properties = sv_adjacency_list_[*edge];
+      out.push_back({index.at(a), index.at(b), properties.is_valid,
+                     concave(a, b, properties.normal_difference)});
+    }
+    return out;
+  }
+
+ private:
+  // LCCP's convexity criterion alone, without its sanity and smoothness checks: the
+  // surfaces bend towards each other's normals, by more than the tolerance.
+  bool concave(std::uint32_t a, std::uint32_t b, float normal_angle_deg) const {
+    const auto& from = *sv_label_to_supervoxel_map_.at(a);
+    const auto& to = *sv_label_to_supervoxel_map_.at(b);
+    const Eigen::Vector3f to_from = from.centroid_.getVector3fMap() - to.centroid_.getVector3fMap();
+    const Eigen::Vector3f n_from = from.normal_.getNormalVector3fMap().normalized();
+    const Eigen::Vector3f n_to = to.normal_.getNormalVector3fMap().normalized();
+    return normal_angle_deg >= concavity_tolerance_threshold_ &&
+           pcl::getAngle3D(to_from, n_from) > pcl::getAngle3D(to_from, n_to);
+  }
 };
+
+using SupervoxelMap = std::map<std::uint32_t, pcl::Supervoxel<Point>::Ptr>;
 
 }  // namespace
 
@@ -146,25 +176,13 @@ std::vector<std::vector<int>> euclidean_clusters(const Cloud::Ptr& cloud,
   return clusters;
 }
 
-std::vector<std::vector<int>> convex_parts(const Cloud& cloud, const std::vector<int>& cluster,
-                                           const SegmenterOptions& options) {
-  auto points = std::make_shared<Cloud>();
-  points->reserve(cluster.size());
-  for (int i : cluster) points->push_back(cloud[i]);
+namespace {
 
-  pcl::SupervoxelClustering<Point> supervoxels(static_cast<float>(options.voxel_resolution),
-                                               static_cast<float>(options.seed_resolution));
-  supervoxels.setUseSingleCameraTransform(false);
-  supervoxels.setInputCloud(points);
-  supervoxels.setColorImportance(static_cast<float>(options.supervoxel_colour_importance));
-  supervoxels.setSpatialImportance(1.0F);
-  supervoxels.setNormalImportance(4.0F);
-  std::map<std::uint32_t, pcl::Supervoxel<Point>::Ptr> voxels;
-  supervoxels.extract(voxels);
-  if (voxels.size() < 2) return {cluster};
+// The convex split of the supervoxels' input over their current tiling.
+Tiling convex_split(pcl::SupervoxelClustering<Point>& supervoxels, const SupervoxelMap& voxels,
+                    const SegmenterOptions& options) {
   std::multimap<std::uint32_t, std::uint32_t> adjacency;
   supervoxels.getSupervoxelAdjacency(adjacency);
-
   // Two blocks stacked flush have coplanar faces and no concave edge between them: a strong
   // change of hue cuts them apart where convexity cannot.
   ColourAwareLccp lccp;
@@ -179,31 +197,78 @@ std::vector<std::vector<int>> convex_parts(const Cloud& cloud, const std::vector
   lccp.setInputSupervoxels(voxels, adjacency);
   lccp.segment_with_colour_cuts(options);
 
+  std::map<std::uint32_t, int> index;  // supervoxel label -> 0..n-1
+  for (const auto& [label, voxel] : voxels) index.emplace(label, static_cast<int>(index.size()));
+  Tiling t;
+  t.edges = lccp.edges(index);
   pcl::PointCloud<pcl::PointXYZL>::Ptr labelled = supervoxels.getLabeledCloud();
-  lccp.relabelCloud(*labelled);
-
-  // Points that no supervoxel took (label 0) go with their nearest labelled neighbour.
-  // The tree is built only when some point needs it: its construction is dear.
-  std::vector<int> labelled_positions;
-  for (std::size_t i = 0; i < labelled->size(); ++i)
-    if ((*labelled)[i].label != 0) labelled_positions.push_back(static_cast<int>(i));
-  if (labelled_positions.empty()) return {cluster};
-  pcl::KdTreeFLANN<pcl::PointXYZL> nearest;
-  if (labelled_positions.size() < labelled->size())
-    nearest.setInputCloud(labelled, std::make_shared<pcl::Indices>(labelled_positions.begin(),
-                                                                   labelled_positions.end()));
-  std::map<std::uint32_t, std::vector<int>> parts;
-  pcl::Indices found(1);
-  std::vector<float> distances(1);
-  for (std::size_t i = 0; i < labelled->size(); ++i) {
-    std::uint32_t label = (*labelled)[i].label;
-    if (label == 0 && nearest.nearestKSearch((*labelled)[i], 1, found, distances) == 1)
-      label = (*labelled)[found[0]].label;
-    parts[label].push_back(cluster[i]);
+  t.supervoxel.reserve(labelled->size());
+  for (const pcl::PointXYZL& p : *labelled) {
+    const auto found = index.find(p.label);
+    t.supervoxel.push_back(found == index.end() ? -1 : found->second);
   }
+  lccp.relabelCloud(*labelled);
+  t.part.reserve(labelled->size());
+  for (const pcl::PointXYZL& p : *labelled)
+    t.part.push_back(p.label == 0 ? -1 : static_cast<int>(p.label));
+  return t;
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> convex_parts(const Cloud& cloud, const std::vector<int>& cluster,
+                                           const SegmenterOptions& options) {
+  auto points = std::make_shared<Cloud>();
+  points->reserve(cluster.size());
+  for (int i : cluster) points->push_back(cloud[i]);
+
+  pcl::SupervoxelClustering<Point> supervoxels(static_cast<float>(options.voxel_resolution),
+                                               static_cast<float>(options.seed_resolution));
+  supervoxels.setUseSingleCameraTransform(false);
+  supervoxels.setInputCloud(points);
+  supervoxels.setColorImportance(static_cast<float>(options.supervoxel_colour_importance));
+  supervoxels.setSpatialImportance(1.0F);
+  supervoxels.setNormalImportance(4.0F);
+  SupervoxelMap voxels;
+  supervoxels.extract(voxels);
+  if (voxels.size() < 2) return {cluster};
+  const Tiling first = convex_split(supervoxels, voxels, options);
+  std::vector<int> part = first.part;
+  if (options.second_tiling) {
+    supervoxels.refineSupervoxels(1, voxels);
+    if (voxels.size() >= 2) {
+      const auto least =
+          static_cast<std::size_t>(options.min_segment_share * static_cast<double>(cluster.size()));
+      const Tiling second = convex_split(supervoxels, voxels, options);
+      part = reconcile_tilings(first, second, least);
+      // A point of a small piece goes where most of its supervoxel went.
+      place_by_supervoxel(part, second.supervoxel);
+      place_by_supervoxel(part, first.supervoxel);
+    }
+  }
+
+  // Points of no supervoxel go with their nearest neighbour that has a part. The tree is
+  // built only when some point needs it: its construction is dear.
+  std::vector<int> placed;
+  for (std::size_t i = 0; i < part.size(); ++i)
+    if (part[i] >= 0) placed.push_back(static_cast<int>(i));
+  if (placed.empty()) return {cluster};
+  if (placed.size() < part.size()) {
+    pcl::KdTreeFLANN<Point> nearest;
+    nearest.setInputCloud(points, std::make_shared<pcl::Indices>(placed.begin(), placed.end()));
+    pcl::Indices found(1);
+    std::vector<float> distances(1);
+    std::vector<int> placed_part = part;  // neighbours are looked up among the first placing
+    for (std::size_t i = 0; i < part.size(); ++i)
+      if (part[i] < 0 && nearest.nearestKSearch((*points)[i], 1, found, distances) == 1)
+        placed_part[i] = part[static_cast<std::size_t>(found[0])];
+    part = std::move(placed_part);
+  }
+  std::map<int, std::vector<int>> parts;
+  for (std::size_t i = 0; i < part.size(); ++i) parts[part[i]].push_back(cluster[i]);
   std::vector<std::vector<int>> out;
   out.reserve(parts.size());
-  for (auto& [label, part] : parts) out.push_back(std::move(part));
+  for (auto& [label, members] : parts) out.push_back(std::move(members));
   return out;
 }
 

@@ -1,6 +1,7 @@
 # Real-data tests find ../shared/data (or $SCENEKB_DATA) at run time and skip when it is absent.
 set(SCENEKB_PERCEPTION_TESTS bop_test detection_score_test linemod_test mesh_test model_file_test pcd_test perception_test pose_refinement_test
-    segmentation_test synthetic_camera_test mosd_relations_test mosd_segmentation_test)
+    segmentation_test synthetic_camera_test tiling_consensus_test mosd_relations_test
+    mosd_segmentation_test)
 foreach(test ${SCENEKB_PERCEPTION_TESTS})
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE scenekb::perception scenekb_warnings GTest::gtest
@@ -10,3 +11,5 @@ foreach(test ${SCENEKB_PERCEPTION_TESTS})
     SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
 endforeach()
+# It tests an internal piece of the convex split, whose header is not public.
+target_include_directories(tiling_consensus_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)

@@ -26,10 +26,6 @@ struct Scene {
   const char* file;
   std::set<std::pair<int, int>> on;  // (upper, lower) objects
   std::set<int> on_table;
-  /// Why the segmenter does not yet get this scene right (docs/perception.md), or null. Such
-  /// a scene is an expected failure: the test skips saying why, and fails if it passes, so
-  /// that a fix is noticed and the scene moves back among the passing ones.
-  const char* known_failure = nullptr;
 };
 
 void PrintTo(const Scene& s, std::ostream* os) { *os << s.file; }
@@ -74,11 +70,6 @@ TEST_P(MosdStack, SegmentsThroughTheRuleFileGiveTheStacksOnAndOnTableRelations) 
     }
     if (r.name == "onTable") on_table.insert(object.at(r.segments[0]));
   }
-  if (scene.known_failure != nullptr) {
-    EXPECT_FALSE(on == scene.on && on_table == scene.on_table)
-        << "this known failure now passes: take it off the list";
-    GTEST_SKIP() << "known failure: " << scene.known_failure;
-  }
   EXPECT_EQ(on, scene.on);
   EXPECT_EQ(on_table, scene.on_table);
 }
@@ -95,19 +86,17 @@ INSTANTIATE_TEST_SUITE_P(
                       Scene{"test/test45.pcd", {{4, 2}, {8, 7}}, {2, 3, 5, 6, 7}}),
     scene_name);
 
-INSTANTIATE_TEST_SUITE_P(
-    ReportedCaptures, MosdStack,
-    ::testing::Values(
-        Scene{"test/test16.pcd", {{3, 2}, {4, 3}}, {2}}, Scene{"test/test18.pcd", {{3, 2}}, {2}},
-        Scene{"test/test19.pcd", {{3, 2}}, {2}}, Scene{"test/test20.pcd", {{3, 2}}, {2}},
-        Scene{"test/test21.pcd",
-              {{3, 2}, {4, 2}},
-              {2},
-              "box 3 lies on box 2 and overhangs it: no concave edge parts them, and they "
-              "make one segment"},
-        Scene{"test/test22.pcd", {{3, 2}, {2, 4}}, {4}}, Scene{"learn/learn20.pcd", {{3, 2}}, {2}},
-        Scene{"test/test31.pcd", {{4, 2}}, {2, 3}}, Scene{"test/test40.pcd", {{4, 3}}, {2, 3}}),
-    scene_name);
+INSTANTIATE_TEST_SUITE_P(ReportedCaptures, MosdStack,
+                         ::testing::Values(Scene{"test/test16.pcd", {{3, 2}, {4, 3}}, {2}},
+                                           Scene{"test/test18.pcd", {{3, 2}}, {2}},
+                                           Scene{"test/test19.pcd", {{3, 2}}, {2}},
+                                           Scene{"test/test20.pcd", {{3, 2}}, {2}},
+                                           Scene{"test/test21.pcd", {{3, 2}, {4, 2}}, {2}},
+                                           Scene{"test/test22.pcd", {{3, 2}, {2, 4}}, {4}},
+                                           Scene{"learn/learn20.pcd", {{3, 2}}, {2}},
+                                           Scene{"test/test31.pcd", {{4, 2}}, {2, 3}},
+                                           Scene{"test/test40.pcd", {{4, 3}}, {2, 3}}),
+                         scene_name);
 
 }  // namespace
 }  // namespace scenekb::perception

@@ -62,7 +62,8 @@ TEST(MosdSegmentation, SplittingAtConcaveEdgesSeparatesObjectsThatEuclideanClust
   }
   ASSERT_GT(objects, 30);
   // Measured: 34 of 37 objects found against 12 and 1 merge against 11 when written; 35 of 37
-  // since supervoxels weigh colour and strong hue edges cut (test45's split object whole).
+  // since supervoxels weigh colour and strong hue edges cut (test45's split object whole);
+  // 37 of 37 and no merge since a second tiling checks the first (test21's overhang).
   EXPECT_GE(found_convex, objects * 8 / 10);
   EXPECT_LT(found_euclidean, objects / 2);
   EXPECT_LT(merged_convex, merged_euclidean);

@@ -62,6 +62,11 @@ struct SegmenterOptions {
   /// grow: above 0, a supervoxel keeps to one side of a colour edge on a flat face, so that
   /// the colour cut above has a boundary to cut at.
   double supervoxel_colour_importance = 1;
+  /// The convex split runs on a second tiling of supervoxels too (the first, refined once),
+  /// and points are parted where either tiling parts them. Where two objects' outlines
+  /// cross, one supervoxel can straddle both and join them by one convex edge; the other
+  /// tiling seldom places a supervoxel the same way. Costs a second LCCP run.
+  bool second_tiling = true;
   // Boxes.
   double height_quantile = 0.02;  // a box spans its points' heights from this quantile to
                                   // 1 - it: stray points at an edge do not stretch it
