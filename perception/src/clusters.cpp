@@ -119,15 +119,21 @@ class ColourAwareLccp : public pcl::LCCPSegmentation<Point> {
     mergeSmallSegments();
   }
 
-  // The supervoxel graph's edges, with supervoxels numbered by `index` (label -> 0..n-1).
-  std::vector<Tiling::Edge> edges(const std::map<std::uint32_t, int>& index) const {
+  // The supervoxel graph's edges, with supervoxels numbered by `index` (label -> 0..n-1). An
+  // edge parts when its surfaces are concave or its colours are cut, whether or not
+  // another check (sanity, smoothness) already made it invalid.
+  std::vector<Tiling::Edge> edges(const std::map<std::uint32_t, int>& index,
+                                  const SegmenterOptions& options) const {
     std::vector<Tiling::Edge> out;
     for (auto [edge, end] = boost::edges(sv_adjacency_list_); edge != end; ++edge) {
       const std::uint32_t a = sv_adjacency_list_[boost::source(*edge, sv_adjacency_list_)];
       const std::uint32_t b = sv_adjacency_list_[boost::target(*edge, sv_adjacency_list_)];
       const auto& properties = sv_adjacency_list_[*edge];
       out.push_back({index.at(a), index.at(b), properties.is_valid,
-                     concave(a, b, properties.normal_difference)});
+                     concave(a, b, properties.normal_difference) ||
+                         (options.colour_split_hue_deg > 0 &&
+                          hues_differ(sv_label_to_supervoxel_map_.at(a)->centroid_,
+                                      sv_label_to_supervoxel_map_.at(b)->centroid_, options))});
     }
     return out;
   }
@@ -200,7 +206,7 @@ Tiling convex_split(pcl::SupervoxelClustering<Point>& supervoxels, const Supervo
   std::map<std::uint32_t, int> index;  // supervoxel label -> 0..n-1
   for (const auto& [label, voxel] : voxels) index.emplace(label, static_cast<int>(index.size()));
   Tiling t;
-  t.edges = lccp.edges(index);
+  t.edges = lccp.edges(index, options);
   pcl::PointCloud<pcl::PointXYZL>::Ptr labelled = supervoxels.getLabeledCloud();
   t.supervoxel.reserve(labelled->size());
   for (const pcl::PointXYZL& p : *labelled) {

@@ -17,7 +17,7 @@ using PiecePair = std::pair<int, int>;  // two piece ids, the smaller first
 
 // The edges of one tiling's graph between two pieces, by kind.
 struct Border {
-  int joining = 0, concave = 0;
+  int joining = 0, parting = 0;
 };
 
 int supervoxel_count(const Tiling& t, const char* which) {
@@ -73,7 +73,7 @@ std::map<PiecePair, Border> borders(const Tiling& t, const std::vector<int>& sup
     if (x < 0 || y < 0 || x == y) continue;
     Border& b = out[std::minmax(x, y)];
     b.joining += e.joins ? 1 : 0;
-    b.concave += e.concave ? 1 : 0;
+    b.parting += e.parts ? 1 : 0;
   }
   return out;
 }
@@ -131,11 +131,11 @@ std::vector<int> reconcile_tilings(const Tiling& first, const Tiling& second,
       const bool second_joins = parts_of_piece[static_cast<std::size_t>(x)].second ==
                                 parts_of_piece[static_cast<std::size_t>(y)].second;
       if (!first_joins && !second_joins) continue;
-      // They stay parted when the tiling that joins them has more concave edges than
+      // They stay parted when the tiling that joins them has more parting edges than
       // joining ones between them.
       const auto& joining = border[first_joins ? 0 : 1];
       const auto found = joining.find(pair);
-      if (found != joining.end() && found->second.concave > found->second.joining) continue;
+      if (found != joining.end() && found->second.parting > found->second.joining) continue;
       parent[static_cast<std::size_t>(root(parent, x))] = root(parent, y);
     }
 

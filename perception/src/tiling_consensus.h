@@ -12,9 +12,11 @@ struct Tiling {
   std::vector<int> supervoxel;  ///< per point: its supervoxel, 0..n-1, or -1 for none
   std::vector<int> part;        ///< per point: its convex part, or -1 for none
   struct Edge {
-    int a = 0, b = 0;      ///< two adjacent supervoxels
-    bool joins = false;    ///< the grouping may join them (convex, no colour edge)
-    bool concave = false;  ///< their surfaces meet at a concave angle
+    int a = 0, b = 0;    ///< two adjacent supervoxels
+    bool joins = false;  ///< the grouping may join them (convex, no colour edge)
+    /// Evidence of two objects: the surfaces meet at a concave angle, or their hues differ
+    /// as much as the colour cut asks.
+    bool parts = false;
   };
   std::vector<Edge> edges;  ///< the supervoxel adjacency graph
 };
@@ -25,10 +27,10 @@ struct Tiling {
 ///
 /// The pieces are the points that the two tilings put in the same parts. Two pieces that
 /// one tiling joins and the other parts stay parted only when, in the tiling that joins
-/// them, more of the supervoxel edges between them are concave than join: where two
-/// objects' outlines cross, one supervoxel can straddle both and join them by one convex
-/// edge among concave ones, and the other tiling seldom does the same; one object's faces,
-/// which a tiling may leave unjoined at a sharp edge, meet along convex edges in the other.
+/// them, more of the supervoxel edges between them part than join: where two objects'
+/// outlines cross, one supervoxel can straddle both and join them by one convex edge among
+/// concave ones, and the other tiling seldom does the same; one object's faces, which a
+/// tiling may leave unjoined at a sharp edge, meet along convex edges in the other.
 ///
 /// Throws std::invalid_argument when the tilings are of different lengths or an edge or a
 /// supervoxel index is out of range.

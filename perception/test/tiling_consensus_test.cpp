@@ -27,7 +27,7 @@ Tiling tiling(const std::vector<int>& part_of_supervoxel, int per,
 }
 
 constexpr Tiling::Edge joins(int a, int b) { return {a, b, true, false}; }
-constexpr Tiling::Edge concave(int a, int b) { return {a, b, false, true}; }
+constexpr Tiling::Edge concave(int a, int b) { return {a, b, false, true}; }  // it parts
 
 // Whether two labellings group the points alike (the same partition, ids aside).
 bool same_partition(const std::vector<int>& x, const std::vector<int>& y) {
