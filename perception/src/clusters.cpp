@@ -6,10 +6,8 @@
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/search/kdtree.h>
-#include <pcl/segmentation/comparator.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/lccp_segmentation.h>
-#include <pcl/segmentation/organized_connected_component_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
 
 #include "tiling_consensus.h"
@@ -18,47 +16,57 @@ namespace scenekb::perception::detail {
 
 namespace {
 
-// Neighbouring pixels join when both are candidates and their points are close. (PCL's
-// EuclideanClusterComparator would do, but in PCL 1.13 its "exclude" labels are the ones it
-// keeps.)
-class CloseCandidates : public pcl::Comparator<Point> {
- public:
-  CloseCandidates(std::vector<char> candidate, float tolerance)
-      : candidate_(std::move(candidate)), squared_tolerance_(tolerance * tolerance) {}
-  bool compare(int a, int b) const override {
-    return candidate_[a] != 0 && candidate_[b] != 0 &&
-           ((*input_)[a].getVector3fMap() - (*input_)[b].getVector3fMap()).squaredNorm() <
-               squared_tolerance_;
-  }
-
- private:
-  std::vector<char> candidate_;
-  float squared_tolerance_;
-};
-
-std::vector<std::vector<int>> organized_clusters(const Cloud::Ptr& cloud,
+// Clusters over the pixel grid: a candidate joins its left and upper neighbours when they
+// are candidates and their points are closer than the tolerance (4-connectivity, as PCL's
+// OrganizedConnectedComponentSegmentation). A union-find over the candidates alone: a
+// frame's background costs nothing, and no comparator is called per pixel pair.
+std::vector<std::vector<int>> organized_clusters(const Cloud& cloud,
                                                  const std::vector<int>& indices,
                                                  const SegmenterOptions& options) {
-  std::vector<char> candidate(cloud->size(), 0);
-  for (int i : indices) candidate[i] = 1;
-  auto comparator = std::make_shared<CloseCandidates>(
-      std::move(candidate), static_cast<float>(options.cluster_tolerance));
-  comparator->setInputCloud(cloud);
-  pcl::OrganizedConnectedComponentSegmentation<Point, pcl::Label> components(comparator);
-  components.setInputCloud(cloud);
-  pcl::PointCloud<pcl::Label> labels;
-  std::vector<pcl::PointIndices> found;
-  components.segment(labels, found);
-  std::vector<std::vector<int>> clusters;
-  for (const pcl::PointIndices& c : found) {
-    const auto n = static_cast<int>(c.indices.size());
-    // A component of one pixel that is no candidate (the background) is not a cluster.
-    if (n < options.min_points || n > options.max_points) continue;
-    clusters.emplace_back(c.indices.begin(), c.indices.end());
-    std::sort(clusters.back().begin(), clusters.back().end());
+  const auto width = static_cast<std::size_t>(cloud.width);
+  std::vector<int> parent(cloud.size(), -1);  // -1: no candidate
+  for (int i : indices) parent[static_cast<std::size_t>(i)] = i;
+  auto root = [&](int v) {
+    while (parent[static_cast<std::size_t>(v)] != v) {
+      int& up = parent[static_cast<std::size_t>(v)];
+      up = parent[static_cast<std::size_t>(up)];  // path halving
+      v = up;
+    }
+    return v;
+  };
+  const auto squared_tolerance =
+      static_cast<float>(options.cluster_tolerance * options.cluster_tolerance);
+  auto join_if_close = [&](std::size_t a, std::size_t b) {
+    if (parent[b] < 0 ||
+        (cloud[a].getVector3fMap() - cloud[b].getVector3fMap()).squaredNorm() >= squared_tolerance)
+      return;
+    const int x = root(static_cast<int>(a)), y = root(static_cast<int>(b));
+    if (x != y) parent[static_cast<std::size_t>(std::max(x, y))] = std::min(x, y);
+  };
+  for (int i : indices) {
+    const auto at = static_cast<std::size_t>(i);
+    if (at % width != 0) join_if_close(at, at - 1);
+    if (at >= width) join_if_close(at, at - width);
   }
-  std::sort(clusters.begin(), clusters.end(),
-            [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  std::vector<int> sorted = indices;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<int> cluster_of_root(cloud.size(), -1);
+  std::vector<std::vector<int>> found;
+  for (int i : sorted) {
+    int& cluster = cluster_of_root[static_cast<std::size_t>(root(i))];
+    if (cluster < 0) {
+      cluster = static_cast<int>(found.size());
+      found.emplace_back();
+    }
+    found[static_cast<std::size_t>(cluster)].push_back(i);  // in increasing order
+  }
+  std::vector<std::vector<int>> clusters;
+  for (std::vector<int>& c : found) {
+    const auto n = static_cast<long>(c.size());
+    if (n >= options.min_points && n <= options.max_points) clusters.push_back(std::move(c));
+  }
+  std::stable_sort(clusters.begin(), clusters.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return clusters;
 }
 
@@ -160,7 +168,7 @@ std::vector<std::vector<int>> euclidean_clusters(const Cloud::Ptr& cloud,
                                                  const std::vector<int>& indices,
                                                  const SegmenterOptions& options) {
   if (indices.empty()) return {};
-  if (cloud->isOrganized()) return organized_clusters(cloud, indices, options);
+  if (cloud->isOrganized()) return organized_clusters(*cloud, indices, options);
   auto index_set = std::make_shared<pcl::Indices>(indices.begin(), indices.end());
   auto tree = std::make_shared<pcl::search::KdTree<Point>>();
   tree->setInputCloud(cloud, index_set);

@@ -1,6 +1,7 @@
 #include "segment_box.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -20,13 +21,21 @@ Eigen::Vector3d mean_hsv(const RgbdFrame& frame, const std::vector<int>& indices
   }
   cv::Mat hsv;
   cv::cvtColor(rgb, hsv, cv::COLOR_RGB2HSV_FULL);  // H, S, V all 0..255
+  // Hue takes 256 values: their unit vectors, once.
+  static const std::array<Eigen::Vector2d, 256> kHueVector = [] {
+    std::array<Eigen::Vector2d, 256> v;
+    for (std::size_t h = 0; h < v.size(); ++h) {
+      const double angle = static_cast<double>(h) / 256.0 * 2 * std::numbers::pi;
+      v[h] = Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    }
+    return v;
+  }();
   double hx = 0, hy = 0, s = 0, v = 0;
   for (int k = 0; k < hsv.rows; ++k) {
     const cv::Vec3b p = hsv.at<cv::Vec3b>(k, 0);
-    const double angle = p[0] / 256.0 * 2 * std::numbers::pi;
     const double saturation = p[1] / 255.0;
-    hx += saturation * std::cos(angle);
-    hy += saturation * std::sin(angle);
+    hx += saturation * kHueVector[p[0]].x();
+    hy += saturation * kHueVector[p[0]].y();
     s += saturation;
     v += p[2] / 255.0;
   }

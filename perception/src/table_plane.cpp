@@ -10,6 +10,8 @@
 #include <pcl/segmentation/sac_segmentation.h>
 #include <opencv2/imgproc.hpp>
 
+#include "convex_outline.h"
+
 namespace scenekb::perception::detail {
 
 namespace {
@@ -127,6 +129,10 @@ std::vector<int> points_above(const RgbdFrame& frame, const Table& table,
   std::vector<cv::Point2f> outline;
   cv::convexHull(outline_points, outline);
 
+  std::vector<Eigen::Vector2d> hull;
+  hull.reserve(outline.size());
+  for (const cv::Point2f& v : outline) hull.emplace_back(v.x, v.y);
+  const ConvexOutline inside(std::move(hull));
   std::vector<int> above;
   for (std::size_t i = 0; i < frame.points.size(); ++i) {
     const Eigen::Vector3f& p = frame.points[i];
@@ -134,8 +140,7 @@ std::vector<int> points_above(const RgbdFrame& frame, const Table& table,
     const double h = height_above(table, p);
     if (h <= options.min_height || h > options.max_height) continue;
     const Eigen::Vector3d q = table.table_from_camera * p.cast<double>();
-    const cv::Point2f on_table(static_cast<float>(q.x()), static_cast<float>(q.y()));
-    if (cv::pointPolygonTest(outline, on_table, false) >= 0) above.push_back(static_cast<int>(i));
+    if (inside.contains(q.head<2>())) above.push_back(static_cast<int>(i));
   }
   return above;
 }

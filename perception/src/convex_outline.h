@@ -1,0 +1,25 @@
+// Point-in-convex-polygon tests in O(log n). Internal to perception/; plain Eigen.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace scenekb::perception::detail {
+
+/// A convex polygon (a hull's vertices, in either order, without repeats) and which points
+/// lie in it, its border included. The polygon is a fan of triangles from its first vertex,
+/// and a binary search finds the one that could hold a point: a point costs O(log n), where
+/// walking every edge (cv::pointPolygonTest) costs O(n). A polygon of fewer than 3 vertices
+/// holds the points on it.
+class ConvexOutline {
+ public:
+  explicit ConvexOutline(std::vector<Eigen::Vector2d> vertices);
+
+  bool contains(const Eigen::Vector2d& p) const;
+
+ private:
+  std::vector<Eigen::Vector2d> vertices_;
+};
+
+}  // namespace scenekb::perception::detail
