@@ -50,9 +50,15 @@ kb::CameraPose view_from(double azimuth_deg, double elevation_deg, double distan
   return pose;
 }
 
-cv::Mat hs_histogram(const cv::Mat& bgr, const cv::Mat& mask, const RecognizerOptions& o) {
+cv::Mat to_hsv(const cv::Mat& bgr) {
   cv::Mat hsv;
   cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+  return hsv;
+}
+
+// The normalised hue-saturation histogram of an HSV image's pixels under `mask` (all of
+// them for an empty mask).
+cv::Mat hs_histogram(const cv::Mat& hsv, const cv::Mat& mask, const RecognizerOptions& o) {
   const int channels[] = {0, 1};
   const int sizes[] = {o.hue_bins, o.saturation_bins};
   const float hue_range[] = {0, 180}, saturation_range[] = {0, 256};
@@ -144,7 +150,7 @@ struct LinemodRecognizer::Impl {
             t.centre_offset = Eigen::Vector2d(intrinsics.cx - box.x, intrinsics.cy - box.y);
             t.centre_behind_surface = distance - median(surface);
             views[model.name][id] = t;
-            const cv::Mat h = hs_histogram(s[0], mask, options);
+            const cv::Mat h = hs_histogram(to_hsv(s[0]), mask, options);
             histogram_sum = histogram_sum.empty() ? h.clone() : histogram_sum + h;
           }
       if (histogram_sum.empty())
@@ -247,15 +253,15 @@ std::vector<Detection> LinemodRecognizer::accept_by_hs(const RgbdFrame& frame,
   if (!frame.organized() ||
       frame.colors.size() != static_cast<std::size_t>(frame.width) * frame.height)
     throw std::invalid_argument("LinemodRecognizer::accept_by_hs: needs an organized frame");
-  const cv::Mat image = detail::bgr_image(frame);
+  if (detections.empty()) return {};
+  // Converted once; each detection's histogram is of its box alone.
+  const cv::Mat hsv = to_hsv(detail::bgr_image(frame));
   std::vector<Detection> accepted;
   for (Detection& d : detections) {
     const cv::Rect box =
         cv::Rect(d.x, d.y, d.width, d.height) & cv::Rect(0, 0, frame.width, frame.height);
     if (box.empty()) continue;
-    cv::Mat mask = cv::Mat::zeros(frame.height, frame.width, CV_8UC1);
-    mask(box).setTo(255);
-    const cv::Mat h = hs_histogram(image, mask, impl_->options);
+    const cv::Mat h = hs_histogram(hsv(box), cv::Mat(), impl_->options);
     const auto model = impl_->histograms.find(d.model);
     if (model == impl_->histograms.end())
       throw std::invalid_argument("LinemodRecognizer::accept_by_hs: no model '" + d.model + "'");
