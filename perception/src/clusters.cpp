@@ -18,8 +18,9 @@ namespace {
 
 // Clusters over the pixel grid: a candidate joins its left and upper neighbours when they
 // are candidates and their points are closer than the tolerance (4-connectivity, as PCL's
-// OrganizedConnectedComponentSegmentation). A union-find over the candidates alone: a
-// frame's background costs nothing, and no comparator is called per pixel pair.
+// OrganizedConnectedComponentSegmentation). A union-find over the candidates (distinct
+// indices), with no comparator called per pair of pixels: only the two frame-sized index
+// tables touch the background.
 std::vector<std::vector<int>> organized_clusters(const Cloud& cloud,
                                                  const std::vector<int>& indices,
                                                  const SegmenterOptions& options) {
@@ -37,8 +38,9 @@ std::vector<std::vector<int>> organized_clusters(const Cloud& cloud,
   const auto squared_tolerance =
       static_cast<float>(options.cluster_tolerance * options.cluster_tolerance);
   auto join_if_close = [&](std::size_t a, std::size_t b) {
-    if (parent[b] < 0 ||
-        (cloud[a].getVector3fMap() - cloud[b].getVector3fMap()).squaredNorm() >= squared_tolerance)
+    // Written so that a NaN distance does not join.
+    if (parent[b] < 0 || !((cloud[a].getVector3fMap() - cloud[b].getVector3fMap()).squaredNorm() <
+                           squared_tolerance))
       return;
     const int x = root(static_cast<int>(a)), y = root(static_cast<int>(b));
     if (x != y) parent[static_cast<std::size_t>(std::max(x, y))] = std::min(x, y);

@@ -7,11 +7,11 @@
 
 namespace scenekb::perception::detail {
 
-/// A convex polygon (a hull's vertices, in either order, without repeats) and which points
-/// lie in it, its border included. The polygon is a fan of triangles from its first vertex,
-/// and a binary search finds the one that could hold a point: a point costs O(log n), where
-/// walking every edge (cv::pointPolygonTest) costs O(n). A polygon of fewer than 3 vertices
-/// holds the points on it.
+/// The convex hull of some vertices (a hull's, in any order, collinear and repeated ones
+/// allowed) and which points lie in it, its border included. The hull is a fan of
+/// triangles from its first vertex, and a binary search finds the one that could hold a
+/// point: a point costs O(log n), where walking every edge (cv::pointPolygonTest) costs
+/// O(n). A hull of collinear vertices holds the points of the segment between its ends.
 class ConvexOutline {
  public:
   explicit ConvexOutline(std::vector<Eigen::Vector2d> vertices);

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <numeric>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -84,6 +86,56 @@ double median(std::vector<float>& values) {
   const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
   std::nth_element(values.begin(), mid, values.end());
   return *mid;
+}
+
+// What LINE-MOD can search: a width and a height that each pyramid level's sampling step T
+// divides, with a number of T x T cells at each level that is a multiple of 16 (OpenCV's
+// SSE code loads the linearized memories' rows 16 bytes at a time, aligned: a 240 x 240
+// region, 225 cells at the second level, crashed it). A 640 x 480 image meets both.
+struct PyramidSteps {
+  std::vector<int> t;  // T at each level
+  bool fits(int width, int height) const {
+    for (std::size_t l = 0; l < t.size(); ++l) {
+      const int w = width >> l, h = height >> l;
+      if (w % t[l] != 0 || h % t[l] != 0) return false;
+      if ((static_cast<long long>(w / t[l]) * (h / t[l])) % 16 != 0) return false;
+    }
+    return true;
+  }
+};
+
+// `wanted` clipped to the image, grown to at least `least` and to the smallest size
+// LINE-MOD can search, from a corner on the grid of `step` pixels (so that the region's
+// pyramid levels and cells fall where the whole image's do, and its similarities away from
+// its border are the whole image's), kept inside the image; the whole image when nothing
+// smaller fits. Empty when nothing of `wanted` is in the image.
+cv::Rect searched_region(const ImageRegion& wanted, cv::Size image, const PyramidSteps& steps,
+                         int step, cv::Size least) {
+  // In 64 bits: a caller's x + width may not fit in an int.
+  const long long x0 = std::max<long long>(0, wanted.x), y0 = std::max<long long>(0, wanted.y);
+  const long long x1 = std::min<long long>(
+      image.width, static_cast<long long>(wanted.x) + std::max(0, wanted.width));
+  const long long y1 = std::min<long long>(
+      image.height, static_cast<long long>(wanted.y) + std::max(0, wanted.height));
+  if (x1 <= x0 || y1 <= y0) return {};
+  const cv::Rect whole(0, 0, image.width, image.height);
+  if (image.width % step != 0 || image.height % step != 0) return whole;
+  const long long left = x0 / step * step, top = y0 / step * step;
+  const long long need_w = std::max<long long>(x1 - left, least.width);
+  const long long need_h = std::max<long long>(y1 - top, least.height);
+  // The smallest searchable size that holds the need: at most (image / step)^2 to try.
+  long long best_w = image.width, best_h = image.height;
+  for (long long w = (need_w + step - 1) / step * step; w < image.width; w += step)
+    for (long long h = (need_h + step - 1) / step * step; h < image.height; h += step)
+      if (w * h < best_w * best_h && steps.fits(static_cast<int>(w), static_cast<int>(h))) {
+        best_w = w;
+        best_h = h;
+      }
+  if (best_w == image.width && best_h == image.height) return whole;
+  // Moved back inside by whole steps (the image is a multiple of `step`).
+  return {static_cast<int>(std::min(left, image.width - best_w)),
+          static_cast<int>(std::min(top, image.height - best_h)), static_cast<int>(best_w),
+          static_cast<int>(best_h)};
 }
 
 }  // namespace
@@ -222,18 +274,53 @@ const ObjectModel& LinemodRecognizer::model(const std::string& name) const {
 }
 int LinemodRecognizer::templates() const { return impl_->detector->numTemplates(); }
 
+int LinemodRecognizer::region_step() const {
+  int step = 1;
+  for (int level = 0; level < impl_->detector->pyramidLevels(); ++level)
+    step = std::lcm(step, impl_->detector->getT(level) << level);
+  return step;
+}
+
 std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double threshold) const {
+  return detect(frame, threshold, ImageRegion{0, 0, frame.width, frame.height});
+}
+
+std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double threshold,
+                                                 const ImageRegion& region) const {
   if (!frame.organized() || !frame.intrinsics)
     throw std::invalid_argument(
         "LinemodRecognizer::detect: needs an organized frame with intrinsics");
   if (frame.colors.size() != frame.points.size())
     throw std::invalid_argument("LinemodRecognizer::detect: points and colours differ in number");
+  // OpenCV's matching reads out of bounds for a template larger than the image it searches.
+  cv::Size largest;
+  for (const cv::String& id : impl_->detector->classIds())
+    for (int t = 0; t < impl_->detector->numTemplates(id); ++t)
+      for (const cv::linemod::Template& level : impl_->detector->getTemplates(id, t))
+        largest =
+            cv::Size(std::max(largest.width, level.width), std::max(largest.height, level.height));
+  if (frame.width < largest.width || frame.height < largest.height)
+    throw std::invalid_argument(
+        "LinemodRecognizer::detect: the frame (" + std::to_string(frame.width) + "x" +
+        std::to_string(frame.height) + ") is smaller than the largest template (" +
+        std::to_string(largest.width) + "x" + std::to_string(largest.height) + ")");
+  PyramidSteps steps;
+  for (int level = 0; level < impl_->detector->pyramidLevels(); ++level)
+    steps.t.push_back(impl_->detector->getT(level));
+  const cv::Rect searched =
+      searched_region(region, cv::Size(frame.width, frame.height), steps, region_step(), largest);
+  if (searched.empty()) return {};
+  std::vector<cv::Mat> sources = impl_->sources(frame);
+  if (searched.size() != cv::Size(frame.width, frame.height))
+    for (cv::Mat& source : sources) source = source(searched).clone();
   std::vector<cv::linemod::Match> matches;
-  impl_->detector->match(impl_->sources(frame), static_cast<float>(threshold * 100.0), matches);
+  impl_->detector->match(sources, static_cast<float>(threshold * 100.0), matches);
   std::sort(matches.begin(), matches.end(),
             [](const auto& a, const auto& b) { return a.similarity > b.similarity; });
   std::vector<Detection> kept;
-  for (const cv::linemod::Match& m : matches) {
+  for (cv::linemod::Match m : matches) {
+    m.x += searched.x;  // from the searched region's pixels to the image's
+    m.y += searched.y;
     Detection d = impl_->to_detection(m, frame);
     const bool overlaps = std::any_of(kept.begin(), kept.end(), [&](const Detection& k) {
       return k.model == d.model && iou(k, d) > impl_->options.suppression_iou;

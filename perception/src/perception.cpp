@@ -1,6 +1,8 @@
 #include "scenekb/perception/perception.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -24,6 +26,20 @@ void check(const SourceSchedule& s, const char* name) {
                                 " period must be >= 0 seconds");
 }
 
+// The rectangle of the segments' pixels, grown by `margin` on each side; empty for none.
+ImageRegion around(const std::vector<FoundSegment>& segments, int width, int margin) {
+  int x0 = std::numeric_limits<int>::max(), y0 = x0, x1 = -1, y1 = -1;
+  for (const FoundSegment& s : segments)
+    for (int i : s.indices) {
+      x0 = std::min(x0, i % width);
+      x1 = std::max(x1, i % width);
+      y0 = std::min(y0, i / width);
+      y1 = std::max(y1, i / width);
+    }
+  if (x1 < 0) return {};
+  return {x0 - margin, y0 - margin, x1 - x0 + 1 + 2 * margin, y1 - y0 + 1 + 2 * margin};
+}
+
 // Whether the source runs at `t`. Its last run is recorded by the caller once the work is done,
 // so that a frame whose processing throws leaves the source due.
 bool is_due(const SourceSchedule& schedule, const std::optional<double>& last_run, double t) {
@@ -43,6 +59,8 @@ Perception::Perception(PerceptionOptions options,
   check(options_.linemod_hs, "linemod_hs");
   if (!(options_.threshold >= 0 && options_.threshold <= 1))
     throw std::invalid_argument("Perception: the threshold must be within 0..1");
+  if (options_.recognition_margin_px < 0 || options_.recognition_margin_px > 100000)
+    throw std::invalid_argument("Perception: the recognition margin must be within 0..100000 px");
   if ((options_.linemod.enabled || options_.linemod_hs.enabled) && !recognizer_)
     throw std::invalid_argument(
         "Perception: a LINE-MOD source is enabled but there is no recognizer");
@@ -94,7 +112,12 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
   result.observations.push_back({t, pose});
   if (linemod_due || hs_due) {
     result.matched = true;
-    std::vector<Detection> found = recognizer_->detect(frame, options_.threshold);
+    std::vector<Detection> found =
+        segment_due && result.table && options_.recognize_around_segments
+            ? recognizer_->detect(
+                  frame, options_.threshold,
+                  around(segmentation->segments, frame.width, options_.recognition_margin_px))
+            : recognizer_->detect(frame, options_.threshold);
     // The table the objects stand on, in the camera frame: fitted, or the world's z = 0.
     RefinementOptions refinement = options_.refinement;
     if (result.table) {

@@ -20,21 +20,25 @@ struct Border {
   int joining = 0, parting = 0;
 };
 
-int supervoxel_count(const Tiling& t, const char* which) {
-  int count = 0;
+// The number of supervoxels `t` numbers, checking that each index is -1 (a point of none)
+// or below `points`: a tiling has no more supervoxels than points.
+int supervoxel_count(const Tiling& t, const char* which, std::size_t points) {
+  auto refuse = [&](const std::string& what) {
+    throw std::invalid_argument(std::string("reconcile_tilings: the ") + which + " tiling's " +
+                                what + " is not below its " + std::to_string(points) + " points");
+  };
+  const auto limit = static_cast<long long>(points);
+  long long count = 0;
   for (int s : t.supervoxel) {
-    if (s < -1)
-      throw std::invalid_argument(std::string(which) + " tiling: supervoxel index " +
-                                  std::to_string(s) + " below -1");
-    count = std::max(count, s + 1);
+    if (s < -1 || s >= limit) refuse("supervoxel " + std::to_string(s));
+    count = std::max<long long>(count, s + 1LL);
   }
   for (const Tiling::Edge& e : t.edges) {
-    if (e.a < 0 || e.b < 0)
-      throw std::invalid_argument(std::string(which) + " tiling: edge " + std::to_string(e.a) +
-                                  "-" + std::to_string(e.b) + " has a negative end");
-    count = std::max({count, e.a + 1, e.b + 1});
+    if (e.a < 0 || e.b < 0 || e.a >= limit || e.b >= limit)
+      refuse("edge " + std::to_string(e.a) + "-" + std::to_string(e.b));
+    count = std::max({count, e.a + 1LL, e.b + 1LL});
   }
-  return count;
+  return static_cast<int>(count);
 }
 
 // For each supervoxel, the label most of its points have (the smaller on a tie), or -1 if
@@ -94,8 +98,8 @@ std::vector<int> reconcile_tilings(const Tiling& first, const Tiling& second,
   const std::size_t n = first.part.size();
   if (first.supervoxel.size() != n || second.part.size() != n || second.supervoxel.size() != n)
     throw std::invalid_argument("reconcile_tilings: the tilings are not of the same points");
-  const int first_count = supervoxel_count(first, "first");
-  const int second_count = supervoxel_count(second, "second");
+  const int first_count = supervoxel_count(first, "first", n);
+  const int second_count = supervoxel_count(second, "second", n);
 
   // The pieces: points in the same part in both tilings.
   std::unordered_map<std::uint64_t, int> piece_id;
@@ -115,12 +119,33 @@ std::vector<int> reconcile_tilings(const Tiling& first, const Tiling& second,
     piece[i] = it->second;
     ++piece_size[static_cast<std::size_t>(it->second)];
   }
+  // A small piece that is less than its part in either tiling is where the two disagree
+  // along a border: its points are left to be placed. A small part both agree on stays.
+  std::unordered_map<int, std::size_t> first_size, second_size;
+  for (std::size_t i = 0; i < n; ++i)
+    if (piece[i] >= 0) ++first_size[first.part[i]], ++second_size[second.part[i]];
+  std::vector<char> disagreement(parts_of_piece.size(), 0);
+  for (std::size_t p = 0; p < parts_of_piece.size(); ++p)
+    disagreement[p] =
+        piece_size[p] <= least_piece && (piece_size[p] < first_size.at(parts_of_piece[p].first) ||
+                                         piece_size[p] < second_size.at(parts_of_piece[p].second));
   for (int& p : piece)
-    if (p >= 0 && piece_size[static_cast<std::size_t>(p)] <= least_piece) p = -1;
+    if (p >= 0 && disagreement[static_cast<std::size_t>(p)] != 0) p = -1;
 
-  const std::map<PiecePair, Border> border[2] = {
-      borders(first, majority_label(first.supervoxel, piece, first_count)),
-      borders(second, majority_label(second.supervoxel, piece, second_count))};
+  const std::vector<int> majority[2] = {majority_label(first.supervoxel, piece, first_count),
+                                        majority_label(second.supervoxel, piece, second_count)};
+  // A piece that is no supervoxel's majority in either tiling (a strip between the two
+  // tilings' borders) has no border of its own to be joined by: its points are left to be
+  // placed too, with their supervoxels.
+  std::vector<char> holds_a_supervoxel(parts_of_piece.size(), 0);
+  for (const auto& of_tiling : majority)
+    for (int p : of_tiling)
+      if (p >= 0) holds_a_supervoxel[static_cast<std::size_t>(p)] = 1;
+  for (int& p : piece)
+    if (p >= 0 && holds_a_supervoxel[static_cast<std::size_t>(p)] == 0) p = -1;
+
+  const std::map<PiecePair, Border> border[2] = {borders(first, majority[0]),
+                                                 borders(second, majority[1])};
   std::vector<int> parent(parts_of_piece.size());
   std::iota(parent.begin(), parent.end(), 0);
   for (const auto& of_tiling : border)
@@ -131,8 +156,8 @@ std::vector<int> reconcile_tilings(const Tiling& first, const Tiling& second,
       const bool second_joins = parts_of_piece[static_cast<std::size_t>(x)].second ==
                                 parts_of_piece[static_cast<std::size_t>(y)].second;
       if (!first_joins && !second_joins) continue;
-      // They stay parted when the tiling that joins them has more parting edges than
-      // joining ones between them.
+      // They are not joined here when the tiling that joins them has more parting edges
+      // than joining ones between them (a third piece joined to both still joins them).
       const auto& joining = border[first_joins ? 0 : 1];
       const auto found = joining.find(pair);
       if (found != joining.end() && found->second.parting > found->second.joining) continue;
@@ -154,7 +179,12 @@ void place_by_supervoxel(std::vector<int>& part, const std::vector<int>& supervo
   if (supervoxel.size() != part.size())
     throw std::invalid_argument("place_by_supervoxel: a supervoxel per point is needed");
   int count = 0;
-  for (int s : supervoxel) count = std::max(count, s + 1);
+  for (int s : supervoxel) {
+    if (s < -1 || static_cast<long long>(s) >= static_cast<long long>(part.size()))
+      throw std::invalid_argument("place_by_supervoxel: supervoxel " + std::to_string(s) +
+                                  " is not below the " + std::to_string(part.size()) + " points");
+    count = std::max(count, s + 1);
+  }
   const std::vector<int> majority = majority_label(supervoxel, part, count);
   for (std::size_t i = 0; i < part.size(); ++i)
     if (part[i] < 0 && supervoxel[i] >= 0)

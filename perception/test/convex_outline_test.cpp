@@ -23,6 +23,21 @@ TEST(ConvexOutline, APointInsideASquareIsInAndOneOutsideIsNot) {
   EXPECT_FALSE(clockwise.contains({1.5, 0.5}));
 }
 
+TEST(ConvexOutline, CollinearAndRepeatedVerticesDoNotWidenTheOutline) {
+  // A square with a repeated corner, a vertex in the middle of an edge, and the first
+  // vertex again at the end, as a float hull may have them.
+  const ConvexOutline square({{0, 0}, {1, 0}, {1, 0}, {1, 0.5}, {1, 1}, {0, 1}, {0, 0}});
+  EXPECT_TRUE(square.contains({0.5, 0.5}));
+  EXPECT_FALSE(square.contains({0, 3}));
+  EXPECT_FALSE(square.contains({2, 0}));
+  EXPECT_FALSE(square.contains({-1, -1}));
+  // Three collinear vertices: the segment between the ends, not the whole line.
+  const ConvexOutline line({{-1, 0}, {0, 0}, {1, 0}});
+  EXPECT_TRUE(line.contains({0.5, 0}));
+  EXPECT_FALSE(line.contains({5, 0}));
+  EXPECT_FALSE(line.contains({-5, 0}));
+}
+
 TEST(ConvexOutline, AnOutlineOfFewerThanThreeVerticesHoldsThePointsOnIt) {
   EXPECT_FALSE(ConvexOutline({}).contains({0, 0}));
   EXPECT_TRUE(ConvexOutline({{1, 1}}).contains({1, 1}));

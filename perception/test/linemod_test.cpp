@@ -4,8 +4,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <random>
 #include <sstream>
 
 #include "block_models.h"
@@ -62,6 +66,50 @@ TEST_F(Linemod, ABlockAloneIsFoundWhereItIs) {
   EXPECT_EQ(r.color, "unknown");  // LINE-MOD alone cannot tell
   EXPECT_LT((r.position - truth).norm(), 0.03) << r.position.transpose();
   EXPECT_GE(r.similarity, 0.85);
+}
+
+TEST_F(Linemod, ARegionAroundTheBlockFindsWhatTheWholeImageFinds) {
+  const RenderedFrame f = red_cube_at(Eigen::Vector3d(0.02, 0.03, 0.025));
+  const std::vector<Detection> whole = recognizer_->detect(f.frame, 0.85);
+  ASSERT_FALSE(whole.empty());
+  const Detection& best = whole.front();
+  const std::vector<Detection> around = recognizer_->detect(
+      f.frame, 0.85, ImageRegion{best.x - 16, best.y - 16, best.width + 32, best.height + 32});
+  // Of the same model, at the same place, as alike: the image's gradients and normals at
+  // the region's border differ a little from the whole image's. (The red and green cubes
+  // are one shape to LINE-MOD, so which of them comes first is noise.)
+  const auto same = std::find_if(around.begin(), around.end(), [&](const Detection& d) {
+    return d.model == best.model && std::abs(d.x - best.x) <= 5 && std::abs(d.y - best.y) <= 5;
+  });
+  ASSERT_NE(same, around.end());
+  EXPECT_NEAR(same->similarity, best.similarity, 0.05);
+  // Outside the image, or of no area, is nothing to search.
+  EXPECT_TRUE(recognizer_->detect(f.frame, 0.85, ImageRegion{700, 10, 50, 50}).empty());
+  EXPECT_TRUE(recognizer_->detect(f.frame, 0.85, ImageRegion{10, 10, 0, 0}).empty());
+}
+
+// OpenCV's matching has size and alignment needs of its own (linemod.cpp): regions of every
+// position and size, huge and negative ones included, are searched without a crash, and
+// each detection lies in the image.
+TEST_F(Linemod, RegionsOfAnySizeAndPlaceAreSearchedSafely) {
+  const RenderedFrame f = red_cube_at(Eigen::Vector3d(0.02, 0.03, 0.025));
+  std::mt19937 random(3);
+  for (int k = 0; k < 40; ++k) {
+    const int x = static_cast<int>(random() % 800) - 80, y = static_cast<int>(random() % 600) - 60;
+    const int w = static_cast<int>(random() % 700), h = static_cast<int>(random() % 560);
+    for (const Detection& d : recognizer_->detect(f.frame, 0.85, ImageRegion{x, y, w, h})) {
+      EXPECT_GE(d.x, 0);
+      EXPECT_GE(d.y, 0);
+      EXPECT_LE(d.x + d.width, f.frame.width);
+      EXPECT_LE(d.y + d.height, f.frame.height);
+    }
+  }
+  const int huge = std::numeric_limits<int>::max();
+  EXPECT_TRUE(recognizer_->detect(f.frame, 0.85, ImageRegion{huge, huge, huge, huge}).empty());
+  // From far off the image's top-left to far past its bottom-right: the whole image.
+  EXPECT_EQ(
+      recognizer_->detect(f.frame, 0.85, ImageRegion{-huge / 2, -huge / 2, huge, huge}).size(),
+      recognizer_->detect(f.frame, 0.85).size());
 }
 
 TEST_F(Linemod, HueAndSaturationTellARedBlockFromAGreenOne) {

@@ -64,9 +64,27 @@ TEST(MosdSegmentation, SplittingAtConcaveEdgesSeparatesObjectsThatEuclideanClust
   // Measured: 34 of 37 objects found against 12 and 1 merge against 11 when written; 35 of 37
   // since supervoxels weigh colour and strong hue edges cut (test45's split object whole);
   // 37 of 37 and no merge since a second tiling checks the first (test21's overhang).
-  EXPECT_GE(found_convex, objects * 8 / 10);
+  EXPECT_EQ(found_convex, objects);
+  EXPECT_EQ(merged_convex, 0);
   EXPECT_LT(found_euclidean, objects / 2);
   EXPECT_LT(merged_convex, merged_euclidean);
+}
+
+// test21: a box lying on another and overhanging its edge. One tiling of supervoxels joins
+// them through a supervoxel that straddles both; the second tiling parts them.
+TEST(MosdSegmentation, ASecondTilingPartsTheOverhangingBoxThatOneTilingMerges) {
+  const auto data = testing::shared_data();
+  if (!data) GTEST_SKIP() << testing::kNoDataMessage;
+  const LabelledFrame input = read_pcd((*data / "mOSD/test/test21.pcd").string());
+  SegmenterOptions one;
+  one.second_tiling = false;
+  const SegmentationScore with_one =
+      score_segmentation(segment_tabletop(input.frame, one), input.frame, input.labels);
+  const SegmentationScore with_two =
+      score_segmentation(segment_tabletop(input.frame), input.frame, input.labels);
+  EXPECT_EQ(with_one.merged_segments, 1);
+  EXPECT_EQ(with_two.merged_segments, 0);
+  EXPECT_EQ(with_two.found, static_cast<int>(with_two.objects.size()));
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <string>
 
 #include "block_models.h"
 #include "scenekb/kb/world_model.h"
@@ -150,6 +152,25 @@ TEST(PerceptionRunner, HueAndSaturationKeepTheGreenModelOffARedBlock) {
   EXPECT_GE(r.linemod.size(), r.linemod_hs.size());
 }
 
+// Searching only around the segments finds the blocks that searching the whole image finds.
+TEST(PerceptionRunner, RecognitionAroundTheSegmentsFindsTheBlocksTheWholeImageDoes) {
+  const RenderedFrame f = render({{block_at({0.02, 0.03, kEdge / 2}, 0.3), kRed},
+                                  {block_at({-0.12, 0.1, kEdge / 2}, 0.9), kGreen}});
+  PerceptionOptions around = with_threshold();
+  PerceptionOptions whole = around;
+  whole.recognize_around_segments = false;
+  const FrameResult a = Perception(around, recognizer()).process(f.frame, f.camera, 0.0);
+  const FrameResult w = Perception(whole, recognizer()).process(f.frame, f.camera, 0.0);
+  ASSERT_EQ(a.segments.size(), 2U);
+  ASSERT_FALSE(w.linemod_hs.empty());
+  auto models = [](const std::vector<Detection>& found) {
+    std::multiset<std::string> m;
+    for (const Detection& d : found) m.insert(d.model);
+    return m;
+  };
+  EXPECT_EQ(models(a.linemod_hs), models(w.linemod_hs));
+}
+
 TEST(PerceptionRunner, ATowerSeenThroughTheRunnerGivesOnThroughTheRuleFile) {
   // A cube on a larger slab: the step between them is a concave edge, which the convex split
   // parts whatever the colours (FlushStack below has no such edge).
@@ -267,6 +288,9 @@ TEST(PerceptionRunner, ABackwardsTimeABadPeriodOrLinemodWithoutARecognizerAreRef
   EXPECT_THROW(Perception{bad}, std::invalid_argument);
   bad = segments_only;
   bad.threshold = 1.5;
+  EXPECT_THROW(Perception{bad}, std::invalid_argument);
+  bad = segments_only;
+  bad.recognition_margin_px = -1;
   EXPECT_THROW(Perception{bad}, std::invalid_argument);
 }
 

@@ -75,6 +75,14 @@ TEST(Segmentation, WithoutCompletionABoxStartsAtItsLowestKeptPoint) {
   EXPECT_GT(box.centroid.z() - box.extents.z() / 2, options.min_height);
 }
 
+TEST(Segmentation, WithOneTilingABoxOnATableIsStillOneSegment) {
+  SegmenterOptions options;
+  options.second_tiling = false;
+  const Segmentation s = segment_tabletop(table_with_box(0, 0, 0.08, 0.06, 0.05), options);
+  ASSERT_EQ(s.segments.size(), 1U);
+  EXPECT_GT(s.segments[0].indices.size(), 500U);
+}
+
 TEST(Segmentation, APointOnThePlaneFarBeyondAnySensorDoesNotHideTheTable) {
   // An inlier 1e30 m away once made PCL's plane refinement overflow: no table was found.
   RgbdFrame f = table_with_box(0, 0, 0.08, 0.06, 0.05);

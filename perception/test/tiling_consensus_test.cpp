@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
 #include <random>
 #include <stdexcept>
@@ -70,6 +71,33 @@ TEST(ReconcileTilings, TilingsThatAgreeGiveTheirParts) {
   EXPECT_TRUE(same_partition(reconcile_tilings(t, t, 0), t.part));
 }
 
+TEST(ReconcileTilings, ASmallPartBothTilingsAgreeOnStays) {
+  const Tiling t = tiling({0, 0, 1}, 3, {joins(0, 1), concave(1, 2)});
+  EXPECT_TRUE(same_partition(reconcile_tilings(t, t, 3), t.part));
+}
+
+// A strip between the two tilings' borders that is the majority of no supervoxel in either
+// has no border to be joined by: it is left to be placed, not made a part of its own.
+TEST(ReconcileTilings, APieceThatIsNoSupervoxelsMajorityIsLeftForTheCallerToPlace) {
+  Tiling first, second;
+  for (int i = 0; i < 100; ++i) {
+    first.supervoxel.push_back(i < 20 ? 0 : (i < 50 ? 1 : 2));
+    first.part.push_back(i < 50 ? 0 : 1);
+    second.supervoxel.push_back(i < 37 ? 0 : (i < 70 ? 1 : 2));
+    second.part.push_back(i < 37 ? 0 : 1);
+  }
+  first.edges = {joins(0, 1), concave(1, 2)};
+  second.edges = {concave(0, 1), joins(1, 2)};
+  const std::vector<int> part = reconcile_tilings(first, second, 5);
+  for (int i = 37; i < 50; ++i) EXPECT_LT(part[static_cast<std::size_t>(i)], 0) << "point " << i;
+  std::vector<int> placed = part;
+  place_by_supervoxel(placed, second.supervoxel);
+  std::map<int, int> parts;
+  for (int p : placed) ++parts[p];
+  EXPECT_EQ(parts.count(-1), 0U);
+  EXPECT_EQ(parts.size(), 2U);
+}
+
 TEST(ReconcileTilings, APieceOfAtMostTheLeastSizeIsLeftForTheCallerToPlace) {
   // The tilings disagree about supervoxel 1's last 3 points.
   Tiling first = tiling({0, 0, 1}, 10, {joins(0, 1), concave(1, 2)});
@@ -99,6 +127,14 @@ TEST(ReconcileTilings, TilingsOfDifferentPointsOrOutOfRangeIndicesAreRefused) {
   Tiling bad = t;
   bad.supervoxel[0] = -2;
   EXPECT_THROW(reconcile_tilings(t, bad, 0), std::invalid_argument);
+  // Indices that would overflow, or ask for more supervoxels than there are points.
+  bad = t;
+  bad.supervoxel[0] = std::numeric_limits<int>::max();
+  EXPECT_THROW(reconcile_tilings(t, bad, 0), std::invalid_argument);
+  EXPECT_THROW(reconcile_tilings(t, tiling({0, 0}, 3, {joins(0, 6)}), 0), std::invalid_argument);
+  std::vector<int> part{0, -1};
+  EXPECT_THROW(place_by_supervoxel(part, {0, std::numeric_limits<int>::max()}),
+               std::invalid_argument);
 }
 
 TEST(PlaceBySupervoxel, APointOfNoPartTakesThePartMostOfItsSupervoxelIsIn) {
@@ -112,28 +148,39 @@ TEST(PlaceBySupervoxel, APointOfNoPartTakesThePartMostOfItsSupervoxelIsIn) {
 }
 
 // Random tilings of one set of points. The result does not depend on which tiling comes
-// first; a tiling reconciled with itself is itself; points both tilings put in one part stay
-// together (unless their piece is small); and two points end in one part only when a chain
-// of points links them, each link in one part of either tiling.
+// first; a tiling reconciled with itself is itself, at any least size; points both tilings
+// put in one part stay together; a small piece where they disagree is left to be placed;
+// and two points end in one part only when a chain of points links them, each link in one
+// part of either tiling.
 TEST(ReconcileTilings, RandomTilingsReconcileEitherWayRoundBetweenTheirAgreementAndTheirUnion) {
   std::mt19937 random(12345);
   for (int round = 0; round < 300; ++round) {
     const int supervoxels = 2 + static_cast<int>(random() % 12);
     const int per = 1 + static_cast<int>(random() % 4);
+    // Each tiling its own supervoxels: runs of points of random lengths, each of a random
+    // part (or none), so that one tiling's supervoxels straddle the other's pieces.
     auto random_tiling = [&] {
-      std::vector<int> part(static_cast<std::size_t>(supervoxels));
-      for (int& p : part) p = random() % 10 == 0 ? -1 : static_cast<int>(random() % 4);
-      std::vector<Tiling::Edge> edges;
-      for (int a = 0; a < supervoxels; ++a)
-        for (int b = a + 1; b < supervoxels; ++b)
-          if (random() % 3 == 0) edges.push_back({a, b, random() % 2 == 0, random() % 2 == 0});
-      return tiling(part, per, edges);
+      Tiling t;
+      const auto points = static_cast<std::size_t>(supervoxels) * static_cast<std::size_t>(per);
+      int s = -1, p = 0;
+      for (std::size_t i = 0; i < points; ++i) {
+        if (i == 0 || random() % static_cast<unsigned>(per + 1) == 0) {
+          ++s;
+          p = random() % 10 == 0 ? -1 : static_cast<int>(random() % 4);
+        }
+        t.supervoxel.push_back(s);
+        t.part.push_back(p);
+      }
+      for (int a = 0; a <= s; ++a)
+        for (int b = a + 1; b <= s; ++b)
+          if (random() % 3 == 0) t.edges.push_back({a, b, random() % 2 == 0, random() % 2 == 0});
+      return t;
     };
     const Tiling x = random_tiling(), y = random_tiling();
     const auto least = static_cast<std::size_t>(random() % 3);
     const std::vector<int> xy = reconcile_tilings(x, y, least);
     ASSERT_TRUE(same_partition(xy, reconcile_tilings(y, x, least))) << "round " << round;
-    ASSERT_TRUE(same_partition(reconcile_tilings(x, x, 0), x.part)) << "round " << round;
+    ASSERT_TRUE(same_partition(reconcile_tilings(x, x, least), x.part)) << "round " << round;
 
     const std::size_t n = xy.size();
     std::vector<std::size_t> linked(n);  // union of the two tilings' parts, by union-find
@@ -160,9 +207,17 @@ TEST(ReconcileTilings, RandomTilingsReconcileEitherWayRoundBetweenTheirAgreement
           EXPECT_EQ(root(i), root(j)) << "round " << round << ": joined with no link";
         }
       }
+    std::map<int, std::size_t> x_size, y_size;
+    for (std::size_t i = 0; i < n; ++i)
+      if (x.part[i] >= 0 && y.part[i] >= 0) ++x_size[x.part[i]], ++y_size[y.part[i]];
     for (std::size_t i = 0; i < n; ++i)
       if (x.part[i] >= 0 && y.part[i] >= 0) {
-        EXPECT_EQ(xy[i] < 0, piece_size.at({x.part[i], y.part[i]}) <= least) << "round " << round;
+        const std::size_t size = piece_size.at({x.part[i], y.part[i]});
+        const bool disagreement =
+            size <= least && (size < x_size.at(x.part[i]) || size < y_size.at(y.part[i]));
+        if (disagreement) {
+          EXPECT_LT(xy[i], 0) << "round " << round << ": a small disagreement kept";
+        }
       }
   }
 }

@@ -53,6 +53,11 @@ struct RecognizerOptions {
   double suppression_iou = 0.3;
 };
 
+/// A rectangle of an image's pixels: columns x .. x + width - 1, rows y .. y + height - 1.
+struct ImageRegion {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+
 struct Detection {
   std::string model;      // ObjectModel::name
   double similarity = 0;  // LINE-MOD's, 0..1
@@ -88,6 +93,19 @@ class LinemodRecognizer {
   /// LINE-MOD matches of at least `threshold` similarity (0..1; the paper's default is
   /// 0.95), the best per place. Needs an organized frame with intrinsics.
   [[nodiscard]] std::vector<Detection> detect(const RgbdFrame& frame, double threshold) const;
+  /// detect() looking only at `region` of the image, grown to hold the largest template and
+  /// to the smallest size OpenCV's LINE-MOD can search (multiples of region_step() pixels
+  /// whose cells at every pyramid level number a multiple of 16: 320 x 320 or 640 x 160 at
+  /// the least for OpenCV's defaults), and kept inside the image; a match's template lies
+  /// wholly inside the grown region. The cost falls with the area. A region with no pixel in
+  /// the image finds nothing.
+  /// @throws std::invalid_argument (both overloads) for a frame smaller than the largest
+  /// template, which OpenCV's matching cannot search.
+  [[nodiscard]] std::vector<Detection> detect(const RgbdFrame& frame, double threshold,
+                                              const ImageRegion& region) const;
+  /// What a searched region's width and height are multiples of: for each pyramid level l,
+  /// LINE-MOD's sampling step T_l times 2^l divides them (80 pixels for OpenCV's defaults).
+  [[nodiscard]] int region_step() const;
   /// LINE-MOD&HS: those of detect() whose region's hue-saturation histogram agrees with the
   /// model's.
   [[nodiscard]] std::vector<Detection> detect_with_hs(const RgbdFrame& frame,

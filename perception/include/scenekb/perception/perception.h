@@ -32,6 +32,13 @@ struct PerceptionOptions {
   SourceSchedule linemod{false, 0};
   SourceSchedule linemod_hs;
   double threshold = 0.95;  // LINE-MOD's similarity, 0..1 (the paper's default)
+  /// On a frame where segmentation runs and finds the table, LINE-MOD searches only around
+  /// the segments: the rectangle of their pixels, grown by `recognition_margin_px` on each
+  /// side (and then to LINE-MOD's sizes, linemod.h). What stands on the table is among the
+  /// segments, and the rest of the image costs time: a frame with no segment is not
+  /// searched. Off, or on a frame without segmentation, the whole image is searched.
+  bool recognize_around_segments = true;
+  int recognition_margin_px = 16;
   /// Each detection's template pose refined with ICP against the depth; a detection whose
   /// refinement does not converge keeps its template pose.
   bool refine_poses = true;
@@ -54,8 +61,9 @@ struct FrameResult {
 class Perception {
  public:
   /// Recognition needs a recognizer; without one, the LINE-MOD sources must be disabled.
-  /// @throws std::invalid_argument for a negative period, a threshold outside 0..1, or an
-  /// enabled LINE-MOD source without a recognizer.
+  /// @throws std::invalid_argument for a negative period, a threshold outside 0..1, a
+  /// recognition margin outside 0..100000 pixels, or an enabled LINE-MOD source without a
+  /// recognizer.
   explicit Perception(PerceptionOptions options,
                       std::shared_ptr<const LinemodRecognizer> recognizer = nullptr);
 

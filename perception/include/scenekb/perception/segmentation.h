@@ -49,8 +49,10 @@ struct SegmenterOptions {
   double voxel_resolution = 0.008;
   double seed_resolution = 0.03;
   double concavity_tolerance_deg = 10.0;
-  double min_segment_share = 0.05;  // a convex part of at most this share of its cluster's
-                                    // supervoxels is merged into its largest neighbour
+  /// A convex part of at most this share of its cluster's supervoxels is merged into its
+  /// largest neighbour; with two tilings, a piece of at most this share of its cluster's
+  /// points where they disagree goes with its supervoxel.
+  double min_segment_share = 0.05;
   /// Neighbouring supervoxels whose mean hues differ by more than this (degrees) are not
   /// grouped together by the convex split, when both have a hue: HSV saturation at least
   /// colour_split_min_saturation and value at least 0.15. Two blocks stacked flush have no
@@ -63,9 +65,12 @@ struct SegmenterOptions {
   /// the colour cut above has a boundary to cut at.
   double supervoxel_colour_importance = 1;
   /// The convex split runs on a second tiling of supervoxels too (the first, refined once),
-  /// and points are parted where either tiling parts them. Where two objects' outlines
-  /// cross, one supervoxel can straddle both and join them by one convex edge; the other
-  /// tiling seldom places a supervoxel the same way. Costs a second LCCP run.
+  /// and the two are reconciled: where they agree, their parts stand; where one joins two
+  /// pieces that the other parts, the join stands unless the joining tiling has more
+  /// parting edges (concave, or cut for colour) than joining ones between them. Where two
+  /// objects' outlines cross, one supervoxel can straddle both and join them by one convex
+  /// edge; the other tiling seldom places a supervoxel the same way. Costs a supervoxel
+  /// refinement and a second LCCP run (docs/perception.md).
   bool second_tiling = true;
   // Boxes.
   double height_quantile = 0.02;  // a box spans its points' heights from this quantile to
