@@ -22,6 +22,7 @@ add_library(scenekb_perception
   src/images.cpp
   src/label_score.cpp
   src/linemod.cpp
+  src/linemod_region.cpp
   src/mesh.cpp
   src/model_file.cpp
   src/ply.cpp

@@ -8,12 +8,14 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/rgbd/linemod.hpp>
 
 #include "cv_images.h"
+#include "linemod_region.h"
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/synthetic_camera.h"
 #include "template_checks.h"
@@ -21,6 +23,11 @@
 namespace scenekb::perception {
 
 namespace {
+
+// What a searched region holds beyond the region asked for, each way: the crop's border
+// changes the gradients (blur, Sobel, the pyramid's reflection, spreading) and normals
+// within about 30 pixels of it.
+constexpr int kRegionGuardPx = 32;
 
 // What a template knows beyond LINE-MOD's features: the view it was taken from.
 struct TemplateView {
@@ -86,56 +93,6 @@ double median(std::vector<float>& values) {
   const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
   std::nth_element(values.begin(), mid, values.end());
   return *mid;
-}
-
-// What LINE-MOD can search: a width and a height that each pyramid level's sampling step T
-// divides, with a number of T x T cells at each level that is a multiple of 16 (OpenCV's
-// SSE code loads the linearized memories' rows 16 bytes at a time, aligned: a 240 x 240
-// region, 225 cells at the second level, crashed it). A 640 x 480 image meets both.
-struct PyramidSteps {
-  std::vector<int> t;  // T at each level
-  bool fits(int width, int height) const {
-    for (std::size_t l = 0; l < t.size(); ++l) {
-      const int w = width >> l, h = height >> l;
-      if (w % t[l] != 0 || h % t[l] != 0) return false;
-      if ((static_cast<long long>(w / t[l]) * (h / t[l])) % 16 != 0) return false;
-    }
-    return true;
-  }
-};
-
-// `wanted` clipped to the image, grown to at least `least` and to the smallest size
-// LINE-MOD can search, from a corner on the grid of `step` pixels (so that the region's
-// pyramid levels and cells fall where the whole image's do, and its similarities away from
-// its border are the whole image's), kept inside the image; the whole image when nothing
-// smaller fits. Empty when nothing of `wanted` is in the image.
-cv::Rect searched_region(const ImageRegion& wanted, cv::Size image, const PyramidSteps& steps,
-                         int step, cv::Size least) {
-  // In 64 bits: a caller's x + width may not fit in an int.
-  const long long x0 = std::max<long long>(0, wanted.x), y0 = std::max<long long>(0, wanted.y);
-  const long long x1 = std::min<long long>(
-      image.width, static_cast<long long>(wanted.x) + std::max(0, wanted.width));
-  const long long y1 = std::min<long long>(
-      image.height, static_cast<long long>(wanted.y) + std::max(0, wanted.height));
-  if (x1 <= x0 || y1 <= y0) return {};
-  const cv::Rect whole(0, 0, image.width, image.height);
-  if (image.width % step != 0 || image.height % step != 0) return whole;
-  const long long left = x0 / step * step, top = y0 / step * step;
-  const long long need_w = std::max<long long>(x1 - left, least.width);
-  const long long need_h = std::max<long long>(y1 - top, least.height);
-  // The smallest searchable size that holds the need: at most (image / step)^2 to try.
-  long long best_w = image.width, best_h = image.height;
-  for (long long w = (need_w + step - 1) / step * step; w < image.width; w += step)
-    for (long long h = (need_h + step - 1) / step * step; h < image.height; h += step)
-      if (w * h < best_w * best_h && steps.fits(static_cast<int>(w), static_cast<int>(h))) {
-        best_w = w;
-        best_h = h;
-      }
-  if (best_w == image.width && best_h == image.height) return whole;
-  // Moved back inside by whole steps (the image is a multiple of `step`).
-  return {static_cast<int>(std::min(left, image.width - best_w)),
-          static_cast<int>(std::min(top, image.height - best_h)), static_cast<int>(best_w),
-          static_cast<int>(best_h)};
 }
 
 }  // namespace
@@ -274,13 +231,6 @@ const ObjectModel& LinemodRecognizer::model(const std::string& name) const {
 }
 int LinemodRecognizer::templates() const { return impl_->detector->numTemplates(); }
 
-int LinemodRecognizer::region_step() const {
-  int step = 1;
-  for (int level = 0; level < impl_->detector->pyramidLevels(); ++level)
-    step = std::lcm(step, impl_->detector->getT(level) << level);
-  return step;
-}
-
 std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double threshold) const {
   return detect(frame, threshold, ImageRegion{0, 0, frame.width, frame.height});
 }
@@ -292,7 +242,17 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
         "LinemodRecognizer::detect: needs an organized frame with intrinsics");
   if (frame.colors.size() != frame.points.size())
     throw std::invalid_argument("LinemodRecognizer::detect: points and colours differ in number");
-  // OpenCV's matching reads out of bounds for a template larger than the image it searches.
+  std::vector<int> steps;
+  steps.reserve(static_cast<std::size_t>(std::max(0, impl_->detector->pyramidLevels())));
+  for (int level = 0; level < impl_->detector->pyramidLevels(); ++level)
+    steps.push_back(impl_->detector->getT(level));
+  if (!detail::linemod_can_search(frame.width, frame.height, steps))
+    throw std::invalid_argument(
+        "LinemodRecognizer::detect: OpenCV's LINE-MOD cannot search a " +
+        std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+        " image: at every pyramid level its width must be a multiple of 16 and of the "
+        "level's sampling step, its height of the step");
+  // A conservative bound: a template larger than the image cannot match anywhere in it.
   cv::Size largest;
   for (const cv::String& id : impl_->detector->classIds())
     for (int t = 0; t < impl_->detector->numTemplates(id); ++t)
@@ -304,19 +264,23 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
         "LinemodRecognizer::detect: the frame (" + std::to_string(frame.width) + "x" +
         std::to_string(frame.height) + ") is smaller than the largest template (" +
         std::to_string(largest.width) + "x" + std::to_string(largest.height) + ")");
-  PyramidSteps steps;
-  for (int level = 0; level < impl_->detector->pyramidLevels(); ++level)
-    steps.t.push_back(impl_->detector->getT(level));
-  const cv::Rect searched =
-      searched_region(region, cv::Size(frame.width, frame.height), steps, region_step(), largest);
-  if (searched.empty()) return {};
+  const int border = detail::linemod_refinement_border(steps);
+  const ImageRegion r =
+      detail::searched_region(region, frame.width, frame.height, steps, largest.width + border,
+                              largest.height + border, kRegionGuardPx);
+  if (r.width <= 0 || r.height <= 0) return {};
+  const cv::Rect searched(r.x, r.y, r.width, r.height);
   std::vector<cv::Mat> sources = impl_->sources(frame);
   if (searched.size() != cv::Size(frame.width, frame.height))
     for (cv::Mat& source : sources) source = source(searched).clone();
   std::vector<cv::linemod::Match> matches;
   impl_->detector->match(sources, static_cast<float>(threshold * 100.0), matches);
-  std::sort(matches.begin(), matches.end(),
-            [](const auto& a, const auto& b) { return a.similarity > b.similarity; });
+  // Best first; ties in a fixed order, so that which of two overlapping matches is kept
+  // does not depend on OpenCV's order.
+  std::sort(matches.begin(), matches.end(), [](const auto& a, const auto& b) {
+    return std::tie(b.similarity, a.class_id, a.template_id, a.y, a.x) <
+           std::tie(a.similarity, b.class_id, b.template_id, b.y, b.x);
+  });
   std::vector<Detection> kept;
   for (cv::linemod::Match m : matches) {
     m.x += searched.x;  // from the searched region's pixels to the image's

@@ -75,22 +75,23 @@ TEST_F(Linemod, ARegionAroundTheBlockFindsWhatTheWholeImageFinds) {
   const Detection& best = whole.front();
   const std::vector<Detection> around = recognizer_->detect(
       f.frame, 0.85, ImageRegion{best.x - 16, best.y - 16, best.width + 32, best.height + 32});
-  // Of the same model, at the same place, as alike: the image's gradients and normals at
-  // the region's border differ a little from the whole image's. (The red and green cubes
-  // are one shape to LINE-MOD, so which of them comes first is noise.)
+  // The region (32 px beyond the asked one, on the pyramid's grid) holds the block well
+  // inside it: the same match, to the pixel and the percent.
   const auto same = std::find_if(around.begin(), around.end(), [&](const Detection& d) {
-    return d.model == best.model && std::abs(d.x - best.x) <= 5 && std::abs(d.y - best.y) <= 5;
+    return d.model == best.model && d.template_id == best.template_id && d.x == best.x &&
+           d.y == best.y;
   });
   ASSERT_NE(same, around.end());
-  EXPECT_NEAR(same->similarity, best.similarity, 0.05);
+  EXPECT_DOUBLE_EQ(same->similarity, best.similarity);
   // Outside the image, or of no area, is nothing to search.
   EXPECT_TRUE(recognizer_->detect(f.frame, 0.85, ImageRegion{700, 10, 50, 50}).empty());
   EXPECT_TRUE(recognizer_->detect(f.frame, 0.85, ImageRegion{10, 10, 0, 0}).empty());
 }
 
-// OpenCV's matching has size and alignment needs of its own (linemod.cpp): regions of every
-// position and size, huge and negative ones included, are searched without a crash, and
-// each detection lies in the image.
+// OpenCV's matching has size and alignment needs of its own (linemod_region.h, whose test
+// tries many image sizes and pyramids): regions of every position and size on a real frame,
+// huge and negative ones included, are searched without a crash, and each detection lies
+// in the image.
 TEST_F(Linemod, RegionsOfAnySizeAndPlaceAreSearchedSafely) {
   const RenderedFrame f = red_cube_at(Eigen::Vector3d(0.02, 0.03, 0.025));
   std::mt19937 random(3);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <set>
 #include <string>
+#include <tuple>
 
 #include "block_models.h"
 #include "scenekb/kb/world_model.h"
@@ -163,12 +164,26 @@ TEST(PerceptionRunner, RecognitionAroundTheSegmentsFindsTheBlocksTheWholeImageDo
   const FrameResult w = Perception(whole, recognizer()).process(f.frame, f.camera, 0.0);
   ASSERT_EQ(a.segments.size(), 2U);
   ASSERT_FALSE(w.linemod_hs.empty());
-  auto models = [](const std::vector<Detection>& found) {
-    std::multiset<std::string> m;
-    for (const Detection& d : found) m.insert(d.model);
+  auto matches = [](const std::vector<Detection>& found) {
+    std::multiset<std::tuple<std::string, int, int, int>> m;
+    for (const Detection& d : found) m.insert({d.model, d.template_id, d.x, d.y});
     return m;
   };
-  EXPECT_EQ(models(a.linemod_hs), models(w.linemod_hs));
+  EXPECT_EQ(matches(a.linemod_hs), matches(w.linemod_hs));
+}
+
+// A table with nothing on it: no segment, so nothing to search; the recognizers have run
+// (and are not due on the next frame).
+TEST(PerceptionRunner, AroundNoSegmentRecognitionFindsNothingAndCountsAsRun) {
+  const RenderedFrame f = render({});
+  PerceptionOptions options = with_threshold();
+  options.linemod_hs.period_s = 10;
+  Perception perception(options, recognizer());
+  const FrameResult first = perception.process(f.frame, f.camera, 0.0);
+  EXPECT_TRUE(first.segments.empty());
+  EXPECT_TRUE(first.matched);
+  EXPECT_TRUE(first.linemod_hs.empty());
+  EXPECT_FALSE(perception.process(f.frame, f.camera, 0.1).matched);
 }
 
 TEST(PerceptionRunner, ATowerSeenThroughTheRunnerGivesOnThroughTheRuleFile) {

@@ -93,19 +93,19 @@ class LinemodRecognizer {
   /// LINE-MOD matches of at least `threshold` similarity (0..1; the paper's default is
   /// 0.95), the best per place. Needs an organized frame with intrinsics.
   [[nodiscard]] std::vector<Detection> detect(const RgbdFrame& frame, double threshold) const;
-  /// detect() looking only at `region` of the image, grown to hold the largest template and
-  /// to the smallest size OpenCV's LINE-MOD can search (multiples of region_step() pixels
-  /// whose cells at every pyramid level number a multiple of 16: 320 x 320 or 640 x 160 at
-  /// the least for OpenCV's defaults), and kept inside the image; a match's template lies
-  /// wholly inside the grown region. The cost falls with the area. A region with no pixel in
-  /// the image finds nothing.
+  /// detect() looking only at `region` of the image, widened by 32 pixels each way, grown
+  /// to hold the largest template with the border OpenCV's refinement keeps, and to the
+  /// smallest size OpenCV's LINE-MOD can search, its corner on the pyramid's grid (80
+  /// pixels for OpenCV's defaults; 160 x 160 at the least, for templates up to 80 px). The
+  /// cost falls with the area. A match in the region lies in the image, and where it is
+  /// away from the region's border it is the whole image's. A region with no pixel in the
+  /// image finds nothing.
   /// @throws std::invalid_argument (both overloads) for a frame smaller than the largest
-  /// template, which OpenCV's matching cannot search.
+  /// template, or of a size OpenCV's LINE-MOD cannot search (linemod_region.h: at every
+  /// pyramid level a width that is a multiple of 16 and of the level's step; 640 x 480 and
+  /// 320 x 240 are fine).
   [[nodiscard]] std::vector<Detection> detect(const RgbdFrame& frame, double threshold,
                                               const ImageRegion& region) const;
-  /// What a searched region's width and height are multiples of: for each pyramid level l,
-  /// LINE-MOD's sampling step T_l times 2^l divides them (80 pixels for OpenCV's defaults).
-  [[nodiscard]] int region_step() const;
   /// LINE-MOD&HS: those of detect() whose region's hue-saturation histogram agrees with the
   /// model's.
   [[nodiscard]] std::vector<Detection> detect_with_hs(const RgbdFrame& frame,
