@@ -257,7 +257,8 @@ std::vector<std::vector<int>> convex_parts(const Cloud& cloud, const std::vector
           static_cast<std::size_t>(options.min_segment_share * static_cast<double>(cluster.size()));
       const Tiling second = convex_split(supervoxels, voxels, options);
       part = reconcile_tilings(first, second, least);
-      // A point of a small piece goes where most of its supervoxel went.
+      // A point left to place (where the tilings disagree) goes where most of its
+      // supervoxel went, in the refined tiling first.
       place_by_supervoxel(part, second.supervoxel);
       place_by_supervoxel(part, first.supervoxel);
     }
