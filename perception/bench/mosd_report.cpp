@@ -77,7 +77,12 @@ int main(int argc, char** argv) {
     } else if (std::strcmp(argv[i], "--colour-split") == 0 && i + 1 < argc) {
       options.colour_split_hue_deg = std::stod(argv[++i]);
     } else if (std::strcmp(argv[i], "--tilings") == 0 && i + 1 < argc) {
-      options.second_tiling = std::stoi(argv[++i]) == 2;
+      const std::string tilings = argv[++i];
+      if (tilings != "1" && tilings != "2") {
+        std::fprintf(stderr, "mosd_report: --tilings takes 1 or 2, not '%s'\n", tilings.c_str());
+        return 2;
+      }
+      options.second_tiling = tilings == "2";
     } else if (std::strcmp(argv[i], "--boxes") == 0) {
       boxes = true;
     } else {

@@ -139,8 +139,9 @@ int main(int argc, char** argv) {
       options.supervoxel_colour_importance = std::atof(argv[i + 1]);
     } else if (std::strcmp(argv[i], "--colour-split") == 0) {
       options.colour_split_hue_deg = std::atof(argv[i + 1]);
-    } else if (std::strcmp(argv[i], "--tilings") == 0) {
-      options.second_tiling = std::atoi(argv[i + 1]) == 2;
+    } else if (std::strcmp(argv[i], "--tilings") == 0 &&
+               (std::strcmp(argv[i + 1], "1") == 0 || std::strcmp(argv[i + 1], "2") == 0)) {
+      options.second_tiling = argv[i + 1][0] == '2';
     } else if (std::strcmp(argv[i], "--quantile") == 0) {
       options.height_quantile = std::atof(argv[i + 1]);
     } else if (std::strcmp(argv[i], "--max-widening") == 0) {

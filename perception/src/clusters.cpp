@@ -9,6 +9,7 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/lccp_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
+#include <boost/pending/disjoint_sets.hpp>
 
 #include "tiling_consensus.h"
 
@@ -18,32 +19,23 @@ namespace {
 
 // Clusters over the pixel grid: a candidate joins its left and upper neighbours when they
 // are candidates and their points are closer than the tolerance (4-connectivity, as PCL's
-// OrganizedConnectedComponentSegmentation). A union-find over the candidates (distinct
-// indices), with no comparator called per pair of pixels: only the two frame-sized index
+// OrganizedConnectedComponentSegmentation). Boost's disjoint sets over the candidates
+// (distinct indices), with no comparator called per pair of pixels: only the frame-sized
 // tables touch the background.
 std::vector<std::vector<int>> organized_clusters(const Cloud& cloud,
                                                  const std::vector<int>& indices,
                                                  const SegmenterOptions& options) {
   const auto width = static_cast<std::size_t>(cloud.width);
-  std::vector<int> parent(cloud.size(), -1);  // -1: no candidate
-  for (int i : indices) parent[static_cast<std::size_t>(i)] = i;
-  auto root = [&](int v) {
-    while (parent[static_cast<std::size_t>(v)] != v) {
-      int& up = parent[static_cast<std::size_t>(v)];
-      up = parent[static_cast<std::size_t>(up)];  // path halving
-      v = up;
-    }
-    return v;
-  };
+  std::vector<char> candidate(cloud.size(), 0);
+  for (int i : indices) candidate[static_cast<std::size_t>(i)] = 1;
+  boost::disjoint_sets_with_storage<> components(cloud.size());
   const auto squared_tolerance =
       static_cast<float>(options.cluster_tolerance * options.cluster_tolerance);
   auto join_if_close = [&](std::size_t a, std::size_t b) {
     // Written so that a NaN distance does not join.
-    if (parent[b] < 0 || !((cloud[a].getVector3fMap() - cloud[b].getVector3fMap()).squaredNorm() <
-                           squared_tolerance))
-      return;
-    const int x = root(static_cast<int>(a)), y = root(static_cast<int>(b));
-    if (x != y) parent[static_cast<std::size_t>(std::max(x, y))] = std::min(x, y);
+    if (candidate[b] != 0 &&
+        (cloud[a].getVector3fMap() - cloud[b].getVector3fMap()).squaredNorm() < squared_tolerance)
+      components.union_set(a, b);
   };
   for (int i : indices) {
     const auto at = static_cast<std::size_t>(i);
@@ -55,7 +47,7 @@ std::vector<std::vector<int>> organized_clusters(const Cloud& cloud,
   std::vector<int> cluster_of_root(cloud.size(), -1);
   std::vector<std::vector<int>> found;
   for (int i : sorted) {
-    int& cluster = cluster_of_root[static_cast<std::size_t>(root(i))];
+    int& cluster = cluster_of_root[components.find_set(static_cast<std::size_t>(i))];
     if (cluster < 0) {
       cluster = static_cast<int>(found.size());
       found.emplace_back();
@@ -104,6 +96,8 @@ bool hues_differ(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b,
   const double apart = std::abs(x.hue - y.hue);
   return std::min(apart, 360 - apart) > options.colour_split_hue_deg;
 }
+
+using SupervoxelMap = std::map<std::uint32_t, pcl::Supervoxel<Point>::Ptr>;
 
 // LCCP whose grouping also stops at edges of strong hue contrast. The cut clears the edge's
 // `is_valid`, which LCCP's grouping follows, after LCCP has set it from convexity and before
@@ -161,8 +155,6 @@ class ColourAwareLccp : public pcl::LCCPSegmentation<Point> {
            pcl::getAngle3D(to_from, n_from) > pcl::getAngle3D(to_from, n_to);
   }
 };
-
-using SupervoxelMap = std::map<std::uint32_t, pcl::Supervoxel<Point>::Ptr>;
 
 }  // namespace
 

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <map>
 #include <numbers>
-#include <numeric>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -105,6 +104,22 @@ struct LinemodRecognizer::Impl {
   cv::Ptr<cv::linemod::Detector> detector;
   std::map<std::string, std::map<int, TemplateView>> views;  // by class, template id
   std::map<std::string, cv::Mat> histograms;
+  // What a search needs of the detector, measured once it is trained or loaded: the
+  // sampling step of each pyramid level and the largest template.
+  std::vector<int> pyramid_steps;
+  cv::Size largest_template;
+
+  void measure_templates() {
+    pyramid_steps.clear();
+    for (int level = 0; level < detector->pyramidLevels(); ++level)
+      pyramid_steps.push_back(detector->getT(level));
+    largest_template = cv::Size();
+    for (const cv::String& id : detector->classIds())
+      for (int t = 0; t < detector->numTemplates(id); ++t)
+        for (const cv::linemod::Template& level : detector->getTemplates(id, t))
+          largest_template = cv::Size(std::max(largest_template.width, level.width),
+                                      std::max(largest_template.height, level.height));
+  }
 
   void index_models() {
     if (models.empty()) throw std::invalid_argument("LinemodRecognizer: no models");
@@ -215,6 +230,7 @@ LinemodRecognizer::LinemodRecognizer(std::vector<ObjectModel> models, const View
   impl_->detector =
       options.use_depth ? cv::linemod::getDefaultLINEMOD() : cv::linemod::getDefaultLINE();
   impl_->train(views);
+  impl_->measure_templates();
 }
 
 LinemodRecognizer::LinemodRecognizer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -242,10 +258,7 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
         "LinemodRecognizer::detect: needs an organized frame with intrinsics");
   if (frame.colors.size() != frame.points.size())
     throw std::invalid_argument("LinemodRecognizer::detect: points and colours differ in number");
-  std::vector<int> steps;
-  steps.reserve(static_cast<std::size_t>(std::max(0, impl_->detector->pyramidLevels())));
-  for (int level = 0; level < impl_->detector->pyramidLevels(); ++level)
-    steps.push_back(impl_->detector->getT(level));
+  const std::vector<int>& steps = impl_->pyramid_steps;
   if (!detail::linemod_can_search(frame.width, frame.height, steps))
     throw std::invalid_argument(
         "LinemodRecognizer::detect: OpenCV's LINE-MOD cannot search a " +
@@ -253,12 +266,7 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
         " image: at every pyramid level its width must be a multiple of 16 and of the "
         "level's sampling step, its height of the step");
   // A conservative bound: a template larger than the image cannot match anywhere in it.
-  cv::Size largest;
-  for (const cv::String& id : impl_->detector->classIds())
-    for (int t = 0; t < impl_->detector->numTemplates(id); ++t)
-      for (const cv::linemod::Template& level : impl_->detector->getTemplates(id, t))
-        largest =
-            cv::Size(std::max(largest.width, level.width), std::max(largest.height, level.height));
+  const cv::Size largest = impl_->largest_template;
   if (frame.width < largest.width || frame.height < largest.height)
     throw std::invalid_argument(
         "LinemodRecognizer::detect: the frame (" + std::to_string(frame.width) + "x" +
@@ -400,6 +408,7 @@ LinemodRecognizer LinemodRecognizer::load(const std::string& path, std::vector<O
         throw PerceptionError(path, "has class '" + name + "' twice");
     }
     detail::check_templates(*impl->detector, path);
+    impl->measure_templates();
     for (const cv::FileNode& v : fs["views"]) {
       TemplateView t;
       t.camera_from_model = detail::view_pose(v["pose"], path);

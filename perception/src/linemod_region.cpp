@@ -5,15 +5,40 @@
 
 namespace scenekb::perception::detail {
 
-bool linemod_can_search(int width, int height, const std::vector<int>& steps) {
-  if (width <= 0 || height <= 0 || steps.empty()) return false;
+namespace {
+
+// The sizes' conditions are separate for widths and heights (OpenCV's pyramid has at most
+// a handful of levels; beyond 30, a shift would leave no pixel).
+bool width_ok(int width, const std::vector<int>& steps) {
+  if (width <= 0 || steps.empty() || steps.size() > 30) return false;
   for (std::size_t l = 0; l < steps.size(); ++l) {
-    const int t = steps[l];
-    const int w = width >> l, h = height >> l;
-    if (t <= 0 || w == 0 || h == 0) return false;
-    if (w % std::lcm(16, t) != 0 || h % t != 0) return false;
+    const int w = width >> l;
+    if (steps[l] <= 0 || w == 0 || w % 16 != 0 || w % steps[l] != 0) return false;
   }
   return true;
+}
+
+bool height_ok(int height, const std::vector<int>& steps) {
+  if (height <= 0 || steps.empty() || steps.size() > 30) return false;
+  for (std::size_t l = 0; l < steps.size(); ++l) {
+    const int h = height >> l;
+    if (steps[l] <= 0 || h == 0 || h % steps[l] != 0) return false;
+  }
+  return true;
+}
+
+// The least length from `need` up to `limit`, on the grid, that `ok` takes; 0 for none.
+template <typename Ok>
+long long least_length(long long need, long long grid, int limit, Ok ok) {
+  for (long long length = (need + grid - 1) / grid * grid; length <= limit; length += grid)
+    if (ok(static_cast<int>(length))) return length;
+  return 0;
+}
+
+}  // namespace
+
+bool linemod_can_search(int width, int height, const std::vector<int>& steps) {
+  return width_ok(width, steps) && height_ok(height, steps);
 }
 
 int linemod_grid(const std::vector<int>& steps) {
@@ -49,18 +74,13 @@ ImageRegion searched_region(const ImageRegion& wanted, int width, int height,
   const int grid = linemod_grid(steps);
   if (grid <= 0 || width % grid != 0 || height % grid != 0) return whole;
   const long long left = x0 / grid * grid, top = y0 / grid * grid;
-  const long long need_w = std::max<long long>(x1 - left, least_width);
-  const long long need_h = std::max<long long>(y1 - top, least_height);
-  // The smallest searchable size that holds the need: at most (size / grid)^2 to try.
-  long long best_w = width, best_h = height;
-  for (long long w = (need_w + grid - 1) / grid * grid; w <= width; w += grid)
-    for (long long h = (need_h + grid - 1) / grid * grid; h <= height; h += grid)
-      if (w * h < best_w * best_h &&
-          linemod_can_search(static_cast<int>(w), static_cast<int>(h), steps)) {
-        best_w = w;
-        best_h = h;
-      }
-  if (best_w == width && best_h == height) return whole;
+  // The smallest searchable size that holds the need, each side on its own: the sizes'
+  // conditions are separate.
+  const long long best_w = least_length(std::max<long long>(x1 - left, least_width), grid, width,
+                                        [&](int w) { return width_ok(w, steps); });
+  const long long best_h = least_length(std::max<long long>(y1 - top, least_height), grid, height,
+                                        [&](int h) { return height_ok(h, steps); });
+  if (best_w == 0 || best_h == 0 || (best_w == width && best_h == height)) return whole;
   // Moved back inside by whole grid steps (the image is a multiple of the grid), it still
   // holds [x0, x1): width - best_w < left <= x0 when it moves, and x1 <= width.
   return {static_cast<int>(std::min(left, width - best_w)),

@@ -8,7 +8,6 @@
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/segmentation/sac_segmentation.h>
-#include <opencv2/imgproc.hpp>
 
 #include "convex_outline.h"
 
@@ -118,20 +117,15 @@ std::optional<Table> find_table(const Cloud& cloud, const RgbdFrame& frame,
 std::vector<int> points_above(const RgbdFrame& frame, const Table& table,
                               const SegmenterOptions& options) {
   // The outline from at most about 20 000 inliers: a hull does not need them all.
+  // ConvexOutline builds their hull. (In floats, as the outline was first made.)
   const std::size_t step = std::max<std::size_t>(1, table.inliers.size() / 20000);
-  std::vector<cv::Point2f> outline_points;
-  outline_points.reserve(table.inliers.size() / step + 1);
+  std::vector<Eigen::Vector2d> hull;
+  hull.reserve(table.inliers.size() / step + 1);
   for (std::size_t k = 0; k < table.inliers.size(); k += step) {
     const int i = table.inliers[k];
     const Eigen::Vector3d q = table.table_from_camera * frame.points[i].cast<double>();
-    outline_points.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
+    hull.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
   }
-  std::vector<cv::Point2f> outline;
-  cv::convexHull(outline_points, outline);
-
-  std::vector<Eigen::Vector2d> hull;
-  hull.reserve(outline.size());
-  for (const cv::Point2f& v : outline) hull.emplace_back(v.x, v.y);
   const ConvexOutline inside(std::move(hull));
   std::vector<int> above;
   for (std::size_t i = 0; i < frame.points.size(); ++i) {

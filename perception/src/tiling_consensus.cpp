@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cstdint>
 #include <map>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <utility>
+
+#include <boost/pending/disjoint_sets.hpp>
 
 namespace scenekb::perception::detail {
 
@@ -82,15 +83,6 @@ std::map<PiecePair, Border> borders(const Tiling& t, const std::vector<int>& sup
   return out;
 }
 
-int root(std::vector<int>& parent, int v) {
-  while (parent[static_cast<std::size_t>(v)] != v) {
-    int& up = parent[static_cast<std::size_t>(v)];
-    up = parent[static_cast<std::size_t>(up)];  // path halving
-    v = up;
-  }
-  return v;
-}
-
 }  // namespace
 
 std::vector<int> reconcile_tilings(const Tiling& first, const Tiling& second,
@@ -146,8 +138,7 @@ std::vector<int> reconcile_tilings(const Tiling& first, const Tiling& second,
 
   const std::map<PiecePair, Border> border[2] = {borders(first, majority[0]),
                                                  borders(second, majority[1])};
-  std::vector<int> parent(parts_of_piece.size());
-  std::iota(parent.begin(), parent.end(), 0);
+  boost::disjoint_sets_with_storage<> joined(parts_of_piece.size());
   for (const auto& of_tiling : border)
     for (const auto& [pair, unused] : of_tiling) {
       const auto& [x, y] = pair;
@@ -161,15 +152,15 @@ std::vector<int> reconcile_tilings(const Tiling& first, const Tiling& second,
       const auto& joining = border[first_joins ? 0 : 1];
       const auto found = joining.find(pair);
       if (found != joining.end() && found->second.parting > found->second.joining) continue;
-      parent[static_cast<std::size_t>(root(parent, x))] = root(parent, y);
+      joined.union_set(static_cast<std::size_t>(x), static_cast<std::size_t>(y));
     }
 
-  std::map<int, int> id_of_root;
+  std::map<std::size_t, int> id_of_root;
   std::vector<int> out(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     if (piece[i] < 0) continue;
-    const auto [it, added] =
-        id_of_root.emplace(root(parent, piece[i]), static_cast<int>(id_of_root.size()));
+    const auto [it, added] = id_of_root.emplace(joined.find_set(static_cast<std::size_t>(piece[i])),
+                                                static_cast<int>(id_of_root.size()));
     out[i] = it->second;
   }
   return out;
