@@ -24,6 +24,8 @@ ConvexOutline::ConvexOutline(std::vector<Eigen::Vector2d> vertices) {
   // The hull again (Andrew's monotone chain), strictly convex and counter-clockwise: a
   // hull's float rounding can leave collinear or repeated vertices, which the fan search
   // below must not see. Collinear input keeps its two ends.
+  // A vertex that is not finite bounds nothing (and would break the sort's ordering).
+  std::erase_if(vertices, [](const Eigen::Vector2d& v) { return !v.allFinite(); });
   std::sort(vertices.begin(), vertices.end(), [](const auto& a, const auto& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -36,6 +37,15 @@ TEST(ConvexOutline, CollinearAndRepeatedVerticesDoNotWidenTheOutline) {
   EXPECT_TRUE(line.contains({0.5, 0}));
   EXPECT_FALSE(line.contains({5, 0}));
   EXPECT_FALSE(line.contains({-5, 0}));
+}
+
+TEST(ConvexOutline, VerticesThatAreNotFiniteAreLeftOutAndANanPointIsNotIn) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const ConvexOutline square({{0, 0}, {nan, 0}, {1, 0}, {1, 1}, {inf, inf}, {0, 1}});
+  EXPECT_TRUE(square.contains({0.5, 0.5}));
+  EXPECT_FALSE(square.contains({5, 0.5}));
+  EXPECT_FALSE(square.contains({nan, 0.5}));
 }
 
 TEST(ConvexOutline, AnOutlineOfFewerThanThreeVerticesHoldsThePointsOnIt) {
