@@ -17,6 +17,7 @@ add_library(scenekb_rules
   src/loader.cpp
   src/parser.cpp
   src/read_file.cpp
+  src/yaml_text.cpp
 )
 add_library(scenekb::rules ALIAS scenekb_rules)
 target_include_directories(scenekb_rules PUBLIC

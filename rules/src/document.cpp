@@ -7,6 +7,8 @@
 #include <functional>
 #include <set>
 
+#include "yaml_text.h"
+
 namespace scenekb::rules::internal {
 
 namespace {
@@ -31,6 +33,7 @@ class Reader {
   Document read() {
     Document doc;
     doc.path = path_;
+    if (!check_yaml_text(path_, text_, d_)) return doc;
     YAML::Node root;
     try {
       root = YAML::Load(text_);

@@ -13,6 +13,7 @@
 #include "json_facts.h"
 #include "scenekb/engine/syntax.h"
 #include "syntax.h"
+#include "yaml_text.h"
 
 namespace scenekb::rules {
 
@@ -226,15 +227,7 @@ FactsFile parse_facts(const std::string& path, const std::string& text, Diagnost
     }
     return out;
   }
-  // YAML: yaml-cpp does not check the encoding, so check it first.
-  if (auto bad = engine::invalid_utf8_at(text)) {
-    const std::size_t line_start = text.rfind('\n', *bad);  // text[*bad] is not a newline
-    const std::size_t column0 = line_start == std::string::npos ? *bad : *bad - line_start - 1;
-    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(*bad), '\n');
-    diagnostics.error({path, static_cast<int>(line), static_cast<int>(column0) + 1},
-                      "the file is not UTF-8 text (a malformed byte here)");
-    return out;
-  }
+  if (!internal::check_yaml_text(path, text, diagnostics)) return out;
   YAML::Node root;
   try {
     root = YAML::Load(text);

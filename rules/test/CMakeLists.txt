@@ -7,6 +7,7 @@ add_executable(rules_test
   parser_test.cpp
   property_test.cpp
   round_trip_test.cpp
+  yaml_text_test.cpp
 )
 target_link_libraries(rules_test PRIVATE scenekb::rules scenekb_warnings GTest::gtest GTest::gtest_main GTest::gmock)
 target_include_directories(rules_test PRIVATE ${PROJECT_SOURCE_DIR}/rules/src)
