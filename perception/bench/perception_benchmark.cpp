@@ -1,12 +1,13 @@
 // Time per 640x480 frame: rendering a tabletop of N objects, segmenting it (synthetic, and a
 // real mOSD capture when ../shared/data is there), and the whole single-frame pipeline
 // (segments through the rule file); LINE-MOD, pose refinement and the runner with every
-// source. The camera's rate is 30 Hz: 33 ms a frame.
+// source, with 3, 6 or 12 models. The camera's rate is 30 Hz: 33 ms a frame.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -162,23 +163,41 @@ void RefinePose(benchmark::State& state) {
 }
 BENCHMARK(RefinePose)->Unit(benchmark::kMillisecond);
 
-// The whole runner on a frame of 10 blocks: segmentation, LINE-MOD&HS with 3 models, each
-// detection's pose refined.
-void PerceptionRunner(benchmark::State& state) {
-  auto recognizer = std::make_shared<const sp::LinemodRecognizer>(block_models(3));
-  const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(10), sp::Head{}.camera_pose());
+// The whole runner, every source every frame: segmentation, LINE-MOD and LINE-MOD&HS with
+// N models (searching around the segments, the default), each detection's pose refined. On a
+// frame of 10 blocks, and on a real capture (mOSD test45, whose objects are not among the
+// models: the search costs what it costs, and nothing is refined).
+void run_perception(benchmark::State& state, const sp::RgbdFrame& frame,
+                    const std::optional<scenekb::kb::CameraPose>& camera) {
+  auto recognizer =
+      std::make_shared<const sp::LinemodRecognizer>(block_models(static_cast<int>(state.range(0))));
   sp::PerceptionOptions options;
   options.threshold = 0.85;
   sp::Perception perception(options, recognizer);
   double t = 0;
   std::size_t observations = 0;
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
-    observations = perception.process(f.frame, f.camera, t).observations.size();
+    observations = perception.process(frame, camera, t).observations.size();
     t += 1.0 / 30;
   }
   state.counters["observations"] = static_cast<double>(observations);
 }
-BENCHMARK(PerceptionRunner)->Unit(benchmark::kMillisecond);
+
+void PerceptionRunner(benchmark::State& state) {
+  const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(10), sp::Head{}.camera_pose());
+  run_perception(state, f.frame, f.camera);
+}
+BENCHMARK(PerceptionRunner)->Arg(3)->Arg(6)->Arg(12)->Unit(benchmark::kMillisecond);
+
+void PerceptionRunnerRealCapture(benchmark::State& state) {
+  const auto path = mosd("test45.pcd");
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("no mOSD data (SCENEKB_DATA or ../shared/data)");
+    return;
+  }
+  run_perception(state, sp::read_pcd(path.string()).frame, std::nullopt);  // the table's frame
+}
+BENCHMARK(PerceptionRunnerRealCapture)->Arg(3)->Arg(12)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

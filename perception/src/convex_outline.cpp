@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <utility>
 
+#include "hull_candidates.h"
+
 namespace scenekb::perception::detail {
 
 namespace {
@@ -26,6 +28,7 @@ ConvexOutline::ConvexOutline(std::vector<Eigen::Vector2d> vertices) {
   // below must not see. Collinear input keeps its two ends.
   // A vertex that is not finite bounds nothing (and would break the sort's ordering).
   std::erase_if(vertices, [](const Eigen::Vector2d& v) { return !v.allFinite(); });
+  drop_inner_points(vertices, [](const Eigen::Vector2d& v) { return v; });
   std::sort(vertices.begin(), vertices.end(), [](const auto& a, const auto& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });

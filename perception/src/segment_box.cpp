@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "hull_candidates.h"
+
 namespace scenekb::perception::detail {
 
 namespace {
@@ -76,6 +78,8 @@ FoundSegment describe_segment(const RgbdFrame& frame, const Table& table, std::v
   const double high = quantile(heights, 1.0 - options.height_quantile);
   if (options.complete_to_table && low < options.min_height + options.cluster_tolerance) low = 0;
   found.camera_centroid = sum / static_cast<double>(std::max<std::size_t>(1, indices.size()));
+  // The rectangle depends on the footprint's hull alone, which OpenCV finds by sorting.
+  drop_inner_points(footprint, [](const cv::Point2f& p) { return Eigen::Vector2d(p.x, p.y); });
   const cv::RotatedRect box = cv::minAreaRect(footprint);
   const double yaw = box.angle * std::numbers::pi / 180.0;
   kb::Segment& s = found.segment;

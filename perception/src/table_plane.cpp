@@ -37,9 +37,9 @@ Eigen::Isometry3d table_frame(const Eigen::Vector3d& normal, const Eigen::Vector
 // in floats, squares its coordinates into infinities: no table was found.
 constexpr float kFarthest = 1000.0F;
 
-bool usable(const Eigen::Vector3f& p) {
-  return p.allFinite() && p.squaredNorm() < kFarthest * kFarthest;
-}
+// (A NaN or an infinity makes the squared norm fail the comparison: that is the finiteness
+// test too, in one comparison.)
+bool usable(const Eigen::Vector3f& p) { return p.squaredNorm() < kFarthest * kFarthest; }
 
 }  // namespace
 
