@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -131,8 +132,17 @@ std::vector<sp::ObjectModel> block_models(int n) {
   return models;
 }
 
+// Trained once per process and model count: the benchmark library calls a benchmark
+// several times to choose its iterations, and training is not what is timed.
+std::shared_ptr<const sp::LinemodRecognizer> trained(int models) {
+  static std::map<int, std::shared_ptr<const sp::LinemodRecognizer>> done;
+  auto& r = done[models];
+  if (!r) r = std::make_shared<const sp::LinemodRecognizer>(block_models(models));
+  return r;
+}
+
 void Linemod(benchmark::State& state, bool with_hs) {
-  const sp::LinemodRecognizer recognizer(block_models(static_cast<int>(state.range(0))));
+  const sp::LinemodRecognizer& recognizer = *trained(static_cast<int>(state.range(0)));
   const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(10), sp::Head{}.camera_pose());
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
     benchmark::DoNotOptimize(with_hs ? recognizer.detect_with_hs(f.frame, 0.85)
@@ -169,8 +179,7 @@ BENCHMARK(RefinePose)->Unit(benchmark::kMillisecond);
 // models: the search costs what it costs, and nothing is refined).
 void run_perception(benchmark::State& state, const sp::RgbdFrame& frame,
                     const std::optional<scenekb::kb::CameraPose>& camera) {
-  auto recognizer =
-      std::make_shared<const sp::LinemodRecognizer>(block_models(static_cast<int>(state.range(0))));
+  const auto recognizer = trained(static_cast<int>(state.range(0)));
   sp::PerceptionOptions options;
   options.threshold = 0.85;
   sp::Perception perception(options, recognizer);

@@ -185,7 +185,8 @@ struct LinemodRecognizer::Impl {
     }
   }
 
-  Detection to_detection(const cv::linemod::Match& m, const RgbdFrame& frame) const {
+  // A match's model, similarity and image box: all that suppression looks at.
+  Detection boxed(const cv::linemod::Match& m) const {
     Detection d;
     d.model = m.class_id;
     d.similarity = m.similarity / 100.0;
@@ -195,7 +196,13 @@ struct LinemodRecognizer::Impl {
     d.y = m.y;
     d.width = t.front().width;
     d.height = t.front().height;
-    const TemplateView& view = views.at(m.class_id).at(m.template_id);
+    return d;
+  }
+
+  // The pose of a boxed match, from its template's view and the depth under the box (the
+  // dearer part, done only for the matches suppression keeps).
+  void place(Detection& d, const RgbdFrame& frame) const {
+    const TemplateView& view = views.at(d.model).at(d.template_id);
     // The depth of the surface under the box, then the model's centre behind it.
     std::vector<float> depths;
     for (int v = std::max(0, d.y); v < std::min(frame.height, d.y + d.height); ++v)
@@ -214,7 +221,6 @@ struct LinemodRecognizer::Impl {
         Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), ray).toRotationMatrix();
     d.camera_from_model.linear() = turn * view.camera_from_model.linear();
     d.camera_from_model.translation() = ray * distance;
-    return d;
   }
 };
 
@@ -293,11 +299,13 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
   for (cv::linemod::Match m : matches) {
     m.x += searched.x;  // from the searched region's pixels to the image's
     m.y += searched.y;
-    Detection d = impl_->to_detection(m, frame);
+    Detection d = impl_->boxed(m);
     const bool overlaps = std::any_of(kept.begin(), kept.end(), [&](const Detection& k) {
       return k.model == d.model && iou(k, d) > impl_->options.suppression_iou;
     });
-    if (!overlaps) kept.push_back(std::move(d));
+    if (overlaps) continue;
+    impl_->place(d, frame);
+    kept.push_back(std::move(d));
   }
   return kept;
 }
