@@ -4,24 +4,37 @@
 
 namespace scenekb::perception::detail {
 
-cv::Mat bgr_image(const RgbdFrame& frame) {
-  cv::Mat image(frame.height, frame.width, CV_8UC3);
-  for (int v = 0; v < frame.height; ++v)
-    for (int u = 0; u < frame.width; ++u) {
-      const Rgb& c = frame.colors[static_cast<std::size_t>(v) * frame.width + u];
-      image.at<cv::Vec3b>(v, u) = cv::Vec3b(c[2], c[1], c[0]);
-    }
+namespace {
+
+cv::Rect or_whole(const RgbdFrame& frame, cv::Rect region) {
+  return region.empty() ? cv::Rect(0, 0, frame.width, frame.height) : region;
+}
+
+}  // namespace
+
+cv::Mat bgr_image(const RgbdFrame& frame, cv::Rect region) {
+  const cv::Rect r = or_whole(frame, region);
+  cv::Mat image(r.height, r.width, CV_8UC3);
+  for (int v = 0; v < r.height; ++v) {
+    const Rgb* from = frame.colors.data() + static_cast<std::size_t>(v + r.y) * frame.width + r.x;
+    auto* to = image.ptr<cv::Vec3b>(v);
+    for (int u = 0; u < r.width; ++u) to[u] = cv::Vec3b(from[u][2], from[u][1], from[u][0]);
+  }
   return image;
 }
 
-cv::Mat depth_image(const RgbdFrame& frame, double scale) {
-  cv::Mat depth(frame.height, frame.width, CV_16UC1);
-  for (int v = 0; v < frame.height; ++v)
-    for (int u = 0; u < frame.width; ++u) {
-      const float z = frame.points[static_cast<std::size_t>(v) * frame.width + u].z();
-      depth.at<std::uint16_t>(v, u) =
-          std::isfinite(z) ? cv::saturate_cast<std::uint16_t>(z / scale) : 0;
+cv::Mat depth_image(const RgbdFrame& frame, double scale, cv::Rect region) {
+  const cv::Rect r = or_whole(frame, region);
+  cv::Mat depth(r.height, r.width, CV_16UC1);
+  for (int v = 0; v < r.height; ++v) {
+    const Eigen::Vector3f* from =
+        frame.points.data() + static_cast<std::size_t>(v + r.y) * frame.width + r.x;
+    auto* to = depth.ptr<std::uint16_t>(v);
+    for (int u = 0; u < r.width; ++u) {
+      const float z = from[u].z();
+      to[u] = std::isfinite(z) ? cv::saturate_cast<std::uint16_t>(z / scale) : 0;
     }
+  }
   return depth;
 }
 

@@ -133,9 +133,10 @@ struct LinemodRecognizer::Impl {
     }
   }
 
-  std::vector<cv::Mat> sources(const RgbdFrame& frame) const {
-    std::vector<cv::Mat> s{detail::bgr_image(frame)};
-    if (options.use_depth) s.push_back(detail::depth_image(frame));
+  // The detector's input images, of `region` of the frame (all of it when empty).
+  std::vector<cv::Mat> sources(const RgbdFrame& frame, cv::Rect region = {}) const {
+    std::vector<cv::Mat> s{detail::bgr_image(frame, region)};
+    if (options.use_depth) s.push_back(detail::depth_image(frame, 0.001, region));
     return s;
   }
 
@@ -284,9 +285,7 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
                               largest.height + border, kRegionGuardPx);
   if (r.width <= 0 || r.height <= 0) return {};
   const cv::Rect searched(r.x, r.y, r.width, r.height);
-  std::vector<cv::Mat> sources = impl_->sources(frame);
-  if (searched.size() != cv::Size(frame.width, frame.height))
-    for (cv::Mat& source : sources) source = source(searched).clone();
+  const std::vector<cv::Mat> sources = impl_->sources(frame, searched);
   std::vector<cv::linemod::Match> matches;
   impl_->detector->match(sources, static_cast<float>(threshold * 100.0), matches);
   // Best first; ties in a fixed order, so that which of two overlapping matches is kept
@@ -321,14 +320,18 @@ std::vector<Detection> LinemodRecognizer::accept_by_hs(const RgbdFrame& frame,
       frame.colors.size() != static_cast<std::size_t>(frame.width) * frame.height)
     throw std::invalid_argument("LinemodRecognizer::accept_by_hs: needs an organized frame");
   if (detections.empty()) return {};
-  // Converted once; each detection's histogram is of its box alone.
-  const cv::Mat hsv = to_hsv(detail::bgr_image(frame));
+  // Each detection's histogram is of its box alone: the boxes' union is converted, once.
+  const cv::Rect image(0, 0, frame.width, frame.height);
+  auto box_of = [&](const Detection& d) { return cv::Rect(d.x, d.y, d.width, d.height) & image; };
+  cv::Rect all;
+  for (const Detection& d : detections) all |= box_of(d);
+  if (all.empty()) return {};
+  const cv::Mat hsv = to_hsv(detail::bgr_image(frame, all));
   std::vector<Detection> accepted;
   for (Detection& d : detections) {
-    const cv::Rect box =
-        cv::Rect(d.x, d.y, d.width, d.height) & cv::Rect(0, 0, frame.width, frame.height);
+    const cv::Rect box = box_of(d);
     if (box.empty()) continue;
-    const cv::Mat h = hs_histogram(hsv(box), cv::Mat(), impl_->options);
+    const cv::Mat h = hs_histogram(hsv(box - all.tl()), cv::Mat(), impl_->options);
     const auto model = impl_->histograms.find(d.model);
     if (model == impl_->histograms.end())
       throw std::invalid_argument("LinemodRecognizer::accept_by_hs: no model '" + d.model + "'");

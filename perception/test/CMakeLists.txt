@@ -1,5 +1,5 @@
 # Real-data tests find ../shared/data (or $SCENEKB_DATA) at run time and skip when it is absent.
-set(SCENEKB_PERCEPTION_TESTS bop_test convex_outline_test detection_score_test hull_candidates_test linemod_region_test linemod_test mesh_test model_file_test pcd_test perception_test pose_refinement_test
+set(SCENEKB_PERCEPTION_TESTS bop_test convex_outline_test cv_images_test detection_score_test hull_candidates_test linemod_region_test linemod_test mesh_test model_file_test pcd_test perception_test pose_refinement_test
     segmentation_test synthetic_camera_test tiling_consensus_test mosd_relations_test
     mosd_segmentation_test)
 foreach(test ${SCENEKB_PERCEPTION_TESTS})
@@ -12,6 +12,9 @@ foreach(test ${SCENEKB_PERCEPTION_TESTS})
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
 endforeach()
 # These test internal pieces of the segmenter, whose headers are not public.
-foreach(test convex_outline_test hull_candidates_test linemod_region_test tiling_consensus_test)
+foreach(test convex_outline_test cv_images_test hull_candidates_test linemod_region_test tiling_consensus_test)
   target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 endforeach()
+# cv_images.h speaks OpenCV.
+target_include_directories(cv_images_test PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(cv_images_test PRIVATE opencv_core)
