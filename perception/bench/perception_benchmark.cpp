@@ -177,11 +177,17 @@ BENCHMARK(RefinePose)->Unit(benchmark::kMillisecond);
 // N models (searching around the segments, the default), each detection's pose refined. On a
 // frame of 10 blocks, and on a real capture (mOSD test45, whose objects are not among the
 // models: the search costs what it costs, and nothing is refined).
+// The second argument, when given, runs both LINE-MOD sources on every k-th frame only (their
+// own rate, k / 30 s), the segmentation on every frame: the time is then a mean per frame.
 void run_perception(benchmark::State& state, const sp::RgbdFrame& frame,
                     const std::optional<scenekb::kb::CameraPose>& camera) {
   const auto recognizer = trained(static_cast<int>(state.range(0)));
   sp::PerceptionOptions options;
   options.threshold = 0.85;
+  if (state.range(1) > 1) {
+    options.linemod.period_s = options.linemod_hs.period_s =
+        static_cast<double>(state.range(1)) / 30;
+  }
   sp::Perception perception(options, recognizer);
   double t = 0;
   std::size_t observations = 0;
@@ -196,7 +202,12 @@ void PerceptionRunner(benchmark::State& state) {
   const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(10), sp::Head{}.camera_pose());
   run_perception(state, f.frame, f.camera);
 }
-BENCHMARK(PerceptionRunner)->Arg(3)->Arg(6)->Arg(12)->Unit(benchmark::kMillisecond);
+BENCHMARK(PerceptionRunner)
+    ->Args({3, 1})
+    ->Args({6, 1})
+    ->Args({12, 1})
+    ->Args({12, 2})
+    ->Unit(benchmark::kMillisecond);
 
 void PerceptionRunnerRealCapture(benchmark::State& state) {
   const auto path = mosd("test45.pcd");
@@ -206,7 +217,12 @@ void PerceptionRunnerRealCapture(benchmark::State& state) {
   }
   run_perception(state, sp::read_pcd(path.string()).frame, std::nullopt);  // the table's frame
 }
-BENCHMARK(PerceptionRunnerRealCapture)->Arg(3)->Arg(12)->Unit(benchmark::kMillisecond);
+BENCHMARK(PerceptionRunnerRealCapture)
+    ->Args({3, 1})
+    ->Args({12, 1})
+    ->Args({3, 2})
+    ->Args({3, 3})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
