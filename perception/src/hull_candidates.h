@@ -15,7 +15,8 @@
 namespace scenekb::perception::detail {
 
 /// Removes from `points` those strictly inside the octagon of their extremes in x, y, x + y
-/// and x - y, by more than a rounding margin, keeping the order of the rest. The convex hull
+/// and x - y, by more than a rounding margin, keeping the order of the rest; nothing on the
+/// hull's border is removed. The convex hull
 /// of what is left is the hull of all of them, vertex for vertex. `xy(p)` is p's position as
 /// an Eigen::Vector2d. Points that are not finite are kept (and make the filter keep all).
 template <class Point, class Xy>
@@ -25,6 +26,7 @@ void drop_inner_points(std::vector<Point>& points, Xy xy) {
   static constexpr std::array<std::array<double, 2>, 8> kDirections = {
       {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}}};
   std::array<Eigen::Vector2d, 8> extreme;
+  extreme.fill(xy(points.front()));
   std::array<double, 8> best;
   best.fill(-INFINITY);
   for (const Point& p : points) {
@@ -48,15 +50,18 @@ void drop_inner_points(std::vector<Point>& points, Xy xy) {
   if (n < 3) return;
   // A point is dropped only when it is left of every edge by more than rounding could move
   // a hull algorithm's own orientation test: a margin relative to the edge's length and the
-  // cloud's size (which bounds the distance from the edge's start), far above double
-  // precision.
-  constexpr double kMargin = 1e-9;
+  // cloud's size (which bounds the distance from the edge's start). 1e-6 is above what
+  // differences taken in floats can err by (OpenCV's hull for minAreaRect takes them so:
+  // about 6e-8 relative), and far above doubles'. Clouds so small or so large that the
+  // products leave doubles' normal range are left whole.
+  constexpr double kMargin = 1e-6;
   Eigen::Vector2d low = polygon[0], high = polygon[0];
   for (std::size_t k = 1; k < n; ++k) {
     low = low.cwiseMin(polygon[k]);
     high = high.cwiseMax(polygon[k]);
   }
   const double size = (high - low).norm();  // the extremes bound every point
+  if (!(size > 1e-100 && size < 1e100)) return;
   std::array<Eigen::Vector2d, 8> edge;
   std::array<double, 8> least;
   for (std::size_t k = 0; k < n; ++k) {

@@ -2,10 +2,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
+#include <string>
 
 #include <yaml-cpp/yaml.h>
 
+#include "scenekb/engine/syntax.h"
 #include "scenekb/perception/errors.h"
 
 namespace scenekb::perception {
@@ -148,12 +152,15 @@ class Reader {
   ModelFile read() const {
     if (!std::filesystem::is_regular_file(path_))
       throw PerceptionError(path_, "is not a regular file");
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(path_);
-    } catch (const YAML::BadFile&) {
-      throw PerceptionError(path_, "cannot read it");
-    }
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) throw PerceptionError(path_, "cannot read it");
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (in.bad()) throw PerceptionError(path_, "cannot read it");
+    // Names become symbols of facts: what yaml-cpp would misread is refused first.
+    if (const auto fault = engine::yaml_text_fault(text))
+      throw PerceptionError(path_, std::to_string(fault->line) + ":" +
+                                       std::to_string(fault->column) + ": " + fault->message);
+    const YAML::Node root = YAML::Load(text);
     if (!root.IsMap()) fail(root, "a model file must be a map with 'version' and 'models'");
     only_keys(root, {"version", "models", "views"}, "the model file");
     if (!root["version"] || root["version"].as<std::string>() != "1")

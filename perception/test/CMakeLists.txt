@@ -15,6 +15,8 @@ endforeach()
 foreach(test convex_outline_test cv_images_test hull_candidates_test linemod_region_test tiling_consensus_test)
   target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 endforeach()
-# cv_images.h speaks OpenCV.
-target_include_directories(cv_images_test PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(cv_images_test PRIVATE opencv_core)
+# cv_images.h speaks OpenCV; the hull filter is checked against OpenCV's minAreaRect.
+foreach(test cv_images_test hull_candidates_test)
+  target_include_directories(${test} PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(${test} PRIVATE opencv_core opencv_imgproc)
+endforeach()

@@ -35,6 +35,12 @@ TEST(CvImages, ARegionsImageIsThatRegionOfTheWholeFramesImage) {
   ASSERT_EQ(bgr.size(), cv::Size(37, 23));
   EXPECT_EQ(bgr.at<cv::Vec3b>(0, 0), cv::Vec3b(f.colors[0][2], f.colors[0][1], f.colors[0][0]));
   EXPECT_EQ(depth.at<std::uint16_t>(0, 0), 0);  // no depth at pixel 0 (NaN)
+  // The last pixel, where a wrong row stride would show.
+  const std::size_t last = f.colors.size() - 1;
+  EXPECT_EQ(bgr.at<cv::Vec3b>(22, 36),
+            cv::Vec3b(f.colors[last][2], f.colors[last][1], f.colors[last][0]));
+  EXPECT_EQ(depth.at<std::uint16_t>(22, 36),
+            cv::saturate_cast<std::uint16_t>(f.points[last].z() / 0.001));
   std::uniform_int_distribution<int> x(0, 36), y(0, 22);
   for (int trial = 0; trial < 200; ++trial) {
     const int x0 = x(rng), y0 = y(rng);

@@ -11,6 +11,7 @@
 #include <random>
 
 #include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
 
 namespace scenekb::perception::detail {
 namespace {
@@ -91,6 +92,59 @@ TEST(DropInnerPoints, TheHullOfWhatIsKeptIsTheHullOfAllThePoints) {
     ASSERT_LE(k.size(), p.size());
     ASSERT_EQ(hull(k), hull(p)) << "trial " << trial << ", kind " << trial % 5 << ", " << p.size()
                                 << " points";
+  }
+}
+
+TEST(DropInnerPoints, CloudsFromTheTiniestToTheLargestKeepTheirHull) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1), exponent(-120, 120);
+  for (int trial = 0; trial < 300; ++trial) {
+    const double scale = std::pow(10.0, exponent(rng));
+    Points p;
+    for (int i = 0; i < 200; ++i) p.emplace_back(scale * u(rng), scale * u(rng));
+    ASSERT_EQ(hull(kept(p)), hull(p)) << "scale " << scale;
+  }
+}
+
+TEST(DropInnerPoints, PointsOnTheHullsBorderAreKept) {
+  // An integer grid (exact arithmetic): the middles of the border's rows and columns are on
+  // the hull's edges without being vertices.
+  Points p;
+  for (int x = 0; x <= 20; ++x)
+    for (int y = 0; y <= 10; ++y) p.emplace_back(x, y);
+  const Points k = kept(p);
+  for (const Eigen::Vector2d& v : p) {
+    const bool border = v.x() == 0 || v.x() == 20 || v.y() == 0 || v.y() == 10;
+    if (border) {
+      EXPECT_NE(std::find(k.begin(), k.end(), v), k.end()) << v.transpose();
+    }
+  }
+  EXPECT_LT(k.size(), p.size() / 2);  // and the inside went
+}
+
+TEST(DropInnerPoints, OpenCVsMinimumAreaRectangleIsTheSameInFloats) {
+  // Footprints as describe_segment gives them: floats, rotated, across zero, with points a
+  // hair inside the border, where a hull taken with float differences is least sure.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 500; ++trial) {
+    const double angle = u(rng) * 3, half_x = 0.01 + 0.05 * std::abs(u(rng)),
+                 half_y = 0.01 + 0.05 * std::abs(u(rng));
+    const Eigen::Vector2d centre(0.03 * u(rng), 0.03 * u(rng));
+    const Eigen::Rotation2Dd turn(angle);
+    std::vector<cv::Point2f> f;
+    for (int i = 0; i < 400; ++i) {
+      Eigen::Vector2d v(half_x * u(rng), half_y * u(rng));
+      if (i % 10 == 0) v.x() = std::copysign(half_x * (1 - 1e-9 * std::abs(u(rng))), v.x());
+      v = centre + turn * v;
+      f.emplace_back(static_cast<float>(v.x()), static_cast<float>(v.y()));
+    }
+    std::vector<cv::Point2f> k = f;
+    drop_inner_points(k, [](const cv::Point2f& q) { return Eigen::Vector2d(q.x, q.y); });
+    const cv::RotatedRect a = cv::minAreaRect(f), b = cv::minAreaRect(k);
+    ASSERT_EQ(a.center, b.center) << "trial " << trial;
+    ASSERT_EQ(a.size, b.size) << "trial " << trial;
+    ASSERT_EQ(a.angle, b.angle) << "trial " << trial;
   }
 }
 

@@ -142,6 +142,16 @@ TEST_F(ModelFiles, BrokenYamlIsReportedAtItsLineAndColumn) {
   EXPECT_THAT(error("version: 1\nmodels: [\n  {name: a\n"), HasSubstr("models.yaml: 4:1: "));
 }
 
+TEST_F(ModelFiles, AControlCharacterOrABadByteIsReportedAtItsLineAndColumn) {
+  using namespace std::string_literals;
+  // A model's name becomes a fact's symbol: yaml-cpp would misread the NUL inside quotes.
+  EXPECT_THAT(error("version: 1\nmodels:\n  - {name: 'a\0b', type: t, color: c, size: s, "
+                    "box: [0.05, 0.05, 0.05]}\n"s),
+              HasSubstr("models.yaml: 3:14: a control character (0x00)"));
+  EXPECT_THAT(error("version: 1\nmodels:\n  - {name: caf\xe9, type: t}\n"),
+              HasSubstr("models.yaml: 3:15: the file is not UTF-8"));
+}
+
 TEST_F(ModelFiles, AMissingMeshOrFileIsNamed) {
   EXPECT_THAT(
       error("version: 1\nmodels:\n  - {name: a, type: t, color: c, size: s, mesh: none.ply}\n"),

@@ -11,10 +11,9 @@
 
 namespace scenekb::rules::internal {
 
-/// False, with an error at its line and column, if `text` has a byte that is not UTF-8 or a
-/// control character YAML does not allow: one below U+0020 other than tab, line feed and
-/// carriage return, or DEL. Inside quotes such a character is written as an escape (`\x1e`),
-/// as the rule language writes it.
+/// False, with an error at its line and column, if `text` has a byte yaml-cpp would not read
+/// as written (engine::yaml_text_fault: not UTF-8, or a control character other than tab,
+/// line feed and carriage return); the first such byte is the one reported.
 [[nodiscard]] bool check_yaml_text(const std::string& path, std::string_view text,
                                    Diagnostics& diagnostics);
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "scenekb/engine/engine.h"
+#include "scenekb/engine/syntax.h"
 #include "scenekb/rules/facts_file.h"
 #include "scenekb/rules/rule_set.h"
 
@@ -16,15 +17,25 @@ namespace {
 
 using namespace std::string_literals;
 
-const Diagnostic& only_error(const Diagnostics& d) {
+// The one error of `d`, or a failure (and an empty diagnostic) when there is not exactly one.
+Diagnostic only_error(const Diagnostics& d) {
   EXPECT_EQ(d.error_count(), 1U);
+  if (d.all().size() != 1) {
+    ADD_FAILURE() << d.all().size() << " diagnostics";
+    return {};
+  }
   return d.all().front();
+}
+
+std::string fault_at(std::string_view text) {
+  const auto f = engine::yaml_text_fault(text);
+  return f ? std::to_string(f->line) + ":" + std::to_string(f->column) : "none";
 }
 
 TEST(YamlTextTest, ANulByteInAQuotedFactIsAnErrorAtItsLineAndColumn) {
   Diagnostics d;
   const FactsFile facts = parse_facts("f.yaml", "facts:\n  - l(b1, '\0_')\n"s, d);
-  const Diagnostic& e = only_error(d);
+  const Diagnostic e = only_error(d);
   EXPECT_EQ(e.location.to_string(), "f.yaml:2:12");
   EXPECT_NE(e.message.find("0x00"), std::string::npos) << e.message;
   EXPECT_NE(e.message.find("'\\x00'"), std::string::npos) << e.message;
@@ -43,13 +54,34 @@ TEST(YamlTextTest, TheEscapeTheErrorSuggestsReadsAsThatCharacter) {
 }
 
 TEST(YamlTextTest, EveryControlCharacterButTabLineFeedAndCarriageReturnIsRefused) {
+  std::string refused;  // C0 but tab, LF and CR; and DEL
+  for (int c = 0x00; c <= 0x08; ++c) refused += static_cast<char>(c);
+  refused += "\x0b\x0c";
+  for (int c = 0x0e; c <= 0x1f; ++c) refused += static_cast<char>(c);
+  refused += '\x7f';
+  ASSERT_EQ(refused.size(), 30U);
   for (int c = 0; c < 0x80; ++c) {
-    const bool allowed = c == '\t' || c == '\n' || c == '\r' || (c >= 0x20 && c != 0x7F);
+    const bool expect_refused = refused.find(static_cast<char>(c)) != std::string::npos;
     Diagnostics d;
     const std::string text = "facts:\n  - l('a" + std::string(1, static_cast<char>(c)) + "')\n";
-    EXPECT_EQ(internal::check_yaml_text("f.yaml", text, d), allowed) << "byte " << c;
-    EXPECT_EQ(d.has_errors(), !allowed) << "byte " << c;
+    EXPECT_EQ(internal::check_yaml_text("f.yaml", text, d), !expect_refused) << "byte " << c;
+    EXPECT_EQ(d.has_errors(), expect_refused) << "byte " << c;
   }
+}
+
+TEST(YamlTextTest, TheFaultIsTheFirstOffendingByteWhereverItIs) {
+  EXPECT_EQ(fault_at("\x01"
+                     "abc"s),
+            "1:1");                                    // at offset 0
+  EXPECT_EQ(fault_at("ab\n\x01"s), "2:1");             // right after a newline, the last byte
+  EXPECT_EQ(fault_at("a: 1\r\nb: \x02\r\n"s), "2:4");  // CRLF lines
+  EXPECT_EQ(fault_at("a\0b\xff"s), "1:2");             // a control byte before a malformed one
+  EXPECT_EQ(fault_at("a\xff"
+                     "b\0"s),
+            "1:2");                          // and the other way round
+  EXPECT_EQ(fault_at("ab\xc3"s), "1:3");     // a sequence cut by the end
+  EXPECT_EQ(fault_at("a\xc3\x01"s), "1:2");  // ... or by a control byte
+  EXPECT_EQ(fault_at("tab\tcr\rlf\n"s), "none");
 }
 
 TEST(YamlTextTest, MultiByteCharactersAndC1ControlsPass) {
@@ -63,7 +95,7 @@ TEST(YamlTextTest, ARuleFileThatIsNotUtf8IsAnErrorAtTheMalformedByte) {
   const LoadResult r = load_rule_text(
       "r.yaml", "version: 1\nrules:\n  r1:\n    when: [p(?x)]\n    then: q('a\xff')\n");
   EXPECT_FALSE(r.rules);
-  const Diagnostic& e = only_error(r.diagnostics);
+  const Diagnostic e = only_error(r.diagnostics);
   EXPECT_EQ(e.location.to_string(), "r.yaml:5:15");
   EXPECT_NE(e.message.find("not UTF-8"), std::string::npos) << e.message;
 }
