@@ -147,6 +147,10 @@ struct LinemodRecognizer::Impl {
     clean.color_noise = 0;
     SyntheticCamera camera(intrinsics, clean);
     RenderedFrame view;
+    std::vector<int> steps;
+    steps.reserve(static_cast<std::size_t>(detector->pyramidLevels()));
+    for (int level = 0; level < detector->pyramidLevels(); ++level)
+      steps.push_back(detector->getT(level));
     for (const ObjectModel& model : models) {
       TabletopScene scene;
       scene.table_size.reset();
@@ -157,25 +161,41 @@ struct LinemodRecognizer::Impl {
           for (int a = 0; a < sphere.azimuths; ++a) {
             const kb::CameraPose pose = view_from(360.0 * a / sphere.azimuths, elevation, distance);
             camera.render(scene, pose, view);
-            cv::Mat mask(view.frame.height, view.frame.width, CV_8UC1);
+            const int width = view.frame.width;
+            cv::Mat mask(view.frame.height, width, CV_8UC1);
             std::vector<float> surface;
+            int x0 = width, y0 = view.frame.height, x1 = -1, y1 = -1;
             for (int i = 0; i < static_cast<int>(view.object_at.size()); ++i) {
               const bool on = view.object_at[i] == 1;
-              mask.at<std::uint8_t>(i / view.frame.width, i % view.frame.width) = on ? 255 : 0;
-              if (on) surface.push_back(view.frame.points[i].z());
+              mask.at<std::uint8_t>(i / width, i % width) = on ? 255 : 0;
+              if (!on) continue;
+              surface.push_back(view.frame.points[i].z());
+              x0 = std::min(x0, i % width);
+              x1 = std::max(x1, i % width);
+              y0 = std::min(y0, i / width);
+              y1 = std::max(y1, i / width);
             }
             if (surface.empty()) continue;
-            const std::vector<cv::Mat> s = sources(view.frame);
+            // The detector sees the object's surroundings only, cut as a search region is
+            // (on the pyramid's grid, with the guard beyond which a crop's border changes
+            // no gradient or normal): quantizing the whole frame cost most of training.
+            const ImageRegion r =
+                detail::searched_region({x0, y0, x1 - x0 + 1, y1 - y0 + 1}, width,
+                                        view.frame.height, steps, 0, 0, kRegionGuardPx);
+            const cv::Rect crop(r.x, r.y, r.width, r.height);
+            const std::vector<cv::Mat> s = sources(view.frame, crop);
+            const cv::Mat object = mask(crop).clone();
             cv::Rect box;
-            const int id = detector->addTemplate(s, model.name, mask, &box);
+            const int id = detector->addTemplate(s, model.name, object, &box);
             if (id < 0) continue;  // too few features in this view
             TemplateView t;
             t.camera_from_model = pose.world_from_camera().inverse();
             // The camera looks at the origin: it projects to the principal point.
-            t.centre_offset = Eigen::Vector2d(intrinsics.cx - box.x, intrinsics.cy - box.y);
+            t.centre_offset =
+                Eigen::Vector2d(intrinsics.cx - (crop.x + box.x), intrinsics.cy - (crop.y + box.y));
             t.centre_behind_surface = distance - median(surface);
             views[model.name][id] = t;
-            const cv::Mat h = hs_histogram(to_hsv(s[0]), mask, options);
+            const cv::Mat h = hs_histogram(to_hsv(s[0]), object, options);
             histogram_sum = histogram_sum.empty() ? h.clone() : histogram_sum + h;
           }
       if (histogram_sum.empty())
