@@ -182,7 +182,11 @@ struct LinemodRecognizer::Impl {
             const ImageRegion r =
                 detail::searched_region({x0, y0, x1 - x0 + 1, y1 - y0 + 1}, width,
                                         view.frame.height, steps, 0, 0, kRegionGuardPx);
-            const cv::Rect crop(r.x, r.y, r.width, r.height);
+            // (The object is in the frame, so the region is never empty; were it so, an
+            // empty rectangle would read as the whole frame to sources() but not to mask.)
+            const cv::Rect crop = r.width > 0 && r.height > 0
+                                      ? cv::Rect(r.x, r.y, r.width, r.height)
+                                      : cv::Rect(0, 0, width, view.frame.height);
             const std::vector<cv::Mat> s = sources(view.frame, crop);
             const cv::Mat object = mask(crop).clone();
             cv::Rect box;
