@@ -158,7 +158,11 @@ class DamagedTemplates : public Linemod {
   // replaced by `with`; returns the error, or "loaded".
   static std::string load_edited(const std::string& anchor, const std::string& open,
                                  const std::string& close, const std::string& with) {
-    const auto path = std::filesystem::temp_directory_path() / "scenekb_damaged_templates.yml";
+    // One file per test: ctest runs the tests of this fixture side by side.
+    const auto path =
+        std::filesystem::temp_directory_path() /
+        ("scenekb_damaged_templates_" +
+         std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".yml");
     recognizer_->save(path.string());
     std::stringstream text;
     text << std::ifstream(path).rdbuf();
