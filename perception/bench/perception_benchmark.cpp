@@ -76,15 +76,21 @@ std::filesystem::path mosd(const char* name) {
 
 // `convex_shape_only`: the convex split without colour (no hue cut, supervoxels blind to
 // colour), to show what colour costs.
-void SegmentRealCapture(benchmark::State& state, sp::SegmenterOptions options) {
+// The real capture the benchmarks time (mOSD test45), or nothing, the benchmark skipped.
+std::optional<sp::LabelledFrame> real_capture(benchmark::State& state) {
   const auto path = mosd("test45.pcd");
   if (!std::filesystem::exists(path)) {
     state.SkipWithError("no mOSD data (SCENEKB_DATA or ../shared/data)");
-    return;
+    return std::nullopt;
   }
-  const sp::LabelledFrame input = sp::read_pcd(path.string());
+  return sp::read_pcd(path.string());
+}
+
+void SegmentRealCapture(benchmark::State& state, sp::SegmenterOptions options) {
+  const std::optional<sp::LabelledFrame> input = real_capture(state);
+  if (!input) return;
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
-    benchmark::DoNotOptimize(sp::segment_tabletop(input.frame, options));
+    benchmark::DoNotOptimize(sp::segment_tabletop(input->frame, options));
   }
 }
 sp::SegmenterOptions with(sp::Clustering clustering, bool colour = true) {
@@ -210,12 +216,8 @@ BENCHMARK(PerceptionRunner)
     ->Unit(benchmark::kMillisecond);
 
 void PerceptionRunnerRealCapture(benchmark::State& state) {
-  const auto path = mosd("test45.pcd");
-  if (!std::filesystem::exists(path)) {
-    state.SkipWithError("no mOSD data (SCENEKB_DATA or ../shared/data)");
-    return;
-  }
-  run_perception(state, sp::read_pcd(path.string()).frame, std::nullopt);  // the table's frame
+  const std::optional<sp::LabelledFrame> input = real_capture(state);
+  if (input) run_perception(state, input->frame, std::nullopt);  // the table's frame
 }
 BENCHMARK(PerceptionRunnerRealCapture)
     ->Args({3, 1})

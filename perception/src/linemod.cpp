@@ -109,10 +109,17 @@ struct LinemodRecognizer::Impl {
   std::vector<int> pyramid_steps;
   cv::Size largest_template;
 
-  void measure_templates() {
-    pyramid_steps.clear();
+  // The detector's sampling step T at each pyramid level.
+  std::vector<int> detector_steps() const {
+    std::vector<int> steps;
+    steps.reserve(static_cast<std::size_t>(detector->pyramidLevels()));
     for (int level = 0; level < detector->pyramidLevels(); ++level)
-      pyramid_steps.push_back(detector->getT(level));
+      steps.push_back(detector->getT(level));
+    return steps;
+  }
+
+  void measure_templates() {
+    pyramid_steps = detector_steps();
     largest_template = cv::Size();
     for (const cv::String& id : detector->classIds())
       for (int t = 0; t < detector->numTemplates(id); ++t)
@@ -147,10 +154,7 @@ struct LinemodRecognizer::Impl {
     clean.color_noise = 0;
     SyntheticCamera camera(intrinsics, clean);
     RenderedFrame view;
-    std::vector<int> steps;
-    steps.reserve(static_cast<std::size_t>(detector->pyramidLevels()));
-    for (int level = 0; level < detector->pyramidLevels(); ++level)
-      steps.push_back(detector->getT(level));
+    const std::vector<int> steps = detector_steps();
     for (const ObjectModel& model : models) {
       TabletopScene scene;
       scene.table_size.reset();
