@@ -18,6 +18,7 @@ add_library(scenekb_perception
   src/convex_outline.cpp
   src/cv_images.cpp
   src/detection_score.cpp
+  src/distinct_templates.cpp
   src/frame_relations.cpp
   src/images.cpp
   src/label_score.cpp

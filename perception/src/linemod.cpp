@@ -14,6 +14,7 @@
 #include <opencv2/rgbd/linemod.hpp>
 
 #include "cv_images.h"
+#include "distinct_templates.h"
 #include "linemod_region.h"
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/synthetic_camera.h"
@@ -160,6 +161,10 @@ struct LinemodRecognizer::Impl {
       scene.table_size.reset();
       scene.objects.push_back({1, model.mesh, Eigen::Isometry3d::Identity(), model.rgb});
       cv::Mat histogram_sum;
+      // Each view is quantized by a detector of its own, and only a template unlike the
+      // model's others goes to the one that matches (distinct_templates.h).
+      cv::linemod::Detector trainer(detector->getModalities(), steps);
+      detail::DistinctTemplates distinct;
       for (double distance : sphere.distances_m)
         for (double elevation : sphere.elevations_deg)
           for (int a = 0; a < sphere.azimuths; ++a) {
@@ -194,8 +199,15 @@ struct LinemodRecognizer::Impl {
             const std::vector<cv::Mat> s = sources(view.frame, crop);
             const cv::Mat object = mask(crop).clone();
             cv::Rect box;
-            const int id = detector->addTemplate(s, model.name, object, &box);
-            if (id < 0) continue;  // too few features in this view
+            const int trained = trainer.addTemplate(s, model.name, object, &box);
+            if (trained < 0) continue;  // too few features in this view
+            // Every view's colours count towards the model's histogram, a repeated one's too.
+            const cv::Mat h = hs_histogram(to_hsv(s[0]), object, options);
+            histogram_sum = histogram_sum.empty() ? h.clone() : histogram_sum + h;
+            const std::vector<cv::linemod::Template>& parts =
+                trainer.getTemplates(model.name, trained);
+            if (!distinct.insert(parts)) continue;
+            const int id = detector->addSyntheticTemplate(parts, model.name);
             TemplateView t;
             t.camera_from_model = pose.world_from_camera().inverse();
             // The camera looks at the origin: it projects to the principal point.
@@ -203,8 +215,6 @@ struct LinemodRecognizer::Impl {
                 Eigen::Vector2d(intrinsics.cx - (crop.x + box.x), intrinsics.cy - (crop.y + box.y));
             t.centre_behind_surface = distance - median(surface);
             views[model.name][id] = t;
-            const cv::Mat h = hs_histogram(to_hsv(s[0]), object, options);
-            histogram_sum = histogram_sum.empty() ? h.clone() : histogram_sum + h;
           }
       if (histogram_sum.empty())
         throw std::invalid_argument("LinemodRecognizer: no view of model '" + model.name +

@@ -1,5 +1,6 @@
 # Real-data tests find ../shared/data (or $SCENEKB_DATA) at run time and skip when it is absent.
-set(SCENEKB_PERCEPTION_TESTS bop_test convex_outline_test cv_images_test detection_score_test hull_candidates_test linemod_region_test linemod_test mesh_test model_file_test pcd_test perception_test pose_refinement_test
+set(SCENEKB_PERCEPTION_TESTS bop_test convex_outline_test cv_images_test detection_score_test
+    distinct_templates_test hull_candidates_test linemod_region_test linemod_test mesh_test model_file_test pcd_test perception_test pose_refinement_test
     segmentation_test synthetic_camera_test tiling_consensus_test mosd_relations_test
     mosd_segmentation_test)
 foreach(test ${SCENEKB_PERCEPTION_TESTS})
@@ -11,12 +12,14 @@ foreach(test ${SCENEKB_PERCEPTION_TESTS})
     SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
 endforeach()
-# These test internal pieces of the segmenter, whose headers are not public.
-foreach(test convex_outline_test cv_images_test hull_candidates_test linemod_region_test tiling_consensus_test)
+# These test internal pieces of perception, whose headers are not public.
+foreach(test convex_outline_test cv_images_test distinct_templates_test hull_candidates_test
+             linemod_region_test tiling_consensus_test)
   target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 endforeach()
-# cv_images.h speaks OpenCV; the hull filter is checked against OpenCV's minAreaRect.
-foreach(test cv_images_test hull_candidates_test)
+# cv_images.h and distinct_templates.h speak OpenCV; the hull filter is checked against
+# OpenCV's minAreaRect; linemod_test reads a saved template file as OpenCV does.
+foreach(test cv_images_test distinct_templates_test hull_candidates_test linemod_test)
   target_include_directories(${test} PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(${test} PRIVATE opencv_core opencv_imgproc)
 endforeach()

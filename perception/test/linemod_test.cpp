@@ -10,7 +10,12 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <set>
 #include <sstream>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
 
 #include "block_models.h"
 #include "scenekb/perception/errors.h"
@@ -50,10 +55,46 @@ class Linemod : public ::testing::Test {
 
 LinemodRecognizer* Linemod::recognizer_ = nullptr;
 
-TEST_F(Linemod, TrainingRendersATemplateForEveryUsableView) {
-  // 8 azimuths x 2 elevations x 2 distances per model; a view may give none (too few
-  // features), none did here.
-  EXPECT_EQ(recognizer_->templates(), 2 * 8 * 2 * 2);
+// A template as the saved file has it: its parts' sizes, levels and features, sorted.
+std::vector<int> saved_template(const cv::FileNode& pyramid) {
+  std::vector<int> key;
+  for (const cv::FileNode& part : pyramid["templates"]) {
+    std::vector<std::vector<int>> features;
+    for (const cv::FileNode& f : part["features"])
+      features.push_back({static_cast<int>(f[0]), static_cast<int>(f[1]), static_cast<int>(f[2])});
+    std::sort(features.begin(), features.end());
+    key.insert(key.end(),
+               {static_cast<int>(part["width"]), static_cast<int>(part["height"]),
+                static_cast<int>(part["pyramid_level"]), static_cast<int>(features.size())});
+    for (const std::vector<int>& f : features) key.insert(key.end(), f.begin(), f.end());
+  }
+  return key;
+}
+
+TEST_F(Linemod, TrainingKeepsOneTemplateOfViewsThatLookAlike) {
+  // 8 azimuths x 2 elevations x 2 distances per model: 64 views. A view gives no template
+  // when it has too few features, or when an earlier view of the model gave the same one:
+  // a cube seen from opposite sides can look the same.
+  const auto path = std::filesystem::temp_directory_path() / "scenekb_linemod_distinct.yml";
+  recognizer_->save(path.string());
+  cv::FileStorage file(path.string(), cv::FileStorage::READ);
+  ASSERT_TRUE(file.isOpened());
+  std::set<std::pair<std::string, std::vector<int>>> seen;
+  int templates = 0;
+  for (const cv::FileNode& c : file["classes"])
+    for (const cv::FileNode& pyramid : c["template_pyramids"]) {
+      ++templates;
+      EXPECT_TRUE(
+          seen.emplace(static_cast<std::string>(c["class_id"]), saved_template(pyramid)).second)
+          << "template " << static_cast<int>(pyramid["template_id"]) << " of "
+          << static_cast<std::string>(c["class_id"]) << " repeats an earlier one";
+    }
+  file.release();
+  std::filesystem::remove(path);
+  EXPECT_EQ(templates, recognizer_->templates());
+  // A cube turned by a quarter shows the same faces: some of its views repeat others.
+  EXPECT_LT(templates, 2 * 64);
+  EXPECT_GT(templates, 0);
 }
 
 TEST_F(Linemod, ABlockAloneIsFoundWhereItIs) {
