@@ -74,8 +74,6 @@ std::filesystem::path mosd(const char* name) {
   return data / "mOSD" / "test" / name;
 }
 
-// `convex_shape_only`: the convex split without colour (no hue cut, supervoxels blind to
-// colour), to show what colour costs.
 // The real capture the benchmarks time (mOSD test45), or nothing, the benchmark skipped.
 std::optional<sp::LabelledFrame> real_capture(benchmark::State& state) {
   const auto path = mosd("test45.pcd");
@@ -93,6 +91,8 @@ void SegmentRealCapture(benchmark::State& state, sp::SegmenterOptions options) {
     benchmark::DoNotOptimize(sp::segment_tabletop(input->frame, options));
   }
 }
+// `convex_shape_only`: the convex split without colour (no hue cut, supervoxels blind to
+// colour), to show what colour costs.
 sp::SegmenterOptions with(sp::Clustering clustering, bool colour = true) {
   sp::SegmenterOptions o;
   o.clustering = clustering;
@@ -105,6 +105,17 @@ BENCHMARK_CAPTURE(SegmentRealCapture, convex_shape_only, with(sp::Clustering::co
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(SegmentRealCapture, euclidean, with(sp::Clustering::euclidean))
     ->Unit(benchmark::kMillisecond);
+
+// The table alone, for a world frame (what the runner does without a camera pose on a frame
+// where segmentation is not due).
+void FitTableRealCapture(benchmark::State& state) {
+  const std::optional<sp::LabelledFrame> input = real_capture(state);
+  if (!input) return;
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
+    benchmark::DoNotOptimize(sp::fit_table(input->frame));
+  }
+}
+BENCHMARK(FitTableRealCapture)->Unit(benchmark::kMillisecond);
 
 // Segmentation and one frame through a fresh world model of the rule file.
 void SingleFramePipeline(benchmark::State& state) {
@@ -183,8 +194,10 @@ BENCHMARK(RefinePose)->Unit(benchmark::kMillisecond);
 // N models (searching around the segments, the default), each detection's pose refined. On a
 // frame of 10 blocks, and on a real capture (mOSD test45, whose objects are not among the
 // models: the search costs what it costs, and nothing is refined).
-// The second argument, when given, runs both LINE-MOD sources on every k-th frame only (their
-// own rate, k / 30 s), the segmentation on every frame: the time is then a mean per frame.
+// The second argument k runs both LINE-MOD sources on every k-th frame only (their own rate,
+// k / 30 s), the third the segmentation on every k-th: the time is then a mean per frame.
+// Without a camera pose (the real capture), a frame where LINE-MOD is due and the
+// segmentation is not still fits the table, for the world frame.
 void run_perception(benchmark::State& state, const sp::RgbdFrame& frame,
                     const std::optional<scenekb::kb::CameraPose>& camera) {
   const auto recognizer = trained(static_cast<int>(state.range(0)));
@@ -194,6 +207,7 @@ void run_perception(benchmark::State& state, const sp::RgbdFrame& frame,
     options.linemod.period_s = options.linemod_hs.period_s =
         static_cast<double>(state.range(1)) / 30;
   }
+  if (state.range(2) > 1) options.segmentation.period_s = static_cast<double>(state.range(2)) / 30;
   sp::Perception perception(options, recognizer);
   double t = 0;
   std::size_t observations = 0;
@@ -209,10 +223,11 @@ void PerceptionRunner(benchmark::State& state) {
   run_perception(state, f.frame, f.camera);
 }
 BENCHMARK(PerceptionRunner)
-    ->Args({3, 1})
-    ->Args({6, 1})
-    ->Args({12, 1})
-    ->Args({12, 2})
+    ->Args({3, 1, 1})
+    ->Args({6, 1, 1})
+    ->Args({12, 1, 1})
+    ->Args({12, 2, 1})
+    ->Args({12, 3, 2})
     ->Unit(benchmark::kMillisecond);
 
 void PerceptionRunnerRealCapture(benchmark::State& state) {
@@ -220,10 +235,12 @@ void PerceptionRunnerRealCapture(benchmark::State& state) {
   if (input) run_perception(state, input->frame, std::nullopt);  // the table's frame
 }
 BENCHMARK(PerceptionRunnerRealCapture)
-    ->Args({3, 1})
-    ->Args({12, 1})
-    ->Args({3, 2})
-    ->Args({3, 3})
+    ->Args({3, 1, 1})
+    ->Args({12, 1, 1})
+    ->Args({3, 2, 1})
+    ->Args({3, 3, 1})
+    ->Args({3, 3, 2})
+    ->Args({12, 3, 2})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -92,9 +92,11 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
 
   // The world frame: the caller's, or the table's.
   std::optional<Segmentation> segmentation;
-  if (segment_due || !camera) {
+  if (segment_due) {
     segmentation = segment_tabletop(frame, options_.segmenter);
     result.table = segmentation->table;
+  } else if (!camera) {
+    result.table = fit_table(frame, options_.segmenter);  // the objects are not wanted
   }
   kb::CameraPose pose;
   if (camera) {

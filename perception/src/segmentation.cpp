@@ -39,15 +39,25 @@ void check(const SegmenterOptions& o) {
   require(o.height_quantile >= 0 && o.height_quantile < 0.5, "height_quantile must be in [0, 0.5)");
 }
 
-}  // namespace
-
-Segmentation segment_tabletop(const RgbdFrame& frame, const SegmenterOptions& options) {
+// The frame as PCL's cloud, once the options and the frame are found sound.
+detail::Cloud::Ptr checked_cloud(const RgbdFrame& frame, const SegmenterOptions& options,
+                                 const char* caller) {
   check(options);
   if (frame.colors.size() != frame.points.size())
-    throw std::invalid_argument("segment_tabletop: " + std::to_string(frame.points.size()) +
+    throw std::invalid_argument(std::string(caller) + ": " + std::to_string(frame.points.size()) +
                                 " points but " + std::to_string(frame.colors.size()) + " colours");
+  return detail::to_pcl(frame);
+}
+
+}  // namespace
+
+std::optional<Table> fit_table(const RgbdFrame& frame, const SegmenterOptions& options) {
+  return detail::find_table(*checked_cloud(frame, options, "fit_table"), frame, options);
+}
+
+Segmentation segment_tabletop(const RgbdFrame& frame, const SegmenterOptions& options) {
   Segmentation out;
-  const detail::Cloud::Ptr cloud = detail::to_pcl(frame);
+  const detail::Cloud::Ptr cloud = checked_cloud(frame, options, "segment_tabletop");
   out.table = detail::find_table(*cloud, frame, options);
   if (!out.table) return out;
 

@@ -267,11 +267,34 @@ TEST(PerceptionRunner, WithoutACameraPoseAFrameWithNoTableRunsTheSegmenterAndNot
   EXPECT_TRUE(blind.segmented);  // it ran, and found no table: no world frame
   EXPECT_FALSE(blind.matched);
   EXPECT_TRUE(blind.observations.empty());
-  // The recognizers never ran, so they are due; the segmenter ran, so it is not.
+  // The recognizers never ran, so they are due; the segmenter ran, so it is not. The table
+  // is fitted for the world frame, and no segment is reported.
   const FrameResult next = perception.process(f.frame, std::nullopt, 0.1);
   EXPECT_FALSE(next.segmented);
   EXPECT_TRUE(next.matched);
   EXPECT_FALSE(all_of_kind<kb::Recognition>(next.observations).empty());
+  EXPECT_TRUE(next.table.has_value());
+  EXPECT_TRUE(next.segments.empty());
+  EXPECT_TRUE(all_of_kind<kb::Segment>(next.observations).empty());
+}
+
+TEST(PerceptionRunner, WithoutACameraPoseTheWorldFrameIsTheSameWhetherOrNotSegmentationIsDue) {
+  const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
+  PerceptionOptions options = with_threshold();
+  options.segmentation.period_s = 10;  // at 0 only; LINE-MOD&HS on every frame
+  Perception perception(options, recognizer());
+  const FrameResult segmented = perception.process(f.frame, std::nullopt, 0.0);
+  const FrameResult table_only = perception.process(f.frame, std::nullopt, 0.1);
+  ASSERT_TRUE(segmented.segmented);
+  ASSERT_FALSE(table_only.segmented);
+  ASSERT_TRUE(segmented.table.has_value() && table_only.table.has_value());
+  EXPECT_EQ(table_only.table->plane, segmented.table->plane);
+  const auto a = all_of_kind<kb::CameraPose>(segmented.observations);
+  const auto b = all_of_kind<kb::CameraPose>(table_only.observations);
+  ASSERT_EQ(a.size(), 1U);
+  ASSERT_EQ(b.size(), 1U);
+  EXPECT_EQ(a[0].position, b[0].position);
+  EXPECT_TRUE(a[0].orientation.isApprox(b[0].orientation, 0));
 }
 
 TEST(PerceptionRunner, AFrameThatThrowsLeavesItsSourcesDueForTheNextFrame) {

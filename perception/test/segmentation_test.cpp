@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/pcd.h"
@@ -64,6 +65,30 @@ TEST(Segmentation, ABoxOnATableIsOneSegmentWithTheBoxsSizeRestingOnThePlane) {
   EXPECT_GT(box.hsv.y(), 0.7);
   // The table frame has z towards the camera: the camera is 1 m above the table.
   EXPECT_NEAR(s.table->camera_pose.position.z(), 1.0, 0.01);
+}
+
+TEST(Segmentation, FitTableAloneFindsTheTableTheSegmenterDoes) {
+  const RgbdFrame f = table_with_box(0.05, -0.02, 0.08, 0.06, 0.05);
+  const Segmentation s = segment_tabletop(f);
+  const std::optional<Table> t = fit_table(f);
+  ASSERT_TRUE(s.table.has_value());
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->plane, s.table->plane);
+  EXPECT_TRUE(t->table_from_camera.isApprox(s.table->table_from_camera, 0));
+  EXPECT_EQ(t->camera_pose.position, s.table->camera_pose.position);
+  EXPECT_EQ(t->inliers, s.table->inliers);
+  // Without depth there is none; out-of-range options and a colour short are refused.
+  RgbdFrame blind = f;
+  for (Eigen::Vector3f& p : blind.points) p.setConstant(std::numeric_limits<float>::quiet_NaN());
+  EXPECT_FALSE(fit_table(blind).has_value());
+  SegmenterOptions o;
+  o.plane_threshold = -1;
+  EXPECT_THAT([&] { (void)fit_table(f, o); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                                  ::testing::HasSubstr("plane_threshold")));
+  RgbdFrame short_of_colour = f;
+  short_of_colour.colors.pop_back();
+  EXPECT_THAT([&] { (void)fit_table(short_of_colour); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("fit_table")));
 }
 
 TEST(Segmentation, WithoutCompletionABoxStartsAtItsLowestKeptPoint) {

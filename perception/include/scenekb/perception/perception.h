@@ -70,9 +70,10 @@ class Perception {
   /// The observations of `frame`, taken at time `t` (seconds, never decreasing) from
   /// `camera`, in the world frame. Without a camera pose the world frame is the table's
   /// that segmentation fits (segmentation.h): the table is then fitted on every frame where
-  /// a source is due (its segments reported only when segmentation is), and a frame where
-  /// no table is found gives no observations: the segmenter has run (`segmented`, if it was
-  /// due), the recognizers have not, and stay due. A source's run counts only once the
+  /// a source is due (by fit_table() alone when segmentation is not due, which costs a few
+  /// milliseconds of its tens), and a frame where no table is found gives no observations:
+  /// the segmenter has run (`segmented`, if it was due), the recognizers have not, and stay
+  /// due. A source's run counts only once the
   /// frame is done: when processing throws, every source that was due stays due, and the
   /// frame does not count as the last one.
   /// @throws std::invalid_argument for a time earlier than the last frame processed without

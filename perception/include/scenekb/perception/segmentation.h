@@ -111,7 +111,13 @@ struct Segmentation {
 };
 
 /// Segments the frame. Deterministic: the same frame and options give the same result.
-/// @throws std::invalid_argument for options out of range (named in the message).
+/// @throws std::invalid_argument for options out of range (named in the message), or
+/// points and colours of different counts.
 Segmentation segment_tabletop(const RgbdFrame& frame, const SegmenterOptions& options = {});
+
+/// The table alone: what segment_tabletop() returns as `table`, without finding the objects
+/// on it (a few milliseconds of the segmentation's tens). For a world frame on a frame
+/// where the objects are not wanted. @throws as segment_tabletop().
+std::optional<Table> fit_table(const RgbdFrame& frame, const SegmenterOptions& options = {});
 
 }  // namespace scenekb::perception
