@@ -4,6 +4,8 @@
 // source, with 3, 6 or 12 models. The camera's rate is 30 Hz: 33 ms a frame.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -195,7 +197,9 @@ BENCHMARK(RefinePose)->Unit(benchmark::kMillisecond);
 // frame of 10 blocks, and on a real capture (mOSD test45, whose objects are not among the
 // models: the search costs what it costs, and nothing is refined).
 // The second argument k runs both LINE-MOD sources on every k-th frame only (their own rate,
-// k / 30 s), the third the segmentation on every k-th: the time is then a mean per frame.
+// k / 30 s), the third the segmentation on every k-th: the time is then a mean per frame, and
+// `slowest_ms` is the slowest frame of the run. The fourth starts LINE-MOD that many frames
+// after the first: with both on every other frame and a start of 1, they take turns.
 // Without a camera pose (the real capture), a frame where LINE-MOD is due and the
 // segmentation is not still fits the table, for the world frame.
 void run_perception(benchmark::State& state, const sp::RgbdFrame& frame,
@@ -208,14 +212,20 @@ void run_perception(benchmark::State& state, const sp::RgbdFrame& frame,
         static_cast<double>(state.range(1)) / 30;
   }
   if (state.range(2) > 1) options.segmentation.period_s = static_cast<double>(state.range(2)) / 30;
+  options.linemod.start_after_s = options.linemod_hs.start_after_s =
+      static_cast<double>(state.range(3)) / 30;
   sp::Perception perception(options, recognizer);
   double t = 0;
   std::size_t observations = 0;
+  std::chrono::steady_clock::duration slowest{};
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
-    observations = perception.process(frame, camera, t).observations.size();
+    const auto start = std::chrono::steady_clock::now();
+    observations = std::max(observations, perception.process(frame, camera, t).observations.size());
+    slowest = std::max(slowest, std::chrono::steady_clock::now() - start);
     t += 1.0 / 30;
   }
   state.counters["observations"] = static_cast<double>(observations);
+  state.counters["slowest_ms"] = std::chrono::duration<double, std::milli>(slowest).count();
 }
 
 void PerceptionRunner(benchmark::State& state) {
@@ -223,11 +233,12 @@ void PerceptionRunner(benchmark::State& state) {
   run_perception(state, f.frame, f.camera);
 }
 BENCHMARK(PerceptionRunner)
-    ->Args({3, 1, 1})
-    ->Args({6, 1, 1})
-    ->Args({12, 1, 1})
-    ->Args({12, 2, 1})
-    ->Args({12, 3, 2})
+    ->Args({3, 1, 1, 0})
+    ->Args({6, 1, 1, 0})
+    ->Args({12, 1, 1, 0})
+    ->Args({12, 2, 1, 0})
+    ->Args({12, 3, 2, 0})
+    ->Args({12, 2, 2, 1})
     ->Unit(benchmark::kMillisecond);
 
 void PerceptionRunnerRealCapture(benchmark::State& state) {
@@ -235,12 +246,14 @@ void PerceptionRunnerRealCapture(benchmark::State& state) {
   if (input) run_perception(state, input->frame, std::nullopt);  // the table's frame
 }
 BENCHMARK(PerceptionRunnerRealCapture)
-    ->Args({3, 1, 1})
-    ->Args({12, 1, 1})
-    ->Args({3, 2, 1})
-    ->Args({3, 3, 1})
-    ->Args({3, 3, 2})
-    ->Args({12, 3, 2})
+    ->Args({3, 1, 1, 0})
+    ->Args({12, 1, 1, 0})
+    ->Args({3, 2, 1, 0})
+    ->Args({3, 3, 1, 0})
+    ->Args({3, 3, 2, 0})
+    ->Args({12, 3, 2, 0})
+    ->Args({3, 2, 2, 1})
+    ->Args({12, 2, 2, 1})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -78,6 +78,18 @@ cv::Mat hs_histogram(const cv::Mat& hsv, const cv::Mat& mask, const RecognizerOp
   return histogram;
 }
 
+// Options in range, or std::invalid_argument naming the one that is not.
+void check(const RecognizerOptions& o) {
+  auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("RecognizerOptions: ") + what);
+  };
+  require(o.hue_bins >= 1 && o.hue_bins <= 180, "hue_bins must be in 1..180");
+  require(o.saturation_bins >= 1 && o.saturation_bins <= 256, "saturation_bins must be in 1..256");
+  require(o.min_hs_agreement >= -1 && o.min_hs_agreement <= 1,
+          "min_hs_agreement must be in [-1, 1]");
+  require(o.suppression_iou >= 0 && o.suppression_iou <= 1, "suppression_iou must be in [0, 1]");
+}
+
 double iou(const Detection& a, const Detection& b) {
   const int x0 = std::max(a.x, b.x), y0 = std::max(a.y, b.y);
   const int x1 = std::min(a.x + a.width, b.x + b.width),
@@ -266,6 +278,7 @@ struct LinemodRecognizer::Impl {
 LinemodRecognizer::LinemodRecognizer(std::vector<ObjectModel> models, const ViewSphere& views,
                                      const Intrinsics& intrinsics, RecognizerOptions options)
     : impl_(std::make_unique<Impl>()) {
+  check(options);
   if (views.azimuths < 1 || views.elevations_deg.empty() || views.distances_m.empty())
     throw std::invalid_argument("LinemodRecognizer: the view sphere has no views");
   impl_->models = std::move(models);
@@ -435,6 +448,7 @@ void LinemodRecognizer::save(const std::string& path) const {
 
 LinemodRecognizer LinemodRecognizer::load(const std::string& path, std::vector<ObjectModel> models,
                                           RecognizerOptions options) {
+  check(options);
   auto impl = std::make_unique<Impl>();
   impl->models = std::move(models);
   impl->index_models();

@@ -24,6 +24,9 @@ void check(const SourceSchedule& s, const char* name) {
   if (!(s.period_s >= 0))
     throw std::invalid_argument(std::string("Perception: the ") + name +
                                 " period must be >= 0 seconds");
+  if (!(s.start_after_s >= 0))
+    throw std::invalid_argument(std::string("Perception: the ") + name +
+                                " start must be >= 0 seconds");
 }
 
 // The rectangle of the segments' pixels, grown by `margin` on each side; empty for none.
@@ -40,13 +43,17 @@ ImageRegion around(const std::vector<FoundSegment>& segments, int width, int mar
   return {x0 - margin, y0 - margin, x1 - x0 + 1 + 2 * margin, y1 - y0 + 1 + 2 * margin};
 }
 
-// Whether the source runs at `t`. Its last run is recorded by the caller once the work is done,
-// so that a frame whose processing throws leaves the source due.
-bool is_due(const SourceSchedule& schedule, const std::optional<double>& last_run, double t) {
+// Whether the source runs at `t`, the runner's first frame having been at `first`. Its last
+// run is recorded by the caller once the work is done, so that a frame whose processing
+// throws leaves the source due.
+bool is_due(const SourceSchedule& schedule, const std::optional<double>& last_run, double first,
+            double t) {
   if (!schedule.enabled) return false;
   // A period of 0.1 s must run at t = 0.3 after 0.2, which floating point may put a hair
   // short of 0.1 apart.
-  return !last_run || t - *last_run >= schedule.period_s - 1e-9;
+  constexpr double kSlack = 1e-9;
+  if (!last_run) return t - first >= schedule.start_after_s - kSlack;
+  return t - *last_run >= schedule.period_s - kSlack;
 }
 
 }  // namespace
@@ -74,11 +81,13 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
                                 " is earlier than the last frame's, " + std::to_string(*last_t_));
 
   FrameResult result;
-  const bool segment_due = is_due(options_.segmentation, last_segmentation_, t);
-  const bool linemod_due = is_due(options_.linemod, last_linemod_, t);
-  const bool hs_due = is_due(options_.linemod_hs, last_linemod_hs_, t);
+  const double first = first_t_.value_or(t);
+  const bool segment_due = is_due(options_.segmentation, last_segmentation_, first, t);
+  const bool linemod_due = is_due(options_.linemod, last_linemod_, first, t);
+  const bool hs_due = is_due(options_.linemod_hs, last_linemod_hs_, first, t);
   // Called on the way out of a frame done: what ran, ran at `t`.
   auto done = [&](bool recognizers_ran) {
+    first_t_ = first;
     last_t_ = t;
     if (segment_due) last_segmentation_ = t;
     if (recognizers_ran && linemod_due) last_linemod_ = t;

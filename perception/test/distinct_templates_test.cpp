@@ -64,11 +64,11 @@ TEST(DistinctTemplates, ADifferenceInAnyPartMakesANewTemplate) {
   EXPECT_FALSE(seen.insert(changed([](Parts& p) { p[1].width = 31; })));
 }
 
-TEST(DistinctTemplates, FeaturesDoNotSlideFromOnePartIntoTheNext) {
-  // The same features, split between two parts in two ways: two templates.
+TEST(DistinctTemplates, OnePartsFeaturesDoNotReadAsTheNextPartsHeader) {
+  // Written one after the other without counts, both would read 9 9 0 1 1 1 9 9 0.
   DistinctTemplates seen;
-  EXPECT_TRUE(seen.insert({part(9, 9, 0, {{1, 1, 1}, {2, 2, 2}}), part(9, 9, 0, {})}));
-  EXPECT_TRUE(seen.insert({part(9, 9, 0, {{1, 1, 1}}), part(9, 9, 0, {{2, 2, 2}})}));
+  EXPECT_TRUE(seen.insert({part(9, 9, 0, {{1, 1, 1}}), part(9, 9, 0, {})}));
+  EXPECT_TRUE(seen.insert({part(9, 9, 0, {}), part(1, 1, 1, {{9, 9, 0}})}));
 }
 
 }  // namespace

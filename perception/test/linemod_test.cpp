@@ -72,9 +72,9 @@ std::vector<int> saved_template(const cv::FileNode& pyramid) {
 }
 
 TEST_F(Linemod, TrainingKeepsOneTemplateOfViewsThatLookAlike) {
-  // 8 azimuths x 2 elevations x 2 distances per model: 64 views. A view gives no template
-  // when it has too few features, or when an earlier view of the model gave the same one:
-  // a cube seen from opposite sides can look the same.
+  // 8 azimuths x 2 elevations x 2 distances per model: 64 views for the two. A view gives
+  // no template when it has too few features (none has, here), or when an earlier view of
+  // the model gave the same one: a cube seen from opposite sides can look the same.
   const auto path = std::filesystem::temp_directory_path() / "scenekb_linemod_distinct.yml";
   recognizer_->save(path.string());
   cv::FileStorage file(path.string(), cv::FileStorage::READ);
@@ -92,9 +92,10 @@ TEST_F(Linemod, TrainingKeepsOneTemplateOfViewsThatLookAlike) {
   file.release();
   std::filesystem::remove(path);
   EXPECT_EQ(templates, recognizer_->templates());
-  // A cube turned by a quarter shows the same faces: some of its views repeat others.
-  EXPECT_LT(templates, 2 * 64);
-  EXPECT_GT(templates, 0);
+  // Some views repeat others (56 templates were trained when this was written), but most
+  // do not: a key that missed a difference would drop more.
+  EXPECT_LT(templates, 2 * 8 * 2 * 2);
+  EXPECT_GE(templates, 2 * 8 * 2 * 2 * 3 / 4);
 }
 
 TEST_F(Linemod, ABlockAloneIsFoundWhereItIs) {
@@ -254,6 +255,22 @@ TEST(LinemodModels, NoModelsOrTwoOfOneNameAreRefused) {
   ObjectModel no_mesh = cube("red", {});
   no_mesh.mesh = nullptr;
   EXPECT_THROW(LinemodRecognizer({no_mesh}, quick_views()), std::invalid_argument);
+}
+
+TEST(LinemodModels, OptionsOutOfRangeAreRefusedByName) {
+  auto refused = [](auto edit, const char* name) {
+    RecognizerOptions o;
+    edit(o);
+    EXPECT_THAT([&] { (void)LinemodRecognizer({cube("red", {})}, quick_views(), {}, o); },
+                ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr(name)));
+    EXPECT_THAT([&] { (void)LinemodRecognizer::load("/nonexistent/t.yml", {cube("red", {})}, o); },
+                ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr(name)));
+  };
+  refused([](RecognizerOptions& o) { o.hue_bins = 0; }, "hue_bins");
+  refused([](RecognizerOptions& o) { o.saturation_bins = 257; }, "saturation_bins");
+  refused([](RecognizerOptions& o) { o.min_hs_agreement = std::nan(""); }, "min_hs_agreement");
+  refused([](RecognizerOptions& o) { o.suppression_iou = 1.5; }, "suppression_iou");
+  refused([](RecognizerOptions& o) { o.suppression_iou = -0.1; }, "suppression_iou");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "block_models.h"
 #include "scenekb/kb/world_model.h"
@@ -78,6 +79,25 @@ TEST(PerceptionRunner, EachSourceRunsAtItsOwnRate) {
   EXPECT_THAT(matched, ::testing::ElementsAre(::testing::DoubleNear(0.0, 1e-12),
                                               ::testing::DoubleNear(0.3, 1e-12),
                                               ::testing::DoubleNear(0.6, 1e-12)));
+}
+
+// Segmentation on even frames, LINE-MOD&HS on odd ones: on one core no frame pays for both.
+// The start counts from the runner's first frame, whatever its clock reads.
+TEST(PerceptionRunner, SourcesStartedHalfAPeriodApartTakeTurns) {
+  const RenderedFrame f = render({{block_at({0.02, 0.03, kEdge / 2}, 0.3), kRed}});
+  PerceptionOptions options = with_threshold();
+  options.segmentation.period_s = options.linemod_hs.period_s = 0.2;
+  options.linemod_hs.start_after_s = 0.1;
+  Perception perception(options, recognizer());
+  std::vector<int> segmented, matched;
+  for (int k = 0; k <= 6; ++k) {
+    const FrameResult r = perception.process(f.frame, f.camera, 1000.0 + 0.1 * k);
+    if (r.segmented) segmented.push_back(k);
+    if (r.matched) matched.push_back(k);
+    EXPECT_FALSE(r.observations.empty()) << "frame " << k;
+  }
+  EXPECT_THAT(segmented, ::testing::ElementsAre(0, 2, 4, 6));
+  EXPECT_THAT(matched, ::testing::ElementsAre(1, 3, 5));
 }
 
 TEST(PerceptionRunner, AFrameNoSourceIsDueForGivesNoObservationsNotEvenATick) {
@@ -313,7 +333,26 @@ TEST(PerceptionRunner, AFrameThatThrowsLeavesItsSourcesDueForTheNextFrame) {
   EXPECT_FALSE(again.matched);
 }
 
-TEST(PerceptionRunner, ABackwardsTimeABadPeriodOrLinemodWithoutARecognizerAreRefused) {
+// The frame that throws is one where only recognition is due, without a camera pose, so
+// that only the table is fitted.
+TEST(PerceptionRunner, AFrameThatThrowsWhileOnlyTheTableIsFittedLeavesRecognitionDue) {
+  const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
+  PerceptionOptions options = with_threshold();
+  options.segmentation.period_s = 10;
+  options.linemod_hs.period_s = 0.15;
+  Perception perception(options, recognizer());
+  ASSERT_TRUE(perception.process(f.frame, std::nullopt, 0.0).matched);
+  RgbdFrame broken = f.frame;
+  broken.colors.pop_back();
+  EXPECT_THAT([&] { (void)perception.process(broken, std::nullopt, 0.2); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("fit_table")));
+  // Had the frame at 0.2 counted, recognition would not be due again until 0.35.
+  const FrameResult r = perception.process(f.frame, std::nullopt, 0.25);
+  EXPECT_FALSE(r.segmented);
+  EXPECT_TRUE(r.matched);
+}
+
+TEST(PerceptionRunner, ABackwardsTimeABadPeriodOrStartOrLinemodWithoutARecognizerAreRefused) {
   const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
   PerceptionOptions segments_only;
   segments_only.linemod_hs.enabled = false;
@@ -324,6 +363,10 @@ TEST(PerceptionRunner, ABackwardsTimeABadPeriodOrLinemodWithoutARecognizerAreRef
   PerceptionOptions bad = segments_only;
   bad.segmentation.period_s = -1;
   EXPECT_THROW(Perception{bad}, std::invalid_argument);
+  bad = segments_only;
+  bad.segmentation.start_after_s = std::nan("");
+  EXPECT_THAT([&] { (void)Perception{bad}; },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("start")));
   bad = segments_only;
   bad.threshold = 1.5;
   EXPECT_THROW(Perception{bad}, std::invalid_argument);

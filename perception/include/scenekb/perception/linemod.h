@@ -49,7 +49,7 @@ struct RecognizerOptions {
   double min_hs_agreement = 0.5;
   int hue_bins = 30, saturation_bins = 32;
   /// Matches of the same model whose boxes overlap by more than this (intersection over
-  /// union) are one detection: the best is kept.
+  /// union, 0..1) are one detection: the best is kept. 1 keeps every match.
   double suppression_iou = 0.3;
 };
 
@@ -73,8 +73,9 @@ struct Detection {
 class LinemodRecognizer {
  public:
   /// Renders every model from every view of `views` and trains LINE-MOD on the renderings.
-  /// @throws std::invalid_argument for no models, a model without a mesh, or two models of
-  /// one name.
+  /// @throws std::invalid_argument for no models, a model without a mesh, two models of
+  /// one name, or options out of range (hue_bins 1..180, saturation_bins 1..256,
+  /// min_hs_agreement -1..1, suppression_iou 0..1), named in the message.
   explicit LinemodRecognizer(std::vector<ObjectModel> models, const ViewSphere& views = {},
                              const Intrinsics& intrinsics = {}, RecognizerOptions options = {});
   ~LinemodRecognizer();
@@ -86,7 +87,8 @@ class LinemodRecognizer {
   void save(const std::string& path) const;
   /// Reads what save() wrote. The models give the attributes and shapes, by name; every
   /// model must be in the file and every class of the file among the models.
-  /// @throws PerceptionError naming the file.
+  /// @throws PerceptionError naming the file; std::invalid_argument for options out of
+  /// range, as the constructor.
   static LinemodRecognizer load(const std::string& path, std::vector<ObjectModel> models,
                                 RecognizerOptions options = {});
 

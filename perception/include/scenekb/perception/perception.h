@@ -1,7 +1,8 @@
 // The perception runner: one camera frame (colour, depth, camera pose, time) in, the world
 // model's observations out, from every source that is enabled and due. Sources run at their
 // own rates, as on the paper's robot, where segmentation is cheap and LINE-MOD is not: a
-// source with a period runs on the first frame at least that long after its last run.
+// source with a period runs on the first frame at least that long after its last run, and
+// sources can take turns, so that on one core no frame pays for all of them.
 //
 //     perception::Perception perception(options, recognizer);
 //     for (each frame)
@@ -23,6 +24,10 @@ namespace scenekb::perception {
 struct SourceSchedule {
   bool enabled = true;
   double period_s = 0;  // 0: every frame
+  /// How long after the runner's first frame (the first it finished) the source first
+  /// runs; 0: on that frame. Two sources of one period, started half a period apart, take
+  /// turns (segmentation on even frames, LINE-MOD on odd ones).
+  double start_after_s = 0;
 };
 
 struct PerceptionOptions {
@@ -61,7 +66,7 @@ struct FrameResult {
 class Perception {
  public:
   /// Recognition needs a recognizer; without one, the LINE-MOD sources must be disabled.
-  /// @throws std::invalid_argument for a negative period, a threshold outside 0..1, a
+  /// @throws std::invalid_argument for a negative period or start, a threshold outside 0..1, a
   /// recognition margin outside 0..100000 pixels, or an enabled LINE-MOD source without a
   /// recognizer.
   explicit Perception(PerceptionOptions options,
@@ -86,7 +91,7 @@ class Perception {
  private:
   PerceptionOptions options_;
   std::shared_ptr<const LinemodRecognizer> recognizer_;
-  std::optional<double> last_t_, last_segmentation_, last_linemod_, last_linemod_hs_;
+  std::optional<double> first_t_, last_t_, last_segmentation_, last_linemod_, last_linemod_hs_;
 };
 
 }  // namespace scenekb::perception
