@@ -78,9 +78,9 @@ class Perception {
   /// a source is due (by fit_table() alone when segmentation is not due, which costs a few
   /// milliseconds of its tens), and a frame where no table is found gives no observations:
   /// the segmenter has run (`segmented`, if it was due), the recognizers have not, and stay
-  /// due. A source's run counts only once the
-  /// frame is done: when processing throws, every source that was due stays due, and the
-  /// frame does not count as the last one.
+  /// due. A source's run counts only once the frame is done: when processing throws, every
+  /// source that was due stays due, and the frame does not count as the last one (nor as
+  /// the first, from which `start_after_s` counts).
   /// @throws std::invalid_argument for a time earlier than the last frame processed without
   /// an error, or what the segmenter throws for a malformed frame.
   FrameResult process(const RgbdFrame& frame, const std::optional<kb::CameraPose>& camera,
