@@ -21,6 +21,12 @@ int hex_value(char c) {
   return -1;
 }
 
+// A byte as two lower-case hex digits, as the rule language's `\x` escape writes it.
+std::string hex_digits(unsigned char c) {
+  static constexpr std::string_view kHex = "0123456789abcdef";
+  return {kHex[c >> 4U], kHex[c & 0xFU]};
+}
+
 }  // namespace
 
 bool is_identifier(std::string_view text) {
@@ -83,10 +89,7 @@ std::string quote_symbol(std::string_view name) {
         break;
       default:
         if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
-          static const char* const kHex = "0123456789abcdef";
-          out += "\\x";
-          out += kHex[(static_cast<unsigned char>(c) >> 4) & 0xF];
-          out += kHex[static_cast<unsigned char>(c) & 0xF];
+          out += "\\x" + hex_digits(static_cast<unsigned char>(c));
         } else {
           out += c;
         }
@@ -279,9 +282,7 @@ std::optional<TextFault> yaml_text_fault(std::string_view text) {
   if (malformed) {
     f.message = "the file is not UTF-8 text (a malformed byte here)";
   } else {
-    static const char* const kHex = "0123456789abcdef";
-    const auto c = static_cast<unsigned char>(*control);
-    const std::string code{kHex[c >> 4], kHex[c & 0xF]};
+    const std::string code = hex_digits(static_cast<unsigned char>(*control));
     f.message = "a control character (0x" + code +
                 ") that YAML does not allow; inside quotes write it as '\\x" + code + "'";
   }
