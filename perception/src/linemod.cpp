@@ -311,6 +311,8 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
 
 std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double threshold,
                                                  const ImageRegion& region) const {
+  if (!(threshold >= 0 && threshold <= 1))
+    throw std::invalid_argument("LinemodRecognizer::detect: the threshold must be within 0..1");
   if (!frame.organized() || !frame.intrinsics)
     throw std::invalid_argument(
         "LinemodRecognizer::detect: needs an organized frame with intrinsics");
@@ -372,8 +374,15 @@ std::vector<Detection> LinemodRecognizer::accept_by_hs(const RgbdFrame& frame,
     throw std::invalid_argument("LinemodRecognizer::accept_by_hs: needs an organized frame");
   if (detections.empty()) return {};
   // Each detection's histogram is of its box alone: the boxes' union is converted, once.
-  const cv::Rect image(0, 0, frame.width, frame.height);
-  auto box_of = [&](const Detection& d) { return cv::Rect(d.x, d.y, d.width, d.height) & image; };
+  // The box is clipped to the image in 64 bits: a caller's box may reach past int's range.
+  auto box_of = [&](const Detection& d) {
+    const long long x0 = std::max<long long>(d.x, 0), y0 = std::max<long long>(d.y, 0);
+    const long long x1 = std::min<long long>(static_cast<long long>(d.x) + d.width, frame.width);
+    const long long y1 = std::min<long long>(static_cast<long long>(d.y) + d.height, frame.height);
+    if (x1 <= x0 || y1 <= y0) return cv::Rect();
+    return cv::Rect(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1 - x0),
+                    static_cast<int>(y1 - y0));
+  };
   cv::Rect all;
   for (const Detection& d : detections) all |= box_of(d);
   if (all.empty()) return {};

@@ -166,6 +166,39 @@ TEST_F(Linemod, HueAndSaturationTellARedBlockFromAGreenOne) {
   EXPECT_EQ(recognizer_->to_recognition(found.front(), f.camera, "linemod_hs").color, "red");
 }
 
+TEST_F(Linemod, AThresholdOutsideZeroToOneIsRefused) {
+  const RenderedFrame f = red_cube_at(Eigen::Vector3d(0.02, 0.03, 0.025));
+  for (double bad : {-0.1, 1.5, std::nan("")})
+    EXPECT_THAT([&] { (void)recognizer_->detect(f.frame, bad); },
+                ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("threshold")))
+        << bad;
+}
+
+// A caller's boxes reaching past the image, or past int's range, are clipped (no overflow:
+// the ASan+UBSan build runs this); one with no pixel in the image is not accepted.
+TEST_F(Linemod, TheHsTestClipsACallersBoxesToTheImage) {
+  const RenderedFrame f = red_cube_at(Eigen::Vector3d(0.02, 0.03, 0.025));
+  const std::vector<Detection> found = recognizer_->detect(f.frame, 0.85);
+  ASSERT_FALSE(found.empty());
+  const Detection& red = found.front();
+  ASSERT_EQ(red.model, "cube_red");
+  const int big = std::numeric_limits<int>::max();
+  Detection reaching = red, outside = red, huge = red;
+  reaching.width = big;  // from the block to the image's right edge
+  outside.x = big - 1;
+  huge.x = -big;
+  huge.y = -big;
+  huge.width = huge.height = big;  // ends before the image
+  const std::vector<Detection> accepted =
+      recognizer_->accept_by_hs(f.frame, {red, reaching, outside, huge});
+  ASSERT_FALSE(accepted.empty());
+  EXPECT_EQ(accepted.front().x, red.x);
+  for (const Detection& d : accepted) {
+    EXPECT_NE(d.x, outside.x);
+    EXPECT_NE(d.x, huge.x);
+  }
+}
+
 TEST_F(Linemod, SavedTemplatesLoadAndFindTheSame) {
   const auto path = std::filesystem::temp_directory_path() / "scenekb_linemod_test.yml.gz";
   recognizer_->save(path.string());

@@ -102,10 +102,10 @@ class LinemodRecognizer {
   /// cost falls with the area. A match in the region lies in the image, and where it is
   /// away from the region's border it is the whole image's. A region with no pixel in the
   /// image finds nothing.
-  /// @throws std::invalid_argument (both overloads) for a frame smaller than the largest
-  /// template, or of a size OpenCV's LINE-MOD cannot search (linemod_region.h: at every
-  /// pyramid level a width that is a multiple of 16 and of the level's step; 640 x 480 and
-  /// 320 x 240 are fine).
+  /// @throws std::invalid_argument (both overloads) for a threshold outside 0..1 (NaN
+  /// included), a frame smaller than the largest template, or of a size OpenCV's LINE-MOD cannot
+  /// search (linemod_region.h: at every pyramid level a width that is a multiple of 16 and of the
+  /// level's step; 640 x 480 and 320 x 240 are fine).
   [[nodiscard]] std::vector<Detection> detect(const RgbdFrame& frame, double threshold,
                                               const ImageRegion& region) const;
   /// LINE-MOD&HS: those of detect() whose region's hue-saturation histogram agrees with the
@@ -113,7 +113,8 @@ class LinemodRecognizer {
   [[nodiscard]] std::vector<Detection> detect_with_hs(const RgbdFrame& frame,
                                                       double threshold) const;
   /// The HS test alone: those of `detections` (of detect() on the same frame) that pass it,
-  /// each with its hs_agreement. What detect_with_hs() does after matching.
+  /// each with its hs_agreement. What detect_with_hs() does after matching. A box is
+  /// clipped to the image; one with no pixel in it is not accepted.
   [[nodiscard]] std::vector<Detection> accept_by_hs(const RgbdFrame& frame,
                                                     std::vector<Detection> detections) const;
 
