@@ -26,8 +26,11 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
   target_compile_options(scenekb_warnings INTERFACE -Wno-restrict)
 endif()
 if(SCENEKB_SANITIZE)
+  # _GLIBCXX_ASSERTIONS makes libstdc++ abort on what ASan cannot see inside an object: an
+  # empty optional dereferenced, vector::operator[] past size() within its capacity. It does
+  # not change the ABI, so PCL and OpenCV's prebuilt code mixes with it.
   add_compile_options(-fsanitize=${SCENEKB_SANITIZE} -fno-omit-frame-pointer
-                      -fno-sanitize-recover=all)
+                      -fno-sanitize-recover=all -D_GLIBCXX_ASSERTIONS)
   add_link_options(-fsanitize=${SCENEKB_SANITIZE})
 endif()
 

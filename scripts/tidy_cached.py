@@ -10,6 +10,7 @@ of them changes the key, and the unit is checked again, so a skip is as good as 
 under the repository are written relative to it before hashing, so another clone of the same
 commit reuses the results.
 
+The clang-tidy run is $SCENEKB_CLANG_TIDY, else `clang-tidy` (scripts/lint chooses).
 Only passes are remembered: a unit with findings is checked again every time. The cache is
 $SCENEKB_TIDY_CACHE, else ~/.cache/scenekb/clang-tidy; delete it to check everything again.
 Exit status: 0 if every unit passed, 1 otherwise. Findings go to stdout, as clang-tidy's.
@@ -70,7 +71,8 @@ def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     with open(os.path.join(build_dir, "compile_commands.json")) as f:
         commands = {os.path.realpath(e["file"]): e for e in json.load(f)}
-    version = subprocess.run(["clang-tidy", "--version"], capture_output=True, text=True).stdout
+    tidy = os.environ.get("SCENEKB_CLANG_TIDY") or "clang-tidy"
+    version = subprocess.run([tidy, "--version"], capture_output=True, text=True).stdout
     with open(os.path.join(root, ".clang-tidy")) as f:
         tool_id = version + f.read()
     cache = os.environ.get("SCENEKB_TIDY_CACHE") or os.path.join(
@@ -82,7 +84,7 @@ def main():
         key = unit_key(entry, root, tool_id, options) if entry else None
         if key and os.path.exists(os.path.join(cache, key)):
             return path, True, "", True
-        run = subprocess.run(["clang-tidy", "-p", build_dir, "--quiet", *options, path],
+        run = subprocess.run([tidy, "-p", build_dir, "--quiet", *options, path],
                              capture_output=True, text=True)
         # clang-tidy counts the (suppressed) warnings of system headers on stderr.
         noise = re.compile(r"^\d+ warnings? generated\.$")

@@ -57,7 +57,8 @@ inline std::vector<std::string> literal_variables(const Literal& l) {
   return vars;
 }
 
-inline const SourceLocation& where(const Literal& l, const SourceLocation& fallback) {
+// By value: a caller may pass a temporary as the fallback.
+inline SourceLocation where(const Literal& l, const SourceLocation& fallback) {
   if (l.location.known()) return l.location;
   if (l.pattern.location.known()) return l.pattern.location;
   return fallback;

@@ -70,6 +70,7 @@ class WhyNotSearch {
   std::vector<FactId> candidates(const Step& s) const {
     if (s.index == Step::kProbeAtom) {
       std::vector<Term> atom;
+      atom.reserve(s.args.size());
       for (const ArgOp& op : s.args) {
         atom.push_back(op.kind == ArgOp::Kind::kCheckConst ? rule_.constants[op.value]
                                                            : values_[op.value]);

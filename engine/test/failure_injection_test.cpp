@@ -34,9 +34,13 @@ std::size_t allocations = 0;  // by armed operations, to aim the next injection
 
 void* allocate(std::size_t n) {
   ++allocations;
-  if (fail_in >= 0 && fail_in-- == 0) {
-    injected = true;
-    throw std::bad_alloc();
+  if (fail_in >= 0) {
+    const bool now = fail_in == 0;
+    --fail_in;
+    if (now) {
+      injected = true;
+      throw std::bad_alloc();
+    }
   }
   void* p = std::malloc(n == 0 ? 1 : n);
   if (p == nullptr) throw std::bad_alloc();

@@ -62,6 +62,7 @@ TEST(RangeIndex, BandsAndCountsMatchASortedReferenceThroughRandomInsertsAndErase
 
 TEST(RangeIndex, AssignSortedThenEditKeepsOrder) {
   std::vector<RangeIndex::Entry> sorted;
+  sorted.reserve(2000);
   for (std::uint32_t i = 0; i < 2000; ++i) sorted.emplace_back(i / 3, FactId(i));
   RangeIndex index;
   index.assign_sorted(sorted);

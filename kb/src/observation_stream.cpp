@@ -70,9 +70,8 @@ std::string text(const Json& object, const char* name, const std::string& where,
   return it->get<std::string>();
 }
 
-const Json& object(const Json& v, const std::string& what) {
+void require_object(const Json& v, const std::string& what) {
   if (!v.is_object()) throw Malformed(what + " must be an object {...}");
-  return v;
 }
 
 CameraPose camera(const Json& c) {
@@ -150,7 +149,7 @@ std::optional<Observation> ObservationReader::read_line(std::string_view text, i
     return std::nullopt;
   }
   try {
-    object(doc, "a line");
+    require_object(doc, "a line");
     Observation out;
     out.t = number(field(doc, "t", "the line"), "t");
     const char* const kinds[] = {"camera", "recognition", "segment", "tick"};
@@ -162,13 +161,16 @@ std::optional<Observation> ObservationReader::read_line(std::string_view text, i
                                  : "more than one observation on one line");
     }
     if (auto c = doc.find("camera"); c != doc.end()) {
-      out.what = camera(object(*c, "camera"));
+      require_object(*c, "camera");
+      out.what = camera(*c);
     } else if (auto r = doc.find("recognition"); r != doc.end()) {
-      out.what = recognition(object(*r, "recognition"), options_);
+      require_object(*r, "recognition");
+      out.what = recognition(*r, options_);
     } else if (auto s = doc.find("segment"); s != doc.end()) {
-      out.what = segment(object(*s, "segment"));
+      require_object(*s, "segment");
+      out.what = segment(*s);
     } else {
-      object(doc["tick"], "tick");
+      require_object(doc["tick"], "tick");
       out.what = Tick{};
     }
     if (last_t_ && out.t < *last_t_) {

@@ -7,6 +7,7 @@
 //
 // Usage: linemod_threshold_study [--scenes N] [--first-seed S]. Nothing here is tuned: the
 // recognizer's options are its defaults, and the scenes are drawn from the seeds given.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -142,16 +143,10 @@ struct Tally {
 int main(int argc, char** argv) {
   int scenes = 40;
   std::uint64_t first_seed = 1000;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--scenes") == 0) {
-      scenes = std::atoi(argv[i + 1]);
-    } else if (std::strcmp(argv[i], "--first-seed") == 0) {
-      first_seed = std::strtoull(argv[i + 1], nullptr, 10);
-    } else {
-      std::fprintf(stderr, "usage: %s [--scenes N] [--first-seed S]\n", argv[0]);
-      return 2;
-    }
-  }
+  CLI::App app("LINE-MOD and LINE-MOD&HS precision and recall per threshold");
+  app.add_option("--scenes", scenes, "how many seeds")->check(CLI::NonNegativeNumber);
+  app.add_option("--first-seed", first_seed, "the first seed");
+  CLI11_PARSE(app, argc, argv);
   const std::vector<sp::ObjectModel> models = block_models();
   const sp::LinemodRecognizer recognizer(models);
   std::printf("trained %d templates of %zu models\n", recognizer.templates(), models.size());

@@ -34,6 +34,7 @@ void print_boxes(const sp::Segmentation& s, const sp::LabelledFrame& input) {
                                        [](auto a, auto b) { return a.second < b.second; });
     const scenekb::kb::Segment& g = f.segment;
     std::vector<double> hs;
+    hs.reserve(f.indices.size());
     for (int i : f.indices)
       hs.push_back((s.table->table_from_camera * input.frame.points[i].cast<double>()).z());
     std::printf("      heights min %.4f 0.5%% %.4f 2%% %.4f 98%% %.4f max %.4f\n", quantile(hs, 0),

@@ -12,11 +12,11 @@
 // alone, the colours and the head's pan and tilt. With --max-widening F an upper box is at
 // most F times as wide (each way) as the one below: stacks of blocks of similar size, whose
 // faces are often nearly flush.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <map>
 #include <random>
 #include <set>
@@ -118,44 +118,24 @@ int main(int argc, char** argv) {
   sp::SegmenterOptions options;
   bool verbose = false;
   double max_widening = 0;  // no bound
-  for (int i = 1; i < argc; i += 2) {
-    if (std::strcmp(argv[i], "--verbose") == 0) {
-      verbose = true;
-      --i;
-    } else if (i + 1 == argc) {
-      std::fprintf(stderr, "%s: %s needs a value\n", argv[0], argv[i]);
-      return 2;
-    } else if (std::strcmp(argv[i], "--scenes") == 0) {
-      scenes = std::atoi(argv[i + 1]);
-    } else if (std::strcmp(argv[i], "--first-seed") == 0) {
-      first_seed = std::strtoull(argv[i + 1], nullptr, 10);
-    } else if (std::strcmp(argv[i], "--seed-resolution") == 0) {
-      options.seed_resolution = std::atof(argv[i + 1]);
-    } else if (std::strcmp(argv[i], "--voxel-resolution") == 0) {
-      options.voxel_resolution = std::atof(argv[i + 1]);
-    } else if (std::strcmp(argv[i], "--concavity") == 0) {
-      options.concavity_tolerance_deg = std::atof(argv[i + 1]);
-    } else if (std::strcmp(argv[i], "--colour-importance") == 0) {
-      options.supervoxel_colour_importance = std::atof(argv[i + 1]);
-    } else if (std::strcmp(argv[i], "--colour-split") == 0) {
-      options.colour_split_hue_deg = std::atof(argv[i + 1]);
-    } else if (std::strcmp(argv[i], "--tilings") == 0 &&
-               (std::strcmp(argv[i + 1], "1") == 0 || std::strcmp(argv[i + 1], "2") == 0)) {
-      options.second_tiling = argv[i + 1][0] == '2';
-    } else if (std::strcmp(argv[i], "--quantile") == 0) {
-      options.height_quantile = std::atof(argv[i + 1]);
-    } else if (std::strcmp(argv[i], "--max-widening") == 0) {
-      max_widening = std::atof(argv[i + 1]);
-    } else {
-      std::fprintf(stderr,
-                   "usage: %s [--scenes N] [--first-seed S] [--seed-resolution R] "
-                   "[--voxel-resolution R] [--concavity DEG] [--colour-split DEG] "
-                   "[--colour-importance W] [--tilings 1|2] [--quantile Q] "
-                   "[--max-widening F] [--verbose]\n",
-                   argv[0]);
-      return 2;
-    }
-  }
+  CLI::App app("Stacks of boxes on rendered tabletops, segmented and run through the rules");
+  app.add_option("--scenes", scenes, "how many seeds")->check(CLI::NonNegativeNumber);
+  app.add_option("--first-seed", first_seed, "the first seed");
+  app.add_option("--seed-resolution", options.seed_resolution)->check(CLI::PositiveNumber);
+  app.add_option("--voxel-resolution", options.voxel_resolution)->check(CLI::PositiveNumber);
+  app.add_option("--concavity", options.concavity_tolerance_deg, "degrees")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--colour-importance", options.supervoxel_colour_importance)
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--colour-split", options.colour_split_hue_deg, "degrees")
+      ->check(CLI::NonNegativeNumber);
+  int tilings = options.second_tiling ? 2 : 1;
+  app.add_option("--tilings", tilings)->check(CLI::Range(1, 2));
+  app.add_option("--quantile", options.height_quantile)->check(CLI::Range(0.0, 1.0));
+  app.add_option("--max-widening", max_widening, "0 for no bound")->check(CLI::NonNegativeNumber);
+  app.add_flag("--verbose", verbose, "print each scene");
+  CLI11_PARSE(app, argc, argv);
+  options.second_tiling = tilings == 2;
   const std::vector<sp::Rgb> palette{{200, 40, 40},  {40, 160, 60},  {50, 70, 200},
                                      {220, 200, 50}, {200, 120, 40}, {150, 60, 170}};
   sp::SyntheticCamera camera;

@@ -84,7 +84,8 @@ TEST(ConvexOutline, RandomPolygonsAgreeWithAWalkOverEveryEdge) {
       int left = 0, right = 0;
       nearest_border = 1e9;
       for (std::size_t k = 0; k < vertices.size(); ++k) {
-        const Eigen::Vector2d a = vertices[k], b = vertices[(k + 1) % vertices.size()];
+        const Eigen::Vector2d& a = vertices[k];
+        const Eigen::Vector2d& b = vertices[(k + 1) % vertices.size()];
         const double c = (b - a).x() * (p - a).y() - (b - a).y() * (p - a).x();
         nearest_border = std::min(nearest_border, std::abs(c) / (b - a).norm());
         (c >= 0 ? left : right) += 1;

@@ -14,7 +14,7 @@ inline std::optional<std::filesystem::path> shared_data() {
     if (std::filesystem::is_directory(env)) return std::filesystem::path(env);
     return std::nullopt;
   }
-  const std::filesystem::path beside =
+  std::filesystem::path beside =
       std::filesystem::path(SCENEKB_SOURCE_DIR) / ".." / "shared" / "data";
   if (std::filesystem::is_directory(beside)) return beside;
   return std::nullopt;

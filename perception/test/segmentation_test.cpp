@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <vector>
 
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/pcd.h"
@@ -15,6 +16,16 @@
 
 namespace scenekb::perception {
 namespace {
+
+// from, from + step, ... up to to (within rounding), counted in integers so that no float
+// counter drifts.
+std::vector<double> samples(double from, double to, double step) {
+  const int n = static_cast<int>(std::floor((to - from) / step + 1e-9));
+  std::vector<double> out;
+  out.reserve(static_cast<std::size_t>(n) + 1);
+  for (int i = 0; i <= n; ++i) out.push_back(from + i * step);
+  return out;
+}
 
 // A table (z = 1 m in front of the camera, facing it) of 60 x 60 cm sampled every 5 mm, and
 // on it, towards the camera, a box of the given size centred at (x, y) on the table.
@@ -24,21 +35,21 @@ RgbdFrame table_with_box(double x, double y, double w, double d, double h) {
     f.points.emplace_back(px, py, pz);
     f.colors.push_back(c);
   };
-  for (double u = -0.3; u <= 0.3; u += 0.005)
-    for (double v = -0.3; v <= 0.3; v += 0.005)
+  for (double u : samples(-0.3, 0.3, 0.005))
+    for (double v : samples(-0.3, 0.3, 0.005))
       if (std::abs(u - x) > w / 2 || std::abs(v - y) > d / 2)
         add(static_cast<float>(u), static_cast<float>(v), 1.0F, Rgb{200, 200, 200});
   // The box's top face (the camera looks along +z, so "up" from the table is -z).
-  for (double u = x - w / 2; u <= x + w / 2; u += 0.004)
-    for (double v = y - d / 2; v <= y + d / 2; v += 0.004)
+  for (double u : samples(x - w / 2, x + w / 2, 0.004))
+    for (double v : samples(y - d / 2, y + d / 2, 0.004))
       add(static_cast<float>(u), static_cast<float>(v), static_cast<float>(1.0 - h),
           Rgb{220, 30, 30});
   // Two side faces.
-  for (double t = 0; t <= h; t += 0.004) {
-    for (double u = x - w / 2; u <= x + w / 2; u += 0.004)
+  for (double t : samples(0, h, 0.004)) {
+    for (double u : samples(x - w / 2, x + w / 2, 0.004))
       add(static_cast<float>(u), static_cast<float>(y - d / 2), static_cast<float>(1.0 - t),
           Rgb{180, 20, 20});
-    for (double v = y - d / 2; v <= y + d / 2; v += 0.004)
+    for (double v : samples(y - d / 2, y + d / 2, 0.004))
       add(static_cast<float>(x - w / 2), static_cast<float>(v), static_cast<float>(1.0 - t),
           Rgb{180, 20, 20});
   }

@@ -30,6 +30,7 @@ void Compiler::run(std::vector<engine::Rule>& rules, std::vector<engine::UpdateR
   }
   for (const auto& [name, p] : preds_) {
     std::vector<PredicateInfo::Type> types;
+    types.reserve(p.types.size());
     for (ArgType t : p.types) {
       types.push_back(t == ArgType::kNumber   ? PredicateInfo::Type::kNumber
                       : t == ArgType::kSymbol ? PredicateInfo::Type::kSymbol
@@ -68,6 +69,7 @@ void Compiler::mark_referenced_params() {
 
 std::vector<std::string> Compiler::predicate_names() const {
   std::vector<std::string> out;
+  out.reserve(preds_.size());
   for (const auto& [name, p] : preds_) out.push_back(name);
   return out;
 }

@@ -19,6 +19,7 @@ const ParamDef* Compiler::param(const Node& n) {
   auto it = params_.find(n.name);
   if (it == params_.end()) {
     std::vector<std::string> names;
+    names.reserve(params_.size());
     for (const auto& [name, p] : params_) names.push_back(name);
     d_.error(n.location, "unknown parameter '$" + n.name + "'" + suggestion(n.name, names),
              n.length);

@@ -271,6 +271,8 @@ class FactHandler : public nlohmann::json_sax<Json> {
 void read_json_fact(const std::string& path, int line, std::string_view text, FactsFile& out,
                     Diagnostics& diagnostics) {
   FactHandler handler(path, line, text, diagnostics);
+  // The parse stops at `end`, data() + size(): no terminator is needed.
+  // NOLINTNEXTLINE(bugprone-suspicious-stringview-data-usage)
   const CountingIterator begin(text.data(), &handler.read);
   const CountingIterator end(text.data() + text.size(), &handler.read);
   Json::sax_parse(begin, end, &handler, nlohmann::detail::input_format_t::json, true, false);

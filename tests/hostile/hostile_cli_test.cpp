@@ -228,7 +228,8 @@ TEST_F(Hostile, TenThousandChainedRulesCheckAndEvaluate) {
 
 // Through the real executable: a full disk and a closed stdout are errors, not exit 0.
 int shell(const std::string& command) {
-  const int status = std::system(command.c_str());
+  // The commands are this file's own, redirections included: a shell is what they need.
+  const int status = std::system(command.c_str());  // NOLINT(bugprone-command-processor)
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 

@@ -52,8 +52,9 @@ using SymbolId = Id<SymbolTag>;
 
 }  // namespace scenekb::engine
 
+// Specializing std::hash for a type of ours is what [namespace.std] allows.
 template <class Tag>
-struct std::hash<scenekb::engine::Id<Tag>> {
+struct std::hash<scenekb::engine::Id<Tag>> {  // NOLINT(bugprone-std-namespace-modification)
   std::size_t operator()(scenekb::engine::Id<Tag> id) const noexcept {
     return std::hash<std::uint32_t>{}(id.value());
   }
