@@ -50,9 +50,10 @@ def unit_key(entry, root, tool_id, options):
         return None  # let clang-tidy report the problem
     h = hashlib.sha256()
     command = entry["command"] if "command" in entry else " ".join(entry["arguments"])
-    # -Werror cannot change whether a unit passes: .clang-tidy has WarningsAsErrors: '*', so
-    # a compiler warning fails the unit either way. Leaving it out of the key lets a local
-    # lint (build/release without SCENEKB_WERROR) warm the cache for CI (with it).
+    # -Werror cannot change whether a unit passes: clang-tidy runs with -Wno-error (below),
+    # and .clang-tidy has WarningsAsErrors: '*', so a warning it reports fails the unit
+    # either way. Leaving it out of the key lets a local lint (build/release without
+    # SCENEKB_WERROR) warm the cache for CI (with it).
     command = command.replace(" -Werror ", " ")
     for part in (tool_id, " ".join(options), command):
         h.update(part.replace(root, "<root>").encode())
@@ -84,7 +85,10 @@ def main():
         key = unit_key(entry, root, tool_id, options) if entry else None
         if key and os.path.exists(os.path.join(cache, key)):
             return path, True, "", True
-        run = subprocess.run([tidy, "-p", build_dir, "--quiet", *options, path],
+        # Without -Wno-error, -Werror made clang 22 fail units on a warning that it does not
+        # report otherwise (Google Benchmark's __COUNTER__, a C2y extension to -Wpedantic).
+        run = subprocess.run([tidy, "-p", build_dir, "--quiet", "--extra-arg=-Wno-error",
+                              *options, path],
                              capture_output=True, text=True)
         # clang-tidy counts the (suppressed) warnings of system headers on stderr.
         noise = re.compile(r"^\d+ warnings? generated\.$")

@@ -99,10 +99,17 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
     return result;
   }
 
-  // The world frame: the caller's, or the table's.
+  // The world frame: the caller's, or the table's. Where the recognizers search: around
+  // this frame's segments, from the quick segmentation when the full one is not due.
   std::optional<Segmentation> segmentation;
+  const bool recognize = linemod_due || hs_due;
   if (segment_due) {
     segmentation = segment_tabletop(frame, options_.segmenter);
+    result.table = segmentation->table;
+  } else if (recognize && options_.recognize_around_segments) {
+    SegmenterOptions quick = options_.segmenter;
+    quick.clustering = Clustering::euclidean;
+    segmentation = segment_tabletop(frame, quick);
     result.table = segmentation->table;
   } else if (!camera) {
     result.table = fit_table(frame, options_.segmenter);  // the objects are not wanted
@@ -121,10 +128,10 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
   const Eigen::Isometry3d world_from_camera = pose.world_from_camera();
 
   result.observations.push_back({t, pose});
-  if (linemod_due || hs_due) {
+  if (recognize) {
     result.matched = true;
     std::vector<Detection> found =
-        segment_due && result.table && options_.recognize_around_segments
+        segmentation && result.table && options_.recognize_around_segments
             ? recognizer_->detect(
                   frame, options_.threshold,
                   around(segmentation->segments, frame.width, options_.recognition_margin_px))

@@ -192,6 +192,32 @@ TEST(PerceptionRunner, RecognitionAroundTheSegmentsFindsTheBlocksTheWholeImageDo
   EXPECT_EQ(matches(a.linemod_hs), matches(w.linemod_hs));
 }
 
+// A block held beside a small table, off its outline (and off its plane, whose inliers
+// would widen the outline): LINE-MOD over the whole image finds it, the search around the
+// segments does not, on a frame where segmentation is not due too (the quick segmentation
+// bounds it there).
+TEST(PerceptionRunner, OnAFrameWithoutSegmentationRecognitionSearchesAroundAQuickSegmentation) {
+  TabletopScene scene;
+  scene.table_size = Eigen::Vector2d(0.3, 0.3);
+  scene.objects.push_back({1, cube("red", kRed).mesh, block_at({0.0, 0.3, 0.1}, 0.3), kRed});
+  SyntheticCamera camera;
+  const RenderedFrame f = camera.render(scene, Head{}.camera_pose());
+  PerceptionOptions around = with_threshold();
+  around.segmentation.period_s = 10;  // at 0 only; LINE-MOD&HS on every frame
+  PerceptionOptions whole = around;
+  whole.recognize_around_segments = false;
+  Perception a(around, recognizer()), w(whole, recognizer());
+  for (double t : {0.0, 0.1}) {
+    const FrameResult ra = a.process(f.frame, f.camera, t);
+    const FrameResult rw = w.process(f.frame, f.camera, t);
+    EXPECT_EQ(ra.segmented, t == 0.0);
+    EXPECT_TRUE(ra.matched);
+    EXPECT_TRUE(ra.segments.empty());  // the block is off the table
+    EXPECT_TRUE(ra.linemod_hs.empty()) << "at t = " << t;
+    EXPECT_FALSE(rw.linemod_hs.empty()) << "at t = " << t;
+  }
+}
+
 // A table with nothing on it: no segment, so nothing to search; the recognizers have run
 // (and are not due on the next frame).
 TEST(PerceptionRunner, AroundNoSegmentRecognitionFindsNothingAndCountsAsRun) {
@@ -340,6 +366,7 @@ TEST(PerceptionRunner, AFrameThatThrowsWhileOnlyTheTableIsFittedLeavesRecognitio
   PerceptionOptions options = with_threshold();
   options.segmentation.period_s = 10;
   options.linemod_hs.period_s = 0.15;
+  options.recognize_around_segments = false;  // else the quick segmentation runs, not fit_table
   Perception perception(options, recognizer());
   ASSERT_TRUE(perception.process(f.frame, std::nullopt, 0.0).matched);
   RgbdFrame broken = f.frame;

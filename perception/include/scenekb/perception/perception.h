@@ -37,11 +37,14 @@ struct PerceptionOptions {
   SourceSchedule linemod{false, 0};
   SourceSchedule linemod_hs;
   double threshold = 0.95;  // LINE-MOD's similarity, 0..1 (the paper's default)
-  /// On a frame where segmentation runs and finds the table, LINE-MOD searches only around
-  /// the segments: the rectangle of their pixels, grown by `recognition_margin_px` on each
-  /// side (and then to LINE-MOD's sizes, linemod.h). What stands on the table is among the
-  /// segments, and the rest of the image costs time: a frame with no segment is not
-  /// searched. Off, or on a frame without segmentation, the whole image is searched.
+  /// LINE-MOD searches only around the frame's segments: the rectangle of their pixels,
+  /// grown by `recognition_margin_px` on each side (and then to LINE-MOD's sizes,
+  /// linemod.h). What stands on the table is among the segments, and the rest of the image
+  /// costs time: a frame with no segment is not searched. On a frame where segmentation is
+  /// not due, the segments come from a quick segmentation (`Clustering::euclidean`, its
+  /// segments not reported): it costs a few milliseconds, and touching objects merging
+  /// there does not matter to a search region. Where no table is found, or with this off,
+  /// the whole image is searched.
   bool recognize_around_segments = true;
   int recognition_margin_px = 16;
   /// Each detection's template pose refined with ICP against the depth; a detection whose
@@ -75,8 +78,9 @@ class Perception {
   /// The observations of `frame`, taken at time `t` (seconds, never decreasing) from
   /// `camera`, in the world frame. Without a camera pose the world frame is the table's
   /// that segmentation fits (segmentation.h): the table is then fitted on every frame where
-  /// a source is due (by fit_table() alone when segmentation is not due, which costs a few
-  /// milliseconds of its tens), and a frame where no table is found gives no observations:
+  /// a source is due (when segmentation is not due, by the quick segmentation that bounds
+  /// LINE-MOD's search, or by fit_table() alone: each costs a few milliseconds of the full
+  /// segmentation's tens), and a frame where no table is found gives no observations:
   /// the segmenter has run (`segmented`, if it was due), the recognizers have not, and stay
   /// due. A source's run counts only once the frame is done: when processing throws, every
   /// source that was due stays due, and the frame does not count as the last one (nor as
