@@ -15,7 +15,7 @@ SCENEKB_PACKAGES=(
 # makes a unit that includes PCL four times cheaper to check (26 s -> 7 s) than with 14.
 # clang 22 cannot parse PCL's I/O headers (Boost 1.74's MPL casts out of an enum's range, a
 # hard error since clang 21), so the few units that include them are checked with 14.
-SCENEKB_LINT_PACKAGES=(clang-format clang-tidy clang-tidy-22)
+SCENEKB_LINT_PACKAGES=(clang-format clang-tidy-14 clang-tidy-22)
 SCENEKB_CLANG_TIDY=clang-tidy-22
 SCENEKB_CLANG_TIDY_FOR_PCL_IO=clang-tidy-14
 # libFuzzer comes with clang's runtime libraries.

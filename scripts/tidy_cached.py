@@ -4,13 +4,15 @@
 Usage: tidy_cached.py BUILD_DIR [clang-tidy options...] -- FILE...
 
 A unit is skipped when clang-tidy passed it before with exactly the same inputs: the
-clang-tidy version, the repository's .clang-tidy, the options given here, the unit's compile
-command and its preprocessed source (every header it includes, expanded). Any change to one
-of them changes the key, and the unit is checked again, so a skip is as good as a run. Paths
+clang-tidy version, the repository's .clang-tidy, this script, the options given here, the
+unit's compile command, its preprocessed source with comments and line markers (every header
+it includes, expanded), and the text of each file of the repository it reads (which holds
+what the compiler's preprocessor left out, such as `#ifdef __clang__` blocks). Any change to
+one of them changes the key, and the unit is checked again, so a skip is as good as a run. Paths
 under the repository are written relative to it before hashing, so another clone of the same
 commit reuses the results.
 
-The clang-tidy run is $SCENEKB_CLANG_TIDY, else `clang-tidy` (scripts/lint chooses).
+The clang-tidy run is $SCENEKB_CLANG_TIDY, else clang-tidy-22 (scripts/lint chooses).
 Only passes are remembered: a unit with findings is checked again every time. The cache is
 $SCENEKB_TIDY_CACHE, else ~/.cache/scenekb/clang-tidy; delete it to check everything again.
 Exit status: 0 if every unit passed, 1 otherwise. Findings go to stdout, as clang-tidy's.
@@ -41,7 +43,23 @@ def preprocess_command(entry):
         if a == "-c":
             continue
         out.append(a)
-    return out + ["-E", "-P", "-o", "-"]
+    # -C keeps comments (a NOLINT removed must change the key), and the line markers stay
+    # (they name the files read, and NOLINTNEXTLINE depends on lines).
+    return out + ["-E", "-C", "-o", "-"]
+
+
+# A line marker of the preprocessed source: `# 12 "path" flags`.
+LINE_MARKER = re.compile(rb'^# \d+ "([^"]+)"', re.MULTILINE)
+
+
+def repository_files(preprocessed, directory, root):
+    """The files under the repository that the unit reads, from the line markers."""
+    found = set()
+    for m in LINE_MARKER.finditer(preprocessed):
+        path = os.path.realpath(os.path.join(directory, m.group(1).decode(errors="replace")))
+        if path.startswith(root + os.sep) and os.path.isfile(path):
+            found.add(path)
+    return sorted(found)
 
 
 def unit_key(entry, root, tool_id, options):
@@ -59,6 +77,13 @@ def unit_key(entry, root, tool_id, options):
         h.update(part.replace(root, "<root>").encode())
         h.update(b"\0")
     h.update(pre.stdout.replace(root.encode(), b"<root>"))
+    # The preprocessor that made the text above is the compiler's (g++), so a block of one
+    # of our files under `#ifdef __clang__` is not in it: each file's own text is hashed too.
+    for path in repository_files(pre.stdout, entry["directory"], root):
+        h.update(os.path.relpath(path, root).encode() + b"\0")
+        with open(path, "rb") as f:
+            h.update(f.read())
+        h.update(b"\0")
     return h.hexdigest()
 
 
@@ -72,10 +97,13 @@ def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     with open(os.path.join(build_dir, "compile_commands.json")) as f:
         commands = {os.path.realpath(e["file"]): e for e in json.load(f)}
-    tidy = os.environ.get("SCENEKB_CLANG_TIDY") or "clang-tidy"
+    tidy = os.environ.get("SCENEKB_CLANG_TIDY") or "clang-tidy-22"
     version = subprocess.run([tidy, "--version"], capture_output=True, text=True).stdout
+    # The key holds the tool, its configuration and this script (its fixed flags).
     with open(os.path.join(root, ".clang-tidy")) as f:
         tool_id = version + f.read()
+    with open(os.path.abspath(__file__)) as f:
+        tool_id += f.read()
     cache = os.environ.get("SCENEKB_TIDY_CACHE") or os.path.join(
         os.path.expanduser("~"), ".cache", "scenekb", "clang-tidy")
     os.makedirs(cache, exist_ok=True)

@@ -7,11 +7,9 @@
 //
 // Usage: linemod_threshold_study [--scenes N] [--first-seed S]. Nothing here is tuned: the
 // recognizer's options are its defaults, and the scenes are drawn from the seeds given.
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <map>
 #include <random>
 #include <string>
@@ -20,6 +18,7 @@
 #include "scenekb/perception/detection_score.h"
 #include "scenekb/perception/linemod.h"
 #include "scenekb/perception/synthetic_camera.h"
+#include "study_options.h"
 
 namespace sp = scenekb::perception;
 
@@ -144,8 +143,10 @@ int main(int argc, char** argv) {
   int scenes = 40;
   std::uint64_t first_seed = 1000;
   CLI::App app("LINE-MOD and LINE-MOD&HS precision and recall per threshold");
-  app.add_option("--scenes", scenes, "how many seeds")->check(CLI::NonNegativeNumber);
-  app.add_option("--first-seed", first_seed, "the first seed");
+  app.add_option("--scenes", scenes, "how many seeds")
+      ->transform(scenekb::perception::bench::decimal());
+  app.add_option("--first-seed", first_seed, "the first seed")
+      ->transform(scenekb::perception::bench::decimal());
   CLI11_PARSE(app, argc, argv);
   const std::vector<sp::ObjectModel> models = block_models();
   const sp::LinemodRecognizer recognizer(models);

@@ -109,7 +109,7 @@ BENCHMARK_CAPTURE(SegmentRealCapture, euclidean, with(sp::Clustering::euclidean)
     ->Unit(benchmark::kMillisecond);
 
 // The table alone, for a world frame (what the runner does without a camera pose on a frame
-// where segmentation is not due).
+// where segmentation is not due, when it searches the whole image).
 void FitTableRealCapture(benchmark::State& state) {
   const std::optional<sp::LabelledFrame> input = real_capture(state);
   if (!input) return;
@@ -200,8 +200,9 @@ BENCHMARK(RefinePose)->Unit(benchmark::kMillisecond);
 // k / 30 s), the third the segmentation on every k-th: the time is then a mean per frame, and
 // `slowest_ms` is the slowest frame of the run. The fourth starts LINE-MOD that many frames
 // after the first: with both on every other frame and a start of 1, they take turns.
-// Without a camera pose (the real capture), a frame where LINE-MOD is due and the
-// segmentation is not still fits the table, for the world frame.
+// A frame where LINE-MOD is due and the segmentation is not runs the quick segmentation,
+// which bounds the search and, without a camera pose (the real capture), gives the table
+// for the world frame.
 void run_perception(benchmark::State& state, const sp::RgbdFrame& frame,
                     const std::optional<scenekb::kb::CameraPose>& camera) {
   const auto recognizer = trained(static_cast<int>(state.range(0)));

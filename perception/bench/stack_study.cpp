@@ -12,7 +12,6 @@
 // alone, the colours and the head's pan and tilt. With --max-widening F an upper box is at
 // most F times as wide (each way) as the one below: stacks of blocks of similar size, whose
 // faces are often nearly flush.
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +19,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,6 +30,7 @@
 #include "scenekb/perception/mesh.h"
 #include "scenekb/perception/segmentation.h"
 #include "scenekb/perception/synthetic_camera.h"
+#include "study_options.h"
 
 namespace sp = scenekb::perception;
 
@@ -112,27 +113,29 @@ void print(const char* label, std::vector<double> v) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   int scenes = 60;
   std::uint64_t first_seed = 0;
   sp::SegmenterOptions options;
   bool verbose = false;
   double max_widening = 0;  // no bound
   CLI::App app("Stacks of boxes on rendered tabletops, segmented and run through the rules");
-  app.add_option("--scenes", scenes, "how many seeds")->check(CLI::NonNegativeNumber);
-  app.add_option("--first-seed", first_seed, "the first seed");
-  app.add_option("--seed-resolution", options.seed_resolution)->check(CLI::PositiveNumber);
-  app.add_option("--voxel-resolution", options.voxel_resolution)->check(CLI::PositiveNumber);
-  app.add_option("--concavity", options.concavity_tolerance_deg, "degrees")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--colour-importance", options.supervoxel_colour_importance)
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--colour-split", options.colour_split_hue_deg, "degrees")
-      ->check(CLI::NonNegativeNumber);
+  using scenekb::perception::bench::decimal;
+  using scenekb::perception::bench::finite;
+  // The segmenter checks its own options (an error names the one refused).
+  app.add_option("--scenes", scenes, "how many seeds")->transform(decimal());
+  app.add_option("--first-seed", first_seed, "the first seed")->transform(decimal());
+  app.add_option("--seed-resolution", options.seed_resolution)->check(finite());
+  app.add_option("--voxel-resolution", options.voxel_resolution)->check(finite());
+  app.add_option("--concavity", options.concavity_tolerance_deg, "degrees")->check(finite());
+  app.add_option("--colour-importance", options.supervoxel_colour_importance)->check(finite());
+  app.add_option("--colour-split", options.colour_split_hue_deg, "degrees")->check(finite());
   int tilings = options.second_tiling ? 2 : 1;
   app.add_option("--tilings", tilings)->check(CLI::Range(1, 2));
-  app.add_option("--quantile", options.height_quantile)->check(CLI::Range(0.0, 1.0));
-  app.add_option("--max-widening", max_widening, "0 for no bound")->check(CLI::NonNegativeNumber);
+  app.add_option("--quantile", options.height_quantile)->check(finite());
+  app.add_option("--max-widening", max_widening, "0 for no bound")
+      ->check(finite())
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--verbose", verbose, "print each scene");
   CLI11_PARSE(app, argc, argv);
   options.second_tiling = tilings == 2;
@@ -263,4 +266,13 @@ int main(int argc, char** argv) {
   print("gap to the box below", t.gap);
   print("top of every box", t.top_error);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::invalid_argument& e) {  // an option the segmenter refuses
+    std::fprintf(stderr, "%s: %s\n", argv[0], e.what());
+    return 2;
+  }
 }

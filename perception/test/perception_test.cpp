@@ -192,14 +192,16 @@ TEST(PerceptionRunner, RecognitionAroundTheSegmentsFindsTheBlocksTheWholeImageDo
   EXPECT_EQ(matches(a.linemod_hs), matches(w.linemod_hs));
 }
 
-// A block held beside a small table, off its outline (and off its plane, whose inliers
-// would widen the outline): LINE-MOD over the whole image finds it, the search around the
-// segments does not, on a frame where segmentation is not due too (the quick segmentation
-// bounds it there).
+// A block on a small table, and one held beside it, off its outline (and off its plane,
+// whose inliers would widen the outline). LINE-MOD over the whole image finds both; the
+// search around the segments finds the one on the table, as the whole image does, and not
+// the held one: on a frame where segmentation is not due too (the quick segmentation
+// bounds the search there).
 TEST(PerceptionRunner, OnAFrameWithoutSegmentationRecognitionSearchesAroundAQuickSegmentation) {
   TabletopScene scene;
   scene.table_size = Eigen::Vector2d(0.3, 0.3);
-  scene.objects.push_back({1, cube("red", kRed).mesh, block_at({0.0, 0.3, 0.1}, 0.3), kRed});
+  scene.objects.push_back({1, cube("red", kRed).mesh, block_at({0.0, 0.0, kEdge / 2}, 0.3), kRed});
+  scene.objects.push_back({2, cube("red", kRed).mesh, block_at({0.0, 0.3, 0.1}, 0.3), kRed});
   SyntheticCamera camera;
   const RenderedFrame f = camera.render(scene, Head{}.camera_pose());
   PerceptionOptions around = with_threshold();
@@ -207,14 +209,31 @@ TEST(PerceptionRunner, OnAFrameWithoutSegmentationRecognitionSearchesAroundAQuic
   PerceptionOptions whole = around;
   whole.recognize_around_segments = false;
   Perception a(around, recognizer()), w(whole, recognizer());
+  auto matches = [](const std::vector<Detection>& found) {
+    std::set<std::tuple<std::string, int, int, int>> m;
+    for (const Detection& d : found) m.insert({d.model, d.template_id, d.x, d.y});
+    return m;
+  };
   for (double t : {0.0, 0.1}) {
+    SCOPED_TRACE("at t = " + std::to_string(t));
     const FrameResult ra = a.process(f.frame, f.camera, t);
     const FrameResult rw = w.process(f.frame, f.camera, t);
     EXPECT_EQ(ra.segmented, t == 0.0);
-    EXPECT_TRUE(ra.matched);
-    EXPECT_TRUE(ra.segments.empty());  // the block is off the table
-    EXPECT_TRUE(ra.linemod_hs.empty()) << "at t = " << t;
-    EXPECT_FALSE(rw.linemod_hs.empty()) << "at t = " << t;
+    EXPECT_EQ(ra.segments.size(), t == 0.0 ? 1U : 0U);  // the held block is no segment
+    ASSERT_TRUE(ra.matched);
+    const auto in_region = matches(ra.linemod_hs), everywhere = matches(rw.linemod_hs);
+    EXPECT_FALSE(in_region.empty());
+    EXPECT_TRUE(
+        std::includes(everywhere.begin(), everywhere.end(), in_region.begin(), in_region.end()));
+    // What the whole image finds beyond the region is on the held block, left of the
+    // other in the image (the camera looks along +x, so +y is to its left).
+    int beyond = 0;
+    for (const Detection& d : rw.linemod_hs)
+      if (!in_region.contains({d.model, d.template_id, d.x, d.y})) {
+        ++beyond;
+        for (const Detection& r : ra.linemod_hs) EXPECT_LT(d.x + d.width, r.x);
+      }
+    EXPECT_GT(beyond, 0);
   }
 }
 
@@ -324,23 +343,29 @@ TEST(PerceptionRunner, WithoutACameraPoseAFrameWithNoTableRunsTheSegmenterAndNot
   EXPECT_TRUE(all_of_kind<kb::Segment>(next.observations).empty());
 }
 
+// Whether the table comes from the quick segmentation (around the segments) or from
+// fit_table (the whole image searched).
 TEST(PerceptionRunner, WithoutACameraPoseTheWorldFrameIsTheSameWhetherOrNotSegmentationIsDue) {
   const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
-  PerceptionOptions options = with_threshold();
-  options.segmentation.period_s = 10;  // at 0 only; LINE-MOD&HS on every frame
-  Perception perception(options, recognizer());
-  const FrameResult segmented = perception.process(f.frame, std::nullopt, 0.0);
-  const FrameResult table_only = perception.process(f.frame, std::nullopt, 0.1);
-  ASSERT_TRUE(segmented.segmented);
-  ASSERT_FALSE(table_only.segmented);
-  ASSERT_TRUE(segmented.table.has_value() && table_only.table.has_value());
-  EXPECT_EQ(table_only.table->plane, segmented.table->plane);
-  const auto a = all_of_kind<kb::CameraPose>(segmented.observations);
-  const auto b = all_of_kind<kb::CameraPose>(table_only.observations);
-  ASSERT_EQ(a.size(), 1U);
-  ASSERT_EQ(b.size(), 1U);
-  EXPECT_EQ(a[0].position, b[0].position);
-  EXPECT_TRUE(a[0].orientation.isApprox(b[0].orientation, 0));
+  for (const bool around : {true, false}) {
+    SCOPED_TRACE(around ? "around the segments" : "the whole image");
+    PerceptionOptions options = with_threshold();
+    options.segmentation.period_s = 10;  // at 0 only; LINE-MOD&HS on every frame
+    options.recognize_around_segments = around;
+    Perception perception(options, recognizer());
+    const FrameResult segmented = perception.process(f.frame, std::nullopt, 0.0);
+    const FrameResult table_only = perception.process(f.frame, std::nullopt, 0.1);
+    ASSERT_TRUE(segmented.segmented);
+    ASSERT_FALSE(table_only.segmented);
+    ASSERT_TRUE(segmented.table.has_value() && table_only.table.has_value());
+    EXPECT_EQ(table_only.table->plane, segmented.table->plane);
+    const auto a = all_of_kind<kb::CameraPose>(segmented.observations);
+    const auto b = all_of_kind<kb::CameraPose>(table_only.observations);
+    ASSERT_EQ(a.size(), 1U);
+    ASSERT_EQ(b.size(), 1U);
+    EXPECT_EQ(a[0].position, b[0].position);
+    EXPECT_TRUE(a[0].orientation.isApprox(b[0].orientation, 0));
+  }
 }
 
 TEST(PerceptionRunner, AFrameThatThrowsLeavesItsSourcesDueForTheNextFrame) {
@@ -359,24 +384,28 @@ TEST(PerceptionRunner, AFrameThatThrowsLeavesItsSourcesDueForTheNextFrame) {
   EXPECT_FALSE(again.matched);
 }
 
-// The frame that throws is one where only recognition is due, without a camera pose, so
-// that only the table is fitted.
-TEST(PerceptionRunner, AFrameThatThrowsWhileOnlyTheTableIsFittedLeavesRecognitionDue) {
+// The frame that throws is one where only recognition is due, without a camera pose: the
+// quick segmentation runs (or, searching the whole image, only the table is fitted).
+TEST(PerceptionRunner, AFrameThatThrowsWhileOnlyRecognitionIsDueLeavesRecognitionDue) {
   const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
-  PerceptionOptions options = with_threshold();
-  options.segmentation.period_s = 10;
-  options.linemod_hs.period_s = 0.15;
-  options.recognize_around_segments = false;  // else the quick segmentation runs, not fit_table
-  Perception perception(options, recognizer());
-  ASSERT_TRUE(perception.process(f.frame, std::nullopt, 0.0).matched);
-  RgbdFrame broken = f.frame;
-  broken.colors.pop_back();
-  EXPECT_THAT([&] { (void)perception.process(broken, std::nullopt, 0.2); },
-              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("fit_table")));
-  // Had the frame at 0.2 counted, recognition would not be due again until 0.35.
-  const FrameResult r = perception.process(f.frame, std::nullopt, 0.25);
-  EXPECT_FALSE(r.segmented);
-  EXPECT_TRUE(r.matched);
+  for (const bool around : {true, false}) {
+    SCOPED_TRACE(around ? "around the segments" : "the whole image");
+    PerceptionOptions options = with_threshold();
+    options.segmentation.period_s = 10;
+    options.linemod_hs.period_s = 0.15;
+    options.recognize_around_segments = around;
+    Perception perception(options, recognizer());
+    ASSERT_TRUE(perception.process(f.frame, std::nullopt, 0.0).matched);
+    RgbdFrame broken = f.frame;
+    broken.colors.pop_back();
+    EXPECT_THAT([&] { (void)perception.process(broken, std::nullopt, 0.2); },
+                ::testing::ThrowsMessage<std::invalid_argument>(
+                    ::testing::HasSubstr(around ? "segment_tabletop" : "fit_table")));
+    // Had the frame at 0.2 counted, recognition would not be due again until 0.35.
+    const FrameResult r = perception.process(f.frame, std::nullopt, 0.25);
+    EXPECT_FALSE(r.segmented);
+    EXPECT_TRUE(r.matched);
+  }
 }
 
 TEST(PerceptionRunner, ABackwardsTimeABadPeriodOrStartOrLinemodWithoutARecognizerAreRefused) {

@@ -43,8 +43,9 @@ struct PerceptionOptions {
   /// costs time: a frame with no segment is not searched. On a frame where segmentation is
   /// not due, the segments come from a quick segmentation (`Clustering::euclidean`, its
   /// segments not reported): it costs a few milliseconds, and touching objects merging
-  /// there does not matter to a search region. Where no table is found, or with this off,
-  /// the whole image is searched.
+  /// there does not matter to a search region. With this off, or where no table is found on
+  /// a frame with a camera pose, the whole image is searched (without a camera pose, no
+  /// table means no world frame: process() says what happens then).
   bool recognize_around_segments = true;
   int recognition_margin_px = 16;
   /// Each detection's template pose refined with ICP against the depth; a detection whose
