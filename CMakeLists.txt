@@ -16,6 +16,9 @@ option(SCENEKB_BUILD_EXAMPLES "Build the examples" ON)
 option(SCENEKB_WERROR "Treat warnings as errors" OFF)
 option(SCENEKB_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 set(SCENEKB_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(SCENEKB_TESTS_PER_BINARY
+       "Register each test binary that trains a recognizer as one ctest test, not one per case"
+       OFF)
 
 add_library(scenekb_warnings INTERFACE)
 target_compile_options(scenekb_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -46,6 +49,18 @@ if(SCENEKB_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  # Each case of a gtest binary is a ctest test of its own, a process of its own: a binary
+  # whose cases share a trained recognizer (a static, trained on first use) trains it once
+  # per case. Under the sanitizers training takes about 4.5 s, so with
+  # SCENEKB_TESTS_PER_BINARY those binaries run as one test each, their cases in one
+  # process (and are not listed at build time, which under ASan is a process per binary).
+  function(scenekb_add_gtest target)
+    if(SCENEKB_TESTS_PER_BINARY)
+      add_test(NAME ${target} COMMAND ${target})
+    else()
+      gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+    endif()
+  endfunction()
 endif()
 if(SCENEKB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -27,5 +27,5 @@ if(SCENEKB_BUILD_TESTS)
   target_compile_definitions(cli_test PRIVATE
     SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml"
     SCENEKB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60)
+  scenekb_add_gtest(cli_test)
 endif()

@@ -10,7 +10,7 @@ foreach(test ${SCENEKB_PERCEPTION_TESTS})
   target_compile_definitions(${test} PRIVATE
     SCENEKB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")
-  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
+  scenekb_add_gtest(${test})
 endforeach()
 # These test internal pieces of perception, whose headers are not public.
 foreach(test convex_outline_test cv_images_test distinct_templates_test hull_candidates_test
