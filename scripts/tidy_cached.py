@@ -5,8 +5,8 @@ Usage: tidy_cached.py BUILD_DIR [clang-tidy options...] -- FILE...
 
 A unit is skipped when clang-tidy passed it before with exactly the same inputs: the
 clang-tidy version, the repository's .clang-tidy, this script, the options given here, the
-unit's compile command, its preprocessed source with comments and line markers (every header
-it includes, expanded), and the text of each file of the repository it reads (which holds
+unit's compile command, its preprocessed source (every header it includes, expanded), and
+the text of each file of the repository it reads, as written (comments such as NOLINT, and
 what the compiler's preprocessor left out, such as `#ifdef __clang__` blocks). Any change to
 one of them changes the key, and the unit is checked again, so a skip is as good as a run. Paths
 under the repository are written relative to it before hashing, so another clone of the same
@@ -43,23 +43,23 @@ def preprocess_command(entry):
         if a == "-c":
             continue
         out.append(a)
-    # -C keeps comments (a NOLINT removed must change the key), and the line markers stay
-    # (they name the files read, and NOLINTNEXTLINE depends on lines).
-    return out + ["-E", "-C", "-o", "-"]
+    # -H lists every header read on stderr (the repository's are hashed as written, below).
+    # Comments (-C) would do for NOLINT, but make a PCL unit's preprocessing half as dear
+    # again, and the files' own text holds more.
+    return out + ["-E", "-P", "-H", "-o", "-"]
 
 
-# A line marker of the preprocessed source: `# 12 "path" flags`.
-LINE_MARKER = re.compile(rb'^# \d+ "([^"]+)"', re.MULTILINE)
+# A header -H lists: dots for the depth of inclusion, a space, the path.
+INCLUDED = re.compile(rb"^\.+ (.+)$", re.MULTILINE)
 
 
-def repository_files(preprocessed, directory, root):
-    """The files under the repository that the unit reads, from the line markers."""
-    found = set()
-    for m in LINE_MARKER.finditer(preprocessed):
-        path = os.path.realpath(os.path.join(directory, m.group(1).decode(errors="replace")))
-        if path.startswith(root + os.sep) and os.path.isfile(path):
-            found.add(path)
-    return sorted(found)
+def repository_files(included, entry, root):
+    """The unit's source and the headers under the repository that it reads."""
+    found = {os.path.realpath(os.path.join(entry["directory"], entry["file"]))}
+    for m in INCLUDED.finditer(included):
+        path = m.group(1).decode(errors="replace")
+        found.add(os.path.realpath(os.path.join(entry["directory"], path)))
+    return sorted(p for p in found if p.startswith(root + os.sep) and os.path.isfile(p))
 
 
 def unit_key(entry, root, tool_id, options):
@@ -77,9 +77,10 @@ def unit_key(entry, root, tool_id, options):
         h.update(part.replace(root, "<root>").encode())
         h.update(b"\0")
     h.update(pre.stdout.replace(root.encode(), b"<root>"))
-    # The preprocessor that made the text above is the compiler's (g++), so a block of one
-    # of our files under `#ifdef __clang__` is not in it: each file's own text is hashed too.
-    for path in repository_files(pre.stdout, entry["directory"], root):
+    # Each file of ours as written: the preprocessed text has no comments (a NOLINT removed
+    # must change the key), its lines are not the file's (NOLINTNEXTLINE depends on them),
+    # and it is the compiler's (g++), without our `#ifdef __clang__` blocks.
+    for path in repository_files(pre.stderr, entry, root):
         h.update(os.path.relpath(path, root).encode() + b"\0")
         with open(path, "rb") as f:
             h.update(f.read())
