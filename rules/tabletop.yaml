@@ -150,10 +150,10 @@ rules:
   unknown_here:
     when: let ?o = argmin(?c, ?d | recognition(_, _, _, _, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, abs(?y - ?cy) < $match_radius, in_scene(?c), type(?c, unknown), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
     then: unknown_here(?o)
-  # Else a remembered object (out of the scene) whose attributes match (`unknown` matches
-  # anything): of those, the one last seen nearest.
+  # Else a remembered object (out of the scene) whose attributes match (`unknown`, on either
+  # side, matches anything): of those, the one last seen nearest.
   same_remembered:
-    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, remembered(?c), type(?c, ?type), color(?c, ?cc), $match_color == 0 or ?cc == ?color or ?cc == unknown, size(?c, ?cs), $match_size == 0 or ?cs == ?size or ?cs == unknown, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz))
+    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, remembered(?c), type(?c, ?type), color(?c, ?cc), $match_color == 0 or ?cc == ?color or ?cc == unknown or ?color == unknown, size(?c, ?cs), $match_size == 0 or ?cs == ?size or ?cs == unknown or ?size == unknown, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz))
     then: same_remembered(?o)
   # The known object a recognition is, in the scene or remembered (what an unknown object
   # where it is gives way to).

@@ -52,6 +52,18 @@ class WorldModelTest : public ::testing::Test {
     r.similarity = similarity;
     return model.observe(Observation{t, r});
   }
+  // Plain LINE-MOD: no HS histogram, so it cannot tell the colour.
+  engine::ChangeSet see_without_colour(double x, double y) {
+    Recognition r;
+    r.source = "linemod";
+    r.type = "cube";
+    r.color = "unknown";
+    r.size = "small";
+    r.position = {x, y, 0.025};
+    r.extents = {0.05, 0.05, 0.05};
+    r.similarity = 0.97;
+    return model.observe(Observation{t, r});
+  }
   engine::ChangeSet tick(double dt = 0.1) {
     t += dt;
     return model.observe(Observation{t, Tick{}});
@@ -496,21 +508,31 @@ TEST(WorldModelUnknownObjects, ARememberedBlockPutBackIsItselfNotTheUnknownObjec
 
 TEST_F(WorldModelTest, ARecognitionNamesAColourThatWasUnknown) {
   look_at({0, 0, 0});
-  Recognition r;
-  r.source = "linemod";  // no HS histogram: it cannot tell the colour
-  r.type = "cube";
-  r.color = "unknown";
-  r.size = "small";
-  r.position = {0, 0, 0.025};
-  r.extents = {0.05, 0.05, 0.05};
-  r.similarity = 0.97;
-  model.observe(Observation{t, r});
+  see_without_colour(0, 0);
   EXPECT_EQ(object("obj1")->color, "unknown");
   see("red", 0.002, 0, 0);
   EXPECT_EQ(model.objects().size(), 1U);
   EXPECT_EQ(object("obj1")->color, "red");
   see("blue", 0.002, 0, 0);  // now known: blue is another object
   EXPECT_EQ(model.objects().size(), 2U);
+}
+
+// The runner reports plain LINE-MOD (colour unknown) before LINE-MOD&HS on a frame: a
+// remembered red cube recognised first by plain LINE-MOD is that cube, not a new one.
+TEST_F(WorldModelTest, ACubePutBackTwentyTimesAndSeenFirstWithoutItsColourStaysOneCube) {
+  look_at({0, 0, 0});
+  for (int cycle = 0; cycle < 20; ++cycle) {
+    for (int frame = 0; frame < 3; ++frame) {
+      see_without_colour(0, 0);
+      see("red", 0, 0, 0);
+      tick();
+    }
+    ASSERT_EQ(model.objects().size(), 1U) << "cycle " << cycle;
+    EXPECT_EQ(object("obj1")->color, "red");
+    EXPECT_TRUE(object("obj1")->in_scene);
+    for (int frame = 0; frame < 40 && object("obj1")->in_scene; ++frame) tick();
+    ASSERT_FALSE(object("obj1")->in_scene) << "cycle " << cycle;
+  }
 }
 
 // A copy of rules/tabletop.yaml with one parameter's value replaced, in a file of its own.
