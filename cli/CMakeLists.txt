@@ -1,20 +1,33 @@
-# The `scenekb` command: check, eval, explain, why-not, graph and replay over rule files, with
-# the tabletop domain's built-ins known, and perceive over camera frames. It spans components
-# (rules, kb, perception), so it lives apart from them; as a library too, so that golden tests
-# run it in-process. Arguments are parsed with
-# CLI11.
+# The `scenekb` command: check, eval, explain, why-not, graph, replay and perceive, one file
+# pair a command (cli.cpp keeps the table), with the tabletop domain's built-ins known. It
+# spans components (rules, kb, perception), so it lives apart from them; as a library too, so
+# that golden tests run it in-process. Arguments are parsed with CLI11.
 find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
-add_library(scenekb_cli STATIC cli.cpp perceive.cpp replay.cpp validators.cpp)
-target_include_directories(scenekb_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                           PRIVATE ${PROJECT_SOURCE_DIR}/rules/src)
+add_library(scenekb_cli STATIC
+  check_command.cpp
+  cli.cpp
+  eval_command.cpp
+  explain_command.cpp
+  graph_command.cpp
+  run_limits.cpp
+  loaded_rules.cpp
+  perceive_command.cpp
+  replay_command.cpp
+  rule_inputs.cpp
+  validators.cpp
+)
+target_include_directories(scenekb_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scenekb_cli PUBLIC scenekb::rules scenekb::kb scenekb::perception
-                      PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json scenekb_warnings)
-# `perceive` falls back to the installed rule file when rules/tabletop.yaml is not at hand.
+                      CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json scenekb_warnings)
+# `perceive` falls back to the rule file installed beside the program: the path from the
+# installed binary's directory to the rules', so the prefix can be anywhere.
 include(GNUInstallDirs)
+file(RELATIVE_PATH SCENEKB_RULES_FROM_BINDIR "${CMAKE_INSTALL_FULL_BINDIR}"
+     "${CMAKE_INSTALL_FULL_DATADIR}/scenekb/rules")
 target_compile_definitions(scenekb_cli PRIVATE
-  SCENEKB_INSTALLED_RULES_DIR="${CMAKE_INSTALL_FULL_DATADIR}/scenekb/rules")
+  SCENEKB_RULES_FROM_BINDIR="${SCENEKB_RULES_FROM_BINDIR}")
 add_executable(scenekb main.cpp)
 target_link_libraries(scenekb PRIVATE scenekb_cli scenekb_warnings)
 

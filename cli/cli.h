@@ -17,9 +17,10 @@ struct WatchControl {
 };
 
 /// Runs `scenekb <args...>` (args excludes the program name), writing results to `out` and
-/// diagnostics to `err`. Returns the exit status: 0 success, 1 errors in the input (or, for
-/// explain, an atom that does not hold), 2 bad usage. `watch` (optional) controls `--watch`.
+/// diagnostics to `err`; a command told to read `-` reads `in` (standard input when null).
+/// Returns the exit status: 0 success, 1 errors in the input (or, for explain, an atom that
+/// does not hold), 2 bad usage. `watch` (optional) controls `--watch`.
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
-        const WatchControl* watch = nullptr);
+        const WatchControl* watch = nullptr, std::istream* in = nullptr);
 
 }  // namespace scenekb::cli

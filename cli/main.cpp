@@ -10,7 +10,7 @@
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
-  int status = scenekb::cli::run(args, std::cout, std::cerr);
+  int status = scenekb::cli::run(args, std::cout, std::cerr, nullptr, &std::cin);
   // What run() wrote may still sit in stdio's buffer: a full disk or a closed stdout shows
   // only now, and must not end in exit status 0.
   std::cout.flush();

@@ -6,13 +6,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "syntax.h"
+#include "scenekb/rules/diagnostics.h"
 
 namespace scenekb::cli {
 
 namespace {
-
-namespace internal = rules::internal;
 
 // A finite number, all of the text (std::stod alone takes "525abc" for 525 and "nan").
 std::optional<double> finite_number(const std::string& text) {
@@ -32,21 +30,21 @@ std::optional<double> finite_number(const std::string& text) {
 const CLI::Validator kFiniteNumber(
     [](std::string& text) -> std::string {
       if (finite_number(text)) return {};
-      return "expects a finite number, not '" + internal::brief(text) + "'";
+      return "expects a finite number, not '" + rules::brief(text) + "'";
     },
     "NUMBER");
 
 const CLI::Validator kPositiveNumber(
     [](std::string& text) -> std::string {
       if (const auto v = finite_number(text); v && *v > 0) return {};
-      return "expects a finite number above 0, not '" + internal::brief(text) + "'";
+      return "expects a finite number above 0, not '" + rules::brief(text) + "'";
     },
     "NUMBER");
 
 const CLI::Validator kUnitInterval(
     [](std::string& text) -> std::string {
       if (const auto v = finite_number(text); v && *v >= 0 && *v <= 1) return {};
-      return "expects a number within 0..1, not '" + internal::brief(text) + "'";
+      return "expects a number within 0..1, not '" + rules::brief(text) + "'";
     },
     "NUMBER");
 
@@ -62,7 +60,7 @@ const CLI::Validator kPositiveCount(
           !text.empty() && text.size() <= 19 &&
           std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
       if (digits && std::stoull(text) > 0) return {};
-      return "expects a whole number of at least 1, not '" + internal::brief(text) + "'";
+      return "expects a whole number of at least 1, not '" + rules::brief(text) + "'";
     },
     "N");
 

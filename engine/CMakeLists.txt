@@ -13,6 +13,7 @@ add_library(scenekb_engine
   src/explain.cpp
   src/expr.cpp
   src/match.cpp
+  src/option_problems.cpp
   src/premises.cpp
   src/program.cpp
   src/program_eval.cpp

@@ -62,11 +62,7 @@ class Episode {
 
 void print_relations(const WorldModel& model, const std::string& phase) {
   std::cout << "--- " << phase << "\n  relations:";
-  for (const std::vector<std::string>& r : model.relations()) {
-    std::cout << " " << r[0] << "(";
-    for (std::size_t i = 1; i < r.size(); ++i) std::cout << (i > 1 ? ", " : "") << r[i];
-    std::cout << ")";
-  }
+  for (const scenekb::kb::Relation& r : model.relations()) std::cout << " " << r.to_string();
   std::cout << "\n";
   for (const scenekb::kb::ObjectState& o : model.objects()) {
     std::cout << "  " << o.id << ": " << o.color << " " << o.type << ", confidence " << o.confidence

@@ -1,14 +1,16 @@
 # scenekb::kb — the tabletop domain: geometry of oriented boxes and the camera's field of
 # view, registered as built-ins for rule files; the observations and their JSON-lines
 # stream; the WorldModel facade over a rule file. Depends on the engine, the rule language,
-# Eigen (public, header-only) and nlohmann/json (private); no PCL or OpenCV here.
+# Eigen and nlohmann/json (public, header-only: json_export.h); no PCL or OpenCV here.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 
 add_library(scenekb_kb
   src/builtins.cpp
   src/geometry.cpp
+  src/json_export.cpp
   src/observation_stream.cpp
+  src/observations.cpp
   src/world_model.cpp
 )
 add_library(scenekb::kb ALIAS scenekb_kb)
@@ -16,7 +18,7 @@ target_include_directories(scenekb_kb PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(scenekb_kb PUBLIC scenekb::engine scenekb::rules Eigen3::Eigen
-                      PRIVATE nlohmann_json::nlohmann_json scenekb_warnings)
+                      nlohmann_json::nlohmann_json PRIVATE scenekb_warnings)
 set_target_properties(scenekb_kb PROPERTIES OUTPUT_NAME scenekb_kb EXPORT_NAME kb)
 
 if(SCENEKB_BUILD_TESTS)

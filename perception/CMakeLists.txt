@@ -1,6 +1,7 @@
 # scenekb::perception — images and clouds to observations: readers (PCD, image pairs, PLY,
-# BOP scenes), depth segmentation of a tabletop (PCL), the synthetic camera, LINE-MOD and
-# LINE-MOD&HS (OpenCV), pose refinement (PCL's ICP) and the runner that schedules them.
+# model files), depth segmentation of a tabletop (PCL), the synthetic camera, LINE-MOD and
+# LINE-MOD&HS (OpenCV), pose refinement, the sources (segmentation, LINE-MOD) and the runner
+# that schedules them. What only evaluation needs (scores, the BOP reader) is in eval/.
 # PCL and OpenCV are private: their headers stay in src/, and the public headers need only
 # Eigen and kb/observations.h.
 #
@@ -13,16 +14,14 @@ find_package(yaml-cpp REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs rgbd)
 
 add_library(scenekb_perception
-  src/bop.cpp
   src/clusters.cpp
   src/convex_outline.cpp
   src/cv_images.cpp
-  src/detection_score.cpp
   src/distinct_templates.cpp
-  src/frame_relations.cpp
   src/images.cpp
-  src/label_score.cpp
+  src/frame_context.cpp
   src/linemod.cpp
+  src/linemod_source.cpp
   src/linemod_region.cpp
   src/mesh.cpp
   src/model_file.cpp
@@ -38,6 +37,7 @@ add_library(scenekb_perception
   src/rgbd_frame.cpp
   src/segment_box.cpp
   src/segmentation.cpp
+  src/segmentation_source.cpp
   src/table_plane.cpp
   src/template_checks.cpp
 )
@@ -54,6 +54,9 @@ target_link_libraries(scenekb_perception PUBLIC scenekb::kb
 set_target_properties(scenekb_perception PROPERTIES OUTPUT_NAME scenekb_perception
                       EXPORT_NAME perception)
 
+if(SCENEKB_BUILD_TESTS OR SCENEKB_BUILD_BENCHMARKS)
+  add_subdirectory(eval)
+endif()
 if(SCENEKB_BUILD_TESTS)
   add_subdirectory(test)
 endif()

@@ -16,6 +16,7 @@ add_library(scenekb_rules
   src/live_rules.cpp
   src/loader.cpp
   src/parser.cpp
+  src/query.cpp
   src/read_file.cpp
   src/yaml_text.cpp
 )

@@ -9,6 +9,10 @@ version: 1
 #
 # Frames: the table frame, metres, z up, the table top at z = 0; quaternions [w, x, y, z].
 
+# The scene's relations, as WorldModel::relations(), the JSON export and `scenekb replay`
+# report them. A relation added below is reported once it is named here.
+export: [on, onTable, near]
+
 predicates:
   object: [symbol]          # every object the model knows, in the scene or remembered
   in_scene: [symbol]        # believed to be on the table now

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -75,9 +76,10 @@ TEST_F(Perceive, AnImagePairGivesItsSegmentsAndTheirRelationsAsJson) {
   }
   EXPECT_TRUE(doc["recognitions"].empty());
   const auto& relations = doc["relations"];
-  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({"onTable", 1})));
-  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({"onTable", 2})));
-  EXPECT_THAT(relations, ::testing::Not(::testing::Contains(nlohmann::json({"on", 1, 2}))));
+  // Each segment is an object of the world model (unknown until recognised), on the table.
+  ASSERT_EQ(doc["objects"].size(), 2U);
+  for (const auto& o : doc["objects"]) EXPECT_EQ(o["type"], "unknown");
+  EXPECT_EQ(relations, nlohmann::json::parse(R"([["onTable", "obj1"], ["onTable", "obj2"]])"));
 }
 
 TEST_F(Perceive, TheTextSaysWhatWasFoundAndTheAnnotatedImageIsWritten) {
@@ -86,7 +88,8 @@ TEST_F(Perceive, TheTextSaysWhatWasFoundAndTheAnnotatedImageIsWritten) {
   args.push_back((dir_ / "seen.png").string());
   ASSERT_EQ(perceive(args), 0) << err_;
   EXPECT_THAT(out_, HasSubstr("segments: 2"));
-  EXPECT_THAT(out_, HasSubstr("onTable(1)"));
+  EXPECT_THAT(out_, HasSubstr("objects: 2"));
+  EXPECT_THAT(out_, HasSubstr("onTable(obj1)"));
   EXPECT_GT(std::filesystem::file_size(dir_ / "seen.png"), 1000U);
 }
 
@@ -256,8 +259,133 @@ TEST_F(Perceive, OnARealCaptureOfABoxOnABoxTheUpperIsOnTheLower) {
   ASSERT_EQ(perceive({cloud.string(), "--json"}), 0) << err_;
   const nlohmann::json doc = nlohmann::json::parse(out_);
   ASSERT_EQ(doc["segments"].size(), 2U);
-  // Segment ids go left to right in the image; in test18 the upper box's centre is left.
-  EXPECT_EQ(doc["relations"], nlohmann::json::parse(R"([["on", 1, 2], ["onTable", 2]])"));
+  // Segments are observed left to right in the image; in test18 the upper box's centre is
+  // left, so it is the first object.
+  EXPECT_EQ(doc["relations"],
+            nlohmann::json::parse(R"([["on", "obj1", "obj2"], ["onTable", "obj2"]])"));
+}
+
+// The mOSD captures (or $SCENEKB_DATA), or empty if they are not here.
+std::vector<std::filesystem::path> mosd_captures() {
+  std::filesystem::path data = std::filesystem::path(SCENEKB_SOURCE_DIR) / ".." / "shared" / "data";
+  if (const char* env = std::getenv("SCENEKB_DATA"); env != nullptr && *env != '\0') data = env;
+  std::vector<std::filesystem::path> out;
+  for (const char* dir : {"test", "learn"}) {
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(data / "mOSD" / dir, ec))
+      if (entry.path().extension() == ".pcd") out.push_back(entry.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// What `perceive` relates, and what `replay` of its recorded observations relates: the
+// same, since both are a world model fed the runner's observations.
+class RecordedObservations : public Perceive {
+ protected:
+  // The last step's relations of `replay --json` over the observations perceive recorded,
+  // read from stdin ("-") or from the file.
+  nlohmann::json replayed_relations(const std::string& recorded, bool from_stdin) {
+    std::istringstream in(recorded);
+    std::ostringstream out, err;
+    const std::filesystem::path file = dir_ / "recorded.jsonl";
+    if (!from_stdin) std::ofstream(file) << recorded;
+    const int status = run(
+        {"replay", "--rules", SCENEKB_TABLETOP_RULES, "--json", from_stdin ? "-" : file.string()},
+        out, err, nullptr, &in);
+    EXPECT_EQ(status, 0) << err.str();
+    const std::string text = out.str();
+    const std::size_t last = text.rfind("{\"step\"");
+    if (last == std::string::npos) return nullptr;
+    return nlohmann::json::parse(text.substr(last))["relations"];
+  }
+};
+
+TEST_F(RecordedObservations, ReplayedGiveTheRelationsPerceiveGivesOnEveryMosdCapture) {
+  const std::vector<std::filesystem::path> captures = mosd_captures();
+  if (captures.empty()) GTEST_SKIP() << "the mOSD captures are not found (see SCENEKB_DATA)";
+  int with_on = 0;
+  for (const std::filesystem::path& cloud : captures) {
+    SCOPED_TRACE(cloud.string());
+    ASSERT_EQ(perceive({cloud.string(), "--json"}), 0) << err_;
+    const nlohmann::json relations = nlohmann::json::parse(out_)["relations"];
+    ASSERT_EQ(perceive({cloud.string(), "--observations"}), 0) << err_;
+    const std::string recorded = out_;
+    EXPECT_EQ(replayed_relations(recorded, true), relations);
+    EXPECT_EQ(replayed_relations(recorded, false), relations);
+    for (const auto& r : relations) with_on += r[0] == "on" ? 1 : 0;
+  }
+  EXPECT_GT(with_on, 5);  // the stacks are there to compare, not only objects on the table
+}
+
+TEST_F(RecordedObservations, WithRecognitionsToo) {
+  std::ofstream(dir_ / "models.yaml") << kModels;
+  std::vector<std::string> args = pair();
+  args.insert(args.end(), {"--models", (dir_ / "models.yaml").string(), "--threshold", "0.9"});
+  args.push_back("--json");
+  ASSERT_EQ(perceive(args), 0) << err_;
+  const nlohmann::json doc = nlohmann::json::parse(out_);
+  ASSERT_EQ(doc["recognitions"].size(), 2U);
+  args.back() = "--observations";
+  ASSERT_EQ(perceive(args), 0) << err_;
+  EXPECT_THAT(out_, HasSubstr(R"("recognition":{"source":"linemod_hs","type":"box")"));
+  EXPECT_EQ(replayed_relations(out_, true), doc["relations"]);
+  // The boxes are known by their colours: no unknown object is left.
+  for (const auto& o : doc["objects"]) EXPECT_NE(o["type"], "unknown") << o.dump();
+}
+
+// A relation a user adds in a rule file of their own, named under `export:`, is reported
+// with the file's: by perceive, and by replay.
+TEST_F(Perceive, AUsersExportedRelationIsReported) {
+  std::ofstream(dir_ / "mine.yaml") << "version: 1\ninclude: " << SCENEKB_TABLETOP_RULES << R"(
+export: [clear]
+rules:
+  clear:
+    when:
+      - in_scene(?o)
+      - not on(_, ?o)
+    then: clear(?o)
+)";
+  std::vector<std::string> args = {"perceive", "--rules", (dir_ / "mine.yaml").string()};
+  const std::vector<std::string> frame = pair();
+  args.insert(args.end(), frame.begin(), frame.end());
+  args.emplace_back("--json");
+  std::ostringstream out, err;
+  ASSERT_EQ(run(args, out, err), 0) << err.str();
+  const nlohmann::json relations = nlohmann::json::parse(out.str())["relations"];
+  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({"clear", "obj1"})));
+  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({"onTable", "obj1"})));
+  args.back() = "--observations";
+  std::ostringstream recorded, replayed, replay_err;
+  ASSERT_EQ(run(args, recorded, err), 0);
+  std::istringstream in(recorded.str());
+  ASSERT_EQ(run({"replay", "--rules", (dir_ / "mine.yaml").string(), "--json", "-"}, replayed,
+                replay_err, nullptr, &in),
+            0)
+      << replay_err.str();
+  EXPECT_THAT(replayed.str(), HasSubstr(R"(["clear","obj1"])"));
+}
+
+TEST_F(Perceive, NoOutputMayOverwriteAnInputWhateverItIsCalled) {
+  std::ofstream(dir_ / "models.yaml") << kModels;
+  const std::string models = (dir_ / "models.yaml").string();
+  // Another spelling of the rule file, and of the model file.
+  const std::string rules_again = (dir_ / ".." / dir_.filename() / "r.yaml").string();
+  std::filesystem::copy_file(SCENEKB_TABLETOP_RULES, dir_ / "r.yaml");
+  for (const std::vector<std::string>& outputs :
+       {std::vector<std::string>{"--annotate", rules_again},
+        std::vector<std::string>{"--save-templates", (dir_ / "." / "models.yaml").string()},
+        std::vector<std::string>{"--annotate", (dir_ / "color.png").string()}}) {
+    std::vector<std::string> args = {"perceive", "--rules", (dir_ / "r.yaml").string(), "--models",
+                                     models};
+    const std::vector<std::string> frame = pair();
+    args.insert(args.end(), frame.begin(), frame.end());
+    args.insert(args.end(), outputs.begin(), outputs.end());
+    std::ostringstream out, err;
+    EXPECT_EQ(run(args, out, err), 1) << outputs[0];
+    EXPECT_THAT(err.str(), HasSubstr(outputs[0] + " would overwrite an input"));
+  }
+  EXPECT_GT(std::filesystem::file_size(dir_ / "r.yaml"), 1000U);  // untouched
 }
 
 }  // namespace

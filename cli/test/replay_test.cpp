@@ -3,8 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "cli.h"
@@ -137,8 +142,10 @@ TEST_F(Replay, MalformedLinesOfEveryKindAreReportedAndLoseNothing) {
        "not JSON"},
       {R"({"t": 0.2, "segment": {"centroid": [0, 0, 0.02], "orientation": [1, 0, 0, 0], "extents": [0.05, -0.05, 0.05], "points": 700, "hsv": [0, 0, 0]}})",
        "extents cannot be negative"},
-      {R"({"t": 0.2, "recognition": {"source": "yolo", "type": "cube", "position": [0.1, 0, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "similarity": 0.97}})",
-       "unknown recognition source \"yolo\""},
+      {R"({"t": 0.2, "recognition": {"source": "linemod_hs", "type": "cube", "type": "cone", "position": [0.1, 0, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "similarity": 0.97}})",
+       "the key \"type\" is given twice"},
+      {R"({"t": 0.2, "recognition": {"source": "", "type": "cube", "position": [0.1, 0, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "similarity": 0.97}})",
+       "\"source\" must be a non-empty string"},
       {R"({"t": 0.05, "tick": {}})", "t goes backwards"},
       {R"({"t": 0.2, "lidar": {"points": 3}})", "no observation: expected one of"},
       {R"({"t": 0.2, "camera": {"position": [0, -0.6, 0.5], "orientation": [0, 0, 0, 0]}})",
@@ -173,6 +180,113 @@ TEST_F(Replay, MalformedLinesOfEveryKindAreReportedAndLoseNothing) {
   ASSERT_FALSE(good_out.str().empty());
   EXPECT_EQ(last_kb(mixed_out.str()), last_kb(good_out.str()));
   EXPECT_THAT(last_kb(good_out.str()), HasSubstr(R"(["on","obj2","obj1"])"));
+}
+
+// A stream of many blocks, placed, seen by segments and recognitions, some taken away: every
+// kind of change a step can make.
+std::string busy_stream(int blocks) {
+  std::ostringstream s;
+  s << R"({"t": 0.0, "camera": {"position": [0.0, -0.6, 0.5], "orientation": [0.4242, -0.9056, 0.0, 0.0]}})"
+    << "\n";
+  double t = 0;
+  for (int frame = 0; frame < 40; ++frame) {
+    t += 0.1;
+    for (int b = 0; b < blocks; ++b) {
+      if (frame > 10 && b % 3 == 0) continue;  // taken away: unseen, it leaves
+      const double x = -0.3 + 0.6 * (b % 10) / 9.0, y = -0.2 + 0.1 * (b / 10);
+      if ((frame + b) % 2 == 0)
+        s << R"({"t": )" << t << R"(, "segment": {"centroid": [)" << x << ", " << y
+          << R"(, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "points": 500, "hsv": [0, 0.5, 0.5]}})"
+          << "\n";
+      if (frame % 3 == b % 3 && b % 5 != 4)  // some are never recognised: unknown objects
+        s << R"({"t": )" << t
+          << R"(, "recognition": {"source": "linemod_hs", "type": "cube", "color": ")"
+          << (b % 2 == 0 ? "red" : "blue") << R"(", "position": [)" << x << ", " << y
+          << R"(, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "similarity": 0.97}})"
+          << "\n";
+    }
+    s << R"({"t": )" << t << R"(, "tick": {}})"
+      << "\n";
+  }
+  return s.str();
+}
+
+// The whole state rebuilt from the --changes lines, step by step, is the state the default
+// lines print at every step.
+TEST_F(Replay, ChangeLinesRebuildTheWholeStateAtEveryStep) {
+  std::ofstream(dir_ / "busy.jsonl") << busy_stream(30);
+  const std::string busy = (dir_ / "busy.jsonl").string();
+  std::ostringstream full, changes, err;
+  ASSERT_EQ(run({"replay", "--rules", SCENEKB_TABLETOP_RULES, busy, "--json"}, full, err), 0)
+      << err.str();
+  ASSERT_EQ(
+      run({"replay", "--rules", SCENEKB_TABLETOP_RULES, busy, "--json", "--changes"}, changes, err),
+      0);
+  std::istringstream full_lines(full.str()), change_lines(changes.str());
+  std::map<std::string, nlohmann::json> objects;
+  std::set<std::string> relations;
+  std::string a, b;
+  int steps = 0, removed = 0, relations_out = 0;
+  while (std::getline(full_lines, a)) {
+    ASSERT_TRUE(std::getline(change_lines, b));
+    const nlohmann::json whole = nlohmann::json::parse(a), change = nlohmann::json::parse(b);
+    ASSERT_EQ(whole["step"], change["step"]);
+    for (const auto& o : change["objects"]) objects[o["id"].get<std::string>()] = o;
+    for (const auto& id : change["removed"]) objects.erase(id.get<std::string>()), ++removed;
+    for (const auto& r : change["relations_out"]) relations.erase(r.dump()), ++relations_out;
+    for (const auto& r : change["relations_in"]) relations.insert(r.dump());
+    nlohmann::json rebuilt_objects = nlohmann::json::array();
+    for (const auto& [id, o] : objects) rebuilt_objects.push_back(o);
+    ASSERT_EQ(rebuilt_objects, whole["objects"]) << "step " << whole["step"];
+    std::set<std::string> expected;
+    for (const auto& r : whole["relations"]) expected.insert(r.dump());
+    ASSERT_EQ(relations, expected) << "step " << whole["step"];
+    EXPECT_EQ(change["in"], whole["in"]);
+    ++steps;
+  }
+  EXPECT_FALSE(std::getline(change_lines, b));
+  EXPECT_GT(steps, 500);
+  EXPECT_GT(relations_out, 0);  // near and onTable of the blocks taken away went
+  EXPECT_GT(objects.size(), 20U);
+  EXPECT_GT(removed, 0);  // unknown objects made by segments, resolved by recognitions
+}
+
+TEST_F(Replay, ReadsStandardInputForDash) {
+  std::ifstream file(dir_ / "stream.jsonl");
+  std::istringstream in(std::string(std::istreambuf_iterator<char>(file), {}));
+  std::ostringstream out, err;
+  EXPECT_EQ(run({"replay", "--rules", SCENEKB_TABLETOP_RULES, "-"}, out, err, nullptr, &in), 1);
+  EXPECT_THAT(err.str(), HasSubstr("<stdin>:3:1: error: recognition extents cannot be negative"));
+  EXPECT_THAT(out.str(), HasSubstr("  relations: on(obj2, obj1) onTable(obj1)"));
+}
+
+TEST_F(Replay, TheEngineLimitsAndALineLimitApply) {
+  std::string out, err;
+  EXPECT_EQ(run_replay({"--max-facts", "5"}, out, err), 1);
+  EXPECT_THAT(err, HasSubstr("max_facts"));
+  std::ofstream(dir_ / "long.jsonl") << R"({"t": 0.0, "tick": {}})"
+                                     << "\n"
+                                     << std::string(5000, ' ') << "{}\n"
+                                     << R"({"t": 0.1, "tick": {}})"
+                                     << "\n";
+  std::ostringstream o, e;
+  EXPECT_EQ(run({"replay", "--rules", SCENEKB_TABLETOP_RULES, (dir_ / "long.jsonl").string(),
+                 "--max-line-bytes", "1000"},
+                o, e),
+            1);
+  EXPECT_THAT(e.str(), HasSubstr("long.jsonl:2:1: error: a line longer than --max-line-bytes"));
+  EXPECT_THAT(o.str(), HasSubstr("step 3 t=0.1 tick"));
+}
+
+// The fact to explain names a predicate of the rules and has its arguments, or the replay
+// does not start.
+TEST_F(Replay, AFactToExplainIsCheckedBeforeTheStreamIsRead) {
+  for (const char* bad : {"onn(obj2, obj1)", "on(obj2)", "on(?x, obj1)"}) {
+    std::string out, err;
+    EXPECT_EQ(run_replay({"--explain", bad, "--at", "4"}, out, err), 2) << bad;
+    EXPECT_TRUE(out.empty()) << bad;
+    EXPECT_THAT(err, HasSubstr("<--explain>:1:")) << bad;
+  }
 }
 
 }  // namespace

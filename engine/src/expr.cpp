@@ -20,22 +20,22 @@ bool is_infix(const std::string& f) {
          f == ">=" || f == "==" || f == "!=" || f == "and" || f == "or";
 }
 
-std::string constant_text(const Constant& c) {
-  if (c.is_symbol()) return quote_symbol(c.symbol_name());
-  if (c.is_int()) return std::to_string(c.int_value());
+}  // namespace
+
+std::string Constant::to_text() const {
+  if (is_symbol()) return quote_symbol(symbol_name());
+  if (is_int()) return std::to_string(int_value());
   char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, c.float_value());
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, float_value());
   std::string s(buf, end);
-  if (std::isfinite(c.float_value()) && s.find_first_of(".eE") == std::string::npos) s += ".0";
+  if (std::isfinite(float_value()) && s.find_first_of(".eE") == std::string::npos) s += ".0";
   return s;
 }
-
-}  // namespace
 
 std::string Expr::to_string() const {
   switch (kind_) {
     case Kind::kConstant:
-      return constant_text(constant_);
+      return constant_.to_text();
     case Kind::kVariable:
       return (name_.starts_with("?") ? "" : "?") + name_;
     case Kind::kCall:

@@ -8,8 +8,6 @@ namespace {
 
 std::string var_name(const std::string& name) { return (name.starts_with("?") ? "" : "?") + name; }
 
-std::string constant_text(const Constant& c) { return Expr::constant(c).to_string(); }
-
 }  // namespace
 
 std::string render_pattern(const Pattern& pattern, const SlotMap& slots,
@@ -30,7 +28,7 @@ std::string render_pattern(const Pattern& pattern, const SlotMap& slots,
         s += var_name(a.variable_name());
       }
     } else if (a.kind() == PatternArg::Kind::kConstant) {
-      s += constant_text(a.constant_value());
+      s += a.constant_value().to_text();
     } else {
       s += "_";
     }

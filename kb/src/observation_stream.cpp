@@ -1,5 +1,7 @@
-// The JSON-lines observation stream, read with nlohmann/json (one document per line). Every
-// field is checked before anything of the line is used: a line is taken whole or not at all.
+// The JSON-lines observation stream, read and written with nlohmann/json (one document per
+// line). Every field is checked before anything of the line is used: a line is taken whole
+// or not at all. What a field may hold is observation_problem()'s to say, for the reader, the
+// writer and WorldModel::observe alike.
 #include "scenekb/kb/observation_stream.h"
 
 #include <nlohmann/json.hpp>
@@ -27,9 +29,7 @@ const Json& field(const Json& object, const char* name, const std::string& where
 
 double number(const Json& v, const std::string& what) {
   if (!v.is_number()) throw Malformed(what + " must be a number");
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) throw Malformed(what + " must be a finite number");
-  return d;
+  return v.get<double>();
 }
 
 template <int N>
@@ -42,19 +42,14 @@ Eigen::Matrix<double, N, 1> numbers(const Json& v, const std::string& what) {
   return out;
 }
 
+// A quaternion off unit length by more than rounding is normalised; one within it is kept as
+// written, so that what write_observation() wrote reads back bit for bit.
 Eigen::Quaterniond orientation(const Json& object, const std::string& where) {
   const Eigen::Vector4d q = numbers<4>(field(object, "orientation", where), where + " orientation");
   const Eigen::Quaterniond out(q[0], q[1], q[2], q[3]);
   const double norm = out.norm();
-  if (!std::isfinite(norm)) throw Malformed(where + " orientation is too large to normalise");
-  if (!(norm > 1e-9)) throw Malformed(where + " orientation is a zero quaternion");
+  if (!std::isfinite(norm) || !(norm > 1e-9) || std::abs(norm - 1) <= 1e-12) return out;
   return out.normalized();
-}
-
-Eigen::Vector3d extents(const Json& object, const std::string& where) {
-  Eigen::Vector3d e = numbers<3>(field(object, "extents", where), where + " extents");
-  if (e.minCoeff() < 0) throw Malformed(where + " extents cannot be negative");
-  return e;
 }
 
 std::string text(const Json& object, const char* name, const std::string& where,
@@ -80,9 +75,6 @@ CameraPose camera(const Json& c) {
   out.orientation = orientation(c, "camera");
   if (auto it = c.find("fov_deg"); it != c.end()) {
     const Eigen::Vector2d fov = numbers<2>(*it, "camera fov_deg");
-    if (fov.minCoeff() <= 0 || fov.maxCoeff() >= 180) {
-      throw Malformed("camera fov_deg must be two angles between 0 and 180 degrees");
-    }
     out.horizontal_fov_deg = fov[0];
     out.vertical_fov_deg = fov[1];
   }
@@ -92,7 +84,7 @@ CameraPose camera(const Json& c) {
 Recognition recognition(const Json& r, const StreamOptions& options) {
   Recognition out;
   out.source = text(r, "source", "recognition");
-  if (options.sources.count(out.source) == 0) {
+  if (!options.sources.empty() && options.sources.count(out.source) == 0) {
     std::string known;
     for (const std::string& s : options.sources) known += (known.empty() ? "" : ", ") + s;
     throw Malformed("unknown recognition source \"" + out.source + "\" (known: " + known + ")");
@@ -103,19 +95,17 @@ Recognition recognition(const Json& r, const StreamOptions& options) {
   out.shape = text(r, "shape", "recognition", "unknown");
   out.position = numbers<3>(field(r, "position", "recognition"), "recognition position");
   out.orientation = orientation(r, "recognition");
-  out.extents = extents(r, "recognition");
+  out.extents = numbers<3>(field(r, "extents", "recognition"), "recognition extents");
   out.similarity = number(field(r, "similarity", "recognition"), "recognition similarity");
-  if (out.similarity < 0 || out.similarity > 1) {
-    throw Malformed("recognition similarity must be between 0 and 1");
-  }
   return out;
 }
 
 Segment segment(const Json& s) {
   Segment out;
+  out.source = text(s, "source", "segment", "");
   out.centroid = numbers<3>(field(s, "centroid", "segment"), "segment centroid");
   out.orientation = orientation(s, "segment");
-  out.extents = extents(s, "segment");
+  out.extents = numbers<3>(field(s, "extents", "segment"), "segment extents");
   const Json& points = field(s, "points", "segment");
   const double count = number(points, "segment points");
   if (count < 1 || count != std::floor(count) || count > 1e15) {
@@ -126,26 +116,72 @@ Segment segment(const Json& s) {
   return out;
 }
 
+// JSON lets an object name a key twice, and nlohmann keeps the last: a line that says two
+// things of one field is refused instead of read as one of them.
+struct DuplicateKey {
+  std::string key;
+};
+
+Json parse_without_duplicates(std::string_view text) {
+  std::vector<std::vector<std::string>> keys;  // of each object open, innermost last
+  const Json::parser_callback_t callback = [&](int, Json::parse_event_t event, Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start:
+        keys.emplace_back();
+        break;
+      case Json::parse_event_t::object_end:
+        keys.pop_back();
+        break;
+      case Json::parse_event_t::key: {
+        std::vector<std::string>& seen = keys.back();
+        const std::string& key = parsed.get_ref<const std::string&>();
+        for (const std::string& k : seen)
+          if (k == key) throw DuplicateKey{key};
+        seen.push_back(key);
+        break;
+      }
+      default:
+        break;
+    }
+    return true;
+  };
+  return Json::parse(text.begin(), text.end(), callback);
+}
+
+Json vector_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Json quaternion_json(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+
 }  // namespace
 
 ObservationReader::ObservationReader(StreamOptions options) : options_(std::move(options)) {}
 
 std::optional<Observation> ObservationReader::read_line(std::string_view text, int line,
-                                                        std::vector<StreamProblem>& problems) {
+                                                        rules::Diagnostics& diagnostics) {
+  const auto report = [&](int column, const std::string& message) {
+    diagnostics.error({options_.file, line, std::max(column, 1)}, message);
+  };
   if (text.find_first_not_of(" \t\r") == std::string_view::npos) return std::nullopt;
+  if (text.size() > options_.max_line_bytes) {
+    report(1, "a line of " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                  std::to_string(options_.max_line_bytes));
+    return std::nullopt;
+  }
   Json doc;
   try {
-    doc = Json::parse(text.begin(), text.end());
+    doc = parse_without_duplicates(text);
+  } catch (const DuplicateKey& e) {
+    report(1, "the key \"" + e.key + "\" is given twice in one object");
+    return std::nullopt;
   } catch (const Json::parse_error& e) {
     // "[json.exception.parse_error.101] parse error at line 1, column 7: syntax error ..."
     std::string message = e.what();
     if (auto colon = message.find(": ", message.find("column")); colon != std::string::npos) {
       message = message.substr(colon + 2);
     }
-    problems.push_back({line, static_cast<int>(e.byte), "not JSON: " + message});
+    report(static_cast<int>(std::min<std::size_t>(e.byte, text.size())), "not JSON: " + message);
     return std::nullopt;
   } catch (const Json::exception& e) {  // a number beyond a double's range, say
-    problems.push_back({line, 0, std::string("not JSON: ") + e.what()});
+    report(1, std::string("not JSON: ") + e.what());
     return std::nullopt;
   }
   try {
@@ -173,6 +209,7 @@ std::optional<Observation> ObservationReader::read_line(std::string_view text, i
       require_object(doc["tick"], "tick");
       out.what = Tick{};
     }
+    if (std::string problem = observation_problem(out); !problem.empty()) throw Malformed(problem);
     if (last_t_ && out.t < *last_t_) {
       throw Malformed("t goes backwards: " + std::to_string(out.t) + " after " +
                       std::to_string(*last_t_));
@@ -180,22 +217,103 @@ std::optional<Observation> ObservationReader::read_line(std::string_view text, i
     last_t_ = out.t;
     return out;
   } catch (const Malformed& e) {
-    problems.push_back({line, 0, e.what()});
+    report(1, e.what());
   } catch (const Json::exception& e) {  // e.g. a number too large for its type
-    problems.push_back({line, 0, e.what()});
+    report(1, e.what());
   }
   return std::nullopt;
 }
 
-std::vector<StreamEntry> read_observations(std::istream& in, std::vector<StreamProblem>& problems,
-                                           StreamOptions options) {
-  ObservationReader reader(std::move(options));
+LineRead read_bounded_line(std::istream& in, std::string& text, std::size_t max_bytes) {
+  text.clear();
+  bool any = false, too_long = false;
+  std::streambuf* buffer = in.rdbuf();
+  for (;;) {
+    const int c = buffer->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      break;
+    }
+    any = true;
+    if (c == '\n') break;
+    if (text.size() < max_bytes) {
+      text.push_back(static_cast<char>(c));
+    } else {
+      too_long = true;
+    }
+  }
+  if (!any) return LineRead::kEnd;
+  if (too_long) {
+    text.clear();
+    return LineRead::kTooLong;
+  }
+  return LineRead::kLine;
+}
+
+std::vector<StreamEntry> read_observations(std::istream& in, rules::Diagnostics& diagnostics,
+                                           const StreamOptions& options) {
+  ObservationReader reader(options);
   std::vector<StreamEntry> out;
   std::string text;
-  for (int line = 1; std::getline(in, text); ++line) {
-    if (auto o = reader.read_line(text, line, problems)) out.push_back({line, std::move(*o)});
+  for (int line = 1;; ++line) {
+    const LineRead r = read_bounded_line(in, text, options.max_line_bytes);
+    if (r == LineRead::kEnd) break;
+    if (r == LineRead::kTooLong) {
+      diagnostics.error(
+          {options.file, line, 1},
+          "a line longer than the limit of " + std::to_string(options.max_line_bytes) + " bytes");
+      continue;
+    }
+    if (auto o = reader.read_line(text, line, diagnostics)) out.push_back({line, std::move(*o)});
   }
   return out;
+}
+
+std::string write_observation(const Observation& observation) {
+  if (std::string problem = observation_problem(observation); !problem.empty())
+    throw std::invalid_argument("write_observation: " + problem);
+  nlohmann::ordered_json line;
+  line["t"] = observation.t;
+  if (const auto* c = std::get_if<CameraPose>(&observation.what)) {
+    nlohmann::ordered_json j;
+    j["position"] = vector_json(c->position);
+    j["orientation"] = quaternion_json(c->orientation);
+    if (c->horizontal_fov_deg.has_value() != c->vertical_fov_deg.has_value())
+      throw std::invalid_argument(
+          "write_observation: a camera with one field of view but not the other (the stream "
+          "gives both or neither)");
+    if (c->horizontal_fov_deg) j["fov_deg"] = {*c->horizontal_fov_deg, *c->vertical_fov_deg};
+    line["camera"] = std::move(j);
+  } else if (const auto* r = std::get_if<Recognition>(&observation.what)) {
+    nlohmann::ordered_json j;
+    j["source"] = r->source;
+    j["type"] = r->type;
+    j["color"] = r->color;
+    j["size"] = r->size;
+    j["shape"] = r->shape;
+    j["position"] = vector_json(r->position);
+    j["orientation"] = quaternion_json(r->orientation);
+    j["extents"] = vector_json(r->extents);
+    j["similarity"] = r->similarity;
+    line["recognition"] = std::move(j);
+  } else if (const auto* s = std::get_if<Segment>(&observation.what)) {
+    nlohmann::ordered_json j;
+    if (!s->source.empty()) j["source"] = s->source;
+    j["centroid"] = vector_json(s->centroid);
+    j["orientation"] = quaternion_json(s->orientation);
+    j["extents"] = vector_json(s->extents);
+    j["points"] = s->points;
+    j["hsv"] = vector_json(s->hsv);
+    line["segment"] = std::move(j);
+  } else {
+    line["tick"] = nlohmann::ordered_json::object();
+  }
+  try {
+    return line.dump();
+  } catch (const nlohmann::ordered_json::type_error& e) {  // 316: a string that is not UTF-8
+    throw std::invalid_argument(std::string("write_observation: text that is not UTF-8 (") +
+                                e.what() + ")");
+  }
 }
 
 }  // namespace scenekb::kb

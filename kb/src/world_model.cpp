@@ -12,6 +12,7 @@
 
 #include "scenekb/engine/dependency_graph.h"
 #include "scenekb/kb/builtins.h"
+#include "scenekb/kb/json_export.h"
 
 namespace scenekb::kb {
 
@@ -38,18 +39,23 @@ struct WorldModel::State {
   }
   engine::Engine engine;
   std::optional<rules::LiveRules> live;
-  std::string path;
+  std::vector<std::string> paths;
   std::vector<Listener> listeners;
 
   std::optional<engine::PredicateId> find(const char* name) const {
     return engine.find_predicate(name);
   }
   std::string text(engine::Term t) const { return engine::format_term(t, engine.symbols()); }
+  engine::Constant constant(engine::Term t) const {
+    if (t.is_symbol()) return engine::Constant::symbol(engine.symbols().name(t.as_symbol()));
+    if (t.is_int()) return t.as_int();
+    return t.as_float();
+  }
   engine::PredicateId event(const Event& e) const {
     auto p = find(e.name);
     if (!p || engine.arity(*p) != e.arity) {
-      throw RuleFileError(path + ": the world model needs the event '" + e.name + "' with " +
-                          std::to_string(e.arity) +
+      throw RuleFileError(paths.back() + ": the world model needs the event '" + e.name +
+                          "' with " + std::to_string(e.arity) +
                           " arguments under 'events:' (see docs/world-model.md)");
     }
     return *p;
@@ -62,11 +68,15 @@ struct WorldModel::State {
 };
 
 WorldModel::WorldModel(const std::string& rules_path, engine::EngineOptions options)
+    : WorldModel(std::vector<std::string>{rules_path}, std::move(options)) {}
+
+WorldModel::WorldModel(std::vector<std::string> rule_files, engine::EngineOptions options)
     : state_(std::make_unique<State>(std::move(options))) {
   State& s = *state_;
-  s.path = rules_path;
+  if (rule_files.empty()) throw RuleFileError("WorldModel: no rule file");
+  s.paths = std::move(rule_files);
   s.live.emplace(s.engine);
-  rules::LiveRules::Result loaded = s.live->load({rules_path});
+  rules::LiveRules::Result loaded = s.live->load(s.paths);
   if (!loaded.applied) throw RuleFileError(rules::format(loaded.diagnostics, loaded.sources));
   for (const Event& e : {kRecognition, kSegment, kCameraMoved, kTick}) s.event(e);
 }
@@ -74,6 +84,8 @@ WorldModel::WorldModel(const std::string& rules_path, engine::EngineOptions opti
 WorldModel::~WorldModel() = default;
 
 engine::ChangeSet WorldModel::observe(const Observation& observation) {
+  if (std::string problem = observation_problem(observation); !problem.empty())
+    throw std::invalid_argument("WorldModel::observe: " + problem);
   State& s = *state_;
   engine::Engine& e = s.engine;
   std::vector<engine::Term> args;
@@ -101,7 +113,7 @@ engine::ChangeSet WorldModel::observe(const Observation& observation) {
     vector(g->extents);
     args.push_back(engine::Term::integer(g->points));
     vector(g->hsv);
-    source = "segmentation";
+    source = g->source.empty() ? kSegment.name : g->source;
   } else if (const auto* c = std::get_if<CameraPose>(&observation.what)) {
     event.predicate = s.event(kCameraMoved);
     vector(c->position);
@@ -135,42 +147,100 @@ std::vector<ObjectState> WorldModel::objects() const {
     const std::string id = s.text(e.atom(f).args[0]);
     by_id[id].id = id;
   }
-  // An attribute fact: the object's state, if the object is known.
-  const auto each = [&](const char* name, const auto& set) {
+  // An attribute fact: the object's state, if the object is known and the fact has the
+  // arguments the attribute needs (a user's file may declare it otherwise).
+  const auto each = [&](const char* name, std::size_t arity, const auto& set) {
     for (engine::FactId f : s.facts(name)) {
       const engine::AtomView a = e.atom(f);
-      if (a.args.empty()) continue;
+      if (a.args.size() < arity) continue;
       auto it = by_id.find(s.text(a.args[0]));
       if (it != by_id.end()) set(it->second, a.args);
     }
   };
   using Args = std::span<const engine::Term>;
-  const auto word = [&](Args a) { return a.size() > 1 ? s.text(a[1]) : std::string(); };
+  const auto word = [&](Args a) { return s.text(a[1]); };
   const auto number = [](engine::Term t) { return t.is_number() ? t.to_double() : 0.0; };
-  each("type", [&](ObjectState& o, Args a) { o.type = word(a); });
-  each("color", [&](ObjectState& o, Args a) { o.color = word(a); });
-  each("size", [&](ObjectState& o, Args a) { o.size = word(a); });
-  each("confidence", [&](ObjectState& o, Args a) {
-    if (a.size() > 1) o.confidence = number(a[1]);
+  const auto vector = [&](Args a, std::size_t at) {
+    return Eigen::Vector3d(number(a[at]), number(a[at + 1]), number(a[at + 2]));
+  };
+  each("type", 2, [&](ObjectState& o, Args a) { o.type = word(a); });
+  each("color", 2, [&](ObjectState& o, Args a) { o.color = word(a); });
+  each("size", 2, [&](ObjectState& o, Args a) { o.size = word(a); });
+  each("confidence", 2, [&](ObjectState& o, Args a) { o.confidence = number(a[1]); });
+  each("last_seen", 2, [&](ObjectState& o, Args a) {
+    if (a[1].is_number()) o.last_seen = a[1].to_double();
   });
-  each("pose", [&](ObjectState& o, Args a) {
-    if (a.size() >= 4) o.position = {number(a[1]), number(a[2]), number(a[3])};
+  each("pose", 4, [&](ObjectState& o, Args a) { o.position = vector(a, 1); });
+  each("pose", 8, [&](ObjectState& o, Args a) {
+    o.orientation = Eigen::Quaterniond(number(a[4]), number(a[5]), number(a[6]), number(a[7]));
   });
-  each("in_scene", [](ObjectState& o, Args) { o.in_scene = true; });
-  each("inView", [](ObjectState& o, Args) { o.in_view = true; });
+  each("extents", 4, [&](ObjectState& o, Args a) { o.extents = vector(a, 1); });
+  each("in_scene", 1, [](ObjectState& o, Args) { o.in_scene = true; });
+  each("inView", 1, [](ObjectState& o, Args) { o.in_view = true; });
   std::vector<ObjectState> out;
   out.reserve(by_id.size());
   for (auto& [id, o] : by_id) out.push_back(std::move(o));
   return out;
 }
 
-std::vector<std::vector<std::string>> WorldModel::relations() const {
+std::optional<ObjectState> WorldModel::object(std::string_view id) const {
   const State& s = *state_;
-  std::vector<std::vector<std::string>> out;
-  for (const char* name : {"on", "onTable", "near"}) {
-    for (engine::FactId f : s.facts(name)) {
-      std::vector<std::string> r{name};
-      for (engine::Term t : s.engine.atom(f).args) r.push_back(s.text(t));
+  const engine::Engine& e = s.engine;
+  // The values of `name(id, ?v1, ...)`, if the file declares it with `arity` arguments and
+  // such a fact holds: one query per attribute, each bound to the id (an index lookup).
+  const auto values = [&](const char* name, int arity) -> std::optional<std::vector<engine::Term>> {
+    const std::optional<engine::PredicateId> p = e.find_predicate(name);
+    if (!p || e.arity(*p) != arity) return std::nullopt;
+    engine::Pattern pattern{
+        name, {engine::PatternArg(engine::Constant::symbol(std::string(id)))}, {}};
+    for (int i = 1; i < arity; ++i) pattern.args.push_back(engine::var("v" + std::to_string(i)));
+    const std::vector<engine::Solution> found = e.query({engine::Literal::positive(pattern)});
+    if (found.empty()) return std::nullopt;
+    std::vector<engine::Term> out;
+    for (int i = 1; i < arity; ++i) out.push_back(found.front().at("v" + std::to_string(i)));
+    return out;
+  };
+  if (!values("object", 1)) return std::nullopt;
+  const auto number = [](engine::Term t) { return t.is_number() ? t.to_double() : 0.0; };
+  ObjectState o;
+  o.id = std::string(id);
+  if (auto v = values("type", 2)) o.type = s.text((*v)[0]);
+  if (auto v = values("color", 2)) o.color = s.text((*v)[0]);
+  if (auto v = values("size", 2)) o.size = s.text((*v)[0]);
+  if (auto v = values("confidence", 2)) o.confidence = number((*v)[0]);
+  if (auto v = values("last_seen", 2); v && (*v)[0].is_number()) o.last_seen = (*v)[0].to_double();
+  if (auto v = values("pose", 8)) {
+    o.position = {number((*v)[0]), number((*v)[1]), number((*v)[2])};
+    o.orientation =
+        Eigen::Quaterniond(number((*v)[3]), number((*v)[4]), number((*v)[5]), number((*v)[6]));
+  } else if (auto p = values("pose", 4)) {
+    o.position = {number((*p)[0]), number((*p)[1]), number((*p)[2])};
+  }
+  if (auto v = values("extents", 4))
+    o.extents = {number((*v)[0]), number((*v)[1]), number((*v)[2])};
+  o.in_scene = values("in_scene", 1).has_value();
+  o.in_view = values("inView", 1).has_value();
+  return o;
+}
+
+std::string Relation::to_string() const {
+  std::string s = name + "(";
+  for (std::size_t i = 0; i < args.size(); ++i) s += (i > 0 ? ", " : "") + args[i].to_text();
+  return s + ")";
+}
+
+std::vector<std::string> WorldModel::exported() const {
+  const rules::RuleSet* rules = state_->live->current();
+  return rules != nullptr ? rules->exports() : std::vector<std::string>{};
+}
+
+std::vector<Relation> WorldModel::relations() const {
+  const State& s = *state_;
+  std::vector<Relation> out;
+  for (const std::string& name : exported()) {
+    for (engine::FactId f : s.facts(name.c_str())) {
+      Relation r{name, {}};
+      for (engine::Term t : s.engine.atom(f).args) r.args.push_back(s.constant(t));
       out.push_back(std::move(r));
     }
   }
@@ -204,28 +274,16 @@ std::vector<engine::UpdateRecord> WorldModel::history(std::string_view id) const
 std::string WorldModel::to_json() const {
   nlohmann::ordered_json out;
   if (auto t = state_->engine.now()) out["t"] = *t;
-  out["objects"] = nlohmann::ordered_json::array();
-  for (const ObjectState& o : objects()) {
-    nlohmann::ordered_json j;
-    j["id"] = o.id;
-    j["type"] = o.type;
-    j["color"] = o.color;
-    j["size"] = o.size;
-    j["position"] = {o.position.x(), o.position.y(), o.position.z()};
-    j["confidence"] = o.confidence;
-    j["in_scene"] = o.in_scene;
-    j["in_view"] = o.in_view;
-    out["objects"].push_back(std::move(j));
-  }
-  out["relations"] = relations();
-  return out.dump();
+  out["objects"] = objects_json(*this);
+  out["relations"] = relations_json(*this);
+  return out.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 std::string WorldModel::to_dot() const { return engine::to_dot(state_->engine.dependency_graph()); }
 
 rules::LiveRules::Result WorldModel::reload() {
   State& s = *state_;
-  rules::LiveRules::Result r = s.live->load({s.path});
+  rules::LiveRules::Result r = s.live->load(s.paths);
   if (r.applied && !r.changes.empty()) {
     for (const Listener& l : s.listeners) l(r.changes);
   }

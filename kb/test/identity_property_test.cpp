@@ -411,7 +411,7 @@ TEST_P(IdentityAgainstAReference, EveryObservationLeavesTheObjectsTheReferenceHa
     }
     // The scenes are flat: were anything `on` anything, `expected` would differ from the
     // reference's for reasons it does not model.
-    for (const std::vector<std::string>& r : model.relations()) ASSERT_NE(r.front(), "on");
+    for (const Relation& r : model.relations()) ASSERT_NE(r.name, "on") << r.to_string();
   }
 }
 

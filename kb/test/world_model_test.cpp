@@ -16,7 +16,20 @@
 namespace scenekb::kb {
 namespace {
 
-using Relation = std::vector<std::string>;
+// A relation as its name and arguments' text: {"on", "obj2", "obj1"}.
+using Words = std::vector<std::string>;
+
+Words words(const Relation& r) {
+  Words w{r.name};
+  for (const engine::Constant& a : r.args) w.push_back(a.to_text());
+  return w;
+}
+
+std::vector<Words> relation_words(const WorldModel& model) {
+  std::vector<Words> out;
+  for (const Relation& r : model.relations()) out.push_back(words(r));
+  return out;
+}
 
 // The camera at (0, -0.6, 0.5) looking at the origin (x right, y down in the image).
 Eigen::Quaterniond looking_at(const Eigen::Vector3d& from, const Eigen::Vector3d& at) {
@@ -74,8 +87,8 @@ class WorldModelTest : public ::testing::Test {
     auto it = std::find_if(objects.begin(), objects.end(), [&](auto& o) { return o.id == id; });
     return it == objects.end() ? nullptr : &*it;
   }
-  bool holds(const Relation& r) {
-    const auto rs = model.relations();
+  bool holds(const Words& r) {
+    const auto rs = relation_words(model);
     return std::find(rs.begin(), rs.end(), r) != rs.end();
   }
   // Any fact of the KB, written as `explain` writes it: "occluded(obj1)".
@@ -434,7 +447,7 @@ TEST(WorldModelUnknownObjects, ASegmentNothingExplainsIsAnUnknownObjectUntilARec
   const ObjectState unknown = model.objects()[0];
   EXPECT_EQ(unknown.type, "unknown");
   EXPECT_TRUE(unknown.in_scene);
-  EXPECT_THAT(model.relations(), ::testing::Contains(Relation{"onTable", unknown.id}));
+  EXPECT_THAT(relation_words(model), ::testing::Contains(Words{"onTable", unknown.id}));
   // The same segment again explains it: no second object.
   model.observe(Observation{0.6, s});
   EXPECT_EQ(model.objects().size(), 1U);
@@ -471,7 +484,7 @@ TEST(WorldModelUnknownObjects, ABlockPushedOffItsPlaceLeavesNoUnknownObjectBehin
   ASSERT_EQ(model.objects().size(), 1U);
   EXPECT_EQ(model.objects()[0].color, "red");
   EXPECT_NEAR(model.objects()[0].position.x(), 0.03, 1e-9);
-  EXPECT_THAT(model.relations(), ::testing::ElementsAre(Relation{"onTable", "obj1"}));
+  EXPECT_THAT(relation_words(model), ::testing::ElementsAre(Words{"onTable", "obj1"}));
 }
 
 TEST(WorldModelUnknownObjects, AnUnknownObjectThatGoesIsForgottenNotRemembered) {
@@ -535,6 +548,60 @@ TEST_F(WorldModelTest, ACubePutBackTwentyTimesAndSeenFirstWithoutItsColourStaysO
   }
 }
 
+// A relation a user adds in a file of their own that includes the tabletop rules reaches
+// relations() and the JSON export once it is exported, numbers as numbers.
+TEST(WorldModelExports, AUsersRelationNamedUnderExportIsReported) {
+  const std::filesystem::path mine = std::filesystem::temp_directory_path() /
+                                     ("scenekb_exports_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(mine) << "version: 1\ninclude: " << SCENEKB_TABLETOP_RULES << R"(
+export: [clear, level]
+rules:
+  clear:
+    when:
+      - in_scene(?o)
+      - not on(_, ?o)
+    then: clear(?o)
+  level:
+    when:
+      - in_scene(?o)
+      - on(?o, _)
+    then: level(?o, 1)
+)";
+  WorldModel model(mine.string());
+  std::filesystem::remove(mine);
+  EXPECT_THAT(model.exported(), ::testing::ElementsAre("on", "onTable", "near", "clear", "level"));
+  CameraPose c;
+  c.position = {0, -0.6, 0.5};
+  c.orientation = looking_at(c.position, {0, 0, 0});
+  model.observe(Observation{0, c});
+  for (int level = 0; level < 2; ++level) {
+    Recognition r;
+    r.source = "test";
+    r.type = "cube";
+    r.position = {0, 0, 0.025 + 0.05 * level};
+    r.extents = {0.05, 0.05, 0.05};
+    r.similarity = 1;
+    model.observe(Observation{0.1, r});
+  }
+  EXPECT_THAT(relation_words(model),
+              ::testing::ElementsAre(Words{"clear", "obj2"}, Words{"level", "obj2", "1"},
+                                     Words{"on", "obj2", "obj1"}, Words{"onTable", "obj1"}));
+  EXPECT_THAT(model.to_json(), ::testing::HasSubstr(R"(["level","obj2",1])"));
+}
+
+TEST(WorldModelExports, ExportingWhatNoRuleDerivesOrAnEventIsALocatedError) {
+  const std::filesystem::path mine =
+      std::filesystem::temp_directory_path() /
+      ("scenekb_bad_exports_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(mine) << "version: 1\ninclude: " << SCENEKB_TABLETOP_RULES
+                      << "\nexport: [clera, tick]\n";
+  EXPECT_THAT([&] { WorldModel model(mine.string()); },
+              ::testing::ThrowsMessage<RuleFileError>(::testing::AllOf(
+                  ::testing::HasSubstr(":3:10: error: cannot export 'clera'"),
+                  ::testing::HasSubstr(":3:17: error: cannot export the event 'tick'"))));
+  std::filesystem::remove(mine);
+}
+
 // A copy of rules/tabletop.yaml with one parameter's value replaced, in a file of its own.
 class RuleFileCopy {
  public:
@@ -569,7 +636,7 @@ class RuleFileCopy {
 TEST(WorldModelRuleEdits, EditingAToleranceInACopyOfTheRuleFileChangesTheRelations) {
   const auto near_pairs = [](const WorldModel& m) {
     int n = 0;
-    for (const Relation& r : m.relations()) n += r[0] == "near" ? 1 : 0;
+    for (const Relation& r : m.relations()) n += r.name == "near" ? 1 : 0;
     return n;
   };
   WorldModel original(SCENEKB_TABLETOP_RULES);
@@ -592,7 +659,7 @@ TEST(WorldModelRuleEdits, AReloadDuringAnEpisodeChangesOnlyWhatTheEditTouches) {
   const std::vector<Block> scene = {{"red", "small", 0.0, 0.0}, {"blue", "small", 0.07, 0.0}};
   episode.settle(scene);
   const std::vector<ObjectState> before = model.objects();
-  ASSERT_THAT(model.relations(), ::testing::Contains(Relation{"near", "obj1", "obj2"}));
+  ASSERT_THAT(relation_words(model), ::testing::Contains(Words{"near", "obj1", "obj2"}));
   // Edited while running: near needs a 1 cm gap now.
   copy.set("near_distance", "0.01");
   const rules::LiveRules::Result reloaded = model.reload();
@@ -611,8 +678,8 @@ TEST(WorldModelRuleEdits, AReloadDuringAnEpisodeChangesOnlyWhatTheEditTouches) {
     EXPECT_EQ(after[i].confidence, before[i].confidence);
   }
   episode.settle(scene);
-  EXPECT_THAT(model.relations(),
-              ::testing::Not(::testing::Contains(Relation{"near", "obj1", "obj2"})));
+  EXPECT_THAT(relation_words(model),
+              ::testing::Not(::testing::Contains(Words{"near", "obj1", "obj2"})));
   EXPECT_EQ(model.objects().size(), 2U);
 }
 

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "scenekb/perception/bop.h"
-#include "scenekb/perception/detection_score.h"
+#include "eval/bop.h"
+#include "eval/detection_score.h"
 #include "scenekb/perception/images.h"
 #include "scenekb/perception/linemod.h"
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "scenekb/perception/detection_score.h"
+#include "eval/detection_score.h"
 #include "scenekb/perception/linemod.h"
 #include "scenekb/perception/synthetic_camera.h"
 #include "study_options.h"

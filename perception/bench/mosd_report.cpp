@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "scenekb/perception/label_score.h"
+#include "eval/label_score.h"
 #include "scenekb/perception/pcd.h"
 #include "scenekb/perception/segmentation.h"
 

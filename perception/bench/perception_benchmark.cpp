@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "eval/segment_relations.h"
 #include "scenekb/kb/world_model.h"
-#include "scenekb/perception/frame_relations.h"
 #include "scenekb/perception/linemod.h"
 #include "scenekb/perception/pcd.h"
 #include "scenekb/perception/perception.h"

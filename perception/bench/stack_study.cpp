@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
+#include "eval/segment_relations.h"
 #include "scenekb/kb/geometry.h"
 #include "scenekb/kb/world_model.h"
-#include "scenekb/perception/frame_relations.h"
 #include "scenekb/perception/images.h"
 #include "scenekb/perception/mesh.h"
 #include "scenekb/perception/segmentation.h"
@@ -223,16 +223,20 @@ int run(int argc, char** argv) {
                     f.segment.centroid.z() + f.segment.extents.z() / 2, f.indices.size(),
                     near_border.contains(f.id) ? " (near the border)" : "");
       std::printf("; relations:");
+      sp::Annotation drawn;
       for (const sp::SegmentRelation& r : relations) {
-        std::printf(" %s(", r.name.c_str());
+        std::string text = r.name + "(";
         for (std::size_t k = 0; k < r.segments.size(); ++k)
-          std::printf(k == 0 ? "%d" : ",%d", r.segments[k]);
-        std::printf(")");
+          text += (k == 0 ? "" : ",") + std::to_string(r.segments[k]);
+        text += ")";
+        std::printf(" %s", text.c_str());
+        drawn.notes.push_back(text);
       }
       std::printf("\n");
-      if (std::getenv("STACK_STUDY_DUMP") != nullptr)
-        sp::write_annotated("/tmp/stack_" + std::to_string(seed) + ".png", frame.frame,
-                            segmentation, relations);
+      if (std::getenv("STACK_STUDY_DUMP") != nullptr) {
+        drawn.segments = segmentation.segments;
+        sp::write_annotated("/tmp/stack_" + std::to_string(seed) + ".png", frame.frame, drawn);
+      }
     }
     // Heights against the truth (the table frame's z is the world's: the table is z = 0).
     for (std::size_t k = 0; k < stack.boxes.size(); ++k) {

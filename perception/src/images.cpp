@@ -160,6 +160,7 @@ void write_image(const std::string& path, const cv::Mat& image) {
 
 void write_rgbd_images(const std::string& depth_path, const std::string& color_path,
                        const RgbdFrame& frame, double depth_scale) {
+  require_valid(frame, "write_rgbd_images");
   if (!frame.organized()) throw PerceptionError(depth_path, "an unorganized cloud is no image");
   if (!(depth_scale > 0)) throw PerceptionError(depth_path, "the depth scale must be positive");
   write_image(depth_path, detail::depth_image(frame, depth_scale));
@@ -167,45 +168,50 @@ void write_rgbd_images(const std::string& depth_path, const std::string& color_p
 }
 
 void write_annotated(const std::string& path, const RgbdFrame& frame,
-                     const Segmentation& segmentation,
-                     const std::vector<SegmentRelation>& relations,
-                     const std::vector<Detection>& recognitions) {
+                     const Annotation& annotation) {
+  require_valid(frame, "write_annotated");
   if (!frame.organized())
     throw PerceptionError(path, "an unorganized cloud has no image to draw on");
   cv::Mat image = detail::bgr_image(frame);
   const cv::Scalar palette[] = {{0, 0, 255},   {0, 200, 0},   {255, 0, 0},   {0, 200, 255},
                                 {255, 0, 255}, {255, 255, 0}, {0, 128, 255}, {128, 0, 255}};
-  for (const FoundSegment& s : segmentation.segments) {
+  const auto pixels = static_cast<int>(frame.points.size());
+  for (const FoundSegment& s : annotation.segments) {
     cv::Mat mask = cv::Mat::zeros(frame.height, frame.width, CV_8UC1);
-    for (int i : s.indices) mask.at<std::uint8_t>(i / frame.width, i % frame.width) = 255;
+    for (int i : s.indices)
+      if (i >= 0 && i < pixels) mask.at<std::uint8_t>(i / frame.width, i % frame.width) = 255;
     std::vector<std::vector<cv::Point>> outlines;
     cv::findContours(mask, outlines, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-    const cv::Scalar& color = palette[static_cast<std::size_t>(s.id - 1) % std::size(palette)];
-    cv::drawContours(image, outlines, -1, color, 2);
+    const auto colour = static_cast<std::size_t>(std::max(s.id - 1, 0)) % std::size(palette);
+    cv::drawContours(image, outlines, -1, palette[colour], 2);
     const cv::Rect box = cv::boundingRect(mask);
     cv::putText(image, std::to_string(s.id), cv::Point(box.x, std::max(12, box.y - 4)),
-                cv::FONT_HERSHEY_SIMPLEX, 0.6, color, 2);
+                cv::FONT_HERSHEY_SIMPLEX, 0.6, palette[colour], 2);
   }
-  // Recognitions in white with a dark edge, so that they read over the segments' colours.
-  for (const Detection& d : recognitions) {
+  // Text in white with a dark edge, so that it reads over the segments' colours.
+  const auto outlined_text = [&](const std::string& text, cv::Point at, double scale) {
+    cv::putText(image, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3);
+    cv::putText(image, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 1);
+  };
+  for (const Detection& d : annotation.detections) {
     const cv::Rect box(d.x, d.y, d.width, d.height);
     cv::rectangle(image, box, cv::Scalar(0, 0, 0), 3);
     cv::rectangle(image, box, cv::Scalar(255, 255, 255), 1);
-    char label[96];
-    std::snprintf(label, sizeof label, "%s %.2f", d.model.c_str(), d.similarity);
-    const cv::Point at(box.x, std::min(frame.height - 4, box.y + box.height + 14));
-    cv::putText(image, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 3);
-    cv::putText(image, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1);
+    char similarity[16];
+    std::snprintf(similarity, sizeof similarity, " %.2f", d.similarity);
+    outlined_text(d.model + similarity,
+                  cv::Point(box.x, std::min(frame.height - 4, box.y + box.height + 14)), 0.45);
+  }
+  for (const Annotation::Label& l : annotation.labels) {
+    if (!l.pixel.allFinite()) continue;
+    const Eigen::Vector2d p = l.pixel.cwiseMax(-1e6).cwiseMin(1e6);
+    outlined_text(l.text, cv::Point(static_cast<int>(p.x()), static_cast<int>(p.y())), 0.5);
   }
   int line = 18;
-  for (const SegmentRelation& r : relations) {
-    std::string text = r.name + "(";
-    for (std::size_t k = 0; k < r.segments.size(); ++k)
-      text += (k > 0 ? ", " : "") + std::to_string(r.segments[k]);
-    text += ")";
-    cv::putText(image, text, cv::Point(8, line), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+  for (const std::string& note : annotation.notes) {
+    cv::putText(image, note, cv::Point(8, line), cv::FONT_HERSHEY_SIMPLEX, 0.5,
                 cv::Scalar(255, 255, 255), 2);
-    cv::putText(image, text, cv::Point(8, line), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0),
+    cv::putText(image, note, cv::Point(8, line), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0),
                 1);
     line += 18;
   }

@@ -78,16 +78,8 @@ cv::Mat hs_histogram(const cv::Mat& hsv, const cv::Mat& mask, const RecognizerOp
   return histogram;
 }
 
-// Options in range, or std::invalid_argument naming the one that is not.
 void check(const RecognizerOptions& o) {
-  auto require = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string("RecognizerOptions: ") + what);
-  };
-  require(o.hue_bins >= 1 && o.hue_bins <= 180, "hue_bins must be in 1..180");
-  require(o.saturation_bins >= 1 && o.saturation_bins <= 256, "saturation_bins must be in 1..256");
-  require(o.min_hs_agreement >= -1 && o.min_hs_agreement <= 1,
-          "min_hs_agreement must be in [-1, 1]");
-  require(o.suppression_iou >= 0 && o.suppression_iou <= 1, "suppression_iou must be in [0, 1]");
+  engine::require_valid_options("RecognizerOptions", o.validate());
 }
 
 double iou(const Detection& a, const Detection& b) {
@@ -275,6 +267,19 @@ struct LinemodRecognizer::Impl {
   }
 };
 
+engine::OptionProblems RecognizerOptions::validate() const {
+  engine::OptionProblems p;
+  const auto require = [&](bool ok, const char* field, const char* message) {
+    if (!ok) p.push_back({field, message});
+  };
+  require(hue_bins >= 1 && hue_bins <= 180, "hue_bins", "must be in 1..180");
+  require(saturation_bins >= 1 && saturation_bins <= 256, "saturation_bins", "must be in 1..256");
+  require(min_hs_agreement >= -1 && min_hs_agreement <= 1, "min_hs_agreement",
+          "must be in [-1, 1]");
+  require(suppression_iou >= 0 && suppression_iou <= 1, "suppression_iou", "must be in [0, 1]");
+  return p;
+}
+
 LinemodRecognizer::LinemodRecognizer(std::vector<ObjectModel> models, const ViewSphere& views,
                                      const Intrinsics& intrinsics, RecognizerOptions options)
     : impl_(std::make_unique<Impl>()) {
@@ -313,11 +318,10 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
                                                  const ImageRegion& region) const {
   if (!(threshold >= 0 && threshold <= 1))
     throw std::invalid_argument("LinemodRecognizer::detect: the threshold must be within 0..1");
+  require_valid(frame, "LinemodRecognizer::detect");
   if (!frame.organized() || !frame.intrinsics)
     throw std::invalid_argument(
         "LinemodRecognizer::detect: needs an organized frame with intrinsics");
-  if (frame.colors.size() != frame.points.size())
-    throw std::invalid_argument("LinemodRecognizer::detect: points and colours differ in number");
   const std::vector<int>& steps = impl_->pyramid_steps;
   if (!detail::linemod_can_search(frame.width, frame.height, steps))
     throw std::invalid_argument(
@@ -369,8 +373,8 @@ std::vector<Detection> LinemodRecognizer::detect_with_hs(const RgbdFrame& frame,
 
 std::vector<Detection> LinemodRecognizer::accept_by_hs(const RgbdFrame& frame,
                                                        std::vector<Detection> detections) const {
-  if (!frame.organized() ||
-      frame.colors.size() != static_cast<std::size_t>(frame.width) * frame.height)
+  require_valid(frame, "LinemodRecognizer::accept_by_hs");
+  if (!frame.organized())
     throw std::invalid_argument("LinemodRecognizer::accept_by_hs: needs an organized frame");
   if (detections.empty()) return {};
   // Each detection's histogram is of its box alone: the boxes' union is converted, once.
@@ -399,23 +403,6 @@ std::vector<Detection> LinemodRecognizer::accept_by_hs(const RgbdFrame& frame,
     if (*d.hs_agreement >= impl_->options.min_hs_agreement) accepted.push_back(std::move(d));
   }
   return accepted;
-}
-
-kb::Recognition LinemodRecognizer::to_recognition(const Detection& d, const kb::CameraPose& camera,
-                                                  const std::string& source) const {
-  const ObjectModel& m = impl_->models.at(impl_->model_index.at(d.model));
-  const Eigen::Isometry3d world_from_model = camera.world_from_camera() * d.camera_from_model;
-  kb::Recognition r;
-  r.source = source;
-  r.type = m.type;
-  r.color = source == "linemod_hs" ? m.color : "unknown";
-  r.size = m.size;
-  r.shape = m.shape.empty() ? "unknown" : m.shape;
-  r.position = world_from_model.translation();
-  r.orientation = Eigen::Quaterniond(world_from_model.linear()).normalized();
-  r.extents = m.extents;
-  r.similarity = d.similarity;
-  return r;
 }
 
 void LinemodRecognizer::save(const std::string& path) const {

@@ -9,8 +9,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "scenekb/engine/syntax.h"
 #include "scenekb/perception/errors.h"
+#include "scenekb/rules/yaml_text.h"
 
 namespace scenekb::perception {
 
@@ -157,7 +157,7 @@ class Reader {
     const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     if (in.bad()) throw PerceptionError(path_, "cannot read it");
     // Names become symbols of facts: what yaml-cpp would misread is refused first.
-    if (const auto fault = engine::yaml_text_fault(text))
+    if (const auto fault = rules::yaml_text_fault(text))
       throw PerceptionError(path_, std::to_string(fault->line) + ":" +
                                        std::to_string(fault->column) + ": " + fault->message);
     const YAML::Node root = YAML::Load(text);

@@ -2,46 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "frame_context.h"
+#include "scenekb/perception/segmentation_source.h"
+#include "segment_objects.h"
 
 namespace scenekb::perception {
 
 namespace {
-
-// A segment of the fitted table's frame, in the world frame of `world_from_table`.
-kb::Segment in_world(const kb::Segment& segment, const Eigen::Isometry3d& world_from_table) {
-  kb::Segment s = segment;
-  s.centroid = world_from_table * segment.centroid;
-  s.orientation = Eigen::Quaterniond(world_from_table.linear() *
-                                     segment.orientation.normalized().toRotationMatrix())
-                      .normalized();
-  return s;
-}
-
-void check(const SourceSchedule& s, const char* name) {
-  if (!(s.period_s >= 0))
-    throw std::invalid_argument(std::string("Perception: the ") + name +
-                                " period must be >= 0 seconds");
-  if (!(s.start_after_s >= 0))
-    throw std::invalid_argument(std::string("Perception: the ") + name +
-                                " start must be >= 0 seconds");
-}
-
-// The rectangle of the segments' pixels, grown by `margin` on each side; empty for none.
-ImageRegion around(const std::vector<FoundSegment>& segments, int width, int margin) {
-  int x0 = std::numeric_limits<int>::max(), y0 = x0, x1 = -1, y1 = -1;
-  for (const FoundSegment& s : segments)
-    for (int i : s.indices) {
-      x0 = std::min(x0, i % width);
-      x1 = std::max(x1, i % width);
-      y0 = std::min(y0, i / width);
-      y1 = std::max(y1, i / width);
-    }
-  if (x1 < 0) return {};
-  return {x0 - margin, y0 - margin, x1 - x0 + 1 + 2 * margin, y1 - y0 + 1 + 2 * margin};
-}
 
 // Whether the source runs at `t`, the runner's first frame having been at `first`. Its last
 // run is recorded by the caller once the work is done, so that a frame whose processing
@@ -56,21 +26,97 @@ bool is_due(const SourceSchedule& schedule, const std::optional<double>& last_ru
   return t - *last_run >= schedule.period_s - kSlack;
 }
 
+// The order the world model takes a frame's observations in (kb/observations.h's variant
+// order): the camera, recognitions, segments, the tick.
+int kind_rank(const kb::Observation& o) { return static_cast<int>(o.what.index()); }
+
 }  // namespace
 
-Perception::Perception(PerceptionOptions options,
+engine::OptionProblems SourceSchedule::validate() const {
+  engine::OptionProblems p;
+  if (!(period_s >= 0)) p.push_back({"period_s", "must be >= 0 seconds"});
+  if (!(start_after_s >= 0)) p.push_back({"start_after_s", "must be >= 0 seconds"});
+  return p;
+}
+
+LinemodSourceOptions PerceptionOptions::linemod_source(bool hs_test) const {
+  LinemodSourceOptions o;
+  o.hs_test = hs_test;
+  o.threshold = threshold;
+  o.recognize_around_segments = recognize_around_segments;
+  o.recognition_margin_px = recognition_margin_px;
+  o.quick_segmenter = segmenter;
+  o.quick_segmenter.clustering = Clustering::euclidean;
+  o.refine_poses = refine_poses;
+  o.refinement = refinement;
+  return o;
+}
+
+engine::OptionProblems PerceptionOptions::validate() const {
+  engine::OptionProblems p;
+  engine::add_nested(p, "segmentation", segmentation.validate());
+  engine::add_nested(p, "linemod", linemod.validate());
+  engine::add_nested(p, "linemod_hs", linemod_hs.validate());
+  if (!(threshold >= 0 && threshold <= 1)) p.push_back({"threshold", "must be within 0..1"});
+  if (recognition_margin_px < 0 || recognition_margin_px > 100000)
+    p.push_back({"recognition_margin_px", "must be within 0..100000"});
+  engine::add_nested(p, "segmenter", segmenter.validate());
+  engine::add_nested(p, "refinement", refinement.validate());
+  return p;
+}
+
+bool FrameResult::did_run(std::string_view source) const {
+  return std::find(ran.begin(), ran.end(), source) != ran.end();
+}
+
+const std::vector<Detection>& FrameResult::detections_of(std::string_view source) const {
+  static const std::vector<Detection> kNone;
+  auto it = detections.find(source);
+  return it == detections.end() ? kNone : it->second;
+}
+
+Perception::Perception(const SegmenterOptions& table) : table_options_(table) {
+  detail::check(table_options_);
+}
+
+Perception::Perception(const PerceptionOptions& options,
                        std::shared_ptr<const LinemodRecognizer> recognizer)
-    : options_(std::move(options)), recognizer_(std::move(recognizer)) {
-  check(options_.segmentation, "segmentation");
-  check(options_.linemod, "linemod");
-  check(options_.linemod_hs, "linemod_hs");
-  if (!(options_.threshold >= 0 && options_.threshold <= 1))
-    throw std::invalid_argument("Perception: the threshold must be within 0..1");
-  if (options_.recognition_margin_px < 0 || options_.recognition_margin_px > 100000)
-    throw std::invalid_argument("Perception: the recognition margin must be within 0..100000 px");
-  if ((options_.linemod.enabled || options_.linemod_hs.enabled) && !recognizer_)
+    : table_options_(options.segmenter) {
+  engine::require_valid_options("PerceptionOptions", options.validate());
+  if ((options.linemod.enabled || options.linemod_hs.enabled) && !recognizer)
     throw std::invalid_argument(
         "Perception: a LINE-MOD source is enabled but there is no recognizer");
+  if (options.segmentation.enabled)
+    add(std::make_unique<SegmentationSource>(options.segmenter), options.segmentation);
+  if (options.linemod.enabled)
+    add(std::make_unique<LinemodSource>(recognizer, options.linemod_source(false)),
+        options.linemod);
+  if (options.linemod_hs.enabled)
+    add(std::make_unique<LinemodSource>(recognizer, options.linemod_source(true)),
+        options.linemod_hs);
+}
+
+Perception::~Perception() = default;
+Perception::Perception(Perception&&) noexcept = default;
+Perception& Perception::operator=(Perception&&) noexcept = default;
+
+void Perception::add(std::unique_ptr<Source> source, SourceSchedule schedule) {
+  if (!source) throw std::invalid_argument("Perception::add: no source");
+  std::string name = source->name();
+  if (name.empty()) throw std::invalid_argument("Perception::add: a source needs a name");
+  for (const Scheduled& s : sources_)
+    if (s.name == name)
+      throw std::invalid_argument("Perception::add: there is a source named '" + name +
+                                  "' already");
+  engine::require_valid_options("SourceSchedule of '" + name + "'", schedule.validate());
+  sources_.push_back({std::move(source), std::move(name), schedule, std::nullopt});
+}
+
+std::vector<std::string> Perception::sources() const {
+  std::vector<std::string> names;
+  names.reserve(sources_.size());
+  for (const Scheduled& s : sources_) names.push_back(s.name);
+  return names;
 }
 
 FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::CameraPose>& camera,
@@ -79,102 +125,64 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
   if (last_t_ && t < *last_t_)
     throw std::invalid_argument("Perception::process: time " + std::to_string(t) +
                                 " is earlier than the last frame's, " + std::to_string(*last_t_));
+  require_valid(frame, "Perception::process");
 
   FrameResult result;
   const double first = first_t_.value_or(t);
-  const bool segment_due = is_due(options_.segmentation, last_segmentation_, first, t);
-  const bool linemod_due = is_due(options_.linemod, last_linemod_, first, t);
-  const bool hs_due = is_due(options_.linemod_hs, last_linemod_hs_, first, t);
+  std::vector<Scheduled*> due;
+  for (Scheduled& s : sources_)
+    if (is_due(s.schedule, s.last_run, first, t)) due.push_back(&s);
   // Called on the way out of a frame done: what ran, ran at `t`.
-  auto done = [&](bool recognizers_ran) {
+  auto done = [&] {
     first_t_ = first;
     last_t_ = t;
-    if (segment_due) last_segmentation_ = t;
-    if (recognizers_ran && linemod_due) last_linemod_ = t;
-    if (recognizers_ran && hs_due) last_linemod_hs_ = t;
-    result.segmented = segment_due;
+    for (Scheduled* s : due) s->last_run = t;
   };
-  if (!segment_due && !linemod_due && !hs_due) {
-    done(false);
+  if (due.empty()) {
+    done();
     return result;
   }
 
-  // The world frame: the caller's, or the table's. Where the recognizers search: around
-  // this frame's segments, from the quick segmentation when the full one is not due.
-  std::optional<Segmentation> segmentation;
-  const bool recognize = linemod_due || hs_due;
-  if (segment_due) {
-    segmentation = segment_tabletop(frame, options_.segmenter);
-    result.table = segmentation->table;
-  } else if (recognize && options_.recognize_around_segments) {
-    SegmenterOptions quick = options_.segmenter;
-    quick.clustering = Clustering::euclidean;
-    segmentation = segment_tabletop(frame, quick);
-    result.table = segmentation->table;
-  } else if (!camera) {
-    result.table = fit_table(frame, options_.segmenter);  // the objects are not wanted
-  }
-  kb::CameraPose pose;
+  // The world frame: the caller's, or the table's.
+  FrameContext context(frame, t, table_options_);
   if (camera) {
-    pose = *camera;
-  } else if (result.table) {
-    pose = result.table->camera_pose;
+    context.set_camera(*camera);
+  } else if (const std::optional<Table>& table = context.table()) {
+    context.set_camera(table->camera_pose);
   } else {
-    // No world frame: the recognizers did not run, and stay due; the segmenter did (and found
-    // no table).
-    done(false);
+    // No world frame: nothing can be placed in it. No source ran, and each stays due.
+    first_t_ = first;
+    last_t_ = t;
     return result;
   }
-  const Eigen::Isometry3d world_from_camera = pose.world_from_camera();
 
-  result.observations.push_back({t, pose});
-  if (recognize) {
-    result.matched = true;
-    std::vector<Detection> found =
-        segmentation && result.table && options_.recognize_around_segments
-            ? recognizer_->detect(
-                  frame, options_.threshold,
-                  around(segmentation->segments, frame.width, options_.recognition_margin_px))
-            : recognizer_->detect(frame, options_.threshold);
-    // The table the objects stand on, in the camera frame: fitted, or the world's z = 0.
-    RefinementOptions refinement = options_.refinement;
-    if (result.table) {
-      refinement.support_plane = result.table->plane;
-    } else {
-      const Eigen::Vector3d up = world_from_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
-      const Eigen::Vector3d origin = world_from_camera.inverse().translation();
-      refinement.support_plane = Eigen::Vector4d(up.x(), up.y(), up.z(), -up.dot(origin));
+  result.observations.push_back({t, context.camera()});
+  for (Scheduled* s : due) {
+    std::vector<kb::Observation> found = s->source->observe(context);
+    for (const kb::Observation& o : found) {
+      if (std::holds_alternative<kb::CameraPose>(o.what) ||
+          std::holds_alternative<kb::Tick>(o.what))
+        throw std::logic_error("Perception: source '" + s->name +
+                               "' reported a camera pose or a tick, which are the runner's");
+      if (o.t != t)
+        throw std::logic_error("Perception: source '" + s->name + "' reported an observation at " +
+                               std::to_string(o.t) + " on the frame of " + std::to_string(t));
     }
-    auto refine = [&](std::vector<Detection>& detections) {
-      if (!options_.refine_poses) return;
-      for (Detection& d : detections) {
-        const RefinedPose r =
-            refine_pose(frame, *recognizer_->model(d.model).mesh, d.camera_from_model, refinement);
-        if (r.converged) d.camera_from_model = r.camera_from_model;
-      }
-    };
-    // Refining costs more than the HS test, which needs only the image box: when only
-    // LINE-MOD&HS is due, only what it accepts is refined.
-    if (linemod_due) refine(found);
-    if (hs_due) {
-      result.linemod_hs = recognizer_->accept_by_hs(frame, found);
-      if (!linemod_due) refine(result.linemod_hs);
-    }
-    if (linemod_due) result.linemod = std::move(found);
-    for (const Detection& d : result.linemod)
-      result.observations.push_back({t, recognizer_->to_recognition(d, pose, "linemod")});
-    for (const Detection& d : result.linemod_hs)
-      result.observations.push_back({t, recognizer_->to_recognition(d, pose, "linemod_hs")});
-  }
-  if (segment_due && segmentation->table) {
-    const Eigen::Isometry3d world_from_table =
-        world_from_camera * segmentation->table->table_from_camera.inverse();
-    for (const FoundSegment& s : segmentation->segments)
-      result.observations.push_back({t, in_world(s.segment, world_from_table)});
-    result.segments = std::move(segmentation->segments);
+    result.observations.insert(result.observations.end(), std::make_move_iterator(found.begin()),
+                               std::make_move_iterator(found.end()));
+    result.ran.push_back(s->name);
   }
   result.observations.push_back({t, kb::Tick{}});
-  done(true);
+  std::stable_sort(result.observations.begin(), result.observations.end(),
+                   [](const kb::Observation& a, const kb::Observation& b) {
+                     return kind_rank(a) < kind_rank(b);
+                   });
+
+  FrameContext::Impl& found = detail::FrameContextAccess::impl(context);
+  if (found.table) result.table = std::move(*found.table);
+  if (found.segments) result.segments = std::move(*found.segments);
+  result.detections = std::move(found.detections);
+  done();
   return result;
 }
 

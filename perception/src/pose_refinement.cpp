@@ -229,23 +229,32 @@ void check(const TriangleMesh& mesh, const RefinementOptions& o) {
   if (mesh.triangles.empty()) throw std::invalid_argument("refine_pose: the mesh has no triangles");
   for (const Eigen::Vector3f& v : mesh.vertices)
     if (!v.allFinite()) throw std::invalid_argument("refine_pose: a mesh vertex is not finite");
-  if (!(o.sample_spacing > 0)) throw std::invalid_argument("refine_pose: sample_spacing <= 0");
-  if (!(o.search_margin >= 0)) throw std::invalid_argument("refine_pose: search_margin < 0");
-  if (o.correspondence_distances.empty())
-    throw std::invalid_argument("refine_pose: no correspondence distances");
-  for (double d : o.correspondence_distances)
-    if (!(d > 0)) throw std::invalid_argument("refine_pose: a correspondence distance <= 0");
-  if (o.iterations < 1 || o.coarse_iterations < 1)
-    throw std::invalid_argument("refine_pose: iterations or coarse_iterations < 1");
-  if (o.min_points < 3) throw std::invalid_argument("refine_pose: min_points < 3");
-  if (o.max_points < o.min_points)
-    throw std::invalid_argument("refine_pose: max_points < min_points");
-  if (!(o.support_margin >= 0)) throw std::invalid_argument("refine_pose: support_margin < 0");
-  if (o.support_plane && !(std::abs(o.support_plane->head<3>().norm() - 1) < 1e-6))
-    throw std::invalid_argument("refine_pose: the support plane's normal is not a unit vector");
+  engine::require_valid_options("RefinementOptions", o.validate());
 }
 
 }  // namespace
+
+engine::OptionProblems RefinementOptions::validate() const {
+  engine::OptionProblems p;
+  const auto require = [&](bool ok, const char* field, const char* message) {
+    if (!ok) p.push_back({field, message});
+  };
+  require(sample_spacing > 0, "sample_spacing", "must be positive");
+  require(search_margin >= 0, "search_margin", "must not be negative");
+  require(!correspondence_distances.empty(), "correspondence_distances", "must not be empty");
+  for (double d : correspondence_distances)
+    require(d > 0, "correspondence_distances", "must all be positive");
+  require(iterations >= 1, "iterations", "must be at least 1");
+  require(coarse_iterations >= 1, "coarse_iterations", "must be at least 1");
+  require(min_points >= 3, "min_points", "must be at least 3");
+  require(max_points >= min_points, "max_points", "must be at least min_points");
+  require(support_margin >= 0, "support_margin", "must not be negative");
+  require(!support_plane || std::abs(support_plane->head<3>().norm() - 1) < 1e-6, "support_plane",
+          "must have a unit normal");
+  require(max_translation >= 0, "max_translation", "must not be negative");
+  require(max_rotation_deg >= 0, "max_rotation_deg", "must not be negative");
+  return p;
+}
 
 RefinedPose refine_pose(const RgbdFrame& frame, const TriangleMesh& mesh,
                         const Eigen::Isometry3d& initial, const RefinementOptions& options) {

@@ -14,8 +14,37 @@ double full_angle_deg(double half_extent_px, double focal_px) {
 }
 }  // namespace
 
+std::string frame_problem(const RgbdFrame& frame) {
+  if (frame.width < 0 || frame.height < 0)
+    return "a negative size, " + std::to_string(frame.width) + "x" + std::to_string(frame.height);
+  const auto pixels =
+      static_cast<std::uint64_t>(frame.width) * static_cast<std::uint64_t>(frame.height);
+  if (pixels != frame.points.size())
+    return "a " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+           " frame with " + std::to_string(frame.points.size()) + " points";
+  if (frame.colors.size() != frame.points.size())
+    return std::to_string(frame.points.size()) + " points but " +
+           std::to_string(frame.colors.size()) + " colours";
+  if (frame.intrinsics &&
+      (frame.intrinsics->width != frame.width || frame.intrinsics->height != frame.height))
+    return "intrinsics of a " + std::to_string(frame.intrinsics->width) + "x" +
+           std::to_string(frame.intrinsics->height) + " image for a " +
+           std::to_string(frame.width) + "x" + std::to_string(frame.height) + " frame";
+  return {};
+}
+
+void require_valid(const RgbdFrame& frame, const char* caller) {
+  if (std::string problem = frame_problem(frame); !problem.empty())
+    throw std::invalid_argument(std::string(caller) + ": " + problem);
+}
+
 double Intrinsics::horizontal_fov_deg() const { return full_angle_deg(width / 2.0, fx); }
 double Intrinsics::vertical_fov_deg() const { return full_angle_deg(height / 2.0, fy); }
+
+std::optional<Eigen::Vector2d> Intrinsics::project(const Eigen::Vector3d& p) const {
+  if (!(p.z() > 0) || !p.allFinite()) return std::nullopt;
+  return Eigen::Vector2d(cx + fx * p.x() / p.z(), cy + fy * p.y() / p.z());
+}
 
 RgbdFrame frame_from_depth(const Intrinsics& intrinsics, const std::vector<float>& depth_m,
                            std::vector<Rgb> colors) {

@@ -5,7 +5,7 @@ set(SCENEKB_PERCEPTION_TESTS bop_test convex_outline_test cv_images_test detecti
     mosd_segmentation_test)
 foreach(test ${SCENEKB_PERCEPTION_TESTS})
   add_executable(${test} ${test}.cpp)
-  target_link_libraries(${test} PRIVATE scenekb::perception scenekb_warnings GTest::gtest
+  target_link_libraries(${test} PRIVATE scenekb::perception scenekb_perception_eval scenekb_warnings GTest::gtest
                         GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json)
   target_compile_definitions(${test} PRIVATE
     SCENEKB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -8,9 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "eval/bop.h"
+#include "eval/detection_score.h"
 #include "mosd_test_support.h"
-#include "scenekb/perception/bop.h"
-#include "scenekb/perception/detection_score.h"
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/mesh.h"
 

@@ -2,7 +2,7 @@
 // positive, each object counts once, and a mesh's projected box is where the camera sees it.
 #include <gtest/gtest.h>
 
-#include "scenekb/perception/detection_score.h"
+#include "eval/detection_score.h"
 
 namespace scenekb::perception {
 namespace {

@@ -20,6 +20,7 @@
 #include "block_models.h"
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/linemod.h"
+#include "scenekb/perception/linemod_source.h"
 #include "scenekb/perception/synthetic_camera.h"
 
 namespace scenekb::perception {
@@ -103,7 +104,8 @@ TEST_F(Linemod, ABlockAloneIsFoundWhereItIs) {
   const RenderedFrame f = red_cube_at(truth);
   const std::vector<Detection> found = recognizer_->detect(f.frame, 0.85);
   ASSERT_FALSE(found.empty());
-  const kb::Recognition r = recognizer_->to_recognition(found.front(), f.camera, "linemod");
+  const kb::Recognition r = to_recognition(*recognizer_, found.front(), f.camera,
+                                           std::string(LinemodSource::kPlainName), false);
   EXPECT_EQ(r.type, "cube");
   EXPECT_EQ(r.color, "unknown");  // LINE-MOD alone cannot tell
   EXPECT_LT((r.position - truth).norm(), 0.03) << r.position.transpose();
@@ -163,7 +165,10 @@ TEST_F(Linemod, HueAndSaturationTellARedBlockFromAGreenOne) {
     EXPECT_EQ(d.model, "cube_red");
     ASSERT_TRUE(d.hs_agreement.has_value());
   }
-  EXPECT_EQ(recognizer_->to_recognition(found.front(), f.camera, "linemod_hs").color, "red");
+  EXPECT_EQ(to_recognition(*recognizer_, found.front(), f.camera,
+                           std::string(LinemodSource::kHsName), true)
+                .color,
+            "red");
 }
 
 TEST_F(Linemod, AThresholdOutsideZeroToOneIsRefused) {

@@ -14,9 +14,9 @@
 #include <string>
 #include <utility>
 
+#include "eval/label_score.h"
+#include "eval/segment_relations.h"
 #include "mosd_test_support.h"
-#include "scenekb/perception/frame_relations.h"
-#include "scenekb/perception/label_score.h"
 #include "scenekb/perception/pcd.h"
 
 namespace scenekb::perception {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "eval/label_score.h"
 #include "mosd_test_support.h"
-#include "scenekb/perception/label_score.h"
 #include "scenekb/perception/pcd.h"
 
 namespace scenekb::perception {

@@ -13,9 +13,10 @@
 #include <vector>
 
 #include "block_models.h"
+#include "eval/segment_relations.h"
 #include "scenekb/kb/world_model.h"
-#include "scenekb/perception/frame_relations.h"
 #include "scenekb/perception/perception.h"
+#include "scenekb/perception/segmentation_source.h"
 #include "scenekb/perception/synthetic_camera.h"
 
 namespace scenekb::perception {
@@ -55,6 +56,17 @@ RenderedFrame render(const std::vector<std::pair<Eigen::Isometry3d, Rgb>>& block
   return camera.render(scene, Head{}.camera_pose());
 }
 
+bool segmented(const FrameResult& r) { return r.did_run(SegmentationSource::kName); }
+bool matched(const FrameResult& r) {
+  return r.did_run(LinemodSource::kHsName) || r.did_run(LinemodSource::kPlainName);
+}
+const std::vector<Detection>& hs(const FrameResult& r) {
+  return r.detections_of(LinemodSource::kHsName);
+}
+const std::vector<Detection>& plain(const FrameResult& r) {
+  return r.detections_of(LinemodSource::kPlainName);
+}
+
 template <typename T>
 std::vector<T> all_of_kind(const std::vector<kb::Observation>& observations) {
   std::vector<T> found;
@@ -68,17 +80,17 @@ TEST(PerceptionRunner, EachSourceRunsAtItsOwnRate) {
   PerceptionOptions options;
   options.linemod_hs.period_s = 0.3;  // segmentation every frame
   Perception perception(options, recognizer());
-  std::vector<double> segmented, matched;
+  std::vector<double> segmented_at, matched_at;
   for (int k = 0; k <= 6; ++k) {
     const double t = 0.1 * k;
     const FrameResult r = perception.process(f.frame, f.camera, t);
-    if (r.segmented) segmented.push_back(t);
-    if (r.matched) matched.push_back(t);
+    if (segmented(r)) segmented_at.push_back(t);
+    if (matched(r)) matched_at.push_back(t);
   }
-  EXPECT_EQ(segmented.size(), 7U);
-  EXPECT_THAT(matched, ::testing::ElementsAre(::testing::DoubleNear(0.0, 1e-12),
-                                              ::testing::DoubleNear(0.3, 1e-12),
-                                              ::testing::DoubleNear(0.6, 1e-12)));
+  EXPECT_EQ(segmented_at.size(), 7U);
+  EXPECT_THAT(matched_at, ::testing::ElementsAre(::testing::DoubleNear(0.0, 1e-12),
+                                                 ::testing::DoubleNear(0.3, 1e-12),
+                                                 ::testing::DoubleNear(0.6, 1e-12)));
 }
 
 // Segmentation on even frames, LINE-MOD&HS on odd ones: on one core no frame pays for both.
@@ -89,15 +101,15 @@ TEST(PerceptionRunner, SourcesStartedHalfAPeriodApartTakeTurns) {
   options.segmentation.period_s = options.linemod_hs.period_s = 0.2;
   options.linemod_hs.start_after_s = 0.1;
   Perception perception(options, recognizer());
-  std::vector<int> segmented, matched;
+  std::vector<int> segmented_at, matched_at;
   for (int k = 0; k <= 6; ++k) {
     const FrameResult r = perception.process(f.frame, f.camera, 1000.0 + 0.1 * k);
-    if (r.segmented) segmented.push_back(k);
-    if (r.matched) matched.push_back(k);
+    if (segmented(r)) segmented_at.push_back(k);
+    if (matched(r)) matched_at.push_back(k);
     EXPECT_FALSE(r.observations.empty()) << "frame " << k;
   }
-  EXPECT_THAT(segmented, ::testing::ElementsAre(0, 2, 4, 6));
-  EXPECT_THAT(matched, ::testing::ElementsAre(1, 3, 5));
+  EXPECT_THAT(segmented_at, ::testing::ElementsAre(0, 2, 4, 6));
+  EXPECT_THAT(matched_at, ::testing::ElementsAre(1, 3, 5));
 }
 
 TEST(PerceptionRunner, AFrameNoSourceIsDueForGivesNoObservationsNotEvenATick) {
@@ -108,7 +120,7 @@ TEST(PerceptionRunner, AFrameNoSourceIsDueForGivesNoObservationsNotEvenATick) {
   Perception perception(options);
   EXPECT_FALSE(perception.process(f.frame, f.camera, 0.0).observations.empty());
   const FrameResult r = perception.process(f.frame, f.camera, 0.5);
-  EXPECT_FALSE(r.segmented);
+  EXPECT_FALSE(segmented(r));
   EXPECT_TRUE(r.observations.empty());
 }
 
@@ -168,9 +180,9 @@ TEST(PerceptionRunner, HueAndSaturationKeepTheGreenModelOffARedBlock) {
   options.linemod.enabled = true;  // both sources, one matching
   Perception perception(with_threshold(options), recognizer());
   const FrameResult r = perception.process(f.frame, f.camera, 0.0);
-  ASSERT_FALSE(r.linemod_hs.empty());
-  for (const Detection& d : r.linemod_hs) EXPECT_EQ(d.model, "cube_red");
-  EXPECT_GE(r.linemod.size(), r.linemod_hs.size());
+  ASSERT_FALSE(hs(r).empty());
+  for (const Detection& d : hs(r)) EXPECT_EQ(d.model, "cube_red");
+  EXPECT_GE(plain(r).size(), hs(r).size());
 }
 
 // Searching only around the segments finds the blocks that searching the whole image finds.
@@ -183,13 +195,13 @@ TEST(PerceptionRunner, RecognitionAroundTheSegmentsFindsTheBlocksTheWholeImageDo
   const FrameResult a = Perception(around, recognizer()).process(f.frame, f.camera, 0.0);
   const FrameResult w = Perception(whole, recognizer()).process(f.frame, f.camera, 0.0);
   ASSERT_EQ(a.segments.size(), 2U);
-  ASSERT_FALSE(w.linemod_hs.empty());
+  ASSERT_FALSE(hs(w).empty());
   auto matches = [](const std::vector<Detection>& found) {
     std::multiset<std::tuple<std::string, int, int, int>> m;
     for (const Detection& d : found) m.insert({d.model, d.template_id, d.x, d.y});
     return m;
   };
-  EXPECT_EQ(matches(a.linemod_hs), matches(w.linemod_hs));
+  EXPECT_EQ(matches(hs(a)), matches(hs(w)));
 }
 
 // A block on a small table, and one held beside it, off its outline (and off its plane,
@@ -218,20 +230,20 @@ TEST(PerceptionRunner, OnAFrameWithoutSegmentationRecognitionSearchesAroundAQuic
     SCOPED_TRACE("at t = " + std::to_string(t));
     const FrameResult ra = a.process(f.frame, f.camera, t);
     const FrameResult rw = w.process(f.frame, f.camera, t);
-    EXPECT_EQ(ra.segmented, t == 0.0);
+    EXPECT_EQ(segmented(ra), t == 0.0);
     EXPECT_EQ(ra.segments.size(), t == 0.0 ? 1U : 0U);  // the held block is no segment
-    ASSERT_TRUE(ra.matched);
-    const auto in_region = matches(ra.linemod_hs), everywhere = matches(rw.linemod_hs);
+    ASSERT_TRUE(matched(ra));
+    const auto in_region = matches(hs(ra)), everywhere = matches(hs(rw));
     EXPECT_FALSE(in_region.empty());
     EXPECT_TRUE(
         std::includes(everywhere.begin(), everywhere.end(), in_region.begin(), in_region.end()));
     // What the whole image finds beyond the region is on the held block, left of the
     // other in the image (the camera looks along +x, so +y is to its left).
     int beyond = 0;
-    for (const Detection& d : rw.linemod_hs)
+    for (const Detection& d : hs(rw))
       if (!in_region.contains({d.model, d.template_id, d.x, d.y})) {
         ++beyond;
-        for (const Detection& r : ra.linemod_hs) EXPECT_LT(d.x + d.width, r.x);
+        for (const Detection& r : hs(ra)) EXPECT_LT(d.x + d.width, r.x);
       }
     EXPECT_GT(beyond, 0);
   }
@@ -246,9 +258,9 @@ TEST(PerceptionRunner, AroundNoSegmentRecognitionFindsNothingAndCountsAsRun) {
   Perception perception(options, recognizer());
   const FrameResult first = perception.process(f.frame, f.camera, 0.0);
   EXPECT_TRUE(first.segments.empty());
-  EXPECT_TRUE(first.matched);
-  EXPECT_TRUE(first.linemod_hs.empty());
-  EXPECT_FALSE(perception.process(f.frame, f.camera, 0.1).matched);
+  EXPECT_TRUE(matched(first));
+  EXPECT_TRUE(hs(first).empty());
+  EXPECT_FALSE(matched(perception.process(f.frame, f.camera, 0.1)));
 }
 
 TEST(PerceptionRunner, ATowerSeenThroughTheRunnerGivesOnThroughTheRuleFile) {
@@ -266,13 +278,13 @@ TEST(PerceptionRunner, ATowerSeenThroughTheRunnerGivesOnThroughTheRuleFile) {
   kb::WorldModel model(SCENEKB_TABLETOP_RULES);
   const FrameResult r = perception.process(f.frame, f.camera, 0.0);
   model.observe(r.observations);
-  const std::vector<std::vector<std::string>> relations = model.relations();
-
-  EXPECT_THAT(relations,
-              ::testing::Contains(::testing::ElementsAre("on", ::testing::_, ::testing::_)));
-  EXPECT_EQ(std::count_if(relations.begin(), relations.end(),
-                          [](const auto& r) { return r.front() == "onTable"; }),
-            1);
+  const std::vector<kb::Relation> relations = model.relations();
+  const auto named = [&](const char* name) {
+    return std::count_if(relations.begin(), relations.end(),
+                         [&](const kb::Relation& r) { return r.name == name; });
+  };
+  EXPECT_EQ(named("on"), 1);
+  EXPECT_EQ(named("onTable"), 1);
 }
 
 // Two 5 cm cubes, one flush on the other: their side faces are coplanar, so there is no
@@ -323,28 +335,25 @@ Perception once_in_ten_seconds() {
   return Perception(options, recognizer());
 }
 
-TEST(PerceptionRunner, WithoutACameraPoseAFrameWithNoTableRunsTheSegmenterAndNotTheRecognizers) {
+TEST(PerceptionRunner, WithoutACameraPoseAFrameWithNoTableRunsNoSourceAndLeavesEachDue) {
   const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
   Perception perception = once_in_ten_seconds();
   RgbdFrame no_depth = f.frame;
   for (Eigen::Vector3f& p : no_depth.points) p.setConstant(std::nanf(""));
   const FrameResult blind = perception.process(no_depth, std::nullopt, 0.0);
-  EXPECT_TRUE(blind.segmented);  // it ran, and found no table: no world frame
-  EXPECT_FALSE(blind.matched);
+  EXPECT_TRUE(blind.ran.empty());  // no table, so no world frame to place anything in
   EXPECT_TRUE(blind.observations.empty());
-  // The recognizers never ran, so they are due; the segmenter ran, so it is not. The table
-  // is fitted for the world frame, and no segment is reported.
+  // Neither ran, so both are due on the next frame.
   const FrameResult next = perception.process(f.frame, std::nullopt, 0.1);
-  EXPECT_FALSE(next.segmented);
-  EXPECT_TRUE(next.matched);
+  EXPECT_TRUE(segmented(next));
+  EXPECT_TRUE(matched(next));
   EXPECT_FALSE(all_of_kind<kb::Recognition>(next.observations).empty());
-  EXPECT_TRUE(next.table.has_value());
-  EXPECT_TRUE(next.segments.empty());
-  EXPECT_TRUE(all_of_kind<kb::Segment>(next.observations).empty());
+  EXPECT_EQ(all_of_kind<kb::Segment>(next.observations).size(), 1U);
 }
 
-// Whether the table comes from the quick segmentation (around the segments) or from
-// fit_table (the whole image searched).
+// The runner fits the table for the world frame on every frame a source is due: the same
+// table, whether a segmentation, the quick segmentation that bounds LINE-MOD, or nothing
+// else (the whole image searched) uses it.
 TEST(PerceptionRunner, WithoutACameraPoseTheWorldFrameIsTheSameWhetherOrNotSegmentationIsDue) {
   const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
   for (const bool around : {true, false}) {
@@ -353,13 +362,13 @@ TEST(PerceptionRunner, WithoutACameraPoseTheWorldFrameIsTheSameWhetherOrNotSegme
     options.segmentation.period_s = 10;  // at 0 only; LINE-MOD&HS on every frame
     options.recognize_around_segments = around;
     Perception perception(options, recognizer());
-    const FrameResult segmented = perception.process(f.frame, std::nullopt, 0.0);
+    const FrameResult full = perception.process(f.frame, std::nullopt, 0.0);
     const FrameResult table_only = perception.process(f.frame, std::nullopt, 0.1);
-    ASSERT_TRUE(segmented.segmented);
-    ASSERT_FALSE(table_only.segmented);
-    ASSERT_TRUE(segmented.table.has_value() && table_only.table.has_value());
-    EXPECT_EQ(table_only.table->plane, segmented.table->plane);
-    const auto a = all_of_kind<kb::CameraPose>(segmented.observations);
+    ASSERT_TRUE(segmented(full));
+    ASSERT_FALSE(segmented(table_only));
+    ASSERT_TRUE(full.table.has_value() && table_only.table.has_value());
+    EXPECT_EQ(table_only.table->plane, full.table->plane);
+    const auto a = all_of_kind<kb::CameraPose>(full.observations);
     const auto b = all_of_kind<kb::CameraPose>(table_only.observations);
     ASSERT_EQ(a.size(), 1U);
     ASSERT_EQ(b.size(), 1U);
@@ -368,44 +377,147 @@ TEST(PerceptionRunner, WithoutACameraPoseTheWorldFrameIsTheSameWhetherOrNotSegme
   }
 }
 
+// A source of the tests: at each segment an earlier source found, a recognition of a marker
+// of its own, placed where the segment is in the world frame. It throws on the frame
+// `throw_at`, and refuses a frame without segments.
+class MarkerSource : public Source {
+ public:
+  explicit MarkerSource(std::string name = "markers", std::optional<double> throw_at = {})
+      : name_(std::move(name)), throw_at_(throw_at) {}
+  [[nodiscard]] std::string name() const override { return name_; }
+  std::vector<kb::Observation> observe(FrameContext& frame) override {
+    if (throw_at_ && frame.time() == *throw_at_) throw std::runtime_error("a marker reader fault");
+    const std::vector<FoundSegment>* segments = frame.segments();
+    if (segments == nullptr) throw std::runtime_error("no segmentation before the markers");
+    const std::optional<Table>& table = frame.table();
+    std::vector<kb::Observation> out;
+    std::vector<Detection> boxes;
+    for (const FoundSegment& s : *segments) {
+      kb::Recognition r;
+      r.source = name_;
+      r.type = "marker";
+      r.color = "yellow";
+      r.size = "small";
+      r.position =
+          frame.world_from_camera() * table->table_from_camera.inverse() * s.segment.centroid;
+      r.extents = s.segment.extents;
+      r.similarity = 1.0;
+      out.push_back({frame.time(), r});
+      Detection box;
+      box.model = "marker";
+      box.similarity = 1.0;
+      boxes.push_back(box);
+    }
+    frame.add_detections(name_, std::move(boxes));
+    return out;
+  }
+
+ private:
+  std::string name_;
+  std::optional<double> throw_at_;
+};
+
+TEST(PerceptionRunner, ASourceOfTheCallersRunsAfterTheOnesBeforeItAndItsRecognitionsReachTheModel) {
+  const RenderedFrame f = render({{block_at({0.02, 0.03, kEdge / 2}, 0.3), kRed},
+                                  {block_at({-0.12, 0.1, kEdge / 2}, 0.9), kGreen}});
+  PerceptionOptions segments_only;
+  segments_only.linemod_hs.enabled = false;
+  Perception perception(segments_only);
+  perception.add(std::make_unique<MarkerSource>());
+  EXPECT_THAT(perception.sources(), ::testing::ElementsAre(SegmentationSource::kName, "markers"));
+  const FrameResult r = perception.process(f.frame, f.camera, 0.0);
+  EXPECT_THAT(r.ran, ::testing::ElementsAre(SegmentationSource::kName, "markers"));
+  EXPECT_EQ(r.detections_of("markers").size(), 2U);
+  // Its recognitions come before the segments, as every recognition does.
+  const auto recognitions = all_of_kind<kb::Recognition>(r.observations);
+  ASSERT_EQ(recognitions.size(), 2U);
+  EXPECT_EQ(recognitions[0].source, "markers");
+  int last = 0;
+  for (const kb::Observation& o : r.observations) {
+    EXPECT_GE(static_cast<int>(o.what.index()), last);
+    last = static_cast<int>(o.what.index());
+  }
+  kb::WorldModel model(SCENEKB_TABLETOP_RULES);
+  model.observe(r.observations);
+  const auto objects = model.objects();
+  ASSERT_EQ(objects.size(), 2U);  // the segments explain the markers: no unknown object
+  for (const kb::ObjectState& o : objects) {
+    EXPECT_EQ(o.type, "marker");
+    EXPECT_EQ(o.color, "yellow");
+  }
+}
+
+TEST(PerceptionRunner, SourcesMustHaveNamesOfTheirOwnAndReportNoTicks) {
+  Perception perception;
+  EXPECT_THROW(perception.add(nullptr), std::invalid_argument);
+  EXPECT_THROW(perception.add(std::make_unique<MarkerSource>("")), std::invalid_argument);
+  perception.add(std::make_unique<MarkerSource>());
+  EXPECT_THAT([&] { perception.add(std::make_unique<MarkerSource>()); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("markers")));
+  SourceSchedule backwards;
+  backwards.period_s = -1;
+  EXPECT_THROW(perception.add(std::make_unique<MarkerSource>("other"), backwards),
+               std::invalid_argument);
+
+  class Ticking : public Source {
+   public:
+    [[nodiscard]] std::string name() const override { return "ticking"; }
+    std::vector<kb::Observation> observe(FrameContext& frame) override {
+      return {{frame.time(), kb::Tick{}}};
+    }
+  };
+  Perception ticking;
+  ticking.add(std::make_unique<Ticking>());
+  const RenderedFrame f = render({});
+  EXPECT_THROW((void)ticking.process(f.frame, f.camera, 0.0), std::logic_error);
+}
+
+TEST(PerceptionRunner, AMovedFromRunnerHasNoSources) {
+  const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
+  PerceptionOptions segments_only;
+  segments_only.linemod_hs.enabled = false;
+  Perception a(segments_only);
+  Perception b = std::move(a);
+  EXPECT_FALSE(b.process(f.frame, f.camera, 0.0).observations.empty());
+  EXPECT_TRUE(a.sources().empty());  // NOLINT(bugprone-use-after-move): what it does is the test
+  EXPECT_TRUE(a.process(f.frame, f.camera, 0.0).observations.empty());  // NOLINT
+}
+
 TEST(PerceptionRunner, AFrameThatThrowsLeavesItsSourcesDueForTheNextFrame) {
   const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
   Perception perception = once_in_ten_seconds();
-  RgbdFrame broken = f.frame;
-  broken.colors.pop_back();  // one colour short of the points: the segmenter refuses it
-  EXPECT_THROW((void)perception.process(broken, f.camera, 0.0), std::invalid_argument);
+  perception.add(std::make_unique<MarkerSource>("markers", 0.0), {true, 10});
+  EXPECT_THAT([&] { (void)perception.process(f.frame, f.camera, 0.0); },
+              ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("marker")));
   const FrameResult r = perception.process(f.frame, f.camera, 0.1);
-  EXPECT_TRUE(r.segmented);
-  EXPECT_TRUE(r.matched);
+  EXPECT_THAT(r.ran,
+              ::testing::ElementsAre(SegmentationSource::kName, LinemodSource::kHsName, "markers"));
   EXPECT_EQ(all_of_kind<kb::Segment>(r.observations).size(), 1U);
-  // Now that they have run, neither is due again within its period.
-  const FrameResult again = perception.process(f.frame, f.camera, 0.2);
-  EXPECT_FALSE(again.segmented);
-  EXPECT_FALSE(again.matched);
+  // Now that they have run, none is due again within its period.
+  EXPECT_TRUE(perception.process(f.frame, f.camera, 0.2).ran.empty());
 }
 
-// The frame that throws is one where only recognition is due, without a camera pose: the
-// quick segmentation runs (or, searching the whole image, only the table is fitted).
-TEST(PerceptionRunner, AFrameThatThrowsWhileOnlyRecognitionIsDueLeavesRecognitionDue) {
+// A frame whose colours do not match its points is refused before any source sees it, and
+// leaves them due; without a camera pose too, where the table would be fitted first.
+TEST(PerceptionRunner, AMalformedFrameIsRefusedAndLeavesTheSourcesDue) {
   const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
-  for (const bool around : {true, false}) {
-    SCOPED_TRACE(around ? "around the segments" : "the whole image");
-    PerceptionOptions options = with_threshold();
-    options.segmentation.period_s = 10;
-    options.linemod_hs.period_s = 0.15;
-    options.recognize_around_segments = around;
-    Perception perception(options, recognizer());
-    ASSERT_TRUE(perception.process(f.frame, std::nullopt, 0.0).matched);
-    RgbdFrame broken = f.frame;
-    broken.colors.pop_back();
-    EXPECT_THAT([&] { (void)perception.process(broken, std::nullopt, 0.2); },
-                ::testing::ThrowsMessage<std::invalid_argument>(
-                    ::testing::HasSubstr(around ? "segment_tabletop" : "fit_table")));
-    // Had the frame at 0.2 counted, recognition would not be due again until 0.35.
-    const FrameResult r = perception.process(f.frame, std::nullopt, 0.25);
-    EXPECT_FALSE(r.segmented);
-    EXPECT_TRUE(r.matched);
-  }
+  PerceptionOptions options = with_threshold();
+  options.segmentation.period_s = 10;
+  options.linemod_hs.period_s = 0.15;
+  Perception perception(options, recognizer());
+  ASSERT_TRUE(matched(perception.process(f.frame, std::nullopt, 0.0)));
+  RgbdFrame broken = f.frame;
+  broken.colors.pop_back();
+  EXPECT_THAT([&] { (void)perception.process(broken, std::nullopt, 0.2); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("colours")));
+  RgbdFrame too_small = f.frame;
+  too_small.width -= 1;  // the declared size no longer the points'
+  EXPECT_THAT([&] { (void)perception.process(too_small, f.camera, 0.2); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("points")));
+  // Had the frame at 0.2 counted, recognition would not be due again until 0.35.
+  const FrameResult r = perception.process(f.frame, std::nullopt, 0.25);
+  EXPECT_FALSE(segmented(r));
+  EXPECT_TRUE(matched(r));
 }
 
 TEST(PerceptionRunner, ABackwardsTimeABadPeriodOrStartOrLinemodWithoutARecognizerAreRefused) {

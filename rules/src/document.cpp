@@ -7,14 +7,14 @@
 #include <functional>
 #include <set>
 
-#include "yaml_text.h"
+#include "scenekb/rules/yaml_text.h"
 
 namespace scenekb::rules::internal {
 
 namespace {
 
 const std::vector<std::string> kTopKeys = {"version", "include", "predicates", "events",
-                                           "params",  "rules",   "updates"};
+                                           "params",  "rules",   "updates",    "export"};
 const std::vector<std::string> kRuleKeys = {"when", "then", "replace", "description"};
 const std::vector<std::string> kUpdateKeys = {"on", "when", "do", "else", "replace", "description"};
 const std::vector<std::string> kAlternativeKeys = {"when", "do", "description"};
@@ -72,6 +72,8 @@ class Reader {
                        rules(v, doc);
                      } else if (key == "updates") {
                        updates(v, doc);
+                     } else if (key == "export") {
+                       exports(v, doc);
                      }
                      (void)k;
                    });
@@ -156,6 +158,22 @@ class Reader {
     if (doc.version != 1) {
       d_.error(where(v.Mark()), "unsupported version: this scenekb reads rule files of version 1");
       doc.version = 1;
+    }
+  }
+
+  // `export: [on, onTable, near]`: the predicates a world model reports as relations.
+  void exports(const YAML::Node& v, Document& doc) {
+    auto one = [&](const YAML::Node& n) {
+      if (!n.IsScalar()) {
+        d_.error(where(n.Mark()), "an export is the name of a predicate");
+        return;
+      }
+      doc.exports.push_back(text_of(n));
+    };
+    if (v.IsSequence()) {
+      for (const YAML::Node& n : v) one(n);
+    } else if (!v.IsNull()) {
+      one(v);
     }
   }
 

@@ -69,6 +69,7 @@ struct Document {
   std::vector<ParamDef> params;
   std::vector<RuleDef> rules;
   std::vector<UpdateDef> updates;
+  std::vector<Text> exports;  // `export:`, as written
 };
 
 /// Parses `text` (the contents of `path`) into a Document, reporting every problem of shape

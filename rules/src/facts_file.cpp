@@ -11,9 +11,10 @@
 #include <set>
 
 #include "json_facts.h"
+#include "read_file.h"
 #include "scenekb/engine/syntax.h"
+#include "scenekb/rules/yaml_text.h"
 #include "syntax.h"
-#include "yaml_text.h"
 
 namespace scenekb::rules {
 
@@ -227,7 +228,7 @@ FactsFile parse_facts(const std::string& path, const std::string& text, Diagnost
     }
     return out;
   }
-  if (!internal::check_yaml_text(path, text, diagnostics)) return out;
+  if (!check_yaml_text(path, text, diagnostics)) return out;
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -256,6 +257,22 @@ FactsFile parse_facts(const std::string& path, const std::string& text, Diagnost
     }
   }
   return out;
+}
+
+std::optional<FactsFile> read_facts_file(const std::string& path, std::size_t max_bytes,
+                                         const RuleSet* rules, Diagnostics& diagnostics,
+                                         SourceTexts& sources) {
+  internal::FileText text = internal::read_file(path, max_bytes);
+  if (!text.text) {
+    diagnostics.error({path, 0, 0}, "cannot read facts file '" + path + "': " + text.error);
+    return std::nullopt;
+  }
+  Diagnostics found;
+  FactsFile facts = parse_facts(path, *text.text, found);
+  if (rules != nullptr) check_facts(facts, *rules, found);
+  if (!found.empty()) sources.add(path, std::move(*text.text));
+  diagnostics.append(found);
+  return facts;
 }
 
 void check_facts(const FactsFile& facts, const RuleSet& rules, Diagnostics& diagnostics) {

@@ -51,6 +51,7 @@ class Loader {
     const engine::Builtins& builtins = options_.builtins ? *options_.builtins : defaults;
     internal::compile_program(program, builtins, result_.diagnostics, set.rules_, set.updates_,
                               set.params_, set.predicates_);
+    check_exports(set);
     if (!result_.diagnostics.has_errors()) verify(set, builtins);
     if (!result_.diagnostics.has_errors()) result_.rules = std::move(set);
     result_.diagnostics.sort();
@@ -169,6 +170,32 @@ class Loader {
           d.location, std::string("duplicate ") + what + " name '" + d.name + "'", d.name.size());
       result_.diagnostics.note("first defined at " + out[it->second].location.to_string() +
                                "; to change an included " + what + ", add 'replace: true'");
+    }
+  }
+
+  // Each name of every `export:` section, once, in the order first written: a predicate the
+  // files declare or derive, and no event (an event holds only while it is fired).
+  void check_exports(RuleSet& set) {
+    std::vector<std::string> names;
+    for (const PredicateInfo& p : set.predicates_) names.push_back(p.name);
+    for (const internal::Document& doc : documents_) {
+      for (const internal::Text& e : doc.exports) {
+        const PredicateInfo* p = set.find_predicate(e.text);
+        if (p == nullptr) {
+          result_.diagnostics.error(e.location,
+                                    "cannot export '" + internal::brief(e.text) +
+                                        "': no rule derives it and it is not declared" +
+                                        suggestion(e.text, names),
+                                    e.text.size());
+        } else if (p->role == PredicateInfo::Role::kEvent) {
+          result_.diagnostics.error(
+              e.location, "cannot export the event '" + e.text + "': it holds only while fired",
+              e.text.size());
+        } else if (std::find(set.exports_.begin(), set.exports_.end(), e.text) ==
+                   set.exports_.end()) {
+          set.exports_.push_back(e.text);
+        }
+      }
     }
   }
 

@@ -661,11 +661,6 @@ std::string format_number(double v) {
 
 }  // namespace
 
-std::string brief(const std::string& text, std::size_t limit) {
-  if (text.size() <= limit) return text;
-  return text.substr(0, limit) + "...";
-}
-
 std::string to_text(const Node& n) {
   switch (n.kind) {
     case Node::Kind::kInt:

@@ -85,8 +85,6 @@ std::optional<Node> parse_expression(const Text& text, std::vector<SyntaxError>&
 /// The node as the language writes it (for messages and `explain`).
 std::string to_text(const Node& n);
 
-/// `text` cut to at most `limit` characters (with "..." when cut), for quoting input in a
-/// message: a 10 MB token must not become a 10 MB message.
-std::string brief(const std::string& text, std::size_t limit = 60);
+using rules::brief;
 
 }  // namespace scenekb::rules::internal

@@ -1,7 +1,7 @@
 // Rule files and YAML facts files must be text YAML allows: yaml-cpp itself takes any bytes,
 // and read a NUL inside quotes as another character (a fuzzer found a fact that did not read
 // back as itself). What it would misread is a located error instead.
-#include "yaml_text.h"
+#include "scenekb/rules/yaml_text.h"
 
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ Diagnostic only_error(const Diagnostics& d) {
 }
 
 std::string fault_at(std::string_view text) {
-  const auto f = engine::yaml_text_fault(text);
+  const auto f = yaml_text_fault(text);
   return f ? std::to_string(f->line) + ":" + std::to_string(f->column) : "none";
 }
 
@@ -64,7 +64,7 @@ TEST(YamlTextTest, EveryControlCharacterButTabLineFeedAndCarriageReturnIsRefused
     const bool expect_refused = refused.find(static_cast<char>(c)) != std::string::npos;
     Diagnostics d;
     const std::string text = "facts:\n  - l('a" + std::string(1, static_cast<char>(c)) + "')\n";
-    EXPECT_EQ(internal::check_yaml_text("f.yaml", text, d), !expect_refused) << "byte " << c;
+    EXPECT_EQ(check_yaml_text("f.yaml", text, d), !expect_refused) << "byte " << c;
     EXPECT_EQ(d.has_errors(), expect_refused) << "byte " << c;
   }
 }
@@ -86,8 +86,7 @@ TEST(YamlTextTest, TheFaultIsTheFirstOffendingByteWhereverItIs) {
 
 TEST(YamlTextTest, MultiByteCharactersAndC1ControlsPass) {
   Diagnostics d;
-  EXPECT_TRUE(
-      internal::check_yaml_text("f.yaml", "- l('caf\u00e9 \u0085 \u009f \U0001F600')\n", d));
+  EXPECT_TRUE(check_yaml_text("f.yaml", "- l('caf\u00e9 \u0085 \u009f \U0001F600')\n", d));
   EXPECT_TRUE(d.empty());
 }
 

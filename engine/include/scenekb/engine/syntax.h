@@ -1,5 +1,6 @@
 // The lexical rules every text form of facts shares: the rule language, facts files, the
-// command line and Engine::parse_atom/format. Writing a fact and reading it back gives the
+// command line and Engine::parse_atom/format. (What YAML allows of a file's bytes is the rule
+// language's: rules/yaml_text.h.) Writing a fact and reading it back gives the
 // same fact; these functions are where that is decided.
 #pragma once
 
@@ -70,18 +71,5 @@ struct QuotedText {
 
 /// The offset of the first byte of `text` that is not part of well-formed UTF-8, if any.
 [[nodiscard]] std::optional<std::size_t> invalid_utf8_at(std::string_view text);
-
-/// The first byte of a YAML file that yaml-cpp would not read as written: one that is not
-/// well-formed UTF-8, or a control character YAML does not allow (below U+0020 other than
-/// tab, line feed and carriage return, or DEL; yaml-cpp misreads a NUL inside quotes). The
-/// C1 controls and U+FFFE/U+FFFF, which YAML disallows too, pass: yaml-cpp reads them as
-/// they are, and quote_symbol writes them so.
-struct TextFault {
-  std::size_t offset = 0;
-  int line = 1;    // 1-based
-  int column = 1;  // 1-based, in bytes
-  std::string message;
-};
-[[nodiscard]] std::optional<TextFault> yaml_text_fault(std::string_view text);
 
 }  // namespace scenekb::engine

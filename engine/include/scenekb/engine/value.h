@@ -25,6 +25,13 @@ class Constant {
   [[nodiscard]] double float_value() const { return std::get<double>(value_); }
 
   friend bool operator==(const Constant&, const Constant&) = default;
+  /// Symbols before integers before doubles, each by its own order: a total order for
+  /// sorting (NaN aside).
+  friend bool operator<(const Constant& a, const Constant& b) { return a.value_ < b.value_; }
+
+  /// As the rule language writes it: a symbol bare or quoted (syntax.h), a number so that it
+  /// reads back as itself (a double always with a '.' or an exponent).
+  [[nodiscard]] std::string to_text() const;
 
  private:
   explicit Constant(std::string name) : value_(std::move(name)) {}

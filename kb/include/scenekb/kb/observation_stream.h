@@ -1,5 +1,6 @@
 // The observation stream: one JSON object per line, so that any detector can feed the world
-// model (schema in docs/world-model.md):
+// model, and perception's output can be recorded once and replayed through the rules many
+// times (schema in docs/world-model.md):
 //
 //   {"t": 0.0, "camera": {"position": [0.0, -0.6, 0.5], "orientation": [w, x, y, z]}}
 //   {"t": 0.1, "recognition": {"source": "linemod_hs", "type": "cube", "color": "red",
@@ -9,12 +10,15 @@
 //               "extents": [ex, ey, ez], "points": 812, "hsv": [h, s, v]}}
 //   {"t": 0.2, "tick": {}}
 //
-// Unknown fields are ignored. A malformed line (not JSON, a missing or mistyped field, a
-// number that is not finite, a negative extent, a zero quaternion, an unknown source, a time
-// earlier than the line before) is reported with its line and column and skipped; the lines
-// after it are read as usual. Blank lines are skipped.
+// write_observation() writes a line that the reader reads back as the same observation.
+// Unknown fields are ignored. A malformed line (not JSON, a key given twice, a missing or
+// mistyped field, what observation_problem() refuses, a source not among those accepted, a
+// time earlier than the line before, a line longer than the limit) is reported with its line
+// (and column, where the JSON syntax is at fault) and skipped; the lines after it are read as
+// usual. Blank lines are skipped.
 #pragma once
 
+#include <cstddef>
 #include <iosfwd>
 #include <optional>
 #include <set>
@@ -23,18 +27,19 @@
 #include <vector>
 
 #include "scenekb/kb/observations.h"
+#include "scenekb/rules/diagnostics.h"
 
 namespace scenekb::kb {
 
-struct StreamProblem {
-  int line = 0;
-  int column = 0;  // 1-based; 0 when the whole line is at fault
-  std::string message;
-};
-
 struct StreamOptions {
-  /// The recognition sources accepted; another is a malformed line.
-  std::set<std::string> sources = {"linemod", "linemod_hs"};
+  /// The recognition sources accepted; empty (the default): any. A recognition of another
+  /// source is a malformed line.
+  std::set<std::string> sources;
+  /// The name diagnostics give the stream ("stream.jsonl:3:1: error: ...").
+  std::string file = "<stream>";
+  /// A longer line is reported and skipped, unread: parsing JSON takes about 17 bytes of
+  /// memory per byte of line, and no observation needs more than a few hundred.
+  std::size_t max_line_bytes = std::size_t{1} << 20;
 };
 
 /// Reads a stream line by line, remembering the last time so that one going backwards is
@@ -43,10 +48,12 @@ class ObservationReader {
  public:
   explicit ObservationReader(StreamOptions options = {});
 
-  /// The observation on line `line`, or nothing (with a problem added, unless the line is
+  /// The observation on line `line`, or nothing (with an error added, unless the line is
   /// blank).
   std::optional<Observation> read_line(std::string_view text, int line,
-                                       std::vector<StreamProblem>& problems);
+                                       rules::Diagnostics& diagnostics);
+
+  [[nodiscard]] const StreamOptions& options() const { return options_; }
 
  private:
   StreamOptions options_;
@@ -58,9 +65,23 @@ struct StreamEntry {
   Observation observation;
 };
 
-/// Every observation of `in`, in order, with its line; the malformed lines' problems in
-/// `problems`.
-std::vector<StreamEntry> read_observations(std::istream& in, std::vector<StreamProblem>& problems,
-                                           StreamOptions options = {});
+/// Reads the next line of `in` into `text` (without its newline), holding at most
+/// `max_bytes` of it: a longer line is read to its end and dropped (`text` empty).
+enum class LineRead { kLine, kTooLong, kEnd };
+LineRead read_bounded_line(std::istream& in, std::string& text, std::size_t max_bytes);
+
+/// Every observation of `in`, in order, with its line; the malformed lines' errors in
+/// `diagnostics`.
+std::vector<StreamEntry> read_observations(std::istream& in, rules::Diagnostics& diagnostics,
+                                           const StreamOptions& options = {});
+
+/// The line (without a newline) that the reader reads back as `observation`, every number
+/// written so that it reads back as the same double. Quaternions are written as they are;
+/// the reader normalises one that is off unit length by more than rounding, so an
+/// observation with unit quaternions (as every one read is) reads back exactly.
+/// @throws std::invalid_argument for what a stream cannot carry: what
+/// observation_problem() names, a camera with one field of view but not the other, text
+/// that is not UTF-8.
+std::string write_observation(const Observation& observation);
 
 }  // namespace scenekb::kb

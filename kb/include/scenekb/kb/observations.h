@@ -16,11 +16,11 @@ namespace scenekb::kb {
 
 /// A recognised object: a detector's match of a known model.
 struct Recognition {
-  std::string source;  // "linemod" or "linemod_hs"
-  std::string type;    // e.g. "cube"
-  std::string color;   // e.g. "red"; "unknown" when the source cannot tell (linemod)
-  std::string size;    // e.g. "small"
-  std::string shape;   // e.g. "box"; "unknown" if not given
+  std::string source;             // the detector's name, e.g. a perception source's
+  std::string type;               // e.g. "cube"
+  std::string color = "unknown";  // e.g. "red"; "unknown" when the source cannot tell
+  std::string size = "unknown";   // e.g. "small"
+  std::string shape = "unknown";  // e.g. "box"
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // the box's centre
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   Eigen::Vector3d extents = Eigen::Vector3d::Zero();
@@ -29,6 +29,7 @@ struct Recognition {
 
 /// A cluster of points above the table, from depth segmentation.
 struct Segment {
+  std::string source;  // the segmenter's name; may be empty
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // of its oriented box
   Eigen::Vector3d extents = Eigen::Vector3d::Zero();
@@ -57,9 +58,18 @@ struct CameraPose {
 /// The end of a frame: time passes, unseen objects may lose confidence.
 struct Tick {};
 
+/// The variant's order is the order the world model takes a frame's observations in: the
+/// camera, the recognitions, the segments, the tick.
 struct Observation {
   double t = 0;
   std::variant<CameraPose, Recognition, Segment, Tick> what;
 };
+
+/// Why the world model cannot take `observation`, or empty if it can: a number that is not
+/// finite (the time too), a zero quaternion or one too large to normalise, a negative extent,
+/// a similarity outside 0..1, a segment of fewer than 1 or more than 10^15 points, a field of
+/// view outside (0, 180) degrees, an empty source, type, colour, size or shape of a
+/// recognition (`unknown` is the word for what a source cannot tell).
+[[nodiscard]] std::string observation_problem(const Observation& observation);
 
 }  // namespace scenekb::kb

@@ -10,12 +10,14 @@
 //
 // The rule file is the policy; this class only translates. Its contract with the file is
 // four events (docs/world-model.md): recognition/15, segment/14, camera_moved/9 and tick/0,
-// and the predicates it reads back (object, type, color, size, pose, confidence, in_scene,
-// inView, on, onTable, near). Not thread-safe, like the engine.
+// the predicates it reads back into ObjectState (object, type, color, size, pose, extents,
+// confidence, last_seen, in_scene, inView), and the relations the file exports
+// (`export: [on, onTable, near]`). Not thread-safe, like the engine.
 #pragma once
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -36,27 +38,50 @@ class RuleFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// What the model believes about one object.
+/// What the model believes about one object, read back from the rule file's predicates
+/// (object, type, color, size, pose, extents, confidence, last_seen, in_scene, inView); what
+/// the file has no fact of keeps its default.
 struct ObjectState {
   std::string id;
   std::string type, color, size;  // empty if the KB has none
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d extents = Eigen::Vector3d::Zero();
   double confidence = 0;
+  std::optional<double> last_seen;  // seconds
   bool in_scene = false;
   bool in_view = false;
+};
+
+/// A relation that holds: a fact of a predicate the rule file exports (`export:`), such as
+/// on(obj2, obj1) or a user's stack_height(obj1, 3).
+struct Relation {
+  std::string name;
+  std::vector<engine::Constant> args;
+
+  /// As the rule language writes it: "on(obj2, obj1)".
+  [[nodiscard]] std::string to_string() const;
+  friend bool operator==(const Relation&, const Relation&) = default;
+  friend bool operator<(const Relation& a, const Relation& b) {
+    return a.name != b.name ? a.name < b.name : a.args < b.args;
+  }
 };
 
 class WorldModel {
  public:
   /// Loads `rules_path` (and what it includes). @throws RuleFileError.
   explicit WorldModel(const std::string& rules_path, engine::EngineOptions options = {});
+  /// Loads several rule files as one (later ones override parameters of earlier ones and may
+  /// add rules, as `include:` does). @throws RuleFileError, also for none.
+  explicit WorldModel(std::vector<std::string> rule_files, engine::EngineOptions options = {});
   ~WorldModel();
   WorldModel(const WorldModel&) = delete;
   WorldModel& operator=(const WorldModel&) = delete;
 
   /// Fires the observation's event at its time and returns what changed. All or nothing:
-  /// @throws engine::EngineError (a time earlier than the last one, a resource limit), and
-  /// the model is then as it was; RuleFileError if a reload removed the observation's event.
+  /// @throws std::invalid_argument for an observation with an observation_problem();
+  /// engine::EngineError (a time earlier than the last one, a resource limit), and the model
+  /// is then as it was; RuleFileError if a reload removed the observation's event.
   engine::ChangeSet observe(const Observation& observation);
   /// A frame's observations in order; the net change of all of them. If one throws, those
   /// before it stay applied (each observation is one step), and the exception goes on.
@@ -64,8 +89,14 @@ class WorldModel {
 
   /// Every object the model knows (in the scene or remembered), by id.
   [[nodiscard]] std::vector<ObjectState> objects() const;
-  /// The relations that hold, e.g. {"on", "obj2", "obj1"}, {"onTable", "obj1"}, sorted.
-  [[nodiscard]] std::vector<std::vector<std::string>> relations() const;
+  /// The object of that id, as objects() has it; none if the model knows no such object.
+  /// Costs what looking up its attributes costs, not the KB's size.
+  [[nodiscard]] std::optional<ObjectState> object(std::string_view id) const;
+  /// The facts of the exported predicates that hold (rules/tabletop.yaml exports on,
+  /// onTable and near), sorted by name, then arguments.
+  [[nodiscard]] std::vector<Relation> relations() const;
+  /// The predicates the rule file exports, in the order it names them.
+  [[nodiscard]] std::vector<std::string> exported() const;
 
   /// Called with the change set of every observation that changed something.
   using Listener = std::function<void(const engine::ChangeSet&)>;
@@ -88,7 +119,7 @@ class WorldModel {
   /// The dependency graph of facts and justifications, as Graphviz DOT.
   [[nodiscard]] std::string to_dot() const;
 
-  /// Reloads the rule file: only rules and updates that changed are touched (LiveRules). A
+  /// Reloads the rule files: only rules and updates that changed are touched (LiveRules). A
   /// reloaded file that no longer declares one of the four events is applied, and observe()
   /// then throws RuleFileError for that kind of observation.
   rules::LiveRules::Result reload();

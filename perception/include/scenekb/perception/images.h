@@ -8,7 +8,6 @@
 
 #include <Eigen/Core>
 
-#include "scenekb/perception/frame_relations.h"
 #include "scenekb/perception/linemod.h"
 #include "scenekb/perception/rgbd_frame.h"
 #include "scenekb/perception/segmentation.h"
@@ -37,13 +36,25 @@ RgbdFrame read_color_image(const std::string& color_path, const PinholeCamera& c
 void write_rgbd_images(const std::string& depth_path, const std::string& color_path,
                        const RgbdFrame& frame, double depth_scale = 0.001);
 
-/// Writes the frame's colour image with each segment's outline and id, each recognition's
-/// box and model name, and the relations listed in a corner. Unorganized frames have no
-/// image. @throws PerceptionError if the frame is not organized or the file cannot be
-/// written.
-void write_annotated(const std::string& path, const RgbdFrame& frame,
-                     const Segmentation& segmentation,
-                     const std::vector<SegmentRelation>& relations,
-                     const std::vector<Detection>& recognitions = {});
+/// What write_annotated() draws on a frame's colour image.
+struct Annotation {
+  /// Outlined, each in a colour of its own, with its id.
+  std::vector<FoundSegment> segments;
+  /// Their boxes, with the model's name and the similarity.
+  std::vector<Detection> detections;
+  /// Text at a pixel: a world model's object id where the object is, say.
+  struct Label {
+    Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+    std::string text;
+  };
+  std::vector<Label> labels;
+  /// Lines of text in the top left corner: the relations, say.
+  std::vector<std::string> notes;
+};
+
+/// Writes the frame's colour image with the annotation drawn on it. Unorganized frames have
+/// no image. @throws PerceptionError if the frame is not organized or the file cannot be
+/// written; std::invalid_argument for a frame with a frame_problem().
+void write_annotated(const std::string& path, const RgbdFrame& frame, const Annotation& annotation);
 
 }  // namespace scenekb::perception

@@ -16,6 +16,7 @@
 
 #include <Eigen/Geometry>
 
+#include "scenekb/engine/option_problems.h"
 #include "scenekb/kb/observations.h"
 #include "scenekb/perception/mesh.h"
 #include "scenekb/perception/rgbd_frame.h"
@@ -51,6 +52,9 @@ struct RecognizerOptions {
   /// Matches of the same model whose boxes overlap by more than this (intersection over
   /// union, 0..1) are one detection: the best is kept. 1 keeps every match.
   double suppression_iou = 0.3;
+
+  /// Every option out of range, by name (engine/option_problems.h).
+  [[nodiscard]] engine::OptionProblems validate() const;
 };
 
 /// A rectangle of an image's pixels: columns x .. x + width - 1, rows y .. y + height - 1.
@@ -117,13 +121,6 @@ class LinemodRecognizer {
   /// clipped to the image; one with no pixel in it is not accepted.
   [[nodiscard]] std::vector<Detection> accept_by_hs(const RgbdFrame& frame,
                                                     std::vector<Detection> detections) const;
-
-  /// The detection as the world model's observation, in the world frame of `camera`.
-  /// `source` is "linemod" or "linemod_hs"; plain LINE-MOD cannot tell colours apart, so
-  /// its colour is "unknown".
-  [[nodiscard]] kb::Recognition to_recognition(const Detection& detection,
-                                               const kb::CameraPose& camera,
-                                               const std::string& source) const;
 
   [[nodiscard]] const std::vector<ObjectModel>& models() const;
   /// The model of that name. @throws std::out_of_range if there is none.

@@ -1,23 +1,31 @@
 // The perception runner: one camera frame (colour, depth, camera pose, time) in, the world
-// model's observations out, from every source that is enabled and due. Sources run at their
-// own rates, as on the paper's robot, where segmentation is cheap and LINE-MOD is not: a
-// source with a period runs on the first frame at least that long after its last run, and
-// sources can take turns, so that on one core no frame pays for all of them.
+// model's observations out, from an ordered list of sources (source.h), each run when it is
+// due. Sources run at their own rates, as on the paper's robot, where segmentation is cheap
+// and LINE-MOD is not: a source with a period runs on the first frame at least that long
+// after its last run, and sources can take turns, so that on one core no frame pays for all
+// of them.
 //
-//     perception::Perception perception(options, recognizer);
+//     perception::Perception perception(options, recognizer);  // segmentation, LINE-MOD&HS
+//     perception.add(std::make_unique<MarkerSource>(), {.period_s = 0.2});  // one of yours
 //     for (each frame)
 //       model.observe(perception.process(frame, head_pose, t).observations);
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
+#include "scenekb/engine/option_problems.h"
 #include "scenekb/kb/observations.h"
 #include "scenekb/perception/linemod.h"
+#include "scenekb/perception/linemod_source.h"
 #include "scenekb/perception/pose_refinement.h"
 #include "scenekb/perception/rgbd_frame.h"
 #include "scenekb/perception/segmentation.h"
+#include "scenekb/perception/source.h"
 
 namespace scenekb::perception {
 
@@ -28,75 +36,106 @@ struct SourceSchedule {
   /// runs; 0: on that frame. Two sources of one period, started half a period apart, take
   /// turns (segmentation on even frames, LINE-MOD on odd ones).
   double start_after_s = 0;
+
+  /// A period or start that is negative or not a number, by name.
+  [[nodiscard]] engine::OptionProblems validate() const;
 };
 
+/// The standard sources: segmentation, plain LINE-MOD and LINE-MOD&HS, in that order (so
+/// that LINE-MOD searches around the segments). Perception(PerceptionOptions) adds those
+/// enabled; add() appends more.
 struct PerceptionOptions {
   SourceSchedule segmentation;
   /// Plain LINE-MOD (colour unknown) and LINE-MOD&HS. When both are due on a frame, the
   /// matching runs once and the histogram test filters its detections.
   SourceSchedule linemod{false, 0};
   SourceSchedule linemod_hs;
-  double threshold = 0.95;  // LINE-MOD's similarity, 0..1 (the paper's default)
-  /// LINE-MOD searches only around the frame's segments: the rectangle of their pixels,
-  /// grown by `recognition_margin_px` on each side (and then to LINE-MOD's sizes,
-  /// linemod.h). What stands on the table is among the segments, and the rest of the image
-  /// costs time: a frame with no segment is not searched. On a frame where segmentation is
-  /// not due, the segments come from a quick segmentation (`Clustering::euclidean`, its
-  /// segments not reported): it costs a few milliseconds, and touching objects merging
-  /// there does not matter to a search region. With this off, or where no table is found on
-  /// a frame with a camera pose, the whole image is searched (without a camera pose, no
-  /// table means no world frame: process() says what happens then).
+  /// For both LINE-MOD sources (LinemodSourceOptions says what each does).
+  double threshold = 0.95;
   bool recognize_around_segments = true;
   int recognition_margin_px = 16;
-  /// Each detection's template pose refined with ICP against the depth; a detection whose
-  /// refinement does not converge keeps its template pose.
   bool refine_poses = true;
+  /// The segmentation's, the table's (the runner's: see Perception), and, with Euclidean
+  /// clusters, the quick segmentation's that bounds LINE-MOD's search.
   SegmenterOptions segmenter;
   RefinementOptions refinement;
+
+  /// The options of the LINE-MOD source of either kind.
+  [[nodiscard]] LinemodSourceOptions linemod_source(bool hs_test) const;
+  /// Every option out of range, by name ("linemod_hs.period_s", "segmenter.min_points").
+  [[nodiscard]] engine::OptionProblems validate() const;
 };
 
+/// What a frame gave.
 struct FrameResult {
   /// In the order the world model takes them: the camera pose, the recognitions, the
-  /// segments, then a tick. Empty when no source was due (a tick would lower the confidence
+  /// segments, then a tick (of each kind, by source in the runner's order and, within a
+  /// source, in its order). Empty when no source was due (a tick would lower the confidence
   /// of objects that no source looked for) or when no world frame could be found.
   std::vector<kb::Observation> observations;
-  bool segmented = false, matched = false;  // which sources ran
-  /// What they found, in the camera frame, for drawing and debugging.
+  /// The names of the sources that ran, in the order they ran.
+  std::vector<std::string> ran;
+  /// What they found, in the camera frame, for drawing and debugging: the table (when it
+  /// was fitted on this frame), the segments sources reported, and each source's
+  /// detections by its name (a LINE-MOD source's in the order of its recognitions).
   std::optional<Table> table;
   std::vector<FoundSegment> segments;
-  std::vector<Detection> linemod, linemod_hs;
+  std::map<std::string, std::vector<Detection>, std::less<>> detections;
+
+  [[nodiscard]] bool did_run(std::string_view source) const;
+  /// The detections of `source`, or none.
+  [[nodiscard]] const std::vector<Detection>& detections_of(std::string_view source) const;
 };
 
 class Perception {
  public:
-  /// Recognition needs a recognizer; without one, the LINE-MOD sources must be disabled.
-  /// @throws std::invalid_argument for a negative period or start, a threshold outside 0..1, a
-  /// recognition margin outside 0..100000 pixels, or an enabled LINE-MOD source without a
-  /// recognizer.
-  explicit Perception(PerceptionOptions options,
+  /// A runner with no source: add them with add(). `table` gives the options of the table
+  /// fit (its plane fields: voxel_size, plane_threshold, ransac_iterations), which every
+  /// source of a frame shares. @throws engine::InvalidOptions for options with a problem.
+  explicit Perception(const SegmenterOptions& table = {});
+  /// The standard sources that `options` enables. Recognition needs a recognizer; without
+  /// one, the LINE-MOD sources must be disabled.
+  /// @throws engine::InvalidOptions (an std::invalid_argument) for options with a problem
+  /// (PerceptionOptions::validate()); std::invalid_argument for an enabled LINE-MOD source
+  /// without a recognizer.
+  explicit Perception(const PerceptionOptions& options,
                       std::shared_ptr<const LinemodRecognizer> recognizer = nullptr);
+  ~Perception();
+  Perception(Perception&&) noexcept;
+  Perception& operator=(Perception&&) noexcept;
+
+  /// Appends a source, run after those added before it. A disabled schedule keeps it in
+  /// the list without running it.
+  /// @throws std::invalid_argument for no source, a name that is empty or already a
+  /// source's, or a schedule with a problem (validate()).
+  void add(std::unique_ptr<Source> source, SourceSchedule schedule = {});
+  /// The sources' names, in the order they run.
+  [[nodiscard]] std::vector<std::string> sources() const;
 
   /// The observations of `frame`, taken at time `t` (seconds, never decreasing) from
   /// `camera`, in the world frame. Without a camera pose the world frame is the table's
-  /// that segmentation fits (segmentation.h): the table is then fitted on every frame where
-  /// a source is due (when segmentation is not due, by the quick segmentation that bounds
-  /// LINE-MOD's search, or by fit_table() alone: each costs a few milliseconds of the full
-  /// segmentation's tens), and a frame where no table is found gives no observations:
-  /// the segmenter has run (`segmented`, if it was due), the recognizers have not, and stay
-  /// due. A source's run counts only once the frame is done: when processing throws, every
-  /// source that was due stays due, and the frame does not count as the last one (nor as
-  /// the first, from which `start_after_s` counts).
-  /// @throws std::invalid_argument for a time earlier than the last frame processed without
-  /// an error, or what the segmenter throws for a malformed frame.
+  /// that the runner fits (segmentation.h), on every frame where a source is due (it costs
+  /// a few milliseconds of a full segmentation's tens, and every source of the frame
+  /// shares it), and a frame where no table is found gives no observations and runs no
+  /// source: they all stay due. A source's run counts only once the frame is done: when
+  /// processing throws, every source that was due stays due, and the frame does not count
+  /// as the last one (nor as the first, from which `start_after_s` counts).
+  /// @throws std::invalid_argument for a time that is not finite or earlier than the last
+  /// frame processed without an error, or a frame with a frame_problem(); what a source
+  /// throws.
   FrameResult process(const RgbdFrame& frame, const std::optional<kb::CameraPose>& camera,
                       double t);
 
-  [[nodiscard]] const PerceptionOptions& options() const { return options_; }
-
  private:
-  PerceptionOptions options_;
-  std::shared_ptr<const LinemodRecognizer> recognizer_;
-  std::optional<double> first_t_, last_t_, last_segmentation_, last_linemod_, last_linemod_hs_;
+  struct Scheduled {
+    std::unique_ptr<Source> source;
+    std::string name;
+    SourceSchedule schedule;
+    std::optional<double> last_run;
+  };
+  SegmenterOptions table_options_;
+  std::vector<Scheduled> sources_;
+  std::optional<double> first_t_, last_t_;
 };
 
 }  // namespace scenekb::perception

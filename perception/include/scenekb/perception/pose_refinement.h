@@ -15,6 +15,7 @@
 
 #include <Eigen/Geometry>
 
+#include "scenekb/engine/option_problems.h"
 #include "scenekb/perception/mesh.h"
 #include "scenekb/perception/rgbd_frame.h"
 
@@ -48,6 +49,10 @@ struct RefinementOptions {
   /// turn more than max_rotation_deg: a larger step means ICP slid onto something else.
   double max_translation = 0.05;
   double max_rotation_deg = 30.0;
+
+  bool operator==(const RefinementOptions&) const = default;
+  /// Every option out of range, by name (engine/option_problems.h).
+  [[nodiscard]] engine::OptionProblems validate() const;
 };
 
 struct RefinedPose {
@@ -65,7 +70,8 @@ struct RefinedPose {
 };
 
 /// Refines `initial` (the model in the camera frame) against the frame's points.
-/// @throws std::invalid_argument for an empty mesh or options out of range.
+/// @throws std::invalid_argument for an empty mesh; engine::InvalidOptions (an
+/// invalid_argument) for options with a problem (validate()).
 RefinedPose refine_pose(const RgbdFrame& frame, const TriangleMesh& mesh,
                         const Eigen::Isometry3d& initial, const RefinementOptions& options = {});
 

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -23,6 +24,9 @@ struct Intrinsics {
   /// Full field of view, degrees.
   [[nodiscard]] double horizontal_fov_deg() const;
   [[nodiscard]] double vertical_fov_deg() const;
+  /// The pixel (column, row) where a point of the camera frame appears; none for a point
+  /// not in front of the camera. Not clipped to the image.
+  [[nodiscard]] std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& point) const;
 };
 
 using Rgb = std::array<std::uint8_t, 3>;
@@ -38,6 +42,14 @@ struct RgbdFrame {
   [[nodiscard]] bool organized() const { return height > 1; }
   [[nodiscard]] std::size_t size() const { return points.size(); }
 };
+
+/// Why code that indexes the frame by pixel could not read it safely, or empty if it can: a
+/// negative width or height, width x height other than the number of points, points and
+/// colours of different counts, or intrinsics of another image size. A frame is plain data
+/// that anyone can fill in; every function that takes one checks it first.
+[[nodiscard]] std::string frame_problem(const RgbdFrame& frame);
+/// @throws std::invalid_argument "`caller`: `frame_problem(frame)`" if there is a problem.
+void require_valid(const RgbdFrame& frame, const char* caller);
 
 /// Builds the frame of a depth image (metres, 0 or NaN where missing) and its registered
 /// colour image, both `intrinsics.width` x `intrinsics.height`, row by row.

@@ -15,6 +15,7 @@
 
 #include <Eigen/Geometry>
 
+#include "scenekb/engine/option_problems.h"
 #include "scenekb/kb/observations.h"
 #include "scenekb/perception/rgbd_frame.h"
 
@@ -80,6 +81,10 @@ struct SegmenterOptions {
   /// down to the plane, where its removed points were. Off: boxes start at their lowest kept
   /// point.
   bool complete_to_table = true;
+
+  bool operator==(const SegmenterOptions&) const = default;
+  /// Every option out of range, by name (engine/option_problems.h).
+  [[nodiscard]] engine::OptionProblems validate() const;
 };
 
 /// The table the objects stand on.

@@ -78,6 +78,10 @@ std::string format(const Diagnostic& d, const SourceTexts& sources);
 /// Every diagnostic, then "N errors, M warnings" when there is any.
 std::string format(const Diagnostics& ds, const SourceTexts& sources);
 
+/// `text` cut to at most `limit` characters (with "..." when cut), for quoting input in a
+/// message: a 10 MB token must not become a 10 MB message.
+std::string brief(const std::string& text, std::size_t limit = 60);
+
 /// The candidate closest to `word` by edit distance, if it is close enough to be a likely typo
 /// (at most a third of the word's length, and at least 1), else empty.
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);

@@ -39,6 +39,14 @@ struct FactsFile {
 /// YAML. Problems go to `diagnostics`; what could be read is returned.
 FactsFile parse_facts(const std::string& path, const std::string& text, Diagnostics& diagnostics);
 
+/// Reads the facts file at `path` (a regular file, pipe or device, at most `max_bytes` of
+/// it) and parses it, checked against `rules` when given. Its problems go to `diagnostics`,
+/// and, if there are any, its text to `sources` so they can be quoted. Nothing when the file
+/// cannot be read.
+std::optional<FactsFile> read_facts_file(const std::string& path, std::size_t max_bytes,
+                                         const RuleSet* rules, Diagnostics& diagnostics,
+                                         SourceTexts& sources);
+
 /// Checks entries against a rule set: unknown predicates are warnings (nothing reads them),
 /// wrong arities and argument types are errors, an event listed as a fact (or a fact as an
 /// event) is an error.

@@ -47,6 +47,9 @@ class RuleSet {
   [[nodiscard]] const std::vector<std::string>& files() const { return files_; }
   /// How many strata the derivation rules form (1 when nothing is negated).
   [[nodiscard]] int strata() const { return strata_; }
+  /// The predicates the files' `export:` sections name, in the order first written (an
+  /// included file's first): what a world model reports as the scene's relations.
+  [[nodiscard]] const std::vector<std::string>& exports() const { return exports_; }
 
   /// Declares the predicates (arities, functional keys) and adds every rule and update to
   /// `engine`. @throws engine::EngineError if the engine rejects something (it should not: the
@@ -62,6 +65,7 @@ class RuleSet {
   std::vector<Param> params_;
   std::vector<PredicateInfo> predicates_;
   std::vector<std::string> files_;
+  std::vector<std::string> exports_;
   int strata_ = 1;
 };
 

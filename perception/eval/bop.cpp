@@ -1,4 +1,4 @@
-#include "scenekb/perception/bop.h"
+#include "eval/bop.h"
 
 #include <cstdio>
 #include <filesystem>

@@ -1,4 +1,4 @@
-#include "scenekb/perception/detection_score.h"
+#include "eval/detection_score.h"
 
 #include <algorithm>
 #include <limits>

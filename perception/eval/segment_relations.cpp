@@ -1,4 +1,4 @@
-#include "scenekb/perception/frame_relations.h"
+#include "eval/segment_relations.h"
 
 #include <algorithm>
 #include <map>
@@ -40,11 +40,11 @@ std::vector<SegmentRelation> relate_segments(const Segmentation& segmentation,
     const int id = segment_at(segmentation, o.position);
     if (id != 0) segment_of[o.id] = id;
   }
-  for (const std::vector<std::string>& r : model.relations()) {
-    SegmentRelation relation{r.front(), {}};
+  for (const kb::Relation& r : model.relations()) {
+    SegmentRelation relation{r.name, {}};
     bool all_known = true;
-    for (std::size_t k = 1; k < r.size(); ++k) {
-      auto it = segment_of.find(r[k]);
+    for (const engine::Constant& a : r.args) {
+      auto it = a.is_symbol() ? segment_of.find(a.symbol_name()) : segment_of.end();
       if (it == segment_of.end()) {
         all_known = false;
         break;

@@ -1,6 +1,7 @@
-// The relations of a single frame: its segments observed by a fresh world model (the rule
-// file decides on/onTable/near, and which segments are objects), read back in terms of the
-// segments' ids. What `scenekb perceive` prints, and what the real-data tests check.
+// The relations of a single frame in terms of its segments, for scoring against ground truth
+// that knows segments' points (the mOSD labels, the synthetic studies' boxes): the segments
+// observed by a fresh world model, and each object the rule file made of a segment named by
+// that segment's id.
 #pragma once
 
 #include <string>

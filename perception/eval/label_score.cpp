@@ -1,4 +1,4 @@
-#include "scenekb/perception/label_score.h"
+#include "eval/label_score.h"
 
 #include <map>
 #include <stdexcept>

@@ -1,0 +1,340 @@
+#include "replay_command.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <set>
+#include <vector>
+
+#include "run_limits.h"
+#include "scenekb/kb/json_export.h"
+#include "scenekb/kb/observation_stream.h"
+#include "scenekb/kb/world_model.h"
+#include "scenekb/rules/query.h"
+#include "validators.h"
+
+namespace scenekb::cli {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+const char* kind(const kb::Observation& o) {
+  if (std::holds_alternative<kb::Recognition>(o.what)) return "recognition";
+  if (std::holds_alternative<kb::Segment>(o.what)) return "segment";
+  if (std::holds_alternative<kb::CameraPose>(o.what)) return "camera";
+  return "tick";
+}
+
+// The change set as sorted atom strings, IN and OUT apart.
+void split(const kb::WorldModel& model, const engine::ChangeSet& changes,
+           std::vector<std::string>& in, std::vector<std::string>& out) {
+  for (engine::Change c : changes) (c.in ? in : out).push_back(model.engine().format(c.atom));
+  std::sort(in.begin(), in.end());
+  std::sort(out.begin(), out.end());
+}
+
+void print_text(const kb::WorldModel& model, int step, const kb::Observation& o,
+                const std::vector<std::string>& in, const std::vector<std::string>& out,
+                std::ostream& os) {
+  os << "step " << step << " t=" << engine::format_term(engine::Term::real(o.t), {}) << " "
+     << kind(o) << ": " << in.size() << " in, " << out.size() << " out\n";
+  for (const std::string& a : in) os << "  +" << a << "\n";
+  for (const std::string& a : out) os << "  -" << a << "\n";
+  for (const kb::ObjectState& s : model.objects()) {
+    os << "  " << s.id << " " << (s.type.empty() ? "?" : s.type) << " "
+       << (s.color.empty() ? "?" : s.color) << " " << (s.size.empty() ? "?" : s.size)
+       << " confidence " << engine::format_term(engine::Term::real(s.confidence), {})
+       << (s.in_scene ? " in scene" : " remembered") << (s.in_view ? ", in view" : "") << "\n";
+  }
+  std::string relations;
+  for (const kb::Relation& r : model.relations())
+    relations += (relations.empty() ? "" : " ") + r.to_string();
+  os << "  relations: " << (relations.empty() ? "none" : relations) << "\n";
+}
+
+std::string history_text(const kb::WorldModel& model, const std::string& id) {
+  const std::vector<engine::UpdateRecord> records = model.history(id);
+  std::string s = "history of " + id + ": " + std::to_string(records.size()) + " update" +
+                  (records.size() == 1 ? "" : "s") + "\n";
+  for (const engine::UpdateRecord& r : records) s += r.to_string();
+  return s;
+}
+
+Json history_json(const kb::WorldModel& model, const std::string& id) {
+  Json out = Json::array();
+  for (const engine::UpdateRecord& r : model.history(id)) {
+    Json j;
+    j["update"] = r.update;
+    j["alternative"] = r.alternative;
+    j["at"] = r.location.to_string();
+    j["event"] = r.event;
+    j["source"] = r.event_source;
+    if (r.time) j["t"] = *r.time;
+    j["bindings"] = Json::object();
+    for (const auto& [name, value] : r.bindings) j["bindings"][name] = value;
+    j["conditions"] = r.conditions;
+    j["actions"] = r.actions;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+// The ids whose ObjectState the change may have changed: the first argument of every fact
+// that went in or out (ObjectState reads only facts about the object, with its id first).
+std::set<std::string> touched(const kb::WorldModel& model, const engine::ChangeSet& changes) {
+  std::set<std::string> ids;
+  const engine::Engine& e = model.engine();
+  for (engine::Change c : changes)
+    if (!c.atom.args.empty() && c.atom.args[0].is_symbol())
+      ids.insert(e.symbols().name(c.atom.args[0].as_symbol()));
+  return ids;
+}
+
+// The exported relations that went in or out, as relation_json writes them.
+void relation_changes(const kb::WorldModel& model, const engine::ChangeSet& changes, Json& in,
+                      Json& out) {
+  const std::vector<std::string> exported = model.exported();
+  const engine::Engine& e = model.engine();
+  std::vector<std::pair<kb::Relation, bool>> found;
+  for (engine::Change c : changes) {
+    const std::string& name = e.predicate_name(c.atom.predicate);
+    if (std::find(exported.begin(), exported.end(), name) == exported.end()) continue;
+    kb::Relation r{name, {}};
+    for (engine::Term t : c.atom.args) {
+      if (t.is_symbol()) {
+        r.args.push_back(engine::Constant::symbol(e.symbols().name(t.as_symbol())));
+      } else if (t.is_int()) {
+        r.args.emplace_back(t.as_int());
+      } else {
+        r.args.emplace_back(t.as_float());
+      }
+    }
+    found.emplace_back(std::move(r), c.in);
+  }
+  std::sort(found.begin(), found.end());
+  for (const auto& [r, went_in] : found) (went_in ? in : out).push_back(kb::relation_json(r));
+}
+
+class ReplayCommand : public Command {
+ public:
+  [[nodiscard]] std::string name() const override { return "replay"; }
+  [[nodiscard]] std::string summary() const override {
+    return "run an observation stream (JSON lines) through a world model, step by step";
+  }
+
+  void declare(CLI::App& app) override {
+    app.add_option("--rules", rules_,
+                   "the world model's rule files (later ones override "
+                   "parameters of earlier ones)")
+        ->required()
+        ->type_name("FILE")
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    app.add_option("stream", stream_, "the observations, one JSON object a line; - for stdin")
+        ->required()
+        ->type_name("STREAM");
+    app.add_flag("--json", json_, "one JSON object per step: the KB after it");
+    app.add_flag("--changes", changes_,
+                 "with --json: what each step changed (objects, relations), not the whole KB")
+        ->needs(app.get_option("--json"));
+    limits_.declare_input(app, "a stream");
+    app.add_option("--max-line-bytes", max_line_bytes_, "report and skip a longer line")
+        ->capture_default_str()
+        ->check(kPositiveCount);
+    limits_.declare_engine(app);
+    limits_.declare_explain_depth(app);
+    CLI::Option* explain =
+        app.add_option("--explain", explain_, "explain this fact ...")->type_name("FACT");
+    CLI::Option* at = app.add_option("--at", at_, "... after this step (a line of the stream)")
+                          ->type_name("STEP")
+                          ->check(kPositiveCount);
+    app.add_option("--history", history_,
+                   "what updates did to this object (after --at STEP, or the last step)")
+        ->type_name("ID");
+    explain->needs(at);
+  }
+
+  int run(Io& io) override {
+    if (at_ && !explain_ && !history_) {
+      io.err << "scenekb: error: --at needs --explain or --history: there is nothing to show\n";
+      return 2;
+    }
+    std::unique_ptr<kb::WorldModel> model;
+    try {
+      model = std::make_unique<kb::WorldModel>(rules_, limits_.engine_options());
+    } catch (const kb::RuleFileError& e) {
+      io.err << e.what();
+      return 1;
+    }
+    // The fact to explain is checked against the rules before the stream is read; it is
+    // looked up, not interned, at its step (asking must not change what is asked about).
+    if (explain_) {
+      try {
+        rules::check_ground_atom(*explain_, model->engine(), nullptr, "<--explain>");
+      } catch (const rules::QueryError& e) {
+        io.err << e.formatted();
+        return 2;
+      }
+    }
+    std::ifstream file;
+    std::istream* in = &io.in;
+    if (stream_ != "-") {
+      // A regular file of bounded size: a directory, /dev/zero or a FIFO that never ends
+      // would otherwise hang the replay.
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(stream_, ec)) {
+        io.err << stream_ << ": error: not a regular file, so not an observation stream\n";
+        return 1;
+      }
+      if (const auto size = std::filesystem::file_size(stream_, ec);
+          !ec && size > limits_.max_input_bytes) {
+        io.err << stream_ << ": error: " << size << " bytes, more than --max-input-bytes ("
+               << limits_.max_input_bytes << ")\n";
+        return 1;
+      }
+      file.open(stream_, std::ios::binary);
+      if (!file) {
+        io.err << stream_ << ": error: cannot read the observation stream\n";
+        return 1;
+      }
+      in = &file;
+    }
+    return replay(*model, *in, io);
+  }
+
+ private:
+  int replay(kb::WorldModel& model, std::istream& in, Io& io) {
+    kb::StreamOptions stream_options;
+    stream_options.file = stream_ == "-" ? "<stdin>" : stream_;
+    stream_options.max_line_bytes = max_line_bytes_;
+    kb::ObservationReader reader(stream_options);
+    bool skipped = false;
+    bool explained = false;
+    std::size_t bytes = 0;
+    const auto skip = [&](rules::Diagnostic d) {
+      d.message += " (line skipped)";
+      io.err << rules::format(d, {});
+      skipped = true;
+    };
+    std::string text;
+    for (int line = 1;; ++line) {
+      const kb::LineRead read = kb::read_bounded_line(in, text, max_line_bytes_);
+      if (read == kb::LineRead::kEnd) break;
+      bytes += text.size() + 1;
+      if (bytes > limits_.max_input_bytes) {  // standard input has no size to check first
+        io.err << stream_options.file << ": error: more than --max-input-bytes ("
+               << limits_.max_input_bytes << "): the rest is not read\n";
+        return 1;
+      }
+      if (read == kb::LineRead::kTooLong) {
+        skip({rules::Severity::kError,
+              {stream_options.file, line, 1},
+              "a line longer than --max-line-bytes (" + std::to_string(max_line_bytes_) + ")"});
+        continue;
+      }
+      rules::Diagnostics problems;
+      std::optional<kb::Observation> o = reader.read_line(text, line, problems);
+      for (const rules::Diagnostic& d : problems.all()) skip(d);
+      if (!o) continue;
+      engine::ChangeSet changes;
+      try {
+        changes = model.observe(*o);
+      } catch (const engine::EngineError& e) {
+        skip({rules::Severity::kError, {stream_options.file, line, 1}, e.detail()});
+        continue;
+      }
+      const bool explain_here = explain_ && at_ && *at_ == static_cast<std::size_t>(line);
+      const bool history_here = history_ && at_ && *at_ == static_cast<std::size_t>(line);
+      step(model, line, *o, changes, explain_here, history_here, io.out);
+      explained = explained || explain_here || history_here;
+      if (!io.out) return 1;  // a closed pipe: the caller reports it
+    }
+    if (history_ && !at_) {
+      if (json_) {
+        Json j;
+        j["history"] = history_json(model, *history_);
+        io.out << j.dump() << "\n";
+      } else {
+        io.out << history_text(model, *history_);
+      }
+    }
+    if (at_ && !explained) {
+      io.err << stream_options.file << ": error: --at " << *at_
+             << ": no observation on that line, so nothing was explained\n";
+      return 1;
+    }
+    if (in.bad()) {
+      io.err << stream_options.file << ": error: reading failed\n";
+      return 1;
+    }
+    return skipped ? 1 : 0;
+  }
+
+  void step(const kb::WorldModel& model, int line, const kb::Observation& o,
+            const engine::ChangeSet& changes, bool explain_here, bool history_here,
+            std::ostream& out) const {
+    std::vector<std::string> in_atoms;
+    std::vector<std::string> out_atoms;
+    split(model, changes, in_atoms, out_atoms);
+    if (!json_) {
+      print_text(model, line, o, in_atoms, out_atoms, out);
+      if (explain_here) out << model.explain(*explain_);
+      if (history_here) out << history_text(model, *history_);
+      return;
+    }
+    Json j;
+    j["step"] = line;
+    j["t"] = o.t;
+    if (changes_) {
+      // Only what changed: the objects whose state the step may have changed (each whole),
+      // those that went, and the relations that went in or out.
+      Json objects = Json::array();
+      Json removed = Json::array();
+      for (const std::string& id : touched(model, changes)) {
+        if (std::optional<kb::ObjectState> s = model.object(id)) {
+          objects.push_back(kb::object_json(*s));
+        } else {
+          removed.push_back(id);
+        }
+      }
+      j["objects"] = std::move(objects);
+      j["removed"] = std::move(removed);
+      Json relations_in = Json::array();
+      Json relations_out = Json::array();
+      relation_changes(model, changes, relations_in, relations_out);
+      j["relations_in"] = std::move(relations_in);
+      j["relations_out"] = std::move(relations_out);
+    } else {
+      j["objects"] = kb::objects_json(model);
+      j["relations"] = kb::relations_json(model);
+    }
+    j["in"] = in_atoms;
+    j["out"] = out_atoms;
+    if (explain_here) j["explain"] = model.explain(*explain_);
+    if (history_here) j["history"] = history_json(model, *history_);
+    out << j.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
+  }
+
+  std::vector<std::string> rules_;
+  std::string stream_;
+  bool json_ = false;
+  bool changes_ = false;
+  Limits limits_;
+  std::size_t max_line_bytes_ = kb::StreamOptions{}.max_line_bytes;
+  std::optional<std::string> explain_;
+  std::optional<std::size_t> at_;
+  std::optional<std::string> history_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> replay_command() { return std::make_unique<ReplayCommand>(); }
+
+}  // namespace scenekb::cli

@@ -1,0 +1,37 @@
+#include "run_limits.h"
+
+#include "validators.h"
+
+namespace scenekb::cli {
+
+void Limits::declare_input(CLI::App& app, const std::string& what) {
+  app.add_option("--max-input-bytes", max_input_bytes, "refuse " + what + " larger than this")
+      ->capture_default_str()
+      ->check(kPositiveCount);
+}
+
+void Limits::declare_engine(CLI::App& app) {
+  app.add_option("--max-facts", max_facts, "stop with an error past this many facts")
+      ->capture_default_str()
+      ->check(kPositiveCount);
+  app.add_option("--max-justifications", max_justifications,
+                 "stop with an error past this many derivations")
+      ->capture_default_str()
+      ->check(kPositiveCount);
+}
+
+void Limits::declare_explain_depth(CLI::App& app, const std::string& flag) {
+  app.add_option(flag, explain_depth, "how many derivation steps deep an explanation goes")
+      ->capture_default_str()
+      ->check(kPositiveCount);
+}
+
+engine::EngineOptions Limits::engine_options() const {
+  engine::EngineOptions options;
+  options.max_facts = max_facts;
+  options.max_justifications = max_justifications;
+  options.explain_depth = explain_depth;
+  return options;
+}
+
+}  // namespace scenekb::cli

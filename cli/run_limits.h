@@ -1,0 +1,31 @@
+// The limits every command that reads files or runs rules takes, as options: how large an
+// input may be, how many facts and justifications the engine may hold, how deep `explain`
+// goes. One declaration, so that every command spells and checks them alike.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cstddef>
+#include <string>
+
+#include "scenekb/engine/engine.h"
+
+namespace scenekb::cli {
+
+struct Limits {
+  std::size_t max_input_bytes = std::size_t{1} << 30;
+  std::size_t max_facts = engine::EngineOptions{}.max_facts;
+  std::size_t max_justifications = engine::EngineOptions{}.max_justifications;
+  std::size_t explain_depth = engine::EngineOptions{}.explain_depth;
+
+  /// --max-input-bytes: "refuse `what` larger than this".
+  void declare_input(CLI::App& app, const std::string& what);
+  /// --max-facts and --max-justifications.
+  void declare_engine(CLI::App& app);
+  /// --explain-depth (explain's --depth is the same limit under its own name).
+  void declare_explain_depth(CLI::App& app, const std::string& flag = "--explain-depth");
+
+  [[nodiscard]] engine::EngineOptions engine_options() const;
+};
+
+}  // namespace scenekb::cli

@@ -1,0 +1,139 @@
+#include "scenekb/perception/linemod_source.h"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+#include "frame_context.h"
+#include "segment_objects.h"
+
+namespace scenekb::perception {
+
+namespace {
+
+// The rectangle of the segments' pixels, grown by `margin` on each side; empty for none.
+ImageRegion around(const std::vector<FoundSegment>& segments, int width, int margin) {
+  int x0 = std::numeric_limits<int>::max(), y0 = x0, x1 = -1, y1 = -1;
+  for (const FoundSegment& s : segments)
+    for (int i : s.indices) {
+      x0 = std::min(x0, i % width);
+      x1 = std::max(x1, i % width);
+      y0 = std::min(y0, i / width);
+      y1 = std::max(y1, i / width);
+    }
+  if (x1 < 0) return {};
+  return {x0 - margin, y0 - margin, x1 - x0 + 1 + 2 * margin, y1 - y0 + 1 + 2 * margin};
+}
+
+// Options that match alike: all but the HS test, which filters the matches afterwards.
+bool match_alike(LinemodSourceOptions a, LinemodSourceOptions b) {
+  a.hs_test = b.hs_test = false;
+  return a == b;
+}
+
+}  // namespace
+
+engine::OptionProblems LinemodSourceOptions::validate() const {
+  engine::OptionProblems p;
+  if (!(threshold >= 0 && threshold <= 1)) p.push_back({"threshold", "must be within 0..1"});
+  if (recognition_margin_px < 0 || recognition_margin_px > 100000)
+    p.push_back({"recognition_margin_px", "must be within 0..100000"});
+  engine::add_nested(p, "quick_segmenter", quick_segmenter.validate());
+  engine::add_nested(p, "refinement", refinement.validate());
+  return p;
+}
+
+LinemodSource::LinemodSource(std::shared_ptr<const LinemodRecognizer> recognizer,
+                             LinemodSourceOptions options, std::string name)
+    : recognizer_(std::move(recognizer)), options_(std::move(options)), name_(std::move(name)) {
+  if (!recognizer_) throw std::invalid_argument("LinemodSource: there is no recognizer");
+  engine::require_valid_options("LinemodSourceOptions", options_.validate());
+  if (name_.empty()) name_ = options_.hs_test ? kHsName : kPlainName;
+}
+
+std::vector<kb::Observation> LinemodSource::observe(FrameContext& context) {
+  const RgbdFrame& frame = context.frame();
+  auto& shared = detail::FrameContextAccess::impl(context).linemod_matches;
+  const auto earlier = std::find_if(shared.begin(), shared.end(), [&](const auto& m) {
+    return m.recognizer == recognizer_.get() && match_alike(m.options, options_);
+  });
+
+  // The table the objects stand on, in the camera frame, for the refinement: the frame's,
+  // when it was fitted, or the world's z = 0.
+  RefinementOptions refinement = options_.refinement;
+  if (const std::optional<Table>* table = context.fitted_table(); table && *table) {
+    refinement.support_plane = (*table)->plane;
+  } else {
+    const Eigen::Isometry3d& world_from_camera = context.world_from_camera();
+    const Eigen::Vector3d up = world_from_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d origin = world_from_camera.inverse().translation();
+    refinement.support_plane = Eigen::Vector4d(up.x(), up.y(), up.z(), -up.dot(origin));
+  }
+  auto refine = [&](std::vector<Detection>& detections) {
+    if (!options_.refine_poses) return;
+    for (Detection& d : detections) {
+      const RefinedPose r =
+          refine_pose(frame, *recognizer_->model(d.model).mesh, d.camera_from_model, refinement);
+      if (r.converged) d.camera_from_model = r.camera_from_model;
+    }
+  };
+
+  std::vector<Detection> found;
+  if (earlier != shared.end()) {
+    found = options_.hs_test ? recognizer_->accept_by_hs(frame, earlier->detections)
+                             : earlier->detections;
+  } else {
+    // Where to search: around this frame's segments, from the quick segmentation when no
+    // source before this one segmented it.
+    std::optional<ImageRegion> region;
+    if (options_.recognize_around_segments && context.table()) {
+      if (const std::vector<FoundSegment>* segments = context.segments()) {
+        region = around(*segments, frame.width, options_.recognition_margin_px);
+      } else {
+        region = around(detail::segment_objects(detail::FrameContextAccess::cloud(context), frame,
+                                                *context.table(), options_.quick_segmenter),
+                        frame.width, options_.recognition_margin_px);
+      }
+    }
+    found = region ? recognizer_->detect(frame, options_.threshold, *region)
+                   : recognizer_->detect(frame, options_.threshold);
+    // Refining costs more than the HS test, which needs only the image box: LINE-MOD&HS
+    // refines what it accepts; plain LINE-MOD refines every match, and leaves them for a
+    // LINE-MOD&HS source after it.
+    if (options_.hs_test) {
+      found = recognizer_->accept_by_hs(frame, std::move(found));
+      refine(found);
+    } else {
+      refine(found);
+      shared.push_back({recognizer_.get(), options_, found});
+    }
+  }
+
+  std::vector<kb::Observation> out;
+  out.reserve(found.size());
+  for (const Detection& d : found)
+    out.push_back({context.time(),
+                   to_recognition(*recognizer_, d, context.camera(), name_, options_.hs_test)});
+  context.add_detections(name_, std::move(found));
+  return out;
+}
+
+kb::Recognition to_recognition(const LinemodRecognizer& recognizer, const Detection& d,
+                               const kb::CameraPose& camera, std::string source,
+                               bool colour_known) {
+  const ObjectModel& m = recognizer.model(d.model);
+  const Eigen::Isometry3d world_from_model = camera.world_from_camera() * d.camera_from_model;
+  kb::Recognition r;
+  r.source = std::move(source);
+  r.type = m.type;
+  r.color = colour_known ? m.color : "unknown";
+  r.size = m.size;
+  r.shape = m.shape.empty() ? "unknown" : m.shape;
+  r.position = world_from_model.translation();
+  r.orientation = Eigen::Quaterniond(world_from_model.linear()).normalized();
+  r.extents = m.extents;
+  r.similarity = d.similarity;
+  return r;
+}
+
+}  // namespace scenekb::perception
