@@ -121,6 +121,13 @@ void relation_changes(const kb::WorldModel& model, const engine::ChangeSet& chan
   for (const auto& [r, went_in] : found) (went_in ? in : out).push_back(kb::relation_json(r));
 }
 
+rules::Diagnostic error_at(const std::string& file, int line, std::string message) {
+  rules::Diagnostic d;
+  d.location = {file, line, 1};
+  d.message = std::move(message);
+  return d;
+}
+
 class ReplayCommand : public Command {
  public:
   [[nodiscard]] std::string name() const override { return "replay"; }
@@ -234,9 +241,9 @@ class ReplayCommand : public Command {
         return 1;
       }
       if (read == kb::LineRead::kTooLong) {
-        skip({rules::Severity::kError,
-              {stream_options.file, line, 1},
-              "a line longer than --max-line-bytes (" + std::to_string(max_line_bytes_) + ")"});
+        skip(error_at(
+            stream_options.file, line,
+            "a line longer than --max-line-bytes (" + std::to_string(max_line_bytes_) + ")"));
         continue;
       }
       rules::Diagnostics problems;
@@ -247,7 +254,7 @@ class ReplayCommand : public Command {
       try {
         changes = model.observe(*o);
       } catch (const engine::EngineError& e) {
-        skip({rules::Severity::kError, {stream_options.file, line, 1}, e.detail()});
+        skip(error_at(stream_options.file, line, e.detail()));
         continue;
       }
       const bool explain_here = explain_ && at_ && *at_ == static_cast<std::size_t>(line);

@@ -193,7 +193,8 @@ std::string busy_stream(int blocks) {
     t += 0.1;
     for (int b = 0; b < blocks; ++b) {
       if (frame > 10 && b % 3 == 0) continue;  // taken away: unseen, it leaves
-      const double x = -0.3 + 0.6 * (b % 10) / 9.0, y = -0.2 + 0.1 * (b / 10);
+      const int row = b / 10, column = b % 10;  // rows of ten
+      const double x = -0.3 + 0.6 * column / 9.0, y = -0.2 + 0.1 * row;
       if ((frame + b) % 2 == 0)
         s << R"({"t": )" << t << R"(, "segment": {"centroid": [)" << x << ", " << y
           << R"(, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "points": 500, "hsv": [0, 0.5, 0.5]}})"

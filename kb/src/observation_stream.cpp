@@ -46,7 +46,7 @@ Eigen::Matrix<double, N, 1> numbers(const Json& v, const std::string& what) {
 // written, so that what write_observation() wrote reads back bit for bit.
 Eigen::Quaterniond orientation(const Json& object, const std::string& where) {
   const Eigen::Vector4d q = numbers<4>(field(object, "orientation", where), where + " orientation");
-  const Eigen::Quaterniond out(q[0], q[1], q[2], q[3]);
+  Eigen::Quaterniond out(q[0], q[1], q[2], q[3]);
   const double norm = out.norm();
   if (!std::isfinite(norm) || !(norm > 1e-9) || std::abs(norm - 1) <= 1e-12) return out;
   return out.normalized();

@@ -80,7 +80,7 @@ Perception::Perception(const SegmenterOptions& table) : table_options_(table) {
 }
 
 Perception::Perception(const PerceptionOptions& options,
-                       std::shared_ptr<const LinemodRecognizer> recognizer)
+                       const std::shared_ptr<const LinemodRecognizer>& recognizer)
     : table_options_(options.segmenter) {
   engine::require_valid_options("PerceptionOptions", options.validate());
   if ((options.linemod.enabled || options.linemod_hs.enabled) && !recognizer)

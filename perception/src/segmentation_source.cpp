@@ -20,7 +20,7 @@ kb::Segment in_world(const kb::Segment& segment, const Eigen::Isometry3d& world_
 }  // namespace
 
 SegmentationSource::SegmentationSource(SegmenterOptions options, std::string name)
-    : options_(std::move(options)), name_(std::move(name)) {
+    : options_(options), name_(std::move(name)) {
   detail::check(options_);
 }
 

@@ -177,6 +177,7 @@ class Loader {
   // files declare or derive, and no event (an event holds only while it is fired).
   void check_exports(RuleSet& set) {
     std::vector<std::string> names;
+    names.reserve(set.predicates_.size());
     for (const PredicateInfo& p : set.predicates_) names.push_back(p.name);
     for (const internal::Document& doc : documents_) {
       for (const internal::Text& e : doc.exports) {

@@ -75,7 +75,7 @@ std::string QueryError::formatted() const {
 }
 
 Query Query::parse(std::string_view text, const engine::Engine& engine, const RuleSet* rules,
-                   std::string name) {
+                   const std::string& name) {
   const Node call = checked_call(text, engine, rules, name, false);
   Query q;
   q.predicate_ = call.name;
@@ -148,7 +148,7 @@ std::vector<engine::FactId> Query::facts(const engine::Engine& engine) const {
 }
 
 engine::Atom parse_ground_atom(std::string_view text, engine::Engine& engine, const RuleSet* rules,
-                               std::string name) {
+                               const std::string& name) {
   const Node call = checked_call(text, engine, rules, name, true);
   engine::Atom out;
   out.predicate = *engine.find_predicate(call.name);
@@ -165,7 +165,7 @@ engine::Atom parse_ground_atom(std::string_view text, engine::Engine& engine, co
 }
 
 void check_ground_atom(std::string_view text, const engine::Engine& engine, const RuleSet* rules,
-                       std::string name) {
+                       const std::string& name) {
   (void)checked_call(text, engine, rules, name, true);
 }
 

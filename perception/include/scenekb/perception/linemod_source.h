@@ -66,7 +66,7 @@ class LinemodSource : public Source {
   [[nodiscard]] std::string name() const override { return name_; }
   /// One recognition per detection, in the order of the detections it reports
   /// (FrameContext::add_detections under its name, and so FrameResult::detections).
-  std::vector<kb::Observation> observe(FrameContext& frame) override;
+  std::vector<kb::Observation> observe(FrameContext& context) override;
 
   [[nodiscard]] const LinemodSourceOptions& options() const { return options_; }
   [[nodiscard]] const std::shared_ptr<const LinemodRecognizer>& recognizer() const {

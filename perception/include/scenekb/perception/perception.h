@@ -99,7 +99,7 @@ class Perception {
   /// (PerceptionOptions::validate()); std::invalid_argument for an enabled LINE-MOD source
   /// without a recognizer.
   explicit Perception(const PerceptionOptions& options,
-                      std::shared_ptr<const LinemodRecognizer> recognizer = nullptr);
+                      const std::shared_ptr<const LinemodRecognizer>& recognizer = nullptr);
   ~Perception();
   Perception(Perception&&) noexcept;
   Perception& operator=(Perception&&) noexcept;

@@ -22,7 +22,7 @@ class SegmentationSource : public Source {
 
   [[nodiscard]] std::string name() const override { return name_; }
   /// No segments when the frame has no table.
-  std::vector<kb::Observation> observe(FrameContext& frame) override;
+  std::vector<kb::Observation> observe(FrameContext& context) override;
 
   [[nodiscard]] const SegmenterOptions& options() const { return options_; }
 

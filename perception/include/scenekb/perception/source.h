@@ -94,11 +94,11 @@ class Source {
   /// The source's name: unique among a runner's sources. A recognition it reports carries it
   /// as its `source`, and FrameResult keys its detections by it.
   [[nodiscard]] virtual std::string name() const = 0;
-  /// What the source observes in this frame, in the world frame of `frame.camera()`:
+  /// What the source observes in this frame, in the world frame of `context.camera()`:
   /// recognitions and segments (a source reports no camera pose and no tick: the runner
   /// does). It may throw for a frame it cannot use; the runner then leaves every source
   /// that was due on this frame due on the next.
-  virtual std::vector<kb::Observation> observe(FrameContext& frame) = 0;
+  virtual std::vector<kb::Observation> observe(FrameContext& context) = 0;
 };
 
 }  // namespace scenekb::perception

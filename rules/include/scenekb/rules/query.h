@@ -45,7 +45,7 @@ class Query {
   /// @throws QueryError for text that is not a pattern, a predicate the engine does not know,
   /// another number of arguments than it has, or an argument that is an expression.
   static Query parse(std::string_view text, const engine::Engine& engine,
-                     const RuleSet* rules = nullptr, std::string name = "<query>");
+                     const RuleSet* rules = nullptr, const std::string& name = "<query>");
 
   [[nodiscard]] const std::string& predicate() const { return predicate_; }
   /// Whether `atom` (of the engine parse() was given) matches.
@@ -69,12 +69,12 @@ class Query {
 /// engine knows, with its symbols interned in `engine` (so it can be asked about even if no
 /// fact names them). @throws QueryError as Query::parse does, and for a variable or `_`.
 engine::Atom parse_ground_atom(std::string_view text, engine::Engine& engine,
-                               const RuleSet* rules = nullptr, std::string name = "<atom>");
+                               const RuleSet* rules = nullptr, const std::string& name = "<atom>");
 
 /// Checks `text` as parse_ground_atom() does, interning nothing: for a question asked of an
 /// engine that must not change (what names fresh identifiers take depends on the symbols
 /// known). @throws QueryError.
 void check_ground_atom(std::string_view text, const engine::Engine& engine,
-                       const RuleSet* rules = nullptr, std::string name = "<atom>");
+                       const RuleSet* rules = nullptr, const std::string& name = "<atom>");
 
 }  // namespace scenekb::rules
