@@ -1,7 +1,7 @@
 // scenekb COMMAND ...: the table of commands, the command line parsed with CLI11 (typed
 // options, generated help, a usage error for anything it does not know), and one policy for
 // what goes wrong: exit status 0 done; 1 a problem with the files or the output (or explain
-// of an atom that does not hold); 2 a wrong command line.
+// of an atom that does not hold); 2 a wrong command line; 3 an internal error (a bug).
 #include "cli.h"
 
 #include <CLI/CLI.hpp>
@@ -76,7 +76,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       "--rules may be given several times: later files override parameters of earlier ones.\n"
       "FACTS is YAML (facts: [...], events: [...]) or JSON lines ({\"pred\": ..., \"args\": "
       "[...]}).\n'scenekb COMMAND --help' describes one command. Exit status: 0 done, 1 "
-      "problems in the files, 2 a wrong command line.");
+      "problems in the files, 2 a wrong command line, 3 an internal error (a bug).");
 
   if (!args.empty() && !args[0].starts_with("-") &&
       std::find(names.begin(), names.end(), args[0]) == names.end()) {
@@ -119,6 +119,13 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     return 2;  // CLI11 required one subcommand: not reached
   } catch (const UsageError&) {
     return 2;
+  } catch (const engine::InternalError& e) {
+    // A bug, not bad input: said so, and with a status of its own.
+    err << "scenekb: " << e.what() << "\n";
+    return 3;
+  } catch (const rules::InputError& e) {  // a file with errors: its located diagnostics
+    err << e.what();
+    return 1;
   } catch (const engine::EngineError& e) {
     err << "scenekb: error: " << e.what() << "\n";
     return 1;

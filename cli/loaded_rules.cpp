@@ -45,12 +45,12 @@ void report_runtime_issues(const engine::Engine& e, const rules::SourceTexts& so
 }  // namespace
 
 const engine::Builtins& domain_builtins() {
-  static const engine::Builtins builtins = [] {
+  static const engine::Builtins kBuiltins = [] {
     engine::Builtins b;
     kb::add_geometry(b);
     return b;
   }();
-  return builtins;
+  return kBuiltins;
 }
 
 rules::LoadOptions load_options(const Limits& limits) {

@@ -304,7 +304,7 @@ class PerceiveCommand : public Command {
       }
       sp::PerceptionOptions options;
       options.segmenter.clustering =
-          clustering_ == "euclidean" ? sp::Clustering::euclidean : sp::Clustering::convex;
+          clustering_ == "euclidean" ? sp::Clustering::kEuclidean : sp::Clustering::kConvex;
       options.threshold = threshold_;
       options.linemod.enabled = recognizer && source_ == sp::LinemodSource::kPlainName;
       options.linemod_hs.enabled = recognizer && source_ == sp::LinemodSource::kHsName;
@@ -327,8 +327,8 @@ class PerceiveCommand : public Command {
       } else {
         print_text(io.out, result, recognitions, model);
       }
-    } catch (const sp::PerceptionError& e) {
-      io.err << "scenekb: error: " << e.what() << "\n";
+    } catch (const rules::InputError& e) {  // a file that cannot be read or used: located
+      io.err << e.what();
       return 1;
     } catch (const std::bad_alloc&) {
       // The inputs are checked against their own headers, but a model file may still ask for
@@ -339,9 +339,6 @@ class PerceiveCommand : public Command {
     } catch (const std::invalid_argument& e) {
       // A model file whose models give no templates (too small to see from the views), say.
       io.err << "scenekb: error: " << e.what() << "\n";
-      return 1;
-    } catch (const kb::RuleFileError& e) {
-      io.err << e.what();
       return 1;
     }
     return 0;

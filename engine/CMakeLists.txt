@@ -9,11 +9,15 @@ add_library(scenekb_engine
   src/compile_update.cpp
   src/dependency_graph.cpp
   src/engine.cpp
+  src/engine_impl.cpp
   src/errors.cpp
   src/explain.cpp
   src/expr.cpp
   src/match.cpp
   src/option_problems.cpp
+  src/literal_variables.cpp
+  src/planner.cpp
+  src/predicate_checkpoint.cpp
   src/premises.cpp
   src/program.cpp
   src/program_eval.cpp

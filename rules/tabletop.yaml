@@ -226,7 +226,7 @@ updates:
 
   # A recognition also names what was not known of the object it is: its colour (`linemod`
   # without HS reports `unknown`) and its size.
-  recognition_names_the_colour:
+  recognition_names_the_color:
     on: recognition(_, _, ?color, _, _, _, _, _, _, _, _, _, _, _, _)
     when:
       - same_in_scene(?o)

@@ -108,12 +108,12 @@ TEST_F(Perceive, AMissingFileIsAnErrorNamingIt) {
   EXPECT_THAT(err_, HasSubstr("/dev/zero"));
 }
 
-TEST_F(Perceive, ASixteenBitImageAsTheColourOneIsRefused) {
+TEST_F(Perceive, ASixteenBitImageAsTheColorOneIsRefused) {
   // Read as colour, OpenCV would scale the depth image down to 8 bits without a word.
   EXPECT_EQ(perceive({"--depth", (dir_ / "depth.png").string(), "--color",
                       (dir_ / "depth.png").string()}),
             1);
-  EXPECT_THAT(err_, HasSubstr("depth.png: a colour image must have 8-bit channels"));
+  EXPECT_THAT(err_, HasSubstr("depth.png: error: a colour image must have 8-bit channels"));
 }
 
 TEST_F(Perceive, APngWhoseHeaderClaimsAHugeImageIsRefusedBeforeDecoding) {
@@ -127,7 +127,7 @@ TEST_F(Perceive, APngWhoseHeaderClaimsAHugeImageIsRefusedBeforeDecoding) {
     out.write(reinterpret_cast<const char*>(head), sizeof head);
   }
   EXPECT_EQ(perceive({"--depth", (dir_ / "depth.png").string(), "--color", huge.string()}), 1);
-  EXPECT_THAT(err_, HasSubstr("huge.png: is 5000x5000, more than the 16777216 pixels"));
+  EXPECT_THAT(err_, HasSubstr("huge.png: error: is 5000x5000, more than the 16777216 pixels"));
 }
 
 TEST_F(Perceive, AWrongCommandLineIsAUsageError) {
@@ -197,7 +197,7 @@ models:
 views: {azimuths: 8, elevations_deg: [35, 45], distances_m: [0.85, 1.0]}
 )";
 
-TEST_F(Perceive, GivenAModelFileItRecognisesTheBoxesAndTellsTheirColours) {
+TEST_F(Perceive, GivenAModelFileItRecognisesTheBoxesAndTellsTheirColors) {
   std::ofstream(dir_ / "models.yaml") << kModels;
   std::vector<std::string> args = pair();
   args.insert(args.end(),
@@ -248,7 +248,7 @@ TEST_F(Perceive, ABadModelFileIsAnErrorAtItsLine) {
   std::vector<std::string> args = pair();
   args.insert(args.end(), {"--models", (dir_ / "models.yaml").string()});
   EXPECT_EQ(perceive(args), 1);
-  EXPECT_THAT(err_, HasSubstr("models.yaml: 3:5: missing 'type'"));
+  EXPECT_THAT(err_, HasSubstr("models.yaml:3:5: error: missing 'type'"));
 }
 
 TEST_F(Perceive, OnARealCaptureOfABoxOnABoxTheUpperIsOnTheLower) {

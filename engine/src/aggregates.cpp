@@ -21,7 +21,7 @@
 #include <unordered_map>
 
 #include "aggregates.h"
-#include "planner.h"
+#include "literal_variables.h"
 #include "store_inline.h"
 #include "text.h"
 

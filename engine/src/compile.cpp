@@ -8,7 +8,9 @@
 #include "scenekb/engine/syntax.h"
 
 #include "engine_impl.h"
+#include "literal_variables.h"
 #include "planner.h"
+#include "predicate_checkpoint.h"
 #include "store_inline.h"
 
 namespace scenekb::engine::internal {

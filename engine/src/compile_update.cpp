@@ -1,6 +1,8 @@
 // Compiling queries and update rules: conjunctions matched against the facts that are IN now.
 #include "engine_impl.h"
+#include "literal_variables.h"
 #include "planner.h"
+#include "predicate_checkpoint.h"
 #include "scenekb/engine/syntax.h"
 
 namespace scenekb::engine::internal {

@@ -142,6 +142,9 @@ struct PredicateData {
 std::uint64_t hash_combine(std::uint64_t seed, std::uint64_t value);
 std::uint64_t hash_atom(PredicateId predicate, std::span<const Term> args);
 
+/// "predicate 'on' has 2 argument(s), got 3": the one message for an atom of the wrong size.
+ArityError arity_mismatch(const PredicateData& predicate, std::size_t given);
+
 class EngineImpl {
  public:
   explicit EngineImpl(EngineOptions options) : options_(std::move(options)) {}

@@ -42,4 +42,8 @@ ResourceLimitError::ResourceLimitError(const std::string& message, std::string l
 ParseError::ParseError(const std::string& message, int column)
     : EngineError("column " + std::to_string(column) + ": " + message), column_(column) {}
 
+InternalError::InternalError(const std::string& what_broke, const char* file, int line)
+    : std::logic_error("internal error (a bug in scenekb, please report it): " + what_broke +
+                       " at " + file + ":" + std::to_string(line)) {}
+
 }  // namespace scenekb::engine

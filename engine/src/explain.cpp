@@ -3,7 +3,7 @@
 
 #include "aggregates.h"
 #include "engine_impl.h"
-#include "planner.h"
+#include "literal_variables.h"
 #include "store_inline.h"
 #include "text.h"
 

@@ -1,72 +1,16 @@
-// The join planner and the helpers rule compilation shares: which variables a literal uses,
-// which it binds, and the order in which a conjunction is evaluated. Internal to the engine.
+// The join planner: the order in which one conjunction (a rule's body, a query, an update's
+// conditions) is evaluated, the indexes each scan uses and the bands and grids that bound it.
+// Internal to the engine.
 #pragma once
 
-#include <algorithm>
-#include <bit>
-#include <cmath>
-#include <set>
 #include <string>
 #include <vector>
 
 #include "bands.h"
+#include "compiled_rule.h"
 #include "engine_impl.h"
-#include "join_cost.h"
 
 namespace scenekb::engine::internal {
-
-// Index masks have a bit per argument: 64-bit masks for at most Engine::kMaxArity = 64.
-static_assert(Engine::kMaxArity <= 64);
-
-inline void pattern_variables(const Pattern& p, std::vector<std::string>& out) {
-  for (const PatternArg& a : p.args) {
-    if (a.kind() == PatternArg::Kind::kVariable &&
-        std::find(out.begin(), out.end(), a.variable_name()) == out.end()) {
-      out.push_back(a.variable_name());
-    }
-  }
-}
-
-inline std::vector<std::string> literal_variables(const Literal& l) {
-  std::vector<std::string> vars;
-  switch (l.kind) {
-    case Literal::Kind::kPositive:
-    case Literal::Kind::kNegated:
-      pattern_variables(l.pattern, vars);
-      break;
-    case Literal::Kind::kTest:
-      collect_variables(l.expr, vars);
-      break;
-    case Literal::Kind::kAssign:
-      collect_variables(l.expr, vars);
-      if (std::find(vars.begin(), vars.end(), l.variable) == vars.end()) vars.push_back(l.variable);
-      break;
-    case Literal::Kind::kAggregate:
-      // Rules lose their aggregates before planning (split_aggregates); this serves
-      // callers that only collect names.
-      if (l.aggregate) {
-        for (const Literal& inner : l.aggregate->body) {
-          for (std::string& v : literal_variables(inner)) {
-            if (std::find(vars.begin(), vars.end(), v) == vars.end()) vars.push_back(std::move(v));
-          }
-        }
-      }
-      if (std::find(vars.begin(), vars.end(), l.variable) == vars.end()) vars.push_back(l.variable);
-      break;
-  }
-  return vars;
-}
-
-// By value: a caller may pass a temporary as the fallback.
-inline SourceLocation where(const Literal& l, const SourceLocation& fallback) {
-  if (l.location.known()) return l.location;
-  if (l.pattern.location.known()) return l.pattern.location;
-  return fallback;
-}
-
-inline std::string var_text(const std::string& name) {
-  return (name.starts_with("?") ? "" : "?") + name;
-}
 
 /// Plans one conjunction. Derive mode records negated atoms for the out-list (their variables
 /// must all be bound); query mode checks negations against the facts that are IN now.
@@ -89,418 +33,63 @@ class Planner {
   bool create_indexes = true;
 
   /// `delta` is the literal the plan starts from (-1: none); `prebound` are bound on entry.
-  Plan plan(int delta, const std::vector<std::string>& prebound) {
-    delta_ = delta;
-    Plan plan;
-    bound_.assign(slots_.names.size(), 0);
-    for (const std::string& v : prebound) bound_[slots_.add(v)] = 1;
-    std::vector<std::uint32_t> positives;
-    std::vector<std::uint32_t> others;
-    for (std::uint32_t i = 0; i < body_.size(); ++i) {
-      if (static_cast<int>(i) == delta) continue;
-      (body_[i].kind == Literal::Kind::kPositive ? positives : others).push_back(i);
-    }
-    if (delta >= 0) {
-      plan.delta_position = positive_number_[static_cast<std::size_t>(delta)];
-      plan.delta_args = pattern_ops(body_[static_cast<std::size_t>(delta)].pattern, nullptr);
-    }
-    while (true) {
-      emit_ready(others, plan);
-      if (positives.empty()) break;
-      // The scan expected to walk the fewest facts; then the most known arguments; then the
-      // order written. In an empty KB (a rule file loaded before any fact) every estimate is
-      // 0, so the order is the known arguments' and the author's.
-      auto best = positives.begin();
-      double best_cost = scan_cost(*best, others);
-      for (auto it = std::next(positives.begin()); it != positives.end(); ++it) {
-        const double cost = scan_cost(*it, others);
-        if (cost < best_cost || (cost == best_cost && bound_args(*it) > bound_args(*best))) {
-          best = it;
-          best_cost = cost;
-        }
-      }
-      emit_scan(*best, plan, others);
-      positives.erase(best);
-    }
-    if (!others.empty()) {
-      const Literal& l = body_[others.front()];
-      for (const std::string& v : literal_variables(l)) {
-        if (!is_bound(v) && !(l.kind == Literal::Kind::kAssign && v == l.variable)) {
-          throw RuleError("variable " + var_text(v) + " is not bound by any positive condition",
-                          where(l, fallback_));
-        }
-      }
-      throw RuleError("condition cannot be evaluated", where(l, fallback_));
-    }
-    for (const Step& s : plan.steps) {
-      plan.stack_depth = std::max(plan.stack_depth, static_cast<std::size_t>(s.program.max_stack));
-      for (const Band& b : s.bands) {
-        plan.stack_depth = std::max({plan.stack_depth, static_cast<std::size_t>(b.lower.max_stack),
-                                     static_cast<std::size_t>(b.upper.max_stack)});
-      }
-    }
-    return plan;
-  }
+  Plan plan(int delta, const std::vector<std::string>& prebound);
 
-  bool is_bound(const std::string& v) const {
-    int s = slots_.find(v);
-    return s >= 0 && static_cast<std::size_t>(s) < bound_.size() &&
-           bound_[static_cast<std::size_t>(s)];
-  }
+  bool is_bound(const std::string& v) const;
 
  private:
-  int bound_args(std::uint32_t literal) const {
-    int n = 0;
-    for (const PatternArg& a : body_[literal].pattern.args) {
-      if (a.kind() == PatternArg::Kind::kConstant ||
-          (a.kind() == PatternArg::Kind::kVariable && is_bound(a.variable_name()))) {
-        ++n;
-      }
-    }
-    return n;
-  }
+  int bound_args(std::uint32_t literal) const;
 
   // The facts a scan of `literal` would walk, in the KB as it is now (join_cost.h).
-  double scan_cost(std::uint32_t literal, const std::vector<std::uint32_t>& pending) {
-    const Pattern& p = body_[literal].pattern;
-    ScanShape shape;
-    shape.predicate = p.predicate;
-    shape.arity = static_cast<int>(p.args.size());
-    std::vector<Term> constants(p.args.size());
-    bool only_constants = true;
-    for (std::size_t i = 0; i < p.args.size(); ++i) {
-      const PatternArg& a = p.args[i];
-      if (a.kind() == PatternArg::Kind::kConstant) {
-        shape.known |= std::uint64_t{1} << i;
-        constants[i] = to_term(a.constant_value(), engine_.symbols_);
-      } else if (a.kind() == PatternArg::Kind::kVariable && is_bound(a.variable_name())) {
-        shape.known |= std::uint64_t{1} << i;
-        only_constants = false;
-      }
-    }
-    if (shape.known != 0 && only_constants) shape.constant_args = std::span<const Term>(constants);
-    shape.banded = shape.known == 0 && would_band(p, pending);
-    return estimated_scan_rows(engine_, shape);
-  }
+  double scan_cost(std::uint32_t literal, const std::vector<std::uint32_t>& pending);
 
   // A full plan runs once, when its rule is added: a band with constant bounds (`?x < 0.001`
   // on the first scan) would save that one scan but make the predicate keep an ordered index
   // forever. Bands of joins (bounds that read variables) pay for themselves.
-  bool pays(const BandSpec& spec) const {
-    if (delta_ >= 0 || !derive_) return true;
-    std::vector<std::string> bound_vars;
-    if (spec.lower) collect_variables(*spec.lower, bound_vars);
-    if (spec.upper) collect_variables(*spec.upper, bound_vars);
-    return !bound_vars.empty();
-  }
+  bool pays(const BandSpec& spec) const;
 
   // Whether a scan of `p` with no known argument would get a band from a pending test
   // (add_bands, below, decides alike).
-  bool would_band(const Pattern& p, const std::vector<std::uint32_t>& pending) const {
-    auto binds = [&](const std::string& v) {
-      return std::any_of(p.args.begin(), p.args.end(), [&](const PatternArg& a) {
-        return a.kind() == PatternArg::Kind::kVariable && a.variable_name() == v;
-      });
-    };
-    auto known = [&](const std::string& v) { return is_bound(v); };
-    for (std::uint32_t literal : pending) {
-      const Literal& test = body_[literal];
-      if (test.kind != Literal::Kind::kTest) continue;
-      std::vector<std::string> vars;
-      collect_variables(test.expr, vars);
-      if (!std::all_of(vars.begin(), vars.end(),
-                       [&](auto& x) { return is_bound(x) || binds(x); })) {
-        continue;
-      }
-      for (const PatternArg& a : p.args) {
-        if (a.kind() != PatternArg::Kind::kVariable) continue;
-        for (const BandSpec& spec : extract_bands(test.expr, a.variable_name(), known)) {
-          if (pays(spec)) return true;
-        }
-      }
-    }
-    return false;
-  }
+  bool would_band(const Pattern& p, const std::vector<std::uint32_t>& pending) const;
 
-  std::uint32_t constant(const Constant& c) {
-    Term t = to_term(c, engine_.symbols_);
-    auto it = std::find(constants_.begin(), constants_.end(), t);
-    if (it != constants_.end()) return static_cast<std::uint32_t>(it - constants_.begin());
-    constants_.push_back(t);
-    return static_cast<std::uint32_t>(constants_.size() - 1);
-  }
+  std::uint32_t constant(const Constant& c);
 
   /// Ops for matching a fact against `p`; binds new variables. If `key` is given, fills it with
   /// the ops of the arguments known before the match and returns their mask in *key_mask.
   std::vector<ArgOp> pattern_ops(const Pattern& p, std::uint64_t* key_mask,
-                                 std::vector<ArgOp>* key = nullptr) {
-    std::vector<ArgOp> ops;
-    std::uint64_t mask = 0;
-    std::vector<std::uint32_t> newly_bound;
-    for (std::size_t i = 0; i < p.args.size(); ++i) {
-      const PatternArg& a = p.args[i];
-      ArgOp op;
-      if (a.kind() == PatternArg::Kind::kConstant) {
-        op = {ArgOp::Kind::kCheckConst, constant(a.constant_value())};
-        mask |= std::uint64_t{1} << i;
-      } else if (a.kind() == PatternArg::Kind::kWildcard) {
-        op = {ArgOp::Kind::kSkip, 0};
-      } else {
-        std::uint32_t s = slots_.add(a.variable_name());
-        if (s >= bound_.size()) bound_.resize(s + 1, 0);
-        if (bound_[s]) {
-          op = {ArgOp::Kind::kCheckSlot, s};
-          // Only variables bound before this pattern can be index keys.
-          if (std::find(newly_bound.begin(), newly_bound.end(), s) == newly_bound.end()) {
-            mask |= std::uint64_t{1} << i;
-          }
-        } else {
-          op = {ArgOp::Kind::kBind, s};
-          bound_[s] = 1;
-          newly_bound.push_back(s);
-        }
-      }
-      ops.push_back(op);
-      if (key != nullptr && ((mask >> i) & 1U) != 0) key->push_back(op);
-    }
-    if (key_mask != nullptr) *key_mask = mask;
-    return ops;
-  }
+                                 std::vector<ArgOp>* key = nullptr);
 
   // How a step finds the facts matching a pattern whose known arguments are `mask`. A fully
   // known atom is looked up in the atom table, which every fact is in anyway: an index on all
   // arguments would cost a hash-map update each time a fact goes IN or OUT, for nothing.
-  int index_for(PredicateId predicate, std::uint64_t mask, std::size_t arity) {
-    if (mask == 0) return Step::kScanAll;
-    if (std::popcount(mask) == static_cast<int>(arity)) return Step::kProbeAtom;
-    if (create_indexes) return engine_.ensure_index(predicate, mask);
-    const PredicateData& p = engine_.pred(predicate);
-    for (std::size_t i = 0; i < p.indexes.size(); ++i) {
-      if (p.indexes[i].mask == mask) return static_cast<int>(i);
-    }
-    return Step::kScanAll;  // the scan checks every argument anyway
-  }
+  int index_for(PredicateId predicate, std::uint64_t mask, std::size_t arity);
 
-  void emit_scan(std::uint32_t literal, Plan& plan, const std::vector<std::uint32_t>& pending) {
-    const Literal& l = body_[literal];
-    Step step;
-    step.kind = Step::Kind::kScan;
-    step.literal = literal;
-    step.predicate = resolve(l.pattern, where(l, fallback_));
-    const std::vector<char> bound_before = bound_;
-    std::uint64_t mask = 0;
-    step.args = pattern_ops(l.pattern, &mask, &step.key);
-    step.index = index_for(step.predicate, mask, step.args.size());
-    step.position = positive_number_[literal];
-    if (step.index < 0) add_bands(step, pending, bound_before);
-    plan.steps.push_back(std::move(step));
-  }
+  void emit_scan(std::uint32_t literal, Plan& plan, const std::vector<std::uint32_t>& pending);
 
   // For each variable this scan binds, the bounds that pending tests put on it.
   void add_bands(Step& step, const std::vector<std::uint32_t>& pending,
-                 const std::vector<char>& bound_before) {
-    auto known = [&](const std::string& v) {
-      int s = slots_.find(v);
-      return s >= 0 && static_cast<std::size_t>(s) < bound_before.size() &&
-             bound_before[static_cast<std::size_t>(s)];
-    };
-    auto lookup = [&](const std::string& v) { return known(v) ? slots_.find(v) : -1; };
-    for (std::uint32_t arg = 0; arg < step.args.size(); ++arg) {
-      if (step.args[arg].kind != ArgOp::Kind::kBind) continue;
-      const std::string& v = slots_.names[step.args[arg].value];
-      for (std::uint32_t literal : pending) {
-        const Literal& test = body_[literal];
-        if (test.kind != Literal::Kind::kTest) continue;
-        std::vector<std::string> vars;
-        collect_variables(test.expr, vars);
-        if (!std::all_of(vars.begin(), vars.end(), [&](auto& x) { return is_bound(x); })) continue;
-        for (const BandSpec& spec : extract_bands(test.expr, v, known)) {
-          if (!pays(spec)) continue;
-          Band band;
-          band.arg = arg;
-          band.range = create_indexes ? engine_.ensure_range(step.predicate, arg)
-                                      : existing_range(step.predicate, arg);
-          if (band.range < 0) continue;
-          const SourceLocation& loc = where(test, fallback_);
-          if (spec.lower) {
-            band.has_lower = true;
-            band.lower = compile(*spec.lower, lookup, engine_.symbols_, engine_.builtins_, loc);
-            band.lower_linear = LinearForm::of(*spec.lower, lookup);
-          }
-          if (spec.upper) {
-            band.has_upper = true;
-            band.upper = compile(*spec.upper, lookup, engine_.symbols_, engine_.builtins_, loc);
-            band.upper_linear = LinearForm::of(*spec.upper, lookup);
-          }
-          step.bands.push_back(std::move(band));
-        }
-      }
-    }
-    add_grid(step);
-  }
+                 const std::vector<char>& bound_before);
 
   // A band of constant width (`?xa - r <= ?xb <= ?xa + r`: both bounds the same sum of
   // variables, constants apart) on each of two arguments makes a grid of cells half that
   // wide: a scan then visits 3x3 cells (up to 4x4) around the point, a few times the
   // rectangle's own facts, however large the KB. Plans that make no indexes use a grid on the
   // same arguments if one exists, whatever its cells.
-  void add_grid(Step& step) {
-    auto width = [](const Band& b) {
-      if (!b.lower_linear || !b.upper_linear || b.lower_linear->terms != b.upper_linear->terms) {
-        return 0.0;
-      }
-      const double w = b.upper_linear->constant - b.lower_linear->constant;
-      return std::isfinite(w) && w / 2 > 0 ? w : 0.0;  // half of it is a cell's size
-    };
-    for (std::uint32_t x = 0; x < step.bands.size(); ++x) {
-      if (width(step.bands[x]) == 0) continue;
-      for (std::uint32_t y = x + 1; y < step.bands.size(); ++y) {
-        if (width(step.bands[y]) == 0 || step.bands[y].arg == step.bands[x].arg) continue;
-        GridCells cells{step.bands[x].arg, step.bands[y].arg, width(step.bands[x]) / 2,
-                        width(step.bands[y]) / 2};
-        step.grid = create_indexes ? engine_.ensure_grid(step.predicate, cells)
-                                   : existing_grid(step.predicate, cells);
-        if (step.grid < 0) continue;
-        step.grid_x_band = x;
-        step.grid_y_band = y;
-        return;
-      }
-    }
-  }
+  void add_grid(Step& step);
 
-  int existing_grid(PredicateId predicate, const GridCells& cells) const {
-    const PredicateData& p = engine_.pred(predicate);
-    for (std::size_t i = 0; i < p.indexes.size(); ++i) {
-      const std::optional<GridCells>& g = p.indexes[i].grid;
-      if (g && g->x_arg == cells.x_arg && g->y_arg == cells.y_arg) return static_cast<int>(i);
-    }
-    return -1;
-  }
+  int existing_grid(PredicateId predicate, const GridCells& cells) const;
 
   // Emits every test, assignment and negation whose variables are bound, until none is left
   // that can be.
-  void emit_ready(std::vector<std::uint32_t>& others, Plan& plan) {
-    bool progress = true;
-    while (progress) {
-      progress = false;
-      for (auto it = others.begin(); it != others.end();) {
-        if (try_emit(*it, plan)) {
-          it = others.erase(it);
-          progress = true;
-        } else {
-          ++it;
-        }
-      }
-    }
-  }
+  void emit_ready(std::vector<std::uint32_t>& others, Plan& plan);
 
-  bool try_emit(std::uint32_t literal, Plan& plan) {
-    const Literal& l = body_[literal];
-    const SourceLocation& loc = where(l, fallback_);
-    auto lookup = [&](const std::string& v) { return is_bound(v) ? slots_.find(v) : -1; };
-    switch (l.kind) {
-      case Literal::Kind::kPositive:
-        return false;
-      case Literal::Kind::kAggregate:
-        throw RuleError("aggregates are allowed in rules only, not in queries or updates", loc);
-      case Literal::Kind::kTest: {
-        std::vector<std::string> vars;
-        collect_variables(l.expr, vars);
-        if (!std::all_of(vars.begin(), vars.end(), [&](auto& v) { return is_bound(v); })) {
-          return false;
-        }
-        Step step;
-        step.kind = Step::Kind::kTest;
-        step.literal = literal;
-        step.program = compile(l.expr, lookup, engine_.symbols_, engine_.builtins_, loc);
-        step.shaped = ShapedTest::recognise(l.expr, lookup, engine_.symbols_);
-        plan.steps.push_back(std::move(step));
-        return true;
-      }
-      case Literal::Kind::kAssign: {
-        std::vector<std::string> vars;
-        collect_variables(l.expr, vars);
-        if (!std::all_of(vars.begin(), vars.end(), [&](auto& v) { return is_bound(v); })) {
-          return false;
-        }
-        Step step;
-        step.literal = literal;
-        if (is_bound(l.variable)) {
-          step.kind = Step::Kind::kTest;
-          step.program = compile(equal(Expr::variable(l.variable), l.expr), lookup,
-                                 engine_.symbols_, engine_.builtins_, loc);
-        } else {
-          step.kind = Step::Kind::kAssign;
-          step.program = compile(l.expr, lookup, engine_.symbols_, engine_.builtins_, loc);
-          step.slot = slots_.add(l.variable);
-          if (step.slot >= bound_.size()) bound_.resize(step.slot + 1, 0);
-          bound_[step.slot] = 1;
-        }
-        plan.steps.push_back(std::move(step));
-        return true;
-      }
-      case Literal::Kind::kNegated: {
-        // Wait until every variable that some other condition binds is bound; the rest are
-        // local to the negation (only possible in query mode: derive mode rewrote them).
-        for (const PatternArg& a : l.pattern.args) {
-          if (a.kind() != PatternArg::Kind::kVariable || is_bound(a.variable_name())) continue;
-          if (bound_elsewhere(a.variable_name(), literal)) return false;
-          if (derive_) {
-            throw RuleError(
-                "variable " + var_text(a.variable_name()) + " in a negated condition is not bound",
-                loc);
-          }
-        }
-        Step step;
-        step.kind = Step::Kind::kNegation;
-        step.literal = literal;
-        step.predicate = resolve(l.pattern, loc);
-        // Local variables bind scratch slots inside the negation; undo that afterwards so the
-        // rest of the plan does not see them as bound.
-        std::vector<char> saved = bound_;
-        std::uint64_t mask = 0;
-        step.args = pattern_ops(l.pattern, &mask, &step.key);
-        bound_ = saved;
-        bound_.resize(slots_.names.size(), 0);
-        step.index = index_for(step.predicate, mask, step.args.size());
-        step.position = derive_ ? negated_number_[literal] : -1;
-        plan.steps.push_back(std::move(step));
-        return true;
-      }
-    }
-    return false;
-  }
+  bool try_emit(std::uint32_t literal, Plan& plan);
 
-  int existing_range(PredicateId predicate, std::uint32_t arg) const {
-    const PredicateData& p = engine_.pred(predicate);
-    for (std::size_t i = 0; i < p.ranges.size(); ++i) {
-      if (p.ranges[i].arg == arg) return static_cast<int>(i);
-    }
-    return -1;
-  }
+  int existing_range(PredicateId predicate, std::uint32_t arg) const;
 
-  bool bound_elsewhere(const std::string& v, std::uint32_t except) const {
-    for (std::uint32_t i = 0; i < body_.size(); ++i) {
-      if (i == except) continue;
-      const Literal& l = body_[i];
-      if (l.kind == Literal::Kind::kPositive) {
-        for (const PatternArg& a : l.pattern.args) {
-          if (a.kind() == PatternArg::Kind::kVariable && a.variable_name() == v) return true;
-        }
-      } else if (l.kind == Literal::Kind::kAssign && l.variable == v) {
-        return true;
-      }
-    }
-    return false;
-  }
+  bool bound_elsewhere(const std::string& v, std::uint32_t except) const;
 
-  PredicateId resolve(const Pattern& p, const SourceLocation& loc) {
-    try {
-      return engine_.predicate(p.predicate, static_cast<int>(p.args.size()));
-    } catch (const ArityError& e) {
-      throw ArityError(e.detail(), loc);
-    }
-  }
+  PredicateId resolve(const Pattern& p, const SourceLocation& loc);
 
   EngineImpl& engine_;
   const std::vector<Literal>& body_;
@@ -514,55 +103,6 @@ class Planner {
   const std::vector<int>& negated_number_;
   std::vector<char> bound_;
   int delta_ = -1;
-};
-
-/// Variables bound by a positive condition or an assignment of `body`.
-inline std::set<std::string> binding_variables(const std::vector<Literal>& body) {
-  std::set<std::string> out;
-  for (const Literal& l : body) {
-    if (l.kind == Literal::Kind::kPositive) {
-      for (const PatternArg& a : l.pattern.args) {
-        if (a.kind() == PatternArg::Kind::kVariable) out.insert(a.variable_name());
-      }
-    } else if (l.kind == Literal::Kind::kAssign) {
-      out.insert(l.variable);
-    }
-  }
-  return out;
-}
-
-inline void number_literals(const std::vector<Literal>& body, std::vector<int>& positive,
-                            std::vector<int>& negated) {
-  positive.assign(body.size(), -1);
-  negated.assign(body.size(), -1);
-  int p = 0;
-  int n = 0;
-  for (std::size_t i = 0; i < body.size(); ++i) {
-    if (body[i].kind == Literal::Kind::kPositive) positive[i] = p++;
-    if (body[i].kind == Literal::Kind::kNegated) negated[i] = n++;
-  }
-}
-
-// Restores the predicate table if compilation throws, so a rejected rule leaves no trace.
-class PredicateCheckpoint {
- public:
-  explicit PredicateCheckpoint(EngineImpl& engine)
-      : engine_(engine), size_(engine.predicates_.size()) {}
-  ~PredicateCheckpoint() {
-    if (committed_) return;
-    while (engine_.predicates_.size() > size_) {
-      engine_.predicate_ids_.erase(engine_.predicates_.back().name);
-      engine_.predicates_.pop_back();
-    }
-  }
-  PredicateCheckpoint(const PredicateCheckpoint&) = delete;
-  PredicateCheckpoint& operator=(const PredicateCheckpoint&) = delete;
-  void commit() { committed_ = true; }
-
- private:
-  EngineImpl& engine_;
-  std::size_t size_;
-  bool committed_ = false;
 };
 
 }  // namespace scenekb::engine::internal

@@ -6,6 +6,7 @@
 #include <new>
 
 #include "program.h"
+#include "scenekb/engine/errors.h"
 
 namespace scenekb::engine::internal {
 
@@ -148,7 +149,7 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
           r = Term::integer((in.op == OpCode::kNot) != is_true(a) ? 1 : 0);
           break;
         default:
-          return fail("internal error: bad unary operation");
+          SCENEKB_DEMAND(false, "an unknown unary operation in compiled bytecode");
       }
       stack[sp++] = r;
       continue;
@@ -219,7 +220,7 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
               v = std::max(x, y);
               break;
             default:
-              return fail("internal error: bad binary operation");
+              SCENEKB_DEMAND(false, "an unknown binary operation in compiled bytecode");
           }
           if (overflow) return fail("integer overflow");
           r = Term::integer(v);
@@ -255,7 +256,7 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
             v = std::atan2(x, y);
             break;
           default:
-            return fail("internal error: bad binary operation");
+            SCENEKB_DEMAND(false, "an unknown binary operation in compiled bytecode");
         }
         r = Term::real(v);
         break;

@@ -32,13 +32,13 @@ double number(const Json& v, const std::string& what) {
   return v.get<double>();
 }
 
-template <int N>
-Eigen::Matrix<double, N, 1> numbers(const Json& v, const std::string& what) {
-  if (!v.is_array() || v.size() != N) {
-    throw Malformed{what + " must be a list of " + std::to_string(N) + " numbers"};
+template <int kCount>
+Eigen::Matrix<double, kCount, 1> numbers(const Json& v, const std::string& what) {
+  if (!v.is_array() || v.size() != kCount) {
+    throw Malformed{what + " must be a list of " + std::to_string(kCount) + " numbers"};
   }
-  Eigen::Matrix<double, N, 1> out;
-  for (int i = 0; i < N; ++i) out[i] = number(v[static_cast<std::size_t>(i)], what);
+  Eigen::Matrix<double, kCount, 1> out;
+  for (int i = 0; i < kCount; ++i) out[i] = number(v[static_cast<std::size_t>(i)], what);
   return out;
 }
 

@@ -54,8 +54,9 @@ struct WorldModel::State {
   engine::PredicateId event(const Event& e) const {
     auto p = find(e.name);
     if (!p || engine.arity(*p) != e.arity) {
-      throw RuleFileError(paths.back() + ": the world model needs the event '" + e.name +
-                          "' with " + std::to_string(e.arity) +
+      throw RuleFileError(engine::SourceLocation{paths.back(), 0, 0},
+                          std::string("the world model needs the event '") + e.name + "' with " +
+                          std::to_string(e.arity) +
                           " arguments under 'events:' (see docs/world-model.md)");
     }
     return *p;
@@ -73,11 +74,11 @@ WorldModel::WorldModel(const std::string& rules_path, engine::EngineOptions opti
 WorldModel::WorldModel(std::vector<std::string> rule_files, engine::EngineOptions options)
     : state_(std::make_unique<State>(std::move(options))) {
   State& s = *state_;
-  if (rule_files.empty()) throw RuleFileError("WorldModel: no rule file");
+  if (rule_files.empty()) throw RuleFileError(engine::SourceLocation{}, "WorldModel: no rule file");
   s.paths = std::move(rule_files);
   s.live.emplace(s.engine);
   rules::LiveRules::Result loaded = s.live->load(s.paths);
-  if (!loaded.applied) throw RuleFileError(rules::format(loaded.diagnostics, loaded.sources));
+  if (!loaded.applied) throw RuleFileError(loaded.diagnostics, loaded.sources);
   for (const Event& e : {kRecognition, kSegment, kCameraMoved, kTick}) s.event(e);
 }
 

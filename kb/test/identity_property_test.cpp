@@ -152,12 +152,12 @@ class Reference {
     };
     if (in_scene) {
       Believed& b = objects_.at(*in_scene);
-      const bool name_colour = b.color == kUnknown && r.color != kUnknown;
+      const bool name_color = b.color == kUnknown && r.color != kUnknown;
       const bool name_size = b.size == kUnknown && r.size != kUnknown;
       b.type = r.type;
       place(b);
       b.confidence = std::clamp(b.confidence + kGain, 0.0, 100.0);
-      if (name_colour) b.color = r.color;
+      if (name_color) b.color = r.color;
       if (name_size) b.size = r.size;
     } else if (remembered) {
       Believed& b = objects_.at(*remembered);

@@ -290,7 +290,7 @@ class RandomObservations {
     return Eigen::Quaterniond(n(rng_), n(rng_), n(rng_), n(rng_)).normalized();
   }
   std::string word() {
-    static const char* const pieces[] = {"a",
+    static const char* const kPieces[] = {"a",
                                          "Z",
                                          "0",
                                          " ",
@@ -305,7 +305,7 @@ class RandomObservations {
                                          "\xf0\x9f\x98\x80"};
     std::string w;
     const int n = 1 + static_cast<int>(rng_() % 8);
-    for (int i = 0; i < n; ++i) w += pieces[rng_() % std::size(pieces)];
+    for (int i = 0; i < n; ++i) w += kPieces[rng_() % std::size(kPieces)];
     return w;
   }
   std::mt19937_64 rng_;

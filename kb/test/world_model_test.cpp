@@ -66,7 +66,7 @@ class WorldModelTest : public ::testing::Test {
     return model.observe(Observation{t, r});
   }
   // Plain LINE-MOD: no HS histogram, so it cannot tell the colour.
-  engine::ChangeSet see_without_colour(double x, double y) {
+  engine::ChangeSet see_without_color(double x, double y) {
     Recognition r;
     r.source = "linemod";
     r.type = "cube";
@@ -231,7 +231,7 @@ TEST_F(WorldModelTest, ABlockPutBackGetsItsOldIdAndANewOneANewId) {
   EXPECT_EQ(object("obj2")->color, "green");
 }
 
-TEST_F(WorldModelTest, ARecognitionOfAnotherColourNextToAnObjectIsAnotherObject) {
+TEST_F(WorldModelTest, ARecognitionOfAnotherColorNextToAnObjectIsAnotherObject) {
   look_at({0, 0, 0});
   see("red", 0, 0, 0);
   see("blue", 0.01, 0, 0);  // within the match radius, but blue is not red
@@ -519,9 +519,9 @@ TEST(WorldModelUnknownObjects, ARememberedBlockPutBackIsItselfNotTheUnknownObjec
               ::testing::HasSubstr("update unknown_gives_way"));
 }
 
-TEST_F(WorldModelTest, ARecognitionNamesAColourThatWasUnknown) {
+TEST_F(WorldModelTest, ARecognitionNamesAColorThatWasUnknown) {
   look_at({0, 0, 0});
-  see_without_colour(0, 0);
+  see_without_color(0, 0);
   EXPECT_EQ(object("obj1")->color, "unknown");
   see("red", 0.002, 0, 0);
   EXPECT_EQ(model.objects().size(), 1U);
@@ -532,11 +532,11 @@ TEST_F(WorldModelTest, ARecognitionNamesAColourThatWasUnknown) {
 
 // The runner reports plain LINE-MOD (colour unknown) before LINE-MOD&HS on a frame: a
 // remembered red cube recognised first by plain LINE-MOD is that cube, not a new one.
-TEST_F(WorldModelTest, ACubePutBackTwentyTimesAndSeenFirstWithoutItsColourStaysOneCube) {
+TEST_F(WorldModelTest, ACubePutBackTwentyTimesAndSeenFirstWithoutItsColorStaysOneCube) {
   look_at({0, 0, 0});
   for (int cycle = 0; cycle < 20; ++cycle) {
     for (int frame = 0; frame < 3; ++frame) {
-      see_without_colour(0, 0);
+      see_without_color(0, 0);
       see("red", 0, 0, 0);
       tick();
     }

@@ -2,7 +2,7 @@
 // precision and recall, objects found, segments that merged objects. The figures of
 // docs/perception.md. Usage: mosd_report [--euclidean] [--boxes] [--seed R] [--voxel R]
 // [--ransac-voxel R]
-// [--colour-split DEG] [--colour-importance W] [--tilings 1|2] FILE.pcd...
+// [--color-split DEG] [--color-importance W] [--tilings 1|2] FILE.pcd...
 // --boxes adds each segment's box (bottom, top, footprint) and, for each labelled object, the
 // heights of its labelled points above the fitted plane: what a box's bottom should be.
 #include <algorithm>
@@ -66,17 +66,17 @@ int main(int argc, char** argv) {
   bool boxes = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--euclidean") == 0) {
-      options.clustering = sp::Clustering::euclidean;
+      options.clustering = sp::Clustering::kEuclidean;
     } else if (std::strcmp(argv[i], "--seed") == 0 && i + 1 < argc) {
       options.seed_resolution = std::stod(argv[++i]);
     } else if (std::strcmp(argv[i], "--ransac-voxel") == 0 && i + 1 < argc) {
       options.voxel_size = std::stod(argv[++i]);
     } else if (std::strcmp(argv[i], "--voxel") == 0 && i + 1 < argc) {
       options.voxel_resolution = std::stod(argv[++i]);
-    } else if (std::strcmp(argv[i], "--colour-importance") == 0 && i + 1 < argc) {
-      options.supervoxel_colour_importance = std::stod(argv[++i]);
-    } else if (std::strcmp(argv[i], "--colour-split") == 0 && i + 1 < argc) {
-      options.colour_split_hue_deg = std::stod(argv[++i]);
+    } else if (std::strcmp(argv[i], "--color-importance") == 0 && i + 1 < argc) {
+      options.supervoxel_color_importance = std::stod(argv[++i]);
+    } else if (std::strcmp(argv[i], "--color-split") == 0 && i + 1 < argc) {
+      options.color_split_hue_deg = std::stod(argv[++i]);
     } else if (std::strcmp(argv[i], "--tilings") == 0 && i + 1 < argc) {
       const std::string tilings = argv[++i];
       if (tilings != "1" && tilings != "2") {

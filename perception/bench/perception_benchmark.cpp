@@ -46,7 +46,7 @@ sp::TabletopScene blocks(int n) {
   return scene;
 }
 
-void Render(benchmark::State& state) {
+void BM_Render(benchmark::State& state) {
   const sp::TabletopScene scene = blocks(static_cast<int>(state.range(0)));
   sp::SyntheticCamera camera;
   const auto pose = sp::Head{}.camera_pose();
@@ -56,16 +56,16 @@ void Render(benchmark::State& state) {
     benchmark::DoNotOptimize(frame.frame.points.data());
   }
 }
-BENCHMARK(Render)->Arg(3)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Render)->Arg(3)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
 
-void SegmentSynthetic(benchmark::State& state) {
+void BM_SegmentSynthetic(benchmark::State& state) {
   const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(static_cast<int>(state.range(0))),
                                                            sp::Head{}.camera_pose());
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
     benchmark::DoNotOptimize(sp::segment_tabletop(f.frame));
   }
 }
-BENCHMARK(SegmentSynthetic)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SegmentSynthetic)->Arg(10)->Unit(benchmark::kMillisecond);
 
 std::filesystem::path mosd(const char* name) {
   const char* env = std::getenv("SCENEKB_DATA");
@@ -86,7 +86,7 @@ std::optional<sp::LabelledFrame> real_capture(benchmark::State& state) {
   return sp::read_pcd(path.string());
 }
 
-void SegmentRealCapture(benchmark::State& state, sp::SegmenterOptions options) {
+void BM_SegmentRealCapture(benchmark::State& state, sp::SegmenterOptions options) {
   const std::optional<sp::LabelledFrame> input = real_capture(state);
   if (!input) return;
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
@@ -95,32 +95,32 @@ void SegmentRealCapture(benchmark::State& state, sp::SegmenterOptions options) {
 }
 // `convex_shape_only`: the convex split without colour (no hue cut, supervoxels blind to
 // colour), to show what colour costs.
-sp::SegmenterOptions with(sp::Clustering clustering, bool colour = true) {
+sp::SegmenterOptions with(sp::Clustering clustering, bool color = true) {
   sp::SegmenterOptions o;
   o.clustering = clustering;
-  if (!colour) o.colour_split_hue_deg = o.supervoxel_colour_importance = 0;
+  if (!color) o.color_split_hue_deg = o.supervoxel_color_importance = 0;
   return o;
 }
-BENCHMARK_CAPTURE(SegmentRealCapture, convex, with(sp::Clustering::convex))
+BENCHMARK_CAPTURE(BM_SegmentRealCapture, convex, with(sp::Clustering::kConvex))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(SegmentRealCapture, convex_shape_only, with(sp::Clustering::convex, false))
+BENCHMARK_CAPTURE(BM_SegmentRealCapture, convex_shape_only, with(sp::Clustering::kConvex, false))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(SegmentRealCapture, euclidean, with(sp::Clustering::euclidean))
+BENCHMARK_CAPTURE(BM_SegmentRealCapture, euclidean, with(sp::Clustering::kEuclidean))
     ->Unit(benchmark::kMillisecond);
 
 // The table alone, for a world frame (what the runner does without a camera pose on a frame
 // where segmentation is not due, when it searches the whole image).
-void FitTableRealCapture(benchmark::State& state) {
+void BM_FitTableRealCapture(benchmark::State& state) {
   const std::optional<sp::LabelledFrame> input = real_capture(state);
   if (!input) return;
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
     benchmark::DoNotOptimize(sp::fit_table(input->frame));
   }
 }
-BENCHMARK(FitTableRealCapture)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FitTableRealCapture)->Unit(benchmark::kMillisecond);
 
 // Segmentation and one frame through a fresh world model of the rule file.
-void SingleFramePipeline(benchmark::State& state) {
+void BM_SingleFramePipeline(benchmark::State& state) {
   const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(10), sp::Head{}.camera_pose());
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
     const sp::Segmentation s = sp::segment_tabletop(f.frame);
@@ -128,7 +128,7 @@ void SingleFramePipeline(benchmark::State& state) {
     benchmark::DoNotOptimize(sp::relate_segments(s, model));
   }
 }
-BENCHMARK(SingleFramePipeline)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SingleFramePipeline)->Unit(benchmark::kMillisecond);
 
 // LINE-MOD over a frame of 10 blocks, with 3, 6 or 12 trained models (blocks of four sizes
 // and three colours, 72 views each), and LINE-MOD&HS.
@@ -160,7 +160,7 @@ std::shared_ptr<const sp::LinemodRecognizer> trained(int models) {
   return r;
 }
 
-void Linemod(benchmark::State& state, bool with_hs) {
+void BM_Linemod(benchmark::State& state, bool with_hs) {
   const sp::LinemodRecognizer& recognizer = *trained(static_cast<int>(state.range(0)));
   const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(10), sp::Head{}.camera_pose());
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): benchmark idiom
@@ -169,12 +169,12 @@ void Linemod(benchmark::State& state, bool with_hs) {
   }
   state.counters["templates"] = recognizer.templates();
 }
-BENCHMARK_CAPTURE(Linemod, plain, false)->Arg(3)->Arg(6)->Arg(12)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Linemod, hs, true)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Linemod, plain, false)->Arg(3)->Arg(6)->Arg(12)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Linemod, hs, true)->Arg(3)->Unit(benchmark::kMillisecond);
 
 // Refining one block's pose against the depth, from 2 cm and 8 degrees off, with the table
 // plane known.
-void RefinePose(benchmark::State& state) {
+void BM_RefinePose(benchmark::State& state) {
   const sp::TabletopScene scene = blocks(10);
   const sp::RenderedFrame f = sp::SyntheticCamera().render(scene, sp::Head{}.camera_pose());
   const Eigen::Isometry3d camera_from_world = f.camera.world_from_camera().inverse();
@@ -190,7 +190,7 @@ void RefinePose(benchmark::State& state) {
     benchmark::DoNotOptimize(sp::refine_pose(f.frame, *scene.objects[0].mesh, start, options));
   }
 }
-BENCHMARK(RefinePose)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RefinePose)->Unit(benchmark::kMillisecond);
 
 // The whole runner, every source every frame: segmentation, LINE-MOD and LINE-MOD&HS with
 // N models (searching around the segments, the default), each detection's pose refined. On a
@@ -229,11 +229,11 @@ void run_perception(benchmark::State& state, const sp::RgbdFrame& frame,
   state.counters["slowest_ms"] = std::chrono::duration<double, std::milli>(slowest).count();
 }
 
-void PerceptionRunner(benchmark::State& state) {
+void BM_PerceptionRunner(benchmark::State& state) {
   const sp::RenderedFrame f = sp::SyntheticCamera().render(blocks(10), sp::Head{}.camera_pose());
   run_perception(state, f.frame, f.camera);
 }
-BENCHMARK(PerceptionRunner)
+BENCHMARK(BM_PerceptionRunner)
     ->Args({3, 1, 1, 0})
     ->Args({6, 1, 1, 0})
     ->Args({12, 1, 1, 0})
@@ -242,11 +242,11 @@ BENCHMARK(PerceptionRunner)
     ->Args({12, 2, 2, 1})
     ->Unit(benchmark::kMillisecond);
 
-void PerceptionRunnerRealCapture(benchmark::State& state) {
+void BM_PerceptionRunnerRealCapture(benchmark::State& state) {
   const std::optional<sp::LabelledFrame> input = real_capture(state);
   if (input) run_perception(state, input->frame, std::nullopt);  // the table's frame
 }
-BENCHMARK(PerceptionRunnerRealCapture)
+BENCHMARK(BM_PerceptionRunnerRealCapture)
     ->Args({3, 1, 1, 0})
     ->Args({12, 1, 1, 0})
     ->Args({3, 2, 1, 0})

@@ -4,8 +4,8 @@
 // chosen on (docs/perception.md), so that the real mOSD stacks stay a holdout.
 //
 // Usage: stack_study [--scenes N] [--first-seed S] [--seed-resolution R]
-//                    [--voxel-resolution R] [--concavity DEG] [--colour-split DEG]
-//                    [--colour-importance W] [--tilings 1|2]
+//                    [--voxel-resolution R] [--concavity DEG] [--color-split DEG]
+//                    [--color-importance W] [--tilings 1|2]
 //                    [--quantile Q]
 //                    [--max-widening F] [--verbose]
 // Each seed draws a stack of two or three boxes (random sizes, offsets and turns), one box
@@ -128,8 +128,8 @@ int run(int argc, char** argv) {
   app.add_option("--seed-resolution", options.seed_resolution)->check(finite());
   app.add_option("--voxel-resolution", options.voxel_resolution)->check(finite());
   app.add_option("--concavity", options.concavity_tolerance_deg, "degrees")->check(finite());
-  app.add_option("--colour-importance", options.supervoxel_colour_importance)->check(finite());
-  app.add_option("--colour-split", options.colour_split_hue_deg, "degrees")->check(finite());
+  app.add_option("--color-importance", options.supervoxel_color_importance)->check(finite());
+  app.add_option("--color-split", options.color_split_hue_deg, "degrees")->check(finite());
   int tilings = options.second_tiling ? 2 : 1;
   app.add_option("--tilings", tilings)->check(CLI::Range(1, 2));
   app.add_option("--quantile", options.height_quantile)->check(finite());

@@ -89,12 +89,12 @@ bool hues_differ(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b,
                  const SegmenterOptions& options) {
   const HueSaturation x = hue_saturation(a.r, a.g, a.b), y = hue_saturation(b.r, b.g, b.b);
   constexpr double kLeastValue = 0.15;  // darker than this, a hue is mostly noise
-  if (x.saturation < options.colour_split_min_saturation ||
-      y.saturation < options.colour_split_min_saturation || x.value < kLeastValue ||
+  if (x.saturation < options.color_split_min_saturation ||
+      y.saturation < options.color_split_min_saturation || x.value < kLeastValue ||
       y.value < kLeastValue)
     return false;
   const double apart = std::abs(x.hue - y.hue);
-  return std::min(apart, 360 - apart) > options.colour_split_hue_deg;
+  return std::min(apart, 360 - apart) > options.color_split_hue_deg;
 }
 
 using SupervoxelMap = std::map<std::uint32_t, pcl::Supervoxel<Point>::Ptr>;
@@ -105,11 +105,11 @@ using SupervoxelMap = std::map<std::uint32_t, pcl::Supervoxel<Point>::Ptr>;
 // of printed colour, say) into its largest neighbour, across a colour edge too. The steps
 // are LCCPSegmentation::segment()'s, with the cut added. `is_convex` is left alone: with a
 // k-factor above 0 (we use 0) a cut edge would still count as convex support.
-class ColourAwareLccp : public pcl::LCCPSegmentation<Point> {
+class ColorAwareLccp : public pcl::LCCPSegmentation<Point> {
  public:
-  void segment_with_colour_cuts(const SegmenterOptions& options) {
+  void segment_with_color_cuts(const SegmenterOptions& options) {
     calculateConvexConnections(sv_adjacency_list_);
-    if (options.colour_split_hue_deg > 0)
+    if (options.color_split_hue_deg > 0)
       for (auto [edge, end] = boost::edges(sv_adjacency_list_); edge != end; ++edge) {
         const std::uint32_t a = sv_adjacency_list_[boost::source(*edge, sv_adjacency_list_)];
         const std::uint32_t b = sv_adjacency_list_[boost::target(*edge, sv_adjacency_list_)];
@@ -135,7 +135,7 @@ class ColourAwareLccp : public pcl::LCCPSegmentation<Point> {
       const auto& properties = sv_adjacency_list_[*edge];
       out.push_back({index.at(a), index.at(b), properties.is_valid,
                      concave(a, b, properties.normal_difference) ||
-                         (options.colour_split_hue_deg > 0 &&
+                         (options.color_split_hue_deg > 0 &&
                           hues_differ(sv_label_to_supervoxel_map_.at(a)->centroid_,
                                       sv_label_to_supervoxel_map_.at(b)->centroid_, options))});
     }
@@ -193,7 +193,7 @@ Tiling convex_split(pcl::SupervoxelClustering<Point>& supervoxels, const Supervo
   supervoxels.getSupervoxelAdjacency(adjacency);
   // Two blocks stacked flush have coplanar faces and no concave edge between them: a strong
   // change of hue cuts them apart where convexity cannot.
-  ColourAwareLccp lccp;
+  ColorAwareLccp lccp;
   lccp.setConcavityToleranceThreshold(static_cast<float>(options.concavity_tolerance_deg));
   lccp.setSanityCheck(true);
   lccp.setSmoothnessCheck(true, static_cast<float>(options.voxel_resolution),
@@ -203,7 +203,7 @@ Tiling convex_split(pcl::SupervoxelClustering<Point>& supervoxels, const Supervo
       std::max(1.0, options.min_segment_share * static_cast<double>(voxels.size())));
   lccp.setMinSegmentSize(min_voxels);
   lccp.setInputSupervoxels(voxels, adjacency);
-  lccp.segment_with_colour_cuts(options);
+  lccp.segment_with_color_cuts(options);
 
   std::map<std::uint32_t, int> index;  // supervoxel label -> 0..n-1
   for (const auto& [label, voxel] : voxels) index.emplace(label, static_cast<int>(index.size()));
@@ -234,7 +234,7 @@ std::vector<std::vector<int>> convex_parts(const Cloud& cloud, const std::vector
                                                static_cast<float>(options.seed_resolution));
   supervoxels.setUseSingleCameraTransform(false);
   supervoxels.setInputCloud(points);
-  supervoxels.setColorImportance(static_cast<float>(options.supervoxel_colour_importance));
+  supervoxels.setColorImportance(static_cast<float>(options.supervoxel_color_importance));
   supervoxels.setSpatialImportance(1.0F);
   supervoxels.setNormalImportance(4.0F);
   SupervoxelMap voxels;

@@ -182,11 +182,11 @@ void write_annotated(const std::string& path, const RgbdFrame& frame,
       if (i >= 0 && i < pixels) mask.at<std::uint8_t>(i / frame.width, i % frame.width) = 255;
     std::vector<std::vector<cv::Point>> outlines;
     cv::findContours(mask, outlines, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-    const auto colour = static_cast<std::size_t>(std::max(s.id - 1, 0)) % std::size(palette);
-    cv::drawContours(image, outlines, -1, palette[colour], 2);
+    const auto color = static_cast<std::size_t>(std::max(s.id - 1, 0)) % std::size(palette);
+    cv::drawContours(image, outlines, -1, palette[color], 2);
     const cv::Rect box = cv::boundingRect(mask);
     cv::putText(image, std::to_string(s.id), cv::Point(box.x, std::max(12, box.y - 4)),
-                cv::FONT_HERSHEY_SIMPLEX, 0.6, palette[colour], 2);
+                cv::FONT_HERSHEY_SIMPLEX, 0.6, palette[color], 2);
   }
   // Text in white with a dark edge, so that it reads over the segments' colours.
   const auto outlined_text = [&](const std::string& text, cv::Point at, double scale) {

@@ -120,13 +120,13 @@ std::vector<kb::Observation> LinemodSource::observe(FrameContext& context) {
 
 kb::Recognition to_recognition(const LinemodRecognizer& recognizer, const Detection& d,
                                const kb::CameraPose& camera, std::string source,
-                               bool colour_known) {
+                               bool color_known) {
   const ObjectModel& m = recognizer.model(d.model);
   const Eigen::Isometry3d world_from_model = camera.world_from_camera() * d.camera_from_model;
   kb::Recognition r;
   r.source = std::move(source);
   r.type = m.type;
-  r.color = colour_known ? m.color : "unknown";
+  r.color = color_known ? m.color : "unknown";
   r.size = m.size;
   r.shape = m.shape.empty() ? "unknown" : m.shape;
   r.position = world_from_model.translation();

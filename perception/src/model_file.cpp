@@ -4,8 +4,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <cstdint>
 #include <set>
 #include <string>
+#include <system_error>
 
 #include <yaml-cpp/yaml.h>
 
@@ -16,15 +18,22 @@ namespace scenekb::perception {
 
 namespace {
 
-// Mistakes in the file carry where they are; PerceptionError's path is the file.
+// A mistake ends the entry it is in (a model, the views), not the file: every entry is read,
+// and all the mistakes are reported at once.
+struct Abandon {};
+
+// The largest model file read: a page of models is a few kilobytes.
+constexpr std::uintmax_t kMostModelFileBytes = std::uintmax_t{16} << 20;
+
 class Reader {
  public:
   explicit Reader(std::string path) : path_(std::move(path)) {}
 
+  // Records the mistake at `at` and abandons the entry.
   [[noreturn]] void fail(const YAML::Node& at, const std::string& message) const {
     const YAML::Mark m = at.Mark();
-    throw PerceptionError(
-        path_, std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": " + message);
+    diagnostics_.error({path_, m.line + 1, m.column + 1}, message);
+    throw Abandon{};
   }
 
   // yaml-cpp keeps the first of two equal keys and drops the second without a word: a
@@ -112,7 +121,15 @@ class Reader {
       std::filesystem::path file(mesh.as<std::string>());
       if (file.is_relative()) file = std::filesystem::path(path_).parent_path() / file;
       const double scale = n["scale"] ? number(n["scale"], "scale", true) : 1.0;
-      auto loaded = std::make_shared<TriangleMesh>(load_ply(file.string(), scale));
+      std::shared_ptr<TriangleMesh> loaded;
+      try {
+        loaded = std::make_shared<TriangleMesh>(load_ply(file.string(), scale));
+      } catch (const PerceptionError& e) {
+        std::string why;
+        for (const rules::Diagnostic& d : e.diagnostics().all())
+          why += (why.empty() ? "" : "; ") + d.location.to_string() + ": " + d.message;
+        fail(mesh, "the mesh cannot be used: " + why);
+      }
       m.extents = extents_of(*loaded);
       check_size(mesh, "the scaled mesh's largest extent", m.extents.maxCoeff());
       m.mesh = std::move(loaded);
@@ -150,17 +167,41 @@ class Reader {
   }
 
   ModelFile read() const {
-    if (!std::filesystem::is_regular_file(path_))
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path_, ec))
       throw PerceptionError(path_, "is not a regular file");
+    if (const auto size = std::filesystem::file_size(path_, ec); !ec && size > kMostModelFileBytes)
+      throw PerceptionError(path_, std::to_string(size) + " bytes, more than a model file's " +
+                                       std::to_string(kMostModelFileBytes));
     std::ifstream in(path_, std::ios::binary);
     if (!in) throw PerceptionError(path_, "cannot read it");
-    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     if (in.bad()) throw PerceptionError(path_, "cannot read it");
     // Names become symbols of facts: what yaml-cpp would misread is refused first.
-    if (const auto fault = rules::yaml_text_fault(text))
-      throw PerceptionError(path_, std::to_string(fault->line) + ":" +
-                                       std::to_string(fault->column) + ": " + fault->message);
-    const YAML::Node root = YAML::Load(text);
+    if (!rules::check_yaml_text(path_, text, diagnostics_)) refuse(std::move(text));
+    ModelFile file;
+    try {
+      file = entries(YAML::Load(text));
+    } catch (const YAML::Exception& e) {
+      // What the checks do not foresee (YAML syntax, a key that is not a word) still says
+      // where.
+      diagnostics_.error({path_, e.mark.line + 1, e.mark.column + 1}, e.msg);
+    } catch (const Abandon&) {  // the file's own structure: nothing more to read
+    }
+    if (diagnostics_.has_errors()) refuse(std::move(text));
+    return file;
+  }
+
+ private:
+  [[noreturn]] void refuse(std::string text) const {
+    rules::SourceTexts sources;
+    sources.add(path_, std::move(text));
+    diagnostics_.sort();
+    throw PerceptionError(path_, diagnostics_, std::move(sources));
+  }
+
+  // The file's sections, each model read whole or abandoned at its first mistake.
+  ModelFile entries(const YAML::Node& root) const {
     if (!root.IsMap()) fail(root, "a model file must be a map with 'version' and 'models'");
     only_keys(root, {"version", "models", "views"}, "the model file");
     if (!root["version"] || root["version"].as<std::string>() != "1")
@@ -171,11 +212,19 @@ class Reader {
     ModelFile file;
     std::set<std::string> names;
     for (const YAML::Node& n : list) {
-      ObjectModel m = model(n);
-      if (!names.insert(m.name).second) fail(n, "a second model named '" + m.name + "'");
-      file.models.push_back(std::move(m));
+      try {
+        ObjectModel m = model(n);
+        if (!names.insert(m.name).second) fail(n, "a second model named '" + m.name + "'");
+        file.models.push_back(std::move(m));
+      } catch (const Abandon&) {
+      }
     }
-    if (const YAML::Node v = root["views"]) file.views = views(v);
+    if (const YAML::Node v = root["views"]) {
+      try {
+        file.views = views(v);
+      } catch (const Abandon&) {
+      }
+    }
     // Training renders every model from every view: bound it, so that a slip of the
     // keyboard does not cost hours.
     const std::size_t renders = file.models.size() * static_cast<std::size_t>(file.views.azimuths) *
@@ -189,21 +238,13 @@ class Reader {
     return file;
   }
 
- private:
   std::string path_;
+  mutable rules::Diagnostics diagnostics_;
   static constexpr std::size_t kMostRenders = 20000;
 };
 
 }  // namespace
 
-ModelFile read_model_file(const std::string& path) {
-  try {
-    return Reader(path).read();
-  } catch (const YAML::Exception& e) {
-    // What the checks above do not foresee (a key that is not a word, say) still says where.
-    throw PerceptionError(path, std::to_string(e.mark.line + 1) + ":" +
-                                    std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
-}
+ModelFile read_model_file(const std::string& path) { return Reader(path).read(); }
 
 }  // namespace scenekb::perception

@@ -57,7 +57,7 @@ class HeaderReader {
   explicit HeaderReader(std::string path) : path_(std::move(path)) {}
 
   [[noreturn]] void fail(int line, const std::string& message) const {
-    throw PerceptionError(path_, "line " + std::to_string(line) + ": " + message);
+    throw PerceptionError(engine::SourceLocation{path_, line, 1}, message);
   }
 
   long integer(const std::string& word, int line, const char* what, long low, long high) const {
@@ -172,11 +172,11 @@ class HeaderReader {
     }
     const std::string& data = single("DATA");
     if (data == "ascii") {
-      layout.data = PcdLayout::Data::ascii;
+      layout.data = PcdLayout::Data::kAscii;
     } else if (data == "binary") {
-      layout.data = PcdLayout::Data::binary;
+      layout.data = PcdLayout::Data::kBinary;
     } else if (data == "binary_compressed") {
-      layout.data = PcdLayout::Data::binary_compressed;
+      layout.data = PcdLayout::Data::kBinaryCompressed;
     } else {
       fail(lines["DATA"], "DATA must be ascii, binary or binary_compressed, not '" + data + "'");
     }
@@ -188,12 +188,12 @@ class HeaderReader {
   void check_body(std::ifstream& in, const PcdLayout& layout, int header_lines) const {
     const auto file_size = static_cast<std::size_t>(std::filesystem::file_size(path_));
     const std::size_t expected = static_cast<std::size_t>(layout.points) * layout.point_step();
-    if (layout.data == PcdLayout::Data::binary) {
+    if (layout.data == PcdLayout::Data::kBinary) {
       if (file_size - layout.data_offset != expected)
         throw PerceptionError(
             path_, "the binary body has " + std::to_string(file_size - layout.data_offset) +
                        " bytes, the header describes " + std::to_string(expected));
-    } else if (layout.data == PcdLayout::Data::binary_compressed) {
+    } else if (layout.data == PcdLayout::Data::kBinaryCompressed) {
       std::uint32_t sizes[2] = {0, 0};
       if (file_size - layout.data_offset < sizeof sizes ||
           !in.read(reinterpret_cast<char*>(sizes), sizeof sizes))  // NOLINT: raw bytes

@@ -21,7 +21,7 @@ struct PcdField {
 struct PcdLayout {
   std::vector<PcdField> fields;
   long width = 0, height = 0, points = 0;
-  enum class Data { ascii, binary, binary_compressed } data = Data::ascii;
+  enum class Data { kAscii, kBinary, kBinaryCompressed } data = Data::kAscii;
   std::size_t data_offset = 0;                   // the first byte after the DATA line
   [[nodiscard]] std::size_t point_step() const;  // bytes per point in a binary body
 };

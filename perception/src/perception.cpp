@@ -46,7 +46,7 @@ LinemodSourceOptions PerceptionOptions::linemod_source(bool hs_test) const {
   o.recognize_around_segments = recognize_around_segments;
   o.recognition_margin_px = recognition_margin_px;
   o.quick_segmenter = segmenter;
-  o.quick_segmenter.clustering = Clustering::euclidean;
+  o.quick_segmenter.clustering = Clustering::kEuclidean;
   o.refine_poses = refine_poses;
   o.refinement = refinement;
   return o;

@@ -31,12 +31,12 @@ engine::OptionProblems SegmenterOptions::validate() const {
   require(concavity_tolerance_deg >= 0, "concavity_tolerance_deg", "must not be negative");
   require(min_segment_share >= 0 && min_segment_share < 1, "min_segment_share",
           "must be in [0, 1)");
-  require(colour_split_hue_deg >= 0 && colour_split_hue_deg <= 180, "colour_split_hue_deg",
+  require(color_split_hue_deg >= 0 && color_split_hue_deg <= 180, "color_split_hue_deg",
           "must be in [0, 180]");
-  require(colour_split_min_saturation >= 0 && colour_split_min_saturation <= 1,
-          "colour_split_min_saturation", "must be in [0, 1]");
-  require(supervoxel_colour_importance >= 0 && std::isfinite(supervoxel_colour_importance),
-          "supervoxel_colour_importance", "must be finite and not negative");
+  require(color_split_min_saturation >= 0 && color_split_min_saturation <= 1,
+          "color_split_min_saturation", "must be in [0, 1]");
+  require(supervoxel_color_importance >= 0 && std::isfinite(supervoxel_color_importance),
+          "supervoxel_color_importance", "must be finite and not negative");
   require(height_quantile >= 0 && height_quantile < 0.5, "height_quantile", "must be in [0, 0.5)");
   return p;
 }
@@ -52,7 +52,7 @@ std::vector<FoundSegment> segment_objects(const Cloud::Ptr& cloud, const RgbdFra
   const std::vector<int> above = points_above(frame, table, options);
   std::vector<std::vector<int>> parts;
   for (std::vector<int>& cluster : euclidean_clusters(cloud, above, options)) {
-    if (options.clustering == Clustering::euclidean) {
+    if (options.clustering == Clustering::kEuclidean) {
       parts.push_back(std::move(cluster));
       continue;
     }

@@ -113,7 +113,7 @@ TEST_F(BopFiles, AnImageWithoutGroundTruthIsRefused) {
 }
 
 TEST_F(BopFiles, AMissingFileIsNamed) {
-  EXPECT_THAT(error(), ::testing::HasSubstr("scene_camera.json: cannot read it"));
+  EXPECT_THAT(error(), ::testing::HasSubstr("scene_camera.json: error: cannot read it"));
 }
 
 }  // namespace

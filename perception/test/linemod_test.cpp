@@ -32,12 +32,12 @@ using testing::quick_views;
 class Linemod : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    recognizer_ = new LinemodRecognizer({cube("red", {200, 30, 30}), cube("green", {30, 180, 30})},
+    recognizer = new LinemodRecognizer({cube("red", {200, 30, 30}), cube("green", {30, 180, 30})},
                                         quick_views());
   }
   static void TearDownTestSuite() {
-    delete recognizer_;
-    recognizer_ = nullptr;
+    delete recognizer;
+    recognizer = nullptr;
   }
 
   // One red cube on the table in front of the head, turned by `yaw`.
@@ -51,10 +51,10 @@ class Linemod : public ::testing::Test {
     return camera.render(scene, Head{}.camera_pose());
   }
 
-  static LinemodRecognizer* recognizer_;
+  static LinemodRecognizer* recognizer;
 };
 
-LinemodRecognizer* Linemod::recognizer_ = nullptr;
+LinemodRecognizer* Linemod::recognizer = nullptr;
 
 // A template as the saved file has it: its parts' sizes, levels and features, sorted.
 std::vector<int> saved_template(const cv::FileNode& pyramid) {
@@ -77,7 +77,7 @@ TEST_F(Linemod, TrainingKeepsOneTemplateOfViewsThatLookAlike) {
   // no template when it has too few features (none has, here), or when an earlier view of
   // the model gave the same one: a cube seen from opposite sides can look the same.
   const auto path = std::filesystem::temp_directory_path() / "scenekb_linemod_distinct.yml";
-  recognizer_->save(path.string());
+  recognizer->save(path.string());
   cv::FileStorage file(path.string(), cv::FileStorage::READ);
   ASSERT_TRUE(file.isOpened());
   std::set<std::pair<std::string, std::vector<int>>> seen;
@@ -92,7 +92,7 @@ TEST_F(Linemod, TrainingKeepsOneTemplateOfViewsThatLookAlike) {
     }
   file.release();
   std::filesystem::remove(path);
-  EXPECT_EQ(templates, recognizer_->templates());
+  EXPECT_EQ(templates, recognizer->templates());
   // Some views repeat others (56 templates were trained when this was written), but most
   // do not: a key that missed a difference would drop more.
   EXPECT_LT(templates, 2 * 8 * 2 * 2);
@@ -102,9 +102,9 @@ TEST_F(Linemod, TrainingKeepsOneTemplateOfViewsThatLookAlike) {
 TEST_F(Linemod, ABlockAloneIsFoundWhereItIs) {
   const Eigen::Vector3d truth(0.02, 0.03, 0.025);
   const RenderedFrame f = red_cube_at(truth);
-  const std::vector<Detection> found = recognizer_->detect(f.frame, 0.85);
+  const std::vector<Detection> found = recognizer->detect(f.frame, 0.85);
   ASSERT_FALSE(found.empty());
-  const kb::Recognition r = to_recognition(*recognizer_, found.front(), f.camera,
+  const kb::Recognition r = to_recognition(*recognizer, found.front(), f.camera,
                                            std::string(LinemodSource::kPlainName), false);
   EXPECT_EQ(r.type, "cube");
   EXPECT_EQ(r.color, "unknown");  // LINE-MOD alone cannot tell
@@ -114,10 +114,10 @@ TEST_F(Linemod, ABlockAloneIsFoundWhereItIs) {
 
 TEST_F(Linemod, ARegionAroundTheBlockFindsWhatTheWholeImageFinds) {
   const RenderedFrame f = red_cube_at(Eigen::Vector3d(0.02, 0.03, 0.025));
-  const std::vector<Detection> whole = recognizer_->detect(f.frame, 0.85);
+  const std::vector<Detection> whole = recognizer->detect(f.frame, 0.85);
   ASSERT_FALSE(whole.empty());
   const Detection& best = whole.front();
-  const std::vector<Detection> around = recognizer_->detect(
+  const std::vector<Detection> around = recognizer->detect(
       f.frame, 0.85, ImageRegion{best.x - 16, best.y - 16, best.width + 32, best.height + 32});
   // The region (32 px beyond the asked one, on the pyramid's grid) holds the block well
   // inside it: the same match, to the pixel and the percent.
@@ -128,8 +128,8 @@ TEST_F(Linemod, ARegionAroundTheBlockFindsWhatTheWholeImageFinds) {
   ASSERT_NE(same, around.end());
   EXPECT_DOUBLE_EQ(same->similarity, best.similarity);
   // Outside the image, or of no area, is nothing to search.
-  EXPECT_TRUE(recognizer_->detect(f.frame, 0.85, ImageRegion{700, 10, 50, 50}).empty());
-  EXPECT_TRUE(recognizer_->detect(f.frame, 0.85, ImageRegion{10, 10, 0, 0}).empty());
+  EXPECT_TRUE(recognizer->detect(f.frame, 0.85, ImageRegion{700, 10, 50, 50}).empty());
+  EXPECT_TRUE(recognizer->detect(f.frame, 0.85, ImageRegion{10, 10, 0, 0}).empty());
 }
 
 // OpenCV's matching has size and alignment needs of its own (linemod_region.h, whose test
@@ -142,7 +142,7 @@ TEST_F(Linemod, RegionsOfAnySizeAndPlaceAreSearchedSafely) {
   for (int k = 0; k < 40; ++k) {
     const int x = static_cast<int>(random() % 800) - 80, y = static_cast<int>(random() % 600) - 60;
     const int w = static_cast<int>(random() % 700), h = static_cast<int>(random() % 560);
-    for (const Detection& d : recognizer_->detect(f.frame, 0.85, ImageRegion{x, y, w, h})) {
+    for (const Detection& d : recognizer->detect(f.frame, 0.85, ImageRegion{x, y, w, h})) {
       EXPECT_GE(d.x, 0);
       EXPECT_GE(d.y, 0);
       EXPECT_LE(d.x + d.width, f.frame.width);
@@ -150,22 +150,22 @@ TEST_F(Linemod, RegionsOfAnySizeAndPlaceAreSearchedSafely) {
     }
   }
   const int huge = std::numeric_limits<int>::max();
-  EXPECT_TRUE(recognizer_->detect(f.frame, 0.85, ImageRegion{huge, huge, huge, huge}).empty());
+  EXPECT_TRUE(recognizer->detect(f.frame, 0.85, ImageRegion{huge, huge, huge, huge}).empty());
   // From far off the image's top-left to far past its bottom-right: the whole image.
   EXPECT_EQ(
-      recognizer_->detect(f.frame, 0.85, ImageRegion{-huge / 2, -huge / 2, huge, huge}).size(),
-      recognizer_->detect(f.frame, 0.85).size());
+      recognizer->detect(f.frame, 0.85, ImageRegion{-huge / 2, -huge / 2, huge, huge}).size(),
+      recognizer->detect(f.frame, 0.85).size());
 }
 
 TEST_F(Linemod, HueAndSaturationTellARedBlockFromAGreenOne) {
   const RenderedFrame f = red_cube_at(Eigen::Vector3d(0.02, 0.03, 0.025));
-  const std::vector<Detection> found = recognizer_->detect_with_hs(f.frame, 0.85);
+  const std::vector<Detection> found = recognizer->detect_with_hs(f.frame, 0.85);
   ASSERT_FALSE(found.empty());
   for (const Detection& d : found) {
     EXPECT_EQ(d.model, "cube_red");
     ASSERT_TRUE(d.hs_agreement.has_value());
   }
-  EXPECT_EQ(to_recognition(*recognizer_, found.front(), f.camera,
+  EXPECT_EQ(to_recognition(*recognizer, found.front(), f.camera,
                            std::string(LinemodSource::kHsName), true)
                 .color,
             "red");
@@ -174,7 +174,7 @@ TEST_F(Linemod, HueAndSaturationTellARedBlockFromAGreenOne) {
 TEST_F(Linemod, AThresholdOutsideZeroToOneIsRefused) {
   const RenderedFrame f = red_cube_at(Eigen::Vector3d(0.02, 0.03, 0.025));
   for (double bad : {-0.1, 1.5, std::nan("")})
-    EXPECT_THAT([&] { (void)recognizer_->detect(f.frame, bad); },
+    EXPECT_THAT([&] { (void)recognizer->detect(f.frame, bad); },
                 ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("threshold")))
         << bad;
 }
@@ -183,7 +183,7 @@ TEST_F(Linemod, AThresholdOutsideZeroToOneIsRefused) {
 // the ASan+UBSan build runs this); one with no pixel in the image is not accepted.
 TEST_F(Linemod, TheHsTestClipsACallersBoxesToTheImage) {
   const RenderedFrame f = red_cube_at(Eigen::Vector3d(0.02, 0.03, 0.025));
-  const std::vector<Detection> found = recognizer_->detect(f.frame, 0.85);
+  const std::vector<Detection> found = recognizer->detect(f.frame, 0.85);
   ASSERT_FALSE(found.empty());
   const Detection& red = found.front();
   ASSERT_EQ(red.model, "cube_red");
@@ -195,7 +195,7 @@ TEST_F(Linemod, TheHsTestClipsACallersBoxesToTheImage) {
   huge.y = -big;
   huge.width = huge.height = big;  // ends before the image
   const std::vector<Detection> accepted =
-      recognizer_->accept_by_hs(f.frame, {red, reaching, outside, huge});
+      recognizer->accept_by_hs(f.frame, {red, reaching, outside, huge});
   ASSERT_FALSE(accepted.empty());
   EXPECT_EQ(accepted.front().x, red.x);
   for (const Detection& d : accepted) {
@@ -206,11 +206,11 @@ TEST_F(Linemod, TheHsTestClipsACallersBoxesToTheImage) {
 
 TEST_F(Linemod, SavedTemplatesLoadAndFindTheSame) {
   const auto path = std::filesystem::temp_directory_path() / "scenekb_linemod_test.yml.gz";
-  recognizer_->save(path.string());
-  const LinemodRecognizer loaded = LinemodRecognizer::load(path.string(), recognizer_->models());
-  EXPECT_EQ(loaded.templates(), recognizer_->templates());
+  recognizer->save(path.string());
+  const LinemodRecognizer loaded = LinemodRecognizer::load(path.string(), recognizer->models());
+  EXPECT_EQ(loaded.templates(), recognizer->templates());
   const RenderedFrame f = red_cube_at(Eigen::Vector3d(0.0, -0.02, 0.025), 0.7);
-  const auto a = recognizer_->detect_with_hs(f.frame, 0.85);
+  const auto a = recognizer->detect_with_hs(f.frame, 0.85);
   const auto b = loaded.detect_with_hs(f.frame, 0.85);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
@@ -220,14 +220,14 @@ TEST_F(Linemod, SavedTemplatesLoadAndFindTheSame) {
     EXPECT_TRUE(a[k].camera_from_model.isApprox(b[k].camera_from_model));
   }
   // A file without one of the models, or a model missing from the file, is refused.
-  std::vector<ObjectModel> more = recognizer_->models();
+  std::vector<ObjectModel> more = recognizer->models();
   more.push_back(cube("blue", {30, 30, 200}));
   EXPECT_THAT([&] { (void)LinemodRecognizer::load(path.string(), more); },
               ::testing::ThrowsMessage<PerceptionError>(::testing::HasSubstr("cube_blue")));
   EXPECT_THAT([&] { (void)LinemodRecognizer::load(path.string(), {cube("red", {})}); },
               ::testing::ThrowsMessage<PerceptionError>(::testing::HasSubstr("cube_green")));
   std::filesystem::remove(path);
-  EXPECT_THROW((void)LinemodRecognizer::load("/nonexistent/t.yml", recognizer_->models()),
+  EXPECT_THROW((void)LinemodRecognizer::load("/nonexistent/t.yml", recognizer->models()),
                PerceptionError);
 }
 
@@ -243,7 +243,7 @@ class DamagedTemplates : public Linemod {
         std::filesystem::temp_directory_path() /
         ("scenekb_damaged_templates_" +
          std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".yml");
-    recognizer_->save(path.string());
+    recognizer->save(path.string());
     std::stringstream text;
     text << std::ifstream(path).rdbuf();
     std::string s = text.str();
@@ -254,7 +254,7 @@ class DamagedTemplates : public Linemod {
     s.replace(from + open.size(), to - from - open.size(), with);
     std::ofstream(path) << s;
     try {
-      (void)LinemodRecognizer::load(path.string(), recognizer_->models());
+      (void)LinemodRecognizer::load(path.string(), recognizer->models());
     } catch (const PerceptionError& e) {
       std::filesystem::remove(path);
       return e.what();

@@ -44,7 +44,7 @@ std::filesystem::path write(const std::string& name, const std::string& text) {
   return path;
 }
 
-TEST(Ply, AQuadFaceBecomesTwoTrianglesAndVertexColoursAreKept) {
+TEST(Ply, AQuadFaceBecomesTwoTrianglesAndVertexColorsAreKept) {
   const auto path = write("scenekb_quad.ply",
                           "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
                           "property float y\nproperty float z\nproperty uchar red\n"
@@ -73,10 +73,10 @@ TEST(Ply, AFaceNamingAMissingVertexIsAnErrorNamingTheFile) {
   std::filesystem::remove(path);
   EXPECT_THAT([] { (void)load_ply("/nonexistent/model.ply"); },
               ::testing::ThrowsMessage<PerceptionError>(
-                  ::testing::HasSubstr("/nonexistent/model.ply: no such file")));
+                  ::testing::HasSubstr("/nonexistent/model.ply: error: no such file")));
   EXPECT_THAT([] { (void)load_ply("/dev/zero"); },
               ::testing::ThrowsMessage<PerceptionError>(
-                  ::testing::HasSubstr("/dev/zero: is not a regular file")));
+                  ::testing::HasSubstr("/dev/zero: error: is not a regular file")));
 }
 
 TEST(Ply, ANonFiniteVertexOrNonFloatCoordinatesAreRefused) {
@@ -107,7 +107,7 @@ TEST(Mesh, ExtentsCountOnlyTheVerticesFacesUse) {
   EXPECT_TRUE(extents_of(m).isApprox(Eigen::Vector3d(0.1, 0.2, 0.3), 1e-6));
 }
 
-TEST(Ply, TheLinemodOccludedModelsLoadInMetresWithTheirColours) {
+TEST(Ply, TheLinemodOccludedModelsLoadInMetresWithTheirColors) {
   const auto data = testing::shared_data();
   if (!data) GTEST_SKIP() << testing::kNoDataMessage;
   const auto path = *data / "bop_lmo" / "models" / "obj_000001.ply";

@@ -82,12 +82,12 @@ views: {azimuths: 6, elevations_deg: [40], distances_m: [0.9]}
 
 TEST_F(ModelFiles, AnUnknownKeyIsReportedAtItsLineAndColumn) {
   EXPECT_THAT(error("version: 1\nmodels:\n  - name: a\n    colour: red\n"),
-              HasSubstr("models.yaml: 4:5: unknown key 'colour' in a model"));
+              HasSubstr("models.yaml:4:5: error: unknown key 'colour' in a model"));
 }
 
 TEST_F(ModelFiles, AModelNeedsExactlyOneShape) {
   EXPECT_THAT(error("version: 1\nmodels:\n  - {name: a, type: t, color: c, size: s}\n"),
-              HasSubstr("3:5: model 'a' needs exactly one of box, cylinder, mesh"));
+              HasSubstr("3:5: error: model 'a' needs exactly one of box, cylinder, mesh"));
   EXPECT_THAT(error("version: 1\nmodels:\n  - {name: a, type: t, color: c, size: s, box: [1, 1, "
                     "1], cylinder: {radius: 1, height: 1}}\n"),
               HasSubstr("needs exactly one of"));
@@ -97,7 +97,7 @@ TEST_F(ModelFiles, TwoModelsOfOneNameAreRefused) {
   EXPECT_THAT(error("version: 1\nmodels:\n"
                     "  - {name: a, type: t, color: c, size: s, box: [1, 1, 1]}\n"
                     "  - {name: a, type: t, color: c, size: s, box: [1, 1, 1]}\n"),
-              HasSubstr("4:5: a second model named 'a'"));
+              HasSubstr("4:5: error: a second model named 'a'"));
 }
 
 TEST_F(ModelFiles, BadNumbersAreRefused) {
@@ -119,10 +119,10 @@ TEST_F(ModelFiles, ASecondKeyOfOneNameIsRefusedNotIgnored) {
   // yaml-cpp keeps the first and drops the second without a word.
   EXPECT_THAT(error("version: 1\nmodels:\n  - {name: a, type: t, color: c, size: s, box: [0.05, "
                     "0.05, 0.05], box: [1, 1, 1]}\n"),
-              HasSubstr("3:68: a second 'box' in a model"));
+              HasSubstr("3:68: error: a second 'box' in a model"));
   EXPECT_THAT(error("version: 1\nmodels:\n  - {name: a, type: t, color: c, size: s, box: [1, 1, "
                     "1]}\nviews: {azimuths: 4}\nviews: {azimuths: 8}\n"),
-              HasSubstr("5:1: a second 'views' in the model file"));
+              HasSubstr("5:1: error: a second 'views' in the model file"));
 }
 
 TEST_F(ModelFiles, SizesOutsideATabletopAndTooManyViewsAreRefused) {
@@ -139,7 +139,7 @@ TEST_F(ModelFiles, SizesOutsideATabletopAndTooManyViewsAreRefused) {
 }
 
 TEST_F(ModelFiles, BrokenYamlIsReportedAtItsLineAndColumn) {
-  EXPECT_THAT(error("version: 1\nmodels: [\n  {name: a\n"), HasSubstr("models.yaml: 4:1: "));
+  EXPECT_THAT(error("version: 1\nmodels: [\n  {name: a\n"), HasSubstr("models.yaml:4:1: error: "));
 }
 
 TEST_F(ModelFiles, AControlCharacterOrABadByteIsReportedAtItsLineAndColumn) {
@@ -147,9 +147,24 @@ TEST_F(ModelFiles, AControlCharacterOrABadByteIsReportedAtItsLineAndColumn) {
   // A model's name becomes a fact's symbol: yaml-cpp would misread the NUL inside quotes.
   EXPECT_THAT(error("version: 1\nmodels:\n  - {name: 'a\0b', type: t, color: c, size: s, "
                     "box: [0.05, 0.05, 0.05]}\n"s),
-              HasSubstr("models.yaml: 3:14: a control character (0x00)"));
+              HasSubstr("models.yaml:3:14: error: a control character (0x00)"));
   EXPECT_THAT(error("version: 1\nmodels:\n  - {name: caf\xe9, type: t}\n"),
-              HasSubstr("models.yaml: 3:15: the file is not UTF-8"));
+              HasSubstr("models.yaml:3:15: error: the file is not UTF-8"));
+}
+
+// Each model is read whole or left at its first mistake, and every model's mistake is
+// reported at once, with its line quoted.
+TEST_F(ModelFiles, EveryMistakeOfEveryModelIsReportedAtOnce) {
+  const std::string message = error(
+      "version: 1\nmodels:\n"
+      "  - {name: a, type: t, color: c, size: s, box: [1, -1, 1]}\n"
+      "  - {name: b, type: t, color: c, size: s, box: [1, 1, 1]}\n"
+      "  - {name: c, type: t, colour: c, size: s, box: [1, 1, 1]}\n"
+      "views: {distances_m: [0.01]}\n");
+  EXPECT_THAT(message, HasSubstr("models.yaml:3:52: error: box must be positive"));
+  EXPECT_THAT(message, HasSubstr("models.yaml:5:24: error: unknown key 'colour' in a model"));
+  EXPECT_THAT(message, HasSubstr("models.yaml:6:22: error: distances_m must be within"));
+  EXPECT_THAT(message, HasSubstr(" 5 |   - {name: c, type: t, colour: c"));
 }
 
 TEST_F(ModelFiles, AMissingMeshOrFileIsNamed) {

@@ -46,7 +46,7 @@ TEST(MosdSegmentation, SplittingAtConcaveEdgesSeparatesObjectsThatEuclideanClust
   const auto data = testing::shared_data();
   if (!data) GTEST_SKIP() << testing::kNoDataMessage;
   SegmenterOptions euclidean;
-  euclidean.clustering = Clustering::euclidean;
+  euclidean.clustering = Clustering::kEuclidean;
   int objects = 0, found_convex = 0, found_euclidean = 0, merged_convex = 0, merged_euclidean = 0;
   for (const auto& file : captures(*data)) {
     const LabelledFrame input = read_pcd(file.string());

@@ -66,7 +66,7 @@ TEST_F(PcdFiles, PointsComeInTheSensorsFrameWhicheverViewpointTheFileHas) {
 TEST_F(PcdFiles, ANegativeCountIsRefusedAtItsLine) {
   // PCL drops the field with a warning, then crashes.
   write(header("-1 1 1") + kThreePoints);
-  EXPECT_THAT(error(), HasSubstr(path_.string() + ": line 6: COUNT must be within 1.."));
+  EXPECT_THAT(error(), HasSubstr(path_.string() + ":6:1: error: COUNT must be within 1.."));
 }
 
 TEST_F(PcdFiles, ACompressedBodyWhoseSizesDisagreeWithTheHeaderIsRefused) {
@@ -87,15 +87,15 @@ TEST_F(PcdFiles, AHeaderWhoseDataLineEndsTheFileHasAnEmptyBody) {
   EXPECT_THAT(error(), HasSubstr("the binary body has 0 bytes, the header describes 36"));
 }
 
-TEST_F(PcdFiles, AColourOfATypePclWouldDropIsRefusedNotBlackened) {
+TEST_F(PcdFiles, AColorOfATypePclWouldDropIsRefusedNotBlackened) {
   write(
       "FIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F I\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA "
       "ascii\n0 0 1 255\n");
-  EXPECT_THAT(error(), HasSubstr("line 3: field 'rgb' must be of TYPE F or U, not I"));
+  EXPECT_THAT(error(), HasSubstr(":3:1: error: field 'rgb' must be of TYPE F or U, not I"));
   write(
       "FIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA "
       "ascii\n0 0 1 255\n");
-  EXPECT_THAT(error(), HasSubstr("line 3: field 'rgba' must be of TYPE U, not F"));
+  EXPECT_THAT(error(), HasSubstr(":3:1: error: field 'rgba' must be of TYPE U, not F"));
 }
 
 TEST_F(PcdFiles, CoordinatesThatAreNotFourByteFloatsAreRefused) {
@@ -106,16 +106,16 @@ TEST_F(PcdFiles, CoordinatesThatAreNotFourByteFloatsAreRefused) {
 
 TEST_F(PcdFiles, AsciiValuesThatAreNotNumbersOrTooFewAreRefusedAtTheirLine) {
   write(header() + "0 0 1\nabc 0 1\n0 1 1\n");
-  EXPECT_THAT(error(), HasSubstr("line 13: 'abc' is not a number"));
+  EXPECT_THAT(error(), HasSubstr(":13:1: error: 'abc' is not a number"));
   write(header() + "0 0 1\n0 1\n0 1 1\n");
-  EXPECT_THAT(error(), HasSubstr("line 13: 2 values, the fields take 3"));
+  EXPECT_THAT(error(), HasSubstr(":13:1: error: 2 values, the fields take 3"));
   write(header() + "0 0 1\n0 1 1\n");
   EXPECT_THAT(error(), HasSubstr("the ascii body has 2 points, POINTS says 3"));
   // PCL splits at spaces, tabs and carriage returns only: it would skip this line.
   write(header() + "0 0 1\n1\v0\v1\n0 1 1\n");
-  EXPECT_THAT(error(), HasSubstr("line 13: 1 values, the fields take 3"));
+  EXPECT_THAT(error(), HasSubstr(":13:1: error: 1 values, the fields take 3"));
   write(header() + "0 0 1\n1\v 0 1\n0 1 1\n");
-  EXPECT_THAT(error(), HasSubstr("line 13: '1\\x0b' is not a number"));
+  EXPECT_THAT(error(), HasSubstr(":13:1: error: '1\\x0b' is not a number"));
 }
 
 TEST_F(PcdFiles, AnUnknownDataKindOrHeaderLineIsRefused) {
@@ -125,14 +125,14 @@ TEST_F(PcdFiles, AnUnknownDataKindOrHeaderLineIsRefused) {
       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOLOUR red\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA "
       "ascii\n" +
       std::string(kThreePoints));
-  EXPECT_THAT(error(), HasSubstr("line 4: unknown header line 'COLOUR'"));
+  EXPECT_THAT(error(), HasSubstr(":4:1: error: unknown header line 'COLOUR'"));
 }
 
 TEST_F(PcdFiles, ASizeTooLargeForMemoryIsRefusedBeforeAnythingIsAllocated) {
   write(
       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 65536\nHEIGHT 65536\nPOINTS 4294967296\nDATA "
       "binary\n");
-  EXPECT_THAT(error(), HasSubstr("line 6: POINTS must be within 1..33554432"));
+  EXPECT_THAT(error(), HasSubstr(":6:1: error: POINTS must be within 1..33554432"));
 }
 
 }  // namespace

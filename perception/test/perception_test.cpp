@@ -35,9 +35,9 @@ PerceptionOptions with_threshold(PerceptionOptions o = {}) {
 }
 
 std::shared_ptr<const LinemodRecognizer> recognizer() {
-  static const auto trained = std::make_shared<const LinemodRecognizer>(
+  static const auto kTrained = std::make_shared<const LinemodRecognizer>(
       std::vector<ObjectModel>{cube("red", kRed), cube("green", kGreen)}, testing::quick_views());
-  return trained;
+  return kTrained;
 }
 
 Eigen::Isometry3d block_at(const Eigen::Vector3d& where, double yaw) {
@@ -298,7 +298,7 @@ Segmentation flush_stack(Rgb lower, Rgb upper, const SegmenterOptions& options =
   return segment_tabletop(f.frame, options);
 }
 
-TEST(FlushStack, TwoEqualCubesOfDifferentHuesArePartedByColourAndTheUpperIsOnTheLower) {
+TEST(FlushStack, TwoEqualCubesOfDifferentHuesArePartedByColorAndTheUpperIsOnTheLower) {
   const Segmentation s = flush_stack(kGreen, kRed);
   ASSERT_EQ(s.segments.size(), 2U);
   const auto by_height = [](const FoundSegment& a, const FoundSegment& b) {
@@ -317,10 +317,10 @@ TEST(FlushStack, TwoEqualCubesOfDifferentHuesArePartedByColourAndTheUpperIsOnThe
 }
 
 // The limits of the colour cut, pinned down so that a change to them is noticed.
-TEST(FlushStack, WithoutTheColourCutInOneColourOrOnAWhiteCubeTheCubesMakeOneSegment) {
-  SegmenterOptions no_colour;
-  no_colour.colour_split_hue_deg = 0;
-  EXPECT_EQ(flush_stack(kGreen, kRed, no_colour).segments.size(), 1U);
+TEST(FlushStack, WithoutTheColorCutInOneColorOrOnAWhiteCubeTheCubesMakeOneSegment) {
+  SegmenterOptions no_color;
+  no_color.color_split_hue_deg = 0;
+  EXPECT_EQ(flush_stack(kGreen, kRed, no_color).segments.size(), 1U);
   EXPECT_EQ(flush_stack(kRed, kRed).segments.size(), 1U);
   // White has no hue to differ by.
   EXPECT_EQ(flush_stack(Rgb{220, 220, 220}, kRed).segments.size(), 1U);

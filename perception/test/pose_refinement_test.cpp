@@ -69,8 +69,8 @@ RefinementOptions on_the_table(const kb::CameraPose& camera) {
 }
 
 const TriangleMesh& block_mesh() {
-  static const TriangleMesh mesh = make_box({kEdge, kEdge, kEdge});
-  return mesh;
+  static const TriangleMesh kMesh = make_box({kEdge, kEdge, kEdge});
+  return kMesh;
 }
 
 TEST(PoseRefinement, APoseCentimetresAndDegreesOffComesBackToWithinMillimetres) {

@@ -96,9 +96,9 @@ TEST(Segmentation, FitTableAloneFindsTheTableTheSegmenterDoes) {
   o.plane_threshold = -1;
   EXPECT_THAT([&] { (void)fit_table(f, o); }, ::testing::ThrowsMessage<std::invalid_argument>(
                                                   ::testing::HasSubstr("plane_threshold")));
-  RgbdFrame short_of_colour = f;
-  short_of_colour.colors.pop_back();
-  EXPECT_THAT([&] { (void)fit_table(short_of_colour); },
+  RgbdFrame short_of_color = f;
+  short_of_color.colors.pop_back();
+  EXPECT_THAT([&] { (void)fit_table(short_of_color); },
               ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("fit_table")));
 }
 
@@ -155,18 +155,18 @@ TEST(Segmentation, OptionsOutOfRangeAreRefusedByName) {
       [&] { (void)segment_tabletop(RgbdFrame{}, o); },
       ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("seed_resolution")));
   o = {};
-  o.colour_split_hue_deg = 200;
+  o.color_split_hue_deg = 200;
   EXPECT_THAT([&] { (void)segment_tabletop(RgbdFrame{}, o); },
               ::testing::ThrowsMessage<std::invalid_argument>(
-                  ::testing::HasSubstr("colour_split_hue_deg")));
+                  ::testing::HasSubstr("color_split_hue_deg")));
   o = {};
-  o.supervoxel_colour_importance = std::numeric_limits<double>::infinity();
+  o.supervoxel_color_importance = std::numeric_limits<double>::infinity();
   EXPECT_THAT([&] { (void)segment_tabletop(RgbdFrame{}, o); },
               ::testing::ThrowsMessage<std::invalid_argument>(
-                  ::testing::HasSubstr("supervoxel_colour_importance")));
+                  ::testing::HasSubstr("supervoxel_color_importance")));
 }
 
-TEST(Segmentation, PointsAndColoursOfDifferentCountsAreRefused) {
+TEST(Segmentation, PointsAndColorsOfDifferentCountsAreRefused) {
   RgbdFrame f = table_with_box(0, 0, 0.05, 0.05, 0.05);
   f.colors.pop_back();
   EXPECT_THROW((void)segment_tabletop(f), std::invalid_argument);

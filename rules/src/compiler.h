@@ -46,10 +46,10 @@ inline Type of(ArgType a) {
 }
 
 inline bool is_arithmetic(const std::string& f) {
-  static const std::set<std::string> k = {"+",     "-",   "*",    "/",     "neg",  "abs",
-                                          "min",   "max", "sqrt", "floor", "ceil", "pow",
-                                          "hypot", "sin", "cos",  "atan2"};
-  return k.count(f) > 0;
+  static const std::set<std::string> kArithmetic = {
+      "+", "-", "*", "/", "neg", "abs", "min", "max", "sqrt", "floor", "ceil", "pow", "hypot",
+      "sin", "cos", "atan2"};
+  return kArithmetic.count(f) > 0;
 }
 inline bool is_order(const std::string& f) {
   return f == "<" || f == "<=" || f == ">" || f == ">=";

@@ -167,6 +167,30 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 }  // namespace
 
+namespace {
+
+std::string each_formatted(const Diagnostics& ds, const SourceTexts& sources) {
+  std::string out;
+  for (const Diagnostic& d : ds.all()) out += format(d, sources);
+  return out;
+}
+
+Diagnostics one_error(SourceLocation location, const std::string& message) {
+  Diagnostics d;
+  d.error(std::move(location), message);
+  return d;
+}
+
+}  // namespace
+
+InputError::InputError(Diagnostics diagnostics, SourceTexts sources)
+    : std::runtime_error(each_formatted(diagnostics, sources)),
+      diagnostics_(std::move(diagnostics)),
+      sources_(std::move(sources)) {}
+
+InputError::InputError(SourceLocation location, const std::string& message)
+    : InputError(one_error(std::move(location), message)) {}
+
 std::string brief(const std::string& text, std::size_t limit) {
   if (text.size() <= limit) return text;
   return text.substr(0, limit) + "...";

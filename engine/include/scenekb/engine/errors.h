@@ -84,4 +84,20 @@ class ParseError : public EngineError {
   int column_;
 };
 
+/// A broken invariant of scenekb itself: a bug, never a consequence of bad input, which is
+/// reported by the other errors. Not an EngineError, so that no handler of bad input takes it
+/// for one: a caller should let it reach the top and report it as a bug. what() says where in
+/// the source the invariant broke.
+class InternalError : public std::logic_error {
+ public:
+  InternalError(const std::string& what_broke, const char* file, int line);
+};
+
 }  // namespace scenekb::engine
+
+/// Throws engine::InternalError (with the file and line) unless `condition` holds: for what
+/// no input can cause.
+#define SCENEKB_DEMAND(condition, what_broke)                                                 \
+  do {                                                                                        \
+    if (!(condition)) throw ::scenekb::engine::InternalError(what_broke, __FILE__, __LINE__); \
+  } while (false)

@@ -28,14 +28,15 @@
 
 #include "scenekb/engine/engine.h"
 #include "scenekb/kb/observations.h"
+#include "scenekb/rules/diagnostics.h"
 #include "scenekb/rules/live_rules.h"
 
 namespace scenekb::kb {
 
-/// A rule file that does not load, or does not declare what the model needs. what() is the
+/// A rule file that does not load, or does not declare what the model needs: what() is the
 /// diagnostics, formatted with their source lines.
-class RuleFileError : public std::runtime_error {
-  using std::runtime_error::runtime_error;
+class RuleFileError : public rules::InputError {
+  using rules::InputError::InputError;
 };
 
 /// What the model believes about one object, read back from the rule file's predicates

@@ -1,17 +1,27 @@
-// Errors of perception: typed, and they say which file.
+// Errors of perception's inputs: an rules::InputError (the one type for every file the
+// program reads) that names the file.
 #pragma once
 
-#include <stdexcept>
 #include <string>
+
+#include "scenekb/rules/diagnostics.h"
 
 namespace scenekb::perception {
 
-/// An input (a cloud, an image, a model file) that cannot be read or used. what() starts with
-/// the path when there is one.
-class PerceptionError : public std::runtime_error {
+/// An input (a cloud, an image, a mesh, a model or template file) that cannot be read or
+/// used: what() is "path: error: message", or the file's located diagnostics.
+class PerceptionError : public rules::InputError {
  public:
+  /// The file as a whole, or a binary format without lines.
   PerceptionError(const std::string& path, const std::string& message)
-      : std::runtime_error(path.empty() ? message : path + ": " + message), path_(path) {}
+      : rules::InputError(engine::SourceLocation{path, 0, 0}, message), path_(path) {}
+  /// One finding at a line of a text file (a PCD or PLY header's, say).
+  PerceptionError(const engine::SourceLocation& at, const std::string& message)
+      : rules::InputError(at, message), path_(at.file) {}
+  /// A text file's located findings (a model file's).
+  PerceptionError(const std::string& path, rules::Diagnostics diagnostics,
+                  rules::SourceTexts sources)
+      : rules::InputError(std::move(diagnostics), std::move(sources)), path_(path) {}
   [[nodiscard]] const std::string& path() const { return path_; }
 
  private:

@@ -35,7 +35,7 @@ struct LinemodSourceOptions {
   int recognition_margin_px = 16;
   SegmenterOptions quick_segmenter = [] {
     SegmenterOptions o;
-    o.clustering = Clustering::euclidean;
+    o.clustering = Clustering::kEuclidean;
     return o;
   }();
   /// Each detection's template pose refined with ICP against the depth; a detection whose
@@ -80,8 +80,8 @@ class LinemodSource : public Source {
 };
 
 /// The detection as the world model's observation, in the world frame of `camera`: the
-/// model's type, size and shape, and its colour if `colour_known` (else `unknown`).
+/// model's type, size and shape, and its colour if `color_known` (else `unknown`).
 kb::Recognition to_recognition(const LinemodRecognizer& recognizer, const Detection& detection,
-                               const kb::CameraPose& camera, std::string source, bool colour_known);
+                               const kb::CameraPose& camera, std::string source, bool color_known);
 
 }  // namespace scenekb::perception

@@ -31,12 +31,13 @@ struct ModelFile {
   ViewSphere views;
 };
 
-/// Reads a model file; meshes are loaded (or made) here. Sizes (box edges, radius, height,
-/// a scaled mesh's largest extent) must be within 1 mm..10 m, distances within 0.1..10 m,
-/// and models x views at most 20 000 (training renders each).
-/// @throws PerceptionError whose message reads "path: line:column: ..." for a mistake in the
-/// file (a missing, mistyped or repeated field, an unknown key, two shapes for one model, two
-/// models of one name, a size out of range), and names the mesh file that cannot be read.
+/// Reads a model file (at most 16 MiB); meshes are loaded (or made) here. Sizes (box edges,
+/// radius, height, a scaled mesh's largest extent) must be within 1 mm..10 m, distances
+/// within 0.1..10 m, and models x views at most 20 000 (training renders each).
+/// @throws PerceptionError with every mistake in the file, each at its line and column (a
+/// missing, mistyped or repeated field, an unknown key, two shapes for one model, two models
+/// of one name, a size out of range, a mesh that cannot be read), or naming the file that
+/// cannot be read.
 ModelFile read_model_file(const std::string& path);
 
 }  // namespace scenekb::perception

@@ -24,10 +24,10 @@ namespace scenekb::perception {
 /// How points above the table are grouped into objects.
 enum class Clustering {
   /// Euclidean clusters (PCL): objects that touch become one segment.
-  euclidean,
+  kEuclidean,
   /// Euclidean clusters, each split where its surface is concave: supervoxels joined by
   /// locally convex connections (PCL's LCCP). Separates a box standing on a box.
-  convex,
+  kConvex,
 };
 
 struct SegmenterOptions {
@@ -40,13 +40,13 @@ struct SegmenterOptions {
   double min_height = 0.008;
   double max_height = 0.5;
   // Clusters.
-  Clustering clustering = Clustering::convex;
+  Clustering clustering = Clustering::kConvex;
   double cluster_tolerance = 0.015;  // Euclidean neighbour distance, metres
   int min_points = 150;              // smaller clusters are noise
   /// Larger clusters are dropped. Not a bound a tabletop needs (a near object at a high
   /// resolution has hundreds of thousands of points): a caller's filter for walls and such.
   int max_points = std::numeric_limits<int>::max();
-  // Supervoxels and convexity (Clustering::convex).
+  // Supervoxels and convexity (Clustering::kConvex).
   double voxel_resolution = 0.008;
   double seed_resolution = 0.03;
   double concavity_tolerance_deg = 10.0;
@@ -56,15 +56,15 @@ struct SegmenterOptions {
   double min_segment_share = 0.05;
   /// Neighbouring supervoxels whose mean hues differ by more than this (degrees) are not
   /// grouped together by the convex split, when both have a hue: HSV saturation at least
-  /// colour_split_min_saturation and value at least 0.15. Two blocks stacked flush have no
+  /// color_split_min_saturation and value at least 0.15. Two blocks stacked flush have no
   /// concave edge between them; of clearly different hues, they part. A block on a white,
   /// grey or dark one still merges with it. 0: hue is not used.
-  double colour_split_hue_deg = 40;
-  double colour_split_min_saturation = 0.25;
+  double color_split_hue_deg = 40;
+  double color_split_min_saturation = 0.25;
   /// How much a voxel's colour counts, against its position and normal, when supervoxels
   /// grow: above 0, a supervoxel keeps to one side of a colour edge on a flat face, so that
   /// the colour cut above has a boundary to cut at.
-  double supervoxel_colour_importance = 1;
+  double supervoxel_color_importance = 1;
   /// The convex split runs on a second tiling of supervoxels too (the first, refined once),
   /// and the two are reconciled: where they agree, their parts stand; where one joins two
   /// pieces that the other parts, the join stands unless the joining tiling has more

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,24 @@ class Diagnostics {
 std::string format(const Diagnostic& d, const SourceTexts& sources);
 /// Every diagnostic, then "N errors, M warnings" when there is any.
 std::string format(const Diagnostics& ds, const SourceTexts& sources);
+
+/// Errors in a file the program reads, thrown by a reader that cannot go on: every finding,
+/// with the files' text to quote. One type for every input (rule files, model files, images,
+/// clouds, meshes, template files), so that a caller catches it once and prints what(): the
+/// findings formatted, `file:line:col: error: ...`, the source line and a caret where the
+/// text is known (no count of errors at the end).
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(Diagnostics diagnostics, SourceTexts sources = {});
+  /// One error at `location` (a file with no line: a binary format, or the file as a whole).
+  InputError(SourceLocation location, const std::string& message);
+  [[nodiscard]] const Diagnostics& diagnostics() const { return diagnostics_; }
+  [[nodiscard]] const SourceTexts& sources() const { return sources_; }
+
+ private:
+  Diagnostics diagnostics_;
+  SourceTexts sources_;
+};
 
 /// `text` cut to at most `limit` characters (with "..." when cut), for quoting input in a
 /// message: a 10 MB token must not become a 10 MB message.
