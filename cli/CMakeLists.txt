@@ -16,6 +16,7 @@ add_library(scenekb_cli STATIC
   perceive_command.cpp
   replay_command.cpp
   rule_inputs.cpp
+  option_flags.cpp
   validators.cpp
 )
 target_include_directories(scenekb_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

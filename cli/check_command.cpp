@@ -33,6 +33,7 @@ class CheckCommand : public Command {
     limits_.declare_input(app, "a rule file");
   }
   int run(Io& io) override {
+    limits_.require_valid(io.err);
     rules::LoadResult r = rules::load_rule_files(files_, load_options(limits_));
     io.err << rules::format(r.diagnostics, r.sources);
     if (!r.rules) return 1;

@@ -43,6 +43,7 @@ class EvalCommand : public Command {
   }
 
   int run(Io& io) override {
+    inputs_.limits.require_valid(io.err);
     LoadedRules loaded(inputs_.limits);
     if (!loaded.read(inputs_.rules, inputs_.facts, io.err)) return 1;
     engine::Engine& e = loaded.engine();

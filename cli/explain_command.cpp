@@ -25,6 +25,7 @@ class ExplainCommand : public Command {
     if (!why_not_) inputs_.limits.declare_explain_depth(app, "--depth");
   }
   int run(Io& io) override {
+    inputs_.limits.require_valid(io.err);
     LoadedRules loaded(inputs_.limits);
     if (!loaded.read(inputs_.rules, inputs_.facts, io.err)) return 1;
     // Checked before the facts are applied, interned only after: a symbol interned first

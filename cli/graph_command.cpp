@@ -20,6 +20,7 @@ class GraphCommand : public Command {
     app.add_flag("--dot", dot_, "as Graphviz DOT (the only format)")->required();
   }
   int run(Io& io) override {
+    inputs_.limits.require_valid(io.err);
     LoadedRules loaded(inputs_.limits);
     if (!loaded.read(inputs_.rules, inputs_.facts, io.err) || !loaded.apply_facts(io.err)) return 1;
     io.out << engine::to_dot(loaded.engine().dependency_graph());

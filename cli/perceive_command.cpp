@@ -7,6 +7,7 @@
 #include <string>
 #include <system_error>
 
+#include "option_flags.h"
 #include "scenekb/kb/json_export.h"
 #include "scenekb/kb/observation_stream.h"
 #include "scenekb/kb/world_model.h"
@@ -198,13 +199,13 @@ class PerceiveCommand : public Command {
     CLI::Option* depth_scale =
         app.add_option("--depth-scale", depth_scale_, "metres per depth unit")
             ->capture_default_str()
-            ->check(kPositiveNumber);
+            ->check(kFiniteNumber);
     CLI::Option* fx = app.add_option("--fx", fx_, "focal length in pixels (image pair)")
                           ->capture_default_str()
-                          ->check(kPositiveNumber);
+                          ->check(kFiniteNumber);
     CLI::Option* fy = app.add_option("--fy", fy_, "focal length in pixels (image pair)")
                           ->capture_default_str()
-                          ->check(kPositiveNumber);
+                          ->check(kFiniteNumber);
     CLI::Option* cx = app.add_option("--cx", cx_, "principal point (default: the image's centre)")
                           ->check(kFiniteNumber);
     CLI::Option* cy = app.add_option("--cy", cy_, "principal point")->check(kFiniteNumber);
@@ -241,7 +242,7 @@ class PerceiveCommand : public Command {
         ->needs(models);
     app.add_option("--threshold", threshold_, "LINE-MOD's least similarity, 0..1")
         ->capture_default_str()
-        ->check(kUnitInterval)
+        ->check(kFiniteNumber)
         ->needs(models);
     const std::string plain(sp::LinemodSource::kPlainName), hs(sp::LinemodSource::kHsName);
     app.add_option("--source", source_, hs + " (shape and colour) or " + plain + " (shape)")
@@ -255,6 +256,14 @@ class PerceiveCommand : public Command {
       io.err << "scenekb: error: perceive needs a cloud (FILE.pcd) or --depth and --color\n";
       return 2;
     }
+    // The options' own checks, each reported under its flag, before any file is read.
+    require_valid(camera().validate(),
+                  {{"fx", "--fx"},
+                   {"fy", "--fy"},
+                   {"depth_scale", "--depth-scale"},
+                   {"principal_point", "--cx and --cy"}},
+                  io.err);
+    require_valid(perception_options(true).validate(), {{"threshold", "--threshold"}}, io.err);
     if (rules_.empty()) {
       if (std::string found = default_rules_path(); !found.empty()) {
         rules_.push_back(found);
@@ -302,13 +311,7 @@ class PerceiveCommand : public Command {
                                sp::LinemodRecognizer::load(templates_, models.models));
         if (!save_templates_.empty()) recognizer->save(save_templates_);
       }
-      sp::PerceptionOptions options;
-      options.segmenter.clustering =
-          clustering_ == "euclidean" ? sp::Clustering::kEuclidean : sp::Clustering::kConvex;
-      options.threshold = threshold_;
-      options.linemod.enabled = recognizer && source_ == sp::LinemodSource::kPlainName;
-      options.linemod_hs.enabled = recognizer && source_ == sp::LinemodSource::kHsName;
-      sp::Perception perception(options, recognizer);
+      sp::Perception perception(perception_options(recognizer != nullptr), recognizer);
       // No camera pose: the fitted table is the world frame. The relations of one frame are
       // what a world model makes of its observations.
       const sp::FrameResult result = perception.process(frame, std::nullopt, 0.0);
@@ -347,14 +350,30 @@ class PerceiveCommand : public Command {
  private:
   [[nodiscard]] std::string input_name() const { return cloud_.empty() ? depth_ : cloud_; }
 
-  [[nodiscard]] sp::RgbdFrame read_frame() const {
-    if (!cloud_.empty()) return sp::read_pcd(cloud_).frame;
+  // The camera of an image pair.
+  [[nodiscard]] sp::PinholeCamera camera() const {
     sp::PinholeCamera camera;
     camera.fx = fx_;
     camera.fy = fy_;
     if (cx_ && cy_) camera.principal_point = Eigen::Vector2d(*cx_, *cy_);
     camera.depth_scale = depth_scale_;
-    return sp::read_rgbd_images(depth_, color_, camera);
+    return camera;
+  }
+
+  // Segmentation, and the LINE-MOD source asked for when there are models.
+  [[nodiscard]] sp::PerceptionOptions perception_options(bool recognizing) const {
+    sp::PerceptionOptions options;
+    options.segmenter.clustering =
+        clustering_ == "euclidean" ? sp::Clustering::kEuclidean : sp::Clustering::kConvex;
+    options.threshold = threshold_;
+    options.linemod.enabled = recognizing && source_ == sp::LinemodSource::kPlainName;
+    options.linemod_hs.enabled = recognizing && source_ == sp::LinemodSource::kHsName;
+    return options;
+  }
+
+  [[nodiscard]] sp::RgbdFrame read_frame() const {
+    if (!cloud_.empty()) return sp::read_pcd(cloud_).frame;
+    return sp::read_rgbd_images(depth_, color_, camera());
   }
 
   // 0, or 1 with the reason why LINE-MOD cannot search the frame.

@@ -11,6 +11,7 @@
 #include <set>
 #include <vector>
 
+#include "option_flags.h"
 #include "run_limits.h"
 #include "scenekb/kb/json_export.h"
 #include "scenekb/kb/observation_stream.h"
@@ -154,7 +155,7 @@ class ReplayCommand : public Command {
     limits_.declare_input(app, "a stream");
     app.add_option("--max-line-bytes", max_line_bytes_, "report and skip a longer line")
         ->capture_default_str()
-        ->check(kPositiveCount);
+        ->check(kCount);
     limits_.declare_engine(app);
     limits_.declare_explain_depth(app);
     CLI::Option* explain =
@@ -173,6 +174,8 @@ class ReplayCommand : public Command {
       io.err << "scenekb: error: --at needs --explain or --history: there is nothing to show\n";
       return 2;
     }
+    limits_.require_valid(io.err);
+    require_valid(stream_options().validate(), {{"max_line_bytes", "--max-line-bytes"}}, io.err);
     std::unique_ptr<kb::WorldModel> model;
     try {
       model = std::make_unique<kb::WorldModel>(rules_, limits_.engine_options());
@@ -217,10 +220,15 @@ class ReplayCommand : public Command {
   }
 
  private:
+  [[nodiscard]] kb::StreamOptions stream_options() const {
+    kb::StreamOptions options;
+    options.file = stream_ == "-" ? "<stdin>" : stream_;
+    options.max_line_bytes = max_line_bytes_;
+    return options;
+  }
+
   int replay(kb::WorldModel& model, std::istream& in, Io& io) {
-    kb::StreamOptions stream_options;
-    stream_options.file = stream_ == "-" ? "<stdin>" : stream_;
-    stream_options.max_line_bytes = max_line_bytes_;
+    const kb::StreamOptions stream_options = this->stream_options();
     kb::ObservationReader reader(stream_options);
     bool skipped = false;
     bool explained = false;

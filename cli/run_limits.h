@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstddef>
+#include <iosfwd>
 #include <string>
 
 #include "scenekb/engine/engine.h"
@@ -26,6 +27,12 @@ struct Limits {
   void declare_explain_depth(CLI::App& app, const std::string& flag = "--explain-depth");
 
   [[nodiscard]] engine::EngineOptions engine_options() const;
+  /// Reports a limit out of range (engine::EngineOptions::validate(), an input limit of 0)
+  /// under its flag. @throws UsageError.
+  void require_valid(std::ostream& err) const;
+
+ private:
+  std::string explain_flag_ = "--explain-depth";
 };
 
 }  // namespace scenekb::cli

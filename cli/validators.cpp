@@ -34,25 +34,21 @@ const CLI::Validator kFiniteNumber(
     },
     "NUMBER");
 
-const CLI::Validator kPositiveNumber(
-    [](std::string& text) -> std::string {
-      if (const auto v = finite_number(text); v && *v > 0) return {};
-      return "expects a finite number above 0, not '" + rules::brief(text) + "'";
-    },
-    "NUMBER");
-
-const CLI::Validator kUnitInterval(
-    [](std::string& text) -> std::string {
-      if (const auto v = finite_number(text); v && *v >= 0 && *v <= 1) return {};
-      return "expects a number within 0..1, not '" + rules::brief(text) + "'";
-    },
-    "NUMBER");
-
 const CLI::Validator kNotEmpty(
     [](std::string& text) -> std::string {
       return text.empty() ? std::string("expects a path, not an empty one") : std::string();
     },
     "PATH");
+
+const CLI::Validator kCount(
+    [](std::string& text) -> std::string {
+      const bool digits =
+          !text.empty() && text.size() <= 19 &&
+          std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (digits) return {};
+      return "expects a whole number, not '" + rules::brief(text) + "'";
+    },
+    "N");
 
 const CLI::Validator kPositiveCount(
     [](std::string& text) -> std::string {

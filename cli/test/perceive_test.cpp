@@ -140,16 +140,28 @@ TEST_F(Perceive, AWrongCommandLineIsAUsageError) {
 }
 
 TEST_F(Perceive, ACameraNumberThatIsNotFiniteOrNotAllNumberIsAUsageError) {
-  for (const char* bad : {"nan", "inf", "-inf", "525abc", "", "0"}) {
+  for (const char* bad : {"nan", "inf", "-inf", "525abc", ""}) {
     std::vector<std::string> args = pair();
     args.insert(args.end(), {"--fx", bad});
     EXPECT_EQ(perceive(args), 2) << bad;
-    EXPECT_THAT(err_, HasSubstr("expects a finite number above 0")) << bad;
+    EXPECT_THAT(err_, HasSubstr("--fx: expects a finite number")) << bad;
+  }
+  // A number, but not a focal length: the camera's own check says so, under its flag.
+  for (const char* bad : {"0", "-525"}) {
+    std::vector<std::string> args = pair();
+    args.insert(args.end(), {"--fx", bad, "--depth-scale", "0"});
+    EXPECT_EQ(perceive(args), 2) << bad;
+    EXPECT_THAT(err_, HasSubstr("--fx must be a finite number above 0")) << bad;
+    EXPECT_THAT(err_, HasSubstr("--depth-scale must be a finite number above 0")) << bad;
   }
   std::vector<std::string> args = pair();
   args.insert(args.end(), {"--cx", "nan", "--cy", "240"});
   EXPECT_EQ(perceive(args), 2);
   EXPECT_THAT(err_, HasSubstr("expects a finite number"));
+  args = pair();
+  args.insert(args.end(), {"--models", "m.yaml", "--threshold", "1.5"});
+  EXPECT_EQ(perceive(args), 2);
+  EXPECT_THAT(err_, HasSubstr("--threshold must be within 0..1"));
 }
 
 TEST_F(Perceive, ACameraGivenWithACloudIsAUsageErrorNotIgnored) {

@@ -192,7 +192,7 @@ std::string busy_stream(int blocks) {
   for (int frame = 0; frame < 40; ++frame) {
     t += 0.1;
     for (int b = 0; b < blocks; ++b) {
-      if (frame > 10 && b % 3 == 0) continue;  // taken away: unseen, it leaves
+      if (frame > 10 && b % 3 == 0) continue;   // taken away: unseen, it leaves
       const int row = b / 10, column = b % 10;  // rows of ten
       const double x = -0.3 + 0.6 * column / 9.0, y = -0.2 + 0.1 * row;
       if ((frame + b) % 2 == 0)

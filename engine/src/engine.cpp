@@ -32,13 +32,28 @@ Batch& Batch::retract_fact(Atom atom) {
   return *this;
 }
 
+OptionProblems EngineOptions::validate() const {
+  OptionProblems p;
+  const auto at_least_one = [&](std::size_t value, const char* field) {
+    if (value < 1) p.push_back({field, "must be at least 1"});
+  };
+  at_least_one(max_facts, "max_facts");
+  at_least_one(max_justifications, "max_justifications");
+  at_least_one(explain_depth, "explain_depth");
+  at_least_one(why_not_budget, "why_not_budget");
+  if (history_length > kMaxHistoryLength)
+    p.push_back({"history_length", "must be at most " + std::to_string(kMaxHistoryLength) +
+                                       ", not " + std::to_string(history_length)});
+  if (!clock.empty() && !is_predicate_name(clock))
+    p.push_back({"clock", "must be empty or a predicate name: " + predicate_name_problem(clock)});
+  return p;
+}
+
 Engine::Engine() : Engine(EngineOptions{}) {}
 Engine::Engine(EngineOptions options) {
-  if (options.history_length > EngineOptions::kMaxHistoryLength) {
-    throw EngineError("EngineOptions::history_length is " + std::to_string(options.history_length) +
-                      "; at most " + std::to_string(EngineOptions::kMaxHistoryLength) +
-                      " are kept per symbol");
-  }
+  // Like every error the engine throws, an EngineError (engine.h), listing every problem.
+  if (OptionProblems problems = options.validate(); !problems.empty())
+    throw EngineError(InvalidOptions("EngineOptions", std::move(problems)).what());
   impl_ = std::make_unique<EngineImpl>(std::move(options));
   impl_->ensure_strata(0);
 }

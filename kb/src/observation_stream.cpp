@@ -153,7 +153,16 @@ Json quaternion_json(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(),
 
 }  // namespace
 
-ObservationReader::ObservationReader(StreamOptions options) : options_(std::move(options)) {}
+engine::OptionProblems StreamOptions::validate() const {
+  engine::OptionProblems p;
+  if (max_line_bytes < 1) p.push_back({"max_line_bytes", "must be at least 1"});
+  if (file.empty()) p.push_back({"file", "must name the stream"});
+  return p;
+}
+
+ObservationReader::ObservationReader(StreamOptions options) : options_(std::move(options)) {
+  engine::require_valid_options("StreamOptions", options_.validate());
+}
 
 std::optional<Observation> ObservationReader::read_line(std::string_view text, int line,
                                                         rules::Diagnostics& diagnostics) {

@@ -56,8 +56,8 @@ struct WorldModel::State {
     if (!p || engine.arity(*p) != e.arity) {
       throw RuleFileError(engine::SourceLocation{paths.back(), 0, 0},
                           std::string("the world model needs the event '") + e.name + "' with " +
-                          std::to_string(e.arity) +
-                          " arguments under 'events:' (see docs/world-model.md)");
+                              std::to_string(e.arity) +
+                              " arguments under 'events:' (see docs/world-model.md)");
     }
     return *p;
   }

@@ -83,8 +83,7 @@ cv::Mat read_color(const std::string& path) {
   return color;
 }
 
-Intrinsics intrinsics_of(const PinholeCamera& camera, const cv::Size& size,
-                         const std::string& path) {
+Intrinsics intrinsics_of(const PinholeCamera& camera, const cv::Size& size) {
   Intrinsics intrinsics;
   intrinsics.fx = camera.fx;
   intrinsics.fy = camera.fy;
@@ -92,8 +91,6 @@ Intrinsics intrinsics_of(const PinholeCamera& camera, const cv::Size& size,
   intrinsics.height = size.height;
   intrinsics.cx = camera.principal_point ? camera.principal_point->x() : (size.width - 1) / 2.0;
   intrinsics.cy = camera.principal_point ? camera.principal_point->y() : (size.height - 1) / 2.0;
-  if (!(intrinsics.fx > 0) || !(intrinsics.fy > 0) || !(camera.depth_scale > 0))
-    throw PerceptionError(path, "focal lengths and the depth scale must be positive");
   return intrinsics;
 }
 
@@ -104,8 +101,22 @@ Rgb rgb_at(const cv::Mat& bgr_image, int u, int v) {
 
 }  // namespace
 
+engine::OptionProblems PinholeCamera::validate() const {
+  engine::OptionProblems p;
+  const auto positive = [&](double v, const char* field) {
+    if (!(v > 0) || !std::isfinite(v)) p.push_back({field, "must be a finite number above 0"});
+  };
+  positive(fx, "fx");
+  positive(fy, "fy");
+  positive(depth_scale, "depth_scale");
+  if (principal_point && !principal_point->allFinite())
+    p.push_back({"principal_point", "must be finite"});
+  return p;
+}
+
 RgbdFrame read_rgbd_images(const std::string& depth_path, const std::string& color_path,
                            const PinholeCamera& camera) {
+  engine::require_valid_options("PinholeCamera", camera.validate());
   check_regular_file(color_path);
   // Unchanged: IMREAD_ANYDEPTH would turn a 3-channel 16-bit image into grey, a weighted
   // sum of its channels, and call that depth.
@@ -118,7 +129,7 @@ RgbdFrame read_rgbd_images(const std::string& depth_path, const std::string& col
                                           std::to_string(color.rows) + ", its depth image " +
                                           std::to_string(depth.cols) + "x" +
                                           std::to_string(depth.rows));
-  const Intrinsics intrinsics = intrinsics_of(camera, depth.size(), depth_path);
+  const Intrinsics intrinsics = intrinsics_of(camera, depth.size());
   cv::Mat metres;
   depth.convertTo(metres, CV_32F, depth.depth() == CV_16U ? camera.depth_scale : 1.0);
   std::vector<float> z(static_cast<std::size_t>(depth.total()));
@@ -134,8 +145,9 @@ RgbdFrame read_rgbd_images(const std::string& depth_path, const std::string& col
 }
 
 RgbdFrame read_color_image(const std::string& color_path, const PinholeCamera& camera) {
+  engine::require_valid_options("PinholeCamera", camera.validate());
   const cv::Mat color = read_color(color_path);
-  const Intrinsics intrinsics = intrinsics_of(camera, color.size(), color_path);
+  const Intrinsics intrinsics = intrinsics_of(camera, color.size());
   std::vector<float> no_depth(static_cast<std::size_t>(color.total()), 0.0F);
   std::vector<Rgb> rgb(no_depth.size());
   for (int v = 0; v < color.rows; ++v)

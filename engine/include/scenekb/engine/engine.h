@@ -18,6 +18,7 @@
 #include "scenekb/engine/errors.h"
 #include "scenekb/engine/explanation.h"
 #include "scenekb/engine/id.h"
+#include "scenekb/engine/option_problems.h"
 #include "scenekb/engine/rule.h"
 #include "scenekb/engine/term.h"
 
@@ -102,6 +103,11 @@ struct EngineOptions {
   /// at most kMaxHistoryLength. Memory grows with the records kept, not with this bound.
   std::size_t history_length = 32;
   static constexpr std::size_t kMaxHistoryLength = 1'000'000;
+
+  /// Every option out of range, by name (option_problems.h): a limit of 0 facts,
+  /// justifications, explanation depth or why-not budget, a history longer than
+  /// kMaxHistoryLength, a clock that cannot name a predicate.
+  [[nodiscard]] OptionProblems validate() const;
 };
 
 /// Counters per derivation rule, for profiling and for tests that check what was evaluated.

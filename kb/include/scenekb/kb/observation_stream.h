@@ -26,6 +26,7 @@
 #include <string_view>
 #include <vector>
 
+#include "scenekb/engine/option_problems.h"
 #include "scenekb/kb/observations.h"
 #include "scenekb/rules/diagnostics.h"
 
@@ -40,12 +41,16 @@ struct StreamOptions {
   /// A longer line is reported and skipped, unread: parsing JSON takes about 17 bytes of
   /// memory per byte of line, and no observation needs more than a few hundred.
   std::size_t max_line_bytes = std::size_t{1} << 20;
+
+  /// A line limit of 0, an empty file name, by name (engine/option_problems.h).
+  [[nodiscard]] engine::OptionProblems validate() const;
 };
 
 /// Reads a stream line by line, remembering the last time so that one going backwards is
 /// refused.
 class ObservationReader {
  public:
+  /// @throws engine::InvalidOptions for options with a problem (validate()).
   explicit ObservationReader(StreamOptions options = {});
 
   /// The observation on line `line`, or nothing (with an error added, unless the line is

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "scenekb/engine/option_problems.h"
 #include "scenekb/perception/linemod.h"
 #include "scenekb/perception/rgbd_frame.h"
 #include "scenekb/perception/segmentation.h"
@@ -19,11 +20,16 @@ struct PinholeCamera {
   double fx = 525.0, fy = 525.0;
   std::optional<Eigen::Vector2d> principal_point;  // none: the image's centre
   double depth_scale = 0.001;  // metres per unit of a 16-bit depth image (millimetres)
+
+  /// Focal lengths and the depth scale that are not positive and finite, a principal point
+  /// that is not finite, by name.
+  [[nodiscard]] engine::OptionProblems validate() const;
 };
 
 /// Reads a depth image (16-bit in `depth_scale` units, or float metres; 0 is no depth) and
 /// its registered colour image (8-bit; PNG, TIFF, JPEG ...) of the same size.
-/// @throws PerceptionError naming the file that cannot be read or does not fit the other.
+/// @throws PerceptionError naming the file that cannot be read or does not fit the other;
+/// engine::InvalidOptions for a camera with a problem (PinholeCamera::validate()).
 RgbdFrame read_rgbd_images(const std::string& depth_path, const std::string& color_path,
                            const PinholeCamera& camera = {});
 
