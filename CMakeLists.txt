@@ -88,8 +88,10 @@ install(TARGETS scenekb_engine scenekb_rules scenekb_kb scenekb_warnings EXPORT 
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS scenekb RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The rule file `scenekb perceive` uses when none is given (cli/perceive.h).
-install(FILES rules/tabletop.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/scenekb/rules)
+# The rule file `scenekb perceive` uses when none is given (cli/perceive_command.h), and that
+# the package names as scenekb_TABLETOP_RULES.
+set(SCENEKB_INSTALL_RULES_DIR ${CMAKE_INSTALL_DATADIR}/scenekb/rules)
+install(FILES rules/tabletop.yaml DESTINATION ${SCENEKB_INSTALL_RULES_DIR})
 install(TARGETS scenekb_perception EXPORT scenekbPerceptionTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY engine/include/ rules/include/ kb/include/ perception/include/
@@ -100,7 +102,8 @@ install(EXPORT scenekbPerceptionTargets NAMESPACE scenekb::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scenekb)
 configure_package_config_file(cmake/scenekbConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/scenekbConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scenekb)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scenekb
+  PATH_VARS SCENEKB_INSTALL_RULES_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/scenekbConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scenekbConfig.cmake

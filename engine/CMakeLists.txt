@@ -42,6 +42,9 @@ target_include_directories(scenekb_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(scenekb_engine PUBLIC Boost::headers PRIVATE scenekb_warnings)
+# The public headers are C++20 (concepts, <span>, defaulted comparisons): a consumer whose
+# own default is older compiles them as C++20 too.
+target_compile_features(scenekb_engine PUBLIC cxx_std_20)
 set_target_properties(scenekb_engine PROPERTIES OUTPUT_NAME scenekb_engine EXPORT_NAME engine)
 
 if(SCENEKB_BUILD_TESTS)

@@ -19,6 +19,7 @@ target_include_directories(scenekb_kb PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(scenekb_kb PUBLIC scenekb::engine scenekb::rules Eigen3::Eigen
                       nlohmann_json::nlohmann_json PRIVATE scenekb_warnings)
+target_compile_features(scenekb_kb PUBLIC cxx_std_20)  # as engine/CMakeLists.txt says
 set_target_properties(scenekb_kb PROPERTIES OUTPUT_NAME scenekb_kb EXPORT_NAME kb)
 
 if(SCENEKB_BUILD_TESTS)

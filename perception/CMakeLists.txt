@@ -51,6 +51,7 @@ target_compile_definitions(scenekb_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(scenekb_perception PUBLIC scenekb::kb
                       PRIVATE ${PCL_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs opencv_rgbd
                       nlohmann_json::nlohmann_json yaml-cpp scenekb_warnings)
+target_compile_features(scenekb_perception PUBLIC cxx_std_20)  # as engine/CMakeLists.txt says
 set_target_properties(scenekb_perception PROPERTIES OUTPUT_NAME scenekb_perception
                       EXPORT_NAME perception)
 

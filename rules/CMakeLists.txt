@@ -26,6 +26,7 @@ target_include_directories(scenekb_rules PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(scenekb_rules PUBLIC scenekb::engine
                       PRIVATE yaml-cpp nlohmann_json::nlohmann_json scenekb_warnings)
+target_compile_features(scenekb_rules PUBLIC cxx_std_20)  # as engine/CMakeLists.txt says
 set_target_properties(scenekb_rules PROPERTIES OUTPUT_NAME scenekb_rules EXPORT_NAME rules)
 
 # libFuzzer targets (clang only): the rule loader, the facts reader, the atom and item parsers,

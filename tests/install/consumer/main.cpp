@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "scenekb/engine/engine.h"
+#include "scenekb/kb/world_model.h"
 #include "scenekb/rules/rule_set.h"
 
 int main() {
@@ -21,5 +22,15 @@ int main() {
   loaded.rules->install(from_file);
   from_file.assert_fact(from_file.parse_atom("block(b7)"));
   if (from_file.holds(from_file.parse_atom("known(b7)"))) std::cout << "known(b7)\n";
+  // The world model on the installed tabletop rules: a cube on the table.
+  scenekb::kb::WorldModel model(TABLETOP_RULES);
+  scenekb::kb::Recognition cube;
+  cube.source = "consumer";
+  cube.type = "cube";
+  cube.position = {0, 0, 0.025};
+  cube.extents = {0.05, 0.05, 0.05};
+  cube.similarity = 1;
+  model.observe(scenekb::kb::Observation{0, cube});
+  for (const scenekb::kb::Relation& r : model.relations()) std::cout << r.to_string() << "\n";
   return 0;
 }
