@@ -26,8 +26,10 @@ predicates:
   # Last recognised, found in a segment, or become expected again (after being out of view
   # or covered).
   last_seen: {args: [symbol, number], key: 1}
-  # An unknown object (a segment nothing explained) that a recognition showed to be another.
-  resolved_as: {args: [symbol, symbol], key: 1}
+  # The latest unknown object (a segment nothing explained) that a recognition showed to be
+  # this object: one per object, however often it is put back (each put-back makes an
+  # unknown object first), so that the KB follows the scene and not its history.
+  resolved_from: {args: [symbol, symbol], key: 1}
   camera: {args: [number, number, number, number, number, number, number, number, number], key: 0}
 
 events:
@@ -249,7 +251,7 @@ updates:
       - known_here(?r)
       - unknown_here(?o)
     do:
-      - create resolved_as(?o, ?r)
+      - create resolved_from(?r, ?o)
       - forget object(?o)
       - forget in_scene(?o)
       - forget type(?o, _)

@@ -250,6 +250,18 @@ std::vector<FactId> Engine::facts(PredicateId predicate) const {
   return out;
 }
 
+Engine::Holdings Engine::holdings() const {
+  const EngineImpl& e = impl();
+  Holdings h;
+  h.facts = fact_count();
+  h.stored_facts = e.live_nodes();
+  h.justifications = e.live_justifications_;
+  h.symbols = e.symbols_.size();
+  h.history_symbols = e.history_.symbols();
+  h.history_records = e.history_.records();
+  return h;
+}
+
 std::size_t Engine::fact_count() const {
   std::size_t n = 0;
   for (const internal::PredicateData& p : impl().predicates_) {

@@ -360,7 +360,7 @@ class EngineImpl {
   void commit(std::size_t provenance_count,
               const std::vector<std::shared_ptr<const UpdateMatch>>& matches);
   /// What update matches did, per symbol (Engine::history).
-  UpdateHistory history_{options_.history_length};
+  UpdateHistory history_{options_.history_length, options_.history_symbols};
   /// A symbol `prefix`N never interned before, N counting up per prefix (FreshId).
   SymbolId fresh_symbol(const std::string& prefix);
   std::unordered_map<std::string, std::uint64_t> fresh_counters_;

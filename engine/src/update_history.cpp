@@ -80,29 +80,56 @@ void UpdateHistory::for_each_subject(const UpdateMatch& match, F&& f) {
 }
 
 void UpdateHistory::reserve(const std::vector<std::shared_ptr<const UpdateMatch>>& matches) {
-  if (length_ == 0 || matches.empty()) return;
+  to_evict_.clear();
+  if (length_ == 0 || symbols_ == 0 || matches.empty()) return;
   // How many records each symbol gets in this operation (several matches may name one).
   std::unordered_map<std::uint32_t, std::size_t> coming;
   for (const auto& match : matches) {
     for_each_subject(*match, [&](std::uint32_t symbol) { ++coming[symbol]; });
   }
+  std::size_t fresh = 0;
   for (const auto& [symbol, n] : coming) {
-    std::vector<std::shared_ptr<const UpdateMatch>>& slots = rings_[symbol].slots;
+    auto [it, inserted] = rings_.try_emplace(symbol);
+    if (inserted) {
+      ++fresh;
+      try {
+        it->second.in_order = written_.insert(written_.end(), symbol);
+      } catch (...) {
+        rings_.erase(it);
+        throw;
+      }
+    }
+    std::vector<std::shared_ptr<const UpdateMatch>>& slots = it->second.slots;
     const std::size_t needed = std::min(length_, slots.size() + n);
     if (needed > slots.capacity()) {
       slots.reserve(std::min(length_, std::max(needed, slots.capacity() * 2)));
     }
   }
+  // Past the bound, the rings written longest ago (none that this operation writes) go.
+  if (rings_.size() > symbols_) {
+    const std::size_t excess = rings_.size() - symbols_;
+    to_evict_.reserve(std::min(excess, fresh));
+    for (auto it = written_.begin(); it != written_.end() && to_evict_.size() < excess; ++it)
+      if (coming.count(*it) == 0) to_evict_.push_back(*it);
+  }
 }
 
 void UpdateHistory::record(
     const std::vector<std::shared_ptr<const UpdateMatch>>& matches) noexcept {
-  if (length_ == 0) return;
+  for (std::uint32_t symbol : to_evict_) {
+    auto it = rings_.find(symbol);
+    if (it == rings_.end()) continue;
+    written_.erase(it->second.in_order);
+    rings_.erase(it);
+  }
+  to_evict_.clear();
+  if (length_ == 0 || symbols_ == 0) return;
   for (const auto& match : matches) {
     for_each_subject(*match, [&](std::uint32_t symbol) {
       auto it = rings_.find(symbol);
       if (it == rings_.end()) return;  // not reserved: cannot happen, and must not throw
       Ring& ring = it->second;
+      written_.splice(written_.end(), written_, ring.in_order);  // now the latest written
       if (ring.slots.size() < length_) {
         if (ring.slots.size() == ring.slots.capacity()) return;  // reserved: cannot happen
         ring.slots.push_back(match);  // within the reserved capacity: does not allocate
@@ -112,6 +139,12 @@ void UpdateHistory::record(
       ring.next = (ring.next + 1) % length_;
     });
   }
+}
+
+std::size_t UpdateHistory::records() const {
+  std::size_t n = 0;
+  for (const auto& [symbol, ring] : rings_) n += ring.slots.size();
+  return n;
 }
 
 std::vector<std::shared_ptr<const UpdateMatch>> UpdateHistory::of(SymbolId symbol) const {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <list>
 #include <memory>
 #include <unordered_map>
 #include <vector>
@@ -48,33 +49,43 @@ struct UpdateMatch {
 UpdateRecord describe(const UpdateMatch& match, const EngineImpl& engine);
 
 /// For each symbol, a ring of the latest matches that made or removed a fact with it as the
-/// first argument.
+/// first argument; for at most `symbols` symbols, so that memory follows the scene and not
+/// its history (an object forgotten long ago gives its ring to a new one: the ring written
+/// longest ago goes first).
 class UpdateHistory {
  public:
-  explicit UpdateHistory(std::size_t length) : length_(length) {}
+  UpdateHistory(std::size_t length, std::size_t symbols) : length_(length), symbols_(symbols) {}
   /// Makes room for `matches` in the rings of their symbols (allocates; changes nothing
-  /// anyone can read), so that record() cannot fail. If it throws, rings may have more room
-  /// than they need, nothing else.
+  /// anyone can read: the rings to give up for new ones are chosen, and go in record()), so
+  /// that record() cannot fail. If it throws, rings may have more room than they need,
+  /// nothing else.
   void reserve(const std::vector<std::shared_ptr<const UpdateMatch>>& matches);
   /// Records `matches`, in order. @pre reserve(matches) succeeded, and nothing was recorded
   /// since.
   void record(const std::vector<std::shared_ptr<const UpdateMatch>>& matches) noexcept;
   /// Oldest first.
   [[nodiscard]] std::vector<std::shared_ptr<const UpdateMatch>> of(SymbolId symbol) const;
+  /// How many symbols have a ring, and how many records the rings hold.
+  [[nodiscard]] std::size_t symbols() const { return rings_.size(); }
+  [[nodiscard]] std::size_t records() const;
 
  private:
   struct Ring {
     // Grows (capacity reserved ahead, doubling) until length_, then is overwritten in turn:
     // memory follows the records kept, not the bound.
     std::vector<std::shared_ptr<const UpdateMatch>> slots;
-    std::size_t next = 0;  // the slot to overwrite once full
+    std::size_t next = 0;                         // the slot to overwrite once full
+    std::list<std::uint32_t>::iterator in_order;  // its place in written_
   };
   // The symbols a match is about, each once.
   template <typename F>
   static void for_each_subject(const UpdateMatch& match, F&& f);
 
   std::size_t length_;
+  std::size_t symbols_;
   std::unordered_map<std::uint32_t, Ring> rings_;
+  std::list<std::uint32_t> written_;     // the rings' symbols, the one written longest ago first
+  std::vector<std::uint32_t> to_evict_;  // chosen by reserve(), erased by record()
 };
 
 }  // namespace scenekb::engine::internal

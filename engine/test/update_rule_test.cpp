@@ -219,6 +219,43 @@ TEST_F(UpdateRuleTest, AnUpdatedPremiseRemembersWhichRuleMadeIt) {
   EXPECT_EQ(r.actions, std::vector<std::string>{"+confidence(b1, 60)"});
 }
 
+// At most history_symbols symbols keep a history: a new one takes the ring of the symbol
+// written longest ago, however long ago it was made.
+TEST_F(UpdateRuleTest, OnlyTheSymbolsWrittenLatestKeepAHistory) {
+  EngineOptions options;
+  options.history_symbols = 2;
+  Engine small(options);
+  small.add_update_rule(UpdateRuleBuilder("seen")
+                            .on("seen", {var("O"), var("N")})
+                            .assert_fact("count", {ev("O"), ev("N")})
+                            .build());
+  small.declare_functional("count", 2, 1);
+  const auto seen = [&](const char* o, int n) {
+    small.fire(small.parse_atom(std::string("seen(") + o + ", " + std::to_string(n) + ")"));
+  };
+  seen("b1", 1);
+  seen("b2", 1);
+  seen("b1", 2);  // b1 written last: b2 is the one written longest ago
+  seen("b3", 1);
+  EXPECT_EQ(small.history("b1").size(), 2U);
+  EXPECT_TRUE(small.history("b2").empty());
+  EXPECT_EQ(small.history("b3").size(), 1U);
+  EXPECT_EQ(small.holdings().history_symbols, 2U);
+  EXPECT_EQ(small.holdings().history_records, 3U);
+  // One fire that writes more new symbols than the bound keeps them all until the next.
+  small.add_update_rule(UpdateRuleBuilder("pair")
+                            .on("pair", {var("A"), var("B"), var("C")})
+                            .assert_fact("count", {ev("A"), 1})
+                            .assert_fact("count", {ev("B"), 1})
+                            .assert_fact("count", {ev("C"), 1})
+                            .build());
+  small.fire(small.parse_atom("pair(c1, c2, c3)"));
+  EXPECT_EQ(small.history("c1").size(), 1U);
+  EXPECT_EQ(small.history("c3").size(), 1U);
+  seen("b1", 3);
+  EXPECT_EQ(small.holdings().history_symbols, 2U);  // back to the bound, b1 and c3
+}
+
 TEST_F(UpdateRuleTest, TheHistoryOfASymbolListsWhatUpdatesDidToItOldestFirstAndBounded) {
   EngineOptions options;
   options.history_length = 3;

@@ -513,9 +513,9 @@ TEST(WorldModelUnknownObjects, ARememberedBlockPutBackIsItselfNotTheUnknownObjec
   EXPECT_EQ(id_at(model, -0.1, 0.1), green);
   EXPECT_EQ(model.objects().size(), 2U);
   // Each unknown object is recorded as the one it was (obj3 and obj4: the segments' order).
-  EXPECT_THAT(model.explain("resolved_as(obj3, " + red + ")"),
+  EXPECT_THAT(model.explain("resolved_from(" + red + ", obj3)"),
               ::testing::HasSubstr("update unknown_gives_way"));
-  EXPECT_THAT(model.explain("resolved_as(obj4, " + green + ")"),
+  EXPECT_THAT(model.explain("resolved_from(" + green + ", obj4)"),
               ::testing::HasSubstr("update unknown_gives_way"));
 }
 

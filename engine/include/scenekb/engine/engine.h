@@ -103,6 +103,11 @@ struct EngineOptions {
   /// at most kMaxHistoryLength. Memory grows with the records kept, not with this bound.
   std::size_t history_length = 32;
   static constexpr std::size_t kMaxHistoryLength = 1'000'000;
+  /// At most this many symbols keep a history: when a new one needs room, the symbol whose
+  /// history was written longest ago loses its (an object forgotten long ago, typically), so
+  /// that a robot running for days keeps the history of its scene, not of every object it
+  /// ever saw. 0: no history.
+  std::size_t history_symbols = 4096;
 
   /// Every option out of range, by name (option_problems.h): a limit of 0 facts,
   /// justifications, explanation depth or why-not budget, a history longer than
@@ -269,6 +274,16 @@ class Engine {
   [[nodiscard]] std::vector<FactId> facts() const;
   [[nodiscard]] std::vector<FactId> facts(PredicateId predicate) const;
   [[nodiscard]] std::size_t fact_count() const;
+  /// How much the engine holds, for a caller that watches a long run's memory.
+  struct Holdings {
+    std::size_t facts = 0;            // IN
+    std::size_t stored_facts = 0;     // IN, and OUT ones still stored until the next sweep
+    std::size_t justifications = 0;   // recorded
+    std::size_t symbols = 0;          // interned: every name ever used
+    std::size_t history_symbols = 0;  // with a history (at most EngineOptions::history_symbols)
+    std::size_t history_records = 0;
+  };
+  [[nodiscard]] Holdings holdings() const;
   /// The justifications recorded for `fact` (valid or not).
   [[nodiscard]] std::vector<JustificationId> justifications(FactId fact) const;
   [[nodiscard]] JustificationInfo justification(JustificationId id) const;
