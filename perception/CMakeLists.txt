@@ -18,6 +18,7 @@ add_library(scenekb_perception
   src/convex_outline.cpp
   src/cv_images.cpp
   src/distinct_templates.cpp
+  src/image_header.cpp
   src/images.cpp
   src/frame_context.cpp
   src/linemod.cpp
@@ -26,6 +27,7 @@ add_library(scenekb_perception
   src/mesh.cpp
   src/model_file.cpp
   src/ply.cpp
+  src/ply_header.cpp
   src/rasterizer.cpp
   src/synthetic_camera.cpp
   src/pcd.cpp

@@ -14,6 +14,7 @@
 #include "atom_parser.h"
 #include "atomically.h"
 #include "engine_impl.h"
+#include "program.h"
 #include "scenekb/engine/syntax.h"
 #include "store_inline.h"
 
@@ -63,6 +64,10 @@ Engine& Engine::operator=(Engine&&) noexcept = default;
 
 EngineImpl& Engine::impl() const {
   if (!impl_) throw EngineError("this Engine was moved from; it holds nothing");
+  if (internal::builtin_call_depth > 0)
+    throw EngineError(
+        "an engine was called from inside a built-in function, in the middle of an operation: "
+        "built-ins must be pure functions of their arguments (builtins.h)");
   impl_->check_usable();
   return *impl_;
 }

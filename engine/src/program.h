@@ -103,6 +103,11 @@ Term to_term(const Constant& constant, SymbolTable& symbols);
 /// Adds the names of the variables used in `expr` to `out` (in first-use order, no repeats).
 void collect_variables(const Expr& expr, std::vector<std::string>& out);
 
+/// How deep this thread is in calls of user built-in functions: while it is above 0, every
+/// Engine call throws (a built-in must be pure, and the engine is in the middle of an
+/// operation).
+extern thread_local int builtin_call_depth;
+
 /// Truthiness of a test result: a non-zero number. Symbols are not booleans.
 inline bool is_true(const Term& t) {
   if (t.is_int()) return t.as_int() != 0;

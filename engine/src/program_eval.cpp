@@ -10,6 +10,8 @@
 
 namespace scenekb::engine::internal {
 
+thread_local int builtin_call_depth = 0;
+
 namespace {
 
 constexpr const char* kNotANumber = "a symbol where a number is needed";
@@ -76,7 +78,14 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
       }
       case OpCode::kCall: {
         std::span<const Term> args(stack + sp - in.argc, in.argc);
+        struct Calling {
+          Calling() { ++builtin_call_depth; }
+          ~Calling() { --builtin_call_depth; }
+          Calling(const Calling&) = delete;
+          Calling& operator=(const Calling&) = delete;
+        };
         try {
+          const Calling calling;
           const Term r = functions[in.operand](args);
           sp -= in.argc;
           stack[sp++] = r;

@@ -41,6 +41,25 @@ struct WorldModel::State {
   std::optional<rules::LiveRules> live;
   std::vector<std::string> paths;
   std::vector<Listener> listeners;
+  bool notifying = false;  // a listener is being called
+
+  // Calls every listener with `changes`. A listener may subscribe another (called from the
+  // next change on) and read the model; observing or reloading from one is refused, since it
+  // would nest change sets inside change sets (and could recurse without end).
+  void notify(const engine::ChangeSet& changes) {
+    notifying = true;
+    struct Done {
+      bool& flag;
+      ~Done() { flag = false; }
+    } done{notifying};
+    for (std::size_t i = 0, n = listeners.size(); i < n; ++i) listeners[i](changes);
+  }
+  void refuse_if_notifying(const char* what) const {
+    if (notifying)
+      throw std::logic_error(std::string("WorldModel::") + what +
+                             " was called from a listener: a listener may read the model and "
+                             "subscribe, not change it");
+  }
 
   std::optional<engine::PredicateId> find(const char* name) const {
     return engine.find_predicate(name);
@@ -85,6 +104,7 @@ WorldModel::WorldModel(std::vector<std::string> rule_files, engine::EngineOption
 WorldModel::~WorldModel() = default;
 
 engine::ChangeSet WorldModel::observe(const Observation& observation) {
+  state_->refuse_if_notifying("observe");
   if (std::string problem = observation_problem(observation); !problem.empty())
     throw std::invalid_argument("WorldModel::observe: " + problem);
   State& s = *state_;
@@ -128,9 +148,7 @@ engine::ChangeSet WorldModel::observe(const Observation& observation) {
   }
   event.args = std::move(args);
   engine::ChangeSet changes = e.fire(event, {source, observation.t});
-  if (!changes.empty()) {
-    for (const Listener& l : s.listeners) l(changes);
-  }
+  if (!changes.empty()) s.notify(changes);
   return changes;
 }
 
@@ -284,10 +302,9 @@ std::string WorldModel::to_dot() const { return engine::to_dot(state_->engine.de
 
 rules::LiveRules::Result WorldModel::reload() {
   State& s = *state_;
+  s.refuse_if_notifying("reload");
   rules::LiveRules::Result r = s.live->load(s.paths);
-  if (r.applied && !r.changes.empty()) {
-    for (const Listener& l : s.listeners) l(r.changes);
-  }
+  if (r.applied && !r.changes.empty()) s.notify(r.changes);
   return r;
 }
 

@@ -7,12 +7,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string_view>
+#include <system_error>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "cv_images.h"
+#include "image_header.h"
 #include "scenekb/perception/errors.h"
 
 namespace scenekb::perception {
@@ -23,24 +26,39 @@ void check_regular_file(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw PerceptionError(path, "is not a regular file");
 }
 
-// A camera image has a few million pixels at most. A PNG's header says its size before
-// anything is decoded, so a small file that would inflate into gigabytes (OpenCV's own limit
-// is 2^30 pixels) is refused first. Other formats are left to OpenCV's limit.
+// A camera image has a few million pixels at most. Every format's header says its size
+// before anything is decoded, so a small file that would inflate into gigabytes (OpenCV's
+// own limit is 2^30 pixels) is refused first, and a format whose header is not read here is
+// not read at all.
 constexpr std::uint64_t kMostPixels = std::uint64_t{1} << 24;  // 4096 x 4096
 
-void check_png_size(const std::string& path) {
+// No image file of kMostPixels, 4 channels of 4 bytes, is larger than this.
+constexpr std::uintmax_t kMostImageBytes = std::uintmax_t{1} << 28;
+
+void check_declared_size(const std::string& path) {
+  std::error_code ec;
+  if (const std::uintmax_t size = std::filesystem::file_size(path, ec);
+      !ec && size > kMostImageBytes)
+    throw PerceptionError(path, std::to_string(size) + " bytes, more than an image of " +
+                                    std::to_string(kMostPixels) + " pixels can take");
   std::ifstream in(path, std::ios::binary);
-  std::array<unsigned char, 24> head{};
-  if (!in.read(reinterpret_cast<char*>(head.data()), head.size())) return;
-  constexpr std::array<unsigned char, 8> kSignature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (!std::equal(kSignature.begin(), kSignature.end(), head.begin())) return;
-  if (std::string_view(reinterpret_cast<const char*>(&head[12]), 4) != "IHDR") return;
-  auto big_endian = [&](std::size_t at) {
-    return (std::uint64_t{head[at]} << 24) | (std::uint64_t{head[at + 1]} << 16) |
-           (std::uint64_t{head[at + 2]} << 8) | std::uint64_t{head[at + 3]};
-  };
-  const std::uint64_t width = big_endian(16), height = big_endian(20);
-  if (width * height > kMostPixels)
+  // A header, with a JPEG's markers before its frame (EXIF thumbnails among them), fits in
+  // the first 256 KB; a TIFF's first directory may be anywhere, so a TIFF is read whole
+  // (within kMostImageBytes).
+  std::string head(std::size_t{256} << 10, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.size() >= 4 && (head.compare(0, 4, std::string("II*\0", 4)) == 0 ||
+                           head.compare(0, 4, std::string("MM\0*", 4)) == 0)) {
+    std::ifstream whole(path, std::ios::binary);
+    head.assign(std::istreambuf_iterator<char>(whole), {});
+  }
+  const detail::ImageHeaderRead r = detail::read_image_header(head);
+  if (!r.header) throw PerceptionError(path, r.error);
+  const std::uint64_t width = r.header->width, height = r.header->height;
+  if (width == 0 || height == 0)
+    throw PerceptionError(path, "a " + r.header->format + " of no size");
+  if (width > kMostPixels || height > kMostPixels || width * height > kMostPixels)
     throw PerceptionError(path, "is " + std::to_string(width) + "x" + std::to_string(height) +
                                     ", more than the " + std::to_string(kMostPixels) +
                                     " pixels an image may have");
@@ -49,7 +67,7 @@ void check_png_size(const std::string& path) {
 // OpenCV's errors (an image too large to decode, say) carry no file name: these do.
 cv::Mat read_image(const std::string& path, int flags) {
   check_regular_file(path);
-  check_png_size(path);
+  check_declared_size(path);
   cv::Mat image;
   try {
     image = cv::imread(path, flags);

@@ -297,18 +297,23 @@ LinemodRecognizer::LinemodRecognizer(std::vector<ObjectModel> models, const View
 }
 
 LinemodRecognizer::LinemodRecognizer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+const LinemodRecognizer::Impl& LinemodRecognizer::impl() const {
+  if (!impl_) throw std::logic_error("LinemodRecognizer: used after being moved from");
+  return *impl_;
+}
 LinemodRecognizer::~LinemodRecognizer() = default;
 LinemodRecognizer::LinemodRecognizer(LinemodRecognizer&&) noexcept = default;
 LinemodRecognizer& LinemodRecognizer::operator=(LinemodRecognizer&&) noexcept = default;
 
-const std::vector<ObjectModel>& LinemodRecognizer::models() const { return impl_->models; }
+const std::vector<ObjectModel>& LinemodRecognizer::models() const { return impl().models; }
 const ObjectModel& LinemodRecognizer::model(const std::string& name) const {
-  const auto found = impl_->model_index.find(name);
-  if (found == impl_->model_index.end())
+  const auto found = impl().model_index.find(name);
+  if (found == impl().model_index.end())
     throw std::out_of_range("LinemodRecognizer: no model '" + name + "'");
-  return impl_->models[found->second];
+  return impl().models[found->second];
 }
-int LinemodRecognizer::templates() const { return impl_->detector->numTemplates(); }
+int LinemodRecognizer::templates() const { return impl().detector->numTemplates(); }
 
 std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double threshold) const {
   return detect(frame, threshold, ImageRegion{0, 0, frame.width, frame.height});
@@ -322,7 +327,7 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
   if (!frame.organized() || !frame.intrinsics)
     throw std::invalid_argument(
         "LinemodRecognizer::detect: needs an organized frame with intrinsics");
-  const std::vector<int>& steps = impl_->pyramid_steps;
+  const std::vector<int>& steps = impl().pyramid_steps;
   if (!detail::linemod_can_search(frame.width, frame.height, steps))
     throw std::invalid_argument(
         "LinemodRecognizer::detect: OpenCV's LINE-MOD cannot search a " +
@@ -330,7 +335,7 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
         " image: at every pyramid level its width must be a multiple of 16 and of the "
         "level's sampling step, its height of the step");
   // A conservative bound: a template larger than the image cannot match anywhere in it.
-  const cv::Size largest = impl_->largest_template;
+  const cv::Size largest = impl().largest_template;
   if (frame.width < largest.width || frame.height < largest.height)
     throw std::invalid_argument(
         "LinemodRecognizer::detect: the frame (" + std::to_string(frame.width) + "x" +
@@ -342,9 +347,9 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
                               largest.height + border, kRegionGuardPx);
   if (r.width <= 0 || r.height <= 0) return {};
   const cv::Rect searched(r.x, r.y, r.width, r.height);
-  const std::vector<cv::Mat> sources = impl_->sources(frame, searched);
+  const std::vector<cv::Mat> sources = impl().sources(frame, searched);
   std::vector<cv::linemod::Match> matches;
-  impl_->detector->match(sources, static_cast<float>(threshold * 100.0), matches);
+  impl().detector->match(sources, static_cast<float>(threshold * 100.0), matches);
   // Best first; ties in a fixed order, so that which of two overlapping matches is kept
   // does not depend on OpenCV's order.
   std::sort(matches.begin(), matches.end(), [](const auto& a, const auto& b) {
@@ -355,12 +360,12 @@ std::vector<Detection> LinemodRecognizer::detect(const RgbdFrame& frame, double 
   for (cv::linemod::Match m : matches) {
     m.x += searched.x;  // from the searched region's pixels to the image's
     m.y += searched.y;
-    Detection d = impl_->boxed(m);
+    Detection d = impl().boxed(m);
     const bool overlaps = std::any_of(kept.begin(), kept.end(), [&](const Detection& k) {
-      return k.model == d.model && iou(k, d) > impl_->options.suppression_iou;
+      return k.model == d.model && iou(k, d) > impl().options.suppression_iou;
     });
     if (overlaps) continue;
-    impl_->place(d, frame);
+    impl().place(d, frame);
     kept.push_back(std::move(d));
   }
   return kept;
@@ -395,12 +400,12 @@ std::vector<Detection> LinemodRecognizer::accept_by_hs(const RgbdFrame& frame,
   for (Detection& d : detections) {
     const cv::Rect box = box_of(d);
     if (box.empty()) continue;
-    const cv::Mat h = hs_histogram(hsv(box - all.tl()), cv::Mat(), impl_->options);
-    const auto model = impl_->histograms.find(d.model);
-    if (model == impl_->histograms.end())
+    const cv::Mat h = hs_histogram(hsv(box - all.tl()), cv::Mat(), impl().options);
+    const auto model = impl().histograms.find(d.model);
+    if (model == impl().histograms.end())
       throw std::invalid_argument("LinemodRecognizer::accept_by_hs: no model '" + d.model + "'");
     d.hs_agreement = cv::compareHist(h, model->second, cv::HISTCMP_CORREL);
-    if (*d.hs_agreement >= impl_->options.min_hs_agreement) accepted.push_back(std::move(d));
+    if (*d.hs_agreement >= impl().options.min_hs_agreement) accepted.push_back(std::move(d));
   }
   return accepted;
 }
@@ -409,19 +414,19 @@ void LinemodRecognizer::save(const std::string& path) const {
   try {
     cv::FileStorage fs(path, cv::FileStorage::WRITE);
     if (!fs.isOpened()) throw PerceptionError(path, "cannot write it");
-    impl_->detector->write(fs);
-    fs << "use_depth" << static_cast<int>(impl_->options.use_depth);
+    impl().detector->write(fs);
+    fs << "use_depth" << static_cast<int>(impl().options.use_depth);
     fs << "classes"
        << "[";
-    for (const ObjectModel& m : impl_->models) {
+    for (const ObjectModel& m : impl().models) {
       fs << "{";
-      impl_->detector->writeClass(m.name, fs);
+      impl().detector->writeClass(m.name, fs);
       fs << "}";
     }
     fs << "]";
     fs << "views"
        << "[";
-    for (const auto& [name, by_id] : impl_->views)
+    for (const auto& [name, by_id] : impl().views)
       for (const auto& [id, v] : by_id) {
         cv::Mat pose(4, 4, CV_64F);
         for (int r = 0; r < 4; ++r)
@@ -433,7 +438,7 @@ void LinemodRecognizer::save(const std::string& path) const {
     fs << "]";
     fs << "histograms"
        << "[";
-    for (const auto& [name, h] : impl_->histograms)
+    for (const auto& [name, h] : impl().histograms)
       fs << "{"
          << "class" << name << "h" << h << "}";
     fs << "]";

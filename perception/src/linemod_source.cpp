@@ -119,8 +119,7 @@ std::vector<kb::Observation> LinemodSource::observe(FrameContext& context) {
 }
 
 kb::Recognition to_recognition(const LinemodRecognizer& recognizer, const Detection& d,
-                               const kb::CameraPose& camera, std::string source,
-                               bool color_known) {
+                               const kb::CameraPose& camera, std::string source, bool color_known) {
   const ObjectModel& m = recognizer.model(d.model);
   const Eigen::Isometry3d world_from_model = camera.world_from_camera() * d.camera_from_model;
   kb::Recognition r;

@@ -1,10 +1,10 @@
 #include "scenekb/perception/model_file.h"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <cstdint>
 #include <set>
 #include <string>
 #include <system_error>

@@ -101,6 +101,8 @@ Perception::Perception(Perception&&) noexcept = default;
 Perception& Perception::operator=(Perception&&) noexcept = default;
 
 void Perception::add(std::unique_ptr<Source> source, SourceSchedule schedule) {
+  if (processing_)
+    throw std::logic_error("Perception::add was called from a source, while a frame is processed");
   if (!source) throw std::invalid_argument("Perception::add: no source");
   std::string name = source->name();
   if (name.empty()) throw std::invalid_argument("Perception::add: a source needs a name");
@@ -121,6 +123,9 @@ std::vector<std::string> Perception::sources() const {
 
 FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::CameraPose>& camera,
                                 double t) {
+  if (processing_)
+    throw std::logic_error(
+        "Perception::process was called from a source, while a frame is processed");
   if (!std::isfinite(t)) throw std::invalid_argument("Perception::process: the time is not finite");
   if (last_t_ && t < *last_t_)
     throw std::invalid_argument("Perception::process: time " + std::to_string(t) +
@@ -144,6 +149,11 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
   }
 
   // The world frame: the caller's, or the table's.
+  processing_ = true;
+  struct Done {
+    bool& flag;
+    ~Done() { flag = false; }
+  } done_processing{processing_};
   FrameContext context(frame, t, table_options_);
   if (camera) {
     context.set_camera(*camera);

@@ -1,6 +1,7 @@
 // PLY meshes through PCL's reader (pcl/io/ply_io.h, no VTK).
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <pcl/PolygonMesh.h>
@@ -9,6 +10,7 @@
 #include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
 
+#include "ply_header.h"
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/mesh.h"
 
@@ -18,6 +20,13 @@ TriangleMesh load_ply(const std::string& path, double scale) {
   if (!std::filesystem::is_regular_file(path))
     throw PerceptionError(path,
                           std::filesystem::exists(path) ? "is not a regular file" : "no such file");
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(std::size_t{64} << 10, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    (void)detail::check_ply_header(path, head, std::filesystem::file_size(path));
+  }
   pcl::PolygonMesh polygons;
   pcl::PLYReader reader;
   if (reader.read(path, polygons) < 0) throw PerceptionError(path, "cannot read it as a PLY mesh");

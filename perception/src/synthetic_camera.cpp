@@ -154,6 +154,7 @@ void SyntheticCamera::render(const TabletopScene& scene, const kb::CameraPose& c
   const Intrinsics& k = intrinsics_;
   const Eigen::Isometry3d camera_from_world = camera.world_from_camera().inverse();
 
+  if (!buffers_) throw std::logic_error("SyntheticCamera: used after being moved from");
   detail::Raster& raster = buffers_->raster;
   raster.clear();
   if (scene.table_size) {

@@ -22,7 +22,9 @@ class BuiltinError : public std::runtime_error {
 };
 
 /// A pure function over terms. It must depend only on its arguments: the engine evaluates it
-/// when a rule matches and trusts the result while the matched facts stay IN.
+/// when a rule matches and trusts the result while the matched facts stay IN. It must not
+/// call an Engine (the engine is in the middle of an operation): such a call throws
+/// EngineError, which counts as the function's failure.
 using BuiltinFunction = std::function<Term(std::span<const Term>)>;
 
 /// The functions that rules may call, by name. These are always present and compiled to

@@ -99,7 +99,9 @@ class WorldModel {
   /// The predicates the rule file exports, in the order it names them.
   [[nodiscard]] std::vector<std::string> exported() const;
 
-  /// Called with the change set of every observation that changed something.
+  /// Called with the change set of every observation (and reload) that changed something,
+  /// after it is applied. A listener may read the model and subscribe others (called from
+  /// the next change on); observe() or reload() from a listener throws std::logic_error.
   using Listener = std::function<void(const engine::ChangeSet&)>;
   void subscribe(Listener listener);
 

@@ -83,6 +83,8 @@ class LinemodRecognizer {
   explicit LinemodRecognizer(std::vector<ObjectModel> models, const ViewSphere& views = {},
                              const Intrinsics& intrinsics = {}, RecognizerOptions options = {});
   ~LinemodRecognizer();
+  /// A moved-from recognizer may only be destroyed or assigned to: any other call throws
+  /// std::logic_error.
   LinemodRecognizer(LinemodRecognizer&&) noexcept;
   LinemodRecognizer& operator=(LinemodRecognizer&&) noexcept;
 
@@ -130,6 +132,8 @@ class LinemodRecognizer {
  private:
   struct Impl;
   explicit LinemodRecognizer(std::unique_ptr<Impl> impl);
+  /// The state. @throws std::logic_error if moved from.
+  [[nodiscard]] const Impl& impl() const;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -122,7 +122,7 @@ class Perception {
   /// as the last one (nor as the first, from which `start_after_s` counts).
   /// @throws std::invalid_argument for a time that is not finite or earlier than the last
   /// frame processed without an error, or a frame with a frame_problem(); what a source
-  /// throws.
+  /// throws; std::logic_error when called from a source (so is add()).
   FrameResult process(const RgbdFrame& frame, const std::optional<kb::CameraPose>& camera,
                       double t);
 
@@ -136,6 +136,7 @@ class Perception {
   SegmenterOptions table_options_;
   std::vector<Scheduled> sources_;
   std::optional<double> first_t_, last_t_;
+  bool processing_ = false;  // a source may not call back into process() or add()
 };
 
 }  // namespace scenekb::perception

@@ -83,6 +83,8 @@ class SyntheticCamera {
  public:
   explicit SyntheticCamera(Intrinsics intrinsics = {}, RenderOptions options = {});
   ~SyntheticCamera();
+  /// A moved-from camera may only be destroyed or assigned to: render() throws
+  /// std::logic_error.
   SyntheticCamera(SyntheticCamera&&) noexcept;
   SyntheticCamera& operator=(SyntheticCamera&&) noexcept;
 
