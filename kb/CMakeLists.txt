@@ -22,6 +22,16 @@ target_link_libraries(scenekb_kb PUBLIC scenekb::engine scenekb::rules Eigen3::E
 target_compile_features(scenekb_kb PUBLIC cxx_std_20)  # as engine/CMakeLists.txt says
 set_target_properties(scenekb_kb PROPERTIES OUTPUT_NAME scenekb_kb EXPORT_NAME kb)
 
+# libFuzzer target (clang only, as rules/CMakeLists.txt says): the observation stream.
+if(SCENEKB_BUILD_FUZZERS)
+  add_executable(kb_stream_fuzzer fuzz/stream_fuzzer.cpp)
+  target_compile_options(kb_stream_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_link_options(kb_stream_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(kb_stream_fuzzer PRIVATE scenekb::kb scenekb_warnings)
+  target_compile_definitions(kb_stream_fuzzer PRIVATE
+    SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")
+endif()
+
 if(SCENEKB_BUILD_TESTS)
   add_subdirectory(test)
 endif()

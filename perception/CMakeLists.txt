@@ -57,6 +57,17 @@ target_compile_features(scenekb_perception PUBLIC cxx_std_20)  # as engine/CMake
 set_target_properties(scenekb_perception PROPERTIES OUTPUT_NAME scenekb_perception
                       EXPORT_NAME perception)
 
+# libFuzzer target (clang only, as rules/CMakeLists.txt says): the input files.
+if(SCENEKB_BUILD_FUZZERS)
+  add_executable(perception_input_files_fuzzer fuzz/input_files_fuzzer.cpp)
+  target_compile_options(perception_input_files_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_link_options(perception_input_files_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_include_directories(perception_input_files_fuzzer PRIVATE
+                             ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(perception_input_files_fuzzer PRIVATE scenekb::perception
+                        scenekb_warnings)
+endif()
+
 if(SCENEKB_BUILD_TESTS OR SCENEKB_BUILD_BENCHMARKS)
   add_subdirectory(eval)
 endif()
