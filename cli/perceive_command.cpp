@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "option_flags.h"
+#include "scenekb/engine/syntax.h"
 #include "scenekb/kb/json_export.h"
 #include "scenekb/kb/observation_stream.h"
 #include "scenekb/kb/world_model.h"
@@ -129,12 +130,13 @@ void print_text(std::ostream& out, const sp::FrameResult& result,
   }
   const std::vector<kb::ObjectState> objects = model.objects();
   out << "objects: " << objects.size() << "\n";
+  const auto word = [](const std::string& w) { return w.empty() ? "?" : engine::quote_symbol(w); };
   for (const kb::ObjectState& o : objects) {
     const Eigen::Vector3d& c = o.position;
     const Eigen::Vector3d& e = o.extents;
-    out << "  " << o.id << ": " << o.type << " " << o.color << " " << o.size << " at (" << c.x()
-        << ", " << c.y() << ", " << c.z() << ") m, box " << e.x() << " x " << e.y() << " x "
-        << e.z() << " m\n";
+    out << "  " << word(o.id) << ": " << word(o.type) << " " << word(o.color) << " " << word(o.size)
+        << " at (" << c.x() << ", " << c.y() << ", " << c.z() << ") m, box " << e.x() << " x "
+        << e.y() << " x " << e.z() << " m\n";
   }
   const std::vector<kb::Relation> relations = model.relations();
   out << "relations: " << relations.size() << "\n";
@@ -273,23 +275,15 @@ class PerceiveCommand : public Command {
         return 1;
       }
     }
-    // No output may overwrite an input, whatever it is called.
+    // No output may overwrite an input, whatever it is called: those named here first, the
+    // files the rules include and the model file's meshes once they are known.
     std::vector<std::pair<std::string, std::string>> inputs = {{"the cloud", cloud_},
                                                                {"--depth", depth_},
                                                                {"--color", color_},
                                                                {"--models", models_},
                                                                {"--templates", templates_}};
     for (const std::string& r : rules_) inputs.emplace_back("--rules", r);
-    for (const auto& [flag, output] :
-         {std::pair{"--annotate", annotate_}, std::pair{"--save-templates", save_templates_}}) {
-      for (const auto& [what, input] : inputs) {
-        if (same_file(output, input)) {
-          io.err << "scenekb: error: " << output << ": " << flag << " would overwrite an input ("
-                 << what << ")\n";
-          return 1;
-        }
-      }
-    }
+    if (overwrites(inputs, io.err)) return 1;
     if (same_file(annotate_, save_templates_)) {
       io.err << "scenekb: error: " << annotate_
              << ": --annotate and --save-templates name one file\n";
@@ -299,11 +293,17 @@ class PerceiveCommand : public Command {
       // The rule file first: a bad one is an error before the frame is segmented (or models
       // trained), not after.
       kb::WorldModel model(rules_);
+      std::vector<std::pair<std::string, std::string>> read;
+      for (const std::string& f : model.rule_files()) read.emplace_back("a rule file", f);
+      if (overwrites(read, io.err)) return 1;
       const sp::RgbdFrame frame = read_frame();
       std::shared_ptr<const sp::LinemodRecognizer> recognizer;
       if (!models_.empty()) {
         if (int status = check_recognizable(frame, io.err); status != 0) return status;
         const sp::ModelFile models = sp::read_model_file(models_);
+        std::vector<std::pair<std::string, std::string>> meshes;
+        for (const std::string& f : models.meshes) meshes.emplace_back("a mesh of the models", f);
+        if (overwrites(meshes, io.err)) return 1;
         recognizer = templates_.empty()
                          ? std::make_shared<const sp::LinemodRecognizer>(
                                models.models, models.views, *frame.intrinsics)
@@ -349,6 +349,22 @@ class PerceiveCommand : public Command {
 
  private:
   [[nodiscard]] std::string input_name() const { return cloud_.empty() ? depth_ : cloud_; }
+
+  // True, having said so on `err`, if an output (--annotate, --save-templates) is one of
+  // `inputs` (what each is, and its path).
+  [[nodiscard]] bool overwrites(const std::vector<std::pair<std::string, std::string>>& inputs,
+                                std::ostream& err) const {
+    for (const auto& [flag, output] :
+         {std::pair{"--annotate", annotate_}, std::pair{"--save-templates", save_templates_}}) {
+      for (const auto& [what, input] : inputs) {
+        if (!same_file(output, input)) continue;
+        err << "scenekb: error: " << output << ": " << flag << " would overwrite an input (" << what
+            << ")\n";
+        return true;
+      }
+    }
+    return false;
+  }
 
   // The camera of an image pair.
   [[nodiscard]] sp::PinholeCamera camera() const {

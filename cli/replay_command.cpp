@@ -3,8 +3,12 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <climits>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -13,6 +17,7 @@
 
 #include "option_flags.h"
 #include "run_limits.h"
+#include "scenekb/engine/syntax.h"
 #include "scenekb/kb/json_export.h"
 #include "scenekb/kb/observation_stream.h"
 #include "scenekb/kb/world_model.h"
@@ -47,9 +52,11 @@ void print_text(const kb::WorldModel& model, int step, const kb::Observation& o,
      << kind(o) << ": " << in.size() << " in, " << out.size() << " out\n";
   for (const std::string& a : in) os << "  +" << a << "\n";
   for (const std::string& a : out) os << "  -" << a << "\n";
+  // Names as the rule language writes them: quoted where they must be, control characters
+  // escaped.
+  const auto word = [](const std::string& w) { return w.empty() ? "?" : engine::quote_symbol(w); };
   for (const kb::ObjectState& s : model.objects()) {
-    os << "  " << s.id << " " << (s.type.empty() ? "?" : s.type) << " "
-       << (s.color.empty() ? "?" : s.color) << " " << (s.size.empty() ? "?" : s.size)
+    os << "  " << word(s.id) << " " << word(s.type) << " " << word(s.color) << " " << word(s.size)
        << " confidence " << engine::format_term(engine::Term::real(s.confidence), {})
        << (s.in_scene ? " in scene" : " remembered") << (s.in_view ? ", in view" : "") << "\n";
   }
@@ -94,6 +101,18 @@ std::set<std::string> touched(const kb::WorldModel& model, const engine::ChangeS
   for (engine::Change c : changes)
     if (!c.atom.args.empty() && c.atom.args[0].is_symbol())
       ids.insert(e.symbols().name(c.atom.args[0].as_symbol()));
+  return ids;
+}
+
+// The objects that went: those whose `object(id)` fact went out.
+std::vector<std::string> gone(const kb::WorldModel& model, const engine::ChangeSet& changes) {
+  std::vector<std::string> ids;
+  const engine::Engine& e = model.engine();
+  for (engine::Change c : changes)
+    if (!c.in && c.atom.args.size() == 1 && c.atom.args[0].is_symbol() &&
+        e.predicate_name(c.atom.predicate) == "object")
+      ids.push_back(e.symbols().name(c.atom.args[0].as_symbol()));
+  std::sort(ids.begin(), ids.end());
   return ids;
 }
 
@@ -187,7 +206,7 @@ class ReplayCommand : public Command {
     // looked up, not interned, at its step (asking must not change what is asked about).
     if (explain_) {
       try {
-        rules::check_ground_atom(*explain_, model->engine(), nullptr, "<--explain>");
+        rules::check_ground_atom(*explain_, model->engine(), model->rule_set(), "<--explain>");
       } catch (const rules::QueryError& e) {
         io.err << e.formatted();
         return 2;
@@ -199,8 +218,14 @@ class ReplayCommand : public Command {
       // A regular file of bounded size: a directory, /dev/zero or a FIFO that never ends
       // would otherwise hang the replay.
       std::error_code ec;
+      if (!std::filesystem::exists(stream_, ec)) {
+        io.err << stream_ << ": error: no such file\n";
+        return 1;
+      }
       if (!std::filesystem::is_regular_file(stream_, ec)) {
-        io.err << stream_ << ": error: not a regular file, so not an observation stream\n";
+        io.err << stream_
+               << ": error: not a regular file, so not an observation stream (give - to read "
+                  "standard input)\n";
         return 1;
       }
       if (const auto size = std::filesystem::file_size(stream_, ec);
@@ -232,7 +257,9 @@ class ReplayCommand : public Command {
     kb::ObservationReader reader(stream_options);
     bool skipped = false;
     bool explained = false;
-    std::size_t bytes = 0;
+    // Standard input has no size to check first: every byte read counts against the limit,
+    // those of lines too long to keep too.
+    std::uint64_t budget = limits_.max_input_bytes;
     const auto skip = [&](rules::Diagnostic d) {
       d.message += " (line skipped)";
       io.err << rules::format(d, {});
@@ -240,11 +267,15 @@ class ReplayCommand : public Command {
     };
     std::string text;
     for (int line = 1;; ++line) {
-      const kb::LineRead read = kb::read_bounded_line(in, text, max_line_bytes_);
+      if (line == INT_MAX) {
+        io.err << stream_options.file << ": error: more lines than a stream may have (" << INT_MAX
+               << "): the rest is not read\n";
+        return 1;
+      }
+      const kb::LineRead read = kb::read_bounded_line(in, text, max_line_bytes_, budget);
       if (read == kb::LineRead::kEnd) break;
-      bytes += text.size() + 1;
-      if (bytes > limits_.max_input_bytes) {  // standard input has no size to check first
-        io.err << stream_options.file << ": error: more than --max-input-bytes ("
+      if (read == kb::LineRead::kBudgetSpent) {
+        io.err << stream_options.file << ":" << line << ":1: error: more than --max-input-bytes ("
                << limits_.max_input_bytes << "): the rest is not read\n";
         return 1;
       }
@@ -285,7 +316,8 @@ class ReplayCommand : public Command {
              << ": no observation on that line, so nothing was explained\n";
       return 1;
     }
-    if (in.bad()) {
+    // std::cin's buffer reports a failed read (a closed descriptor, say) only to stdio.
+    if (in.bad() || (&in == &std::cin && std::ferror(stdin) != 0)) {
       io.err << stream_options.file << ": error: reading failed\n";
       return 1;
     }
@@ -311,16 +343,11 @@ class ReplayCommand : public Command {
       // Only what changed: the objects whose state the step may have changed (each whole),
       // those that went, and the relations that went in or out.
       Json objects = Json::array();
-      Json removed = Json::array();
-      for (const std::string& id : touched(model, changes)) {
-        if (std::optional<kb::ObjectState> s = model.object(id)) {
+      for (const std::string& id : touched(model, changes))
+        if (std::optional<kb::ObjectState> s = model.object(id))
           objects.push_back(kb::object_json(*s));
-        } else {
-          removed.push_back(id);
-        }
-      }
       j["objects"] = std::move(objects);
-      j["removed"] = std::move(removed);
+      j["removed"] = gone(model, changes);
       Json relations_in = Json::array();
       Json relations_out = Json::array();
       relation_changes(model, changes, relations_in, relations_out);

@@ -46,7 +46,7 @@ const CLI::Validator kCount(
           !text.empty() && text.size() <= 19 &&
           std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
       if (digits) return {};
-      return "expects a whole number, not '" + rules::brief(text) + "'";
+      return "expects a whole number of at most 19 digits, not '" + rules::brief(text) + "'";
     },
     "N");
 

@@ -398,6 +398,17 @@ TEST_F(Perceive, NoOutputMayOverwriteAnInputWhateverItIsCalled) {
     EXPECT_THAT(err.str(), HasSubstr(outputs[0] + " would overwrite an input"));
   }
   EXPECT_GT(std::filesystem::file_size(dir_ / "r.yaml"), 1000U);  // untouched
+  // A rule file the given one includes is an input too, through a link of another name.
+  std::ofstream(dir_ / "mine.yaml") << "version: 1\ninclude: r.yaml\n";
+  std::filesystem::create_symlink(dir_ / "r.yaml", dir_ / "picture.png");
+  std::vector<std::string> args = {"perceive", "--rules", (dir_ / "mine.yaml").string(),
+                                   "--annotate", (dir_ / "picture.png").string()};
+  const std::vector<std::string> frame = pair();
+  args.insert(args.end(), frame.begin(), frame.end());
+  std::ostringstream out, err;
+  EXPECT_EQ(run(args, out, err), 1);
+  EXPECT_THAT(err.str(), HasSubstr("--annotate would overwrite an input (a rule file)"));
+  EXPECT_GT(std::filesystem::file_size(dir_ / "r.yaml"), 1000U);
 }
 
 }  // namespace

@@ -290,5 +290,86 @@ TEST_F(Replay, AFactToExplainIsCheckedBeforeTheStreamIsRead) {
   }
 }
 
+// Standard input has no size to check first: every byte counts against --max-input-bytes,
+// those of a line too long to keep too, and an endless line ends there.
+TEST_F(Replay, TheInputLimitHoldsOnStandardInputWhateverTheLines) {
+  for (const std::string& text :
+       {std::string(R"({"t": 0.0, "tick": {}})") + "\n" + std::string(100000, ' ') + "\n",
+        std::string(1'000'000, 'x')}) {
+    std::istringstream in(text);
+    std::ostringstream out, err;
+    EXPECT_EQ(run({"replay", "--rules", SCENEKB_TABLETOP_RULES, "-", "--max-input-bytes", "1000",
+                   "--max-line-bytes", "100"},
+                  out, err, nullptr, &in),
+              1);
+    EXPECT_THAT(err.str(), HasSubstr("more than --max-input-bytes (1000)"));
+  }
+}
+
+// A NUL or another raw control character in a line is refused at its column: nlohmann's
+// parser took a NUL for the end of the text and read half a line as the whole.
+TEST_F(Replay, ARawControlCharacterInALineIsRefusedAtItsColumn) {
+  const std::string line =
+      std::string(R"({"t":0.05,"tick":{}})") + '\0' + R"({"t":0.06,"tick":{}})";
+  std::ofstream(dir_ / "nul.jsonl", std::ios::binary) << line << "\n";
+  std::ostringstream out, err;
+  EXPECT_EQ(
+      run({"replay", "--rules", SCENEKB_TABLETOP_RULES, (dir_ / "nul.jsonl").string()}, out, err),
+      1);
+  EXPECT_THAT(err.str(), HasSubstr("nul.jsonl:1:21: error: a control character (0x00)"));
+  EXPECT_TRUE(out.str().empty());
+}
+
+// Text from the stream never reaches a terminal raw: a key's or a source's escape sequence
+// is written escaped in diagnostics and in a history.
+TEST_F(Replay, ControlCharactersFromTheStreamArePrintedEscaped) {
+  std::ofstream(dir_ / "esc.jsonl")
+      << R"({"t": 0.0, "camera": {"position": [0.0, -0.6, 0.5], "orientation": [0.4242, -0.9056, 0.0, 0.0]}})"
+      << "\n"
+      << R"({"t": 0.1, "tick": {}, "a\u001b[31m": 1, "a\u001b[31m": 2})"
+      << "\n"
+      << R"({"t": 0.2, "recognition": {"source": "s\u001b[2J", "type": "cube", "position": [0, 0, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "similarity": 1}})"
+      << "\n";
+  std::ostringstream out, err;
+  EXPECT_EQ(run({"replay", "--rules", SCENEKB_TABLETOP_RULES, (dir_ / "esc.jsonl").string(),
+                 "--history", "obj1"},
+                out, err),
+            1);
+  EXPECT_THAT(err.str(), HasSubstr("the key \"a\\x1b[31m\" is given twice"));
+  EXPECT_THAT(out.str(), HasSubstr("from s\\x1b[2J"));
+  EXPECT_EQ(err.str().find('\x1b'), std::string::npos);
+  EXPECT_EQ(out.str().find('\x1b'), std::string::npos);
+}
+
+// The objects --changes lists as gone are objects: a user's rule whose facts start with a
+// colour does not make the colour an object that went.
+TEST_F(Replay, OnlyObjectsThatWentAreListedAsRemoved) {
+  std::ofstream(dir_ / "seen.yaml") << "version: 1\ninclude: " << SCENEKB_TABLETOP_RULES << R"(
+rules:
+  seen_color:
+    when: color(_, ?c)
+    then: seen_color(?c)
+)";
+  std::ostringstream out, err;
+  ASSERT_EQ(run({"replay", "--rules", (dir_ / "seen.yaml").string(),
+                 (dir_ / "stream.jsonl").string(), "--json", "--changes"},
+                out, err),
+            1);  // the stream's malformed line
+  std::istringstream lines(out.str());
+  for (std::string l; std::getline(lines, l);)
+    for (const auto& id : nlohmann::json::parse(l)["removed"])
+      EXPECT_TRUE(id.get<std::string>().starts_with("obj")) << l;
+}
+
+TEST_F(Replay, AnEventToExplainOrAMissingStreamIsSaidSo) {
+  std::string out, err;
+  EXPECT_EQ(run_replay({"--explain", "tick", "--at", "4"}, out, err), 2);
+  EXPECT_THAT(err, HasSubstr("'tick' is an event"));
+  std::ostringstream o, e;
+  EXPECT_EQ(
+      run({"replay", "--rules", SCENEKB_TABLETOP_RULES, (dir_ / "none.jsonl").string()}, o, e), 1);
+  EXPECT_THAT(e.str(), HasSubstr("none.jsonl: error: no such file"));
+}
+
 }  // namespace
 }  // namespace scenekb::cli

@@ -222,6 +222,20 @@ QuotedText scan_quoted(std::string_view text) {
   }
 }
 
+std::string escape_controls(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto b = static_cast<unsigned char>(c);
+    if (b < 0x20 || b == 0x7F) {
+      out += "\\x" + hex_digits(b);
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 std::optional<std::size_t> invalid_utf8_at(std::string_view text) {
   const std::string_view s = text;
   std::size_t i = 0;

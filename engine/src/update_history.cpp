@@ -2,6 +2,7 @@
 #include "update_history.h"
 
 #include "engine_impl.h"
+#include "scenekb/engine/syntax.h"
 #include "text.h"
 
 namespace scenekb::engine {
@@ -11,7 +12,7 @@ std::string UpdateRecord::heading() const {
   if (alternative > 0) s += ", else " + std::to_string(alternative);
   if (location.known()) s += " (at " + location.to_string() + ")";
   s += " on " + event;
-  if (!event_source.empty()) s += " from " + event_source;
+  if (!event_source.empty()) s += " from " + escape_controls(event_source);
   if (time) s += " at t=" + format_term(Term::real(*time), SymbolTable{});
   return s;
 }

@@ -4,9 +4,14 @@
 // writer and WorldModel::observe alike.
 #include "scenekb/kb/observation_stream.h"
 
+#include "scenekb/engine/syntax.h"
+#include "scenekb/engine/term.h"
+
 #include <nlohmann/json.hpp>
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <istream>
 #include <stdexcept>
 
@@ -20,6 +25,14 @@ using Json = nlohmann::json;
 struct Malformed : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// Text from the stream, fit to quote in a message: control characters escaped (a key's ESC
+// would otherwise reach a terminal), and cut short.
+std::string printable(const std::string& text) {
+  return rules::brief(engine::escape_controls(text));
+}
+
+std::string number_text(double d) { return engine::format_term(engine::Term::real(d), {}); }
 
 const Json& field(const Json& object, const char* name, const std::string& where) {
   auto it = object.find(name);
@@ -87,7 +100,8 @@ Recognition recognition(const Json& r, const StreamOptions& options) {
   if (!options.sources.empty() && options.sources.count(out.source) == 0) {
     std::string known;
     for (const std::string& s : options.sources) known += (known.empty() ? "" : ", ") + s;
-    throw Malformed("unknown recognition source \"" + out.source + "\" (known: " + known + ")");
+    throw Malformed("unknown recognition source \"" + printable(out.source) +
+                    "\" (known: " + known + ")");
   }
   out.type = text(r, "type", "recognition");
   out.color = text(r, "color", "recognition", "unknown");
@@ -175,11 +189,23 @@ std::optional<Observation> ObservationReader::read_line(std::string_view text, i
                   std::to_string(options_.max_line_bytes));
     return std::nullopt;
   }
+  // JSON allows no raw control character but tab (and CR, LF, which end a line): nlohmann's
+  // parser takes a NUL for the end of the text, and would read half a line as a whole one.
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    if (b < 0x20 && b != '\t' && !(b == '\r' && i + 1 == text.size())) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      report(static_cast<int>(i) + 1, std::string("a control character (0x") + kHex[b >> 4U] +
+                                          kHex[b & 0xFU] +
+                                          ") in the line: JSON writes it escaped, inside a string");
+      return std::nullopt;
+    }
+  }
   Json doc;
   try {
     doc = parse_without_duplicates(text);
   } catch (const DuplicateKey& e) {
-    report(1, "the key \"" + e.key + "\" is given twice in one object");
+    report(1, "the key \"" + printable(e.key) + "\" is given twice in one object");
     return std::nullopt;
   } catch (const Json::parse_error& e) {
     // "[json.exception.parse_error.101] parse error at line 1, column 7: syntax error ..."
@@ -220,8 +246,8 @@ std::optional<Observation> ObservationReader::read_line(std::string_view text, i
     }
     if (std::string problem = observation_problem(out); !problem.empty()) throw Malformed(problem);
     if (last_t_ && out.t < *last_t_) {
-      throw Malformed("t goes backwards: " + std::to_string(out.t) + " after " +
-                      std::to_string(*last_t_));
+      throw Malformed("t goes backwards: " + number_text(out.t) + " after " +
+                      number_text(*last_t_));
     }
     last_t_ = out.t;
     return out;
@@ -233,16 +259,19 @@ std::optional<Observation> ObservationReader::read_line(std::string_view text, i
   return std::nullopt;
 }
 
-LineRead read_bounded_line(std::istream& in, std::string& text, std::size_t max_bytes) {
+LineRead read_bounded_line(std::istream& in, std::string& text, std::size_t max_bytes,
+                           std::uint64_t& budget) {
   text.clear();
   bool any = false, too_long = false;
   std::streambuf* buffer = in.rdbuf();
   for (;;) {
+    if (budget == 0) return LineRead::kBudgetSpent;
     const int c = buffer->sbumpc();
     if (c == std::char_traits<char>::eof()) {
       in.setstate(std::ios::eofbit);
       break;
     }
+    --budget;
     any = true;
     if (c == '\n') break;
     if (text.size() < max_bytes) {
@@ -264,9 +293,15 @@ std::vector<StreamEntry> read_observations(std::istream& in, rules::Diagnostics&
   ObservationReader reader(options);
   std::vector<StreamEntry> out;
   std::string text;
+  std::uint64_t unbounded = UINT64_MAX;
   for (int line = 1;; ++line) {
-    const LineRead r = read_bounded_line(in, text, options.max_line_bytes);
-    if (r == LineRead::kEnd) break;
+    if (line == INT_MAX) {
+      diagnostics.error({options.file, line, 1},
+                        "more lines than a stream may have: the rest is not read");
+      break;
+    }
+    const LineRead r = read_bounded_line(in, text, options.max_line_bytes, unbounded);
+    if (r == LineRead::kEnd || r == LineRead::kBudgetSpent) break;
     if (r == LineRead::kTooLong) {
       diagnostics.error(
           {options.file, line, 1},

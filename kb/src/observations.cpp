@@ -59,6 +59,9 @@ std::string problem(const Segment& s) {
   if (s.points < 1 || s.points > 1'000'000'000'000'000L)
     return "segment points must be a whole number from 1 to 10^15";
   if (!finite(s.hsv)) return "segment hsv is not finite";
+  if (!(s.hsv.x() >= 0 && s.hsv.x() <= 360) || !(s.hsv.y() >= 0 && s.hsv.y() <= 1) ||
+      !(s.hsv.z() >= 0 && s.hsv.z() <= 1))
+    return "segment hsv must be a hue of 0..360 degrees, a saturation and a value of 0..1";
   return {};
 }
 

@@ -65,6 +65,11 @@ struct WorldModel::State {
     return engine.find_predicate(name);
   }
   std::string text(engine::Term t) const { return engine::format_term(t, engine.symbols()); }
+  // A symbol's own name (not the rule language's quoted form: ObjectState and the JSON hold
+  // values, not text to parse), or a number's text.
+  std::string name(engine::Term t) const {
+    return t.is_symbol() ? engine.symbols().name(t.as_symbol()) : text(t);
+  }
   engine::Constant constant(engine::Term t) const {
     if (t.is_symbol()) return engine::Constant::symbol(engine.symbols().name(t.as_symbol()));
     if (t.is_int()) return t.as_int();
@@ -163,7 +168,7 @@ std::vector<ObjectState> WorldModel::objects() const {
   const engine::Engine& e = s.engine;
   std::map<std::string, ObjectState> by_id;
   for (engine::FactId f : s.facts("object")) {
-    const std::string id = s.text(e.atom(f).args[0]);
+    const std::string id = s.name(e.atom(f).args[0]);
     by_id[id].id = id;
   }
   // An attribute fact: the object's state, if the object is known and the fact has the
@@ -172,12 +177,12 @@ std::vector<ObjectState> WorldModel::objects() const {
     for (engine::FactId f : s.facts(name)) {
       const engine::AtomView a = e.atom(f);
       if (a.args.size() < arity) continue;
-      auto it = by_id.find(s.text(a.args[0]));
+      auto it = by_id.find(s.name(a.args[0]));
       if (it != by_id.end()) set(it->second, a.args);
     }
   };
   using Args = std::span<const engine::Term>;
-  const auto word = [&](Args a) { return s.text(a[1]); };
+  const auto word = [&](Args a) { return s.name(a[1]); };
   const auto number = [](engine::Term t) { return t.is_number() ? t.to_double() : 0.0; };
   const auto vector = [&](Args a, std::size_t at) {
     return Eigen::Vector3d(number(a[at]), number(a[at + 1]), number(a[at + 2]));
@@ -223,9 +228,9 @@ std::optional<ObjectState> WorldModel::object(std::string_view id) const {
   const auto number = [](engine::Term t) { return t.is_number() ? t.to_double() : 0.0; };
   ObjectState o;
   o.id = std::string(id);
-  if (auto v = values("type", 2)) o.type = s.text((*v)[0]);
-  if (auto v = values("color", 2)) o.color = s.text((*v)[0]);
-  if (auto v = values("size", 2)) o.size = s.text((*v)[0]);
+  if (auto v = values("type", 2)) o.type = s.name((*v)[0]);
+  if (auto v = values("color", 2)) o.color = s.name((*v)[0]);
+  if (auto v = values("size", 2)) o.size = s.name((*v)[0]);
   if (auto v = values("confidence", 2)) o.confidence = number((*v)[0]);
   if (auto v = values("last_seen", 2); v && (*v)[0].is_number()) o.last_seen = (*v)[0].to_double();
   if (auto v = values("pose", 8)) {
@@ -251,6 +256,13 @@ std::string Relation::to_string() const {
 std::vector<std::string> WorldModel::exported() const {
   const rules::RuleSet* rules = state_->live->current();
   return rules != nullptr ? rules->exports() : std::vector<std::string>{};
+}
+
+const rules::RuleSet* WorldModel::rule_set() const { return state_->live->current(); }
+
+std::vector<std::string> WorldModel::rule_files() const {
+  const rules::RuleSet* rules = state_->live->current();
+  return rules != nullptr ? rules->files() : state_->paths;
 }
 
 std::vector<Relation> WorldModel::relations() const {

@@ -265,7 +265,9 @@ class RandomObservations {
         s.orientation = unit_quaternion();
         s.extents = vector().cwiseAbs();
         s.points = 1 + static_cast<long>(rng_() % 1'000'000'000'000'000ULL);
-        s.hsv = vector();
+        s.hsv = {std::uniform_real_distribution<>(0, 360)(rng_),
+                 std::uniform_real_distribution<>(0, 1)(rng_),
+                 std::uniform_real_distribution<>(0, 1)(rng_)};
         o.what = s;
         break;
       }
@@ -291,18 +293,18 @@ class RandomObservations {
   }
   std::string word() {
     static const char* const kPieces[] = {"a",
-                                         "Z",
-                                         "0",
-                                         " ",
-                                         "\"",
-                                         "\\",
-                                         "\t",
-                                         "\n",
-                                         "\x01",
-                                         "\x7f",
-                                         "\xc3\xa9",
-                                         "\xe2\x82\xac",
-                                         "\xf0\x9f\x98\x80"};
+                                          "Z",
+                                          "0",
+                                          " ",
+                                          "\"",
+                                          "\\",
+                                          "\t",
+                                          "\n",
+                                          "\x01",
+                                          "\x7f",
+                                          "\xc3\xa9",
+                                          "\xe2\x82\xac",
+                                          "\xf0\x9f\x98\x80"};
     std::string w;
     const int n = 1 + static_cast<int>(rng_() % 8);
     for (int i = 0; i < n; ++i) w += kPieces[rng_() % std::size(kPieces)];
@@ -363,6 +365,14 @@ TEST(ObservationStream, WhatAStreamCannotCarryIsNotWritten) {
   EXPECT_THROW((void)write_observation({0, c}), std::invalid_argument);
   EXPECT_THROW((void)write_observation({std::numeric_limits<double>::infinity(), Tick{}}),
                std::invalid_argument);
+  Segment g;
+  g.points = 10;
+  g.hsv = {400, 2, -1};  // hue in degrees, saturation and value 0..1
+  EXPECT_THAT(
+      [&] {
+        (void)write_observation({0, g});
+      },
+      ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("hsv")));
 }
 
 }  // namespace

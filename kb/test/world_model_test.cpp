@@ -602,6 +602,29 @@ TEST(WorldModelExports, ExportingWhatNoRuleDerivesOrAnEventIsALocatedError) {
   std::filesystem::remove(mine);
 }
 
+// Names are values in ObjectState and the JSON: a type the rule language would have to quote
+// (`'lego-2x2'`) is the detector's own word there.
+TEST_F(WorldModelTest, NamesAreKeptAsTheDetectorGaveThem) {
+  look_at({0, 0, 0});
+  Recognition r;
+  r.source = "test";
+  r.type = "lego-2x2";
+  r.color = "dark red";
+  r.size = "123";
+  r.position = {0, 0, 0.025};
+  r.extents = {0.05, 0.05, 0.05};
+  r.similarity = 1;
+  model.observe(Observation{t, r});
+  ASSERT_EQ(model.objects().size(), 1U);
+  const ObjectState o = model.objects().front();
+  EXPECT_EQ(o.type, "lego-2x2");
+  EXPECT_EQ(o.color, "dark red");
+  EXPECT_EQ(o.size, "123");
+  EXPECT_EQ(model.object(o.id)->type, "lego-2x2");
+  EXPECT_THAT(model.to_json(),
+              ::testing::HasSubstr(R"("type":"lego-2x2","color":"dark red","size":"123")"));
+}
+
 // A copy of rules/tabletop.yaml with one parameter's value replaced, in a file of its own.
 class RuleFileCopy {
  public:

@@ -124,6 +124,7 @@ class Reader {
       std::shared_ptr<TriangleMesh> loaded;
       try {
         loaded = std::make_shared<TriangleMesh>(load_ply(file.string(), scale));
+        meshes_.push_back(file.string());
       } catch (const PerceptionError& e) {
         std::string why;
         for (const rules::Diagnostic& d : e.diagnostics().all())
@@ -189,6 +190,7 @@ class Reader {
     } catch (const Abandon&) {  // the file's own structure: nothing more to read
     }
     if (diagnostics_.has_errors()) refuse(std::move(text));
+    file.meshes = meshes_;
     return file;
   }
 
@@ -240,6 +242,7 @@ class Reader {
 
   std::string path_;
   mutable rules::Diagnostics diagnostics_;
+  mutable std::vector<std::string> meshes_;
   static constexpr std::size_t kMostRenders = 20000;
 };
 

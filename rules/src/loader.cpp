@@ -137,7 +137,21 @@ class Loader {
           param_at[p.name] = m.params.size();
           m.params.push_back(std::move(p));
         } else {
-          m.params[it->second] = std::move(p);  // a later file overrides: that is what it is for
+          // A later file overrides a value, that is what it is for; not its kind: a number
+          // the rules compute with, made a word, would make every test of it false.
+          const internal::ParamDef& first = m.params[it->second];
+          const bool was_word = first.value.kind == internal::ParamValue::Kind::kSymbol;
+          const bool is_word = p.value.kind == internal::ParamValue::Kind::kSymbol;
+          if (was_word != is_word) {
+            result_.diagnostics.error(
+                p.location,
+                "parameter '" + p.name + "' is " + (was_word ? "a word" : "a number") +
+                    " where it is first given, and " + (is_word ? "a word" : "a number") + " here",
+                p.name.size());
+            result_.diagnostics.note("first given at " + first.location.to_string());
+            continue;
+          }
+          m.params[it->second] = std::move(p);
         }
       }
       merge_named(doc.rules, m.rules, rule_at, "rule");

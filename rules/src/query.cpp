@@ -39,6 +39,14 @@ Node checked_call(std::string_view text, const engine::Engine& e, const RuleSet*
          "unknown predicate '" + brief(call->name) + "'" + suggestion(call->name, names),
          call->name.size());
   }
+  if (const PredicateInfo* info = rules != nullptr ? rules->find_predicate(call->name) : nullptr;
+      info != nullptr && info->role == PredicateInfo::Role::kEvent && values_only) {
+    fail(call->location,
+         "'" + call->name +
+             "' is an event: it holds only while it is fired, so there is no fact of "
+             "it to ask about",
+         call->name.size());
+  }
   if (e.arity(*id) != static_cast<int>(call->args.size())) {
     fail(call->location,
          "'" + call->name + "' takes " + std::to_string(e.arity(*id)) + " arguments, not " +

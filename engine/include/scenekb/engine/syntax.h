@@ -69,6 +69,11 @@ struct QuotedText {
 /// quote_symbol writes.
 [[nodiscard]] QuotedText scan_quoted(std::string_view text);
 
+/// `text` with its control characters (below U+0020, and DEL) written `\xHH`, the rest as it
+/// is: for text from outside (a provenance's source name) printed where a control character
+/// would act on a terminal.
+[[nodiscard]] std::string escape_controls(std::string_view text);
+
 /// The offset of the first byte of `text` that is not part of well-formed UTF-8, if any.
 [[nodiscard]] std::optional<std::size_t> invalid_utf8_at(std::string_view text);
 

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <iosfwd>
 #include <optional>
 #include <set>
@@ -71,9 +72,13 @@ struct StreamEntry {
 };
 
 /// Reads the next line of `in` into `text` (without its newline), holding at most
-/// `max_bytes` of it: a longer line is read to its end and dropped (`text` empty).
-enum class LineRead { kLine, kTooLong, kEnd };
-LineRead read_bounded_line(std::istream& in, std::string& text, std::size_t max_bytes);
+/// `max_bytes` of it: a longer line is read to its end and dropped (`text` empty). Each byte
+/// read, the newline and a dropped line's included, is taken from `budget`: when it runs out
+/// the reading stops there (kBudgetSpent), so that an endless input (a pipe from /dev/zero)
+/// ends.
+enum class LineRead { kLine, kTooLong, kEnd, kBudgetSpent };
+LineRead read_bounded_line(std::istream& in, std::string& text, std::size_t max_bytes,
+                           std::uint64_t& budget);
 
 /// Every observation of `in`, in order, with its line; the malformed lines' errors in
 /// `diagnostics`.

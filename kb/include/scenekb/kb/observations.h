@@ -67,7 +67,8 @@ struct Observation {
 
 /// Why the world model cannot take `observation`, or empty if it can: a number that is not
 /// finite (the time too), a zero quaternion or one too large to normalise, a negative extent,
-/// a similarity outside 0..1, a segment of fewer than 1 or more than 10^15 points, a field of
+/// a similarity outside 0..1, a segment of fewer than 1 or more than 10^15 points or with a
+/// colour outside its ranges (hue 0..360 degrees, saturation and value 0..1), a field of
 /// view outside (0, 180) degrees, an empty source, type, colour, size or shape of a
 /// recognition (`unknown` is the word for what a source cannot tell).
 [[nodiscard]] std::string observation_problem(const Observation& observation);

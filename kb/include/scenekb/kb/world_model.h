@@ -98,6 +98,10 @@ class WorldModel {
   [[nodiscard]] std::vector<Relation> relations() const;
   /// The predicates the rule file exports, in the order it names them.
   [[nodiscard]] std::vector<std::string> exported() const;
+  /// Every rule file read, included ones first: what an output must not overwrite.
+  [[nodiscard]] std::vector<std::string> rule_files() const;
+  /// The rule set in effect (its predicates, exports, files).
+  [[nodiscard]] const rules::RuleSet* rule_set() const;
 
   /// Called with the change set of every observation (and reload) that changed something,
   /// after it is applied. A listener may read the model and subscribe others (called from

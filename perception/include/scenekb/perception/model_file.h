@@ -29,6 +29,7 @@ namespace scenekb::perception {
 struct ModelFile {
   std::vector<ObjectModel> models;
   ViewSphere views;
+  std::vector<std::string> meshes;  // the mesh files read, for a caller that writes files
 };
 
 /// Reads a model file (at most 16 MiB); meshes are loaded (or made) here. Sizes (box edges,

@@ -67,7 +67,8 @@ class Query {
 
 /// A ground atom written as text (`on(b2, b1)`, `confidence(obj1, 50)`), of a predicate the
 /// engine knows, with its symbols interned in `engine` (so it can be asked about even if no
-/// fact names them). @throws QueryError as Query::parse does, and for a variable or `_`.
+/// fact names them). @throws QueryError as Query::parse does, and for a variable or `_`, or
+/// (when `rules` are given) an event.
 engine::Atom parse_ground_atom(std::string_view text, engine::Engine& engine,
                                const RuleSet* rules = nullptr, const std::string& name = "<atom>");
 

@@ -1,0 +1,3 @@
+version: 1
+params:
+  near_distance: abc
