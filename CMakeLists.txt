@@ -66,6 +66,11 @@ if(SCENEKB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
+# Where the tabletop rule file is installed: the package names it, and the installed command
+# finds it from its own directory (cli/CMakeLists.txt).
+include(GNUInstallDirs)
+set(SCENEKB_INSTALL_RULES_DIR ${CMAKE_INSTALL_DATADIR}/scenekb/rules)
+
 add_subdirectory(engine)
 add_subdirectory(rules)
 add_subdirectory(kb)
@@ -89,8 +94,7 @@ install(TARGETS scenekb_engine scenekb_rules scenekb_kb scenekb_warnings EXPORT 
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS scenekb RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The rule file `scenekb perceive` uses when none is given (cli/perceive_command.h), and that
-# the package names as scenekb_TABLETOP_RULES.
-set(SCENEKB_INSTALL_RULES_DIR ${CMAKE_INSTALL_DATADIR}/scenekb/rules)
+# the package names as scenekb_TABLETOP_RULES (SCENEKB_INSTALL_RULES_DIR, set above).
 install(FILES rules/tabletop.yaml DESTINATION ${SCENEKB_INSTALL_RULES_DIR})
 install(TARGETS scenekb_perception EXPORT scenekbPerceptionTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -26,7 +26,7 @@ target_link_libraries(scenekb_cli PUBLIC scenekb::rules scenekb::kb scenekb::per
 # installed binary's directory to the rules', so the prefix can be anywhere.
 include(GNUInstallDirs)
 file(RELATIVE_PATH SCENEKB_RULES_FROM_BINDIR "${CMAKE_INSTALL_FULL_BINDIR}"
-     "${CMAKE_INSTALL_FULL_DATADIR}/scenekb/rules")
+     "${CMAKE_INSTALL_PREFIX}/${SCENEKB_INSTALL_RULES_DIR}")
 target_compile_definitions(scenekb_cli PRIVATE
   SCENEKB_RULES_FROM_BINDIR="${SCENEKB_RULES_FROM_BINDIR}")
 add_executable(scenekb main.cpp)

@@ -141,13 +141,6 @@ void relation_changes(const kb::WorldModel& model, const engine::ChangeSet& chan
   for (const auto& [r, went_in] : found) (went_in ? in : out).push_back(kb::relation_json(r));
 }
 
-rules::Diagnostic error_at(const std::string& file, int line, std::string message) {
-  rules::Diagnostic d;
-  d.location = {file, line, 1};
-  d.message = std::move(message);
-  return d;
-}
-
 class ReplayCommand : public Command {
  public:
   [[nodiscard]] std::string name() const override { return "replay"; }
@@ -254,51 +247,42 @@ class ReplayCommand : public Command {
 
   int replay(kb::WorldModel& model, std::istream& in, Io& io) {
     const kb::StreamOptions stream_options = this->stream_options();
-    kb::ObservationReader reader(stream_options);
+    // Standard input has no size to check first: every byte read counts against the limit.
+    kb::StreamReader reader(in, stream_options, limits_.max_input_bytes);
     bool skipped = false;
     bool explained = false;
-    // Standard input has no size to check first: every byte read counts against the limit,
-    // those of lines too long to keep too.
-    std::uint64_t budget = limits_.max_input_bytes;
-    const auto skip = [&](rules::Diagnostic d) {
-      d.message += " (line skipped)";
-      io.err << rules::format(d, {});
-      skipped = true;
+    const auto report = [&](const rules::Diagnostics& problems) {
+      for (rules::Diagnostic d : problems.all()) {
+        d.message += " (line skipped)";
+        io.err << rules::format(d, {});
+        skipped = true;
+      }
     };
-    std::string text;
-    for (int line = 1;; ++line) {
-      if (line == INT_MAX) {
-        io.err << stream_options.file << ": error: more lines than a stream may have (" << INT_MAX
-               << "): the rest is not read\n";
-        return 1;
-      }
-      const kb::LineRead read = kb::read_bounded_line(in, text, max_line_bytes_, budget);
-      if (read == kb::LineRead::kEnd) break;
-      if (read == kb::LineRead::kBudgetSpent) {
-        io.err << stream_options.file << ":" << line << ":1: error: more than --max-input-bytes ("
-               << limits_.max_input_bytes << "): the rest is not read\n";
-        return 1;
-      }
-      if (read == kb::LineRead::kTooLong) {
-        skip(error_at(
-            stream_options.file, line,
-            "a line longer than --max-line-bytes (" + std::to_string(max_line_bytes_) + ")"));
-        continue;
-      }
+    for (;;) {
       rules::Diagnostics problems;
-      std::optional<kb::Observation> o = reader.read_line(text, line, problems);
-      for (const rules::Diagnostic& d : problems.all()) skip(d);
-      if (!o) continue;
+      std::optional<kb::StreamEntry> entry = reader.next(problems);
+      report(problems);
+      if (!entry) {
+        if (reader.cut_short()) {
+          io.err << rules::format(*reader.cut_short(), {});
+          return 1;
+        }
+        break;
+      }
+      const int line = entry->line;
+      const kb::Observation& o = entry->observation;
       engine::ChangeSet changes;
       try {
-        changes = model.observe(*o);
+        changes = model.observe(o);
       } catch (const engine::EngineError& e) {
-        skip(error_at(stream_options.file, line, e.detail()));
+        rules::Diagnostics refused;
+        refused.error({stream_options.file, line, 1}, e.detail());
+        report(refused);
         continue;
       }
       const bool explain_here = explain_ && at_ && *at_ == static_cast<std::size_t>(line);
       const bool history_here = history_ && at_ && *at_ == static_cast<std::size_t>(line);
-      step(model, line, *o, changes, explain_here, history_here, io.out);
+      step(model, line, o, changes, explain_here, history_here, io.out);
       explained = explained || explain_here || history_here;
       if (!io.out) return 1;  // a closed pipe: the caller reports it
     }

@@ -275,7 +275,8 @@ TEST_F(Replay, TheEngineLimitsAndALineLimitApply) {
                  "--max-line-bytes", "1000"},
                 o, e),
             1);
-  EXPECT_THAT(e.str(), HasSubstr("long.jsonl:2:1: error: a line longer than --max-line-bytes"));
+  EXPECT_THAT(e.str(),
+              HasSubstr("long.jsonl:2:1: error: a line longer than the limit of 1000 bytes"));
   EXPECT_THAT(o.str(), HasSubstr("step 3 t=0.1 tick"));
 }
 
@@ -302,7 +303,7 @@ TEST_F(Replay, TheInputLimitHoldsOnStandardInputWhateverTheLines) {
                    "--max-line-bytes", "100"},
                   out, err, nullptr, &in),
               1);
-    EXPECT_THAT(err.str(), HasSubstr("more than --max-input-bytes (1000)"));
+    EXPECT_THAT(err.str(), HasSubstr("more than 1000 bytes: the rest is not read"));
   }
 }
 

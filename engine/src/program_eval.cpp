@@ -91,6 +91,8 @@ bool Program::evaluate(const Term* slots, Term* stack, Term& result, std::string
           stack[sp++] = r;
         } catch (const std::bad_alloc&) {
           throw;  // out of memory: the whole operation is undone, no test quietly fails
+        } catch (const InternalError&) {
+          throw;  // a bug is never a built-in's failure
         } catch (const std::exception& ex) {
           if (error != nullptr) *error = function_names[in.operand] + ": " + ex.what();
           return false;

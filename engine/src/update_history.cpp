@@ -2,6 +2,7 @@
 #include "update_history.h"
 
 #include "engine_impl.h"
+#include "scenekb/engine/errors.h"
 #include "scenekb/engine/syntax.h"
 #include "text.h"
 
@@ -128,11 +129,14 @@ void UpdateHistory::record(
   for (const auto& match : matches) {
     for_each_subject(*match, [&](std::uint32_t symbol) {
       auto it = rings_.find(symbol);
-      if (it == rings_.end()) return;  // not reserved: cannot happen, and must not throw
+      // reserve() made every ring and its room: a miss is a bug, and record() is noexcept,
+      // so the demand ends the program, loudly.
+      SCENEKB_DEMAND(it != rings_.end(), "an update's history was recorded without its ring");
       Ring& ring = it->second;
       written_.splice(written_.end(), written_, ring.in_order);  // now the latest written
       if (ring.slots.size() < length_) {
-        if (ring.slots.size() == ring.slots.capacity()) return;  // reserved: cannot happen
+        SCENEKB_DEMAND(ring.slots.size() < ring.slots.capacity(),
+                       "an update's history was recorded without room in its ring");
         ring.slots.push_back(match);  // within the reserved capacity: does not allocate
         return;
       }

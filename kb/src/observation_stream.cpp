@@ -185,8 +185,8 @@ std::optional<Observation> ObservationReader::read_line(std::string_view text, i
   };
   if (text.find_first_not_of(" \t\r") == std::string_view::npos) return std::nullopt;
   if (text.size() > options_.max_line_bytes) {
-    report(1, "a line of " + std::to_string(text.size()) + " bytes, more than the limit of " +
-                  std::to_string(options_.max_line_bytes));
+    report(1,
+           "a line longer than the limit of " + std::to_string(options_.max_line_bytes) + " bytes");
     return std::nullopt;
   }
   // JSON allows no raw control character but tab (and CR, LF, which end a line): nlohmann's
@@ -288,28 +288,47 @@ LineRead read_bounded_line(std::istream& in, std::string& text, std::size_t max_
   return LineRead::kLine;
 }
 
-std::vector<StreamEntry> read_observations(std::istream& in, rules::Diagnostics& diagnostics,
-                                           const StreamOptions& options) {
-  ObservationReader reader(options);
-  std::vector<StreamEntry> out;
+StreamReader::StreamReader(std::istream& in, StreamOptions options, std::uint64_t max_bytes)
+    : in_(in), reader_(std::move(options)), max_bytes_(max_bytes), budget_(max_bytes) {}
+
+std::optional<StreamEntry> StreamReader::next(rules::Diagnostics& diagnostics) {
+  const StreamOptions& options = reader_.options();
+  const auto cut = [&](std::string message) {
+    rules::Diagnostic d;
+    d.location = {options.file, line_, 1};
+    d.message = std::move(message);
+    cut_short_ = std::move(d);
+    done_ = true;
+  };
   std::string text;
-  std::uint64_t unbounded = UINT64_MAX;
-  for (int line = 1;; ++line) {
-    if (line == INT_MAX) {
-      diagnostics.error({options.file, line, 1},
-                        "more lines than a stream may have: the rest is not read");
+  while (!done_) {
+    if (line_ == INT_MAX) {
+      cut("more than " + std::to_string(INT_MAX) + " lines: the rest is not read");
       break;
     }
-    const LineRead r = read_bounded_line(in, text, options.max_line_bytes, unbounded);
-    if (r == LineRead::kEnd || r == LineRead::kBudgetSpent) break;
-    if (r == LineRead::kTooLong) {
+    ++line_;
+    const LineRead r = read_bounded_line(in_, text, options.max_line_bytes, budget_);
+    if (r == LineRead::kEnd) {
+      done_ = true;
+    } else if (r == LineRead::kBudgetSpent) {
+      cut("more than " + std::to_string(max_bytes_) + " bytes: the rest is not read");
+    } else if (r == LineRead::kTooLong) {
       diagnostics.error(
-          {options.file, line, 1},
+          {options.file, line_, 1},
           "a line longer than the limit of " + std::to_string(options.max_line_bytes) + " bytes");
-      continue;
+    } else if (std::optional<Observation> o = reader_.read_line(text, line_, diagnostics)) {
+      return StreamEntry{line_, std::move(*o)};
     }
-    if (auto o = reader.read_line(text, line, diagnostics)) out.push_back({line, std::move(*o)});
   }
+  return std::nullopt;
+}
+
+std::vector<StreamEntry> read_observations(std::istream& in, rules::Diagnostics& diagnostics,
+                                           const StreamOptions& options) {
+  StreamReader reader(in, options);
+  std::vector<StreamEntry> out;
+  while (std::optional<StreamEntry> e = reader.next(diagnostics)) out.push_back(std::move(*e));
+  if (reader.cut_short()) diagnostics.add(*reader.cut_short());
   return out;
 }
 

@@ -56,7 +56,7 @@ std::string problem(const Segment& s) {
   if (!finite(s.centroid)) return "segment centroid is not finite";
   if (std::string q = quaternion_problem(s.orientation, "segment"); !q.empty()) return q;
   if (std::string e = extents_problem(s.extents, "segment"); !e.empty()) return e;
-  if (s.points < 1 || s.points > 1'000'000'000'000'000L)
+  if (s.points < 1 || static_cast<long long>(s.points) > 1'000'000'000'000'000LL)
     return "segment points must be a whole number from 1 to 10^15";
   if (!finite(s.hsv)) return "segment hsv is not finite";
   if (!(s.hsv.x() >= 0 && s.hsv.x() <= 360) || !(s.hsv.y() >= 0 && s.hsv.y() <= 1) ||

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <optional>
 #include <variant>
@@ -40,7 +41,9 @@ struct WorldModel::State {
   engine::Engine engine;
   std::optional<rules::LiveRules> live;
   std::vector<std::string> paths;
-  std::vector<Listener> listeners;
+  // A deque: a listener may subscribe another while it is called, and a deque's elements stay
+  // where they are when it grows (a vector's would move, the running listener with them).
+  std::deque<Listener> listeners;
   bool notifying = false;  // a listener is being called
 
   // Calls every listener with `changes`. A listener may subscribe another (called from the
@@ -63,12 +66,6 @@ struct WorldModel::State {
 
   std::optional<engine::PredicateId> find(const char* name) const {
     return engine.find_predicate(name);
-  }
-  std::string text(engine::Term t) const { return engine::format_term(t, engine.symbols()); }
-  // A symbol's own name (not the rule language's quoted form: ObjectState and the JSON hold
-  // values, not text to parse), or a number's text.
-  std::string name(engine::Term t) const {
-    return t.is_symbol() ? engine.symbols().name(t.as_symbol()) : text(t);
   }
   engine::Constant constant(engine::Term t) const {
     if (t.is_symbol()) return engine::Constant::symbol(engine.symbols().name(t.as_symbol()));
@@ -163,44 +160,101 @@ engine::ChangeSet WorldModel::observe(std::span<const Observation> frame) {
   return net;
 }
 
+namespace {
+
+using Args = std::span<const engine::Term>;
+
+double number(engine::Term t) { return t.is_number() ? t.to_double() : 0.0; }
+
+// The order in which two facts of one attribute of one object are told apart (a file without
+// `key:` may hold several): numbers by value, before symbols, by name. Both readers of
+// ObjectState take the least, so they agree.
+bool less_args(Args a, Args b, const engine::SymbolTable& symbols) {
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    const engine::Term x = a[i], y = b[i];
+    if (x.is_number() != y.is_number()) return x.is_number();
+    if (x.is_number()) {
+      if (x.to_double() != y.to_double()) return x.to_double() < y.to_double();
+    } else if (!(x == y)) {
+      return symbols.name(x.as_symbol()) < symbols.name(y.as_symbol());
+    }
+  }
+  return a.size() < b.size();
+}
+
+// What ObjectState is read from: each predicate at the arity the model reads it at (a file
+// that declares one otherwise has none of it), and how a fact's arguments (the id first)
+// set the state.
+struct Attribute {
+  const char* predicate;
+  int arity;
+  void (*set)(ObjectState& o, Args a, const engine::SymbolTable& symbols);
+};
+
+// A symbol's own name (not the rule language's quoted form: ObjectState and the JSON hold
+// values, not text to parse), or a number's text.
+std::string name_of(engine::Term t, const engine::SymbolTable& symbols) {
+  return t.is_symbol() ? symbols.name(t.as_symbol()) : engine::format_term(t, symbols);
+}
+
+const Attribute kAttributes[] = {
+    {"type", 2, [](ObjectState& o, Args a, const auto& sy) { o.type = name_of(a[1], sy); }},
+    {"color", 2, [](ObjectState& o, Args a, const auto& sy) { o.color = name_of(a[1], sy); }},
+    {"size", 2, [](ObjectState& o, Args a, const auto& sy) { o.size = name_of(a[1], sy); }},
+    {"confidence", 2, [](ObjectState& o, Args a, const auto&) { o.confidence = number(a[1]); }},
+    {"last_seen", 2,
+     [](ObjectState& o, Args a, const auto&) {
+       if (a[1].is_number()) o.last_seen = a[1].to_double();
+     }},
+    {"pose", 8,
+     [](ObjectState& o, Args a, const auto&) {
+       o.position = {number(a[1]), number(a[2]), number(a[3])};
+       o.orientation = Eigen::Quaterniond(number(a[4]), number(a[5]), number(a[6]), number(a[7]));
+     }},
+    {"pose", 4,
+     [](ObjectState& o, Args a, const auto&) {
+       o.position = {number(a[1]), number(a[2]), number(a[3])};
+     }},
+    {"extents", 4,
+     [](ObjectState& o, Args a, const auto&) {
+       o.extents = {number(a[1]), number(a[2]), number(a[3])};
+     }},
+    {"in_scene", 1, [](ObjectState& o, Args, const auto&) { o.in_scene = true; }},
+    {"inView", 1, [](ObjectState& o, Args, const auto&) { o.in_view = true; }},
+};
+
+}  // namespace
+
 std::vector<ObjectState> WorldModel::objects() const {
   const State& s = *state_;
   const engine::Engine& e = s.engine;
+  const engine::SymbolTable& symbols = e.symbols();
+  // The facts of `predicate` at `arity`, or none if the file declares it otherwise.
+  const auto facts_at = [&](const char* predicate, int arity) {
+    const std::optional<engine::PredicateId> p = e.find_predicate(predicate);
+    return p && e.arity(*p) == arity ? e.facts(*p) : std::vector<engine::FactId>{};
+  };
   std::map<std::string, ObjectState> by_id;
-  for (engine::FactId f : s.facts("object")) {
-    const std::string id = s.name(e.atom(f).args[0]);
+  for (engine::FactId f : facts_at("object", 1)) {
+    const std::string id = name_of(e.atom(f).args[0], symbols);
     by_id[id].id = id;
   }
-  // An attribute fact: the object's state, if the object is known and the fact has the
-  // arguments the attribute needs (a user's file may declare it otherwise).
-  const auto each = [&](const char* name, std::size_t arity, const auto& set) {
-    for (engine::FactId f : s.facts(name)) {
+  for (std::size_t k = 0; k < std::size(kAttributes); ++k) {
+    const Attribute& attribute = kAttributes[k];
+    std::map<std::string, std::vector<engine::Term>> kept;  // the least fact so far, by id
+    for (engine::FactId f : facts_at(attribute.predicate, attribute.arity)) {
       const engine::AtomView a = e.atom(f);
-      if (a.args.size() < arity) continue;
-      auto it = by_id.find(s.name(a.args[0]));
-      if (it != by_id.end()) set(it->second, a.args);
+      const std::string id = name_of(a.args[0], symbols);
+      auto it = by_id.find(id);
+      if (it == by_id.end()) continue;
+      auto [least, fresh] = kept.try_emplace(id, a.args.begin(), a.args.end());
+      if (!fresh) {
+        if (!less_args(a.args, least->second, symbols)) continue;
+        least->second.assign(a.args.begin(), a.args.end());
+      }
+      attribute.set(it->second, a.args, symbols);
     }
-  };
-  using Args = std::span<const engine::Term>;
-  const auto word = [&](Args a) { return s.name(a[1]); };
-  const auto number = [](engine::Term t) { return t.is_number() ? t.to_double() : 0.0; };
-  const auto vector = [&](Args a, std::size_t at) {
-    return Eigen::Vector3d(number(a[at]), number(a[at + 1]), number(a[at + 2]));
-  };
-  each("type", 2, [&](ObjectState& o, Args a) { o.type = word(a); });
-  each("color", 2, [&](ObjectState& o, Args a) { o.color = word(a); });
-  each("size", 2, [&](ObjectState& o, Args a) { o.size = word(a); });
-  each("confidence", 2, [&](ObjectState& o, Args a) { o.confidence = number(a[1]); });
-  each("last_seen", 2, [&](ObjectState& o, Args a) {
-    if (a[1].is_number()) o.last_seen = a[1].to_double();
-  });
-  each("pose", 4, [&](ObjectState& o, Args a) { o.position = vector(a, 1); });
-  each("pose", 8, [&](ObjectState& o, Args a) {
-    o.orientation = Eigen::Quaterniond(number(a[4]), number(a[5]), number(a[6]), number(a[7]));
-  });
-  each("extents", 4, [&](ObjectState& o, Args a) { o.extents = vector(a, 1); });
-  each("in_scene", 1, [](ObjectState& o, Args) { o.in_scene = true; });
-  each("inView", 1, [](ObjectState& o, Args) { o.in_view = true; });
+  }
   std::vector<ObjectState> out;
   out.reserve(by_id.size());
   for (auto& [id, o] : by_id) out.push_back(std::move(o));
@@ -210,40 +264,29 @@ std::vector<ObjectState> WorldModel::objects() const {
 std::optional<ObjectState> WorldModel::object(std::string_view id) const {
   const State& s = *state_;
   const engine::Engine& e = s.engine;
-  // The values of `name(id, ?v1, ...)`, if the file declares it with `arity` arguments and
-  // such a fact holds: one query per attribute, each bound to the id (an index lookup).
-  const auto values = [&](const char* name, int arity) -> std::optional<std::vector<engine::Term>> {
-    const std::optional<engine::PredicateId> p = e.find_predicate(name);
+  const engine::SymbolTable& symbols = e.symbols();
+  // The least fact `predicate(id, ...)` at `arity` that holds, if any: a query bound to the
+  // id (an index lookup), not a scan of the KB.
+  const auto least = [&](const char* predicate,
+                         int arity) -> std::optional<std::vector<engine::Term>> {
+    const std::optional<engine::PredicateId> p = e.find_predicate(predicate);
     if (!p || e.arity(*p) != arity) return std::nullopt;
     engine::Pattern pattern{
-        name, {engine::PatternArg(engine::Constant::symbol(std::string(id)))}, {}};
+        predicate, {engine::PatternArg(engine::Constant::symbol(std::string(id)))}, {}};
     for (int i = 1; i < arity; ++i) pattern.args.push_back(engine::var("v" + std::to_string(i)));
-    const std::vector<engine::Solution> found = e.query({engine::Literal::positive(pattern)});
-    if (found.empty()) return std::nullopt;
-    std::vector<engine::Term> out;
-    for (int i = 1; i < arity; ++i) out.push_back(found.front().at("v" + std::to_string(i)));
-    return out;
+    std::optional<std::vector<engine::Term>> best;
+    for (const engine::Solution& found : e.query({engine::Literal::positive(pattern)})) {
+      std::vector<engine::Term> args{engine::Term::symbol(symbols.find(id))};
+      for (int i = 1; i < arity; ++i) args.push_back(found.at("v" + std::to_string(i)));
+      if (!best || less_args(args, *best, symbols)) best = std::move(args);
+    }
+    return best;
   };
-  if (!values("object", 1)) return std::nullopt;
-  const auto number = [](engine::Term t) { return t.is_number() ? t.to_double() : 0.0; };
+  if (!least("object", 1)) return std::nullopt;
   ObjectState o;
   o.id = std::string(id);
-  if (auto v = values("type", 2)) o.type = s.name((*v)[0]);
-  if (auto v = values("color", 2)) o.color = s.name((*v)[0]);
-  if (auto v = values("size", 2)) o.size = s.name((*v)[0]);
-  if (auto v = values("confidence", 2)) o.confidence = number((*v)[0]);
-  if (auto v = values("last_seen", 2); v && (*v)[0].is_number()) o.last_seen = (*v)[0].to_double();
-  if (auto v = values("pose", 8)) {
-    o.position = {number((*v)[0]), number((*v)[1]), number((*v)[2])};
-    o.orientation =
-        Eigen::Quaterniond(number((*v)[3]), number((*v)[4]), number((*v)[5]), number((*v)[6]));
-  } else if (auto p = values("pose", 4)) {
-    o.position = {number((*p)[0]), number((*p)[1]), number((*p)[2])};
-  }
-  if (auto v = values("extents", 4))
-    o.extents = {number((*v)[0]), number((*v)[1]), number((*v)[2])};
-  o.in_scene = values("in_scene", 1).has_value();
-  o.in_view = values("inView", 1).has_value();
+  for (const Attribute& attribute : kAttributes)
+    if (auto args = least(attribute.predicate, attribute.arity)) attribute.set(o, *args, symbols);
   return o;
 }
 

@@ -30,6 +30,30 @@ bool is_due(const SourceSchedule& schedule, const std::optional<double>& last_ru
 // order): the camera, recognitions, segments, the tick.
 int kind_rank(const kb::Observation& o) { return static_cast<int>(o.what.index()); }
 
+// What a source reports must be what the world model takes, under the source's own name:
+// a frame half applied (the camera and the recognitions before a NaN) would be worse than
+// none, and a source must not speak for another. A segment without a source gets its name.
+template <typename Scheduled>
+void check_reported(const Scheduled& s, kb::Observation& o, double t) {
+  const auto refuse = [&](const std::string& what) {
+    throw std::logic_error("Perception: source '" + s.name + "' " + what);
+  };
+  if (std::holds_alternative<kb::CameraPose>(o.what) || std::holds_alternative<kb::Tick>(o.what))
+    refuse("reported a camera pose or a tick, which are the runner's");
+  if (o.t != t)
+    refuse("reported an observation at " + std::to_string(o.t) + " on the frame of " +
+           std::to_string(t));
+  if (auto* g = std::get_if<kb::Segment>(&o.what); g != nullptr && g->source.empty())
+    g->source = s.name;
+  const std::string* said = nullptr;
+  if (const auto* r = std::get_if<kb::Recognition>(&o.what)) said = &r->source;
+  if (const auto* g = std::get_if<kb::Segment>(&o.what)) said = &g->source;
+  if (said != nullptr && *said != s.name)
+    refuse("reported an observation of source '" + *said + "'");
+  if (std::string problem = kb::observation_problem(o); !problem.empty())
+    refuse("reported what the world model cannot take: " + problem);
+}
+
 }  // namespace
 
 engine::OptionProblems SourceSchedule::validate() const {
@@ -54,9 +78,10 @@ LinemodSourceOptions PerceptionOptions::linemod_source(bool hs_test) const {
 
 engine::OptionProblems PerceptionOptions::validate() const {
   engine::OptionProblems p;
-  engine::add_nested(p, "segmentation", segmentation.validate());
-  engine::add_nested(p, "linemod", linemod.validate());
-  engine::add_nested(p, "linemod_hs", linemod_hs.validate());
+  // The fields are named as their sources are.
+  engine::add_nested(p, SegmentationSource::kName, segmentation.validate());
+  engine::add_nested(p, LinemodSource::kPlainName, linemod.validate());
+  engine::add_nested(p, LinemodSource::kHsName, linemod_hs.validate());
   if (!(threshold >= 0 && threshold <= 1)) p.push_back({"threshold", "must be within 0..1"});
   if (recognition_margin_px < 0 || recognition_margin_px > 100000)
     p.push_back({"recognition_margin_px", "must be within 0..100000"});
@@ -169,15 +194,7 @@ FrameResult Perception::process(const RgbdFrame& frame, const std::optional<kb::
   result.observations.push_back({t, context.camera()});
   for (Scheduled* s : due) {
     std::vector<kb::Observation> found = s->source->observe(context);
-    for (const kb::Observation& o : found) {
-      if (std::holds_alternative<kb::CameraPose>(o.what) ||
-          std::holds_alternative<kb::Tick>(o.what))
-        throw std::logic_error("Perception: source '" + s->name +
-                               "' reported a camera pose or a tick, which are the runner's");
-      if (o.t != t)
-        throw std::logic_error("Perception: source '" + s->name + "' reported an observation at " +
-                               std::to_string(o.t) + " on the frame of " + std::to_string(t));
-    }
+    for (kb::Observation& o : found) check_reported(*s, o, t);
     result.observations.insert(result.observations.end(), std::make_move_iterator(found.begin()),
                                std::make_move_iterator(found.end()));
     result.ran.push_back(s->name);

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
 
 #include <pcl/PolygonMesh.h>
 #include <pcl/common/io.h>
@@ -25,7 +26,10 @@ TriangleMesh load_ply(const std::string& path, double scale) {
     std::string head(std::size_t{64} << 10, '\0');
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(in.gcount()));
-    (void)detail::check_ply_header(path, head, std::filesystem::file_size(path));
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (ec) throw PerceptionError(path, "cannot read it: " + ec.message());
+    (void)detail::check_ply_header(path, head, size);
   }
   pcl::PolygonMesh polygons;
   pcl::PLYReader reader;

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <set>
 #include <string>
 #include <tuple>
@@ -447,7 +449,7 @@ TEST(PerceptionRunner, ASourceOfTheCallersRunsAfterTheOnesBeforeItAndItsRecognit
   }
 }
 
-TEST(PerceptionRunner, SourcesMustHaveNamesOfTheirOwnAndReportNoTicks) {
+TEST(PerceptionRunner, SourcesMustHaveNamesOfTheirOwnAndReportOnlyWhatIsTheirs) {
   Perception perception;
   EXPECT_THROW(perception.add(nullptr), std::invalid_argument);
   EXPECT_THROW(perception.add(std::make_unique<MarkerSource>("")), std::invalid_argument);
@@ -470,6 +472,44 @@ TEST(PerceptionRunner, SourcesMustHaveNamesOfTheirOwnAndReportNoTicks) {
   ticking.add(std::make_unique<Ticking>());
   const RenderedFrame f = render({});
   EXPECT_THROW((void)ticking.process(f.frame, f.camera, 0.0), std::logic_error);
+
+  // A source that reports what it is given to: another source's name, a position that is
+  // not a number, another time.
+  class Reporting : public Source {
+   public:
+    explicit Reporting(kb::Recognition said, double dt = 0) : said_(std::move(said)), dt_(dt) {}
+    [[nodiscard]] std::string name() const override { return "reporting"; }
+    std::vector<kb::Observation> observe(FrameContext& frame) override {
+      return {{frame.time() + dt_, said_}};
+    }
+
+   private:
+    kb::Recognition said_;
+    double dt_;
+  };
+  kb::Recognition fine;
+  fine.source = "reporting";
+  fine.type = "marker";
+  fine.similarity = 1.0;
+  const auto refusal = [&](kb::Recognition said, double dt, const std::string& why) {
+    Perception p;
+    p.add(std::make_unique<Reporting>(std::move(said), dt));
+    EXPECT_THAT([&] { (void)p.process(f.frame, f.camera, 0.0); },
+                ::testing::ThrowsMessage<std::logic_error>(::testing::HasSubstr(why)))
+        << why;
+  };
+  kb::Recognition other = fine;
+  other.source = "linemod";
+  refusal(other, 0, "source 'linemod'");
+  kb::Recognition nowhere = fine;
+  nowhere.position.x() = std::numeric_limits<double>::quiet_NaN();
+  refusal(nowhere, 0, "cannot take");
+  refusal(fine, 1, "on the frame of");
+  Perception reporting;
+  reporting.add(std::make_unique<Reporting>(fine));
+  EXPECT_EQ(
+      all_of_kind<kb::Recognition>(reporting.process(f.frame, f.camera, 0.0).observations).size(),
+      1U);
 }
 
 TEST(PerceptionRunner, AMovedFromRunnerHasNoSources) {

@@ -171,7 +171,7 @@ TEST_F(HostileInputs, AStreamLineOfTensOfMegabytesIsReportedAndSkippedInBoundedM
   const std::string path = file("stream.jsonl", tick + "\n" + line + "\n" + tick + "\n");
   std::ostringstream out, err;
   EXPECT_EQ(cli::run({"replay", "--rules", SCENEKB_TABLETOP_RULES, path}, out, err), 1);
-  EXPECT_THAT(err.str(), HasSubstr("stream.jsonl:2:1: error: a line longer than --max-line-bytes"));
+  EXPECT_THAT(err.str(), HasSubstr("stream.jsonl:2:1: error: a line longer than the limit of"));
   EXPECT_THAT(out.str(), HasSubstr("step 3 t=1.0 tick"));
   // The reader alone, with the default limit too.
   std::istringstream in(tick + "\n" + line + "\n" + tick + "\n");

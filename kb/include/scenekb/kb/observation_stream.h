@@ -80,6 +80,29 @@ enum class LineRead { kLine, kTooLong, kEnd, kBudgetSpent };
 LineRead read_bounded_line(std::istream& in, std::string& text, std::size_t max_bytes,
                            std::uint64_t& budget);
 
+/// A stream's observations one at a time: each line bounded (StreamOptions::max_line_bytes),
+/// the bytes read bounded too (`max_bytes`: an endless pipe ends), malformed lines reported
+/// and skipped. What read_observations() and `scenekb replay` read with.
+class StreamReader {
+ public:
+  /// @throws engine::InvalidOptions for options with a problem.
+  StreamReader(std::istream& in, StreamOptions options, std::uint64_t max_bytes = UINT64_MAX);
+  /// The next observation, or none at the end of the stream. The lines skipped on the way
+  /// (malformed, too long) are errors in `diagnostics`.
+  std::optional<StreamEntry> next(rules::Diagnostics& diagnostics);
+  /// Why the reading ended before the stream did (`max_bytes` read, or more lines than a line
+  /// number holds), once next() has returned none.
+  [[nodiscard]] const std::optional<rules::Diagnostic>& cut_short() const { return cut_short_; }
+
+ private:
+  std::istream& in_;
+  ObservationReader reader_;
+  std::uint64_t max_bytes_, budget_;
+  int line_ = 0;
+  bool done_ = false;
+  std::optional<rules::Diagnostic> cut_short_;
+};
+
 /// Every observation of `in`, in order, with its line; the malformed lines' errors in
 /// `diagnostics`.
 std::vector<StreamEntry> read_observations(std::istream& in, rules::Diagnostics& diagnostics,

@@ -122,7 +122,9 @@ class Perception {
   /// as the last one (nor as the first, from which `start_after_s` counts).
   /// @throws std::invalid_argument for a time that is not finite or earlier than the last
   /// frame processed without an error, or a frame with a frame_problem(); what a source
-  /// throws; std::logic_error when called from a source (so is add()).
+  /// throws; std::logic_error when called from a source (so is add()), or for a source that
+  /// reports what is not its own: a camera pose or a tick, another time, another source's
+  /// name, or an observation the world model cannot take (kb::observation_problem).
   FrameResult process(const RgbdFrame& frame, const std::optional<kb::CameraPose>& camera,
                       double t);
 
