@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "option_flags.h"
+#include "scenekb/engine/errors.h"
 #include "scenekb/engine/syntax.h"
 #include "scenekb/kb/json_export.h"
 #include "scenekb/kb/observation_stream.h"
@@ -39,15 +40,18 @@ struct Recognized {
 };
 
 // The detections of `source` and its recognitions among the frame's observations, in the
-// same order (linemod_source.h).
+// same order (linemod_source.h): one each, or the source broke its contract.
 std::vector<Recognized> recognized(const sp::FrameResult& result, const std::string& source) {
   std::vector<Recognized> out;
   const std::vector<sp::Detection>& detections = result.detections_of(source);
   std::size_t next = 0;
-  for (const kb::Observation& o : result.observations)
-    if (const auto* r = std::get_if<kb::Recognition>(&o.what);
-        r != nullptr && r->source == source && next < detections.size())
-      out.push_back({detections[next++], *r});
+  for (const kb::Observation& o : result.observations) {
+    const auto* r = std::get_if<kb::Recognition>(&o.what);
+    if (r == nullptr || r->source != source) continue;
+    SCENEKB_DEMAND(next < detections.size(), "a source reported more recognitions than detections");
+    out.push_back({detections[next++], *r});
+  }
+  SCENEKB_DEMAND(next == detections.size(), "a source reported more detections than recognitions");
   return out;
 }
 
@@ -165,14 +169,37 @@ sp::Annotation annotation(const sp::FrameResult& result,
   return a;
 }
 
+// `path` with its links resolved as far as they exist, or, where that fails (a directory on
+// the way that cannot be read), made absolute and normal as written.
+std::filesystem::path resolved(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::path out = std::filesystem::weakly_canonical(path, ec);
+  if (!ec) return out;
+  out = std::filesystem::absolute(path, ec);
+  return (ec ? std::filesystem::path(path) : out).lexically_normal();
+}
+
 // Whether writing `output` would overwrite `input`: the same file (through links, or two
 // spellings of one path), or the same path when neither exists yet.
 bool same_file(const std::string& output, const std::string& input) {
   if (output.empty() || input.empty()) return false;
   std::error_code ec;
   if (std::filesystem::equivalent(output, input, ec)) return true;
-  return std::filesystem::weakly_canonical(output, ec) ==
-         std::filesystem::weakly_canonical(input, ec);
+  return resolved(output) == resolved(input);
+}
+
+// Why `output` cannot be written, or empty: found before a frame is segmented or models
+// trained, not after. Whether the directory lets us write is left to the writing, which
+// says so.
+std::string output_problem(const std::string& output) {
+  if (output.empty()) return {};
+  std::error_code ec;
+  if (std::filesystem::is_directory(output, ec)) return "names a directory";
+  const std::filesystem::path dir = std::filesystem::absolute(output, ec).parent_path();
+  if (ec) return "cannot be made absolute: " + ec.message();
+  if (!std::filesystem::is_directory(dir, ec))
+    return "names a file in " + dir.string() + ", which is not a directory";
+  return {};
 }
 
 class PerceiveCommand : public Command {
@@ -284,6 +311,13 @@ class PerceiveCommand : public Command {
                                                                {"--templates", templates_}};
     for (const std::string& r : rules_) inputs.emplace_back("--rules", r);
     if (overwrites(inputs, io.err)) return 1;
+    for (const auto& [flag, output] :
+         {std::pair{"--annotate", annotate_}, std::pair{"--save-templates", save_templates_}}) {
+      if (std::string problem = output_problem(output); !problem.empty()) {
+        io.err << "scenekb: error: " << output << ": " << flag << " " << problem << "\n";
+        return 1;
+      }
+    }
     if (same_file(annotate_, save_templates_)) {
       io.err << "scenekb: error: " << annotate_
              << ": --annotate and --save-templates name one file\n";

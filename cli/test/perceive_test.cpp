@@ -231,6 +231,24 @@ TEST_F(Perceive, GivenAModelFileItRecognisesTheBoxesAndTellsTheirColors) {
             by_model["box_blue"]["image_box"][0].get<int>());
 }
 
+TEST_F(Perceive, AnOutputThatCannotBeWrittenIsRefusedBeforeTheFrameIsRead) {
+  std::ofstream(dir_ / "models.yaml") << kModels;
+  const std::string models = (dir_ / "models.yaml").string();
+  for (const std::vector<std::string>& output :
+       {std::vector<std::string>{"--annotate", (dir_ / "nowhere" / "a.png").string()},
+        std::vector<std::string>{"--annotate", dir_.string()},
+        std::vector<std::string>{"--save-templates", (dir_ / "models.yaml" / "t.yaml").string()}}) {
+    // The frame is missing: were the output checked after it is read, that would be the error.
+    std::vector<std::string> args = {"--depth",  (dir_ / "missing.png").string(),
+                                     "--color",  (dir_ / "color.png").string(),
+                                     "--models", models};
+    args.insert(args.end(), output.begin(), output.end());
+    EXPECT_EQ(perceive(args), 1) << output[1];
+    EXPECT_THAT(err_, HasSubstr(output[1] + ": " + output[0])) << err_;
+    EXPECT_THAT(err_, ::testing::Not(HasSubstr("missing.png")));
+  }
+}
+
 TEST_F(Perceive, SavedTemplatesLoadAndRecogniseTheSame) {
   std::ofstream(dir_ / "models.yaml") << kModels;
   const std::string models = (dir_ / "models.yaml").string(),

@@ -382,6 +382,15 @@ std::string differences(const WorldModel& model, const Reference& reference) {
     if (o.position != b.position)
       out << id << ": KB at " << o.position.transpose() << ", reference " << b.position.transpose()
           << "\n";
+    if (o.orientation.coeffs() != b.orientation.coeffs())
+      out << id << ": KB orientation " << o.orientation.coeffs().transpose() << ", reference "
+          << b.orientation.coeffs().transpose() << "\n";
+    if (o.extents != b.extents)
+      out << id << ": KB extents " << o.extents.transpose() << ", reference "
+          << b.extents.transpose() << "\n";
+    if (o.last_seen != b.last_seen)
+      out << id << ": KB last seen " << (o.last_seen ? std::to_string(*o.last_seen) : "never")
+          << ", reference " << b.last_seen << "\n";
     kb.erase(it);
   }
   for (const auto& [id, o] : kb)

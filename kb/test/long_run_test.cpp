@@ -1,10 +1,11 @@
 // A robot runs for days: the world model's memory must follow the scene, not its history.
-// Two simulated hours of a bounded scene at one frame a second: three cubes that stay, a
-// fourth picked up and put back every minute (its segment makes an unknown object first,
-// which gives way to it), and a transient segment every six seconds (a hand), which becomes
-// an unknown object and is forgotten. Sampled at the same phase of every cycle, the facts,
-// justifications and histories held are the same after two hours as after ten minutes, and
-// the heap grows by no more than the names of the objects made in between.
+// Hours of a bounded scene at one frame a second: three cubes that stay, a fourth picked up
+// and put back every minute (its segment makes an unknown object first, which gives way to
+// it), and a transient segment every six seconds (a hand), which becomes an unknown object and
+// is forgotten. Sampled at the same phase of every cycle, the facts, justifications and
+// histories held are the same after two hours as after ten minutes (with a small history
+// bound, so that it is reached) and after ten hours as after seven (with the default bounds),
+// and the heap grows by no more than the names of the objects made in between.
 #include <gtest/gtest.h>
 
 #include <malloc.h>
@@ -80,17 +81,17 @@ class BoundedScene {
 
 std::size_t heap_in_use() { return mallinfo2().uordblks; }
 
-TEST(LongRun, TwoHoursOfABoundedSceneHoldWhatTenMinutesHold) {
-  engine::EngineOptions options;
-  options.history_symbols = 50;  // reached in the warm-up (a new id every six seconds)
+// Runs the scene from second 0 to `end`, and checks that what the model holds at `end` is
+// what it held at `warm_up` (both at the same phase of the minute), the names made between
+// aside.
+void holds_what_it_held(const engine::EngineOptions& options, int warm_up, int end) {
   WorldModel model(SCENEKB_TABLETOP_RULES, options);
   BoundedScene scene(model);
-  constexpr int kWarmUp = 10 * 60, kEnd = 2 * 60 * 60;
   engine::Engine::Holdings early;
   std::size_t early_heap = 0;
-  for (int s = 0; s <= kEnd; ++s) {
+  for (int s = 0; s <= end; ++s) {
     scene.frame(s);
-    if (s == kWarmUp) {
+    if (s == warm_up) {
       early = model.engine().holdings();
       early_heap = heap_in_use();
     }
@@ -107,18 +108,32 @@ TEST(LongRun, TwoHoursOfABoundedSceneHoldWhatTenMinutesHold) {
   EXPECT_EQ(early.history_symbols, options.history_symbols);
   EXPECT_EQ(late.history_symbols, options.history_symbols);
   EXPECT_LE(late.history_records, options.history_symbols * options.history_length);
-  // What does grow: every id made is a name kept (the symbol table), one an object.
+  // What does grow: every id made is a name kept (the symbol table), one an object: the
+  // hand every six seconds and the fourth cube's unknown object every minute.
   const std::size_t names = late.symbols - early.symbols;
-  EXPECT_GT(names, 1000U);  // the hand, 1100 times, and the fourth cube's unknown objects
-  EXPECT_LT(names, 1300U);
+  const double minutes = (end - warm_up) / 60.0;
+  EXPECT_GT(static_cast<double>(names), 10 * minutes);
+  EXPECT_LT(static_cast<double>(names), 13 * minutes);
   // The heap, where the allocator says (an ASan build's does not): a name costs tens of
   // bytes (about 170 here); a history kept per forgotten object costs kilobytes each.
   const std::size_t late_heap = heap_in_use();
   if (early_heap > 0) {
     const auto growth = static_cast<double>(late_heap) - static_cast<double>(early_heap);
     EXPECT_LT(growth, 400.0 * static_cast<double>(names))
-        << early_heap << " bytes after ten minutes, " << late_heap << " after two hours";
+        << early_heap << " bytes at " << warm_up << " s, " << late_heap << " at " << end << " s";
   }
+}
+
+TEST(LongRun, TwoHoursOfABoundedSceneHoldWhatTenMinutesHold) {
+  engine::EngineOptions options;
+  options.history_symbols = 50;  // reached in the warm-up (a new id every six seconds)
+  holds_what_it_held(options, 10 * 60, 2 * 60 * 60);
+}
+
+// With the default bound, the histories fill after about six hours of this scene.
+TEST(LongRun, TenHoursHoldWhatSevenHoursHoldUnderTheDefaultBounds) {
+  const engine::EngineOptions defaults;
+  holds_what_it_held(defaults, 7 * 60 * 60, 10 * 60 * 60);
 }
 
 }  // namespace

@@ -27,8 +27,8 @@ std::string write_input(const char* extension, const std::uint8_t* data, std::si
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("scenekb_fuzz_" + std::to_string(::getpid()) + extension))
                                .string();
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data),
-                                              static_cast<std::streamsize>(size));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
 }
 

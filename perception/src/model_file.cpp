@@ -30,7 +30,7 @@ class Reader {
   explicit Reader(std::string path) : path_(std::move(path)) {}
 
   // Records the mistake at `at` and abandons the entry.
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& message) const {
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& message) {
     const YAML::Mark m = at.Mark();
     diagnostics_.error({path_, m.line + 1, m.column + 1}, message);
     throw Abandon{};
@@ -39,7 +39,7 @@ class Reader {
   // yaml-cpp keeps the first of two equal keys and drops the second without a word: a
   // second `box:` (or `views:`) would be ignored. Both are refused here.
   void only_keys(const YAML::Node& map, const std::set<std::string>& allowed,
-                 const std::string& what) const {
+                 const std::string& what) {
     std::set<std::string> seen;
     for (const auto& entry : map) {
       if (!entry.first.IsScalar()) fail(entry.first, "a key must be a word, in " + what);
@@ -49,7 +49,7 @@ class Reader {
     }
   }
 
-  std::string text(const YAML::Node& map, const char* key, bool required) const {
+  std::string text(const YAML::Node& map, const char* key, bool required) {
     const YAML::Node n = map[key];
     if (!n) {
       if (required) fail(map, std::string("missing '") + key + "'");
@@ -59,7 +59,7 @@ class Reader {
     return n.as<std::string>();
   }
 
-  double number(const YAML::Node& n, const std::string& what, bool positive) const {
+  double number(const YAML::Node& n, const std::string& what, bool positive) {
     double value = 0;
     if (!n.IsScalar() || !YAML::convert<double>::decode(n, value) || !std::isfinite(value))
       fail(n, what + " must be a number");
@@ -68,14 +68,14 @@ class Reader {
   }
 
   // Sizes of things a tabletop camera can see and the renderer can draw in float.
-  void check_size(const YAML::Node& n, const std::string& what, double metres) const {
+  void check_size(const YAML::Node& n, const std::string& what, double metres) {
     if (metres < kSmallest || metres > kLargest)
       fail(n, what + " must be between 1 mm and 10 m (it is " + std::to_string(metres) + " m)");
   }
   static constexpr double kSmallest = 0.001, kLargest = 10.0;
 
   std::vector<double> numbers(const YAML::Node& n, const std::string& what, std::size_t count,
-                              bool positive) const {
+                              bool positive) {
     if (!n.IsSequence() || (count > 0 && n.size() != count) || n.size() == 0)
       fail(n, what + " must be a list of " + (count > 0 ? std::to_string(count) + " " : "") +
                   "numbers");
@@ -84,7 +84,7 @@ class Reader {
     return values;
   }
 
-  ObjectModel model(const YAML::Node& n) const {
+  ObjectModel model(const YAML::Node& n) {
     if (!n.IsMap()) fail(n, "a model must be a map");
     only_keys(n,
               {"name", "type", "color", "size", "shape", "box", "cylinder", "mesh", "scale", "rgb"},
@@ -145,7 +145,7 @@ class Reader {
     return m;
   }
 
-  ViewSphere views(const YAML::Node& n) const {
+  ViewSphere views(const YAML::Node& n) {
     if (!n.IsMap()) fail(n, "views must be a map");
     only_keys(n, {"azimuths", "elevations_deg", "distances_m"}, "views");
     ViewSphere v;
@@ -167,7 +167,7 @@ class Reader {
     return v;
   }
 
-  ModelFile read() const {
+  ModelFile read() {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path_, ec))
       throw PerceptionError(path_, "is not a regular file");
@@ -195,7 +195,7 @@ class Reader {
   }
 
  private:
-  [[noreturn]] void refuse(std::string text) const {
+  [[noreturn]] void refuse(std::string text) {
     rules::SourceTexts sources;
     sources.add(path_, std::move(text));
     diagnostics_.sort();
@@ -203,7 +203,7 @@ class Reader {
   }
 
   // The file's sections, each model read whole or abandoned at its first mistake.
-  ModelFile entries(const YAML::Node& root) const {
+  ModelFile entries(const YAML::Node& root) {
     if (!root.IsMap()) fail(root, "a model file must be a map with 'version' and 'models'");
     only_keys(root, {"version", "models", "views"}, "the model file");
     if (!root["version"] || root["version"].as<std::string>() != "1")
@@ -241,8 +241,8 @@ class Reader {
   }
 
   std::string path_;
-  mutable rules::Diagnostics diagnostics_;
-  mutable std::vector<std::string> meshes_;
+  rules::Diagnostics diagnostics_;
+  std::vector<std::string> meshes_;
   static constexpr std::size_t kMostRenders = 20000;
 };
 

@@ -33,7 +33,7 @@ class Linemod : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     recognizer = new LinemodRecognizer({cube("red", {200, 30, 30}), cube("green", {30, 180, 30})},
-                                        quick_views());
+                                       quick_views());
   }
   static void TearDownTestSuite() {
     delete recognizer;
@@ -152,9 +152,8 @@ TEST_F(Linemod, RegionsOfAnySizeAndPlaceAreSearchedSafely) {
   const int huge = std::numeric_limits<int>::max();
   EXPECT_TRUE(recognizer->detect(f.frame, 0.85, ImageRegion{huge, huge, huge, huge}).empty());
   // From far off the image's top-left to far past its bottom-right: the whole image.
-  EXPECT_EQ(
-      recognizer->detect(f.frame, 0.85, ImageRegion{-huge / 2, -huge / 2, huge, huge}).size(),
-      recognizer->detect(f.frame, 0.85).size());
+  EXPECT_EQ(recognizer->detect(f.frame, 0.85, ImageRegion{-huge / 2, -huge / 2, huge, huge}).size(),
+            recognizer->detect(f.frame, 0.85).size());
 }
 
 TEST_F(Linemod, HueAndSaturationTellARedBlockFromAGreenOne) {

@@ -156,9 +156,9 @@ TEST(Segmentation, OptionsOutOfRangeAreRefusedByName) {
       ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("seed_resolution")));
   o = {};
   o.color_split_hue_deg = 200;
-  EXPECT_THAT([&] { (void)segment_tabletop(RgbdFrame{}, o); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
-                  ::testing::HasSubstr("color_split_hue_deg")));
+  EXPECT_THAT(
+      [&] { (void)segment_tabletop(RgbdFrame{}, o); },
+      ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("color_split_hue_deg")));
   o = {};
   o.supervoxel_color_importance = std::numeric_limits<double>::infinity();
   EXPECT_THAT([&] { (void)segment_tabletop(RgbdFrame{}, o); },

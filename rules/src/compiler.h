@@ -46,9 +46,9 @@ inline Type of(ArgType a) {
 }
 
 inline bool is_arithmetic(const std::string& f) {
-  static const std::set<std::string> kArithmetic = {
-      "+", "-", "*", "/", "neg", "abs", "min", "max", "sqrt", "floor", "ceil", "pow", "hypot",
-      "sin", "cos", "atan2"};
+  static const std::set<std::string> kArithmetic = {"+",     "-",   "*",    "/",     "neg",  "abs",
+                                                    "min",   "max", "sqrt", "floor", "ceil", "pow",
+                                                    "hypot", "sin", "cos",  "atan2"};
   return kArithmetic.count(f) > 0;
 }
 inline bool is_order(const std::string& f) {
