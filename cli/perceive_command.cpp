@@ -336,6 +336,7 @@ class PerceiveCommand : public Command {
         if (int status = check_recognizable(frame, io.err); status != 0) return status;
         const sp::ModelFile models = sp::read_model_file(models_);
         std::vector<std::pair<std::string, std::string>> meshes;
+        meshes.reserve(models.meshes.size());
         for (const std::string& f : models.meshes) meshes.emplace_back("a mesh of the models", f);
         if (overwrites(meshes, io.err)) return 1;
         recognizer = templates_.empty()

@@ -3,7 +3,7 @@
 # LINE-MOD&HS (OpenCV), pose refinement, the sources (segmentation, LINE-MOD) and the runner
 # that schedules them. What only evaluation needs (scores, the BOP reader) is in eval/.
 # PCL and OpenCV are private: their headers stay in src/, and the public headers need only
-# Eigen and kb/observations.h.
+# Eigen and the headers of kb/ (observations), rules/ (diagnostics) and engine/ (options).
 #
 # Debian's PCL config loads VTK's, which needs FindMPI's C component: find it first.
 find_package(MPI COMPONENTS C)

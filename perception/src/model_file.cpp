@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 #include <system_error>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
@@ -34,6 +35,16 @@ class Reader {
     const YAML::Mark m = at.Mark();
     diagnostics_.error({path_, m.line + 1, m.column + 1}, message);
     throw Abandon{};
+  }
+
+  // Reads one entry with `read`; a mistake in it, already recorded by fail(), ends only that
+  // entry.
+  template <class Read>
+  static void entry(Read&& read) {
+    try {
+      std::forward<Read>(read)();
+    } catch (const Abandon&) {  // NOLINT(bugprone-empty-catch): fail() recorded the mistake
+    }
   }
 
   // yaml-cpp keeps the first of two equal keys and drops the second without a word: a
@@ -182,12 +193,11 @@ class Reader {
     if (!rules::check_yaml_text(path_, text, diagnostics_)) refuse(std::move(text));
     ModelFile file;
     try {
-      file = entries(YAML::Load(text));
+      entry([&] { file = entries(YAML::Load(text)); });  // the file's own structure
     } catch (const YAML::Exception& e) {
       // What the checks do not foresee (YAML syntax, a key that is not a word) still says
       // where.
       diagnostics_.error({path_, e.mark.line + 1, e.mark.column + 1}, e.msg);
-    } catch (const Abandon&) {  // the file's own structure: nothing more to read
     }
     if (diagnostics_.has_errors()) refuse(std::move(text));
     file.meshes = meshes_;
@@ -214,19 +224,13 @@ class Reader {
     ModelFile file;
     std::set<std::string> names;
     for (const YAML::Node& n : list) {
-      try {
+      entry([&] {
         ObjectModel m = model(n);
         if (!names.insert(m.name).second) fail(n, "a second model named '" + m.name + "'");
         file.models.push_back(std::move(m));
-      } catch (const Abandon&) {
-      }
+      });
     }
-    if (const YAML::Node v = root["views"]) {
-      try {
-        file.views = views(v);
-      } catch (const Abandon&) {
-      }
-    }
+    if (const YAML::Node v = root["views"]) entry([&] { file.views = views(v); });
     // Training renders every model from every view: bound it, so that a slip of the
     // keyboard does not cost hours.
     const std::size_t renders = file.models.size() * static_cast<std::size_t>(file.views.azimuths) *

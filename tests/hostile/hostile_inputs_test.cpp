@@ -92,7 +92,6 @@ std::string tiff_bomb(std::uint64_t width, std::uint64_t height) {
 }
 
 TEST_F(HostileInputs, ImagesClaimingGigapixelsAreRefusedBeforeDecodingInEveryFormat) {
-  const std::string color = file("color.png", "");
   std::vector<std::pair<std::string, std::string>> bombs = {
       {"bomb.tiff", tiff_bomb(100000, 100000)},
       {"bomb.jpg", std::string("\xFF\xD8\xFF\xC0", 4) + big_endian(17, 2) + "\x08" +
@@ -137,6 +136,16 @@ TEST_F(HostileInputs, APlyHeaderClaimingHalfABillionVerticesIsRefusedBeforeAnyth
   const std::string no_end =
       file("no_end.ply", "ply\nformat ascii 1.0\n" + std::string(70000, 'x'));
   EXPECT_THAT(refusal([&] { (void)perception::load_ply(no_end); }), HasSubstr("no end_header"));
+  // A list's count is read with its element, so a face claiming four billion indices runs
+  // out of file after its few bytes: an error, not an allocation for them.
+  std::string face_bomb =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\nproperty list uint int "
+      "vertex_indices\nend_header\n" +
+      std::string(36, '\0') + std::string(4, '\xff') + std::string(12, '\0');
+  const std::string bomb = file("face_bomb.ply", face_bomb);
+  EXPECT_THAT(refusal([&] { (void)perception::load_ply(bomb); }),
+              HasSubstr("face_bomb.ply: error: cannot read it as a PLY mesh"));
   const std::string bad_type =
       file("bad_type.ply",
            "ply\nformat ascii 1.0\nelement vertex 1\nproperty quaternion x\nend_header\n1\n");
@@ -184,12 +193,14 @@ TEST_F(HostileInputs, AStreamLineOfTensOfMegabytesIsReportedAndSkippedInBoundedM
 // with steps times objects (the whole KB a line was N^2 for N objects).
 TEST_F(HostileInputs, TwoThousandDistinctObjectsCostChangeLinesOfTheirOwnSize) {
   std::ostringstream stream;
-  for (int i = 0; i < 2000; ++i)
+  for (int i = 0; i < 2000; ++i) {
+    const int row = i / 50, column = i % 50;  // a grid 30 cm apart
     stream
         << R"({"t": )" << i << R"(, "recognition": {"source": "s", "type": "cube", "position": [)"
-        << (i % 50) * 0.3 << ", " << (i / 50) * 0.3
+        << column * 0.3 << ", " << row * 0.3
         << R"(, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "similarity": 1}})"
         << "\n";
+  }
   const std::string path = file("many.jsonl", stream.str());
   std::ostringstream full, changes, err;
   ASSERT_EQ(cli::run({"replay", "--rules", SCENEKB_TABLETOP_RULES, path, "--json", "--changes"},
@@ -243,8 +254,8 @@ TEST_F(HostileInputs, MovedFromObjectsThrowInsteadOfCrashing) {
   perception::LinemodRecognizer recognizer(m.models, m.views);
   perception::LinemodRecognizer other = std::move(recognizer);
   const perception::RenderedFrame f = taken.render({}, perception::Head{}.camera_pose());
-  EXPECT_THROW((void)recognizer.detect(f.frame, 0.9),
-               std::logic_error);  // NOLINT(bugprone-use-after-move)
+  // NOLINTNEXTLINE(bugprone-use-after-move): what a moved-from recognizer does is the test
+  EXPECT_THROW((void)recognizer.detect(f.frame, 0.9), std::logic_error);
   EXPECT_THROW((void)recognizer.models(), std::logic_error);
   EXPECT_THROW(recognizer.save((dir_ / "t.yml").string()), std::logic_error);
   EXPECT_NO_THROW((void)other.detect(f.frame, 0.9));
