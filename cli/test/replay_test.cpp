@@ -343,7 +343,8 @@ TEST_F(Replay, ControlCharactersFromTheStreamArePrintedEscaped) {
 }
 
 // The objects --changes lists as gone are objects: a user's rule whose facts start with a
-// colour does not make the colour an object that went.
+// colour does not make the colour an object that went. A segment's unknown object is seen
+// once and goes; `seen_color(unknown)` goes with it.
 TEST_F(Replay, OnlyObjectsThatWentAreListedAsRemoved) {
   std::ofstream(dir_ / "seen.yaml") << "version: 1\ninclude: " << SCENEKB_TABLETOP_RULES << R"(
 rules:
@@ -351,15 +352,33 @@ rules:
     when: color(_, ?c)
     then: seen_color(?c)
 )";
+  {
+    std::ofstream stream(dir_ / "goes.jsonl");
+    stream
+        << R"({"t": 0.0, "camera": {"position": [0.0, -0.6, 0.5], "orientation": [0.4242, -0.9056, 0.0, 0.0]}})"
+        << "\n"
+        << R"({"t": 0.1, "segment": {"centroid": [0.0, 0.0, 0.025], "orientation": [1, 0, 0, 0], "extents": [0.05, 0.05, 0.05], "points": 800, "hsv": [0, 0.9, 0.8]}})"
+        << "\n";
+    for (int t = 1; t <= 10; ++t)
+      stream << R"({"t": )" << t << R"(, "tick": {}})"
+             << "\n";
+  }
   std::ostringstream out, err;
-  ASSERT_EQ(run({"replay", "--rules", (dir_ / "seen.yaml").string(),
-                 (dir_ / "stream.jsonl").string(), "--json", "--changes"},
+  ASSERT_EQ(run({"replay", "--rules", (dir_ / "seen.yaml").string(), (dir_ / "goes.jsonl").string(),
+                 "--json", "--changes"},
                 out, err),
-            1);  // the stream's malformed line
+            0)
+      << err.str();
   std::istringstream lines(out.str());
-  for (std::string l; std::getline(lines, l);)
-    for (const auto& id : nlohmann::json::parse(l)["removed"])
-      EXPECT_TRUE(id.get<std::string>().starts_with("obj")) << l;
+  std::vector<std::string> removed;
+  bool color_went = false;
+  for (std::string l; std::getline(lines, l);) {
+    nlohmann::json step = nlohmann::json::parse(l);  // held: the loops read into it
+    for (const auto& id : step["removed"]) removed.push_back(id.get<std::string>());
+    for (const auto& fact : step["out"]) color_went |= fact == "seen_color(unknown)";
+  }
+  EXPECT_TRUE(color_went);
+  EXPECT_EQ(removed, std::vector<std::string>{"obj1"});
 }
 
 TEST_F(Replay, AnEventToExplainOrAMissingStreamIsSaidSo) {
