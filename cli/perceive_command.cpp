@@ -197,6 +197,8 @@ std::string output_problem(const std::string& output) {
   if (std::filesystem::is_directory(output, ec)) return "names a directory";
   const std::filesystem::path dir = std::filesystem::absolute(output, ec).parent_path();
   if (ec) return "cannot be made absolute: " + ec.message();
+  if (!std::filesystem::exists(dir, ec))
+    return "names a file in " + dir.string() + ", which does not exist";
   if (!std::filesystem::is_directory(dir, ec))
     return "names a file in " + dir.string() + ", which is not a directory";
   return {};

@@ -234,17 +234,21 @@ TEST_F(Perceive, GivenAModelFileItRecognisesTheBoxesAndTellsTheirColors) {
 TEST_F(Perceive, AnOutputThatCannotBeWrittenIsRefusedBeforeTheFrameIsRead) {
   std::ofstream(dir_ / "models.yaml") << kModels;
   const std::string models = (dir_ / "models.yaml").string();
+  // The flag, its value, and the reason given.
   for (const std::vector<std::string>& output :
-       {std::vector<std::string>{"--annotate", (dir_ / "nowhere" / "a.png").string()},
-        std::vector<std::string>{"--annotate", dir_.string()},
-        std::vector<std::string>{"--save-templates", (dir_ / "models.yaml" / "t.yaml").string()}}) {
+       {std::vector<std::string>{"--annotate", (dir_ / "nowhere" / "a.png").string(),
+                                 "which does not exist"},
+        std::vector<std::string>{"--annotate", dir_.string(), "names a directory"},
+        std::vector<std::string>{"--save-templates", (dir_ / "models.yaml" / "t.yaml").string(),
+                                 "which is not a directory"}}) {
     // The frame is missing: were the output checked after it is read, that would be the error.
     std::vector<std::string> args = {"--depth",  (dir_ / "missing.png").string(),
                                      "--color",  (dir_ / "color.png").string(),
                                      "--models", models};
-    args.insert(args.end(), output.begin(), output.end());
+    args.insert(args.end(), output.begin(), output.begin() + 2);
     EXPECT_EQ(perceive(args), 1) << output[1];
     EXPECT_THAT(err_, HasSubstr(output[1] + ": " + output[0])) << err_;
+    EXPECT_THAT(err_, HasSubstr(output[2])) << err_;
     EXPECT_THAT(err_, ::testing::Not(HasSubstr("missing.png")));
   }
 }

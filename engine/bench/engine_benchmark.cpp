@@ -42,8 +42,10 @@ class Samples {
 };
 
 // A table with N blocks: a grid of spots 6 cm apart (so neighbours are near), every fourth
-// block stacked on the one before. A stream of updates then moves blocks (80%: a small slide
-// on the table or onto another block), removes one (10%) or adds one back (10%).
+// block stacked on the one before. A stream of updates then picks a random block: one that
+// was removed is put back; otherwise it is removed (10%), stacked onto a block on the table
+// (10%, when the draw allows) or slid a little (about 82% of updates move a block, 9% remove
+// one, 9% put one back).
 class Scene {
  public:
   Scene(Engine& engine, int n, std::uint64_t seed) : engine_(engine), rng_(seed) {

@@ -2,7 +2,8 @@
 // few types, colours and sizes (some alike) placed, removed and put back, seen by plain
 // LINE-MOD (colour unknown), by LINE-MOD&HS, sometimes without a size, and by segments, the
 // observations of a frame in a random order. After every observation the KB's objects (ids,
-// attributes, confidence, place, in the scene or remembered) must be the reference's.
+// attributes, confidence, position, orientation, extents, last seen, in the scene or
+// remembered) must be the reference's.
 //
 // The reference is docs/world-model.md's identity and confidence rules written as plain
 // loops: the nearest in-scene match within the radius, else the remembered one last seen

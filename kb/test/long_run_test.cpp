@@ -2,10 +2,10 @@
 // Hours of a bounded scene at one frame a second: three cubes that stay, a fourth picked up
 // and put back every minute (its segment makes an unknown object first, which gives way to
 // it), and a transient segment every six seconds (a hand), which becomes an unknown object and
-// is forgotten. Sampled at the same phase of every cycle, the facts, justifications and
-// histories held are the same after two hours as after ten minutes (with a small history
-// bound, so that it is reached) and after ten hours as after seven (with the default bounds),
-// and the heap grows by no more than the names of the objects made in between.
+// is forgotten. Sampled at the same phase of every cycle, as many facts and justifications
+// are held after two hours as after ten minutes, and the histories stay at their bound (a
+// small one, so that it is reached); the same after ten hours as after seven with the
+// default bounds; and the heap grows by no more than the names of the objects made between.
 #include <gtest/gtest.h>
 
 #include <malloc.h>

@@ -192,11 +192,12 @@ void BM_RefinePose(benchmark::State& state) {
 }
 BENCHMARK(BM_RefinePose)->Unit(benchmark::kMillisecond);
 
-// The whole runner, every source every frame: segmentation, LINE-MOD and LINE-MOD&HS with
-// N models (searching around the segments, the default), each detection's pose refined. On a
+// The whole runner with its default sources, every source every frame: segmentation and
+// LINE-MOD&HS with N models (searching around the segments), each detection's pose refined
+// (plain LINE-MOD is off by default; the schedules below set its period too, unused). On a
 // frame of 10 blocks, and on a real capture (mOSD test45, whose objects are not among the
 // models: the search costs what it costs, and nothing is refined).
-// The second argument k runs both LINE-MOD sources on every k-th frame only (their own rate,
+// The second argument k runs the LINE-MOD sources on every k-th frame only (their own rate,
 // k / 30 s), the third the segmentation on every k-th: the time is then a mean per frame, and
 // `slowest_ms` is the slowest frame of the run. The fourth starts LINE-MOD that many frames
 // after the first: with both on every other frame and a start of 1, they take turns.

@@ -136,21 +136,31 @@ TEST_F(HostileInputs, APlyHeaderClaimingHalfABillionVerticesIsRefusedBeforeAnyth
   const std::string no_end =
       file("no_end.ply", "ply\nformat ascii 1.0\n" + std::string(70000, 'x'));
   EXPECT_THAT(refusal([&] { (void)perception::load_ply(no_end); }), HasSubstr("no end_header"));
-  // A list's count is read with its element, so a face claiming four billion indices runs
-  // out of file after its few bytes: an error, not an allocation for them.
-  std::string face_bomb =
-      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
-      "property float y\nproperty float z\nelement face 1\nproperty list uint int "
-      "vertex_indices\nend_header\n" +
-      std::string(36, '\0') + std::string(4, '\xff') + std::string(12, '\0');
-  const std::string bomb = file("face_bomb.ply", face_bomb);
-  EXPECT_THAT(refusal([&] { (void)perception::load_ply(bomb); }),
-              HasSubstr("face_bomb.ply: error: cannot read it as a PLY mesh"));
   const std::string bad_type =
       file("bad_type.ply",
            "ply\nformat ascii 1.0\nelement vertex 1\nproperty quaternion x\nend_header\n1\n");
   EXPECT_THAT(refusal([&] { (void)perception::load_ply(bad_type); }),
               HasSubstr("bad_type.ply:4:1: error: an unknown property type"));
+}
+
+// A face's list count is not checked against the file before PCL reads the list: PCL reads
+// the indices one by one (its reservation takes the count as a byte), so a count of four
+// billion ends where the file does, as an error. The same bytes with a count of 3 are a mesh,
+// so the count is what is refused.
+TEST_F(HostileInputs, APlyFaceClaimingFourBillionIndicesIsAnErrorWhereTheFileEnds) {
+  auto ply = [](const std::string& count) {
+    return "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+           "property float y\nproperty float z\nelement face 1\nproperty list uint int "
+           "vertex_indices\nend_header\n" +
+           std::string(12, '\0') + little_endian(0x3f800000, 4) + std::string(12, '\0') +
+           little_endian(0x3f800000, 4) + std::string(4, '\0') + count + little_endian(0, 4) +
+           little_endian(1, 4) + little_endian(2, 4);
+  };
+  EXPECT_EQ(perception::load_ply(file("triangle.ply", ply(little_endian(3, 4)))).triangles.size(),
+            1U);
+  const std::string bomb = file("face_bomb.ply", ply(std::string(4, '\xff')));
+  EXPECT_THAT(refusal([&] { (void)perception::load_ply(bomb); }),
+              HasSubstr("face_bomb.ply: error: cannot read it as a PLY mesh"));
 }
 
 TEST_F(HostileInputs, AHugeOrGarbledModelOrTemplateFileIsRefused) {
