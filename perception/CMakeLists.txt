@@ -26,6 +26,7 @@ add_library(scenekb_perception
   src/linemod_region.cpp
   src/mesh.cpp
   src/model_file.cpp
+  src/yaml_file_reader.cpp
   src/ply.cpp
   src/ply_header.cpp
   src/rasterizer.cpp
@@ -37,6 +38,7 @@ add_library(scenekb_perception
   src/pcl_cloud.cpp
   src/tiling_consensus.cpp
   src/rgbd_frame.cpp
+  src/scenario.cpp
   src/segment_box.cpp
   src/segmentation.cpp
   src/segmentation_source.cpp

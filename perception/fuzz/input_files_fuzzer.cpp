@@ -1,6 +1,6 @@
 // libFuzzer target: any bytes as one of perception's input files, chosen by the first byte:
 // a model file, a PLY mesh, an image (its header alone, then OpenCV's decoding of what the
-// header lets through), or a LINE-MOD templates file. Each is read or refused with a
+// header lets through), a LINE-MOD templates file, or a scenario. Each is read or refused with a
 // PerceptionError (or, for a model file's sizes, the options' InvalidOptions), never a crash
 // or another exception.
 #include <unistd.h>
@@ -17,6 +17,7 @@
 #include "scenekb/perception/linemod.h"
 #include "scenekb/perception/mesh.h"
 #include "scenekb/perception/model_file.h"
+#include "scenekb/perception/scenario.h"
 
 namespace {
 
@@ -50,7 +51,7 @@ const std::vector<sp::ObjectModel>& models() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const std::uint8_t kind = data[0] % 4;
+  const std::uint8_t kind = data[0] % 5;
   ++data;
   --size;
   try {
@@ -69,6 +70,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         (void)sp::read_color_image(write_input(".img", data, size));
         break;
       }
+      case 4:
+        (void)sp::read_scenario(write_input(".scenario.yaml", data, size));
+        break;
       default:
         (void)sp::LinemodRecognizer::load(write_input(".yml", data, size), models());
         break;
