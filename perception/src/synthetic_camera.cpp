@@ -135,11 +135,21 @@ SyntheticCamera::SyntheticCamera(Intrinsics intrinsics, RenderOptions options)
       !(intrinsics_.fy > 0))
     throw std::invalid_argument(
         "SyntheticCamera: the image size and focal lengths must be positive");
-  if (options_.noise_scale < 0 || options_.edge_jump <= 0 || options_.edge_dropout < 0 ||
-      options_.edge_dropout > 1 || options_.illumination < 0 || options_.ambient < 0 ||
-      options_.ambient > 1 || options_.color_noise < 0 || options_.light_direction.norm() == 0)
-    throw std::invalid_argument("SyntheticCamera: a RenderOptions value is out of range");
+  check(options_);
   buffers_ = std::make_unique<Buffers>(intrinsics_.width, intrinsics_.height);
+}
+
+void SyntheticCamera::check(const RenderOptions& o) {
+  if (o.noise_scale < 0 || o.edge_jump <= 0 || o.edge_dropout < 0 || o.edge_dropout > 1 ||
+      o.illumination < 0 || o.ambient < 0 || o.ambient > 1 || o.color_noise < 0 ||
+      o.light_direction.norm() == 0)
+    throw std::invalid_argument("SyntheticCamera: a RenderOptions value is out of range");
+}
+
+void SyntheticCamera::set_options(const RenderOptions& options) {
+  if (!buffers_) throw std::logic_error("SyntheticCamera: used after being moved from");
+  check(options);
+  options_ = options;
 }
 
 RenderedFrame SyntheticCamera::render(const TabletopScene& scene, const kb::CameraPose& camera) {

@@ -166,6 +166,35 @@ TEST(SyntheticCamera, TheSameSeedGivesTheSameFrameAndAnotherSeedOtherNoise) {
   EXPECT_NE(f1.frame.colors, f3.frame.colors);
 }
 
+// An episode renders with one camera: each frame gets noise of its own by a new seed, the
+// light changes by a new illumination, and a frame is what a fresh camera of those options
+// renders.
+TEST(SyntheticCamera, NewOptionsGiveTheNextFramesTheirNoiseAndLightWithTheSameCamera) {
+  RenderOptions first, second;
+  second.seed = 7;
+  second.illumination = 0.6;
+  SyntheticCamera camera({}, first);
+  const RenderedFrame before = camera.render({}, looking_down());
+  camera.set_options(second);
+  const RenderedFrame after = camera.render({}, looking_down());
+  EXPECT_EQ(camera.options().seed, 7U);
+  EXPECT_NE(after.frame.colors, before.frame.colors);
+  const RenderedFrame fresh = SyntheticCamera({}, second).render({}, looking_down());
+  EXPECT_EQ(after.frame.colors, fresh.frame.colors);
+  const std::size_t c = centre_pixel(Intrinsics{});
+  EXPECT_EQ(after.frame.points[c], fresh.frame.points[c]);
+  EXPECT_LT(after.frame.colors[c][0], before.frame.colors[c][0]);  // dimmer
+
+  RenderOptions bad = second;
+  bad.color_noise = -1;
+  EXPECT_THROW(camera.set_options(bad), std::invalid_argument);
+  EXPECT_EQ(camera.options().color_noise, second.color_noise);  // as they were
+  SyntheticCamera moved = std::move(camera);
+  // NOLINTNEXTLINE(bugprone-use-after-move): what a moved-from camera does is the test
+  EXPECT_THROW(camera.set_options(second), std::logic_error);
+  EXPECT_NO_THROW(moved.set_options(first));
+}
+
 TEST(SyntheticCamera, ABadSceneOrBadOptionsAreRefused) {
   TabletopScene scene;
   scene.objects.push_back({0, std::make_shared<const TriangleMesh>(make_box({1, 1, 1})), {}, {}});

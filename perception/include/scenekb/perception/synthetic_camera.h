@@ -98,8 +98,14 @@ class SyntheticCamera {
 
   [[nodiscard]] const Intrinsics& intrinsics() const { return intrinsics_; }
   [[nodiscard]] const RenderOptions& options() const { return options_; }
+  /// Options for the frames after this one, keeping the drawing buffers: an episode gives
+  /// each frame its own noise (a seed of its own) and changes the light, with one camera.
+  /// @throws std::invalid_argument for a value out of range (the options stay as they
+  /// were), std::logic_error if moved from.
+  void set_options(const RenderOptions& options);
 
  private:
+  static void check(const RenderOptions& options);
   struct Buffers;
   Intrinsics intrinsics_;
   RenderOptions options_;
