@@ -39,6 +39,7 @@ add_library(scenekb_perception
   src/tiling_consensus.cpp
   src/rgbd_frame.cpp
   src/scenario.cpp
+  src/scenario_state.cpp
   src/segment_box.cpp
   src/segmentation.cpp
   src/segmentation_source.cpp

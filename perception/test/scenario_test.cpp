@@ -5,12 +5,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/scenario.h"
+#include "scenekb/perception/scenario_state.h"
 
 namespace scenekb::perception {
 namespace {
@@ -117,6 +119,57 @@ TEST_F(Scenarios, TheIssuesExampleIsReadFieldByField) {
   EXPECT_EQ(h.tilt_deg, 40);
   EXPECT_EQ(h.position, s.camera.position);  // not given: as it was
   EXPECT_EQ(std::get<Light>(s.steps[6].what).illumination, 0.6);
+}
+
+// The example's table at the times between its steps: what is on it, where, under which head
+// and light; a block put back keeps its ground-truth id.
+TEST_F(Scenarios, TheTableAtATimeIsEveryStepUpToItApplied) {
+  const Scenario s = read_scenario(write(kExample));
+  auto names = [](const ScenarioState& st) {
+    std::vector<std::string> n;
+    n.reserve(st.truth.size());
+    for (const PlacedObject& o : st.truth) n.push_back(o.name);
+    return n;
+  };
+  EXPECT_EQ(names(state_at(s, 0.0)), std::vector<std::string>{"a"});
+  const ScenarioState two = state_at(s, 2.5);
+  EXPECT_EQ(names(two), (std::vector<std::string>{"a", "b"}));
+  ASSERT_EQ(two.scene.objects.size(), 2U);
+  EXPECT_EQ(two.scene.objects[1].id, 2);
+  EXPECT_NEAR(two.scene.objects[1].pose.translation().z(), 0.075, 1e-12);
+  EXPECT_EQ(two.scene.objects[0].color, (Rgb{200, 30, 30}));
+  // Rendered from the scenario's head, both blocks are seen, each under its own id.
+  const RenderedFrame f = SyntheticCamera().render(two.scene, two.head.camera_pose());
+  const std::set<int> seen(f.object_at.begin(), f.object_at.end());
+  EXPECT_TRUE(seen.count(1) == 1 && seen.count(2) == 1);
+  EXPECT_EQ(names(state_at(s, 6.0)), (std::vector<std::string>{"a", "c"}));
+  const ScenarioState moved = state_at(s, 7.0);
+  EXPECT_EQ(moved.truth[0].position, Eigen::Vector3d(0.1, 0.1, 0.025));
+  EXPECT_EQ(moved.truth[0].yaw_deg, 20);
+  const Eigen::Vector3d x_axis = moved.scene.objects[0].pose.linear() * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(std::atan2(x_axis.y(), x_axis.x()) * 180 / 3.141592653589793, 20, 1e-9);
+  EXPECT_EQ(moved.head.pan_deg, 0);
+  EXPECT_EQ(state_at(s, 9.0).head.pan_deg, 25);
+  EXPECT_EQ(state_at(s, 10.9).illumination, 1.0);
+  const ScenarioState late = state_at(s, 11.0);
+  EXPECT_EQ(late.illumination, 0.6);
+  EXPECT_EQ(late.steps_done, 7);
+  EXPECT_EQ(frame_render_options(s, late, 330).illumination, 0.6);
+
+  // 30 frames a second from 0 to the end, 14 s, both included; each frame its own noise.
+  EXPECT_EQ(frame_count(s), 421U);
+  EXPECT_DOUBLE_EQ(frame_time(s, 420), 14.0);
+  EXPECT_NE(frame_render_options(s, late, 1).seed, frame_render_options(s, late, 2).seed);
+
+  const Scenario back = read_scenario(write(
+      with_steps("  - {t: 0, place: {name: a, model: cube_red, position: [0, 0, 0.025]}}\n"
+                 "  - {t: 0, place: {name: b, model: cube_green, position: [0.1, 0, 0.025]}}\n"
+                 "  - {t: 1, remove: a}\n"
+                 "  - {t: 2, place: {name: a, model: cube_red, position: [0.02, 0, 0.025]}}\n")));
+  const ScenarioState returned = state_at(back, 2.0);
+  EXPECT_EQ(names(returned), (std::vector<std::string>{"b", "a"}));
+  EXPECT_EQ(returned.truth[1].id, 1);  // a's id, as before it went
+  EXPECT_TRUE(state_at(back, 1.5).truth.size() == 1 && state_at(back, 1.5).truth[0].name == "b");
 }
 
 TEST_F(Scenarios, WhatIsLeftOutTakesItsDefault) {
