@@ -454,6 +454,7 @@ LinemodRecognizer LinemodRecognizer::load(const std::string& path, std::vector<O
   impl->models = std::move(models);
   impl->index_models();
   try {
+    detail::check_template_text(path);
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw PerceptionError(path, "cannot read it as templates");
     const cv::FileNode use_depth = fs["use_depth"];

@@ -1,10 +1,27 @@
 #include "template_checks.h"
 
 #include <cmath>
+#include <fstream>
+#include <string>
 
 #include "scenekb/perception/errors.h"
 
 namespace scenekb::perception::detail {
+
+void check_template_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;                // FileStorage says it cannot open it
+  if (in.peek() == 0x1f) return;  // gzip: OpenCV inflates it itself
+  int line = 0;
+  for (std::string text; std::getline(in, text);) {
+    ++line;
+    if (text.rfind("---", 0) != 0) continue;
+    if (text.find_first_not_of(" \t\r", 3) != std::string::npos)
+      throw PerceptionError(engine::SourceLocation{path, line, 1},
+                            "a line beginning '---' that is not a document marker alone "
+                            "(OpenCV's reader does not end on such lines)");
+  }
+}
 
 namespace {
 

@@ -12,6 +12,12 @@
 
 namespace scenekb::perception::detail {
 
+/// Before cv::FileStorage opens it: in a file of text (not gzip), a line beginning with
+/// "---" must be a document marker alone. OpenCV's reader never ends on two lines such as
+/// "----a" and "----b" (found by the inputs fuzzer); its writer writes only "---".
+/// @throws PerceptionError at the line.
+void check_template_text(const std::string& path);
+
 /// Before cv::linemod::Detector::read: the pyramid levels (1..4), one T per level (1..16),
 /// and the modalities `use_depth` implies (ColorGradient, then DepthNormal).
 /// @throws PerceptionError naming `path`.

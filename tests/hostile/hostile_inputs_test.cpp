@@ -180,6 +180,11 @@ TEST_F(HostileInputs, AHugeOrGarbledModelOrTemplateFileIsRefused) {
     EXPECT_THROW((void)perception::LinemodRecognizer::load(path, m.models),
                  perception::PerceptionError);
   }
+  // OpenCV's reader never ends on these two lines (the inputs fuzzer found it): refused first,
+  // at the line.
+  const std::string hangs = file("hangs.yml", "%YAML:1.0\n----a\n----b\n");
+  EXPECT_THAT(refusal([&] { (void)perception::LinemodRecognizer::load(hangs, m.models); }),
+              HasSubstr("hangs.yml:2:1: error: a line beginning '---' that is not a document"));
 }
 
 TEST_F(HostileInputs, AStreamLineOfTensOfMegabytesIsReportedAndSkippedInBoundedMemory) {

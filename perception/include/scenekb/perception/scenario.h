@@ -99,8 +99,9 @@ struct Scenario {
 /// a model the model file does not have, a shape with a model or without `rgb`; a name placed
 /// twice, or removed or moved while not on the table; a number out of its range (positions
 /// within 10 m, z >= 0; pan within -180..180, tilt -90..90 degrees; a rate within 0..1000 Hz;
-/// an end before the last step, or more than 10^6 frames); a model or rule file that cannot be
-/// read (the model file's own mistakes quoted).
+/// an end before the last step, or more than 10^6 frames); a model file that cannot be read
+/// (its own mistakes quoted) or a rule file that is not a regular file (the rule file is read
+/// where it is used).
 Scenario read_scenario(const std::string& path);
 
 }  // namespace scenekb::perception
