@@ -219,17 +219,24 @@ TEST_F(UpdateRuleTest, AnUpdatedPremiseRemembersWhichRuleMadeIt) {
   EXPECT_EQ(r.actions, std::vector<std::string>{"+confidence(b1, 60)"});
 }
 
+// An engine whose update `seen(O, N)` writes count(O) = N, a functional fact: every fire
+// writes O's history.
+Engine counting(const EngineOptions& options) {
+  Engine e(options);
+  e.add_update_rule(UpdateRuleBuilder("seen")
+                        .on("seen", {var("O"), var("N")})
+                        .assert_fact("count", {ev("O"), ev("N")})
+                        .build());
+  e.declare_functional("count", 2, 1);
+  return e;
+}
+
 // At most history_symbols symbols keep a history: a new one takes the ring of the symbol
 // written longest ago, however long ago it was made.
 TEST_F(UpdateRuleTest, OnlyTheSymbolsWrittenLatestKeepAHistory) {
   EngineOptions options;
   options.history_symbols = 2;
-  Engine small(options);
-  small.add_update_rule(UpdateRuleBuilder("seen")
-                            .on("seen", {var("O"), var("N")})
-                            .assert_fact("count", {ev("O"), ev("N")})
-                            .build());
-  small.declare_functional("count", 2, 1);
+  Engine small = counting(options);
   const auto seen = [&](const char* o, int n) {
     small.fire(small.parse_atom(std::string("seen(") + o + ", " + std::to_string(n) + ")"));
   };
@@ -259,12 +266,7 @@ TEST_F(UpdateRuleTest, OnlyTheSymbolsWrittenLatestKeepAHistory) {
 TEST_F(UpdateRuleTest, TheHistoryOfASymbolListsWhatUpdatesDidToItOldestFirstAndBounded) {
   EngineOptions options;
   options.history_length = 3;
-  Engine small(options);
-  small.add_update_rule(UpdateRuleBuilder("seen")
-                            .on("seen", {var("O"), var("N")})
-                            .assert_fact("count", {ev("O"), ev("N")})
-                            .build());
-  small.declare_functional("count", 2, 1);
+  Engine small = counting(options);
   for (int i = 1; i <= 5; ++i) {
     small.fire(small.parse_atom("seen(b1, " + std::to_string(i) + ")"),
                {"cam", static_cast<double>(i)});

@@ -14,19 +14,12 @@
 #include <cstdio>
 
 #include "scenekb/kb/world_model.h"
+#include "tabletop_test_support.h"
 
 namespace scenekb::kb {
 namespace {
 
-Eigen::Quaterniond looking_at(const Eigen::Vector3d& from, const Eigen::Vector3d& at) {
-  const Eigen::Vector3d z = (at - from).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  Eigen::Matrix3d r;
-  r.col(0) = x;
-  r.col(1) = z.cross(x);
-  r.col(2) = z;
-  return Eigen::Quaterniond(r);
-}
+using test::looking_at;
 
 class BoundedScene {
  public:

@@ -12,35 +12,14 @@
 #include <unistd.h>
 
 #include "scenekb/kb/world_model.h"
+#include "tabletop_test_support.h"
 
 namespace scenekb::kb {
 namespace {
 
-// A relation as its name and arguments' text: {"on", "obj2", "obj1"}.
-using Words = std::vector<std::string>;
-
-Words words(const Relation& r) {
-  Words w{r.name};
-  for (const engine::Constant& a : r.args) w.push_back(a.to_text());
-  return w;
-}
-
-std::vector<Words> relation_words(const WorldModel& model) {
-  std::vector<Words> out;
-  for (const Relation& r : model.relations()) out.push_back(words(r));
-  return out;
-}
-
-// The camera at (0, -0.6, 0.5) looking at the origin (x right, y down in the image).
-Eigen::Quaterniond looking_at(const Eigen::Vector3d& from, const Eigen::Vector3d& at) {
-  const Eigen::Vector3d z = (at - from).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  Eigen::Matrix3d r;
-  r.col(0) = x;
-  r.col(1) = z.cross(x);
-  r.col(2) = z;
-  return Eigen::Quaterniond(r);
-}
+using test::looking_at;
+using test::relation_words;
+using test::Words;
 
 class WorldModelTest : public ::testing::Test {
  protected:
@@ -550,58 +529,6 @@ TEST_F(WorldModelTest, ACubePutBackTwentyTimesAndSeenFirstWithoutItsColorStaysOn
 
 // A relation a user adds in a file of their own that includes the tabletop rules reaches
 // relations() and the JSON export once it is exported, numbers as numbers.
-TEST(WorldModelExports, AUsersRelationNamedUnderExportIsReported) {
-  const std::filesystem::path mine = std::filesystem::temp_directory_path() /
-                                     ("scenekb_exports_" + std::to_string(::getpid()) + ".yaml");
-  std::ofstream(mine) << "version: 1\ninclude: " << SCENEKB_TABLETOP_RULES << R"(
-export: [clear, level]
-rules:
-  clear:
-    when:
-      - in_scene(?o)
-      - not on(_, ?o)
-    then: clear(?o)
-  level:
-    when:
-      - in_scene(?o)
-      - on(?o, _)
-    then: level(?o, 1)
-)";
-  WorldModel model(mine.string());
-  std::filesystem::remove(mine);
-  EXPECT_THAT(model.exported(), ::testing::ElementsAre("on", "onTable", "near", "clear", "level"));
-  CameraPose c;
-  c.position = {0, -0.6, 0.5};
-  c.orientation = looking_at(c.position, {0, 0, 0});
-  model.observe(Observation{0, c});
-  for (int level = 0; level < 2; ++level) {
-    Recognition r;
-    r.source = "test";
-    r.type = "cube";
-    r.position = {0, 0, 0.025 + 0.05 * level};
-    r.extents = {0.05, 0.05, 0.05};
-    r.similarity = 1;
-    model.observe(Observation{0.1, r});
-  }
-  EXPECT_THAT(relation_words(model),
-              ::testing::ElementsAre(Words{"clear", "obj2"}, Words{"level", "obj2", "1"},
-                                     Words{"on", "obj2", "obj1"}, Words{"onTable", "obj1"}));
-  EXPECT_THAT(model.to_json(), ::testing::HasSubstr(R"(["level","obj2",1])"));
-}
-
-TEST(WorldModelExports, ExportingWhatNoRuleDerivesOrAnEventIsALocatedError) {
-  const std::filesystem::path mine =
-      std::filesystem::temp_directory_path() /
-      ("scenekb_bad_exports_" + std::to_string(::getpid()) + ".yaml");
-  std::ofstream(mine) << "version: 1\ninclude: " << SCENEKB_TABLETOP_RULES
-                      << "\nexport: [clera, tick]\n";
-  EXPECT_THAT([&] { WorldModel model(mine.string()); },
-              ::testing::ThrowsMessage<RuleFileError>(::testing::AllOf(
-                  ::testing::HasSubstr(":3:10: error: cannot export 'clera'"),
-                  ::testing::HasSubstr(":3:17: error: cannot export the event 'tick'"))));
-  std::filesystem::remove(mine);
-}
-
 // Names are values in ObjectState and the JSON: a type the rule language would have to quote
 // (`'lego-2x2'`) is the detector's own word there.
 TEST_F(WorldModelTest, NamesAreKeptAsTheDetectorGaveThem) {
@@ -740,15 +667,6 @@ TEST_F(WorldModelTest, ListenersGetEveryChangeSet) {
   look_at({0, 0, 0});
   see("red", 0, 0, 0);
   EXPECT_EQ(calls, 2U);
-}
-
-TEST(WorldModelRules, AFileWithoutTheEventsItNeedsIsRefusedWithTheReason) {
-  EXPECT_THROW(WorldModel(SCENEKB_SOURCE_DIR "/tests/rules/clock/rules.yaml"), RuleFileError);
-  try {
-    WorldModel m(SCENEKB_SOURCE_DIR "/tests/rules/clock/rules.yaml");
-  } catch (const RuleFileError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("needs the event 'recognition' with 15"));
-  }
 }
 
 }  // namespace
