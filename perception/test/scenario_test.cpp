@@ -277,6 +277,13 @@ TEST_F(Scenarios, TheModelFilesOwnMistakesAreQuotedWhereTheyAre) {
   EXPECT_THAT(what, HasSubstr("scenario.yaml:2:9: error: the model file cannot be used"));
 }
 
+// yaml-cpp bounds its own nesting; the scenario reader reads each level it knows only.
+TEST_F(Scenarios, TenThousandNestedListsAreALocatedErrorNotACrash) {
+  const std::string deep =
+      "version: 1\nsteps: " + std::string(10000, '[') + std::string(10000, ']');
+  EXPECT_THAT(error(deep), HasSubstr("scenario.yaml:2:20008: error:"));  // yaml-cpp's own
+}
+
 TEST_F(Scenarios, WhatIsNotARegularFileOrTooLargeIsRefused) {
   EXPECT_THROW((void)read_scenario(dir_.string()), PerceptionError);
   std::string huge = "version: 1\n";
