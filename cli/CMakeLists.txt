@@ -10,13 +10,17 @@ add_library(scenekb_cli STATIC
   cli.cpp
   eval_command.cpp
   explain_command.cpp
+  kb_picture.cpp
+  kb_text.cpp
   graph_command.cpp
   run_limits.cpp
   loaded_rules.cpp
   perceive_command.cpp
   replay_command.cpp
   rule_inputs.cpp
+  run_command.cpp
   option_flags.cpp
+  output_paths.cpp
   validators.cpp
 )
 target_include_directories(scenekb_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -34,7 +38,8 @@ target_link_libraries(scenekb PRIVATE scenekb_cli scenekb_warnings)
 
 if(SCENEKB_BUILD_TESTS)
   add_executable(cli_test test/cli_watch_test.cpp test/domain_builtins_test.cpp
-                 test/perceive_test.cpp test/replay_test.cpp)
+                 test/perceive_test.cpp test/replay_test.cpp
+                 test/run_test.cpp)
   target_link_libraries(cli_test PRIVATE scenekb_cli scenekb_warnings GTest::gtest
                         GTest::gtest_main GTest::gmock)
   target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)

@@ -22,6 +22,7 @@
 #include "graph_command.h"
 #include "perceive_command.h"
 #include "replay_command.h"
+#include "run_command.h"
 #include "scenekb/engine/errors.h"
 #include "scenekb/rules/diagnostics.h"
 
@@ -39,6 +40,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   commands.push_back(graph_command());
   commands.push_back(replay_command());
   commands.push_back(perceive_command());
+  commands.push_back(run_command());
   return commands;
 }
 

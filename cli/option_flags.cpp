@@ -18,4 +18,13 @@ void require_valid(const engine::OptionProblems& problems, const FlagsOfFields& 
   throw UsageError{};
 }
 
+CLI::Option* add_rules_option(CLI::App& app, std::vector<std::string>& files,
+                              const std::string& description) {
+  return app.add_option("--rules", files, description)
+      ->type_name("FILE")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
 }  // namespace scenekb::cli

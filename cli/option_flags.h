@@ -4,9 +4,12 @@
 // count): its range is the options' own to say.
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <iosfwd>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "scenekb/engine/option_problems.h"
 
@@ -19,5 +22,10 @@ using FlagsOfFields = std::map<std::string, std::string>;
 /// named as the options name it), and throws UsageError if there is any.
 void require_valid(const engine::OptionProblems& problems, const FlagsOfFields& flags,
                    std::ostream& err);
+
+/// Declares `--rules FILE` on `app`, given once per file (later files override parameters
+/// of earlier ones), into `files`; what the command does without it is in `description`.
+CLI::Option* add_rules_option(CLI::App& app, std::vector<std::string>& files,
+                              const std::string& description);
 
 }  // namespace scenekb::cli

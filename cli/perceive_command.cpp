@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "option_flags.h"
+#include "output_paths.h"
 #include "scenekb/engine/errors.h"
 #include "scenekb/engine/syntax.h"
 #include "scenekb/kb/json_export.h"
@@ -169,41 +170,6 @@ sp::Annotation annotation(const sp::FrameResult& result,
   return a;
 }
 
-// `path` with its links resolved as far as they exist, or, where that fails (a directory on
-// the way that cannot be read), made absolute and normal as written.
-std::filesystem::path resolved(const std::string& path) {
-  std::error_code ec;
-  std::filesystem::path out = std::filesystem::weakly_canonical(path, ec);
-  if (!ec) return out;
-  out = std::filesystem::absolute(path, ec);
-  return (ec ? std::filesystem::path(path) : out).lexically_normal();
-}
-
-// Whether writing `output` would overwrite `input`: the same file (through links, or two
-// spellings of one path), or the same path when neither exists yet.
-bool same_file(const std::string& output, const std::string& input) {
-  if (output.empty() || input.empty()) return false;
-  std::error_code ec;
-  if (std::filesystem::equivalent(output, input, ec)) return true;
-  return resolved(output) == resolved(input);
-}
-
-// Why `output` cannot be written, or empty: found before a frame is segmented or models
-// trained, not after. Whether the directory lets us write is left to the writing, which
-// says so.
-std::string output_problem(const std::string& output) {
-  if (output.empty()) return {};
-  std::error_code ec;
-  if (std::filesystem::is_directory(output, ec)) return "names a directory";
-  const std::filesystem::path dir = std::filesystem::absolute(output, ec).parent_path();
-  if (ec) return "cannot be made absolute: " + ec.message();
-  if (!std::filesystem::exists(dir, ec))
-    return "names a file in " + dir.string() + ", which does not exist";
-  if (!std::filesystem::is_directory(dir, ec))
-    return "names a file in " + dir.string() + ", which is not a directory";
-  return {};
-}
-
 class PerceiveCommand : public Command {
  public:
   [[nodiscard]] std::string name() const override { return "perceive"; }
@@ -243,12 +209,8 @@ class PerceiveCommand : public Command {
     cx->needs(cy);
     cy->needs(cx);
     for (CLI::Option* camera : {depth_scale, fx, fy, cx, cy}) cloud->excludes(camera);
-    app.add_option("--rules", rules_,
-                   "the rule files (default: rules/tabletop.yaml, else the installed copy)")
-        ->type_name("FILE")
-        ->expected(1)
-        ->allow_extra_args(false)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    add_rules_option(app, rules_,
+                     "the rule files (default: rules/tabletop.yaml, else the installed copy)");
     app.add_option("--clustering", clustering_, "how touching objects are parted")
         ->capture_default_str()
         ->check(CLI::IsMember({"convex", "euclidean"}));

@@ -15,6 +15,7 @@
 #include <set>
 #include <vector>
 
+#include "kb_text.h"
 #include "option_flags.h"
 #include "run_limits.h"
 #include "scenekb/engine/syntax.h"
@@ -37,33 +38,13 @@ const char* kind(const kb::Observation& o) {
   return "tick";
 }
 
-// The change set as sorted atom strings, IN and OUT apart.
-void split(const kb::WorldModel& model, const engine::ChangeSet& changes,
-           std::vector<std::string>& in, std::vector<std::string>& out) {
-  for (engine::Change c : changes) (c.in ? in : out).push_back(model.engine().format(c.atom));
-  std::sort(in.begin(), in.end());
-  std::sort(out.begin(), out.end());
-}
-
 void print_text(const kb::WorldModel& model, int step, const kb::Observation& o,
-                const std::vector<std::string>& in, const std::vector<std::string>& out,
-                std::ostream& os) {
+                const ChangeText& changes, std::ostream& os) {
   os << "step " << step << " t=" << engine::format_term(engine::Term::real(o.t), {}) << " "
-     << kind(o) << ": " << in.size() << " in, " << out.size() << " out\n";
-  for (const std::string& a : in) os << "  +" << a << "\n";
-  for (const std::string& a : out) os << "  -" << a << "\n";
-  // Names as the rule language writes them: quoted where they must be, control characters
-  // escaped.
-  const auto word = [](const std::string& w) { return w.empty() ? "?" : engine::quote_symbol(w); };
-  for (const kb::ObjectState& s : model.objects()) {
-    os << "  " << word(s.id) << " " << word(s.type) << " " << word(s.color) << " " << word(s.size)
-       << " confidence " << engine::format_term(engine::Term::real(s.confidence), {})
-       << (s.in_scene ? " in scene" : " remembered") << (s.in_view ? ", in view" : "") << "\n";
-  }
-  std::string relations;
-  for (const kb::Relation& r : model.relations())
-    relations += (relations.empty() ? "" : " ") + r.to_string();
-  os << "  relations: " << (relations.empty() ? "none" : relations) << "\n";
+     << kind(o) << ": " << changes.in.size() << " in, " << changes.out.size() << " out\n";
+  for (const std::string& a : changes.in) os << "  +" << a << "\n";
+  for (const std::string& a : changes.out) os << "  -" << a << "\n";
+  print_kb(model, os);
 }
 
 std::string history_text(const kb::WorldModel& model, const std::string& id) {
@@ -149,14 +130,10 @@ class ReplayCommand : public Command {
   }
 
   void declare(CLI::App& app) override {
-    app.add_option("--rules", rules_,
-                   "the world model's rule files (later ones override "
-                   "parameters of earlier ones)")
-        ->required()
-        ->type_name("FILE")
-        ->expected(1)
-        ->allow_extra_args(false)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    add_rules_option(app, rules_,
+                     "the world model's rule files (later ones override "
+                     "parameters of earlier ones)")
+        ->required();
     app.add_option("stream", stream_, "the observations, one JSON object a line; - for stdin")
         ->required()
         ->type_name("STREAM");
@@ -311,11 +288,9 @@ class ReplayCommand : public Command {
   void step(const kb::WorldModel& model, int line, const kb::Observation& o,
             const engine::ChangeSet& changes, bool explain_here, bool history_here,
             std::ostream& out) const {
-    std::vector<std::string> in_atoms;
-    std::vector<std::string> out_atoms;
-    split(model, changes, in_atoms, out_atoms);
+    const ChangeText text = change_text(model, changes);
     if (!json_) {
-      print_text(model, line, o, in_atoms, out_atoms, out);
+      print_text(model, line, o, text, out);
       if (explain_here) out << model.explain(*explain_);
       if (history_here) out << history_text(model, *history_);
       return;
@@ -341,8 +316,8 @@ class ReplayCommand : public Command {
       j["objects"] = kb::objects_json(model);
       j["relations"] = kb::relations_json(model);
     }
-    j["in"] = in_atoms;
-    j["out"] = out_atoms;
+    j["in"] = text.in;
+    j["out"] = text.out;
     if (explain_here) j["explain"] = model.explain(*explain_);
     if (history_here) j["history"] = history_json(model, *history_);
     out << j.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";

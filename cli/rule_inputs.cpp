@@ -3,16 +3,12 @@
 #include <ostream>
 
 #include "command.h"
+#include "option_flags.h"
 
 namespace scenekb::cli {
 
 void RuleInputs::declare(CLI::App& app) {
-  app.add_option("--rules", rules, "a rule file (several: later ones override parameters)")
-      ->required()
-      ->type_name("FILE")
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_rules_option(app, rules, "a rule file (several: later ones override parameters)")->required();
   app.add_option("--facts", facts, "the facts file: YAML or JSON lines")
       ->required()
       ->type_name("FACTS")

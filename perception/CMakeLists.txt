@@ -18,6 +18,7 @@ add_library(scenekb_perception
   src/convex_outline.cpp
   src/cv_images.cpp
   src/distinct_templates.cpp
+  src/episode.cpp
   src/image_header.cpp
   src/images.cpp
   src/frame_context.cpp

@@ -232,6 +232,26 @@ void write_annotated(const std::string& path, const RgbdFrame& frame,
     outlined_text(d.model + similarity,
                   cv::Point(box.x, std::min(frame.height - 4, box.y + box.height + 14)), 0.45);
   }
+  for (const Annotation::Outline& o : annotation.outlines) {
+    std::vector<cv::Point> points;
+    for (const Eigen::Vector2d& p : o.points) {
+      if (!p.allFinite()) continue;
+      const Eigen::Vector2d q = p.cwiseMax(-1e6).cwiseMin(1e6);
+      points.emplace_back(static_cast<int>(std::lround(q.x())),
+                          static_cast<int>(std::lround(q.y())));
+    }
+    if (points.size() < 2) continue;
+    std::vector<cv::Point> hull;
+    cv::convexHull(points, hull);
+    using Style = Annotation::Outline::Style;
+    // Seen: green; believed there but not seen: orange; remembered: grey and thin.
+    const cv::Scalar color = o.style == Style::kSeen     ? cv::Scalar(0, 220, 0)
+                             : o.style == Style::kUnseen ? cv::Scalar(0, 165, 255)
+                                                         : cv::Scalar(160, 160, 160);
+    cv::polylines(image, hull, true, color, o.style == Style::kRemembered ? 1 : 2);
+    const cv::Rect box = cv::boundingRect(hull);
+    outlined_text(o.text, cv::Point(box.x, std::max(12, box.y - 4)), 0.45);
+  }
   for (const Annotation::Label& l : annotation.labels) {
     if (!l.pixel.allFinite()) continue;
     const Eigen::Vector2d p = l.pixel.cwiseMax(-1e6).cwiseMin(1e6);

@@ -54,6 +54,16 @@ struct Annotation {
     std::string text;
   };
   std::vector<Label> labels;
+  /// A polygon (its convex hull is drawn) with text at its top: a world model's object as
+  /// the camera would see its box, say. The style tells apart objects seen on this frame,
+  /// those believed there but not seen (covered, or out of the image), and remembered ones.
+  struct Outline {
+    enum class Style { kSeen, kUnseen, kRemembered };
+    std::vector<Eigen::Vector2d> points;
+    Style style = Style::kSeen;
+    std::string text;
+  };
+  std::vector<Outline> outlines;
   /// Lines of text in the top left corner: the relations, say.
   std::vector<std::string> notes;
 };
