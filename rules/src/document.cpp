@@ -15,8 +15,9 @@ namespace {
 
 const std::vector<std::string> kTopKeys = {"version", "include", "predicates", "events",
                                            "params",  "rules",   "updates",    "export"};
-const std::vector<std::string> kRuleKeys = {"when", "then", "replace", "description"};
-const std::vector<std::string> kUpdateKeys = {"on", "when", "do", "else", "replace", "description"};
+const std::vector<std::string> kRuleKeys = {"when", "then", "replace", "disable", "description"};
+const std::vector<std::string> kUpdateKeys = {"on",      "when",    "do",         "else",
+                                              "replace", "disable", "description"};
 const std::vector<std::string> kAlternativeKeys = {"when", "do", "description"};
 const std::vector<std::string> kDeclKeys = {"args", "key"};
 
@@ -415,7 +416,17 @@ class Reader {
                        if (key == "when") r.when = items(value, "when");
                        if (key == "then") r.then = single(value, "then", "on(?a, ?b)");
                        if (key == "replace") r.replace = flag(value, "replace");
+                       if (key == "disable") r.disable = flag(value, "disable");
                      });
+      if (r.disable) {
+        if (r.then || !r.when.empty() || r.replace)
+          d_.error(r.location,
+                   "rule '" + r.name +
+                       "' says 'disable: true', which takes the included rule away: it has no "
+                       "'when:', 'then:' or 'replace:' of its own",
+                   r.name.size());
+        return;
+      }
       if (!r.then) d_.error(r.location, "rule '" + r.name + "' has no 'then:'", r.name.size());
       if (r.when.empty()) {
         d_.error(r.location, "rule '" + r.name + "' has no 'when:' conditions", r.name.size());
@@ -432,7 +443,17 @@ class Reader {
                        if (key == "do") u.actions = items(value, "do");
                        if (key == "else") u.otherwise = alternatives(value);
                        if (key == "replace") u.replace = flag(value, "replace");
+                       if (key == "disable") u.disable = flag(value, "disable");
                      });
+      if (u.disable) {
+        if (u.on || !u.when.empty() || !u.actions.empty() || !u.otherwise.empty() || u.replace)
+          d_.error(u.location,
+                   "update '" + u.name +
+                       "' says 'disable: true', which takes the included update away: it has "
+                       "no 'on:', 'when:', 'do:', 'else:' or 'replace:' of its own",
+                   u.name.size());
+        return;
+      }
       if (!u.on) d_.error(u.location, "update '" + u.name + "' has no 'on:' event", u.name.size());
       if (u.actions.empty()) {
         d_.error(u.location, "update '" + u.name + "' has no 'do:' actions", u.name.size());

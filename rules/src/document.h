@@ -42,6 +42,7 @@ struct RuleDef {
   std::vector<Text> when;
   std::optional<Text> then;
   bool replace = false;
+  bool disable = false;  // `disable: true`: takes the included rule of its name away
 };
 
 /// One entry of an update's `else:` list.
@@ -59,6 +60,7 @@ struct UpdateDef {
   std::vector<Text> actions;
   std::vector<AlternativeDef> otherwise;  // `else:`
   bool replace = false;
+  bool disable = false;  // `disable: true`: takes the included update of its name away
 };
 
 struct Document {

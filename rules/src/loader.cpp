@@ -157,6 +157,9 @@ class Loader {
       merge_named(doc.rules, m.rules, rule_at, "rule");
       merge_named(doc.updates, m.updates, update_at, "update");
     }
+    // What a later file disabled is gone (in the order the rest was written).
+    std::erase_if(m.rules, [](const internal::RuleDef& r) { return r.disable; });
+    std::erase_if(m.updates, [](const internal::UpdateDef& u) { return u.disable; });
     return m;
   }
 
@@ -165,6 +168,22 @@ class Loader {
                    std::map<std::string, std::size_t>& at, const char* what) {
     for (Def& d : defs) {
       auto it = at.find(d.name);
+      if (d.disable) {
+        // Takes the earlier one away; one of that name may be written again after it.
+        if (it == at.end() || out[it->second].disable) {
+          result_.diagnostics.error(
+              d.location,
+              std::string("'disable: true' but no earlier ") + what + " is named '" + d.name + "'",
+              d.name.size());
+          continue;
+        }
+        out[it->second] = std::move(d);
+        continue;
+      }
+      if (it != at.end() && out[it->second].disable) {
+        out[it->second] = std::move(d);
+        continue;
+      }
       if (it == at.end()) {
         if (d.replace) {
           result_.diagnostics.warning(
