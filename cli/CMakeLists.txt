@@ -9,6 +9,10 @@ add_library(scenekb_cli STATIC
   check_command.cpp
   cli.cpp
   eval_command.cpp
+  experiment_command.cpp
+  experiment_report.cpp
+  experiment_runner.cpp
+  experiment_trials.cpp
   explain_command.cpp
   kb_picture.cpp
   kb_text.cpp
@@ -39,7 +43,7 @@ target_link_libraries(scenekb PRIVATE scenekb_cli scenekb_warnings)
 if(SCENEKB_BUILD_TESTS)
   add_executable(cli_test test/cli_watch_test.cpp test/domain_builtins_test.cpp
                  test/perceive_test.cpp test/replay_test.cpp
-                 test/run_test.cpp)
+                 test/run_test.cpp test/experiment_test.cpp)
   target_link_libraries(cli_test PRIVATE scenekb_cli scenekb_warnings GTest::gtest
                         GTest::gtest_main GTest::gmock)
   target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)

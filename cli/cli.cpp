@@ -18,6 +18,7 @@
 #include "check_command.h"
 #include "command.h"
 #include "eval_command.h"
+#include "experiment_command.h"
 #include "explain_command.h"
 #include "graph_command.h"
 #include "perceive_command.h"
@@ -41,6 +42,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   commands.push_back(replay_command());
   commands.push_back(perceive_command());
   commands.push_back(run_command());
+  commands.push_back(experiment_command());
   return commands;
 }
 

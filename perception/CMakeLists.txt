@@ -19,9 +19,11 @@ add_library(scenekb_perception
   src/cv_images.cpp
   src/distinct_templates.cpp
   src/episode.cpp
+  src/episode_score.cpp
   src/image_header.cpp
   src/images.cpp
   src/frame_context.cpp
+  src/hidden_bottoms.cpp
   src/linemod.cpp
   src/linemod_source.cpp
   src/linemod_region.cpp
@@ -33,6 +35,7 @@ add_library(scenekb_perception
   src/rasterizer.cpp
   src/synthetic_camera.cpp
   src/pcd.cpp
+  src/plot.cpp
   src/pcd_header.cpp
   src/perception.cpp
   src/pose_refinement.cpp

@@ -71,6 +71,7 @@ params:
   unseen_grace: 0.5         # seconds unseen (and unsegmented) before the confidence decays
   # Unknown objects.
   min_segment_points: 200   # a segment this large that no object explains is an unknown object
+  segment_overlap: 0.5      # of the smaller footprint, for a segment to show an object
 
 rules:
   # --- Relations, from oriented boxes --------------------------------------------------------
@@ -262,18 +263,26 @@ updates:
       - forget confidence(?o, _)
       - forget last_seen(?o, _)
 
-  # The segmentation exemption (paper, Algorithm 2): an object whose centre lies in a segment
-  # counts as detected, so it does not lose confidence, even if no recognition found it. A
+  # The segmentation exemption (paper, Algorithm 2): an object that a segment shows counts as
+  # detected, so it does not lose confidence, even if no recognition found it. The paper
+  # tests the object's centre against the segment; here the segment's box must share most
+  # of its footprint with the object's (of the smaller of the two) and overlap it in height
+  # (by the contact tolerance, or half the thinner box: a face seen edge-on is thin),
+  # because what the camera sees of a covered block is a sliver (the front face of a lower
+  # layer, the top face of a block behind another) whose box seldom holds the centre. A
   # large segment that explains no object in the scene is an unknown object, with an id of
   # its own, in relations like any other, until a recognition says what it is.
   segment_counts_as_detection:
     on: segment(?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez, ?points, ?h, ?s, ?v)
     when:
-      - pose(?o, ?ox, ?oy, ?oz, _, _, _, _)
+      - pose(?o, ?ox, ?oy, ?oz, ?oqw, ?oqx, ?oqy, ?oqz)
       - abs(?ox - ?x) < $reach
       - abs(?oy - ?y) < $reach
       - in_scene(?o)
-      - in_box(?ox, ?oy, ?oz, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez) == 1
+      - extents(?o, ?oex, ?oey, ?oez)
+      - footprint_overlap(?x, ?y, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez, ?ox, ?oy, ?oqw, ?oqx, ?oqy, ?oqz, ?oex, ?oey, ?oez) > $segment_overlap
+      - let ?shared = min(box_top(?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez), box_top(?oz, ?oqw, ?oqx, ?oqy, ?oqz, ?oex, ?oey, ?oez)) - max(box_bottom(?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez), box_bottom(?oz, ?oqw, ?oqx, ?oqy, ?oqz, ?oex, ?oey, ?oez))
+      - ?shared > min($contact_tolerance, 0.5 * min(?ez, ?oez))
       - now(?t)
     do: last_seen(?o) = ?t
     else:

@@ -9,7 +9,8 @@
 // loops: the nearest in-scene match within the radius, else the remembered one last seen
 // nearest, else the unknown object there, else a new object; `unknown` contradicts and
 // matches anything; an unknown object where a known one is recognised gives way; segments
-// keep what they contain and make unknown objects of what they explain nothing of. Scenes
+// keep the objects whose boxes they share most of a footprint and some height with, and make
+// unknown objects of what they explain nothing of. Scenes
 // are kept flat (nothing stacked), so no object is ever occluded; the test checks that.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -36,6 +37,7 @@ constexpr double kReach = 0.2;
 constexpr double kInitialConfidence = 50, kGain = 10, kDecay = 10;
 constexpr double kUnseenGrace = 0.5;
 constexpr long kMinSegmentPoints = 200;
+constexpr double kSegmentOverlap = 0.5, kContactTolerance = 0.01;
 constexpr double kViewMarginDeg = 5, kViewNear = 0.3, kViewFar = 2;
 
 const std::string kUnknown = "unknown";
@@ -186,8 +188,16 @@ class Reference {
     bool explains = false;
     for (auto& [id, b] : objects_) {
       if (!b.in_scene || std::abs(b.position.x() - s.centroid.x()) >= kReach ||
-          std::abs(b.position.y() - s.centroid.y()) >= kReach || !contains(box, b.position))
+          std::abs(b.position.y() - s.centroid.y()) >= kReach)
         continue;
+      // Most of the smaller footprint shared, and more than the contact tolerance of height (or
+      // half the thinner box's).
+      const OrientedBox object{b.position, b.orientation, b.extents};
+      const double shared_height =
+          std::min(top_z(box), top_z(object)) - std::max(bottom_z(box), bottom_z(object));
+      const double enough =
+          std::min(kContactTolerance, 0.5 * std::min(s.extents.z(), b.extents.z()));
+      if (!(footprint_overlap(box, object) > kSegmentOverlap && shared_height > enough)) continue;
       b.last_seen = t;
       explains = true;
     }

@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include "scenekb/perception/errors.h"
+
 namespace scenekb::perception::detail {
 
 namespace {
@@ -36,6 +40,16 @@ cv::Mat depth_image(const RgbdFrame& frame, double scale, cv::Rect region) {
     }
   }
   return depth;
+}
+
+void write_image(const std::string& path, const cv::Mat& image) {
+  bool written = false;
+  try {
+    written = cv::imwrite(path, image);
+  } catch (const cv::Exception& e) {
+    throw PerceptionError(path, e.what());
+  }
+  if (!written) throw PerceptionError(path, "cannot write the image (is the extension known?)");
 }
 
 }  // namespace scenekb::perception::detail

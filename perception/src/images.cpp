@@ -174,27 +174,13 @@ RgbdFrame read_color_image(const std::string& color_path, const PinholeCamera& c
   return frame_from_depth(intrinsics, no_depth, std::move(rgb));
 }
 
-namespace {
-
-void write_image(const std::string& path, const cv::Mat& image) {
-  bool written = false;
-  try {
-    written = cv::imwrite(path, image);
-  } catch (const cv::Exception& e) {
-    throw PerceptionError(path, e.what());
-  }
-  if (!written) throw PerceptionError(path, "cannot write the image (is the extension known?)");
-}
-
-}  // namespace
-
 void write_rgbd_images(const std::string& depth_path, const std::string& color_path,
                        const RgbdFrame& frame, double depth_scale) {
   require_valid(frame, "write_rgbd_images");
   if (!frame.organized()) throw PerceptionError(depth_path, "an unorganized cloud is no image");
   if (!(depth_scale > 0)) throw PerceptionError(depth_path, "the depth scale must be positive");
-  write_image(depth_path, detail::depth_image(frame, depth_scale));
-  write_image(color_path, detail::bgr_image(frame));
+  detail::write_image(depth_path, detail::depth_image(frame, depth_scale));
+  detail::write_image(color_path, detail::bgr_image(frame));
 }
 
 void write_annotated(const std::string& path, const RgbdFrame& frame,
@@ -265,7 +251,7 @@ void write_annotated(const std::string& path, const RgbdFrame& frame,
                 1);
     line += 18;
   }
-  write_image(path, image);
+  detail::write_image(path, image);
 }
 
 }  // namespace scenekb::perception

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "clusters.h"
+#include "hidden_bottoms.h"
 #include "pcl_cloud.h"
 #include "segment_box.h"
 #include "segment_objects.h"
@@ -63,6 +64,7 @@ std::vector<FoundSegment> segment_objects(const Cloud::Ptr& cloud, const RgbdFra
   segments.reserve(parts.size());
   for (std::vector<int>& part : parts)
     segments.push_back(describe_segment(frame, table, std::move(part), options));
+  if (options.complete_hidden_bottoms) complete_hidden_bottoms(frame, table, segments);
   // Reported left to right in the image, so that ids read like the picture: by the image
   // column of the centroid, x / z (camera x alone orders near and far ones wrongly). A
   // cloud in some other frame may put a centroid at z <= 0: x then, so that the order is

@@ -81,6 +81,10 @@ struct SegmenterOptions {
   /// down to the plane, where its removed points were. Off: boxes start at their lowest kept
   /// point.
   bool complete_to_table = true;
+  /// A box whose bottom floats above the table (the top face of a block seen over the one
+  /// in front of it) goes down over the space the camera cannot see below it, to the first
+  /// surface seen under it or to the table (needs an organized frame with intrinsics).
+  bool complete_hidden_bottoms = true;
 
   bool operator==(const SegmenterOptions&) const = default;
   /// Every option out of range, by name (engine/option_problems.h).
