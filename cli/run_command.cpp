@@ -27,6 +27,7 @@
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/images.h"
 #include "scenekb/perception/scenario.h"
+#include "scenekb/rules/query.h"
 #include "validators.h"
 
 namespace scenekb::cli {
@@ -126,6 +127,9 @@ class RunCommand : public Command {
         app.add_option("--templates", templates_,
                        "LINE-MOD templates saved before, instead of training from the models")
             ->type_name("FILE.yml.gz");
+    app.add_option("--explain", explain_,
+                   "after the last frame, why this fact holds (or that it does not)")
+        ->type_name("FACT");
     app.add_option("--save-templates", save_templates_, "save the templates trained")
         ->type_name("FILE.yml.gz")
         ->check(kNotEmpty)
@@ -157,6 +161,15 @@ class RunCommand : public Command {
       }
       kb::WorldModel model(rules);
       if (int status = check_outputs(scenario, model, io.err); status != 0) return status;
+      // The fact to explain is checked against the rules before any frame is rendered.
+      if (explain_) {
+        try {
+          rules::check_ground_atom(*explain_, model.engine(), model.rule_set(), "<--explain>");
+        } catch (const rules::QueryError& e) {
+          io.err << e.formatted();
+          return 2;
+        }
+      }
       if (!templates_.empty())
         options.recognizer = std::make_shared<const sp::LinemodRecognizer>(
             sp::LinemodRecognizer::load(templates_, scenario.models.models));
@@ -287,6 +300,11 @@ class RunCommand : public Command {
                << number(1e3 * world.count() / frames) << " ms\n";
       }
     }
+    if (explain_ && json_) {
+      io.out << Json{{"explain", model.explain(*explain_)}}.dump() << "\n";
+    } else if (explain_) {
+      io.out << model.explain(*explain_);
+    }
     return 0;
   }
 
@@ -334,6 +352,7 @@ class RunCommand : public Command {
   std::string out_dir_;
   std::string templates_;
   std::string save_templates_;
+  std::optional<std::string> explain_;
 };
 
 }  // namespace

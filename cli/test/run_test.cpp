@@ -15,6 +15,7 @@
 
 #include "cli.h"
 #include "scenekb/perception/images.h"
+#include "scenekb/perception/scenario.h"
 #include "scenekb/perception/synthetic_camera.h"
 
 namespace scenekb::cli {
@@ -185,6 +186,14 @@ TEST_F(Run, OutDrawsEachStepsKbWhereItsObjectsAreAndWritesItsJsonAndGraph) {
   EXPECT_EQ(elsewhere, 0);
 }
 
+TEST_F(Run, ExplainSaysWhyAFactHoldsAfterTheLastFrameAndAFactThatDoesNotParseIsAUsageError) {
+  ASSERT_EQ(run_episode({"--explain", "object(obj1)"}), 0) << err_;
+  EXPECT_THAT(out_, HasSubstr("object(obj1)"));
+  EXPECT_GT(out_.rfind("object(obj1)"), out_.rfind("after step 8 of 8"));
+  EXPECT_EQ(run_episode({"--explain", "on(obj1"}), 2);
+  EXPECT_THAT(err_, HasSubstr("<--explain>"));
+}
+
 TEST_F(Run, CommandLineOverridesTheScenariosRateAndSeed) {
   ASSERT_EQ(run_episode({"--json", "--rate", "1"}), 0) << err_;
   EXPECT_EQ(lines(out_).size(), 9U);  // 0, 1, ... 8 s
@@ -235,6 +244,19 @@ TEST_F(Run, TemplatesSavedOnceAreLoadedTheNextTimeAndGiveTheSameRun) {
   const std::string trained = out_;
   ASSERT_EQ(run_episode({"--json", "--rate", "1", "--templates", path("t.yml.gz")}), 0) << err_;
   EXPECT_EQ(out_, trained);
+}
+
+TEST(ExampleScenarios, EveryExampleIsAScenarioTheReaderTakes) {
+  int read = 0;
+  for (const auto& entry :
+       fs::directory_iterator(fs::path(SCENEKB_SOURCE_DIR) / "examples" / "scenarios")) {
+    if (entry.path().filename() == "blocks.yaml") continue;  // the models they name
+    const perception::Scenario s = perception::read_scenario(entry.path().string());
+    EXPECT_FALSE(s.steps.empty()) << entry.path();
+    EXPECT_EQ(s.models.models.size(), 8U) << entry.path();
+    ++read;
+  }
+  EXPECT_EQ(read, 7);
 }
 
 }  // namespace

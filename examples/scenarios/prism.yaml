@@ -1,0 +1,11 @@
+# The paper's Fig. 1: a rectangular prism of six cubes, three touching on the table and
+# three on them, built by the robot one block at a time.
+version: 1
+models: blocks.yaml
+steps:
+  - {t: 0, place: {name: b1, model: cube_red, position: [0.0, -0.051, 0.025]}}
+  - {t: 2, place: {name: b2, model: cube_green, position: [0.0, 0.0, 0.025]}}
+  - {t: 4, place: {name: b3, model: cube_blue, position: [0.0, 0.051, 0.025]}}
+  - {t: 6, place: {name: b4, model: cube_blue, position: [0.0, -0.051, 0.075]}}
+  - {t: 8, place: {name: b5, model: cube_red, position: [0.0, 0.0, 0.075]}}
+  - {t: 10, place: {name: b6, model: cube_green, position: [0.0, 0.051, 0.075]}}
