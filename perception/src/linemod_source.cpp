@@ -1,8 +1,10 @@
 #include "scenekb/perception/linemod_source.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "frame_context.h"
 #include "segment_objects.h"
@@ -25,10 +27,69 @@ ImageRegion around(const std::vector<FoundSegment>& segments, int width, int mar
   return {x0 - margin, y0 - margin, x1 - x0 + 1 + 2 * margin, y1 - y0 + 1 + 2 * margin};
 }
 
-// Options that match alike: all but the HS test, which filters the matches afterwards.
+// Options that match alike: all but what filters the matches afterwards (the HS test and
+// the segments' agreement).
 bool match_alike(LinemodSourceOptions a, LinemodSourceOptions b) {
   a.hs_test = b.hs_test = false;
+  a.segment_gate = b.segment_gate = false;
+  a.segment_margin = b.segment_margin = 0;
+  a.segment_hue_deg = b.segment_hue_deg = 0;
   return a == b;
+}
+
+// Hue in degrees and saturation 0..1 of a colour (HSV's).
+std::pair<double, double> hue_saturation(const Rgb& c) {
+  const double r = c[0] / 255.0, g = c[1] / 255.0, b = c[2] / 255.0;
+  const double hi = std::max({r, g, b}), lo = std::min({r, g, b}), range = hi - lo;
+  if (hi <= 0 || range <= 0) return {0, 0};
+  double h = 0;
+  if (hi == r) {
+    h = 60 * std::fmod((g - b) / range + 6, 6.0);
+  } else if (hi == g) {
+    h = 60 * ((b - r) / range + 2);
+  } else {
+    h = 60 * ((r - g) / range + 4);
+  }
+  return {h, range / hi};
+}
+
+double hue_difference(double a, double b) {
+  const double d = std::fmod(std::abs(a - b), 360.0);
+  return std::min(d, 360 - d);
+}
+
+constexpr double kHueMinSaturation = 0.25;
+
+// The footprint's two edges, longer first.
+Eigen::Vector2d sorted_footprint(const Eigen::Vector3d& extents) {
+  return {std::max(extents.x(), extents.y()), std::min(extents.x(), extents.y())};
+}
+
+// Whether a segment of the frame agrees with the detection: the segment holds its centre
+// (its box grown by the margin); the model's footprint is not wider than the segment's by
+// more than the margin (a large cube's match over a small one's segment); a segment
+// no wider than the model has the model centred on it (within twice the margin: a match
+// straddling two touching blocks is not); and the segment's hue does not contradict the
+// model's colour.
+bool segment_agrees(const Detection& d, const ObjectModel& model,
+                    const std::vector<FoundSegment>& segments, const Table& table,
+                    const LinemodSourceOptions& o) {
+  const Eigen::Vector3d centre = table.table_from_camera * d.camera_from_model.translation();
+  const auto [model_hue, model_saturation] = hue_saturation(model.rgb);
+  const Eigen::Vector2d model_footprint = sorted_footprint(model.extents);
+  for (const FoundSegment& f : segments) {
+    const kb::Segment& s = f.segment;
+    const Eigen::Vector3d local = s.orientation.normalized().conjugate() * (centre - s.centroid);
+    if (((local.cwiseAbs() - s.extents / 2).array() > o.segment_margin).any()) continue;
+    const Eigen::Vector2d segment_footprint = sorted_footprint(s.extents);
+    if (((model_footprint - segment_footprint).array() > o.segment_margin).any()) continue;
+    const bool model_sized =
+        ((segment_footprint - model_footprint).array() <= 2 * o.segment_margin).all();
+    if (model_sized && local.head<2>().norm() > 2 * o.segment_margin) continue;
+    const bool both_hued = model_saturation >= kHueMinSaturation && s.hsv.y() >= kHueMinSaturation;
+    if (!both_hued || hue_difference(model_hue, s.hsv.x()) <= o.segment_hue_deg) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -38,6 +99,10 @@ engine::OptionProblems LinemodSourceOptions::validate() const {
   if (!(threshold >= 0 && threshold <= 1)) p.push_back({"threshold", "must be within 0..1"});
   if (recognition_margin_px < 0 || recognition_margin_px > 100000)
     p.push_back({"recognition_margin_px", "must be within 0..100000"});
+  if (!(segment_margin >= 0 && segment_margin <= 1))
+    p.push_back({"segment_margin", "must be within 0..1 m"});
+  if (!(segment_hue_deg >= 0 && segment_hue_deg <= 180))
+    p.push_back({"segment_hue_deg", "must be within 0..180 degrees"});
   engine::add_nested(p, "quick_segmenter", quick_segmenter.validate());
   engine::add_nested(p, "refinement", refinement.validate());
   return p;
@@ -107,6 +172,15 @@ std::vector<kb::Observation> LinemodSource::observe(FrameContext& context) {
       refine(found);
       shared.push_back({recognizer_.get(), options_, found});
     }
+  }
+
+  // Where the frame was segmented, LINE-MOD&HS keeps what a segment agrees with.
+  const std::vector<FoundSegment>* segments = context.segments();
+  if (options_.hs_test && options_.segment_gate && segments != nullptr && context.table()) {
+    const Table& table = *context.table();
+    std::erase_if(found, [&](const Detection& d) {
+      return !segment_agrees(d, recognizer_->model(d.model), *segments, table, options_);
+    });
   }
 
   std::vector<kb::Observation> out;

@@ -73,6 +73,7 @@ LinemodSourceOptions PerceptionOptions::linemod_source(bool hs_test) const {
   o.quick_segmenter.clustering = Clustering::kEuclidean;
   o.refine_poses = refine_poses;
   o.refinement = refinement;
+  o.segment_gate = segment_gate;
   return o;
 }
 

@@ -187,6 +187,41 @@ TEST(PerceptionRunner, HueAndSaturationKeepTheGreenModelOffARedBlock) {
   EXPECT_GE(plain(r).size(), hs(r).size());
 }
 
+// On a row of touching blocks (red, green, red), LINE-MOD&HS's matches can straddle two and
+// name a neighbour's colour (at 0.8, red matches halfway onto the green block); the segment
+// gate drops them. (Blocks of one colour that touch make one segment, whose box the gate
+// cannot part: the gate then tests only that the match lies in it.)
+TEST(PerceptionRunner, TheSegmentGateDropsRecognitionsOfANeighboursColour) {
+  const std::vector<std::pair<Eigen::Vector3d, std::string>> blocks = {
+      {{0.0, -0.051, kEdge / 2}, "red"},
+      {{0.0, 0.0, kEdge / 2}, "green"},
+      {{0.0, 0.051, kEdge / 2}, "red"}};
+  std::vector<std::pair<Eigen::Isometry3d, Rgb>> placed;
+  placed.reserve(blocks.size());
+  for (const auto& [at, color] : blocks)
+    placed.push_back({block_at(at, 0.0), color == "red" ? kRed : kGreen});
+  const RenderedFrame f = render(placed);
+  PerceptionOptions gated = with_threshold();
+  gated.threshold = 0.8;
+  PerceptionOptions open = gated;
+  open.segment_gate = false;
+  // Recognitions whose nearest block is of another colour.
+  const auto wrong = [&](const PerceptionOptions& options) {
+    const FrameResult r = Perception(options, recognizer()).process(f.frame, f.camera, 0.0);
+    int n = 0;
+    for (const kb::Recognition& g : all_of_kind<kb::Recognition>(r.observations)) {
+      const auto nearest = std::min_element(blocks.begin(), blocks.end(), [&](auto& a, auto& b) {
+        return (a.first - g.position).norm() < (b.first - g.position).norm();
+      });
+      n += g.color != nearest->second ? 1 : 0;
+    }
+    return n;
+  };
+  const int without = wrong(open);
+  ASSERT_GT(without, 0);  // the scene shows the problem
+  EXPECT_EQ(wrong(gated), 0);
+}
+
 // Searching only around the segments finds the blocks that searching the whole image finds.
 TEST(PerceptionRunner, RecognitionAroundTheSegmentsFindsTheBlocksTheWholeImageDoes) {
   const RenderedFrame f = render({{block_at({0.02, 0.03, kEdge / 2}, 0.3), kRed},
@@ -220,6 +255,7 @@ TEST(PerceptionRunner, OnAFrameWithoutSegmentationRecognitionSearchesAroundAQuic
   const RenderedFrame f = camera.render(scene, Head{}.camera_pose());
   PerceptionOptions around = with_threshold();
   around.segmentation.period_s = 10;  // at 0 only; LINE-MOD&HS on every frame
+  around.segment_gate = false;        // the held block is no segment: keep what is found
   PerceptionOptions whole = around;
   whole.recognize_around_segments = false;
   Perception a(around, recognizer()), w(whole, recognizer());

@@ -43,10 +43,24 @@ struct LinemodSourceOptions {
   /// the frame's table when one was fitted this frame, else the world's z = 0.
   bool refine_poses = true;
   RefinementOptions refinement;
+  /// LINE-MOD&HS only: a recognition stands only where a segment of the frame agrees with
+  /// it: its (refined) centre inside a segment's box grown by `segment_margin` metres; the
+  /// model's footprint no wider than the segment's by more than the margin; on a
+  /// segment no wider than the model, the centre within twice the margin of the segment's;
+  /// and the segment's mean hue within `segment_hue_deg` of the model's colour (where both
+  /// have a hue: saturation of 0.25 and more). On touching blocks a match straddles two,
+  /// or a large block's template covers two small ones, and its histogram can agree with a
+  /// neighbour's colour; the segments, which part touching blocks of different hues, do
+  /// not. Needs the segments of a source before this one;
+  /// without them nothing is dropped.
+  bool segment_gate = true;
+  double segment_margin = 0.01;
+  double segment_hue_deg = 30;
 
   bool operator==(const LinemodSourceOptions&) const = default;
   /// Every option out of range, by name: the threshold outside 0..1, a margin outside
-  /// 0..100000 px, the quick segmenter's or the refinement's (engine/option_problems.h).
+  /// 0..100000 px, a segment margin outside 0..1 m or a hue outside 0..180 degrees, the quick
+  /// segmenter's or the refinement's (engine/option_problems.h).
   [[nodiscard]] engine::OptionProblems validate() const;
 };
 

@@ -55,6 +55,9 @@ struct PerceptionOptions {
   bool recognize_around_segments = true;
   int recognition_margin_px = 16;
   bool refine_poses = true;
+  /// LINE-MOD&HS keeps only recognitions a segment of the frame agrees with (position,
+  /// size, hue: LinemodSourceOptions::segment_gate).
+  bool segment_gate = true;
   /// The segmentation's, the table's (the runner's: see Perception), and, with Euclidean
   /// clusters, the quick segmentation's that bounds LINE-MOD's search.
   SegmenterOptions segmenter;
