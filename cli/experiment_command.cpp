@@ -37,7 +37,8 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text, std::string& pro
     const std::string item = text.substr(start, comma - start);
     const std::size_t dash = item.find('-');
     const auto count = [&](const std::string& s, std::uint64_t& v) {
-      if (s.empty() || s.size() > 9 || !std::all_of(s.begin(), s.end(), ::isdigit)) return false;
+      const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+      if (s.empty() || s.size() > 9 || !std::all_of(s.begin(), s.end(), digit)) return false;
       v = std::stoull(s);
       return true;
     };
@@ -139,7 +140,25 @@ class ExperimentCommand : public Command {
                                                     : threshold_trials(inputs);
       trials.insert(trials.end(), more.begin(), more.end());
     }
-    const std::vector<TrialResult> results = run_all(trials, models, rules, io.err);
+    // Trained here first, so that models that give no templates are an error, not a
+    // thread's exception; each other thread trains its own copy.
+    std::shared_ptr<const sp::LinemodRecognizer> first;
+    try {
+      first = std::make_shared<const sp::LinemodRecognizer>(models.models, models.views);
+    } catch (const std::invalid_argument& e) {
+      io.err << "scenekb: error: " << models_ << ": " << e.what() << "\n";
+      return 1;
+    }
+    try {
+      TrialSetup setup;
+      setup.rules_path = rules;
+      setup.work_dir = out_dir_;
+      for (const Trial& t : trials) write_rule_variant(t, setup);
+    } catch (const std::runtime_error& e) {
+      io.err << "scenekb: error: " << e.what() << "\n";
+      return 1;
+    }
+    const std::vector<TrialResult> results = run_all(trials, models, first, rules, io.err);
     std::string all;
     for (const std::string& e : experiments) {
       std::vector<TrialResult> mine;
@@ -163,17 +182,20 @@ class ExperimentCommand : public Command {
  private:
   // Every trial, `jobs_` at once; each thread with its own recognizer, trained once.
   std::vector<TrialResult> run_all(const std::vector<Trial>& trials, const sp::ModelFile& models,
+                                   const std::shared_ptr<const sp::LinemodRecognizer>& first,
                                    const std::string& rules, std::ostream& err) const {
     std::vector<TrialResult> results(trials.size());
     std::atomic<std::size_t> next{0};
     std::mutex report;
     std::size_t done = 0;
     const auto start = std::chrono::steady_clock::now();
-    const auto worker = [&] {
+    const auto worker = [&](bool main_thread) {
       TrialSetup setup;
       setup.rules_path = rules;
       setup.work_dir = out_dir_;
-      setup.recognizer = std::make_shared<const sp::LinemodRecognizer>(models.models, models.views);
+      setup.recognizer =
+          main_thread ? first
+                      : std::make_shared<const sp::LinemodRecognizer>(models.models, models.views);
       for (std::size_t k = next++; k < trials.size(); k = next++) {
         results[k] = run_trial(trials[k], setup);
         const std::lock_guard<std::mutex> lock(report);
@@ -187,8 +209,8 @@ class ExperimentCommand : public Command {
     };
     std::vector<std::thread> threads;
     const std::size_t n = std::min<std::size_t>(jobs_, std::max<std::size_t>(trials.size(), 1));
-    for (std::size_t k = 1; k < n; ++k) threads.emplace_back(worker);
-    worker();
+    for (std::size_t k = 1; k < n; ++k) threads.emplace_back(worker, false);
+    worker(true);
     for (std::thread& t : threads) t.join();
     return results;
   }

@@ -366,6 +366,7 @@ Report threshold(const std::vector<TrialResult>& results, const std::string& dir
     const double t = std::stod(variant);
     double mistaken = 0, false_per_frame = 0;
     for (const TrialResult* trial : trials) {
+      if (trial->steps.empty()) continue;
       mistaken += static_cast<double>(trial->steps.back().clutter_named);
       false_per_frame += static_cast<double>(trial->false_recognitions) /
                          static_cast<double>(std::max<std::size_t>(trial->frames, 1));

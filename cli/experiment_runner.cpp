@@ -23,14 +23,23 @@ void write_file(const fs::path& path, const std::string& text) {
   if (!f) throw std::runtime_error(path.string() + ": cannot be written");
 }
 
-// The rule file of the trial's variant: the tabletop file itself, or one that includes it
-// and changes what the variant changes.
-std::string rules_for(const Trial& trial, const TrialSetup& setup) {
-  if (trial.segmentation_exemption && trial.threshold == 0.95) return setup.rules_path;
-  std::string text = "version: 1\ninclude: " + fs::absolute(setup.rules_path).string() + "\n";
+bool is_tabletop_itself(const Trial& trial) {
+  return trial.segmentation_exemption && trial.threshold == 0.95;
+}
+
+}  // namespace
+
+std::string rule_variant_path(const Trial& trial, const TrialSetup& setup) {
+  if (is_tabletop_itself(trial)) return setup.rules_path;
   char name[64];
   std::snprintf(name, sizeof name, "tabletop_%s_%.2f.yaml",
                 trial.segmentation_exemption ? "exempt" : "not_exempt", trial.threshold);
+  return (fs::path(setup.work_dir) / "rules" / name).string();
+}
+
+void write_rule_variant(const Trial& trial, const TrialSetup& setup) {
+  if (is_tabletop_itself(trial)) return;
+  std::string text = "version: 1\ninclude: " + fs::absolute(setup.rules_path).string() + "\n";
   if (trial.threshold != 0.95) {
     char param[64];
     std::snprintf(param, sizeof param, "params:\n  min_similarity: %.2f\n", trial.threshold);
@@ -38,10 +47,10 @@ std::string rules_for(const Trial& trial, const TrialSetup& setup) {
   }
   if (!trial.segmentation_exemption)
     text += "updates:\n  segment_counts_as_detection:\n    disable: true\n";
-  const fs::path path = fs::path(setup.work_dir) / "rules" / name;
-  write_file(path, text);
-  return path.string();
+  write_file(rule_variant_path(trial, setup), text);
 }
+
+namespace {
 
 const sp::ObjectModel* model_named(const sp::Scenario& s, const std::string& name) {
   for (const sp::ObjectModel& m : s.models.models)
@@ -72,7 +81,7 @@ TrialResult run_trial(const Trial& trial, const TrialSetup& setup) {
         fs::path(setup.work_dir) / "scenarios" / (trial.name() + ".yaml");
     write_file(scenario_path, trial.scenario);
     sp::Scenario scenario = sp::read_scenario(scenario_path.string());
-    kb::WorldModel model(rules_for(trial, setup));
+    kb::WorldModel model(rule_variant_path(trial, setup));
     sp::EpisodeOptions options;
     options.perception.threshold = trial.threshold;
     options.recognizer = setup.recognizer;

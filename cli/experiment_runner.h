@@ -50,7 +50,14 @@ struct TrialSetup {
   std::shared_ptr<const perception::LinemodRecognizer> recognizer;
 };
 
-/// Writes the trial's scenario (and, for a variant, its rule file), runs and measures it.
+/// The rule file a trial runs: the tabletop file itself, or, for a variant, one in
+/// `work_dir/rules/` that includes it and changes what the variant changes.
+std::string rule_variant_path(const Trial& trial, const TrialSetup& setup);
+/// Writes the variant's rule file (nothing for the tabletop file itself). Before trials run
+/// on several threads: they all read it. @throws std::runtime_error if it cannot be written.
+void write_rule_variant(const Trial& trial, const TrialSetup& setup);
+
+/// Writes the trial's scenario, runs and measures it (its rule variant written before).
 /// A trial that cannot run says why in `error` (the others go on).
 TrialResult run_trial(const Trial& trial, const TrialSetup& setup);
 

@@ -146,7 +146,7 @@ class RunCommand : public Command {
     }
     try {
       sp::Scenario scenario = sp::read_scenario(scenario_);
-      if (int status = override(scenario, io.err); status != 0) return status;
+      if (int status = apply_overrides(scenario, io.err); status != 0) return status;
       std::vector<std::string> rules = rules_;
       if (rules.empty() && !scenario.rules_path.empty()) rules.push_back(scenario.rules_path);
       if (rules.empty()) {
@@ -193,7 +193,7 @@ class RunCommand : public Command {
 
  private:
   // The command line's seed and rate, in place of the scenario's.
-  int override(sp::Scenario& scenario, std::ostream& err) const {
+  int apply_overrides(sp::Scenario& scenario, std::ostream& err) const {
     if (seed_) {
       scenario.seed = *seed_;
       scenario.render.seed = *seed_;
