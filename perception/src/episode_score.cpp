@@ -4,6 +4,8 @@
 #include <tuple>
 #include <variant>
 
+#include "scenekb/kb/geometry.h"
+
 namespace scenekb::perception {
 
 namespace {
@@ -18,12 +20,6 @@ const ObjectModel* model_of(const std::vector<ObjectModel>& models, const std::s
 bool same_attributes(const ObjectModel* m, const std::string& type, const std::string& color,
                      const std::string& size) {
   return m != nullptr && m->type == type && m->color == color && m->size == size;
-}
-
-// Whether `p` lies in the segment's oriented box (its border included).
-bool in_box(const Eigen::Vector3d& p, const kb::Segment& s) {
-  const Eigen::Vector3d local = s.orientation.normalized().conjugate() * (p - s.centroid);
-  return (local.cwiseAbs().array() <= (0.5 * s.extents).array() + 1e-9).all();
 }
 
 }  // namespace
@@ -88,7 +84,9 @@ std::vector<BlockSightings> sightings(const std::vector<PlacedObject>& truth,
   for (const kb::Observation& o : frame) {
     for (std::size_t b = 0; b < truth.size(); ++b) {
       if (const auto* s = std::get_if<kb::Segment>(&o.what)) {
-        out[b].in_segment = out[b].in_segment || in_box(truth[b].position, *s);
+        out[b].in_segment =
+            out[b].in_segment ||
+            kb::contains({s->centroid, s->orientation, s->extents}, truth[b].position);
       } else if (const auto* r = std::get_if<kb::Recognition>(&o.what)) {
         if ((r->position - truth[b].position).norm() >= options.match_distance) continue;
         out[b].recognised = true;
