@@ -17,3 +17,9 @@ add_executable(stack_study stack_study.cpp)
 target_link_libraries(stack_study PRIVATE scenekb::perception scenekb_perception_eval scenekb_warnings CLI11::CLI11)
 target_compile_definitions(stack_study PRIVATE
   SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")
+add_executable(episode_benchmark episode_benchmark.cpp)
+target_link_libraries(episode_benchmark PRIVATE scenekb::perception scenekb::kb scenekb_warnings
+                      benchmark::benchmark)
+target_compile_definitions(episode_benchmark PRIVATE
+  SCENEKB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")
