@@ -110,13 +110,24 @@ std::string csv_rows(const std::vector<TrialResult>& results) {
   return csv;
 }
 
-// Per variant: the share of block-frames each source saw the block on.
+// Per variant: the share of block-frames each source saw the block on, and of those each
+// recognising source named right.
 std::string evidence_table(const std::vector<TrialResult>& results) {
+  std::set<std::string> sources;
+  for (const TrialResult& t : results)
+    for (const auto& [name, e] : t.evidence)
+      for (const auto& [source, n] : e.right_by) sources.insert(source);
   std::string md =
       "\nWhat perception saw, over every frame each block was on the table (all seeds): "
       "its centre in a segment's box; a recognition within 3 cm; one with its type, colour "
-      "and size.\n\n| variant | block-frames | in a segment | recognised | recognised right |\n"
-      "|---|---|---|---|---|\n";
+      "and size, by any source and by each.\n\n| variant | block-frames | in a segment | "
+      "recognised | recognised right |";
+  std::string rule = "|---|---|---|---|---|";
+  for (const std::string& source : sources) {
+    md += " right by " + source + " |";
+    rule += "---|";
+  }
+  md += "\n" + rule + "\n";
   for (const auto& [variant, trials] : by_variant(results)) {
     BlockEvidence sum;
     for (const TrialResult* t : trials)
@@ -126,12 +137,16 @@ std::string evidence_table(const std::vector<TrialResult>& results) {
         sum.in_segment += e.in_segment;
         sum.recognised += e.recognised;
         sum.recognised_right += e.recognised_right;
+        for (const auto& [source, n] : e.right_by) sum.right_by[source] += n;
       }
     const auto frames = static_cast<double>(sum.frames);
     md += "| " + variant + " | " + std::to_string(sum.frames) + " | " +
           percent(static_cast<double>(sum.in_segment), frames) + " | " +
           percent(static_cast<double>(sum.recognised), frames) + " | " +
-          percent(static_cast<double>(sum.recognised_right), frames) + " |\n";
+          percent(static_cast<double>(sum.recognised_right), frames) + " |";
+    for (const std::string& source : sources)
+      md += " " + percent(static_cast<double>(sum.right_by[source]), frames) + " |";
+    md += "\n";
   }
   return md;
 }

@@ -100,6 +100,7 @@ TrialResult run_trial(const Trial& trial, const TrialSetup& setup) {
         e.in_segment += seen[b].in_segment ? 1 : 0;
         e.recognised += seen[b].recognised ? 1 : 0;
         e.recognised_right += seen[b].recognised_right ? 1 : 0;
+        for (const std::string& source : seen[b].right_by) ++e.right_by[source];
       }
       for (const kb::Observation& o : frame.perceived.observations)
         if (const auto* r = std::get_if<kb::Recognition>(&o.what))

@@ -31,6 +31,7 @@ struct StepMeasure {
 /// Over the frames a block was on the table: how many, and on how many each source saw it.
 struct BlockEvidence {
   std::size_t frames = 0, in_segment = 0, recognised = 0, recognised_right = 0;
+  std::map<std::string, std::size_t> right_by;  // frames recognised right, by source
 };
 
 struct TrialResult {

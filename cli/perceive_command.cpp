@@ -375,7 +375,8 @@ class PerceiveCommand : public Command {
     return camera;
   }
 
-  // Segmentation, and the LINE-MOD source asked for when there are models.
+  // Segmentation, and the LINE-MOD source asked for when there are models; with LINE-MOD&HS,
+  // the segment classifier after it, as `scenekb run` has them.
   [[nodiscard]] sp::PerceptionOptions perception_options(bool recognizing) const {
     sp::PerceptionOptions options;
     options.segmenter.clustering =
@@ -383,6 +384,7 @@ class PerceiveCommand : public Command {
     options.threshold = threshold_;
     options.linemod.enabled = recognizing && source_ == sp::LinemodSource::kPlainName;
     options.linemod_hs.enabled = recognizing && source_ == sp::LinemodSource::kHsName;
+    options.segment_classifier.enabled = options.linemod_hs.enabled;
     return options;
   }
 

@@ -45,6 +45,8 @@ add_library(scenekb_perception
   src/scenario.cpp
   src/scenario_state.cpp
   src/segment_box.cpp
+  src/segment_classifier.cpp
+  src/settle_hues.cpp
   src/segmentation.cpp
   src/segmentation_source.cpp
   src/table_plane.cpp

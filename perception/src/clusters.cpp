@@ -11,6 +11,7 @@
 #include <pcl/segmentation/supervoxel_clustering.h>
 #include <boost/pending/disjoint_sets.hpp>
 
+#include "hue.h"
 #include "tiling_consensus.h"
 
 namespace scenekb::perception::detail {
@@ -64,37 +65,18 @@ std::vector<std::vector<int>> organized_clusters(const Cloud& cloud,
   return clusters;
 }
 
-// Hue (degrees), saturation and value (0..1), HSV's, of a colour of 0..255 channels.
-struct HueSaturation {
-  double hue = 0, saturation = 0, value = 0;
-};
-
-HueSaturation hue_saturation(double r, double g, double b) {
-  const double high = std::max({r, g, b}), low = std::min({r, g, b}), chroma = high - low;
-  if (high <= 0 || chroma <= 0) return {0, 0, high / 255};
-  double hue = 0;
-  if (high == r)
-    hue = std::fmod((g - b) / chroma + 6, 6);
-  else if (high == g)
-    hue = (b - r) / chroma + 2;
-  else
-    hue = (r - g) / chroma + 4;
-  return {hue * 60, chroma / high, high / 255};
-}
-
 // Whether two supervoxels' mean colours are of clearly different hues: both saturated and
 // bright enough to have a hue, and that far apart on the colour wheel. Shading changes a
 // face's value, not its hue, so faces of one block in different light stay together.
 bool hues_differ(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b,
                  const SegmenterOptions& options) {
-  const HueSaturation x = hue_saturation(a.r, a.g, a.b), y = hue_saturation(b.r, b.g, b.b);
+  const Hsv x = hsv_of(a.r, a.g, a.b), y = hsv_of(b.r, b.g, b.b);
   constexpr double kLeastValue = 0.15;  // darker than this, a hue is mostly noise
   if (x.saturation < options.color_split_min_saturation ||
       y.saturation < options.color_split_min_saturation || x.value < kLeastValue ||
       y.value < kLeastValue)
     return false;
-  const double apart = std::abs(x.hue - y.hue);
-  return std::min(apart, 360 - apart) > options.color_split_hue_deg;
+  return hue_distance(x.hue, y.hue) > options.color_split_hue_deg;
 }
 
 using SupervoxelMap = std::map<std::uint32_t, pcl::Supervoxel<Point>::Ptr>;

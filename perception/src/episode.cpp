@@ -17,9 +17,10 @@ std::shared_ptr<const LinemodRecognizer> recognizer_for(const Scenario& scenario
   if (scenario.models.models.empty()) {
     p.linemod.enabled = false;
     p.linemod_hs.enabled = false;
+    p.segment_classifier.enabled = false;
     return nullptr;
   }
-  if (!p.linemod.enabled && !p.linemod_hs.enabled) return nullptr;
+  if (!p.linemod.enabled && !p.linemod_hs.enabled && !p.segment_classifier.enabled) return nullptr;
   return std::make_shared<const LinemodRecognizer>(scenario.models.models, scenario.models.views,
                                                    options.intrinsics);
 }

@@ -90,9 +90,10 @@ std::vector<BlockSightings> sightings(const std::vector<PlacedObject>& truth,
       } else if (const auto* r = std::get_if<kb::Recognition>(&o.what)) {
         if ((r->position - truth[b].position).norm() >= options.match_distance) continue;
         out[b].recognised = true;
-        out[b].recognised_right =
-            out[b].recognised_right ||
-            same_attributes(model_of(models, truth[b].model), r->type, r->color, r->size);
+        if (same_attributes(model_of(models, truth[b].model), r->type, r->color, r->size)) {
+          out[b].recognised_right = true;
+          out[b].right_by.insert(r->source);
+        }
       }
     }
   }

@@ -7,11 +7,18 @@
 #include <utility>
 
 #include "frame_context.h"
+#include "hue.h"
+#include "scenekb/kb/geometry.h"
 #include "segment_objects.h"
 
 namespace scenekb::perception {
 
 namespace {
+
+using detail::Hsv;
+using detail::hsv_of;
+using detail::hue_distance;
+using detail::kLeastHuedSaturation;
 
 // The rectangle of the segments' pixels, grown by `margin` on each side; empty for none.
 ImageRegion around(const std::vector<FoundSegment>& segments, int width, int margin) {
@@ -34,31 +41,9 @@ bool match_alike(LinemodSourceOptions a, LinemodSourceOptions b) {
   a.segment_gate = b.segment_gate = false;
   a.segment_margin = b.segment_margin = 0;
   a.segment_hue_deg = b.segment_hue_deg = 0;
+  a.segment_overlap = b.segment_overlap = 0;
   return a == b;
 }
-
-// Hue in degrees and saturation 0..1 of a colour (HSV's).
-std::pair<double, double> hue_saturation(const Rgb& c) {
-  const double r = c[0] / 255.0, g = c[1] / 255.0, b = c[2] / 255.0;
-  const double hi = std::max({r, g, b}), lo = std::min({r, g, b}), range = hi - lo;
-  if (hi <= 0 || range <= 0) return {0, 0};
-  double h = 0;
-  if (hi == r) {
-    h = 60 * std::fmod((g - b) / range + 6, 6.0);
-  } else if (hi == g) {
-    h = 60 * ((b - r) / range + 2);
-  } else {
-    h = 60 * ((r - g) / range + 4);
-  }
-  return {h, range / hi};
-}
-
-double hue_difference(double a, double b) {
-  const double d = std::fmod(std::abs(a - b), 360.0);
-  return std::min(d, 360 - d);
-}
-
-constexpr double kHueMinSaturation = 0.25;
 
 // The footprint's two edges, longer first.
 Eigen::Vector2d sorted_footprint(const Eigen::Vector3d& extents) {
@@ -69,13 +54,17 @@ Eigen::Vector2d sorted_footprint(const Eigen::Vector3d& extents) {
 // (its box grown by the margin); the model's footprint is not wider than the segment's by
 // more than the margin (a large cube's match over a small one's segment); a segment
 // no wider than the model has the model centred on it (within twice the margin: a match
-// straddling two touching blocks is not); and the segment's hue does not contradict the
-// model's colour.
+// straddling two touching blocks is not); the model's footprint, where the detection puts
+// it, mostly over the segment's (a segment that took in a sliver of its neighbour is wider
+// than its block, and a match on the neighbour has its centre in it); and the segment's
+// hue does not contradict the model's colour.
 bool segment_agrees(const Detection& d, const ObjectModel& model,
                     const std::vector<FoundSegment>& segments, const Table& table,
                     const LinemodSourceOptions& o) {
-  const Eigen::Vector3d centre = table.table_from_camera * d.camera_from_model.translation();
-  const auto [model_hue, model_saturation] = hue_saturation(model.rgb);
+  const Eigen::Isometry3d table_from_model = table.table_from_camera * d.camera_from_model;
+  const Eigen::Vector3d centre = table_from_model.translation();
+  const Eigen::Quaterniond model_orientation(table_from_model.linear());
+  const Hsv model_hsv = hsv_of(model.rgb[0], model.rgb[1], model.rgb[2]);
   const Eigen::Vector2d model_footprint = sorted_footprint(model.extents);
   for (const FoundSegment& f : segments) {
     const kb::Segment& s = f.segment;
@@ -86,8 +75,13 @@ bool segment_agrees(const Detection& d, const ObjectModel& model,
     const bool model_sized =
         ((segment_footprint - model_footprint).array() <= 2 * o.segment_margin).all();
     if (model_sized && local.head<2>().norm() > 2 * o.segment_margin) continue;
-    const bool both_hued = model_saturation >= kHueMinSaturation && s.hsv.y() >= kHueMinSaturation;
-    if (!both_hued || hue_difference(model_hue, s.hsv.x()) <= o.segment_hue_deg) return true;
+    const kb::OrientedBox model_box{centre, model_orientation, model.extents};
+    if (kb::footprint_overlap(model_box, {s.centroid, s.orientation, s.extents}) <
+        o.segment_overlap)
+      continue;
+    const bool both_hued =
+        model_hsv.saturation >= kLeastHuedSaturation && s.hsv.y() >= kLeastHuedSaturation;
+    if (!both_hued || hue_distance(model_hsv.hue, s.hsv.x()) <= o.segment_hue_deg) return true;
   }
   return false;
 }
@@ -101,6 +95,8 @@ engine::OptionProblems LinemodSourceOptions::validate() const {
     p.push_back({"recognition_margin_px", "must be within 0..100000"});
   if (!(segment_margin >= 0 && segment_margin <= 1))
     p.push_back({"segment_margin", "must be within 0..1 m"});
+  if (!(segment_overlap >= 0 && segment_overlap <= 1))
+    p.push_back({"segment_overlap", "must be within 0..1"});
   if (!(segment_hue_deg >= 0 && segment_hue_deg <= 180))
     p.push_back({"segment_hue_deg", "must be within 0..180 degrees"});
   engine::add_nested(p, "quick_segmenter", quick_segmenter.validate());

@@ -83,6 +83,8 @@ engine::OptionProblems PerceptionOptions::validate() const {
   engine::add_nested(p, SegmentationSource::kName, segmentation.validate());
   engine::add_nested(p, LinemodSource::kPlainName, linemod.validate());
   engine::add_nested(p, LinemodSource::kHsName, linemod_hs.validate());
+  engine::add_nested(p, SegmentClassifier::kName, segment_classifier.validate());
+  engine::add_nested(p, "classifier", classifier.validate());
   if (!(threshold >= 0 && threshold <= 1)) p.push_back({"threshold", "must be within 0..1"});
   if (recognition_margin_px < 0 || recognition_margin_px > 100000)
     p.push_back({"recognition_margin_px", "must be within 0..100000"});
@@ -112,6 +114,10 @@ Perception::Perception(const PerceptionOptions& options,
   if ((options.linemod.enabled || options.linemod_hs.enabled) && !recognizer)
     throw std::invalid_argument(
         "Perception: a LINE-MOD source is enabled but there is no recognizer");
+  if (options.segment_classifier.enabled && !recognizer)
+    throw std::invalid_argument(
+        "Perception: the segment classifier is enabled but there is no recognizer (whose "
+        "models it names segments by)");
   if (options.segmentation.enabled)
     add(std::make_unique<SegmentationSource>(options.segmenter), options.segmentation);
   if (options.linemod.enabled)
@@ -120,6 +126,9 @@ Perception::Perception(const PerceptionOptions& options,
   if (options.linemod_hs.enabled)
     add(std::make_unique<LinemodSource>(recognizer, options.linemod_source(true)),
         options.linemod_hs);
+  if (options.segment_classifier.enabled)
+    add(std::make_unique<SegmentClassifier>(recognizer->models(), options.classifier),
+        options.segment_classifier);
 }
 
 Perception::~Perception() = default;

@@ -10,6 +10,7 @@
 #include "pcl_cloud.h"
 #include "segment_box.h"
 #include "segment_objects.h"
+#include "settle_hues.h"
 #include "table_plane.h"
 
 namespace scenekb::perception {
@@ -57,7 +58,9 @@ std::vector<FoundSegment> segment_objects(const Cloud::Ptr& cloud, const RgbdFra
       parts.push_back(std::move(cluster));
       continue;
     }
-    for (std::vector<int>& part : convex_parts(*cloud, cluster, options))
+    std::vector<std::vector<int>> cluster_parts = convex_parts(*cloud, cluster, options);
+    settle_hues(frame, cluster_parts, options);
+    for (std::vector<int>& part : cluster_parts)
       if (static_cast<int>(part.size()) >= options.min_points) parts.push_back(std::move(part));
   }
   std::vector<FoundSegment> segments;

@@ -119,6 +119,7 @@ TEST(PerceptionRunner, AFrameNoSourceIsDueForGivesNoObservationsNotEvenATick) {
   PerceptionOptions options;
   options.segmentation.period_s = 1.0;
   options.linemod_hs.enabled = false;
+  options.segment_classifier.enabled = false;
   Perception perception(options);
   EXPECT_FALSE(perception.process(f.frame, f.camera, 0.0).observations.empty());
   const FrameResult r = perception.process(f.frame, f.camera, 0.5);
@@ -222,6 +223,43 @@ TEST(PerceptionRunner, TheSegmentGateDropsRecognitionsOfANeighboursColour) {
   EXPECT_EQ(wrong(gated), 0);
 }
 
+// A segment that took in a sliver of its neighbour is wider than its block, and a match on the
+// neighbour can have its centre in it. The gate asks for most of the model's footprint over
+// the segment's: here a segment reported 1.6 cm off the block holds the match's centre, is
+// of its size and hue, but shares only 68 % of its footprint.
+class OffsetSegment : public Source {
+ public:
+  [[nodiscard]] std::string name() const override { return "offset_segment"; }
+  std::vector<kb::Observation> observe(FrameContext& context) override {
+    const Eigen::Isometry3d table_from_world =
+        context.table()->table_from_camera * context.world_from_camera().inverse();
+    FoundSegment f;
+    f.segment.centroid = table_from_world * Eigen::Vector3d(0.0, 0.016, kEdge / 2);
+    f.segment.orientation = Eigen::Quaterniond(table_from_world.linear());
+    f.segment.extents = Eigen::Vector3d(kEdge, kEdge, kEdge);
+    f.segment.points = 1000;
+    f.segment.hsv = Eigen::Vector3d(0, 0.85, 0.78);  // red
+    context.add_segments({f});
+    return {};
+  }
+};
+
+TEST(PerceptionRunner, TheSegmentGateDropsAMatchMostlyOutsideEverySegment) {
+  const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
+  const auto recognitions = [&](double overlap) {
+    PerceptionOptions o = with_threshold();
+    LinemodSourceOptions hs = o.linemod_source(true);
+    hs.segment_overlap = overlap;
+    hs.recognize_around_segments = false;  // the segment has no pixels to search around
+    Perception p;
+    p.add(std::make_unique<OffsetSegment>());
+    p.add(std::make_unique<LinemodSource>(recognizer(), hs));
+    return all_of_kind<kb::Recognition>(p.process(f.frame, f.camera, 0.0).observations).size();
+  };
+  EXPECT_EQ(recognitions(0.0), 1U);  // the centre, size and hue tests alone keep it
+  EXPECT_EQ(recognitions(LinemodSourceOptions{}.segment_overlap), 0U);
+}
+
 // Searching only around the segments finds the blocks that searching the whole image finds.
 TEST(PerceptionRunner, RecognitionAroundTheSegmentsFindsTheBlocksTheWholeImageDoes) {
   const RenderedFrame f = render({{block_at({0.02, 0.03, kEdge / 2}, 0.3), kRed},
@@ -312,6 +350,7 @@ TEST(PerceptionRunner, ATowerSeenThroughTheRunnerGivesOnThroughTheRuleFile) {
   const RenderedFrame f = SyntheticCamera().render(scene, Head{}.camera_pose());
   PerceptionOptions options;
   options.linemod_hs.enabled = false;  // segments alone
+  options.segment_classifier.enabled = false;
   Perception perception(options);
   kb::WorldModel model(SCENEKB_TABLETOP_RULES);
   const FrameResult r = perception.process(f.frame, f.camera, 0.0);
@@ -370,6 +409,7 @@ Perception once_in_ten_seconds() {
   PerceptionOptions options = with_threshold();
   options.segmentation.period_s = 10;
   options.linemod_hs.period_s = 10;
+  options.segment_classifier.period_s = 10;
   return Perception(options, recognizer());
 }
 
@@ -460,6 +500,7 @@ TEST(PerceptionRunner, ASourceOfTheCallersRunsAfterTheOnesBeforeItAndItsRecognit
                                   {block_at({-0.12, 0.1, kEdge / 2}, 0.9), kGreen}});
   PerceptionOptions segments_only;
   segments_only.linemod_hs.enabled = false;
+  segments_only.segment_classifier.enabled = false;
   Perception perception(segments_only);
   perception.add(std::make_unique<MarkerSource>());
   EXPECT_THAT(perception.sources(), ::testing::ElementsAre(SegmentationSource::kName, "markers"));
@@ -552,6 +593,7 @@ TEST(PerceptionRunner, AMovedFromRunnerHasNoSources) {
   const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
   PerceptionOptions segments_only;
   segments_only.linemod_hs.enabled = false;
+  segments_only.segment_classifier.enabled = false;
   Perception a(segments_only);
   Perception b = std::move(a);
   EXPECT_FALSE(b.process(f.frame, f.camera, 0.0).observations.empty());
@@ -566,8 +608,8 @@ TEST(PerceptionRunner, AFrameThatThrowsLeavesItsSourcesDueForTheNextFrame) {
   EXPECT_THAT([&] { (void)perception.process(f.frame, f.camera, 0.0); },
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("marker")));
   const FrameResult r = perception.process(f.frame, f.camera, 0.1);
-  EXPECT_THAT(r.ran,
-              ::testing::ElementsAre(SegmentationSource::kName, LinemodSource::kHsName, "markers"));
+  EXPECT_THAT(r.ran, ::testing::ElementsAre(SegmentationSource::kName, LinemodSource::kHsName,
+                                            SegmentClassifier::kName, "markers"));
   EXPECT_EQ(all_of_kind<kb::Segment>(r.observations).size(), 1U);
   // Now that they have run, none is due again within its period.
   EXPECT_TRUE(perception.process(f.frame, f.camera, 0.2).ran.empty());
@@ -600,6 +642,7 @@ TEST(PerceptionRunner, ABackwardsTimeABadPeriodOrStartOrLinemodWithoutARecognize
   const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
   PerceptionOptions segments_only;
   segments_only.linemod_hs.enabled = false;
+  segments_only.segment_classifier.enabled = false;
   Perception perception(segments_only);
   (void)perception.process(f.frame, f.camera, 1.0);
   EXPECT_THROW((void)perception.process(f.frame, f.camera, 0.5), std::invalid_argument);

@@ -13,6 +13,7 @@
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/pcd.h"
 #include "scenekb/perception/segmentation.h"
+#include "scenekb/perception/synthetic_camera.h"
 
 namespace scenekb::perception {
 namespace {
@@ -76,6 +77,28 @@ TEST(Segmentation, ABoxOnATableIsOneSegmentWithTheBoxsSizeRestingOnThePlane) {
   EXPECT_GT(box.hsv.y(), 0.7);
   // The table frame has z towards the camera: the camera is 1 m above the table.
   EXPECT_NEAR(s.table->camera_pose.position.z(), 1.0, 0.01);
+}
+
+// A supervoxel on the edge between two touching blocks goes whole to one of them; its points
+// of the other's hue are given back, so each box is its block's (the colour split alone left
+// the red ones 9 mm long and the green one 3 mm short).
+TEST(Segmentation, TouchingBlocksOfDifferentHuesEachGetABoxOfTheirOwnSize) {
+  const auto cube = std::make_shared<const TriangleMesh>(make_box({0.05, 0.05, 0.05}));
+  TabletopScene scene;
+  const Rgb red{200, 30, 30}, green{30, 170, 40};
+  for (int k = -1; k <= 1; ++k) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(0.0, 0.05 * k, 0.025);
+    scene.objects.push_back({k + 2, cube, pose, k == 0 ? green : red});
+  }
+  const RenderedFrame f = SyntheticCamera().render(scene, Head{}.camera_pose());
+  const Segmentation s = segment_tabletop(f.frame);
+  ASSERT_EQ(s.segments.size(), 3U);
+  for (const FoundSegment& g : s.segments) {
+    const Eigen::Vector3d& e = g.segment.extents;
+    EXPECT_NEAR(std::max(e.x(), e.y()), 0.05, 0.006) << e.transpose();
+    EXPECT_NEAR(std::min(e.x(), e.y()), 0.05, 0.006) << e.transpose();
+  }
 }
 
 TEST(Segmentation, FitTableAloneFindsTheTableTheSegmenterDoes) {

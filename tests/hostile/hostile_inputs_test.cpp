@@ -249,6 +249,7 @@ TEST_F(HostileInputs, AFrameWhoseDeclaredSizeIsNotItsDataIsRefusedEverywhere) {
                  std::invalid_argument);
     perception::PerceptionOptions segments_only;
     segments_only.linemod_hs.enabled = false;
+    segments_only.segment_classifier.enabled = false;
     perception::Perception runner(segments_only);
     EXPECT_THROW((void)runner.process(b, f.camera, 0.0), std::invalid_argument);
   }

@@ -26,7 +26,8 @@ struct EpisodeOptions {
   /// at 0.95 on every frame.
   PerceptionOptions perception;
   /// Used as given when set (loaded templates, say); otherwise trained from the scenario's
-  /// models and views for the camera. With no models, the LINE-MOD sources are off.
+  /// models and views for the camera. With no models, the LINE-MOD sources and the segment
+  /// classifier are off.
   std::shared_ptr<const LinemodRecognizer> recognizer;
   Intrinsics intrinsics;
 };
@@ -55,7 +56,7 @@ class Episode {
 
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
   [[nodiscard]] std::size_t frame_count() const { return frames_; }
-  /// The recognizer in use; null when no LINE-MOD source runs.
+  /// The recognizer in use; null when neither LINE-MOD source nor the classifier runs.
   [[nodiscard]] const std::shared_ptr<const LinemodRecognizer>& recognizer() const {
     return recognizer_;
   }

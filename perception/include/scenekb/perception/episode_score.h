@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,8 @@ struct BlockSightings {
   bool in_segment = false;        // its centre in a segment's box
   bool recognised = false;        // a recognition (any source) within the match distance
   bool recognised_right = false;  // ... with the block's type, colour and size
+  /// The sources of those right recognitions, by name.
+  std::set<std::string> right_by;
 };
 
 /// For each block of `truth` (in order), what the frame's observations said of it.

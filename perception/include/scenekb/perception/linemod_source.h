@@ -47,8 +47,10 @@ struct LinemodSourceOptions {
   /// it: its (refined) centre inside a segment's box grown by `segment_margin` metres; the
   /// model's footprint no wider than the segment's by more than the margin; on a
   /// segment no wider than the model, the centre within twice the margin of the segment's;
-  /// and the segment's mean hue within `segment_hue_deg` of the model's colour (where both
-  /// have a hue: saturation of 0.25 and more). On touching blocks a match straddles two,
+  /// the model's footprint, at the detection's pose, and the segment's sharing at least
+  /// `segment_overlap` of the smaller one's area (kb::footprint_overlap); and the segment's
+  /// mean hue within `segment_hue_deg` of the model's colour (where both have a hue:
+  /// saturation of 0.25 and more). On touching blocks a match straddles two,
   /// or a large block's template covers two small ones, and its histogram can agree with a
   /// neighbour's colour; the segments, which part touching blocks of different hues, do
   /// not. Needs the segments of a source before this one;
@@ -56,6 +58,7 @@ struct LinemodSourceOptions {
   bool segment_gate = true;
   double segment_margin = 0.01;
   double segment_hue_deg = 30;
+  double segment_overlap = 0.8;
 
   bool operator==(const LinemodSourceOptions&) const = default;
   /// Every option out of range, by name: the threshold outside 0..1, a margin outside

@@ -24,6 +24,7 @@
 #include "scenekb/perception/linemod_source.h"
 #include "scenekb/perception/pose_refinement.h"
 #include "scenekb/perception/rgbd_frame.h"
+#include "scenekb/perception/segment_classifier.h"
 #include "scenekb/perception/segmentation.h"
 #include "scenekb/perception/source.h"
 
@@ -41,9 +42,10 @@ struct SourceSchedule {
   [[nodiscard]] engine::OptionProblems validate() const;
 };
 
-/// The standard sources: segmentation, plain LINE-MOD and LINE-MOD&HS, in that order (so
-/// that LINE-MOD searches around the segments). Perception(PerceptionOptions) adds those
-/// enabled; add() appends more.
+/// The standard sources: segmentation, plain LINE-MOD, LINE-MOD&HS and the segment
+/// classifier, in that order (so that LINE-MOD searches around the segments, and the
+/// classifier names the segments LINE-MOD&HS left unnamed). Perception(PerceptionOptions)
+/// adds those enabled; add() appends more.
 struct PerceptionOptions {
   SourceSchedule segmentation;
   /// Plain LINE-MOD (colour unknown) and LINE-MOD&HS. When both are due on a frame, the
@@ -58,6 +60,11 @@ struct PerceptionOptions {
   /// LINE-MOD&HS keeps only recognitions a segment of the frame agrees with (position,
   /// size, hue: LinemodSourceOptions::segment_gate).
   bool segment_gate = true;
+  /// Segments named by their box, footprint and hue against the recognizer's models
+  /// (segment_classifier.h): on by default, after LINE-MOD&HS, for the segments it left
+  /// unnamed. Needs a recognizer, for its models.
+  SourceSchedule segment_classifier;
+  SegmentClassifierOptions classifier;
   /// The segmentation's, the table's (the runner's: see Perception), and, with Euclidean
   /// clusters, the quick segmentation's that bounds LINE-MOD's search.
   SegmenterOptions segmenter;
@@ -100,7 +107,7 @@ class Perception {
   /// one, the LINE-MOD sources must be disabled.
   /// @throws engine::InvalidOptions (an std::invalid_argument) for options with a problem
   /// (PerceptionOptions::validate()); std::invalid_argument for an enabled LINE-MOD source
-  /// without a recognizer.
+  /// or segment classifier without a recognizer.
   explicit Perception(const PerceptionOptions& options,
                       const std::shared_ptr<const LinemodRecognizer>& recognizer = nullptr);
   ~Perception();

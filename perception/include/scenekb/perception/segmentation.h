@@ -58,7 +58,10 @@ struct SegmenterOptions {
   /// grouped together by the convex split, when both have a hue: HSV saturation at least
   /// color_split_min_saturation and value at least 0.15. Two blocks stacked flush have no
   /// concave edge between them; of clearly different hues, they part. A block on a white,
-  /// grey or dark one still merges with it. 0: hue is not used.
+  /// grey or dark one still merges with it. The parts of a cluster then give each hued
+  /// point that is this far from its part's hue to a touching part of its own hue, if
+  /// there is one: a supervoxel on the edge between two blocks went whole to one side.
+  /// 0: hue is not used.
   double color_split_hue_deg = 40;
   double color_split_min_saturation = 0.25;
   /// How much a voxel's colour counts, against its position and normal, when supervoxels
