@@ -269,7 +269,11 @@ updates:
   # of its footprint with the object's (of the smaller of the two) and overlap it in height
   # (by the contact tolerance, or half the thinner box: a face seen edge-on is thin),
   # because what the camera sees of a covered block is a sliver (the front face of a lower
-  # layer, the top face of a block behind another) whose box seldom holds the centre. A
+  # layer, the top face of a block behind another) whose box seldom holds the centre. The
+  # object's footprint is grown by the contact tolerance on every side: a sliver lies on
+  # the object's face, half of it outside the box, and would share only half its own
+  # footprint (a touching neighbour's segment shares a strip that wide, a fifth of a 5 cm
+  # block's). A
   # large segment that explains no object in the scene is an unknown object, with an id of
   # its own, in relations like any other, until a recognition says what it is.
   segment_counts_as_detection:
@@ -280,7 +284,7 @@ updates:
       - abs(?oy - ?y) < $reach
       - in_scene(?o)
       - extents(?o, ?oex, ?oey, ?oez)
-      - footprint_overlap(?x, ?y, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez, ?ox, ?oy, ?oqw, ?oqx, ?oqy, ?oqz, ?oex, ?oey, ?oez) > $segment_overlap
+      - footprint_overlap(?x, ?y, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez, ?ox, ?oy, ?oqw, ?oqx, ?oqy, ?oqz, ?oex + 2 * $contact_tolerance, ?oey + 2 * $contact_tolerance, ?oez) > $segment_overlap
       - let ?shared = min(box_top(?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez), box_top(?oz, ?oqw, ?oqx, ?oqy, ?oqz, ?oex, ?oey, ?oez)) - max(box_bottom(?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez), box_bottom(?oz, ?oqw, ?oqx, ?oqy, ?oqz, ?oex, ?oey, ?oez))
       - ?shared > min($contact_tolerance, 0.5 * min(?ez, ?oez))
       - now(?t)

@@ -190,14 +190,17 @@ class Reference {
       if (!b.in_scene || std::abs(b.position.x() - s.centroid.x()) >= kReach ||
           std::abs(b.position.y() - s.centroid.y()) >= kReach)
         continue;
-      // Most of the smaller footprint shared, and more than the contact tolerance of height (or
-      // half the thinner box's).
+      // Most of the smaller footprint shared with the object's grown by the contact tolerance,
+      // and more than the contact tolerance of height (or half the thinner box's).
       const OrientedBox object{b.position, b.orientation, b.extents};
+      const OrientedBox grown{
+          b.position, b.orientation,
+          b.extents + Eigen::Vector3d(2 * kContactTolerance, 2 * kContactTolerance, 0)};
       const double shared_height =
           std::min(top_z(box), top_z(object)) - std::max(bottom_z(box), bottom_z(object));
       const double enough =
           std::min(kContactTolerance, 0.5 * std::min(s.extents.z(), b.extents.z()));
-      if (!(footprint_overlap(box, object) > kSegmentOverlap && shared_height > enough)) continue;
+      if (!(footprint_overlap(box, grown) > kSegmentOverlap && shared_height > enough)) continue;
       b.last_seen = t;
       explains = true;
     }

@@ -42,6 +42,7 @@ bool match_alike(LinemodSourceOptions a, LinemodSourceOptions b) {
   a.segment_margin = b.segment_margin = 0;
   a.segment_hue_deg = b.segment_hue_deg = 0;
   a.segment_overlap = b.segment_overlap = 0;
+  a.upright = b.upright = false;
   return a == b;
 }
 
@@ -87,6 +88,16 @@ bool segment_agrees(const Detection& d, const ObjectModel& model,
 }
 
 }  // namespace
+
+Eigen::Quaterniond standing_upright(const Eigen::Quaterniond& world_from_model) {
+  const Eigen::Matrix3d r = world_from_model.normalized().toRotationMatrix();
+  Eigen::Index k = 0;
+  r.row(2).cwiseAbs().maxCoeff(&k);
+  const Eigen::Vector3d axis = r(2, k) < 0 ? Eigen::Vector3d(-r.col(k)) : Eigen::Vector3d(r.col(k));
+  return (Eigen::Quaterniond::FromTwoVectors(axis, Eigen::Vector3d::UnitZ()) *
+          Eigen::Quaterniond(r))
+      .normalized();
+}
 
 engine::OptionProblems LinemodSourceOptions::validate() const {
   engine::OptionProblems p;
@@ -184,6 +195,11 @@ std::vector<kb::Observation> LinemodSource::observe(FrameContext& context) {
   for (const Detection& d : found)
     out.push_back({context.time(),
                    to_recognition(*recognizer_, d, context.camera(), name_, options_.hs_test)});
+  if (options_.upright)
+    for (kb::Observation& o : out) {
+      kb::Recognition& r = std::get<kb::Recognition>(o.what);
+      r.orientation = standing_upright(r.orientation);
+    }
   context.add_detections(name_, std::move(found));
   return out;
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <set>
 #include <string>
 #include <tuple>
@@ -17,6 +18,7 @@
 #include "block_models.h"
 #include "eval/segment_relations.h"
 #include "scenekb/kb/world_model.h"
+#include "scenekb/perception/linemod_source.h"
 #include "scenekb/perception/perception.h"
 #include "scenekb/perception/segmentation_source.h"
 #include "scenekb/perception/synthetic_camera.h"
@@ -258,6 +260,21 @@ TEST(PerceptionRunner, TheSegmentGateDropsAMatchMostlyOutsideEverySegment) {
   };
   EXPECT_EQ(recognitions(0.0), 1U);  // the centre, size and hue tests alone keep it
   EXPECT_EQ(recognitions(LinemodSourceOptions{}.segment_overlap), 0U);
+}
+
+// A pose tilted off a face is stood back on it, its turn about the vertical kept.
+TEST(PerceptionRunner, ATiltedRecognitionIsStoodUprightOnTheFaceNearestTheTable) {
+  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond tilted = yaw * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY());
+  const Eigen::Matrix3d up = standing_upright(tilted).toRotationMatrix();
+  EXPECT_NEAR(up(2, 2), 1.0, 1e-9);  // the model's z is the world's again
+  EXPECT_NEAR(std::atan2(up(1, 0), up(0, 0)), 0.4, 1e-9);
+  // On its side (its y axis down), slightly tilted: its y axis is vertical again.
+  const Eigen::Quaterniond side =
+      yaw * Eigen::AngleAxisd(-std::numbers::pi / 2 + 0.1, Eigen::Vector3d::UnitX());
+  EXPECT_NEAR(standing_upright(side).toRotationMatrix()(2, 1), -1.0, 1e-9);
+  // Upright already: unchanged.
+  EXPECT_TRUE(standing_upright(yaw).isApprox(yaw, 1e-12));
 }
 
 // Searching only around the segments finds the blocks that searching the whole image finds.

@@ -43,6 +43,11 @@ struct LinemodSourceOptions {
   /// the frame's table when one was fitted this frame, else the world's z = 0.
   bool refine_poses = true;
   RefinementOptions refinement;
+  /// A recognition's orientation turned, by the least rotation, to stand the model's axis
+  /// nearest the world's z along it: a block rests on one of its faces, and a pose tilted
+  /// by a template's view or the refinement (29 degrees, seen on a stack) puts its bottom
+  /// below the top it rests on, so `on` fails. Off for objects that lean.
+  bool upright = true;
   /// LINE-MOD&HS only: a recognition stands only where a segment of the frame agrees with
   /// it: its (refined) centre inside a segment's box grown by `segment_margin` metres; the
   /// model's footprint no wider than the segment's by more than the margin; on a
@@ -66,6 +71,10 @@ struct LinemodSourceOptions {
   /// segmenter's or the refinement's (engine/option_problems.h).
   [[nodiscard]] engine::OptionProblems validate() const;
 };
+
+/// The orientation turned by the least rotation that puts the model's axis nearest the
+/// world's z (up) along it: the pose of a body resting on one of its faces.
+[[nodiscard]] Eigen::Quaterniond standing_upright(const Eigen::Quaterniond& world_from_model);
 
 class LinemodSource : public Source {
  public:
