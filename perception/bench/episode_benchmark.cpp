@@ -1,9 +1,9 @@
 // Frames per second of `scenekb run`: a scenario of examples/scenarios run as the command runs
-// it (each frame rendered by the synthetic camera, perceived by segmentation and LINE-MOD&HS
-// at 0.95 from the head's known pose, observed by the world model with rules/tabletop.yaml).
-// One iteration is one frame. The counters split its time into the three stages, and `fps`
-// is frames per second of wall time, against the camera's 30 Hz. Training the recognizer and
-// loading the rules are not timed.
+// it (each frame rendered by the synthetic camera; perceived by segmentation, LINE-MOD&HS at
+// 0.95 and the segment classifier, from the head's known pose; observed by the world model
+// with rules/tabletop.yaml). One iteration is one frame. The counters split its time into
+// the three stages, and `fps` is frames per second of wall time, against the camera's 30 Hz.
+// Training the recognizer and loading the rules are not timed.
 //
 //     taskset -c 0 build/release/perception/bench/episode_benchmark
 #include <benchmark/benchmark.h>

@@ -71,10 +71,9 @@ std::vector<std::vector<int>> organized_clusters(const Cloud& cloud,
 bool hues_differ(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b,
                  const SegmenterOptions& options) {
   const Hsv x = hsv_of(a.r, a.g, a.b), y = hsv_of(b.r, b.g, b.b);
-  constexpr double kLeastValue = 0.15;  // darker than this, a hue is mostly noise
   if (x.saturation < options.color_split_min_saturation ||
-      y.saturation < options.color_split_min_saturation || x.value < kLeastValue ||
-      y.value < kLeastValue)
+      y.saturation < options.color_split_min_saturation || x.value < kLeastHuedValue ||
+      y.value < kLeastHuedValue)
     return false;
   return hue_distance(x.hue, y.hue) > options.color_split_hue_deg;
 }

@@ -9,7 +9,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // The recognizer the sources need: the one given, or one trained from the scenario's
-// models; none when no LINE-MOD source is on or the scenario has no models to recognise.
+// models; none when neither LINE-MOD source nor the segment classifier is on, or the
+// scenario has no models to recognise.
 std::shared_ptr<const LinemodRecognizer> recognizer_for(const Scenario& scenario,
                                                         EpisodeOptions& options) {
   PerceptionOptions& p = options.perception;

@@ -34,5 +34,7 @@ inline double hue_distance(double a, double b) {
 
 /// Below this saturation a colour has no hue worth comparing (grey, white, black).
 constexpr double kLeastHuedSaturation = 0.25;
+/// Darker than this value, a pixel's hue is mostly noise.
+constexpr double kLeastHuedValue = 0.15;
 
 }  // namespace scenekb::perception::detail

@@ -74,6 +74,7 @@ LinemodSourceOptions PerceptionOptions::linemod_source(bool hs_test) const {
   o.refine_poses = refine_poses;
   o.refinement = refinement;
   o.segment_gate = segment_gate;
+  o.upright = upright;
   return o;
 }
 

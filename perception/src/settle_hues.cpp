@@ -13,11 +13,9 @@ namespace scenekb::perception::detail {
 
 namespace {
 
-constexpr double kLeastValue = 0.15;  // darker than this, a hue is mostly noise
-
 std::optional<double> hue_of(const Rgb& c, const SegmenterOptions& options) {
   const Hsv h = hsv_of(c[0], c[1], c[2]);
-  if (h.saturation < options.color_split_min_saturation || h.value < kLeastValue)
+  if (h.saturation < options.color_split_min_saturation || h.value < kLeastHuedValue)
     return std::nullopt;
   return h.hue;
 }

@@ -16,8 +16,11 @@ namespace scenekb::perception::detail {
 /// color_split_hue_deg from its part's mean hue, and within it of another part's that
 /// comes within cluster_tolerance of it, moves to that part (the nearest in hue). A part's
 /// hue is the circular mean of its hued points', taken before any point moves; a part
-/// with hued points for fewer than half of its points has none. Nothing moves when
-/// color_split_hue_deg is 0 (hue not used).
+/// with hued points for fewer than half of its points has none, and neither gives nor takes
+/// points (a white block keeps a red sliver). "Comes within" is measured to the part's
+/// bounding box in the camera frame, a few centimetres wider than a tilted block: the hue
+/// decides, the reach only keeps points from jumping to a far part of the cluster. Nothing
+/// moves when color_split_hue_deg is 0 (hue not used).
 void settle_hues(const RgbdFrame& frame, std::vector<std::vector<int>>& parts,
                  const SegmenterOptions& options);
 

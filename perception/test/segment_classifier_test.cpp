@@ -46,7 +46,7 @@ std::vector<ModelShape> shapes(const std::vector<ObjectModel>& models) {
   return out;
 }
 
-TEST(SegmentClassifier, ACubeFillsItsFootprintAndACylinderAQuarterPiOfIt) {
+TEST(SegmentClassifier, AModelsShapeIsItsBoxItsFootprintsFillAndItsHue) {
   EXPECT_NEAR(model_shape(cube("red", kRed)).fill, 1.0, 1e-6);
   EXPECT_NEAR(model_shape(cylinder("red", kRed)).fill, std::numbers::pi / 4, 0.01);
   const ModelShape red = model_shape(cube("red", kRed));
@@ -100,8 +100,9 @@ TEST(SegmentClassifier, ASegmentBetweenTwoModelsOfOtherColoursIsNamedByNeither) 
   ASSERT_LE(misfit(between, s[0], {}), 1.0);
   ASSERT_LE(misfit(between, s[1], {}), 1.0);
   EXPECT_FALSE(classify(between, s, models, {}).has_value());
-  // Two models of the same attributes are no ambiguity: the nearer is named.
-  std::vector<ObjectModel> twins = {cube("red", kRed), cube("red", Rgb{220, 50, 20})};
+  // Two models of the same attributes are no ambiguity: the nearer is named (the second
+  // red, 3.5 degrees of hue away, is within the ambiguity of the first).
+  std::vector<ObjectModel> twins = {cube("red", kRed), cube("red", Rgb{200, 40, 30})};
   twins[1].name = "cube_red_2";
   const std::vector<ModelShape> t = shapes(twins);
   SegmentShape redder = as_segment(t[0]);

@@ -46,7 +46,9 @@ struct LinemodSourceOptions {
   /// A recognition's orientation turned, by the least rotation, to stand the model's axis
   /// nearest the world's z along it: a block rests on one of its faces, and a pose tilted
   /// by a template's view or the refinement (29 degrees, seen on a stack) puts its bottom
-  /// below the top it rests on, so `on` fails. Off for objects that lean.
+  /// below the top it rests on, so `on` fails. Off for objects that lean. Only the
+  /// reported recognition is turned, after the segment gate: the detections left for the
+  /// sources after it (FrameContext::detections) keep LINE-MOD's pose.
   bool upright = true;
   /// LINE-MOD&HS only: a recognition stands only where a segment of the frame agrees with
   /// it: its (refined) centre inside a segment's box grown by `segment_margin` metres; the

@@ -60,6 +60,8 @@ struct PerceptionOptions {
   /// LINE-MOD&HS keeps only recognitions a segment of the frame agrees with (position,
   /// size, hue: LinemodSourceOptions::segment_gate).
   bool segment_gate = true;
+  /// Recognitions stood on the face nearest the table (LinemodSourceOptions::upright).
+  bool upright = true;
   /// Segments named by their box, footprint and hue against the recognizer's models
   /// (segment_classifier.h): on by default, after LINE-MOD&HS, for the segments it left
   /// unnamed. Needs a recognizer, for its models.

@@ -36,6 +36,7 @@
 #include "scenekb/engine/option_problems.h"
 #include "scenekb/kb/observations.h"
 #include "scenekb/perception/linemod.h"
+#include "scenekb/perception/linemod_source.h"
 #include "scenekb/perception/source.h"
 
 namespace scenekb::perception {
@@ -58,8 +59,9 @@ struct SegmentClassifierOptions {
   double similarity_floor = 0.95;
   /// The source whose detections (FrameContext::detections) explain a segment, which is
   /// then not classified: one with a detection's centre in its box (grown by
-  /// `explained_margin_m`). Empty: every segment is classified.
-  std::string unless_recognized_by = "linemod_hs";
+  /// `explained_margin_m`). Empty, or on a frame where that source did not run (sources at
+  /// their own rates), every segment is classified.
+  std::string unless_recognized_by = std::string(LinemodSource::kHsName);
   double explained_margin_m = 0.01;
 
   bool operator==(const SegmentClassifierOptions&) const = default;
@@ -77,9 +79,10 @@ struct ModelShape {
 };
 /// Of a model: its extents, the convex hull of its mesh's vertices seen from above, and the
 /// mean colour of its vertices (or its `rgb` when they have none).
-ModelShape model_shape(const ObjectModel& model);
+[[nodiscard]] ModelShape model_shape(const ObjectModel& model);
 
-/// What the classifier compares of a segment (the same measures).
+/// What the classifier compares of a segment (the same measures; the footprint's longer
+/// side first).
 struct SegmentShape {
   Eigen::Vector2d footprint = Eigen::Vector2d::Zero();
   double height = 0;
@@ -90,8 +93,8 @@ struct SegmentShape {
 /// How far a segment is from a model, as a fraction of the tolerances: the largest of its
 /// measures' misfits (1 at the edge of a tolerance); infinite when one has a hue and the
 /// other has none.
-double misfit(const SegmentShape& segment, const ModelShape& model,
-              const SegmentClassifierOptions& options);
+[[nodiscard]] double misfit(const SegmentShape& segment, const ModelShape& model,
+                            const SegmentClassifierOptions& options);
 
 struct SegmentClass {
   std::size_t model = 0;  // index into the models
@@ -99,10 +102,10 @@ struct SegmentClass {
 };
 /// The model the segment is, if one fits unambiguously. `models[k]` is model_shape of
 /// `objects[k]`, whose attributes say which models are alike.
-std::optional<SegmentClass> classify(const SegmentShape& segment,
-                                     const std::vector<ModelShape>& models,
-                                     const std::vector<ObjectModel>& objects,
-                                     const SegmentClassifierOptions& options);
+[[nodiscard]] std::optional<SegmentClass> classify(const SegmentShape& segment,
+                                                   const std::vector<ModelShape>& models,
+                                                   const std::vector<ObjectModel>& objects,
+                                                   const SegmentClassifierOptions& options);
 
 class SegmentClassifier : public Source {
  public:
@@ -115,7 +118,7 @@ class SegmentClassifier : public Source {
 
   [[nodiscard]] std::string name() const override { return name_; }
   /// Recognitions of the segments a source before it found in this frame; none when no
-  /// source segmented it.
+  /// source segmented it (and so no table was fitted).
   std::vector<kb::Observation> observe(FrameContext& context) override;
 
  private:
