@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "clusters.h"
 #include "hidden_bottoms.h"
@@ -72,12 +73,17 @@ std::vector<FoundSegment> segment_objects(const Cloud::Ptr& cloud, const RgbdFra
   // column of the centroid, x / z (camera x alone orders near and far ones wrongly). A
   // cloud in some other frame may put a centroid at z <= 0: x then, so that the order is
   // still a total one.
-  auto column = [](const FoundSegment& s) {
+  // Columns are compared in bands of 0.02 (about a degree of the image): segments one above
+  // the other (a stack seen from the front) fall in one band and go top first, so that the
+  // last bits of a centroid do not swap their ids. (Two runs of one capture in one process
+  // were seen to order a stack's two segments differently; the cause is not yet found.)
+  auto place = [](const FoundSegment& s) {
     const Eigen::Vector3d& c = s.camera_centroid;
-    return c.z() > 1e-9 ? c.x() / c.z() : c.x();
+    const double z = c.z() > 1e-9 ? c.z() : 1.0;
+    return std::pair(std::floor(c.x() / z / 0.02), c.y() / z);
   };
   std::sort(segments.begin(), segments.end(),
-            [&](const FoundSegment& a, const FoundSegment& b) { return column(a) < column(b); });
+            [&](const FoundSegment& a, const FoundSegment& b) { return place(a) < place(b); });
   for (std::size_t k = 0; k < segments.size(); ++k) segments[k].id = static_cast<int>(k) + 1;
   return segments;
 }

@@ -108,7 +108,9 @@ struct Table {
 };
 
 struct FoundSegment {
-  int id = 0;  // 1, 2, ... left to right in the image (by the centroid's x / z)
+  /// 1, 2, ... left to right in the image, by the centroid's x / z in bands of 0.02, and
+  /// within a band top to bottom (y / z).
+  int id = 0;
   /// The observation: an oriented box in the table frame, its point count and mean colour.
   kb::Segment segment;
   /// Mean of its points in the camera frame, metres.
