@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hue.h"
+#include "scenekb/kb/geometry.h"
 
 namespace scenekb::perception {
 
@@ -143,11 +144,11 @@ std::vector<kb::Observation> SegmentClassifier::observe(FrameContext& context) {
   for (const FoundSegment& found : *segments) {
     const kb::Segment& s = found.segment;
     if (s.points < options_.min_points) continue;
-    const Eigen::Quaterniond to_box = s.orientation.normalized().conjugate();
-    const bool is_explained = std::any_of(explained.begin(), explained.end(), [&](const auto& c) {
-      const Eigen::Vector3d local = to_box * (c - s.centroid);
-      return ((local.cwiseAbs() - s.extents / 2).array() <= options_.explained_margin_m).all();
-    });
+    const kb::OrientedBox grown{
+        s.centroid, s.orientation,
+        s.extents + Eigen::Vector3d::Constant(2 * options_.explained_margin_m)};
+    const bool is_explained = std::any_of(explained.begin(), explained.end(),
+                                          [&](const auto& c) { return kb::contains(grown, c); });
     if (is_explained) continue;
 
     footprint.clear();
