@@ -164,22 +164,35 @@ std::size_t seeds_of(const std::vector<TrialResult>& results) {
   return seeds.size();
 }
 
+// Rows of the registration table: after each block, found / right / extra with the
+// exemption and without it.
+std::string registration_rows(const std::string& layout,
+                              const std::vector<const TrialResult*>& with,
+                              const std::vector<const TrialResult*>& without) {
+  std::string md;
+  for (std::size_t n = 1; n <= 6; ++n)
+    md += "| " + layout + " | " + std::to_string(n) + " | " + fixed(mean_at(with, n, found)) +
+          " | " + fixed(mean_at(with, n, right)) + " | " + fixed(mean_at(with, n, extra)) + " | " +
+          fixed(mean_at(without, n, found)) + " | " + fixed(mean_at(without, n, right)) + " | " +
+          fixed(mean_at(without, n, extra)) + " |\n";
+  return md;
+}
+
 Report registration(const std::vector<TrialResult>& results, const std::string& dir) {
   Report rep;
   const auto groups = by_variant(results);
-  rep.markdown =
-      "## Registration (the paper's Fig. 6)\n\nSix touching cubes placed one by one; "
-      "after each, the mean over " +
-      std::to_string(seeds_of(results)) +
-      " seeds of the blocks with a KB object within 3 cm (found), of those with the "
-      "block's type, colour and size (right), and of KB objects in the scene matched "
-      "to no block (extra), with the segmentation exemption and without it.\n\n"
+  const std::string head =
       "| layout | blocks | found | right | extra | found, no exemption | right, no "
       "exemption | extra, no exemption |\n|---|---|---|---|---|---|---|---|\n";
+  std::string ours, papers;
   for (const char* layout : {"horizontal", "away", "towards", "diagonal"}) {
+    const std::string alone = std::string(layout) + " linemod_hs alone";
     const auto* with = trials_of(groups, layout);
     const auto* without = trials_of(groups, std::string(layout) + " no exemption");
-    if (with == nullptr || without == nullptr) continue;
+    const auto* alone_with = trials_of(groups, alone);
+    const auto* alone_without = trials_of(groups, alone + " no exemption");
+    if (with == nullptr || without == nullptr || alone_with == nullptr || alone_without == nullptr)
+      continue;
     sp::Plot plot;
     plot.title = std::string("Registration, ") + layout + " row";
     plot.x_label = "blocks placed";
@@ -188,26 +201,39 @@ Report registration(const std::vector<TrialResult>& results, const std::string& 
     sp::PlotSeries ideal{"every block", {150, 150, 150}, {}, true};
     sp::PlotSeries found_with{"found", {30, 90, 200}, {}, false};
     sp::PlotSeries right_with{"found, right attributes", {30, 160, 60}, {}, false};
-    sp::PlotSeries found_without{"found, no segmentation exemption", {200, 40, 40}, {}, true};
     sp::PlotSeries extra_with{"extra objects", {230, 150, 20}, {}, false};
+    sp::PlotSeries found_alone{"found, LINE-MOD&HS alone", {200, 40, 40}, {}, false};
+    sp::PlotSeries found_alone_without{
+        "found, LINE-MOD&HS alone, no segmentation exemption", {200, 40, 40}, {}, true};
     for (std::size_t n = 1; n <= 6; ++n) {
       const double x = static_cast<double>(n);
       ideal.points.emplace_back(x, x);
       found_with.points.emplace_back(x, mean_at(*with, n, found));
       right_with.points.emplace_back(x, mean_at(*with, n, right));
-      found_without.points.emplace_back(x, mean_at(*without, n, found));
       extra_with.points.emplace_back(x, mean_at(*with, n, extra));
-      rep.markdown +=
-          std::string("| ") + layout + " | " + std::to_string(n) + " | " +
-          fixed(mean_at(*with, n, found)) + " | " + fixed(mean_at(*with, n, right)) + " | " +
-          fixed(mean_at(*with, n, extra)) + " | " + fixed(mean_at(*without, n, found)) + " | " +
-          fixed(mean_at(*without, n, right)) + " | " + fixed(mean_at(*without, n, extra)) + " |\n";
+      found_alone.points.emplace_back(x, mean_at(*alone_with, n, found));
+      found_alone_without.points.emplace_back(x, mean_at(*alone_without, n, found));
     }
-    plot.series = {ideal, found_with, right_with, found_without, extra_with};
+    ours += registration_rows(layout, *with, *without);
+    papers += registration_rows(layout, *alone_with, *alone_without);
+    plot.series = {ideal, found_with, right_with, extra_with, found_alone, found_alone_without};
     const std::string file = std::string("registration_") + layout + ".png";
     sp::write_plot((std::filesystem::path(dir) / file).string(), plot);
     rep.plots.push_back(file);
   }
+  rep.markdown =
+      "## Registration (the paper's Fig. 6)\n\nSix touching cubes placed one by one; "
+      "after each, the mean over " +
+      std::to_string(seeds_of(results)) +
+      " seeds of the blocks with a KB object within 3 cm (found), of those with the "
+      "block's type, colour and size (right), and of KB objects in the scene matched "
+      "to no block (extra), with the segmentation exemption and without it.\n\n"
+      "### With the segment classifier (scenekb's perception)\n\n" +
+      head + ours +
+      "\n### LINE-MOD&HS alone (the paper's perception)\n\nThe segment classifier off: "
+      "only LINE-MOD&HS names blocks, so a block it does not recognise is kept, if at all, "
+      "by the segmentation exemption alone.\n\n" +
+      head + papers;
   rep.markdown += evidence_table(results) + failures(results);
   rep.csv = csv_rows(results);
   return rep;
@@ -302,6 +328,7 @@ Report identity(const std::vector<TrialResult>& results, const std::string& /*di
       int own = 0, other = 0, fresh = 0, none = 0, unregistered = 0;
     };
     std::map<std::string, Outcome> outcomes;
+    std::string lost;  // one line per return that did not get its own id, to trace it
     for (const TrialResult* t : trials) {
       std::map<std::string, std::string> registered;
       bool removed = false;
@@ -316,16 +343,22 @@ Report identity(const std::vector<TrialResult>& results, const std::string& /*di
         for (const std::string& name : s.placed) {
           Outcome& o = outcomes[name];
           const sp::BlockMatch* b = s.score.block(name);
+          const std::string where = "- seed " + std::to_string(t->trial.seed) + ", step " +
+                                    std::to_string(k + 1) + ", " + name;
           if (registered.count(name) == 0) {
             ++o.unregistered;
+            lost += where + ": never had an id before it was removed\n";
           } else if (b == nullptr || !b->kb_id) {
             ++o.none;
+            lost += where + " (was " + registered[name] + "): no KB object within 3 cm\n";
           } else if (*b->kb_id == registered[name]) {
             ++o.own;
           } else {
             const bool another = std::any_of(registered.begin(), registered.end(),
                                              [&](const auto& r) { return r.second == *b->kb_id; });
             ++(another ? o.other : o.fresh);
+            lost += where + " (was " + registered[name] + "): got " + *b->kb_id +
+                    (another ? ", another object's\n" : ", a new id\n");
           }
         }
       }
@@ -350,7 +383,7 @@ Report identity(const std::vector<TrialResult>& results, const std::string& /*di
         "|---|---|---|---|---|---|\n";
     rep.markdown += rows;
     rep.markdown += row("all", total);
-    rep.markdown += "\n";
+    rep.markdown += lost.empty() ? "\n" : "\nReturns without their own id:\n\n" + lost + "\n";
   }
   rep.markdown += evidence_table(results) + failures(results);
   rep.csv = csv_rows(results);

@@ -84,6 +84,7 @@ TrialResult run_trial(const Trial& trial, const TrialSetup& setup) {
     kb::WorldModel model(rule_variant_path(trial, setup));
     sp::EpisodeOptions options;
     options.perception.threshold = trial.threshold;
+    options.perception.segment_classifier.enabled = trial.segment_classifier;
     options.recognizer = setup.recognizer;
     sp::Episode episode(std::move(scenario), options);
     const sp::Scenario& s = episode.scenario();

@@ -88,15 +88,19 @@ std::string Trial::name() const {
 std::vector<Trial> registration_trials(const TrialInputs& in) {
   std::vector<Trial> out;
   for (const char* layout : {"horizontal", "away", "towards", "diagonal"}) {
-    for (bool exemption : {true, false}) {
-      for (std::uint64_t seed : in.seeds) {
-        Trial t;
-        t.experiment = "registration";
-        t.variant = std::string(layout) + (exemption ? "" : " no exemption");
-        t.seed = seed;
-        t.scenario = row(in, seed, layout, "");
-        t.segmentation_exemption = exemption;
-        out.push_back(std::move(t));
+    for (bool classifier : {true, false}) {
+      for (bool exemption : {true, false}) {
+        for (std::uint64_t seed : in.seeds) {
+          Trial t;
+          t.experiment = "registration";
+          t.variant = std::string(layout) + (classifier ? "" : " linemod_hs alone") +
+                      (exemption ? "" : " no exemption");
+          t.seed = seed;
+          t.scenario = row(in, seed, layout, "");
+          t.segmentation_exemption = exemption;
+          t.segment_classifier = classifier;
+          out.push_back(std::move(t));
+        }
       }
     }
   }

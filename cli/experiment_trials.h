@@ -16,6 +16,9 @@ struct Trial {
   std::uint64_t seed = 0;
   std::string scenario;  // the scenario's YAML text
   bool segmentation_exemption = true;
+  /// Whether the segment classifier names segments after LINE-MOD&HS (off: the paper's
+  /// perception, LINE-MOD&HS alone).
+  bool segment_classifier = true;
   double threshold = 0.95;  // LINE-MOD's, and the rule file's min_similarity with it
   /// For file names: "registration-horizontal_no_exemption-seed100".
   [[nodiscard]] std::string name() const;
@@ -30,7 +33,8 @@ struct TrialInputs {
 
 /// Rows of six touching cubes, placed one by one: across the camera's view (horizontal),
 /// going away from it, coming towards it, and a diagonal touching at the corners; each with
-/// and without the segmentation exemption.
+/// and without the segmentation exemption, and each of those with the segment classifier and
+/// with LINE-MOD&HS alone (variants "... linemod_hs alone"), the paper's perception.
 std::vector<Trial> registration_trials(const TrialInputs& in);
 /// A stack of six cubes, placed one on the other.
 std::vector<Trial> stack_trials(const TrialInputs& in);

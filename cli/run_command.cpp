@@ -111,6 +111,9 @@ class RunCommand : public Command {
     app.add_option("--threshold", threshold_, "LINE-MOD's least similarity, 0..1")
         ->capture_default_str()
         ->check(kFiniteNumber);
+    app.add_flag("--no-classifier", no_classifier_,
+                 "LINE-MOD&HS alone names blocks: the segment classifier off (the paper's "
+                 "perception)");
     app.add_flag("--json", json_,
                  "one JSON object per frame: replay's schema (step, t, objects, relations, in, "
                  "out) with frame, observations and the truth");
@@ -139,6 +142,7 @@ class RunCommand : public Command {
   int run(Io& io) override {
     sp::EpisodeOptions options;
     options.perception.threshold = threshold_;
+    options.perception.segment_classifier.enabled = !no_classifier_;
     require_valid(options.perception.validate(), {{"threshold", "--threshold"}}, io.err);
     if (rate_hz_ && !(*rate_hz_ > 0 && *rate_hz_ <= 1000)) {
       io.err << "scenekb: error: --rate must be within 0 < HZ <= 1000, not " << *rate_hz_ << "\n";
@@ -348,6 +352,7 @@ class RunCommand : public Command {
   std::optional<double> rate_hz_;
   double threshold_ = 0.95;
   bool json_ = false;
+  bool no_classifier_ = false;
   std::string record_;
   std::string out_dir_;
   std::string templates_;

@@ -64,9 +64,10 @@ int count(const perception::Scenario& s) {
   return n;
 }
 
-TEST_F(Experiment, RegistrationRowsAreSixTouchingCubesInFourLayoutsWithAndWithoutTheExemption) {
+TEST_F(Experiment,
+       RegistrationRowsAreSixTouchingCubesInFourLayoutsWithAndWithoutTheExemptionAndTheClassifier) {
   const std::vector<Trial> trials = registration_trials(inputs());
-  ASSERT_EQ(trials.size(), 4U * 2U * 3U);
+  ASSERT_EQ(trials.size(), 4U * 4U * 3U);
   for (const perception::Scenario& s : scenarios(trials)) {
     ASSERT_EQ(count<perception::Place>(s), 6);
     // Touching: each block 5 to 5.3 cm from the one before; a diagonal corner to corner,
@@ -78,8 +79,18 @@ TEST_F(Experiment, RegistrationRowsAreSixTouchingCubesInFourLayoutsWithAndWithou
       EXPECT_TRUE((d > 0.05 && d < 0.053) || (d > 0.069 && d < 0.076)) << s.path << " " << d;
     }
   }
-  EXPECT_FALSE(trials[3].segmentation_exemption);  // the second variant of a layout
+  // A layout's variants, three seeds each: both sources with and without the exemption,
+  // then LINE-MOD&HS alone (the paper's perception) with and without it.
+  EXPECT_FALSE(trials[3].segmentation_exemption);
+  EXPECT_TRUE(trials[3].segment_classifier);
   EXPECT_EQ(trials[3].variant, "horizontal no exemption");
+  EXPECT_TRUE(trials[6].segmentation_exemption);
+  EXPECT_FALSE(trials[6].segment_classifier);
+  EXPECT_EQ(trials[6].variant, "horizontal linemod_hs alone");
+  EXPECT_FALSE(trials[9].segmentation_exemption);
+  EXPECT_FALSE(trials[9].segment_classifier);
+  EXPECT_EQ(trials[9].variant, "horizontal linemod_hs alone no exemption");
+  EXPECT_EQ(trials[12].variant, "away");
 }
 
 TEST_F(Experiment, StacksPutEachCubeOnTheOneBelow) {

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -201,6 +202,27 @@ TEST_F(Run, CommandLineOverridesTheScenariosRateAndSeed) {
   const std::string seven = out_;
   ASSERT_EQ(run_episode({"--json", "--rate", "1", "--seed", "7"}), 0) << err_;
   EXPECT_EQ(out_, seven);  // repeated exactly
+}
+
+TEST_F(Run, NoClassifierLeavesLineModHsAloneToNameBlocks) {
+  const auto sources = [&](const std::string& record) {
+    std::map<std::string, int> out;
+    std::ifstream in(record);
+    for (std::string line; std::getline(in, line);) {
+      const Json j = Json::parse(line);
+      for (const char* kind : {"recognition", "segment"})
+        if (j.contains(kind)) ++out[j[kind]["source"].get<std::string>()];
+    }
+    return out;
+  };
+  ASSERT_EQ(run_episode({"--record", path("both.jsonl")}), 0) << err_;
+  ASSERT_EQ(run_episode({"--record", path("alone.jsonl"), "--no-classifier"}), 0) << err_;
+  const std::map<std::string, int> both = sources(path("both.jsonl")),
+                                   alone = sources(path("alone.jsonl"));
+  EXPECT_GT(both.count("segment_classifier"), 0U);
+  EXPECT_EQ(alone.count("segment_classifier"), 0U);
+  EXPECT_GT(alone.count("linemod_hs"), 0U);
+  EXPECT_GT(alone.count("segmentation"), 0U);
 }
 
 TEST_F(Run, BadRatesAndThresholdsAreUsageErrors) {

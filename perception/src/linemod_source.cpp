@@ -53,7 +53,9 @@ Eigen::Vector2d sorted_footprint(const Eigen::Vector3d& extents) {
 
 // Whether a segment of the frame agrees with the detection: the segment holds its centre
 // (its box grown by the margin); the model's footprint is not wider than the segment's by
-// more than the margin (a large cube's match over a small one's segment); a segment
+// more than the margin (a large cube's match over a small one's segment), nor the segment
+// taller than the model by more (a small cube's match on a large one's top: LINE-MOD's
+// edges of a small cube nearer the camera are a large one's farther away); a segment
 // no wider than the model has the model centred on it (within twice the margin: a match
 // straddling two touching blocks is not); the model's footprint, where the detection puts
 // it, mostly over the segment's (a segment that took in a sliver of its neighbour is wider
@@ -67,12 +69,17 @@ bool segment_agrees(const Detection& d, const ObjectModel& model,
   const Eigen::Quaterniond model_orientation(table_from_model.linear());
   const Hsv model_hsv = hsv_of(model.rgb[0], model.rgb[1], model.rgb[2]);
   const Eigen::Vector2d model_footprint = sorted_footprint(model.extents);
+  // The model's extent along the table's normal, on the face the detection nearly stands it.
+  Eigen::Index up = 0;
+  table_from_model.linear().row(2).cwiseAbs().maxCoeff(&up);
+  const double model_height = model.extents[up];
   for (const FoundSegment& f : segments) {
     const kb::Segment& s = f.segment;
     const Eigen::Vector3d local = s.orientation.normalized().conjugate() * (centre - s.centroid);
     if (((local.cwiseAbs() - s.extents / 2).array() > o.segment_margin).any()) continue;
     const Eigen::Vector2d segment_footprint = sorted_footprint(s.extents);
     if (((model_footprint - segment_footprint).array() > o.segment_margin).any()) continue;
+    if (s.extents.z() - model_height > o.segment_margin) continue;
     const bool model_sized =
         ((segment_footprint - model_footprint).array() <= 2 * o.segment_margin).all();
     if (model_sized && local.head<2>().norm() > 2 * o.segment_margin) continue;

@@ -225,41 +225,67 @@ TEST(PerceptionRunner, TheSegmentGateDropsRecognitionsOfANeighboursColour) {
   EXPECT_EQ(wrong(gated), 0);
 }
 
-// A segment that took in a sliver of its neighbour is wider than its block, and a match on the
-// neighbour can have its centre in it. The gate asks for most of the model's footprint over
-// the segment's: here a segment reported 1.6 cm off the block holds the match's centre, is
-// of its size and hue, but shares only 68 % of its footprint.
-class OffsetSegment : public Source {
+// A segment planted where the test says, red, of the given extents (table frame).
+class PlantedSegment : public Source {
  public:
-  [[nodiscard]] std::string name() const override { return "offset_segment"; }
+  PlantedSegment(Eigen::Vector3d centre, Eigen::Vector3d extents)
+      : centre_(std::move(centre)), extents_(std::move(extents)) {}
+  [[nodiscard]] std::string name() const override { return "planted_segment"; }
   std::vector<kb::Observation> observe(FrameContext& context) override {
     const Eigen::Isometry3d table_from_world =
         context.table()->table_from_camera * context.world_from_camera().inverse();
     FoundSegment f;
-    f.segment.centroid = table_from_world * Eigen::Vector3d(0.0, 0.016, kEdge / 2);
+    f.segment.centroid = table_from_world * centre_;
     f.segment.orientation = Eigen::Quaterniond(table_from_world.linear());
-    f.segment.extents = Eigen::Vector3d(kEdge, kEdge, kEdge);
+    f.segment.extents = extents_;
     f.segment.points = 1000;
     f.segment.hsv = Eigen::Vector3d(0, 0.85, 0.78);  // red
     context.add_segments({f});
     return {};
   }
+
+ private:
+  Eigen::Vector3d centre_, extents_;
 };
 
+// The red block's recognitions LINE-MOD&HS keeps with a planted segment the only one of
+// the frame (there are no pixels to search around it).
+std::size_t gated_recognitions(const RenderedFrame& f, LinemodSourceOptions hs,
+                               const Eigen::Vector3d& centre, const Eigen::Vector3d& extents) {
+  hs.recognize_around_segments = false;
+  Perception p;
+  p.add(std::make_unique<PlantedSegment>(centre, extents));
+  p.add(std::make_unique<LinemodSource>(recognizer(), hs));
+  return all_of_kind<kb::Recognition>(p.process(f.frame, f.camera, 0.0).observations).size();
+}
+
+// A segment that took in a sliver of its neighbour is wider than its block, and a match on the
+// neighbour can have its centre in it. The gate asks for most of the model's footprint over
+// the segment's: here a segment reported 1.6 cm off the block holds the match's centre, is
+// of its size and hue, but shares only 68 % of its footprint.
 TEST(PerceptionRunner, TheSegmentGateDropsAMatchMostlyOutsideEverySegment) {
   const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
-  const auto recognitions = [&](double overlap) {
-    PerceptionOptions o = with_threshold();
-    LinemodSourceOptions hs = o.linemod_source(true);
-    hs.segment_overlap = overlap;
-    hs.recognize_around_segments = false;  // the segment has no pixels to search around
-    Perception p;
-    p.add(std::make_unique<OffsetSegment>());
-    p.add(std::make_unique<LinemodSource>(recognizer(), hs));
-    return all_of_kind<kb::Recognition>(p.process(f.frame, f.camera, 0.0).observations).size();
+  const Eigen::Vector3d off(0.0, 0.016, kEdge / 2), cube(kEdge, kEdge, kEdge);
+  LinemodSourceOptions hs = with_threshold().linemod_source(true);
+  hs.segment_overlap = 0.0;
+  EXPECT_EQ(gated_recognitions(f, hs, off, cube), 1U);  // the centre, size and hue tests keep it
+  hs.segment_overlap = LinemodSourceOptions{}.segment_overlap;
+  EXPECT_EQ(gated_recognitions(f, hs, off, cube), 0U);
+}
+
+// LINE-MOD cannot tell a small cube near the camera from a large one farther away: on a
+// large block's top, a small block's match of its colour passes every footprint test. A
+// segment taller than the model by more than the margin is not the model's.
+TEST(PerceptionRunner, TheSegmentGateDropsAModelShorterThanTheSegment) {
+  const RenderedFrame f = render({{block_at({0.0, 0.0, kEdge / 2}, 0.0), kRed}});
+  const LinemodSourceOptions hs = with_threshold().linemod_source(true);
+  const auto with_height = [&](double h) {
+    return gated_recognitions(f, hs, {0.0, 0.0, h / 2}, {kEdge, kEdge, h});
   };
-  EXPECT_EQ(recognitions(0.0), 1U);  // the centre, size and hue tests alone keep it
-  EXPECT_EQ(recognitions(LinemodSourceOptions{}.segment_overlap), 0U);
+  EXPECT_EQ(with_height(kEdge), 1U);
+  EXPECT_EQ(with_height(kEdge + 0.9 * hs.segment_margin), 1U);
+  EXPECT_EQ(with_height(kEdge - 0.02), 1U);  // a block seen over another keeps its top only
+  EXPECT_EQ(with_height(kEdge + 0.02), 0U);  // a 7 cm block's segment
 }
 
 // A pose tilted off a face is stood back on it, its turn about the vertical kept.

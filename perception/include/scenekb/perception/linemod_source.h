@@ -52,7 +52,9 @@ struct LinemodSourceOptions {
   bool upright = true;
   /// LINE-MOD&HS only: a recognition stands only where a segment of the frame agrees with
   /// it: its (refined) centre inside a segment's box grown by `segment_margin` metres; the
-  /// model's footprint no wider than the segment's by more than the margin; on a
+  /// model's footprint no wider than the segment's by more than the margin, and the
+  /// segment no taller than the model by more (a small cube's match on a large one's top;
+  /// a segment may be shorter than its model, the object's foot hidden behind another); on a
   /// segment no wider than the model, the centre within twice the margin of the segment's;
   /// the model's footprint, at the detection's pose, and the segment's sharing at least
   /// `segment_overlap` of the smaller one's area (kb::footprint_overlap); and the segment's
