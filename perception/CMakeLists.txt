@@ -15,6 +15,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs rgbd)
 
 add_library(scenekb_perception
   src/clusters.cpp
+  src/convex_grouping.cpp
   src/convex_outline.cpp
   src/cv_images.cpp
   src/distinct_templates.cpp

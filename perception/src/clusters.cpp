@@ -11,6 +11,7 @@
 #include <pcl/segmentation/supervoxel_clustering.h>
 #include <boost/pending/disjoint_sets.hpp>
 
+#include "convex_grouping.h"
 #include "hue.h"
 #include "tiling_consensus.h"
 
@@ -80,15 +81,16 @@ bool hues_differ(const pcl::PointXYZRGBA& a, const pcl::PointXYZRGBA& b,
 
 using SupervoxelMap = std::map<std::uint32_t, pcl::Supervoxel<Point>::Ptr>;
 
-// LCCP whose grouping also stops at edges of strong hue contrast. The cut clears the edge's
-// `is_valid`, which LCCP's grouping follows, after LCCP has set it from convexity and before
-// the grouping, so that its last step still merges a part too small to stand alone (a strip
-// of printed colour, say) into its largest neighbour, across a colour edge too. The steps
-// are LCCPSegmentation::segment()'s, with the cut added. `is_convex` is left alone: with a
-// k-factor above 0 (we use 0) a cut edge would still count as convex support.
+// LCCP's convexity test of the supervoxel graph's edges, with edges of strong hue contrast
+// cut too. The cut clears the edge's `is_valid` after LCCP has set it from convexity, so
+// that the grouping's last step still merges a part too small to stand alone (a strip of
+// printed colour, say) into its largest neighbour, across a colour edge too. The grouping
+// itself is ours (group_convex: LCCP's, in an order of the graph's, not of addresses).
+// `is_convex` is left alone: with a k-factor above 0 (we use 0) a cut edge would still
+// count as convex support.
 class ColorAwareLccp : public pcl::LCCPSegmentation<Point> {
  public:
-  void segment_with_color_cuts(const SegmenterOptions& options) {
+  void classify_edges(const SegmenterOptions& options) {
     calculateConvexConnections(sv_adjacency_list_);
     if (options.color_split_hue_deg > 0)
       for (auto [edge, end] = boost::edges(sv_adjacency_list_); edge != end; ++edge) {
@@ -99,9 +101,6 @@ class ColorAwareLccp : public pcl::LCCPSegmentation<Point> {
           sv_adjacency_list_[*edge].is_valid = false;
       }
     applyKconvexity(k_factor_);
-    doGrouping();
-    grouping_data_valid_ = true;
-    mergeSmallSegments();
   }
 
   // The supervoxel graph's edges, with supervoxels numbered by `index` (label -> 0..n-1). An
@@ -180,26 +179,24 @@ Tiling convex_split(pcl::SupervoxelClustering<Point>& supervoxels, const Supervo
   lccp.setSmoothnessCheck(true, static_cast<float>(options.voxel_resolution),
                           static_cast<float>(options.seed_resolution), 0.1F);
   lccp.setKFactor(0);
-  const auto min_voxels = static_cast<std::uint32_t>(
-      std::max(1.0, options.min_segment_share * static_cast<double>(voxels.size())));
-  lccp.setMinSegmentSize(min_voxels);
   lccp.setInputSupervoxels(voxels, adjacency);
-  lccp.segment_with_color_cuts(options);
+  lccp.classify_edges(options);
 
   std::map<std::uint32_t, int> index;  // supervoxel label -> 0..n-1
   for (const auto& [label, voxel] : voxels) index.emplace(label, static_cast<int>(index.size()));
   Tiling t;
   t.edges = lccp.edges(index, options);
+  const auto min_voxels = static_cast<std::size_t>(
+      std::max(1.0, options.min_segment_share * static_cast<double>(voxels.size())));
+  const std::vector<int> part_of = group_convex(voxels.size(), t.edges, min_voxels);
   pcl::PointCloud<pcl::PointXYZL>::Ptr labelled = supervoxels.getLabeledCloud();
   t.supervoxel.reserve(labelled->size());
+  t.part.reserve(labelled->size());
   for (const pcl::PointXYZL& p : *labelled) {
     const auto found = index.find(p.label);
     t.supervoxel.push_back(found == index.end() ? -1 : found->second);
+    t.part.push_back(found == index.end() ? -1 : part_of[static_cast<std::size_t>(found->second)]);
   }
-  lccp.relabelCloud(*labelled);
-  t.part.reserve(labelled->size());
-  for (const pcl::PointXYZL& p : *labelled)
-    t.part.push_back(p.label == 0 ? -1 : static_cast<int>(p.label));
   return t;
 }
 

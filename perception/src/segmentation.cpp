@@ -75,8 +75,7 @@ std::vector<FoundSegment> segment_objects(const Cloud::Ptr& cloud, const RgbdFra
   // still a total one.
   // Columns are compared in bands of 0.02 (about a degree of the image): segments one above
   // the other (a stack seen from the front) fall in one band and go top first, so that the
-  // last bits of a centroid do not swap their ids. (Two runs of one capture in one process
-  // were seen to order a stack's two segments differently; the cause is not yet found.)
+  // last bits of a centroid do not swap their ids.
   auto place = [](const FoundSegment& s) {
     const Eigen::Vector3d& c = s.camera_centroid;
     const double z = c.z() > 1e-9 ? c.z() : 1.0;

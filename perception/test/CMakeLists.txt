@@ -1,7 +1,7 @@
 # Real-data tests find ../shared/data (or $SCENEKB_DATA) at run time and skip when it is absent.
 set(SCENEKB_PERCEPTION_TESTS annotation_test bop_test hidden_bottoms_test episode_score_test convex_outline_test cv_images_test detection_score_test
     distinct_templates_test hull_candidates_test linemod_region_test linemod_test mesh_test model_file_test pcd_test scenario_test perception_test pose_refinement_test
-    segment_classifier_test segmentation_test synthetic_camera_test tiling_consensus_test mosd_relations_test
+    segment_classifier_test segmentation_test synthetic_camera_test tiling_consensus_test convex_grouping_test mosd_relations_test
     mosd_segmentation_test)
 foreach(test ${SCENEKB_PERCEPTION_TESTS})
   add_executable(${test} ${test}.cpp)
@@ -13,8 +13,8 @@ foreach(test ${SCENEKB_PERCEPTION_TESTS})
   scenekb_add_gtest(${test})
 endforeach()
 # These test internal pieces of perception, whose headers are not public.
-foreach(test convex_outline_test cv_images_test distinct_templates_test hull_candidates_test
-             linemod_region_test tiling_consensus_test)
+foreach(test convex_grouping_test convex_outline_test cv_images_test distinct_templates_test
+             hull_candidates_test linemod_region_test tiling_consensus_test)
   target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 endforeach()
 # cv_images.h and distinct_templates.h speak OpenCV; the hull filter is checked against

@@ -4,7 +4,10 @@
 // (perception/bench/mosd_report prints them).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -39,6 +42,40 @@ TEST(MosdSegmentation, TheTablePlaneIsTheTablesLabelledPointsInEveryCapture) {
     const SegmentationScore score = score_segmentation(s, input.frame, input.labels);
     EXPECT_GE(score.table_precision, 0.98);
     EXPECT_GE(score.table_recall, 0.99);
+  }
+}
+
+// The parts of a segmentation, each as its sorted point indices, in id order.
+std::vector<std::vector<int>> parts_of(const Segmentation& s) {
+  std::vector<std::vector<int>> out;
+  for (const FoundSegment& f : s.segments) {
+    out.push_back(f.indices);
+    std::sort(out.back().begin(), out.back().end());
+  }
+  return out;
+}
+
+// PCL's LCCP ordered its supervoxels by heap address, so a second run in one process, on a
+// heap the first left otherwise, could part a cluster differently (learn20's stack, under
+// ASan). Between the runs here, thousands of small blocks are allocated and freed in a
+// shuffled order, as another run would leave the heap. glibc's allocator gave LCCP's
+// vertices ascending addresses all the same: with LCCP's grouping, this test failed on
+// learn20 under valgrind, not in a plain build (CI's ASan build runs it too; ASan is where
+// the defect was first seen).
+TEST(MosdSegmentation, EveryCaptureSegmentedTwiceInOneProcessGivesTheSamePartsPointForPoint) {
+  const auto data = testing::shared_data();
+  if (!data) GTEST_SKIP() << testing::kNoDataMessage;
+  std::mt19937 rng(3);
+  for (const auto& file : captures(*data)) {
+    SCOPED_TRACE(file.string());
+    const LabelledFrame input = read_pcd(file.string());
+    const std::vector<std::vector<int>> first = parts_of(segment_tabletop(input.frame));
+    std::vector<std::unique_ptr<char[]>> blocks;
+    for (int k = 0; k < 20000; ++k)
+      blocks.push_back(std::make_unique<char[]>(static_cast<std::size_t>(48 + (k % 5) * 16)));
+    std::shuffle(blocks.begin(), blocks.end(), rng);
+    blocks.resize(blocks.size() / 2);
+    EXPECT_EQ(parts_of(segment_tabletop(input.frame)), first);
   }
 }
 
