@@ -25,6 +25,7 @@ TEST(GroupConvex, TheOrderOfTheEdgesDoesNotChangeTheParts) {
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> v(0, 199), coin(0, 3);
   std::vector<Tiling::Edge> e;
+  e.reserve(400);
   for (int k = 0; k < 400; ++k) e.push_back({v(rng), v(rng), coin(rng) != 0, false});
   const std::vector<int> reference = group_convex(200, e, 3);
   for (int trial = 0; trial < 20; ++trial) {

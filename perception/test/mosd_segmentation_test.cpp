@@ -71,6 +71,7 @@ TEST(MosdSegmentation, EveryCaptureSegmentedTwiceInOneProcessGivesTheSamePartsPo
     const LabelledFrame input = read_pcd(file.string());
     const std::vector<std::vector<int>> first = parts_of(segment_tabletop(input.frame));
     std::vector<std::unique_ptr<char[]>> blocks;
+    blocks.reserve(20000);
     for (int k = 0; k < 20000; ++k)
       blocks.push_back(std::make_unique<char[]>(static_cast<std::size_t>(48 + (k % 5) * 16)));
     std::shuffle(blocks.begin(), blocks.end(), rng);
