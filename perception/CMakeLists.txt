@@ -25,6 +25,7 @@ add_library(scenekb_perception
   src/images.cpp
   src/frame_context.cpp
   src/hidden_bottoms.cpp
+  src/hidden_middles.cpp
   src/linemod.cpp
   src/linemod_source.cpp
   src/linemod_region.cpp
@@ -42,6 +43,7 @@ add_library(scenekb_perception
   src/pose_refinement.cpp
   src/pcl_cloud.cpp
   src/tiling_consensus.cpp
+  src/visibility.cpp
   src/rgbd_frame.cpp
   src/scenario.cpp
   src/scenario_state.cpp

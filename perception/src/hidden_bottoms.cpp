@@ -4,24 +4,13 @@
 #include <cmath>
 
 #include "scenekb/kb/geometry.h"
+#include "visibility.h"
 
 namespace scenekb::perception::detail {
 
 namespace {
 
 constexpr std::size_t kMaxSamples = 400;  // of a footprint: enough to take shares of
-
-// Who owns each pixel: a segment (its index + 1), the table (-1), or nothing (0).
-std::vector<int> owners(const RgbdFrame& frame, const Table& table,
-                        const std::vector<FoundSegment>& segments) {
-  std::vector<int> owner(frame.points.size(), 0);
-  for (int i : table.inliers)
-    if (i >= 0 && static_cast<std::size_t>(i) < owner.size()) owner[i] = -1;
-  for (std::size_t k = 0; k < segments.size(); ++k)
-    for (int i : segments[k].indices)
-      if (i >= 0 && static_cast<std::size_t>(i) < owner.size()) owner[i] = static_cast<int>(k) + 1;
-  return owner;
-}
 
 kb::OrientedBox box_of(const kb::Segment& s) { return {s.centroid, s.orientation, s.extents}; }
 
@@ -50,8 +39,7 @@ void complete_hidden_bottoms(const RgbdFrame& frame, const Table& table,
                              std::vector<FoundSegment>& segments, double step,
                              double surface_tolerance, double stop_share) {
   if (!frame.organized() || !frame.intrinsics || segments.empty()) return;
-  const Intrinsics& camera = *frame.intrinsics;
-  const std::vector<int> owner = owners(frame, table, segments);
+  const std::vector<int> owner = pixel_owners(frame, table, segments);
   const Eigen::Isometry3d camera_from_table = table.table_from_camera.inverse();
   for (std::size_t k = 0; k < segments.size(); ++k) {
     kb::Segment& s = segments[k].segment;
@@ -74,23 +62,15 @@ void complete_hidden_bottoms(const RgbdFrame& frame, const Table& table,
       const double h = std::max(bottom - level * step, 0.0);
       std::size_t hidden = 0, stops = 0;
       for (const Eigen::Vector2d& xy : footprint) {
-        const Eigen::Vector3d sample = camera_from_table * Eigen::Vector3d(xy.x(), xy.y(), h);
-        const std::optional<Eigen::Vector2d> pixel = camera.project(sample);
-        if (!pixel) continue;
-        const long u = std::lround(pixel->x()), v = std::lround(pixel->y());
-        if (u < 0 || v < 0 || u >= frame.width || v >= frame.height) continue;  // unknown
-        const std::size_t i =
-            static_cast<std::size_t>(v) * frame.width + static_cast<std::size_t>(u);
-        const Eigen::Vector3f& seen = frame.points[i];
-        if (!seen.allFinite()) continue;  // no depth there: unknown
-        const double seen_depth = seen.z(), depth = sample.z();
         // Seen through (free space), or a surface of another object or the table where the
         // sample is: the object ends above. Else the sample is behind something nearer
         // (itself included).
-        const bool seen_through = seen_depth > depth + surface_tolerance;
+        const Look look =
+            look_at(frame, camera_from_table, owner, {xy.x(), xy.y(), h}, surface_tolerance);
+        if (look.sight == Sight::kUnknown) continue;
         const bool on_another =
-            seen_depth >= depth - surface_tolerance && owner[i] != static_cast<int>(k) + 1;
-        ++(seen_through || on_another ? stops : hidden);
+            look.sight == Sight::kSurface && look.owner != static_cast<int>(k) + 1;
+        ++(look.sight == Sight::kThrough || on_another ? stops : hidden);
       }
       const double counted = static_cast<double>(hidden + stops);
       if (counted == 0 || static_cast<double>(stops) >= stop_share * counted) break;

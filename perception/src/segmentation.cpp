@@ -8,6 +8,7 @@
 
 #include "clusters.h"
 #include "hidden_bottoms.h"
+#include "hidden_middles.h"
 #include "pcl_cloud.h"
 #include "segment_box.h"
 #include "segment_objects.h"
@@ -68,7 +69,15 @@ std::vector<FoundSegment> segment_objects(const Cloud::Ptr& cloud, const RgbdFra
   segments.reserve(parts.size());
   for (std::vector<int>& part : parts)
     segments.push_back(describe_segment(frame, table, std::move(part), options));
+  // Pieces are joined before the bottoms are completed (an object lying across a hidden
+  // middle would otherwise be completed down through it, to the table) and again after (the
+  // far end of a box under an object may show its top alone, floating until completed); a
+  // joined segment is described again from its points, and completed again.
+  if (options.join_hidden_middles) join_hidden_middles(frame, table, segments, options);
   if (options.complete_hidden_bottoms) complete_hidden_bottoms(frame, table, segments);
+  if (options.join_hidden_middles && join_hidden_middles(frame, table, segments, options) &&
+      options.complete_hidden_bottoms)
+    complete_hidden_bottoms(frame, table, segments);
   // Reported left to right in the image, so that ids read like the picture: by the image
   // column of the centroid, x / z (camera x alone orders near and far ones wrongly). A
   // cloud in some other frame may put a centroid at z <= 0: x then, so that the order is

@@ -6,7 +6,9 @@
 //
 // Two sets, kept apart: the segmenter's defaults were chosen on the tuning captures (test0,
 // test12, test45), and only then run on the captures of stacks the issue names, which are
-// the reported ones.
+// the reported ones. test22 and test24 (a box whose middle an object lying across it hides,
+// seen as two pieces) were fixed by the hidden-middle join, designed on synthetic scenes
+// (segmentation_test) and then loosened once after test24 (docs/perception-validation.md).
 #include <gtest/gtest.h>
 
 #include <map>
@@ -48,7 +50,7 @@ std::map<int, int> object_of_segments(const Segmentation& s,
 
 class MosdStack : public ::testing::TestWithParam<Scene> {};
 
-TEST_P(MosdStack, SegmentsThroughTheRuleFileGiveTheStacksOnAndOnTableRelations) {
+TEST_P(MosdStack, SegmentsThroughTheRuleFileGiveOneObjectEachAndTheStacksOnAndOnTable) {
   const auto data = testing::shared_data();
   if (!data) GTEST_SKIP() << testing::kNoDataMessage;
   const Scene& scene = GetParam();
@@ -59,6 +61,14 @@ TEST_P(MosdStack, SegmentsThroughTheRuleFileGiveTheStacksOnAndOnTableRelations) 
   kb::WorldModel model(SCENEKB_TABLETOP_RULES);
   const std::vector<SegmentRelation> relations = relate_segments(segmentation, model);
   const std::map<int, int> object = object_of_segments(segmentation, input.labels);
+
+  // One KB object a labelled object: no piece of one (split by occlusion) or fragment is an
+  // object of its own.
+  std::map<int, int> objects_of;  // labelled object -> KB objects made of its segments
+  for (const kb::ObjectState& o : model.objects())
+    for (const FoundSegment& f : segmentation.segments)
+      if ((f.segment.centroid - o.position).norm() < 1e-6) ++objects_of[object.at(f.id)];
+  for (const auto& [labelled, n] : objects_of) EXPECT_EQ(n, 1) << "object " << labelled;
 
   std::set<std::pair<int, int>> on;
   std::set<int> on_table;
@@ -93,6 +103,7 @@ INSTANTIATE_TEST_SUITE_P(ReportedCaptures, MosdStack,
                                            Scene{"test/test20.pcd", {{3, 2}}, {2}},
                                            Scene{"test/test21.pcd", {{3, 2}, {4, 2}}, {2}},
                                            Scene{"test/test22.pcd", {{3, 2}, {2, 4}}, {4}},
+                                           Scene{"test/test24.pcd", {{2, 3}}, {3}},
                                            Scene{"learn/learn20.pcd", {{3, 2}}, {2}},
                                            Scene{"test/test31.pcd", {{4, 2}}, {2, 3}},
                                            Scene{"test/test40.pcd", {{4, 3}}, {2, 3}}),

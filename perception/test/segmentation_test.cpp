@@ -3,11 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "scenekb/perception/errors.h"
@@ -99,6 +101,61 @@ TEST(Segmentation, TouchingBlocksOfDifferentHuesEachGetABoxOfTheirOwnSize) {
     EXPECT_NEAR(std::max(e.x(), e.y()), 0.05, 0.006) << e.transpose();
     EXPECT_NEAR(std::min(e.x(), e.y()), 0.05, 0.006) << e.transpose();
   }
+}
+
+// Boxes rendered by the synthetic camera from the head's default pose.
+RenderedFrame boxes(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& centre_size) {
+  TabletopScene scene;
+  int id = 1;
+  const Rgb colours[] = {{200, 30, 30}, {30, 60, 200}, {30, 170, 40}};
+  for (const auto& [centre, size] : centre_size) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = centre;
+    scene.objects.push_back(
+        {id, std::make_shared<const TriangleMesh>(make_box(size)), pose, colours[(id - 1) % 3]});
+    ++id;
+  }
+  return SyntheticCamera().render(scene, Head{}.camera_pose());
+}
+
+double longest_side(const FoundSegment& f) {
+  return std::max(f.segment.extents.x(), f.segment.extents.y());
+}
+
+// A wide flat box lying across a long one, overhanging its front by 5 cm: the long box's top
+// is under it and its front face in its shadow, so the camera sees the long box's two ends
+// apart. They are one segment again, 24 cm long (mOSD's test22 and test24 are such scenes).
+TEST(Segmentation, TheTwoEndsOfABoxWhoseMiddleIsHiddenUnderAnotherAreOneSegment) {
+  const RenderedFrame f =
+      boxes({{{0.0, 0.0, 0.025}, {0.06, 0.24, 0.05}}, {{0.0, 0.0, 0.065}, {0.16, 0.08, 0.03}}});
+  SegmenterOptions apart;
+  apart.join_hidden_middles = false;
+  ASSERT_EQ(segment_tabletop(f.frame, apart).segments.size(), 3U);  // the scene shows the split
+  const Segmentation s = segment_tabletop(f.frame);
+  ASSERT_EQ(s.segments.size(), 2U);
+  const auto lower = std::min_element(s.segments.begin(), s.segments.end(), [](auto& a, auto& b) {
+    return a.segment.centroid.z() < b.segment.centroid.z();
+  });
+  EXPECT_NEAR(longest_side(*lower), 0.24, 0.015);
+  EXPECT_NEAR(lower->segment.extents.z(), 0.05, 0.008);
+}
+
+// Two boxes 4 cm apart with a plank across them (a bridge): the camera sees the table through
+// the gap under the plank, so the boxes stay two.
+TEST(Segmentation, TwoBoxesUnderABridgeWithTheGapSeenThroughStayTwo) {
+  const RenderedFrame f = boxes({{{0.0, -0.07, 0.025}, {0.06, 0.10, 0.05}},
+                                 {{0.0, 0.07, 0.025}, {0.06, 0.10, 0.05}},
+                                 {{0.0, 0.0, 0.065}, {0.08, 0.16, 0.03}}});
+  EXPECT_EQ(segment_tabletop(f.frame).segments.size(), 3U);
+}
+
+// Touching cubes in a row, a cube on the two middle ones: the pieces' boxes meet, and
+// touching blocks are not the ends of one.
+TEST(Segmentation, TouchingCubesUnderACubeRestingOnBothStaySeparate) {
+  const RenderedFrame f = boxes({{{0.0, -0.0255, 0.025}, {0.05, 0.05, 0.05}},
+                                 {{0.0, 0.0255, 0.025}, {0.05, 0.05, 0.05}},
+                                 {{0.0, 0.0, 0.075}, {0.05, 0.05, 0.05}}});
+  EXPECT_EQ(segment_tabletop(f.frame).segments.size(), 3U);
 }
 
 TEST(Segmentation, FitTableAloneFindsTheTableTheSegmenterDoes) {

@@ -88,6 +88,11 @@ struct SegmenterOptions {
   /// in front of it) goes down over the space the camera cannot see below it, to the first
   /// surface seen under it or to the table (needs an organized frame with intrinsics).
   bool complete_hidden_bottoms = true;
+  /// Two segments that are the ends of one box, its middle hidden by an object lying across
+  /// it (in line, of one height, a gap of 2.4 cm or more between them, something lying over
+  /// the gap, nothing standing in it, and the camera not seeing the gap empty), become one
+  /// segment (needs an organized frame with intrinsics; docs/perception.md).
+  bool join_hidden_middles = true;
 
   bool operator==(const SegmenterOptions&) const = default;
   /// Every option out of range, by name (engine/option_problems.h).
