@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "footprint_sides.h"
 #include "frame_context.h"
 #include "hue.h"
 #include "scenekb/kb/geometry.h"
@@ -46,11 +47,6 @@ bool match_alike(LinemodSourceOptions a, LinemodSourceOptions b) {
   return a == b;
 }
 
-// The footprint's two edges, longer first.
-Eigen::Vector2d sorted_footprint(const Eigen::Vector3d& extents) {
-  return {std::max(extents.x(), extents.y()), std::min(extents.x(), extents.y())};
-}
-
 // Whether a segment of the frame agrees with the detection: the segment holds its centre
 // (its box grown by the margin); the model's footprint is not wider than the segment's by
 // more than the margin (a large cube's match over a small one's segment), nor the segment
@@ -68,7 +64,7 @@ bool segment_agrees(const Detection& d, const ObjectModel& model,
   const Eigen::Vector3d centre = table_from_model.translation();
   const Eigen::Quaterniond model_orientation(table_from_model.linear());
   const Hsv model_hsv = hsv_of(model.rgb[0], model.rgb[1], model.rgb[2]);
-  const Eigen::Vector2d model_footprint = sorted_footprint(model.extents);
+  const Eigen::Vector2d model_footprint = detail::footprint_sides(model.extents);
   // The model's extent along the table's normal, on the face the detection nearly stands it.
   Eigen::Index up = 0;
   table_from_model.linear().row(2).cwiseAbs().maxCoeff(&up);
@@ -77,7 +73,7 @@ bool segment_agrees(const Detection& d, const ObjectModel& model,
     const kb::Segment& s = f.segment;
     const Eigen::Vector3d local = s.orientation.normalized().conjugate() * (centre - s.centroid);
     if (((local.cwiseAbs() - s.extents / 2).array() > o.segment_margin).any()) continue;
-    const Eigen::Vector2d segment_footprint = sorted_footprint(s.extents);
+    const Eigen::Vector2d segment_footprint = detail::footprint_sides(s.extents);
     if (((model_footprint - segment_footprint).array() > o.segment_margin).any()) continue;
     if (s.extents.z() - model_height > o.segment_margin) continue;
     const bool model_sized =

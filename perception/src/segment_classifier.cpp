@@ -9,6 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "footprint_sides.h"
 #include "hue.h"
 #include "scenekb/kb/geometry.h"
 
@@ -18,8 +19,6 @@ namespace {
 
 using detail::hsv_of;
 using detail::hue_distance;
-
-Eigen::Vector2d longer_first(double a, double b) { return {std::max(a, b), std::min(a, b)}; }
 
 // The area of the convex hull of the points over that of their box's footprint (x by y):
 // 1 for a full rectangle, pi/4 for a disc in its square.
@@ -57,9 +56,9 @@ engine::OptionProblems SegmentClassifierOptions::validate() const {
   return p;
 }
 
-ModelShape model_shape(const ObjectModel& model) {
-  ModelShape shape;
-  shape.footprint = longer_first(model.extents.x(), model.extents.y());
+BlockShape model_shape(const ObjectModel& model) {
+  BlockShape shape;
+  shape.footprint = detail::footprint_sides(model.extents);
   shape.height = model.extents.z();
   Eigen::Vector3d rgb(model.rgb[0], model.rgb[1], model.rgb[2]);
   if (model.mesh) {
@@ -78,7 +77,7 @@ ModelShape model_shape(const ObjectModel& model) {
   return shape;
 }
 
-double misfit(const SegmentShape& segment, const ModelShape& model,
+double misfit(const BlockShape& segment, const BlockShape& model,
               const SegmentClassifierOptions& options) {
   const double side = options.footprint_tolerance_m;
   double worst = std::max({std::abs(segment.height - model.height) / options.height_tolerance_m,
@@ -94,8 +93,8 @@ double misfit(const SegmentShape& segment, const ModelShape& model,
   return worst;
 }
 
-std::optional<SegmentClass> classify(const SegmentShape& segment,
-                                     const std::vector<ModelShape>& models,
+std::optional<SegmentClass> classify(const BlockShape& segment,
+                                     const std::vector<BlockShape>& models,
                                      const std::vector<ObjectModel>& objects,
                                      const SegmentClassifierOptions& options) {
   if (models.size() != objects.size())
@@ -157,8 +156,8 @@ std::vector<kb::Observation> SegmentClassifier::observe(FrameContext& context) {
       const Eigen::Vector3d q = table.table_from_camera * frame.points[i].cast<double>();
       footprint.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
     }
-    SegmentShape shape;
-    shape.footprint = longer_first(s.extents.x(), s.extents.y());
+    BlockShape shape;
+    shape.footprint = detail::footprint_sides(s.extents);
     shape.height = s.extents.z();
     shape.fill = hull_fill(footprint, s.extents.x(), s.extents.y());
     shape.hsv = s.hsv;

@@ -37,10 +37,9 @@ ObjectModel cylinder(const std::string& color, Rgb rgb) {
 }
 
 // What a segment of exactly the model's measures would show.
-SegmentShape as_segment(const ModelShape& m) { return {m.footprint, m.height, m.fill, m.hsv}; }
 
-std::vector<ModelShape> shapes(const std::vector<ObjectModel>& models) {
-  std::vector<ModelShape> out;
+std::vector<BlockShape> shapes(const std::vector<ObjectModel>& models) {
+  std::vector<BlockShape> out;
   out.reserve(models.size());
   for (const ObjectModel& m : models) out.push_back(model_shape(m));
   return out;
@@ -49,7 +48,7 @@ std::vector<ModelShape> shapes(const std::vector<ObjectModel>& models) {
 TEST(SegmentClassifier, AModelsShapeIsItsBoxItsFootprintsFillAndItsHue) {
   EXPECT_NEAR(model_shape(cube("red", kRed)).fill, 1.0, 1e-6);
   EXPECT_NEAR(model_shape(cylinder("red", kRed)).fill, std::numbers::pi / 4, 0.01);
-  const ModelShape red = model_shape(cube("red", kRed));
+  const BlockShape red = model_shape(cube("red", kRed));
   EXPECT_NEAR(red.hsv.x(), 0.0, 1e-9);  // the hue of (200, 30, 30)
   EXPECT_EQ(red.footprint, Eigen::Vector2d(0.05, 0.05));
   EXPECT_DOUBLE_EQ(red.height, 0.05);
@@ -58,44 +57,44 @@ TEST(SegmentClassifier, AModelsShapeIsItsBoxItsFootprintsFillAndItsHue) {
 TEST(SegmentClassifier, ASegmentOfAModelsOwnMeasuresIsThatModel) {
   const std::vector<ObjectModel> models = {cube("red", kRed), cube("green", kGreen),
                                            cylinder("red", kRed)};
-  const std::vector<ModelShape> s = shapes(models);
+  const std::vector<BlockShape> s = shapes(models);
   const SegmentClassifierOptions options;
   for (std::size_t k = 0; k < models.size(); ++k) {
-    EXPECT_DOUBLE_EQ(misfit(as_segment(s[k]), s[k], options), 0.0);
-    const std::optional<SegmentClass> named = classify(as_segment(s[k]), s, models, options);
+    EXPECT_DOUBLE_EQ(misfit((s[k]), s[k], options), 0.0);
+    const std::optional<SegmentClass> named = classify((s[k]), s, models, options);
     ASSERT_TRUE(named.has_value()) << models[k].name;
     EXPECT_EQ(named->model, k);
   }
 }
 
 TEST(SegmentClassifier, TheMisfitIsTheWorstMeasureAsAFractionOfItsTolerance) {
-  const ModelShape red = model_shape(cube("red", kRed));
+  const BlockShape red = model_shape(cube("red", kRed));
   const SegmentClassifierOptions o;
-  SegmentShape taller = as_segment(red);
+  BlockShape taller = red;
   taller.height += o.height_tolerance_m / 2;
   EXPECT_NEAR(misfit(taller, red, o), 0.5, 1e-9);
-  SegmentShape longer = taller;  // the long side has twice the footprint's tolerance
+  BlockShape longer = taller;  // the long side has twice the footprint's tolerance
   longer.footprint.x() += 1.5 * o.footprint_tolerance_m;
   EXPECT_NEAR(misfit(longer, red, o), 0.75, 1e-9);
-  SegmentShape orange = as_segment(red);
+  BlockShape orange = red;
   orange.hsv.x() = 360 - o.hue_tolerance_deg;  // the short way round the colour wheel
   EXPECT_NEAR(misfit(orange, red, o), 1.0, 1e-9);
-  SegmentShape grey = as_segment(red);
+  BlockShape grey = red;
   grey.hsv.y() = 0.1;  // no hue, against a model that has one
   EXPECT_EQ(misfit(grey, red, o), std::numeric_limits<double>::infinity());
 }
 
 TEST(SegmentClassifier, ASegmentThatFitsNoModelWithinTheTolerancesIsNamedByNone) {
   const std::vector<ObjectModel> models = {cube("red", kRed)};
-  SegmentShape big = as_segment(model_shape(models[0]));
+  BlockShape big = model_shape(models[0]);
   big.height = 0.1;
   EXPECT_FALSE(classify(big, shapes(models), models, {}).has_value());
 }
 
 TEST(SegmentClassifier, ASegmentBetweenTwoModelsOfOtherColoursIsNamedByNeither) {
   const std::vector<ObjectModel> models = {cube("red", kRed), cube("orange", kOrange)};
-  const std::vector<ModelShape> s = shapes(models);
-  SegmentShape between = as_segment(s[0]);
+  const std::vector<BlockShape> s = shapes(models);
+  BlockShape between = s[0];
   between.hsv.x() = (s[0].hsv.x() + s[1].hsv.x()) / 2;  // red is 0, orange about 31 degrees
   ASSERT_LE(misfit(between, s[0], {}), 1.0);
   ASSERT_LE(misfit(between, s[1], {}), 1.0);
@@ -104,8 +103,8 @@ TEST(SegmentClassifier, ASegmentBetweenTwoModelsOfOtherColoursIsNamedByNeither) 
   // red, 3.5 degrees of hue away, is within the ambiguity of the first).
   std::vector<ObjectModel> twins = {cube("red", kRed), cube("red", Rgb{200, 40, 30})};
   twins[1].name = "cube_red_2";
-  const std::vector<ModelShape> t = shapes(twins);
-  SegmentShape redder = as_segment(t[0]);
+  const std::vector<BlockShape> t = shapes(twins);
+  BlockShape redder = t[0];
   const std::optional<SegmentClass> named = classify(redder, t, twins, {});
   ASSERT_TRUE(named.has_value());
   EXPECT_EQ(named->model, 0U);

@@ -69,9 +69,10 @@ struct SegmentClassifierOptions {
   [[nodiscard]] engine::OptionProblems validate() const;
 };
 
-/// What the classifier compares of a model: its box (the footprint's sides, longer first,
-/// and its height), the fill of its footprint and its colour.
-struct ModelShape {
+/// What the classifier compares of a model or a segment: its box (the footprint's sides,
+/// longer first, and its height), the fill of its footprint (the convex hull's area over
+/// the rectangle's) and its colour.
+struct BlockShape {
   Eigen::Vector2d footprint = Eigen::Vector2d::Zero();
   double height = 0;
   double fill = 1;
@@ -79,21 +80,12 @@ struct ModelShape {
 };
 /// Of a model: its extents, the convex hull of its mesh's vertices seen from above, and the
 /// mean colour of its vertices (or its `rgb` when they have none).
-[[nodiscard]] ModelShape model_shape(const ObjectModel& model);
-
-/// What the classifier compares of a segment (the same measures; the footprint's longer
-/// side first).
-struct SegmentShape {
-  Eigen::Vector2d footprint = Eigen::Vector2d::Zero();
-  double height = 0;
-  double fill = 1;
-  Eigen::Vector3d hsv = Eigen::Vector3d::Zero();
-};
+[[nodiscard]] BlockShape model_shape(const ObjectModel& model);
 
 /// How far a segment is from a model, as a fraction of the tolerances: the largest of its
 /// measures' misfits (1 at the edge of a tolerance); infinite when one has a hue and the
 /// other has none.
-[[nodiscard]] double misfit(const SegmentShape& segment, const ModelShape& model,
+[[nodiscard]] double misfit(const BlockShape& segment, const BlockShape& model,
                             const SegmentClassifierOptions& options);
 
 struct SegmentClass {
@@ -102,8 +94,8 @@ struct SegmentClass {
 };
 /// The model the segment is, if one fits unambiguously. `models[k]` is model_shape of
 /// `objects[k]`, whose attributes say which models are alike.
-[[nodiscard]] std::optional<SegmentClass> classify(const SegmentShape& segment,
-                                                   const std::vector<ModelShape>& models,
+[[nodiscard]] std::optional<SegmentClass> classify(const BlockShape& segment,
+                                                   const std::vector<BlockShape>& models,
                                                    const std::vector<ObjectModel>& objects,
                                                    const SegmentClassifierOptions& options);
 
@@ -123,7 +115,7 @@ class SegmentClassifier : public Source {
 
  private:
   std::vector<ObjectModel> models_;
-  std::vector<ModelShape> shapes_;
+  std::vector<BlockShape> shapes_;
   SegmentClassifierOptions options_;
   std::string name_;
 };
