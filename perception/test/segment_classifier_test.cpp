@@ -104,8 +104,7 @@ TEST(SegmentClassifier, ASegmentBetweenTwoModelsOfOtherColoursIsNamedByNeither) 
   std::vector<ObjectModel> twins = {cube("red", kRed), cube("red", Rgb{200, 40, 30})};
   twins[1].name = "cube_red_2";
   const std::vector<BlockShape> t = shapes(twins);
-  BlockShape redder = t[0];
-  const std::optional<SegmentClass> named = classify(redder, t, twins, {});
+  const std::optional<SegmentClass> named = classify(t[0], t, twins, {});
   ASSERT_TRUE(named.has_value());
   EXPECT_EQ(named->model, 0U);
 }
