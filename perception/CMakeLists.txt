@@ -12,6 +12,7 @@ find_package(PCL 1.12 REQUIRED COMPONENTS common io filters sample_consensus sea
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs rgbd)
+find_package(ZLIB REQUIRED)  # to check gzipped template files as OpenCV will read them
 
 add_library(scenekb_perception
   src/clusters.cpp
@@ -64,7 +65,7 @@ target_include_directories(scenekb_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
 target_compile_definitions(scenekb_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(scenekb_perception PUBLIC scenekb::kb
                       PRIVATE ${PCL_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs opencv_rgbd
-                      nlohmann_json::nlohmann_json yaml-cpp scenekb_warnings)
+                      ZLIB::ZLIB nlohmann_json::nlohmann_json yaml-cpp scenekb_warnings)
 target_compile_features(scenekb_perception PUBLIC cxx_std_20)  # as engine/CMakeLists.txt says
 set_target_properties(scenekb_perception PROPERTIES OUTPUT_NAME scenekb_perception
                       EXPORT_NAME perception)

@@ -9,7 +9,7 @@ SCENEKB_PACKAGES=(
   cmake make g++ pkg-config
   libboost-graph-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libpcl-dev libopencv-dev ccache
+  libpcl-dev libopencv-dev zlib1g-dev ccache
 )
 # clang-tidy 22 (bookworm-security) skips the AST of system headers when it matches, which
 # makes a unit that includes PCL four times cheaper to check (26 s -> 7 s) than with 14.

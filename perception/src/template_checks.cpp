@@ -1,26 +1,65 @@
 #include "template_checks.h"
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <string>
+
+#include <zlib.h>
 
 #include "scenekb/perception/errors.h"
 
 namespace scenekb::perception::detail {
 
+namespace {
+
+void check_line(const std::string& text, int line, const std::string& path) {
+  if (text.rfind("---", 0) != 0) return;
+  if (text.find_first_not_of(" \t\r\n", 3) != std::string::npos)
+    throw PerceptionError(engine::SourceLocation{path, line, 1},
+                          "a line beginning '---' that is not a document marker alone "
+                          "(OpenCV's reader does not end on such lines)");
+}
+
+// A gzip file's lines, inflated as OpenCV will (it reads .gz itself, and hangs on the same
+// lines). A line longer than the buffer is read in pieces; only a piece at a line's start
+// is checked, which is where the marker is.
+void check_gzip_text(const std::string& path) {
+  gzFile in = gzopen(path.c_str(), "rb");
+  if (in == nullptr) return;  // FileStorage says it cannot open it
+  std::string buffer(4096, '\0');
+  int line = 1;
+  bool at_start = true;
+  try {
+    while (gzgets(in, buffer.data(), static_cast<int>(buffer.size())) != nullptr) {
+      const std::string piece(buffer.data(), std::strlen(buffer.data()));  // up to its NUL
+      if (at_start) check_line(piece, line, path);
+      at_start = !piece.empty() && piece.back() == '\n';
+      line += at_start ? 1 : 0;
+    }
+    int status = Z_OK;
+    const char* message = gzerror(in, &status);
+    if (status != Z_OK && status != Z_STREAM_END)
+      throw PerceptionError(path, std::string("not a readable gzip file: ") + message);
+  } catch (...) {
+    gzclose(in);
+    throw;
+  }
+  gzclose(in);
+}
+
+}  // namespace
+
 void check_template_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return;                // FileStorage says it cannot open it
-  if (in.peek() == 0x1f) return;  // gzip: OpenCV inflates it itself
-  int line = 0;
-  for (std::string text; std::getline(in, text);) {
-    ++line;
-    if (text.rfind("---", 0) != 0) continue;
-    if (text.find_first_not_of(" \t\r", 3) != std::string::npos)
-      throw PerceptionError(engine::SourceLocation{path, line, 1},
-                            "a line beginning '---' that is not a document marker alone "
-                            "(OpenCV's reader does not end on such lines)");
+  if (!in) return;  // FileStorage says it cannot open it
+  if (in.peek() == 0x1f) {
+    in.close();
+    check_gzip_text(path);
+    return;
   }
+  int line = 0;
+  for (std::string text; std::getline(in, text);) check_line(text, ++line, path);
 }
 
 namespace {

@@ -12,10 +12,11 @@
 
 namespace scenekb::perception::detail {
 
-/// Before cv::FileStorage opens it: in a file of text (not gzip), a line beginning with
-/// "---" must be a document marker alone. OpenCV's reader never ends on two lines such as
-/// "----a" and "----b" (found by the inputs fuzzer); its writer writes only "---".
-/// @throws PerceptionError at the line.
+/// Before cv::FileStorage opens it: in the file's text (inflated first when it is gzip, as
+/// OpenCV reads it), a line beginning with "---" must be a document marker alone. OpenCV's
+/// reader never ends on two lines such as "----a" and "----b" (found by the inputs fuzzer;
+/// gzipped, they hung it too); its writer writes only "---".
+/// @throws PerceptionError at the line, or for a gzip file that does not inflate.
 void check_template_text(const std::string& path);
 
 /// Before cv::linemod::Detector::read: the pyramid levels (1..4), one T per level (1..16),

@@ -10,9 +10,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <zlib.h>
 
 #include "cli.h"
 #include "scenekb/engine/engine.h"
@@ -185,6 +188,22 @@ TEST_F(HostileInputs, AHugeOrGarbledModelOrTemplateFileIsRefused) {
   const std::string hangs = file("hangs.yml", "%YAML:1.0\n----a\n----b\n");
   EXPECT_THAT(refusal([&] { (void)perception::LinemodRecognizer::load(hangs, m.models); }),
               HasSubstr("hangs.yml:2:1: error: a line beginning '---' that is not a document"));
+  // Gzipped, OpenCV inflates them itself and hung the same way: they are read inflated too.
+  const std::string gzipped = (dir_ / "hangs.yml.gz").string();
+  gzFile out = gzopen(gzipped.c_str(), "wb");
+  ASSERT_NE(out, nullptr);
+  const std::string text = "%YAML:1.0\n----a\n----b\n";
+  ASSERT_EQ(gzwrite(out, text.data(), static_cast<unsigned>(text.size())),
+            static_cast<int>(text.size()));
+  ASSERT_EQ(gzclose(out), Z_OK);
+  EXPECT_THAT(refusal([&] { (void)perception::LinemodRecognizer::load(gzipped, m.models); }),
+              HasSubstr("hangs.yml.gz:2:1: error: a line beginning '---'"));
+  // A gzip file cut short is refused, not read as far as it goes.
+  std::ifstream whole(gzipped, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(whole)), {});
+  const std::string cut = file("cut.yml.gz", bytes.substr(0, bytes.size() / 2));
+  EXPECT_THAT(refusal([&] { (void)perception::LinemodRecognizer::load(cut, m.models); }),
+              HasSubstr("cut.yml.gz"));
 }
 
 TEST_F(HostileInputs, AStreamLineOfTensOfMegabytesIsReportedAndSkippedInBoundedMemory) {
