@@ -90,7 +90,10 @@ bool covered_not_filled(const std::vector<FoundSegment>& segments, std::size_t a
     const kb::OrientedBox c = box_of(segments[k].segment);
     const double bottom = kb::bottom_z(c);
     if (kb::footprint_overlap(c, gap) <= 0) continue;
-    if (bottom < top - tolerance) return false;  // it stands in the gap
+    // At the pieces' level (a block between them, perhaps seen by its top alone, its box
+    // floating until its bottom is completed), or reaching down into the gap: it stands in
+    // the gap.
+    if (kb::top_z(c) <= top + tolerance || bottom < top - tolerance) return false;
     if (bottom <= top + occluder_gap) covered = true;
   }
   return covered;

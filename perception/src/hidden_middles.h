@@ -21,7 +21,9 @@ namespace scenekb::perception::detail {
 /// - another segment lies over the gap: its footprint over part of the gap's (the rest may
 ///   be in its shadow), its bottom between the pieces' top less `tolerance` and that top
 ///   plus `occluder_gap` (a body lying on the hidden middle, its own underside hidden);
-/// - no other segment stands in the gap (its bottom below the pieces' top less `tolerance`);
+/// - no other segment stands in the gap: its bottom below the pieces' top less `tolerance`,
+///   or its top no higher than theirs plus `tolerance` (a block between them, perhaps seen
+///   by its top alone, as in a row going away from the camera);
 /// - the camera does not see the gap empty: of the points of the gap's volume, sampled every
 ///   `step` metres, those it sees through or on the table are less than `free_share` of those
 ///   it sees at all (hidden, or on a surface).

@@ -158,6 +158,17 @@ TEST(Segmentation, TouchingCubesUnderACubeRestingOnBothStaySeparate) {
   EXPECT_EQ(segment_tabletop(f.frame).segments.size(), 3U);
 }
 
+// A row of cubes going away from the camera, 3 cm apart: the farther ones show their tops
+// over the nearer ones, their boxes floating until completed. A floating top between two
+// cubes is a block standing between them, not an object lying across a hidden middle.
+TEST(Segmentation, ARowGoingAwayFromTheCameraKeepsOneSegmentABlock) {
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> row;
+  for (int k = 0; k < 4; ++k) row.push_back({{0.08 * k - 0.1, 0.0, 0.025}, {0.05, 0.05, 0.05}});
+  EXPECT_EQ(segment_tabletop(boxes(row).frame).segments.size(), 4U);
+  for (auto& [centre, size] : row) centre.x() = 0.0505 * (centre.x() + 0.1) / 0.08 - 0.1;
+  EXPECT_EQ(segment_tabletop(boxes(row).frame).segments.size(), 4U);  // touching
+}
+
 TEST(Segmentation, FitTableAloneFindsTheTableTheSegmenterDoes) {
   const RgbdFrame f = table_with_box(0.05, -0.02, 0.08, 0.06, 0.05);
   const Segmentation s = segment_tabletop(f);
