@@ -163,6 +163,7 @@ TEST(Segmentation, TouchingCubesUnderACubeRestingOnBothStaySeparate) {
 // cubes is a block standing between them, not an object lying across a hidden middle.
 TEST(Segmentation, ARowGoingAwayFromTheCameraKeepsOneSegmentABlock) {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> row;
+  row.reserve(4);
   for (int k = 0; k < 4; ++k) row.push_back({{0.08 * k - 0.1, 0.0, 0.025}, {0.05, 0.05, 0.05}});
   EXPECT_EQ(segment_tabletop(boxes(row).frame).segments.size(), 4U);
   for (auto& [centre, size] : row) centre.x() = 0.0505 * (centre.x() + 0.1) / 0.08 - 0.1;
