@@ -12,6 +12,9 @@
 #include <utility>
 #include <vector>
 
+#include "block_models.h"
+#include "eval/segment_relations.h"
+#include "scenekb/kb/world_model.h"
 #include "scenekb/perception/errors.h"
 #include "scenekb/perception/pcd.h"
 #include "scenekb/perception/segmentation.h"
@@ -168,6 +171,56 @@ TEST(Segmentation, ARowGoingAwayFromTheCameraKeepsOneSegmentABlock) {
   EXPECT_EQ(segment_tabletop(boxes(row).frame).segments.size(), 4U);
   for (auto& [centre, size] : row) centre.x() = 0.0505 * (centre.x() + 0.1) / 0.08 - 0.1;
   EXPECT_EQ(segment_tabletop(boxes(row).frame).segments.size(), 4U);  // touching
+}
+
+constexpr double kEdge = 0.05;  // testing::cube's
+constexpr Rgb kRed{200, 30, 30}, kGreen{30, 180, 30};
+
+Eigen::Isometry3d yawed(const Eigen::Vector3d& where, double yaw) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = where;
+  pose.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  return pose;
+}
+
+// Two 5 cm cubes, one flush on the other: their side faces are coplanar, so there is no
+// concave edge between them for the convex split.
+Segmentation flush_stack(Rgb lower, Rgb upper, const SegmenterOptions& options = {}) {
+  TabletopScene scene;
+  scene.objects.push_back(
+      {1, testing::cube("a", lower).mesh, yawed({0.0, 0.0, kEdge / 2}, 0.3), lower});
+  scene.objects.push_back(
+      {2, testing::cube("b", upper).mesh, yawed({0.0, 0.0, 1.5 * kEdge}, 0.3), upper});
+  const RenderedFrame f = SyntheticCamera().render(scene, Head{}.camera_pose());
+  return segment_tabletop(f.frame, options);
+}
+
+TEST(FlushStack, TwoEqualCubesOfDifferentHuesArePartedByColorAndTheUpperIsOnTheLower) {
+  const Segmentation s = flush_stack(kGreen, kRed);
+  ASSERT_EQ(s.segments.size(), 2U);
+  const auto by_height = [](const FoundSegment& a, const FoundSegment& b) {
+    return a.segment.centroid.z() < b.segment.centroid.z();
+  };
+  const FoundSegment& lower = *std::min_element(s.segments.begin(), s.segments.end(), by_height);
+  const FoundSegment& upper = *std::max_element(s.segments.begin(), s.segments.end(), by_height);
+  EXPECT_NEAR(lower.segment.centroid.z(), kEdge / 2, 0.01);
+  EXPECT_NEAR(upper.segment.centroid.z(), 1.5 * kEdge, 0.01);
+  kb::WorldModel model(SCENEKB_TABLETOP_RULES);
+  const std::vector<SegmentRelation> relations = relate_segments(s, model);
+  EXPECT_THAT(relations, ::testing::Contains(SegmentRelation{"on", {upper.id, lower.id}}));
+  EXPECT_THAT(relations, ::testing::Contains(SegmentRelation{"onTable", {lower.id}}));
+  EXPECT_THAT(relations,
+              ::testing::Not(::testing::Contains(SegmentRelation{"onTable", {upper.id}})));
+}
+
+// The limits of the colour cut, pinned down so that a change to them is noticed.
+TEST(FlushStack, WithoutTheColorCutInOneColorOrOnAWhiteCubeTheCubesMakeOneSegment) {
+  SegmenterOptions no_color;
+  no_color.color_split_hue_deg = 0;
+  EXPECT_EQ(flush_stack(kGreen, kRed, no_color).segments.size(), 1U);
+  EXPECT_EQ(flush_stack(kRed, kRed).segments.size(), 1U);
+  // White has no hue to differ by.
+  EXPECT_EQ(flush_stack(Rgb{220, 220, 220}, kRed).segments.size(), 1U);
 }
 
 TEST(Segmentation, FitTableAloneFindsTheTableTheSegmenterDoes) {
