@@ -16,6 +16,7 @@ add_library(scenekb_cli STATIC
   explain_command.cpp
   kb_picture.cpp
   kb_text.cpp
+  builtins_command.cpp
   graph_command.cpp
   run_limits.cpp
   loaded_rules.cpp

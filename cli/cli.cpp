@@ -15,6 +15,7 @@
 #include <ostream>
 #include <string>
 
+#include "builtins_command.h"
 #include "check_command.h"
 #include "command.h"
 #include "eval_command.h"
@@ -39,6 +40,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   commands.push_back(explain_command());
   commands.push_back(why_not_command());
   commands.push_back(graph_command());
+  commands.push_back(builtins_command());
   commands.push_back(replay_command());
   commands.push_back(perceive_command());
   commands.push_back(run_command());

@@ -14,33 +14,33 @@ version: 1
 export: [on, onTable, near]
 
 predicates:
-  object: [symbol]          # every object the model knows, in the scene or remembered
-  in_scene: [symbol]        # believed to be on the table now
-  remembered: [symbol]      # known, but not in the scene (it left it)
-  type: {args: [symbol, symbol], key: 1}
-  color: {args: [symbol, symbol], key: 1}
-  size: {args: [symbol, symbol], key: 1}
-  pose: {args: [symbol, number, number, number, number, number, number, number], key: 1}
-  extents: {args: [symbol, number, number, number], key: 1}
-  confidence: {args: [symbol, number], key: 1}
+  object: [id: symbol]      # every object the model knows, in the scene or remembered
+  in_scene: [id: symbol]    # believed to be on the table now
+  remembered: [id: symbol]  # known, but not in the scene (it left it)
+  type: {args: [id: symbol, type: symbol], key: 1}
+  color: {args: [id: symbol, color: symbol], key: 1}
+  size: {args: [id: symbol, size: symbol], key: 1}
+  pose: {args: [id: symbol, at: point, rotation: quaternion], key: 1}
+  extents: {args: [id: symbol, size: dimensions], key: 1}
+  confidence: {args: [id: symbol, value: number], key: 1}
   # Last recognised, found in a segment, or become expected again (after being out of view
   # or covered).
-  last_seen: {args: [symbol, number], key: 1}
+  last_seen: {args: [id: symbol, t: number], key: 1}
   # The latest unknown object (a segment nothing explained) that a recognition showed to be
   # this object: one per object, however often it is put back (each put-back makes an
   # unknown object first), so that the KB follows the scene and not its history.
-  resolved_from: {args: [symbol, symbol], key: 1}
-  camera: {args: [number, number, number, number, number, number, number, number, number], key: 0}
+  resolved_from: {args: [id: symbol, unknown: symbol], key: 1}
+  camera: {args: [at: point, rotation: quaternion, hfov: number, vfov: number], key: 0}
 
 events:
   # source, type, color, size, position (3), orientation (4), extents (3), similarity
-  recognition: [symbol, symbol, symbol, symbol, number, number, number, number, number, number,
-                number, number, number, number, number]
+  recognition: [source: symbol, type: symbol, color: symbol, size: symbol, at: point,
+                rotation: quaternion, extents: dimensions, similarity: number]
   # centroid (3), orientation (4), extents (3), points, hsv (3)
-  segment: [number, number, number, number, number, number, number, number, number, number,
-            number, number, number, number]
+  segment: [at: point, rotation: quaternion, extents: dimensions, points: number,
+            hsv: hsv]
   # position (3), orientation (4), field of view in degrees (horizontal, vertical)
-  camera_moved: [number, number, number, number, number, number, number, number, number]
+  camera_moved: [at: point, rotation: quaternion, hfov: number, vfov: number]
   tick: []
 
 params:
@@ -360,3 +360,13 @@ updates:
       - forget extents(?o, _, _, _)
       - forget confidence(?o, _)
       - forget last_seen(?o, _)
+
+# The records the declarations above are made of (fields by name: pose(?o, at=?p), ?p.z), and
+# box, the view the geometry built-ins take: box(?o) is an object's pose and extents, so
+# footprint_gap(box(?a), box(?b)). `scenekb builtins` lists what each function takes.
+types:
+  point: [x: number, y: number, z: number]                   # metres, the table frame
+  quaternion: [w: number, x: number, y: number, z: number]
+  dimensions: [x: number, y: number, z: number]              # full edge lengths, metres
+  hsv: [h: number, s: number, v: number]                     # degrees, 0..1, 0..1
+  box: {of: [pose, extents]}

@@ -90,7 +90,7 @@ rules:
   std::string out;
   std::string err;
   EXPECT_EQ(run_command({"check", "bad.yaml"}, out, err), 1);
-  EXPECT_THAT(err, ::testing::HasSubstr("'box_bottom' takes 8 arguments, not 1"));
+  EXPECT_THAT(err, ::testing::HasSubstr("'box_bottom' takes 8 or 10 arguments, not 1"));
 }
 
 }  // namespace

@@ -134,11 +134,15 @@ class Compiler {
       push(in, 1 - (argc - folded));
       return;
     }
-    const Builtins::Entry* entry = builtins_.find(name);
-    if (entry == nullptr) fail(e, "unknown function '" + name + "'");
-    if (entry->arity >= 0 && argc != entry->arity) {
-      fail(e, "'" + name + "' takes " + std::to_string(entry->arity) + " argument(s), got " +
-                  std::to_string(argc));
+    const Builtins::Entry* entry = builtins_.find(name, argc);
+    if (entry == nullptr) {
+      const Builtins::Entry* any = builtins_.find(name);
+      if (any == nullptr) fail(e, "unknown function '" + name + "'");
+      std::string arities;
+      for (const Builtins::Entry* f : builtins_.forms(name)) {
+        arities += (arities.empty() ? "" : " or ") + std::to_string(f->arity);
+      }
+      fail(e, "'" + name + "' takes " + arities + " argument(s), got " + std::to_string(argc));
     }
     for (const Expr& a : e.args()) emit(a);
     program_.functions.push_back(entry->function);

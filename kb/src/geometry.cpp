@@ -147,8 +147,12 @@ bool contains(const OrientedBox& box, const Eigen::Vector3d& point) {
   return (local.cwiseAbs() - half).maxCoeff() <= kSlack;
 }
 
+Eigen::Vector3d in_camera_frame(const FieldOfView& view, const Eigen::Vector3d& point) {
+  return view.orientation.normalized().conjugate() * (point - view.position);
+}
+
 bool in_view(const FieldOfView& view, const Eigen::Vector3d& point) {
-  const Eigen::Vector3d p = view.orientation.normalized().conjugate() * (point - view.position);
+  const Eigen::Vector3d p = in_camera_frame(view, point);
   if (p.z() < view.near || p.z() > view.far) return false;
   constexpr double kDegree = M_PI / 180;
   const double half_h = (view.horizontal_deg / 2 - view.margin_deg) * kDegree;

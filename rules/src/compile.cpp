@@ -5,6 +5,7 @@
 #include <cctype>
 
 #include "compiler.h"
+#include "scenekb/engine/engine.h"
 #include "scenekb/engine/syntax.h"
 
 namespace scenekb::rules::internal {
@@ -13,7 +14,9 @@ void Compiler::run(std::vector<engine::Rule>& rules, std::vector<engine::UpdateR
                    std::vector<Param>& params, std::vector<PredicateInfo>& predicates) {
   for (const ParamDef& p : m_.params) params_[p.name] = &p;
   mark_referenced_params();
+  declare_types();
   declare_predicates();
+  declare_views();
   parse_heads();
   for (std::size_t i = 0; i < m_.rules.size(); ++i) {
     if (auto r = compile_rule(m_.rules[i], heads_[i])) rules.push_back(std::move(*r));
@@ -94,19 +97,52 @@ void Compiler::declare_predicates() {
       d_.error(decl.location, problem, decl.name.size());
       continue;
     }
-    if (builtins_.find(decl.name) != nullptr) {
+    if (builtins_.is_core(decl.name)) {
       d_.error(decl.location,
                "'" + decl.name + "' is the name of a built-in function; choose another name",
                decl.name.size());
       continue;
     }
+    if (type_decls_.count(decl.name) > 0) {
+      d_.error(decl.location,
+               "'" + decl.name + "' is the name of a type (declared at " +
+                   type_decls_.at(decl.name)->location.to_string() + "); choose another name",
+               decl.name.size());
+      continue;
+    }
     Pred p;
     p.name = decl.name;
-    p.arity = static_cast<int>(decl.args.size());
     p.role = decl.event ? PredicateInfo::Role::kEvent : PredicateInfo::Role::kPremise;
-    p.key = decl.key;
-    p.types = decl.args;
     p.location = decl.location;
+    p.key_fields = decl.key;
+    bool ok = true;
+    for (const FieldDecl& fd : decl.fields) {
+      Field f;
+      std::vector<std::string> resolving;
+      if (!resolve_field(fd, f, resolving)) {
+        // Declared anyway, with what is known, so that its uses are not errors too.
+        f = Field{fd.name, ArgType::kAny, nullptr, 1, fd.location};
+      }
+      if (f.record != nullptr) {
+        leaf_types(*f.record, p.types);
+      } else {
+        p.types.push_back(f.scalar);
+      }
+      if (static_cast<int>(p.fields.size()) + 1 == decl.key)
+        p.key = static_cast<int>(p.types.size());
+      p.fields.push_back(std::move(f));
+    }
+    if (decl.key == 0) p.key = 0;
+    p.arity = static_cast<int>(p.types.size());
+    if (p.arity > engine::Engine::kMaxArity) {
+      d_.error(decl.location,
+               "'" + decl.name + "' has " + std::to_string(p.arity) +
+                   " arguments once its records are spread out; a predicate has at most " +
+                   std::to_string(engine::Engine::kMaxArity),
+               decl.name.size());
+      ok = false;
+    }
+    if (!ok) continue;
     preds_[p.name] = std::move(p);
   }
 }
@@ -130,7 +166,7 @@ void Compiler::parse_heads() {
         heads_[i].reset();
         continue;
       }
-      if (builtins_.find(h.name) != nullptr) {
+      if (builtins_.is_core(h.name)) {
         d_.error(h.location,
                  "'" + h.name + "' is a built-in function, not a predicate a rule can derive",
                  h.name.size());
@@ -176,6 +212,14 @@ void Compiler::arity_error(const Node& call, const Pred& p) {
   d_.note("'" + p.name + "' is " +
           (p.role == PredicateInfo::Role::kDerived ? "derived at " : "declared at ") +
           p.location.to_string());
+}
+
+// A domain's function is hidden by a predicate of the same name: a function added to the
+// domain later must not break a rule file that already uses the name. (The core functions'
+// names cannot be predicates.)
+const engine::Builtins::Entry* Compiler::function(const std::string& name) const {
+  if (!builtins_.is_core(name) && preds_.count(name) > 0) return nullptr;
+  return builtins_.find(name);
 }
 
 void Compiler::report(const std::vector<SyntaxError>& errors) {
@@ -238,11 +282,10 @@ bool Compiler::classify(Item& item, std::vector<Node>& unknown, bool inside_aggr
   }
   const bool lone_call = cond.node.kind == Node::Kind::kCall && !cond.node.infix &&
                          cond.node.name != "not" && cond.node.name != "neg";
-  if (cond.kind == Condition::Kind::kTest && lone_call &&
-      builtins_.find(cond.node.name) == nullptr) {
+  if (cond.kind == Condition::Kind::kTest && lone_call && function(cond.node.name) == nullptr) {
     cond.kind = Condition::Kind::kPattern;
   }
-  if (cond.kind == Condition::Kind::kNegated && builtins_.find(cond.node.name) != nullptr) {
+  if (cond.kind == Condition::Kind::kNegated && function(cond.node.name) != nullptr) {
     // `not f(...)`: logical not of a function's value.
     Node negation;
     negation.kind = Node::Kind::kCall;
@@ -463,7 +506,11 @@ std::optional<engine::Pattern> Compiler::negated(const Node& call, const Pred& p
 std::optional<engine::Rule> Compiler::compile_rule(const RuleDef& r,
                                                    const std::optional<Node>& head) {
   bool ok = head.has_value();
+  records_.clear();
+  failed_reads_.clear();
   std::vector<Item> items = conditions(r.when, ok);
+  std::set<std::string> added;
+  attribute_reads(items, added);
   Scope scope;
   engine::Rule out;
   out.name = r.name;

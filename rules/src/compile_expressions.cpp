@@ -34,7 +34,7 @@ Type Compiler::param_type(const ParamDef& p) {
 
 // Resolves a call node as a pattern of a known predicate; reports and returns null if it is
 // not one.
-const Pred* Compiler::pattern_predicate(const Node& call) {
+const Pred* Compiler::pattern_predicate(Node& call, bool create) {
   auto it = preds_.find(call.name);
   if (it == preds_.end()) {
     std::vector<std::string> names = predicate_names();
@@ -44,10 +44,7 @@ const Pred* Compiler::pattern_predicate(const Node& call) {
     return nullptr;
   }
   const Pred& p = it->second;
-  if (static_cast<int>(call.args.size()) != p.arity) {
-    arity_error(call, p);
-    return nullptr;
-  }
+  if (!expand_pattern(call, p, create)) return nullptr;
   return &p;
 }
 
@@ -89,6 +86,9 @@ std::optional<PatternArg> Compiler::pattern_arg(const Node& a, Type declared, Sc
       if (!check_constant(a, param_type(*p), declared)) return std::nullopt;
       return PatternArg(constant(p->value));
     }
+    case Node::Kind::kField:
+      if (auto v = field_variable(a)) return pattern_arg(*v, declared, scope, binding, head);
+      return std::nullopt;
     case Node::Kind::kCall:
       break;
   }
@@ -147,6 +147,15 @@ std::optional<Expr> Compiler::expression(const Node& n, Scope& scope, Type& type
       return located(Expr::constant(constant(p->value)), n);
     }
     case Node::Kind::kVariable: {
+      if (auto r = record_value(n)) {
+        d_.error(n.location,
+                 "?" + n.name + " is a " + r->type->name +
+                     ": pass it to a function that takes one, or read one of its fields "
+                     "(?" +
+                     n.name + "." + r->type->fields.front().name + ")",
+                 n.length);
+        return std::nullopt;
+      }
       auto it = scope.find(n.name);
       if (it == scope.end() || !it->second.bound) {
         unbound(n, context_);
@@ -159,9 +168,15 @@ std::optional<Expr> Compiler::expression(const Node& n, Scope& scope, Type& type
       d_.error(n.location,
                "'_' (anything) only stands for a pattern's argument, not a value in a test");
       return std::nullopt;
+    case Node::Kind::kField: {
+      auto v = field_variable(n);
+      if (!v) return std::nullopt;
+      return expression(*v, scope, type);
+    }
     case Node::Kind::kCall:
       break;
   }
+  if (is_attribute_read(n)) return attribute_value(n, scope, type);
   return call(n, scope, type);
 }
 
@@ -180,7 +195,7 @@ void Compiler::unbound(const Node& var, const char* where) {
 }
 
 std::optional<Expr> Compiler::call(const Node& n, Scope& scope, Type& type) {
-  const engine::Builtins::Entry* entry = builtins_.find(n.name);
+  const engine::Builtins::Entry* entry = function(n.name);
   if (entry == nullptr) {
     if (n.name == "count" || n.name == "sum" || n.name == "argmin" || n.name == "argmax") {
       // Its conditions are not expressions: checking them as such would only add noise.
@@ -209,21 +224,43 @@ std::optional<Expr> Compiler::call(const Node& n, Scope& scope, Type& type) {
     }
     return std::nullopt;
   }
-  const auto count = static_cast<int>(n.args.size());
+  const bool core = builtins_.is_core(n.name);
+  // A record argument (a point, a box) is its slots, in order.
+  std::vector<Node> flat;
+  for (const Node& a : n.args) {
+    if (!a.label.empty()) {
+      d_.error(a.label_location,
+               "a function's arguments are given in order, not by name ('" + a.label + "=')",
+               a.label.size());
+      return std::nullopt;
+    }
+    if (auto r = core ? std::nullopt : record_value(a)) {
+      slot_variables(*r, a, flat);
+    } else {
+      flat.push_back(a);
+    }
+  }
+  const auto count = static_cast<int>(flat.size());
   const bool hypot = n.name == "hypot";
-  if ((hypot && count != 2 && count != 3) ||
-      (!hypot && entry->arity >= 0 && entry->arity != count)) {
+  if ((hypot && count != 2 && count != 3) || (!hypot && builtins_.find(n.name, count) == nullptr)) {
+    std::string arities;
+    for (const engine::Builtins::Entry* f : builtins_.forms(n.name)) {
+      arities += (arities.empty() ? "" : " or ") + std::to_string(f->arity);
+    }
     d_.error(n.location,
-             "'" + n.name + "' takes " +
-                 (hypot ? std::string("2 or 3") : std::to_string(entry->arity)) + " argument" +
-                 (entry->arity == 1 ? "" : "s") + ", not " + std::to_string(count),
+             "'" + n.name + "' takes " + (hypot ? std::string("2 or 3") : arities) + " argument" +
+                 (arities == "1" ? "" : "s") + ", not " + std::to_string(count) +
+                 (count == static_cast<int>(n.args.size())
+                      ? std::string()
+                      : " (its records spread into " + std::to_string(count) + " numbers)"),
              n.length);
+    if (!core) d_.note("its forms: scenekb builtins " + n.name);
     return std::nullopt;
   }
   std::vector<Expr> args;
   bool ok = true;
   std::vector<Type> types;
-  for (const Node& a : n.args) {
+  for (const Node& a : flat) {
     Type t = Type::kAny;
     auto e = expression(a, scope, t);
     if (!e) {
@@ -234,7 +271,6 @@ std::optional<Expr> Compiler::call(const Node& n, Scope& scope, Type& type) {
     types.push_back(t);
   }
   if (!ok) return std::nullopt;
-  const bool core = builtins_.is_core(n.name);
   type = Type::kAny;
   if (core && is_order(n.name) && types.size() == 2 &&
       (types[0] == Type::kSymbol || types[1] == Type::kSymbol)) {
@@ -252,10 +288,10 @@ std::optional<Expr> Compiler::call(const Node& n, Scope& scope, Type& type) {
   } else if (core && (is_arithmetic(n.name) || is_order(n.name))) {
     for (std::size_t i = 0; i < types.size(); ++i) {
       if (types[i] == Type::kSymbol || types[i] == Type::kBool) {
-        d_.error(n.args[i].location,
-                 "type error: '" + n.name + "' needs numbers, but '" + to_text(n.args[i]) +
-                     "' is " + type_name(types[i]),
-                 n.args[i].length);
+        d_.error(flat[i].location,
+                 "type error: '" + n.name + "' needs numbers, but '" + to_text(flat[i]) + "' is " +
+                     type_name(types[i]),
+                 flat[i].length);
         ok = false;
       }
     }
@@ -273,10 +309,10 @@ std::optional<Expr> Compiler::call(const Node& n, Scope& scope, Type& type) {
   } else if (core && is_logic(n.name)) {
     for (std::size_t i = 0; i < types.size(); ++i) {
       if (types[i] == Type::kSymbol) {
-        d_.error(n.args[i].location,
-                 "type error: '" + n.name + "' needs true/false, but '" + to_text(n.args[i]) +
+        d_.error(flat[i].location,
+                 "type error: '" + n.name + "' needs true/false, but '" + to_text(flat[i]) +
                      "' is a symbol",
-                 n.args[i].length);
+                 flat[i].length);
         ok = false;
       }
     }
@@ -284,6 +320,36 @@ std::optional<Expr> Compiler::call(const Node& n, Scope& scope, Type& type) {
   }
   if (!ok) return std::nullopt;
   return located(Expr::call(n.name, std::move(args)), n);
+}
+
+// An attribute read (`confidence(?o)`, `pose(?a).at`): its pattern was added to the
+// conditions (attribute_reads); here it is the variable that pattern binds.
+std::optional<Expr> Compiler::attribute_value(const Node& n, Scope& scope, Type& type) {
+  const std::string name = to_text(n);
+  if (failed_reads_.count(name) > 0) return std::nullopt;
+  auto it = records_.find(name);
+  if (it == records_.end()) {
+    d_.error(n.location,
+             "'" + n.name +
+                 "(...)' reads an attribute, which only a rule's or update's "
+                 "conditions and actions can do (not a 'then:', a trigger or a key)",
+             n.name.size());
+    return std::nullopt;
+  }
+  if (it->second.type != nullptr) {
+    d_.error(n.location,
+             "'" + name + "' is a " + it->second.type->name +
+                 ": pass it to a function that takes one, or read one of its fields (" + name +
+                 "." + it->second.type->fields.front().name + ")",
+             n.length);
+    return std::nullopt;
+  }
+  Node v;
+  v.kind = Node::Kind::kVariable;
+  v.name = name;
+  v.location = n.location;
+  v.length = n.length;
+  return expression(v, scope, type);
 }
 
 // A test must say true or false: `abs(?z)` alone is a number, almost always a forgotten

@@ -12,6 +12,8 @@ std::optional<engine::UpdateRule> Compiler::compile_update(const UpdateDef& u) {
   out.name = u.name;
   out.location = u.location;
   Scope scope;
+  records_.clear();
+  failed_reads_.clear();
   if (u.on) {
     // `on: +p(...)` / `on: -p(...)`: a fact going IN or OUT, not an event.
     Text on = *u.on;
@@ -58,12 +60,14 @@ std::optional<engine::UpdateRule> Compiler::compile_update(const UpdateDef& u) {
   } else {
     ok = false;
   }
-  // Each branch has the trigger's variables and its own conditions' variables.
+  // Each branch has the trigger's variables and its own conditions' variables (and records).
   const Scope triggered = scope;
+  const auto trigger_records = records_;
   if (!branch(u.when, u.actions, scope, out)) ok = false;
   for (const AlternativeDef& alt : u.otherwise) {
     engine::UpdateRule compiled;  // only its conditions and actions
     Scope own = triggered;
+    records_ = trigger_records;
     if (!branch(alt.when, alt.actions, own, compiled)) ok = false;
     out.otherwise.push_back({std::move(compiled.conditions), std::move(compiled.actions),
                              alt.location, std::move(compiled.fresh)});
@@ -76,6 +80,15 @@ bool Compiler::branch(const std::vector<Text>& when, const std::vector<Text>& ac
                       Scope& scope, engine::UpdateRule& out) {
   bool ok = true;
   std::vector<Item> items = conditions(when, ok);
+  // Attributes read by the actions' values are read by the conditions.
+  std::set<std::string> added;
+  attribute_reads(items, added);
+  for (const Text& t : actions_text) {
+    std::vector<SyntaxError> ignored;  // reported when the actions are compiled
+    if (auto a = parse_action(t, ignored)) {
+      for (Node* v : {&a->value, &a->low, &a->high}) attribute_reads(*v, items, added);
+    }
+  }
   std::erase_if(items, [&](const Item& item) {
     if (item.condition.kind != Condition::Kind::kAggregate) return false;
     d_.error(item.condition.location,
@@ -164,8 +177,9 @@ bool Compiler::actions(const std::vector<Text>& texts, Scope& scope, engine::Upd
   return ok;
 }
 
-const Pred* Compiler::premise_predicate(const Node& target, const char* verb) {
-  const Pred* p = pattern_predicate(target);
+const Pred* Compiler::premise_predicate(Node& target, bool create) {
+  const char* verb = create ? "create" : "forget";
+  const Pred* p = pattern_predicate(target, create);
   if (p == nullptr) return nullptr;
   if (p->name == kClock) {
     d_.error(target.location, "'now' is the clock: only an event's time sets it",
@@ -183,9 +197,10 @@ const Pred* Compiler::premise_predicate(const Node& target, const char* verb) {
   return p;
 }
 
-bool Compiler::fact_action(const ActionSyntax& a, Scope& scope, engine::UpdateRule& out) {
-  const bool create = a.kind == ActionSyntax::Kind::kCreate;
-  const Pred* p = premise_predicate(a.target, create ? "create" : "forget");
+bool Compiler::fact_action(const ActionSyntax& written, Scope& scope, engine::UpdateRule& out) {
+  const bool create = written.kind == ActionSyntax::Kind::kCreate;
+  ActionSyntax a = written;  // its fact's arguments, by field, become positional
+  const Pred* p = premise_predicate(a.target, create);
   if (p == nullptr) return false;
   engine::Action action;
   action.kind = create ? engine::Action::Kind::kAssert : engine::Action::Kind::kRetract;

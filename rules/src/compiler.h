@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -60,12 +61,46 @@ inline bool is_logic(const std::string& f) { return f == "and" || f == "or" || f
 /// The clock predicate every rule file has (EngineOptions::clock's default).
 inline constexpr const char* kClock = "now";
 
+struct RecordType;
+
+/// A field of a record, or an argument of a predicate: a scalar or a record, spread over
+/// `slots` consecutive arguments of the facts (records are flattened when a file is loaded:
+/// the engine only ever sees scalars, so its indexes see every coordinate).
+struct Field {
+  std::string name;  // empty: reached by position only
+  ArgType scalar = ArgType::kAny;
+  const RecordType* record = nullptr;
+  int slots = 1;
+  SourceLocation location;
+};
+
+/// A record type of `types:`, a view (`box: {of: [pose, extents]}`), or the value of an
+/// attribute read in an expression (`pose(?a)`: pose's fields after its key).
+struct RecordType {
+  std::string name;
+  std::vector<Field> fields;
+  int slots = 0;
+  SourceLocation location;
+  std::vector<std::string> of;  // a view: the attributes it joins, by the object
+};
+
+/// What a record-valued expression names: the variables of its slots are `name.field...`.
+struct RecordValue {
+  std::string name;
+  const RecordType* type = nullptr;
+};
+
+/// The types of a record's slots, in order, appended to `out`.
+void leaf_types(const RecordType& t, std::vector<ArgType>& out);
+
 struct Pred {
   std::string name;
   int arity = 0;
   PredicateInfo::Role role = PredicateInfo::Role::kPremise;
-  int key = -1;
-  std::vector<ArgType> types;  // declared ones; empty for derived
+  int key = -1;                // in arguments, as the engine counts them
+  int key_fields = -1;         // in fields, as the file declares it
+  std::vector<ArgType> types;  // declared ones, one per argument; empty for derived
+  std::vector<Field> fields;   // declared ones; empty for derived
   SourceLocation location;
 };
 
@@ -97,12 +132,50 @@ class Compiler {
 
   void declare_predicates();
 
+  struct Item {
+    Condition condition;
+    const Pred* predicate = nullptr;  // for patterns
+    std::vector<Item> inner;          // an aggregate's conditions
+    std::vector<Node> unknown;        // ... and the unknown patterns among them
+  };
+
+  // --- Records (compile_records.cpp) ---------------------------------------------------------
+
+  // The types of `types:`, checked (each field's type known, no type containing itself).
+  void declare_types();
+  const RecordType* record_type(const std::string& name, std::vector<std::string>& resolving);
+  bool resolve_field(FieldDecl const& decl, Field& out, std::vector<std::string>& resolving);
+  void declare_views();
+
+  // Rewrites a pattern's arguments to the predicate's flat ones: named arguments
+  // (`type=?t`) and arguments by field (`pose(?a, ?at, ?rotation)`, a record per field)
+  // become positional, omitted fields `_`. Reports and returns false if they do not fit.
+  bool expand_pattern(Node& call, const Pred& p, bool create);
+  bool expand_field(const Node& arg, const Field& f, std::vector<Node>& out);
+
+  // The record an expression names (a record variable, a field that is a record, an
+  // attribute read), or nothing if it is a scalar.
+  std::optional<RecordValue> record_value(const Node& n);
+  // A field chain `?p.at.x` ending in a scalar: the variable of that slot.
+  std::optional<Node> field_variable(const Node& n);
+  static void slot_variables(const RecordValue& r, const Node& at, std::vector<Node>& out);
+
+  // Attribute reads in expressions (`pose(?a).at.z`, `box(?a)`, `confidence(?o)`): each
+  // adds the pattern that reads it to `items`, once per rule.
+  void attribute_reads(std::vector<Item>& items, std::set<std::string>& added);
+  void attribute_reads(Node& n, std::vector<Item>& items, std::set<std::string>& added);
+  void add_read_patterns(const Node& n, const RecordValue& value, std::vector<Item>& items);
+  bool is_attribute_read(const Node& n) const;
+  std::optional<Expr> attribute_value(const Node& n, Scope& scope, Type& type);
+
   // Heads first: a rule may use a predicate that a later rule derives.
   void parse_heads();
 
   void arity_error(const Node& call, const Pred& p);
 
   void report(const std::vector<SyntaxError>& errors);
+
+  const engine::Builtins::Entry* function(const std::string& name) const;
 
   // --- Values -------------------------------------------------------------------------------
 
@@ -116,7 +189,7 @@ class Compiler {
 
   // Resolves a call node as a pattern of a known predicate; reports and returns null if it is
   // not one.
-  const Pred* pattern_predicate(const Node& call);
+  const Pred* pattern_predicate(Node& call, bool create = false);
 
   // Converts one argument of a pattern. `binding`: a positive pattern or trigger, whose
   // variables it binds; otherwise its variables must be bound already.
@@ -146,13 +219,6 @@ class Compiler {
   std::optional<Expr> test(const Node& n, Scope& scope);
 
   // --- Rules --------------------------------------------------------------------------------
-
-  struct Item {
-    Condition condition;
-    const Pred* predicate = nullptr;  // for patterns
-    std::vector<Item> inner;          // an aggregate's conditions
-    std::vector<Node> unknown;        // ... and the unknown patterns among them
-  };
 
   // Parses and classifies `when:` items. A call alone is a pattern when its name is a
   // predicate, a test when it is a function.
@@ -194,9 +260,9 @@ class Compiler {
 
   bool fresh_identifiers(ActionSyntax& a, Scope& scope, engine::UpdateRule& out);
 
-  const Pred* premise_predicate(const Node& target, const char* verb);
+  const Pred* premise_predicate(Node& target, bool create);
 
-  bool fact_action(const ActionSyntax& a, Scope& scope, engine::UpdateRule& out);
+  bool fact_action(const ActionSyntax& written, Scope& scope, engine::UpdateRule& out);
 
   bool attribute_action(const ActionSyntax& a, Scope& scope, std::vector<Attribute>& attributes,
                         engine::UpdateRule& out);
@@ -226,6 +292,13 @@ class Compiler {
   std::map<std::string, const ParamDef*> params_;
   std::set<std::string> used_params_;
   std::map<std::string, Pred> preds_;
+  std::map<std::string, const TypeDecl*> type_decls_;
+  std::set<std::string> bad_types_;
+  std::map<std::string, std::unique_ptr<RecordType>> types_;
+  std::vector<std::unique_ptr<RecordType>> anonymous_;  // attribute values
+  // The record variables of the rule or update being compiled, and its attribute reads.
+  std::map<std::string, RecordValue> records_;
+  std::set<std::string> failed_reads_;  // reported once; their uses stay quiet
   std::vector<std::optional<Node>> heads_;
   std::vector<Edge> edges_;
   std::vector<Node> unknown_patterns_;  // of the conditions being compiled

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <functional>
 #include <set>
 
@@ -13,7 +14,7 @@ namespace scenekb::rules::internal {
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"version", "include", "predicates", "events",
+const std::vector<std::string> kTopKeys = {"version", "include", "predicates", "events", "types",
                                            "params",  "rules",   "updates",    "export"};
 const std::vector<std::string> kRuleKeys = {"when", "then", "replace", "disable", "description"};
 const std::vector<std::string> kUpdateKeys = {"on",      "when",    "do",         "else",
@@ -67,6 +68,8 @@ class Reader {
                        includes(v, doc);
                      } else if (key == "predicates" || key == "events") {
                        declarations(v, key == "events", doc);
+                     } else if (key == "types") {
+                       types(v, doc);
                      } else if (key == "params") {
                        params(v, doc);
                      } else if (key == "rules") {
@@ -193,20 +196,118 @@ class Reader {
     }
   }
 
-  std::optional<ArgType> arg_type(const YAML::Node& n) {
-    if (!n.IsScalar()) {
-      d_.error(where(n.Mark()), "an argument type is one of: number, symbol, any");
+  // One argument or field: a type alone (`number`), or a name and its type (`x: number`,
+  // which YAML reads inside [...] as a mapping of one entry). The type is checked once every
+  // file's types are known.
+  std::optional<FieldDecl> field(const YAML::Node& n, bool named) {
+    FieldDecl f;
+    const YAML::Node* type = &n;
+    std::optional<YAML::Node> value;
+    if (n.IsMap() && n.size() == 1) {
+      const auto entry = n.begin();
+      f.name = entry->first.Scalar();
+      f.location = where(entry->first.Mark());
+      value.emplace(entry->second);
+      type = &*value;
+      if (!engine_identifier(f.name)) {
+        d_.error(f.location,
+                 "a field's name is a word of letters, digits and '_', not '" + brief(f.name) + "'",
+                 f.name.size());
+        return std::nullopt;
+      }
+    } else {
+      f.location = where(n.Mark());
+    }
+    if (!type->IsScalar() || type->Scalar().empty()) {
+      d_.error(where(type->Mark()), named ? "a field is a name and its type, e.g. x: number"
+                                          : "an argument is a type (number, symbol, any or a "
+                                            "record type), or a name and its type, e.g. x: number");
       return std::nullopt;
     }
-    const std::string& s = n.Scalar();
-    if (s == "number") return ArgType::kNumber;
-    if (s == "symbol") return ArgType::kSymbol;
-    if (s == "any") return ArgType::kAny;
-    d_.error(where(n.Mark()),
-             "unknown argument type '" + s + "'" + suggestion(s, {"number", "symbol", "any"}) +
-                 ": expected number, symbol or any",
-             s.size());
-    return ArgType::kAny;
+    f.type = type->Scalar();
+    f.type_location = where(type->Mark());
+    if (named && f.name.empty()) {
+      d_.error(f.location, "a record's fields are named, e.g. [x: number, y: number]",
+               f.type.size());
+      return std::nullopt;
+    }
+    return f;
+  }
+
+  static bool engine_identifier(const std::string& s) {
+    if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) != 0 || s[0] == '_')) {
+      return false;
+    }
+    return std::all_of(s.begin(), s.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+    });
+  }
+
+  // The fields of a list, each name once.
+  std::vector<FieldDecl> fields(const YAML::Node& list, bool named) {
+    std::vector<FieldDecl> out;
+    std::set<std::string> names;
+    for (const YAML::Node& a : list) {
+      auto f = field(a, named);
+      if (!f) continue;
+      if (!f->name.empty() && !names.insert(f->name).second) {
+        d_.error(f->location, "field '" + f->name + "' is named twice", f->name.size());
+        continue;
+      }
+      out.push_back(std::move(*f));
+    }
+    return out;
+  }
+
+  // `types:`: records (`point: [x: number, y: number, z: number]`) and views
+  // (`box: {of: [pose, extents]}`).
+  void types(const YAML::Node& v, Document& doc) {
+    if (v.IsNull()) return;
+    if (!v.IsMap()) {
+      d_.error(where(v.Mark()),
+               "'types' maps each name to its fields, e.g. point: [x: number, y: number, z: "
+               "number], or to the attributes it joins, e.g. box: {of: [pose, extents]}");
+      return;
+    }
+    std::set<std::string> seen;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      TypeDecl t;
+      t.name = it->first.Scalar();
+      t.location = where(it->first.Mark());
+      if (!seen.insert(t.name).second) {
+        d_.error(t.location, "type '" + t.name + "' is declared twice in this file", t.name.size());
+        continue;
+      }
+      const YAML::Node body = it->second;  // a copy: it-> yields a temporary
+      if (body.IsSequence()) {
+        t.fields = fields(body, true);
+        if (t.fields.empty()) {
+          d_.error(t.location, "a record type has at least one field", t.name.size());
+          continue;
+        }
+      } else if (body.IsMap() && body.size() == 1 && body.begin()->first.Scalar() == "of") {
+        const YAML::Node of = body.begin()->second;
+        if (of.IsSequence() && of.size() > 0) {
+          for (const YAML::Node& n : of) {
+            if (n.IsScalar()) {
+              t.of.push_back(text_of(n));
+            } else {
+              d_.error(where(n.Mark()),
+                       "a view lists attributes by name, e.g. of: [pose, extents]");
+            }
+          }
+        } else {
+          d_.error(where(of.Mark()), "a view lists attributes by name, e.g. of: [pose, extents]");
+          continue;
+        }
+      } else {
+        d_.error(where(body.Mark()),
+                 "a type is a list of named fields, e.g. [x: number, y: number], or a view, "
+                 "e.g. {of: [pose, extents]}");
+        continue;
+      }
+      doc.types.push_back(std::move(t));
+    }
   }
 
   void declarations(const YAML::Node& v, bool events, Document& doc) {
@@ -250,19 +351,17 @@ class Reader {
                        });
       }
       if (args != nullptr && args->IsSequence()) {
-        for (const YAML::Node& a : *args) {
-          if (auto t = arg_type(a)) decl.args.push_back(*t);
-        }
+        decl.fields = fields(*args, false);
       } else if (args == nullptr || !args->IsNull() || !body.IsMap()) {
         d_.error(where(body.Mark()), std::string("a ") + what +
                                          " is declared with the list of its argument types, e.g. "
                                          "[symbol, number]");
         continue;
       }
-      if (decl.key >= 0 && decl.key >= static_cast<int>(decl.args.size())) {
+      if (decl.key >= 0 && decl.key >= static_cast<int>(decl.fields.size())) {
         d_.error(decl.location,
                  "key " + std::to_string(decl.key) + " leaves no value argument: '" + decl.name +
-                     "' has " + std::to_string(decl.args.size()) + " arguments",
+                     "' has " + std::to_string(decl.fields.size()) + " arguments",
                  decl.name.size());
         decl.key = -1;
       }

@@ -27,13 +27,35 @@ struct ParamDef {
 
 enum class ArgType { kAny, kNumber, kSymbol };
 
+/// One argument of a declaration, or one field of a record type: `x: number`, `at: point`, or
+/// a type alone (an argument without a name, reached by position only).
+struct FieldDecl {
+  std::string name;  // empty: unnamed
+  std::string type;  // number, symbol, any, or the name of a record type
+  SourceLocation location;
+  SourceLocation type_location;
+
+  friend bool operator==(const FieldDecl& a, const FieldDecl& b) {
+    return a.name == b.name && a.type == b.type;
+  }
+};
+
 /// An entry of `predicates:` or `events:`.
 struct PredicateDecl {
   std::string name;
   SourceLocation location;
-  std::vector<ArgType> args;
-  int key = -1;  // functional in its first `key` arguments; -1: not functional
+  std::vector<FieldDecl> fields;
+  int key = -1;  // functional in its first `key` fields; -1: not functional
   bool event = false;
+};
+
+/// An entry of `types:`: a record of named fields (`point: [x: number, y: number, z: number]`),
+/// or a view (`box: {of: [pose, extents]}`): an object's values of those attributes, joined.
+struct TypeDecl {
+  std::string name;
+  SourceLocation location;
+  std::vector<FieldDecl> fields;
+  std::vector<Text> of;  // a view's attributes
 };
 
 struct RuleDef {
@@ -68,6 +90,7 @@ struct Document {
   int version = 0;
   std::vector<Text> includes;             // as written, relative to the file
   std::vector<PredicateDecl> predicates;  // and events
+  std::vector<TypeDecl> types;
   std::vector<ParamDef> params;
   std::vector<RuleDef> rules;
   std::vector<UpdateDef> updates;

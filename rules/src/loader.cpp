@@ -113,6 +113,7 @@ class Loader {
     internal::MergedProgram m;
     std::map<std::string, std::size_t> predicate_at;
     std::map<std::string, std::size_t> param_at;
+    std::map<std::string, std::size_t> type_at;
     std::map<std::string, std::size_t> rule_at;
     std::map<std::string, std::size_t> update_at;
     for (internal::Document& doc : documents_) {
@@ -125,9 +126,30 @@ class Loader {
           continue;
         }
         const internal::PredicateDecl& first = m.predicates[it->second];
-        if (first.args != p.args || first.key != p.key || first.event != p.event) {
+        if (first.fields != p.fields || first.key != p.key || first.event != p.event) {
           result_.diagnostics.error(
               p.location, "'" + p.name + "' is declared differently than before", p.name.size());
+          result_.diagnostics.note("first declared at " + first.location.to_string());
+        }
+      }
+      for (internal::TypeDecl& t : doc.types) {
+        auto it = type_at.find(t.name);
+        if (it == type_at.end()) {
+          type_at[t.name] = m.types.size();
+          m.types.push_back(std::move(t));
+          continue;
+        }
+        const internal::TypeDecl& first = m.types[it->second];
+        const auto names = [](const std::vector<internal::Text>& of) {
+          std::vector<std::string> out;
+          out.reserve(of.size());
+          for (const internal::Text& o : of) out.push_back(o.text);
+          return out;
+        };
+        if (first.fields != t.fields || names(first.of) != names(t.of)) {
+          result_.diagnostics.error(t.location,
+                                    "type '" + t.name + "' is declared differently than before",
+                                    t.name.size());
           result_.diagnostics.note("first declared at " + first.location.to_string());
         }
       }

@@ -14,6 +14,7 @@ namespace scenekb::rules::internal {
 struct MergedProgram {
   std::vector<std::string> files;  // in load order, includes first
   std::vector<PredicateDecl> predicates;
+  std::vector<TypeDecl> types;
   std::vector<ParamDef> params;  // the definition in effect for each name
   std::vector<RuleDef> rules;
   std::vector<UpdateDef> updates;

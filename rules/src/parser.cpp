@@ -10,8 +10,9 @@
 //   not       := 'not' not | compare      compare := sum (('<'|'<='|'>'|'>='|'=='|'!=') sum)?
 //   sum       := product (('+'|'-') product)*
 //   product   := unary (('*'|'/') unary)* unary := '-' unary | primary
-//   primary   := NUMBER | STRING | VAR | PARAM | '_' | IDENT | IDENT '(' [expr (',' expr)*] ')'
-//              | '(' expr ')'
+//   primary   := (NUMBER | STRING | VAR | PARAM | '_' | IDENT | IDENT '(' [arg (',' arg)*] ')'
+//              | '(' expr ')') ('.' IDENT)*
+//   arg       := [IDENT '='] expr             (an argument given by its field's name)
 #include <algorithm>
 #include <deque>
 #include <stdexcept>
@@ -111,6 +112,14 @@ class Lexer {
           t.length = 2;
           return t;
         }
+      }
+      if (c == '.' && i_ + 1 < s_.size() && ident_start(s_[i_ + 1])) {
+        // `?p.x`: a field. (A '.' before a digit starts a number, above.)
+        t.kind = Token::Kind::kPunct;
+        t.text = ".";
+        ++i_;
+        t.length = 1;
+        return t;
       }
       if (std::string("()<>+-*/,=|").find(c) == std::string::npos) {
         throw Failure{t.offset, 1, std::string("unexpected character '") + c + "'"};
@@ -406,6 +415,21 @@ class Parser {
     return n;
   }
 
+  // One argument of a call: `type=?t` names its field, else it is positional.
+  Node argument() {
+    const Token& t = peek();
+    if (t.kind == Token::Kind::kIdent && !is_keyword(t.text) && t.text != "_" &&
+        peek(1).kind == Token::Kind::kPunct && peek(1).text == "=") {
+      next();
+      next();
+      Node n = expr();
+      n.label = t.text;
+      n.label_location = text_.at(t.offset);
+      return n;
+    }
+    return expr();
+  }
+
   Node call(const std::string& message) {
     const Token& t = peek();
     if (t.kind != Token::Kind::kIdent || is_keyword(t.text) || peek(1).text != "(")
@@ -506,7 +530,29 @@ class Parser {
     }
     return primary();
   }
+  // An atom and the fields read from it: `?p.at.x`.
   Node primary() {
+    const std::size_t begin = peek().offset;
+    Node n = atom();
+    while (is_punct(".")) {
+      const Token& dot = next();
+      const Token& name = peek();
+      if (name.kind != Token::Kind::kIdent || is_keyword(name.text) || name.text == "_") {
+        fail(name, "expected a field's name after '.', e.g. ?p.x");
+      }
+      next();
+      Node field = make(Node::Kind::kField, name);
+      field.name = name.text;
+      field.location = n.location;
+      field.args.push_back(std::move(n));
+      span(field, begin);
+      deepen(field, dot);
+      n = std::move(field);
+    }
+    return n;
+  }
+
+  Node atom() {
     const Token& t = peek();
     switch (t.kind) {
       case Token::Kind::kInt: {
@@ -566,7 +612,7 @@ class Parser {
               fail(peek(), "more than " + std::to_string(engine::Engine::kMaxArity) +
                                " arguments: no predicate or function takes that many");
             }
-            n.args.push_back(expr());
+            n.args.push_back(argument());
             if (is_punct(",")) {
               next();
               continue;
@@ -677,6 +723,8 @@ std::string to_text(const Node& n) {
       return "$" + n.name;
     case Node::Kind::kWildcard:
       return "_";
+    case Node::Kind::kField:
+      return (n.args.empty() ? std::string() : operand_text(n.args[0], 9, false)) + "." + n.name;
     case Node::Kind::kCall:
       break;
   }
@@ -688,7 +736,10 @@ std::string to_text(const Node& n) {
   if (n.name == "not" && n.args.size() == 1) return "not " + operand_text(n.args[0], 3, false);
   if (n.name == "neg" && n.args.size() == 1) return "-" + operand_text(n.args[0], 7, false);
   std::string s = n.name + "(";
-  for (std::size_t i = 0; i < n.args.size(); ++i) s += (i ? ", " : "") + to_text(n.args[i]);
+  for (std::size_t i = 0; i < n.args.size(); ++i) {
+    s += (i ? ", " : "") + (n.args[i].label.empty() ? "" : n.args[i].label + "=") +
+         to_text(n.args[i]);
+  }
   return s + ")";
 }
 

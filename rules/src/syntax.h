@@ -29,9 +29,10 @@ struct Text {
 };
 
 /// An expression or pattern node. Patterns are parsed as calls; which calls are patterns is
-/// decided later, when the names are known.
+/// decided later, when the names are known. kField is `base.name` (args[0] is the base): a
+/// field of a record (`?p.x`, `pose(?a).at`).
 struct Node {
-  enum class Kind { kInt, kFloat, kSymbol, kString, kVariable, kParam, kWildcard, kCall };
+  enum class Kind { kInt, kFloat, kSymbol, kString, kVariable, kParam, kWildcard, kCall, kField };
   Kind kind = Kind::kInt;
   std::int64_t int_value = 0;
   double float_value = 0;
@@ -41,6 +42,8 @@ struct Node {
   std::size_t length = 1;  // characters spanned, for the caret
   std::size_t depth = 1;   // of the tree below and including this node
   bool infix = false;      // an operator written between its operands
+  std::string label;       // an argument given by name (`type=?t`): the name
+  SourceLocation label_location;
 };
 
 /// One `when:` item, or one condition inside an aggregate.

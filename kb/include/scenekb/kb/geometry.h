@@ -46,4 +46,7 @@ struct FieldOfView {
 /// True if `point` is inside the frustum.
 bool in_view(const FieldOfView& view, const Eigen::Vector3d& point);
 
+/// `point` in the camera's frame: x right, y down, z along the view (metres).
+Eigen::Vector3d in_camera_frame(const FieldOfView& view, const Eigen::Vector3d& point);
+
 }  // namespace scenekb::kb
