@@ -154,6 +154,17 @@ std::vector<SplitAggregate> split_aggregates(Rule& rule) {
     }
 
     SplitAggregate split;
+    split.literal = i;
+    if (a.op == Aggregate::Op::kCount || a.op == Aggregate::Op::kSum) {
+      std::vector<Literal> rest;
+      for (std::size_t j = 0; j < rule.body.size(); ++j) {
+        if (j != i && rule.body[j].kind != Literal::Kind::kAggregate) rest.push_back(rule.body[j]);
+      }
+      const std::set<std::string> bound_outside = binding_variables(rest);
+      split.zero_when_empty = std::all_of(group.begin(), group.end(), [&](const std::string& g) {
+        return bound_outside.count(g) > 0;
+      });
+    }
     AggregateState& state = split.state;
     state.source = literal.aggregate;
     state.text = literal_text(literal);
@@ -200,6 +211,40 @@ std::vector<SplitAggregate> split_aggregates(Rule& rule) {
     rule.body[i] = Literal::positive(split.result);
     rule.body[i].location = at;
     out.push_back(std::move(split));
+  }
+  return out;
+}
+
+std::vector<Rule> zero_rules(const Rule& main, const std::vector<SplitAggregate>& split) {
+  std::vector<const SplitAggregate*> zeroable;
+  for (const SplitAggregate& a : split) {
+    if (a.zero_when_empty) zeroable.push_back(&a);
+  }
+  if (zeroable.size() > kMaxZeroAggregates) {
+    throw RuleError("more than " + std::to_string(kMaxZeroAggregates) +
+                        " counts or sums over groups the rule binds: each needs a rule for its "
+                        "empty groups, and every combination of them one more",
+                    main.location);
+  }
+  std::vector<Rule> out;
+  for (std::size_t subset = 1; subset < (std::size_t{1} << zeroable.size()); ++subset) {
+    Rule z = main;
+    for (std::size_t k = 0; k < zeroable.size(); ++k) {
+      if ((subset & (std::size_t{1} << k)) == 0) continue;
+      const SplitAggregate& a = *zeroable[k];
+      Pattern none;
+      none.predicate = a.contributors.head.predicate;
+      none.location = a.result.location;
+      for (std::size_t c = 0; c < a.state.columns.size(); ++c) {
+        none.args.push_back(c < a.state.group_arity ? var(a.state.columns[c]) : any());
+      }
+      const std::string& result = a.result.args.back().variable_name();
+      z.body[a.literal] = Literal::negated(std::move(none));
+      z.body[a.literal].location = a.result.location;
+      z.body.push_back(Literal::assign(result, Expr(Constant(std::int64_t{0}))));
+      z.body.back().location = a.result.location;
+    }
+    out.push_back(std::move(z));
   }
   return out;
 }

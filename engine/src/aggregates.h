@@ -21,7 +21,18 @@ struct SplitAggregate {
   Rule contributors;     // derives one contributor fact per solution
   Pattern result;        // group variables, then the result variable
   AggregateState state;  // predicates, rule and indexes still to be filled in
+  // A count or sum whose group the rest of the rule binds: a group with no solution has the
+  // value 0 (`block(?b), let ?n = count(on(_, ?b))` gives 0 for a block with nothing on it).
+  bool zero_when_empty = false;
+  std::size_t literal = 0;  // its index in the rule's body
 };
+
+/// The rules that give the zero-when-empty aggregates of `main` (split already) their 0: one
+/// per non-empty subset of them, each with those aggregates' result patterns replaced by
+/// "no solution" (a negated contributor pattern) and the result variable set to 0.
+/// @throws RuleError for more than kMaxZeroAggregates of them in one rule.
+inline constexpr std::size_t kMaxZeroAggregates = 4;
+std::vector<Rule> zero_rules(const Rule& main, const std::vector<SplitAggregate>& split);
 
 /// Replaces each aggregate condition of `rule` by a pattern on its result predicate.
 /// @throws RuleError for an aggregate that cannot be computed (its group not bound inside

@@ -342,11 +342,26 @@ std::vector<RuleId> EngineImpl::add_rules(std::span<const Rule> sources, ChangeS
       solution_rule.push_back(aux.size());
       aux.push_back(a.contributors);
     }
+    // The empty groups of counts and sums: rules of their own, shown under the rule's name,
+    // with "no solution" as written (before their negations are split).
+    std::vector<Rule> zeros = zero_rules(main, split);
+    std::vector<std::pair<std::size_t, Rule>> zero_written;  // index in aux, as written
+    for (Rule& z : zeros) {
+      z.name = source.name;
+      const Rule as_written = z;
+      for (Rule& r : split_negations(z)) aux.push_back(std::move(r));
+      zero_written.emplace_back(aux.size(), as_written);
+      aux.push_back(std::move(z));
+    }
     for (Rule& r : split_negations(main)) aux.push_back(std::move(r));
     const std::size_t base = first + compiled.size();
     for (std::size_t i = 0; i < aux.size(); ++i) {
+      const Rule* shown = &aux[i];
+      for (const auto& [at, w] : zero_written) {
+        if (at == i) shown = &w;
+      }
       compiled.push_back(
-          compile_rule(*this, aux[i], aux[i], RuleId(static_cast<RuleId::Underlying>(base + i))));
+          compile_rule(*this, aux[i], *shown, RuleId(static_cast<RuleId::Underlying>(base + i))));
       compiled.back().auxiliary = true;
     }
     for (std::size_t k = 0; k < split.size(); ++k) {

@@ -149,6 +149,15 @@ CompiledUpdate::Branch EngineImpl::compile_branch(CompiledUpdate& u,
       ca.args.push_back(compile(*arg, lookup, symbols_, builtins_, aloc));
       ca.wildcard.push_back(false);
     }
+    if (!a.previous.empty()) {
+      const int slot = planner.is_bound(a.previous) ? u.slots.find(a.previous) : -1;
+      if (slot < 0 || a.kind != Action::Kind::kAssert || a.args.empty()) {
+        throw RuleError("the old value " + var_text(a.previous) +
+                            " of a relative change must be bound by the conditions",
+                        aloc);
+      }
+      ca.previous_slot = slot;
+    }
     // A forget with wildcards finds its premises through an index on the arguments it
     // names (the key of `forget block(?id, _, _)`), not by walking every fact.
     std::uint64_t mask = 0;

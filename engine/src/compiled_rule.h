@@ -148,6 +148,7 @@ struct CompiledAction {
   std::vector<Program> args;   // one per argument
   std::vector<bool> wildcard;  // kRetract: argument matches anything
   int index = -1;              // kRetract with wildcards: index on the other arguments, if any
+  int previous_slot = -1;      // kAssert of a relative attribute change: the old value's slot
 };
 
 struct AlternativeInfo;  // update_history.h

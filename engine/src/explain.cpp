@@ -71,9 +71,14 @@ class Explainer {
     out.bindings = internal::bindings_text(rule.slots, values, bound, e_.symbols_);
     for (const internal::TestTrace& t : rule.tests) out.tests.push_back(trace(rule, t, values));
     for (std::uint32_t literal : rule.negated_literal) {
-      out.absent.push_back("not " + internal::render_pattern(rule.source.body[literal].pattern,
-                                                             rule.slots, values, bound,
-                                                             e_.symbols_));
+      const Pattern& p = rule.source.body[literal].pattern;
+      if (const internal::AggregateState* a = aggregate_of(p.predicate)) {
+        // A count or sum of a group with no solution, which is 0.
+        out.absent.push_back(internal::aggregate_text(*a->source) + " = 0: no solution");
+        continue;
+      }
+      out.absent.push_back("not " +
+                           internal::render_pattern(p, rule.slots, values, bound, e_.symbols_));
     }
     const auto in_view = e_.in_list(j);
     const std::vector<FactId> in(in_view.begin(), in_view.end());
@@ -98,6 +103,14 @@ class Explainer {
       }
     }
     return e_.format(n.predicate, e_.args(f));
+  }
+
+  // The aggregate whose contributors `predicate` holds, if any.
+  const internal::AggregateState* aggregate_of(const std::string& predicate) const {
+    for (const internal::AggregateState& a : e_.aggregates_) {
+      if (e_.pred(a.contributors).name == predicate) return &a;
+    }
+    return nullptr;
   }
 
   // A contributor of an aggregate: the values of one solution of its conditions.

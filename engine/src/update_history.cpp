@@ -60,6 +60,7 @@ UpdateRecord describe(const UpdateMatch& match, const EngineImpl& engine) {
         break;
     }
   }
+  for (const std::string& c : match.composed) out.conditions.push_back(c);
   for (const UpdateMatch::Action& a : match.actions) {
     out.actions.push_back((a.asserted ? "+" : "-") + engine.format(a.atom.predicate, a.atom.args));
   }

@@ -43,6 +43,9 @@ struct UpdateMatch {
     Atom atom;
   };
   std::vector<Action> actions;
+  // Attribute changes applied after an earlier update's change of the same attribute in the
+  // same event: `confidence(a, 60), as update gain left it`.
+  std::vector<std::string> composed;
 };
 
 /// The record as text. Predicates and symbols are the engine's, which never forgets a name.

@@ -2,6 +2,7 @@
 // persist until something changes them, unlike derivations.
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "atomically.h"
 #include "engine_impl.h"
@@ -12,6 +13,20 @@ using internal::ArgOp;
 using internal::EngineImpl;
 
 namespace {
+
+// An attribute of one key: `confidence(obj3)`.
+struct AttributeKey {
+  PredicateId predicate;
+  std::vector<Term> key;
+  friend bool operator==(const AttributeKey&, const AttributeKey&) = default;
+};
+struct AttributeKeyHash {
+  std::size_t operator()(const AttributeKey& k) const {
+    std::uint64_t h = k.predicate.value();
+    for (Term t : k.key) h = h * 0x100000001B3ULL ^ t.hash();
+    return static_cast<std::size_t>(h);
+  }
+};
 
 // What the update rules triggered by an event do: the premise changes, and a record of each
 // match (what it saw and did) for explain and the history.
@@ -27,6 +42,8 @@ void collect_updates(EngineImpl& e, const Atom& event, UpdateRule::On on,
                      const Provenance& provenance, Collected& out) {
   Batch& batch = out.batch;
   std::shared_ptr<const internal::FiredEvent> fired;  // made at the first match
+  // The attributes changed so far by this event's matches: their values, and by which update.
+  std::unordered_map<AttributeKey, std::pair<Term, const std::string*>, AttributeKeyHash> changed;
   // Every update sees the same state: all matches are computed first, then applied.
   for (internal::CompiledUpdate& u : e.updates()) {
     if (!u.alive || u.source.on != on || u.trigger != event.predicate) continue;
@@ -87,6 +104,35 @@ void collect_updates(EngineImpl& e, const Atom& event, UpdateRule::On on,
           }
           if (!ok) continue;
           if (action.kind == Action::Kind::kAssert) {
+            const int key = e.pred(action.predicate).functional_key;
+            if (key >= 0 && static_cast<std::size_t>(key) + 1 == atom.args.size()) {
+              AttributeKey k{action.predicate, {atom.args.begin(), atom.args.begin() + key}};
+              auto before = changed.find(k);
+              if (before != changed.end() && action.previous_slot >= 0) {
+                // Composed: this change applies to the value the earlier one left.
+                std::vector<Term> again = values;
+                again[static_cast<std::size_t>(action.previous_slot)] = before->second.first;
+                std::string error;
+                Term v;
+                if (action.args.back().evaluate(again.data(), v, &error) &&
+                    !(v.is_float() && !std::isfinite(v.as_float()))) {
+                  Atom seen{action.predicate, k.key};
+                  seen.args.push_back(before->second.first);
+                  record->composed.push_back(e.format(seen.predicate, seen.args) +
+                                             ", as update " + *before->second.second +
+                                             " left it");
+                  atom.args.back() = v;
+                } else {
+                  const Action& src = u.written_actions(b)[a];
+                  e.record_issue({u.source.name,
+                                  src.location.known() ? src.location : u.source.location,
+                                  "action on '" + src.predicate + "': " +
+                                      (error.empty() ? "the value is not a finite number" : error)});
+                  continue;
+                }
+              }
+              changed[std::move(k)] = {atom.args.back(), &u.source.name};
+            }
             record->actions.push_back({true, atom});
             batch.assert_fact(std::move(atom), source);
             continue;

@@ -59,8 +59,57 @@ TEST_F(AggregateTest, CountFollowsItsSolutionsAsTheyComeAndGo) {
   EXPECT_EQ(changes(engine, cs),
             (std::set<std::string>{"-on(b2, b1)", "-load(b1, 2)", "+load(b1, 1)"}));
   cs = engine.retract_fact(a("on(b3, b1)"));
-  // No solution, no result: a count of zero is written with `not`.
+  // No solution and nothing else binding ?B: no group, so no result.
   EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"-on(b3, b1)", "-load(b1, 1)"}));
+}
+
+TEST_F(AggregateTest, ACountOverAGroupTheRuleBindsIsZeroWhenTheGroupHasNoSolution) {
+  // block(?B) binds the group: every block has a load, 0 included.
+  engine.add_rule(
+      RuleBuilder("load")
+          .when("block", {var("B")})
+          .aggregate("N", over(Aggregate::Op::kCount, {pattern("on", {any(), var("B")})}))
+          .then("load", {var("B"), var("N")}));
+  engine.assert_fact(a("block(b1)"));
+  EXPECT_TRUE(engine.holds(a("load(b1, 0)")));
+  ChangeSet cs = engine.assert_fact(a("on(b2, b1)"));
+  EXPECT_EQ(changes(engine, cs),
+            (std::set<std::string>{"+on(b2, b1)", "-load(b1, 0)", "+load(b1, 1)"}));
+  cs = engine.retract_fact(a("on(b2, b1)"));
+  EXPECT_EQ(changes(engine, cs),
+            (std::set<std::string>{"-on(b2, b1)", "-load(b1, 1)", "+load(b1, 0)"}));
+  cs = engine.retract_fact(a("block(b1)"));
+  EXPECT_EQ(changes(engine, cs), (std::set<std::string>{"-block(b1)", "-load(b1, 0)"}));
+}
+
+TEST_F(AggregateTest, TwoEmptyCountsOfOneRuleAreBothZero) {
+  engine.add_rule(
+      RuleBuilder("degree")
+          .when("block", {var("B")})
+          .aggregate("Up", over(Aggregate::Op::kCount, {pattern("on", {any(), var("B")})}))
+          .aggregate("Down",
+                     over(Aggregate::Op::kSum,
+                          {pattern("on", {var("B"), var("X")}), pattern("w", {var("X"), var("V")})},
+                          ev("V")))
+          .then("degree", {var("B"), var("Up"), var("Down")}));
+  engine.assert_fact(a("block(b1)"));
+  EXPECT_TRUE(engine.holds(a("degree(b1, 0, 0)")));
+  engine.assert_fact(a("on(b1, t)"));
+  engine.assert_fact(a("w(t, 7)"));
+  EXPECT_TRUE(engine.holds(a("degree(b1, 0, 7)")));
+  engine.assert_fact(a("on(b2, b1)"));
+  EXPECT_TRUE(engine.holds(a("degree(b1, 1, 7)")));
+  EXPECT_FALSE(engine.holds(a("degree(b1, 0, 7)")));
+}
+
+TEST_F(AggregateTest, AMinimumOfAGroupWithNoSolutionStillHasNoValue) {
+  engine.add_rule(
+      RuleBuilder("lowest")
+          .when("block", {var("B")})
+          .aggregate("Z", over(Aggregate::Op::kMin, {pattern("z", {var("B"), var("V")})}, ev("V")))
+          .then("lowest", {var("B"), var("Z")}));
+  engine.assert_fact(a("block(b1)"));
+  EXPECT_EQ(in_facts(engine), (std::set<std::string>{"block(b1)"}));
 }
 
 TEST_F(AggregateTest, AWildcardTellsTwoSolutionsApart) {
@@ -322,6 +371,12 @@ struct Reference {
     for (const auto& [key, d] : distance) {
       per_detection[key.first].emplace_back(d, "o" + std::to_string(key.second));
     }
+    // Every object with a kind, and how many detections it is a candidate of: 0 included.
+    for (const auto& [o, k] : kind) {
+      long n = 0;
+      for (const auto& [key, d] : distance) n += key.second == o ? 1 : 0;
+      out.insert("sightings(o" + std::to_string(o) + ", " + std::to_string(n) + ")");
+    }
     std::map<int, int> kind_count;
     for (const auto& [o, k] : kind) ++kind_count[k];
     for (const auto& [k, n] : kind_count) {
@@ -379,6 +434,11 @@ TEST(AggregateProperty, EveryOperationAgreesWithABruteForceReference) {
         RuleBuilder("per_kind")
             .aggregate("N", over(Aggregate::Op::kCount, {pattern("kind", {var("C"), var("K")})}))
             .then("per_kind", {var("K"), var("N")}));
+    engine.add_rule(RuleBuilder("sightings")
+                        .when("kind", {var("C"), any()})
+                        .aggregate("N", over(Aggregate::Op::kCount,
+                                             {pattern("candidate", {any(), var("C"), any()})}))
+                        .then("sightings", {var("C"), var("N")}));
     Reference reference;
     for (int step = 0; step < 300; ++step) {
       Batch batch;

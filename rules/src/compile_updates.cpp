@@ -172,6 +172,7 @@ bool Compiler::actions(const std::vector<Text>& texts, Scope& scope, engine::Upd
     action.args = attr.keys;
     action.args.push_back(attr.value ? *attr.value : ev(attr.current));
     action.location = attr.location;
+    action.previous = attr.current;  // read: the change is relative to the old value
     out.actions.push_back(std::move(action));
   }
   return ok;

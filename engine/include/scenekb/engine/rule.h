@@ -92,7 +92,9 @@ struct Literal {
 ///  - kArgMin, kArgMax: the `witness` of the solution with the least or greatest `value`;
 ///    ties go to the least witness, then to the least remaining values, so the choice never
 ///    depends on the order in which facts arrived.
-/// A group with no solution has no result: the condition fails (write `not` for "none").
+/// A group with no solution has no result and the condition fails, except for a count or a
+/// sum whose group the rule's other conditions bind (`block(B), N = count(on(_, B))`): that
+/// group's result is 0.
 /// Aggregates are stratified like negation: a rule may not aggregate over what it derives.
 struct Aggregate {
   enum class Op { kCount, kSum, kMin, kMax, kArgMin, kArgMax };
@@ -124,6 +126,12 @@ struct Action {
   std::string predicate;
   std::vector<std::optional<Expr>> args;
   SourceLocation location;
+  /// For the assert of an attribute's new value computed from its old one (`+= 10`, a clamp):
+  /// the variable that holds the old value. When several matches of one event change the same
+  /// attribute of the same key, each such change applies to the value the one before it left,
+  /// in the order the updates are written (two `+= 10` add 20); a change without it (`= 50`)
+  /// replaces the value. Empty: not relative.
+  std::string previous;
 };
 
 /// An event-triggered update rule (o-support). When an event matching `trigger` is fired, the

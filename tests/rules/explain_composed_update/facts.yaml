@@ -1,0 +1,5 @@
+facts:
+  - confidence(a, 50)
+  - confidence(b, 50)
+events:
+  - tick
