@@ -8,6 +8,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 add_library(scenekb_rules
   src/compile.cpp
   src/compile_expressions.cpp
+  src/compile_groups.cpp
   src/compile_records.cpp
   src/compile_updates.cpp
   src/diagnostics.cpp

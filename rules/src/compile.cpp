@@ -59,6 +59,11 @@ void Compiler::mark_referenced_params() {
     for (const Text& t : r.when) scan(t);
     if (r.then) scan(*r.then);
   }
+  for (const auto* groups : {&m_.condition_groups, &m_.action_groups}) {
+    for (const GroupDef& g : *groups) {
+      for (const Text& t : g.items) scan(t);
+    }
+  }
   for (const UpdateDef& u : m_.updates) {
     for (const Text& t : u.when) scan(t);
     for (const Text& t : u.actions) scan(t);
@@ -229,15 +234,8 @@ void Compiler::report(const std::vector<SyntaxError>& errors) {
 // Parses and classifies `when:` items.
 std::vector<Compiler::Item> Compiler::conditions(const std::vector<Text>& when, bool& ok) {
   std::vector<Item> out;
-  for (const Text& t : when) {
-    std::vector<SyntaxError> errors;
-    auto c = parse_condition(t, errors);
-    report(errors);
-    if (!c) {
-      ok = false;
-      continue;
-    }
-    Item item{std::move(*c), nullptr, {}, {}};
+  for (Condition& c : expanded_conditions(when, ok)) {
+    Item item{std::move(c), nullptr, {}, {}};
     if (classify(item, unknown_patterns_, false)) {
       out.push_back(std::move(item));
     } else {
@@ -508,6 +506,7 @@ std::optional<engine::Rule> Compiler::compile_rule(const RuleDef& r,
   bool ok = head.has_value();
   records_.clear();
   failed_reads_.clear();
+  group_uses_.clear();
   std::vector<Item> items = conditions(r.when, ok);
   std::set<std::string> added;
   attribute_reads(items, added);

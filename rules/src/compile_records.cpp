@@ -482,10 +482,23 @@ void Compiler::attribute_reads(Node& n, std::vector<Item>& items, std::set<std::
       view != nullptr ? 1 : static_cast<std::size_t>(std::max(sources.front()->key_fields, 0));
   const Pred& first = *sources.front();
   if (n.args.size() != keys) {
-    d_.error(n.location,
-             "'" + n.name + "' is read by its key: " + std::to_string(keys) + " argument" +
-                 (keys == 1 ? "" : "s") + ", not " + std::to_string(n.args.size()),
-             n.length);
+    if (view == nullptr && n.args.size() > keys) {
+      d_.error(n.location,
+               "'" + n.name +
+                   "' is a predicate, not a function: a pattern stands alone as a 'when:' "
+                   "item (in an expression, " +
+                   n.name + "(" +
+                   (keys == 1   ? std::string("?o")
+                    : keys == 0 ? ""
+                                : "key...") +
+                   ") reads its value)",
+               n.name.size());
+    } else {
+      d_.error(n.location,
+               "'" + n.name + "' is read by its key: " + std::to_string(keys) + " argument" +
+                   (keys == 1 ? "" : "s") + ", not " + std::to_string(n.args.size()),
+               n.length);
+    }
     failed_reads_.insert(name);
     return;
   }

@@ -14,6 +14,7 @@ std::optional<engine::UpdateRule> Compiler::compile_update(const UpdateDef& u) {
   Scope scope;
   records_.clear();
   failed_reads_.clear();
+  group_uses_.clear();
   if (u.on) {
     // `on: +p(...)` / `on: -p(...)`: a fact going IN or OUT, not an event.
     Text on = *u.on;
@@ -83,11 +84,13 @@ bool Compiler::branch(const std::vector<Text>& when, const std::vector<Text>& ac
   // Attributes read by the actions' values are read by the conditions.
   std::set<std::string> added;
   attribute_reads(items, added);
-  for (const Text& t : actions_text) {
-    std::vector<SyntaxError> ignored;  // reported when the actions are compiled
-    if (auto a = parse_action(t, ignored)) {
-      for (Node* v : {&a->value, &a->low, &a->high}) attribute_reads(*v, items, added);
+  {
+    const auto uses = group_uses_;  // the actions are expanded again below, named the same
+    bool scanned = true;            // problems are reported when the actions are compiled
+    for (ActionSyntax& a : expanded_actions(actions_text, scanned, false)) {
+      for (Node* v : {&a.value, &a.low, &a.high}) attribute_reads(*v, items, added);
     }
+    group_uses_ = uses;
   }
   std::erase_if(items, [&](const Item& item) {
     if (item.condition.kind != Condition::Kind::kAggregate) return false;
@@ -130,7 +133,8 @@ bool Compiler::fresh_identifiers(ActionSyntax& a, Scope& scope, engine::UpdateRu
         ok = false;
       } else {
         scope[v.name] = {Type::kSymbol, true, v.location};
-        out.fresh.push_back({v.name, v.name});
+        // Named after the variable as written (an action group's is renamed `obj@group`).
+        out.fresh.push_back({v.name, v.name.substr(0, v.name.find('@'))});
       }
       *n = v;
       continue;
@@ -145,17 +149,9 @@ bool Compiler::actions(const std::vector<Text>& texts, Scope& scope, engine::Upd
   context_ = "in an action";
   std::vector<Attribute> attributes;
   // Parsed first: a fresh identifier may be introduced by any action and used by all.
-  std::vector<ActionSyntax> parsed;
-  for (const Text& t : texts) {
-    std::vector<SyntaxError> errors;
-    auto a = parse_action(t, errors);
-    report(errors);
-    if (!a) {
-      ok = false;
-      continue;
-    }
-    if (!fresh_identifiers(*a, scope, out)) ok = false;
-    parsed.push_back(std::move(*a));
+  std::vector<ActionSyntax> parsed = expanded_actions(texts, ok, true);
+  for (ActionSyntax& a : parsed) {
+    if (!fresh_identifiers(a, scope, out)) ok = false;
   }
   for (const ActionSyntax& action : parsed) {
     const ActionSyntax* a = &action;

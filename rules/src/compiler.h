@@ -139,6 +139,16 @@ class Compiler {
     std::vector<Node> unknown;        // ... and the unknown patterns among them
   };
 
+  // --- Groups (compile_groups.cpp) ----------------------------------------------------------
+
+  std::vector<Condition> expanded_conditions(const std::vector<Text>& when, bool& ok);
+  void expand_condition(Condition c, std::vector<Condition>& out, int depth, bool& ok);
+  std::vector<ActionSyntax> expanded_actions(const std::vector<Text>& texts, bool& ok,
+                                             bool report_errors);
+  void expand_action(const Text& t, const void* substitution, std::vector<ActionSyntax>& out,
+                     int depth, bool& ok, bool report_errors);
+  bool group_use_fits(const GroupDef& g, const Node& use, int depth);
+
   // --- Records (compile_records.cpp) ---------------------------------------------------------
 
   // The types of `types:`, checked (each field's type known, no type containing itself).
@@ -298,7 +308,8 @@ class Compiler {
   std::vector<std::unique_ptr<RecordType>> anonymous_;  // attribute values
   // The record variables of the rule or update being compiled, and its attribute reads.
   std::map<std::string, RecordValue> records_;
-  std::set<std::string> failed_reads_;  // reported once; their uses stay quiet
+  std::set<std::string> failed_reads_;     // reported once; their uses stay quiet
+  std::map<std::string, int> group_uses_;  // of the rule or update: numbers each use
   std::vector<std::optional<Node>> heads_;
   std::vector<Edge> edges_;
   std::vector<Node> unknown_patterns_;  // of the conditions being compiled

@@ -14,9 +14,11 @@ namespace scenekb::rules::internal {
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"version", "include", "predicates", "events", "types",
-                                           "params",  "rules",   "updates",    "export"};
-const std::vector<std::string> kRuleKeys = {"when", "then", "replace", "disable", "description"};
+const std::vector<std::string> kTopKeys = {"version", "include",    "predicates", "events",
+                                           "types",   "params",     "rules",      "updates",
+                                           "export",  "conditions", "actions"};
+const std::vector<std::string> kRuleKeys = {"when",    "then",    "rule",
+                                            "replace", "disable", "description"};
 const std::vector<std::string> kUpdateKeys = {"on",      "when",    "do",         "else",
                                               "replace", "disable", "description"};
 const std::vector<std::string> kAlternativeKeys = {"when", "do", "description"};
@@ -70,6 +72,9 @@ class Reader {
                        declarations(v, key == "events", doc);
                      } else if (key == "types") {
                        types(v, doc);
+                     } else if (key == "conditions" || key == "actions") {
+                       groups(v, key,
+                              key == "conditions" ? doc.condition_groups : doc.action_groups);
                      } else if (key == "params") {
                        params(v, doc);
                      } else if (key == "rules") {
@@ -103,8 +108,10 @@ class Reader {
     return std::string_view{text_}.substr(begin, end - begin);
   }
 
-  // The scalar with the position of its first character. Quoted scalars start one column
-  // after their mark; a scalar that does not appear verbatim on its line is not exact.
+  // The scalar with the position of each of its characters. A scalar on one line is found
+  // verbatim after its mark. One over several lines (folded: its line breaks and indentation
+  // are spaces) is matched character by character from its mark, each line a segment; if a
+  // character does not match (an escape sequence), positions fall back to its start.
   Text text_of(const YAML::Node& n) const {
     Text t;
     t.text = n.Scalar();
@@ -114,9 +121,48 @@ class Reader {
     const auto col = static_cast<std::size_t>(std::max(m.column, 0));
     const bool quoted = col < line.size() && (line[col] == '"' || line[col] == '\'');
     const std::size_t start = quoted ? col + 1 : col;
-    t.exact = start <= line.size() && line.compare(start, t.text.size(), t.text) == 0;
     if (quoted) t.location.column += 1;
+    if (start <= line.size() && line.compare(start, t.text.size(), t.text) == 0) return t;
+    t.exact = align(t, m, quoted);
     return t;
+  }
+
+  // Matches the scalar's characters to the source from its mark: whitespace in the value
+  // stands for any run of whitespace and line breaks there (folding), and a block scalar's
+  // indicator line (`>-`, `|`) is skipped.
+  bool align(Text& t, const YAML::Mark& m, bool quoted) const {
+    if (m.line < 0 || static_cast<std::size_t>(m.line) >= line_starts_.size()) return false;
+    std::size_t p = line_starts_[static_cast<std::size_t>(m.line)] +
+                    static_cast<std::size_t>(std::max(m.column, 0)) + (quoted ? 1 : 0);
+    if (p < text_.size() && (text_[p] == '>' || text_[p] == '|')) {
+      p = text_.find('\n', p);
+      if (p == std::string::npos) return false;
+    }
+    const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+    int last_line = -1;
+    for (std::size_t i = 0; i < t.text.size(); ++i) {
+      const char c = t.text[i];
+      if (space(c)) continue;
+      while (p < text_.size() && space(text_[p])) ++p;
+      if (p >= text_.size() || text_[p] != c) return false;
+      const auto next_line = std::upper_bound(line_starts_.begin(), line_starts_.end(), p);
+      const auto line0 = static_cast<int>(next_line - line_starts_.begin()) - 1;
+      const std::size_t column0 = p - line_starts_[static_cast<std::size_t>(line0)];
+      if (line0 != last_line) {
+        t.segments.push_back({i, line0 + 1, static_cast<int>(column0) + 1});
+        last_line = line0;
+      } else {
+        // Within a line the columns follow the offsets, unless spaces were squeezed.
+        const Text::Segment& s = t.segments.back();
+        if (static_cast<std::size_t>(s.column) + (i - s.offset) != column0 + 1) {
+          t.segments.push_back({i, line0 + 1, static_cast<int>(column0) + 1});
+        }
+      }
+      ++p;
+    }
+    if (t.segments.empty()) return false;
+    t.location = {path_, t.segments.front().line, t.segments.front().column};
+    return true;
   }
 
   bool is_plain(const YAML::Node& n) const { return n.Tag() == "?"; }
@@ -483,6 +529,108 @@ class Reader {
     return false;
   }
 
+  // `conditions:` / `actions:`: `name(?a, ?b):` and its items.
+  void groups(const YAML::Node& v, const std::string& section, std::vector<GroupDef>& out) {
+    if (v.IsNull()) return;
+    const char* example = section == "conditions" ? "unseen(?o): [list of conditions]"
+                                                  : "forget_object(?o): [list of actions]";
+    if (!v.IsMap()) {
+      d_.error(where(v.Mark()), "'" + section + "' maps each group to its items, e.g. " + example);
+      return;
+    }
+    std::set<std::string> seen;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      const Text key = text_of(it->first);
+      GroupDef g;
+      g.location = key.location;
+      std::vector<SyntaxError> errors;
+      auto head = parse_pattern(key, errors);
+      for (const SyntaxError& e : errors) d_.error(e.location, e.message, e.length);
+      if (!head) continue;
+      g.name = head->name;
+      bool ok = true;
+      for (const Node& a : head->args) {
+        if (a.kind != Node::Kind::kVariable || !a.label.empty() ||
+            std::find(g.parameters.begin(), g.parameters.end(), a.name) != g.parameters.end()) {
+          d_.error(a.location,
+                   "a group's parameters are ?variables, each once, e.g. " +
+                       std::string(example).substr(0, std::string(example).find(':')),
+                   a.length);
+          ok = false;
+          continue;
+        }
+        g.parameters.push_back(a.name);
+      }
+      if (!seen.insert(g.name).second) {
+        d_.error(g.location, "group '" + g.name + "' is defined twice in this file", g.name.size());
+        ok = false;
+      }
+      g.items = items(it->second, section == "conditions" ? "condition" : "action");
+      if (g.items.empty()) {
+        d_.error(g.location, "group '" + g.name + "' has no items", g.name.size());
+        ok = false;
+      }
+      if (ok) out.push_back(std::move(g));
+    }
+  }
+
+  // `HEAD if CONDITION, CONDITION, ...`: the conditions are separated by the commas outside
+  // parentheses and quotes, each keeping its own position (for messages).
+  void one_line_rule(const Text& t, RuleDef& r) {
+    std::vector<std::size_t> commas;
+    std::size_t if_at = std::string::npos;
+    int depth = 0;
+    char quote = 0;
+    const std::string& s = t.text;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const char c = s[i];
+      if (quote != 0) {
+        if (c == '\\') {
+          ++i;
+        } else if (c == quote) {
+          quote = 0;
+        }
+        continue;
+      }
+      if (c == '\'' || c == '"') {
+        quote = c;
+      } else if (c == '(') {
+        ++depth;
+      } else if (c == ')') {
+        --depth;
+      } else if (depth == 0 && if_at == std::string::npos && c == 'i' && i > 0 &&
+                 s.compare(i, 3, "if ") == 0 && (s[i - 1] == ' ' || s[i - 1] == '\t')) {
+        if_at = i;
+      } else if (depth == 0 && c == ',' && if_at != std::string::npos) {
+        commas.push_back(i);
+      }
+    }
+    if (if_at == std::string::npos) {
+      d_.error(t.location,
+               "a rule on one line is 'HEAD if CONDITIONS', e.g. clear(?o) if in_scene(?o), not "
+               "on(_, ?o)",
+               s.size());
+      return;
+    }
+    const auto trimmed = [&](std::size_t begin, std::size_t end) {
+      while (begin < end && std::isspace(static_cast<unsigned char>(s[begin])) != 0) ++begin;
+      while (end > begin && std::isspace(static_cast<unsigned char>(s[end - 1])) != 0) --end;
+      return t.slice(begin, end);
+    };
+    r.then = trimmed(0, if_at);
+    std::size_t begin = if_at + 2;
+    commas.push_back(s.size());
+    for (std::size_t end : commas) {
+      Text c = trimmed(begin, end);
+      if (c.text.empty()) {
+        d_.error(t.at(std::min(end, s.size() - 1)), "an empty condition between commas");
+      } else {
+        r.when.push_back(std::move(c));
+      }
+      begin = end + 1;
+    }
+  }
+
   template <class Def>
   bool named_section(const YAML::Node& v, const char* section, std::vector<Def>& out,
                      const std::function<void(Def&, const YAML::Node&)>& body) {
@@ -495,11 +643,12 @@ class Reader {
       Def def;
       def.name = it->first.Scalar();
       def.location = where(it->first.Mark());
-      if (!it->second.IsMap()) {
+      if (!it->second.IsMap() && !(section[0] == 'r' && it->second.IsScalar())) {
         d_.error(where(it->second.Mark()),
                  std::string("the ") + (section[0] == 'r' ? "rule" : "update") + " '" + def.name +
                      "' needs its keys (" + (section[0] == 'r' ? "when, then" : "on, when, do") +
-                     ") indented below its name");
+                     ") indented below its name" +
+                     (section[0] == 'r' ? ", or the rule on one line: HEAD if CONDITIONS" : ""));
         continue;
       }
       body(def, it->second);
@@ -510,12 +659,27 @@ class Reader {
 
   void rules(const YAML::Node& v, Document& doc) {
     named_section<RuleDef>(v, "rules", doc.rules, [&](RuleDef& r, const YAML::Node& body) {
+      if (body.IsScalar()) {  // `clear: clear(?o) if in_scene(?o), not on(_, ?o)`
+        one_line_rule(text_of(body), r);
+        return;
+      }
       for_each_entry(body, "rule key", kRuleKeys,
                      [&](const std::string& key, const YAML::Node&, const YAML::Node& value) {
                        if (key == "when") r.when = items(value, "when");
                        if (key == "then") r.then = single(value, "then", "on(?a, ?b)");
                        if (key == "replace") r.replace = flag(value, "replace");
                        if (key == "disable") r.disable = flag(value, "disable");
+                       if (key == "rule") {
+                         if (auto t = single(value, "rule", "clear(?o) if in_scene(?o)")) {
+                           if (!r.when.empty() || r.then) {
+                             d_.error(t->location,
+                                      "rule '" + r.name +
+                                          "' is written twice: 'rule:' says on one line what "
+                                          "'when:' and 'then:' say");
+                           }
+                           one_line_rule(*t, r);
+                         }
+                       }
                      });
       if (r.disable) {
         if (r.then || !r.when.empty() || r.replace)

@@ -85,6 +85,15 @@ struct UpdateDef {
   bool disable = false;  // `disable: true`: takes the included update of its name away
 };
 
+/// An entry of `conditions:` or `actions:`: a named group of conditions or actions that rules
+/// and updates use as one item (`forget_object(?o)`), its parameters substituted.
+struct GroupDef {
+  std::string name;
+  SourceLocation location;
+  std::vector<std::string> parameters;  // variable names, without '?'
+  std::vector<Text> items;
+};
+
 struct Document {
   std::string path;
   int version = 0;
@@ -95,6 +104,8 @@ struct Document {
   std::vector<RuleDef> rules;
   std::vector<UpdateDef> updates;
   std::vector<Text> exports;  // `export:`, as written
+  std::vector<GroupDef> condition_groups;
+  std::vector<GroupDef> action_groups;
 };
 
 /// Parses `text` (the contents of `path`) into a Document, reporting every problem of shape

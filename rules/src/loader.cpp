@@ -132,6 +132,20 @@ class Loader {
           result_.diagnostics.note("first declared at " + first.location.to_string());
         }
       }
+      for (auto* groups : {&doc.condition_groups, &doc.action_groups}) {
+        auto& into = groups == &doc.condition_groups ? m.condition_groups : m.action_groups;
+        for (internal::GroupDef& g : *groups) {
+          auto twice = std::find_if(into.begin(), into.end(),
+                                    [&](const internal::GroupDef& x) { return x.name == g.name; });
+          if (twice != into.end()) {
+            result_.diagnostics.error(g.location, "group '" + g.name + "' is defined already",
+                                      g.name.size());
+            result_.diagnostics.note("first defined at " + twice->location.to_string());
+            continue;
+          }
+          into.push_back(std::move(g));
+        }
+      }
       for (internal::TypeDecl& t : doc.types) {
         auto it = type_at.find(t.name);
         if (it == type_at.end()) {

@@ -18,6 +18,8 @@ struct MergedProgram {
   std::vector<ParamDef> params;  // the definition in effect for each name
   std::vector<RuleDef> rules;
   std::vector<UpdateDef> updates;
+  std::vector<GroupDef> condition_groups;
+  std::vector<GroupDef> action_groups;
 };
 
 /// Checks `program` and compiles it into `out` (rules, updates, params, predicates, strata),

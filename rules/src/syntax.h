@@ -12,19 +12,60 @@
 
 namespace scenekb::rules::internal {
 
-/// A YAML scalar as written, with where its first character is. `exact` is false when the
-/// scalar's characters do not map one to one onto a single source line (a block or multi-line
-/// scalar, an escape sequence): positions inside it are then reported at its start.
+/// A YAML scalar as written, with where its characters are. A scalar on one line maps its
+/// offsets onto columns from `location`; one folded over several lines (a long condition
+/// continued on the next line, a `>-` block) has a segment per line, so a position inside it
+/// is reported on its own line. `exact` is false when the characters could not be matched to
+/// the source (escape sequences): positions are then reported at the scalar's start.
 struct Text {
+  /// Where the characters from `offset` on are (until the next segment's offset).
+  struct Segment {
+    std::size_t offset = 0;
+    int line = 0;
+    int column = 0;
+  };
   std::string text;
   SourceLocation location;
   bool exact = true;
+  std::vector<Segment> segments;  // empty: one line, from `location`
 
   /// Where the character at `offset` is.
   [[nodiscard]] SourceLocation at(std::size_t offset) const {
     SourceLocation l = location;
-    if (exact && l.column > 0) l.column += static_cast<int>(offset);
+    if (!exact || l.column <= 0) return l;
+    if (segments.empty()) {
+      l.column += static_cast<int>(offset);
+      return l;
+    }
+    std::size_t i = 0;
+    while (i + 1 < segments.size() && segments[i + 1].offset <= offset) ++i;
+    l.line = segments[i].line;
+    const std::size_t d = offset >= segments[i].offset ? offset - segments[i].offset : 0;
+    l.column = segments[i].column + static_cast<int>(d);
     return l;
+  }
+
+  /// The characters [begin, end), with their positions.
+  [[nodiscard]] Text slice(std::size_t begin, std::size_t end) const {
+    Text t;
+    t.text = text.substr(begin, end - begin);
+    t.location = at(begin);
+    t.exact = exact;
+    if (!segments.empty() && exact) {
+      for (std::size_t i = 0; i < segments.size(); ++i) {
+        const std::size_t next = i + 1 < segments.size() ? segments[i + 1].offset : text.size();
+        if (next <= begin || segments[i].offset >= end) continue;
+        Segment s = segments[i];
+        if (s.offset < begin) {
+          s.column += static_cast<int>(begin - s.offset);
+          s.offset = begin;
+        }
+        s.offset -= begin;
+        t.segments.push_back(s);
+      }
+      if (t.segments.size() <= 1) t.segments.clear();
+    }
+    return t;
   }
 };
 
