@@ -26,6 +26,11 @@ void Limits::declare_explain_depth(CLI::App& app, const std::string& flag) {
   app.add_option(flag, explain_depth, "how many derivation steps deep an explanation goes")
       ->capture_default_str()
       ->check(kCount);
+  explain_width_flag_ = flag == "--depth" ? "--width" : "--explain-width";
+  app.add_option(explain_width_flag_, explain_width,
+                 "how many reasons of one step an explanation shows")
+      ->capture_default_str()
+      ->check(kCount);
 }
 
 engine::EngineOptions Limits::engine_options() const {
@@ -33,6 +38,7 @@ engine::EngineOptions Limits::engine_options() const {
   options.max_facts = max_facts;
   options.max_justifications = max_justifications;
   options.explain_depth = explain_depth;
+  options.explain_width = explain_width;
   return options;
 }
 
@@ -43,6 +49,7 @@ void Limits::require_valid(std::ostream& err) const {
                      {{"max_facts", "--max-facts"},
                       {"max_justifications", "--max-justifications"},
                       {"explain_depth", explain_flag_},
+                      {"explain_width", explain_width_flag_},
                       {"max_input_bytes", "--max-input-bytes"}},
                      err);
 }

@@ -18,12 +18,14 @@ struct Limits {
   std::size_t max_facts = engine::EngineOptions{}.max_facts;
   std::size_t max_justifications = engine::EngineOptions{}.max_justifications;
   std::size_t explain_depth = engine::EngineOptions{}.explain_depth;
+  std::size_t explain_width = engine::EngineOptions{}.explain_width;
 
   /// --max-input-bytes: "refuse `what` larger than this".
   void declare_input(CLI::App& app, const std::string& what);
   /// --max-facts and --max-justifications.
   void declare_engine(CLI::App& app);
-  /// --explain-depth (explain's --depth is the same limit under its own name).
+  /// --explain-depth and --explain-width (explain's --depth and --width are the same limits
+  /// under their own names).
   void declare_explain_depth(CLI::App& app, const std::string& flag = "--explain-depth");
 
   [[nodiscard]] engine::EngineOptions engine_options() const;
@@ -33,6 +35,7 @@ struct Limits {
 
  private:
   std::string explain_flag_ = "--explain-depth";
+  std::string explain_width_flag_ = "--explain-width";
 };
 
 }  // namespace scenekb::cli

@@ -242,6 +242,21 @@ UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
     info->bound = u.branches[b].bound;
     info->bound.resize(u.slots.names.size(), 0);
     info->conditions = b == 0 ? u.source.conditions : u.source.otherwise[b - 1].conditions;
+    // Tests, compiled with everything they name bound, so a record shows what each saw.
+    const auto slot = [&](const std::string& v) { return info->slots.find(v); };
+    for (std::size_t i = 0; i < info->conditions.size(); ++i) {
+      const Literal& l = info->conditions[i];
+      if (l.kind != Literal::Kind::kTest) continue;
+      TestTrace trace;
+      trace.literal = static_cast<std::uint32_t>(i);
+      trace.whole = compile(l.expr, slot, symbols_, builtins_, info->location);
+      if (l.expr.kind() == Expr::Kind::kCall) {
+        for (const Expr& operand : l.expr.args()) {
+          trace.operands.push_back(compile(operand, slot, symbols_, builtins_, info->location));
+        }
+      }
+      info->tests.push_back(std::move(trace));
+    }
     u.branches[b].info = std::move(info);
   }
   checkpoint.commit();

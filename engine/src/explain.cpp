@@ -1,4 +1,5 @@
 // explain(): the justification tree of a fact, down to premises.
+#include <map>
 #include <set>
 
 #include "aggregates.h"
@@ -19,7 +20,8 @@ constexpr std::size_t kMaxExplainDepth = 1000;
 
 class Explainer {
  public:
-  Explainer(const EngineImpl& e, std::size_t max_depth) : e_(e), max_depth_(max_depth) {}
+  Explainer(const EngineImpl& e, std::size_t max_depth, std::size_t max_width)
+      : e_(e), max_depth_(max_depth), max_width_(max_width) {}
 
   ExplanationNode explain(FactId f, std::size_t depth = 0) {
     ExplanationNode out;
@@ -40,6 +42,8 @@ class Explainer {
         out.source = p->source;
         out.time = p->time;
         if (p->update) {
+          auto [it, fresh] = matches_.emplace(p->update.get(), matches_.size() + 1);
+          out.update_match = it->second;
           out.update = internal::describe(*p->update, e_);
           out.source = out.update->heading();
           out.time = out.update->time;
@@ -82,11 +86,22 @@ class Explainer {
     }
     const auto in_view = e_.in_list(j);
     const std::vector<FactId> in(in_view.begin(), in_view.end());
-    for (FactId a : in) out.children.push_back(explain(a, depth + 1));
+    explain_children(out, in, depth);
     return out;
   }
 
  private:
+  // At most max_width_ reasons of one step; the rest are counted.
+  void explain_children(ExplanationNode& out, const std::vector<FactId>& in, std::size_t depth) {
+    for (FactId a : in) {
+      if (out.children.size() == max_width_) {
+        out.omitted_children = in.size() - max_width_;
+        break;
+      }
+      out.children.push_back(explain(a, depth + 1));
+    }
+  }
+
   // A fact as the user knows it: the engine's own facts for an aggregate are shown as the
   // aggregate and its value, or as one solution of it.
   std::string display(FactId f) const {
@@ -140,14 +155,14 @@ class Explainer {
     const auto in_view = e_.in_list(j);
     const std::vector<FactId> in(in_view.begin(), in_view.end());
     out.aggregated = in.size();
-    for (FactId c : in) out.children.push_back(explain(c, depth + 1));
+    explain_children(out, in, depth);
     return out;
   }
 
   TestTrace trace(const internal::CompiledRule& rule, const internal::TestTrace& t,
                   const std::vector<Term>& values) const {
     TestTrace out;
-    out.expression = rule.source.body[t.literal].expr.to_string();
+    out.expression = internal::literal_text(rule.source.body[t.literal]);
     for (const internal::Program& p : t.operands) {
       Term v;
       std::string error;
@@ -167,10 +182,17 @@ class Explainer {
 
   const EngineImpl& e_;
   std::size_t max_depth_;
+  std::size_t max_width_;
   std::set<FactId> seen_;
+  std::map<const void*, std::size_t> matches_;  // update matches, numbered as met
 };
 
-void print(const ExplanationNode& n, int depth, std::string& out) {
+// What has been printed already: an update match's record is printed once.
+struct Printed {
+  std::set<std::size_t> matches;
+};
+
+void print(const ExplanationNode& n, int depth, std::string& out, Printed& printed) {
   std::string pad(static_cast<std::size_t>(depth) * 2, ' ');
   out += pad + n.atom;
   switch (n.kind) {
@@ -184,12 +206,19 @@ void print(const ExplanationNode& n, int depth, std::string& out) {
       out += "  [derived; deeper steps not shown: explain this fact to go on]\n";
       return;
     case ExplanationNode::Kind::kPremise:
+      if (n.update && n.update_match != 0 && !printed.matches.insert(n.update_match).second) {
+        // Another premise of a match shown above: said once.
+        out += "  [premise from update " + n.update->update +
+               (n.update->alternative > 0 ? ", else " + std::to_string(n.update->alternative)
+                                          : std::string()) +
+               ", the match shown above]\n";
+        return;
+      }
       out += "  [premise";
       if (!n.source.empty()) out += " from " + n.source;
       if (n.time && !n.update) out += " at t=" + format_term(Term::real(*n.time), SymbolTable{});
       out += "]";
       if (n.update) {
-        // What the update saw when it made this premise.
         if (!n.update->bindings.empty()) {
           out.append(" with ").append(internal::bindings_joined(n.update->bindings));
         }
@@ -224,14 +253,19 @@ void print(const ExplanationNode& n, int depth, std::string& out) {
   }
   for (const std::string& a : n.absent)
     out.append(pad).append("  ").append(a).append("  [absent]\n");
-  for (const ExplanationNode& c : n.children) print(c, depth + 1, out);
+  for (const ExplanationNode& c : n.children) print(c, depth + 1, out, printed);
+  if (n.omitted_children > 0) {
+    out += pad + "  ... " + std::to_string(n.omitted_children) + " more reason" +
+           (n.omitted_children == 1 ? "" : "s") + " not shown (a larger width shows them)\n";
+  }
 }
 
 }  // namespace
 
 std::string Explanation::to_string() const {
   std::string out;
-  print(root, 0, out);
+  Printed printed;
+  print(root, 0, out, printed);
   return out;
 }
 
@@ -244,7 +278,8 @@ Explanation Engine::explain(FactId fact, std::size_t max_depth) const {
   if (!fact.valid() || fact.value() >= e.nodes_size() || !e.node(fact).alive) {
     throw InvalidIdError("fact id " + std::to_string(fact.value()) + " is not live");
   }
-  return {Explainer(e, std::min(max_depth, kMaxExplainDepth)).explain(fact)};
+  return {
+      Explainer(e, std::min(max_depth, kMaxExplainDepth), e.options_.explain_width).explain(fact)};
 }
 
 }  // namespace scenekb::engine

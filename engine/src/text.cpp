@@ -52,7 +52,7 @@ std::string literal_text(const Literal& literal) {
     case Literal::Kind::kNegated:
       return "not " + pattern_text(literal.pattern);
     case Literal::Kind::kTest:
-      return literal.expr.to_string();
+      return literal.text.empty() ? literal.expr.to_string() : literal.text;
     case Literal::Kind::kAssign:
       return var_name(literal.variable) + " = " + literal.expr.to_string();
     case Literal::Kind::kAggregate:
@@ -104,10 +104,28 @@ std::string bindings_joined(const std::vector<Binding>& bindings) {
 std::vector<Binding> bindings_text(const SlotMap& slots, const std::vector<Term>& values,
                                    const std::vector<char>& bound, const SymbolTable& symbols) {
   std::vector<Binding> out;
+  std::string record;  // the record whose slots are being joined: `?p` of `?p.x`, `?p.y`
   for (std::size_t i = 0; i < slots.names.size() && i < values.size(); ++i) {
-    if (i < bound.size() && bound[i]) {
-      out.emplace_back(binding_name(slots.names[i]), format_term(values[i], symbols));
+    if (i >= bound.size() || !bound[i]) continue;
+    const std::string& name = slots.names[i];
+    // The value of an attribute read in an expression (`pose(?o).at.x`) is the premise the
+    // read matched, shown below: not a variable of the author's.
+    if (name.find('(') != std::string::npos) continue;
+    const std::string value = format_term(values[i], symbols);
+    // A record's slots (`p.x`, `p.y`, `p.z`, made by the rule compiler) are one value.
+    const std::size_t dot = name.find('.');
+    if (dot != std::string::npos && dot > 0) {
+      const std::string base = binding_name(name.substr(0, dot));
+      if (base == record && !out.empty()) {
+        out.back().second.insert(out.back().second.size() - 1, ", " + value);
+      } else {
+        out.emplace_back(base, "(" + value + ")");
+        record = base;
+      }
+      continue;
     }
+    record.clear();
+    out.emplace_back(binding_name(name), value);
   }
   return out;
 }

@@ -45,7 +45,8 @@ UpdateRecord describe(const UpdateMatch& match, const EngineImpl& engine) {
   // The rule compiler's own variables (`confidence(?o) += 10` reads the old value into one)
   // are not the author's: their values show in the conditions.
   std::erase_if(out.bindings, [](const Binding& b) { return b.first.starts_with("?__"); });
-  for (const Literal& l : alt.conditions) {
+  for (std::size_t i = 0; i < alt.conditions.size(); ++i) {
+    const Literal& l = alt.conditions[i];
     switch (l.kind) {
       case Literal::Kind::kPositive:
         out.conditions.push_back(
@@ -55,7 +56,24 @@ UpdateRecord describe(const UpdateMatch& match, const EngineImpl& engine) {
         out.conditions.push_back(
             "not " + render_pattern(l.pattern, alt.slots, match.values, alt.bound, symbols));
         break;
-      default:  // tests and lets: their variables' values are in the bindings
+      case Literal::Kind::kTest: {
+        // With its operands' values: `?c > 10: 15 > 10`.
+        std::string text = literal_text(l);
+        for (const TestTrace& t : alt.tests) {
+          if (t.literal != i) continue;
+          std::vector<std::string> operands;
+          for (const Program& p : t.operands) {
+            Term v;
+            std::string error;
+            operands.push_back(p.evaluate(match.values.data(), v, &error) ? format_term(v, symbols)
+                                                                          : "error: " + error);
+          }
+          if (!operands.empty()) text += ": " + evaluated_text(l.expr, operands);
+        }
+        out.conditions.push_back(std::move(text));
+        break;
+      }
+      default:  // lets: their variables' values are in the bindings
         out.conditions.push_back(literal_text(l));
         break;
     }

@@ -24,6 +24,7 @@ struct AlternativeInfo {
   SlotMap slots;                    // the update's variables
   std::vector<char> bound;          // by slot: does this alternative give it a value?
   std::vector<Literal> conditions;  // as written
+  std::vector<TestTrace> tests;     // the tests among them, to show their values
 };
 
 /// An event as it was fired; shared by every match it caused.

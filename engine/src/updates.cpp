@@ -118,16 +118,15 @@ void collect_updates(EngineImpl& e, const Atom& event, UpdateRule::On on,
                     !(v.is_float() && !std::isfinite(v.as_float()))) {
                   Atom seen{action.predicate, k.key};
                   seen.args.push_back(before->second.first);
-                  record->composed.push_back(e.format(seen.predicate, seen.args) +
-                                             ", as update " + *before->second.second +
-                                             " left it");
+                  record->composed.push_back(e.format(seen.predicate, seen.args) + ", as update " +
+                                             *before->second.second + " left it");
                   atom.args.back() = v;
                 } else {
                   const Action& src = u.written_actions(b)[a];
-                  e.record_issue({u.source.name,
-                                  src.location.known() ? src.location : u.source.location,
-                                  "action on '" + src.predicate + "': " +
-                                      (error.empty() ? "the value is not a finite number" : error)});
+                  e.record_issue(
+                      {u.source.name, src.location.known() ? src.location : u.source.location,
+                       "action on '" + src.predicate +
+                           "': " + (error.empty() ? "the value is not a finite number" : error)});
                   continue;
                 }
               }

@@ -385,12 +385,17 @@ bool Compiler::body(std::vector<Item>& items, const std::vector<Node>& unknown, 
       }
       case Condition::Kind::kTest: {
         context_ = "in a test";
+        lowered_ = false;
         auto e = test(c.node, scope);
         if (!e) {
           ok = false;
           break;
         }
-        emit(engine::Literal::test(std::move(*e)), c.location);
+        engine::Literal l = engine::Literal::test(std::move(*e));
+        // Shown as written where records were spread (`distance(?p, pose(?o).at)`), with the
+        // values of its parameters, as every test is shown.
+        if (lowered_) l.text = written_text(c.node);
+        emit(std::move(l), c.location);
         break;
       }
       case Condition::Kind::kLet: {

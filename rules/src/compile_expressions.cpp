@@ -169,6 +169,7 @@ std::optional<Expr> Compiler::expression(const Node& n, Scope& scope, Type& type
                "'_' (anything) only stands for a pattern's argument, not a value in a test");
       return std::nullopt;
     case Node::Kind::kField: {
+      lowered_ = true;
       auto v = field_variable(n);
       if (!v) return std::nullopt;
       return expression(*v, scope, type);
@@ -176,7 +177,10 @@ std::optional<Expr> Compiler::expression(const Node& n, Scope& scope, Type& type
     case Node::Kind::kCall:
       break;
   }
-  if (is_attribute_read(n)) return attribute_value(n, scope, type);
+  if (is_attribute_read(n)) {
+    lowered_ = true;
+    return attribute_value(n, scope, type);
+  }
   return call(n, scope, type);
 }
 
@@ -235,6 +239,7 @@ std::optional<Expr> Compiler::call(const Node& n, Scope& scope, Type& type) {
       return std::nullopt;
     }
     if (auto r = core ? std::nullopt : record_value(a)) {
+      lowered_ = true;
       slot_variables(*r, a, flat);
     } else {
       flat.push_back(a);
@@ -350,6 +355,34 @@ std::optional<Expr> Compiler::attribute_value(const Node& n, Scope& scope, Type&
   v.location = n.location;
   v.length = n.length;
   return expression(v, scope, type);
+}
+
+std::string Compiler::written_text(const Node& n) {
+  if (n.kind == Node::Kind::kParam) {
+    if (auto it = params_.find(n.name); it != params_.end()) {
+      return constant(it->second->value).to_text();
+    }
+  }
+  Node copy = n;
+  std::vector<Node*> stack{&copy};
+  while (!stack.empty()) {
+    Node* x = stack.back();
+    stack.pop_back();
+    if (x->kind == Node::Kind::kParam) {
+      if (auto it = params_.find(x->name); it != params_.end()) {
+        const Constant c = constant(it->second->value);
+        x->kind = c.is_symbol() ? Node::Kind::kSymbol
+                  : c.is_int()  ? Node::Kind::kInt
+                                : Node::Kind::kFloat;
+        if (c.is_symbol()) x->name = c.symbol_name();
+        if (c.is_int()) x->int_value = c.int_value();
+        if (c.is_float()) x->float_value = c.float_value();
+      }
+      continue;
+    }
+    for (Node& a : x->args) stack.push_back(&a);
+  }
+  return to_text(copy);
 }
 
 // A test must say true or false: `abs(?z)` alone is a number, almost always a forgotten

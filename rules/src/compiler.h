@@ -177,6 +177,8 @@ class Compiler {
   void add_read_patterns(const Node& n, const RecordValue& value, std::vector<Item>& items);
   bool is_attribute_read(const Node& n) const;
   std::optional<Expr> attribute_value(const Node& n, Scope& scope, Type& type);
+  // A test as written, its parameters replaced by their values.
+  std::string written_text(const Node& n);
 
   // Heads first: a rule may use a predicate that a later rule derives.
   void parse_heads();
@@ -315,6 +317,7 @@ class Compiler {
   std::vector<Node> unknown_patterns_;  // of the conditions being compiled
   const char* context_ = "in a test";   // where expressions being converted are, for messages
   bool in_aggregate_ = false;           // converting an aggregate's conditions
+  bool lowered_ = false;                // the expression converted had records spread
 };
 
 }  // namespace scenekb::rules::internal

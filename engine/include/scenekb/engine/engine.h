@@ -90,6 +90,10 @@ struct EngineOptions {
   /// `explain` follows support at most this many steps deep; a deeper step is shown as
   /// truncated, and explaining that fact continues from there.
   std::size_t explain_depth = 64;
+  /// ... and shows at most this many reasons of one step (an aggregate over a thousand
+  /// solutions): the rest are counted, and explaining the step's fact with a larger width
+  /// shows them.
+  std::size_t explain_width = 16;
   /// `why_not` examines at most this many candidate facts per rule before it stops and says
   /// that it stopped (a wide join has more combinations than anyone could read).
   std::size_t why_not_budget = 100'000;

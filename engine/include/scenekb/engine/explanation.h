@@ -74,6 +74,11 @@ struct ExplanationNode {
   std::optional<std::size_t> aggregated;
   /// How many other justifications of this fact are also valid.
   std::size_t other_valid_justifications = 0;
+  /// How many of the reasons (`children`) are not shown, past the width of the explanation.
+  std::size_t omitted_children = 0;
+  /// kPremise made by an update: the same number for every premise of one match, so that
+  /// what the match saw is printed once (`to_string` says "as above" after that).
+  std::size_t update_match = 0;
 };
 
 struct Explanation {

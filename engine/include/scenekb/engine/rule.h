@@ -67,6 +67,9 @@ struct Literal {
   std::string variable;                        // kAssign, kAggregate
   std::shared_ptr<const Aggregate> aggregate;  // kAggregate
   SourceLocation location;
+  /// kTest: the test as its author wrote it (`distance(?p, pose(?o).at) > 0.02`), which explain
+  /// and why-not show; empty: `expr` as the engine holds it.
+  std::string text;
 
   static Literal positive(Pattern p);
   static Literal negated(Pattern p);
