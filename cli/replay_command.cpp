@@ -152,6 +152,10 @@ class ReplayCommand : public Command {
     CLI::Option* at = app.add_option("--at", at_, "... after this step (a line of the stream)")
                           ->type_name("STEP")
                           ->check(kPositiveCount);
+    CLI::Option* why_not =
+        app.add_option("--why-not", why_not_, "say which condition fails for this fact ...")
+            ->type_name("FACT");
+    why_not->needs(at);
     app.add_option("--history", history_,
                    "what updates did to this object (after --at STEP, or the last step)")
         ->type_name("ID");
@@ -159,8 +163,9 @@ class ReplayCommand : public Command {
   }
 
   int run(Io& io) override {
-    if (at_ && !explain_ && !history_) {
-      io.err << "scenekb: error: --at needs --explain or --history: there is nothing to show\n";
+    if (at_ && !explain_ && !history_ && !why_not_) {
+      io.err << "scenekb: error: --at needs --explain, --why-not or --history: there is nothing "
+                "to show\n";
       return 2;
     }
     limits_.require_valid(io.err);
@@ -174,9 +179,11 @@ class ReplayCommand : public Command {
     }
     // The fact to explain is checked against the rules before the stream is read; it is
     // looked up, not interned, at its step (asking must not change what is asked about).
-    if (explain_) {
+    for (const auto& [atom, flag] :
+         {std::pair{&explain_, "<--explain>"}, {&why_not_, "<--why-not>"}}) {
+      if (!*atom) continue;
       try {
-        rules::check_ground_atom(*explain_, model->engine(), model->rule_set(), "<--explain>");
+        rules::check_ground_atom(**atom, model->engine(), model->rule_set(), flag);
       } catch (const rules::QueryError& e) {
         io.err << e.formatted();
         return 2;
@@ -257,7 +264,8 @@ class ReplayCommand : public Command {
         report(refused);
         continue;
       }
-      const bool explain_here = explain_ && at_ && *at_ == static_cast<std::size_t>(line);
+      const bool here = at_ && *at_ == static_cast<std::size_t>(line);
+      const bool explain_here = (explain_ || why_not_) && here;
       const bool history_here = history_ && at_ && *at_ == static_cast<std::size_t>(line);
       step(model, line, o, changes, explain_here, history_here, io.out);
       explained = explained || explain_here || history_here;
@@ -291,7 +299,8 @@ class ReplayCommand : public Command {
     const ChangeText text = change_text(model, changes);
     if (!json_) {
       print_text(model, line, o, text, out);
-      if (explain_here) out << model.explain(*explain_);
+      if (explain_here && explain_) out << model.explain(*explain_);
+      if (explain_here && why_not_) out << model.why_not(*why_not_);
       if (history_here) out << history_text(model, *history_);
       return;
     }
@@ -318,7 +327,8 @@ class ReplayCommand : public Command {
     }
     j["in"] = text.in;
     j["out"] = text.out;
-    if (explain_here) j["explain"] = model.explain(*explain_);
+    if (explain_here && explain_) j["explain"] = model.explain(*explain_);
+    if (explain_here && why_not_) j["why_not"] = model.why_not(*why_not_);
     if (history_here) j["history"] = history_json(model, *history_);
     out << j.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
   }
@@ -330,6 +340,7 @@ class ReplayCommand : public Command {
   Limits limits_;
   std::size_t max_line_bytes_ = kb::StreamOptions{}.max_line_bytes;
   std::optional<std::string> explain_;
+  std::optional<std::string> why_not_;
   std::optional<std::size_t> at_;
   std::optional<std::string> history_;
 };

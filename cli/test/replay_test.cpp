@@ -107,6 +107,21 @@ TEST_F(Replay, ExplainsAFactAfterTheStepAsked) {
   EXPECT_THAT(err, HasSubstr("--at 3: no observation on that line"));
 }
 
+TEST_F(Replay, SaysWhyAFactDoesNotHoldAfterTheStepAsked) {
+  std::string out;
+  std::string err;
+  // At line 4 obj2 stands on obj1: obj1 is not on obj2.
+  run_replay({"--why-not", "on(obj1, obj2)", "--at", "4"}, out, err);  // (the stream skips a line)
+  EXPECT_THAT(out, HasSubstr("on(obj1, obj2) does not hold"));
+  EXPECT_THAT(out, HasSubstr("rule rests_on"));
+  std::string json;
+  run_replay({"--why-not", "on(obj1, obj2)", "--at", "4", "--json"}, json, err);
+  EXPECT_THAT(json, HasSubstr(R"("why_not":"on(obj1, obj2) does not hold)"));
+  std::string bad;
+  EXPECT_EQ(run_replay({"--why-not", "on(obj1, obj2)"}, bad, err), 2);  // --at missing
+  EXPECT_EQ(run_replay({"--why-not", "onn(obj1, obj2)", "--at", "4"}, bad, err), 2);
+}
+
 TEST_F(Replay, ShowsWhatHappenedToAnObject) {
   std::string out;
   std::string err;
@@ -124,7 +139,7 @@ TEST_F(Replay, ShowsWhatHappenedToAnObject) {
   EXPECT_THAT(at_out, HasSubstr(R"("history":[])"));  // obj2 did not exist yet
   std::string bad;
   EXPECT_EQ(run_replay({"--at", "2"}, bad, err), 2);
-  EXPECT_THAT(err, HasSubstr("--at needs --explain or --history"));
+  EXPECT_THAT(err, HasSubstr("--at needs --explain, --why-not or --history"));
 }
 
 // Every kind of malformed line, between good ones: each reported with its line and skipped,
