@@ -113,7 +113,8 @@ TEST_F(Replay, SaysWhyAFactDoesNotHoldAfterTheStepAsked) {
   // At line 4 obj2 stands on obj1: obj1 is not on obj2.
   run_replay({"--why-not", "on(obj1, obj2)", "--at", "4"}, out, err);  // (the stream skips a line)
   EXPECT_THAT(out, HasSubstr("on(obj1, obj2) does not hold"));
-  EXPECT_THAT(out, HasSubstr("rule rests_on"));
+  EXPECT_THAT(out, HasSubstr("no fact matches rests_on(obj1, obj2)"));
+  EXPECT_THAT(out, HasSubstr("fails: onTable(obj1) holds"));
   std::string json;
   run_replay({"--why-not", "on(obj1, obj2)", "--at", "4", "--json"}, json, err);
   EXPECT_THAT(json, HasSubstr(R"("why_not":"on(obj1, obj2) does not hold)"));
