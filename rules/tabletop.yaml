@@ -164,14 +164,14 @@ rules:
     then: same_remembered(?o)
   # The known object a recognition is, in the scene or remembered (what an unknown object
   # where it is gives way to).
-  known_here:
-    when: same_in_scene(?o)
-    then: known_here(?o)
+  known_here: known_here(?o) if same_in_scene(?o)
   remembered_here:
     when:
       - same_remembered(?o)
       - not same_in_scene(_)
     then: known_here(?o)
+  # How much an expected object left unseen loses at a tick: the policy, one rule to replace.
+  decay_step: decay_step(?o, $decay) if expected(?o)
 
 updates:
   camera:
@@ -253,15 +253,7 @@ updates:
       - unknown_here(?o)
     do:
       - create resolved_from(?r, ?o)
-      - forget object(?o)
-      - forget in_scene(?o)
-      - forget type(?o, _)
-      - forget color(?o, _)
-      - forget size(?o, _)
-      - forget pose(?o, _, _, _, _, _, _, _)
-      - forget extents(?o, _, _, _)
-      - forget confidence(?o, _)
-      - forget last_seen(?o, _)
+      - forget_object(?o)
 
   # The segmentation exemption (paper, Algorithm 2): an object that a segment shows counts as
   # detected, so it does not lose confidence, even if no recognition found it. The paper
@@ -318,22 +310,14 @@ updates:
   unseen_loses_confidence:
     on: tick
     when:
-      - expected(?o)
-      - last_seen(?o, ?ts)
-      - now(?t)
-      - ?t - ?ts > $unseen_grace
-      - confidence(?o, ?c)
-      - ?c > $decay
-    do: confidence(?o) -= $decay
+      - unseen_too_long(?o, ?c, ?d)
+      - ?c > ?d
+    do: confidence(?o) -= ?d
   unseen_leaves_the_scene:
     on: tick
     when:
-      - expected(?o)
-      - last_seen(?o, ?ts)
-      - now(?t)
-      - ?t - ?ts > $unseen_grace
-      - confidence(?o, ?c)
-      - ?c <= $decay
+      - unseen_too_long(?o, ?c, ?d)
+      - ?c <= ?d
       - not type(?o, unknown)
     do:
       - confidence(?o) = 0
@@ -343,23 +327,34 @@ updates:
   unseen_unknown_is_forgotten:
     on: tick
     when:
-      - expected(?o)
-      - last_seen(?o, ?ts)
-      - now(?t)
-      - ?t - ?ts > $unseen_grace
-      - confidence(?o, ?c)
-      - ?c <= $decay
+      - unseen_too_long(?o, ?c, ?d)
+      - ?c <= ?d
       - type(?o, unknown)
-    do:
-      - forget object(?o)
-      - forget in_scene(?o)
-      - forget type(?o, _)
-      - forget color(?o, _)
-      - forget size(?o, _)
-      - forget pose(?o, _, _, _, _, _, _, _)
-      - forget extents(?o, _, _, _)
-      - forget confidence(?o, _)
-      - forget last_seen(?o, _)
+    do: forget_object(?o)
+
+# Groups used above as one item.
+conditions:
+  # Expected, and unseen (not recognised, no segment) for longer than the grace time: ?c is its
+  # confidence, ?d what it loses now (decay_step).
+  unseen_too_long(?o, ?c, ?d):
+    - expected(?o)
+    - last_seen(?o, ?ts)
+    - now(?t)
+    - ?t - ?ts > $unseen_grace
+    - confidence(?o, ?c)
+    - decay_step(?o, ?d)
+actions:
+  # Every fact of an object: it is no longer known at all.
+  forget_object(?o):
+    - forget object(?o)
+    - forget in_scene(?o)
+    - forget type(?o, _)
+    - forget color(?o, _)
+    - forget size(?o, _)
+    - forget pose(?o, _, _)
+    - forget extents(?o, _)
+    - forget confidence(?o, _)
+    - forget last_seen(?o, _)
 
 # The records the declarations above are made of (fields by name: pose(?o, at=?p), ?p.z), and
 # box, the view the geometry built-ins take: box(?o) is an object's pose and extents, so
