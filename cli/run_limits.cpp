@@ -31,6 +31,12 @@ void Limits::declare_explain_depth(CLI::App& app, const std::string& flag) {
                  "how many reasons of one step an explanation shows")
       ->capture_default_str()
       ->check(kCount);
+  explain_lines_flag_ = flag == "--depth" ? "--lines" : "--explain-lines";
+  app.add_option(explain_lines_flag_, explain_lines,
+                 "about how many lines an explanation takes (the deeper steps past them are "
+                 "said to be left out)")
+      ->capture_default_str()
+      ->check(kCount);
 }
 
 engine::EngineOptions Limits::engine_options() const {
@@ -39,6 +45,7 @@ engine::EngineOptions Limits::engine_options() const {
   options.max_justifications = max_justifications;
   options.explain_depth = explain_depth;
   options.explain_width = explain_width;
+  options.explain_lines = explain_lines;
   return options;
 }
 
@@ -50,6 +57,7 @@ void Limits::require_valid(std::ostream& err) const {
                       {"max_justifications", "--max-justifications"},
                       {"explain_depth", explain_flag_},
                       {"explain_width", explain_width_flag_},
+                      {"explain_lines", explain_lines_flag_},
                       {"max_input_bytes", "--max-input-bytes"}},
                      err);
 }

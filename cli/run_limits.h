@@ -19,6 +19,7 @@ struct Limits {
   std::size_t max_justifications = engine::EngineOptions{}.max_justifications;
   std::size_t explain_depth = engine::EngineOptions{}.explain_depth;
   std::size_t explain_width = engine::EngineOptions{}.explain_width;
+  std::size_t explain_lines = engine::EngineOptions{}.explain_lines;
 
   /// --max-input-bytes: "refuse `what` larger than this".
   void declare_input(CLI::App& app, const std::string& what);
@@ -36,6 +37,7 @@ struct Limits {
  private:
   std::string explain_flag_ = "--explain-depth";
   std::string explain_width_flag_ = "--explain-width";
+  std::string explain_lines_flag_ = "--explain-lines";
 };
 
 }  // namespace scenekb::cli

@@ -18,11 +18,11 @@ std::vector<double> numbers_of(const std::string& atom) {
   std::stringstream in(atom.substr(atom.find('(') + 1));
   std::string field;
   while (std::getline(in, field, ',')) {
-    try {
-      out.push_back(std::stod(field));
-    } catch (const std::invalid_argument&) {
-      // a symbol
-    }
+    // A symbol is no number: skipped.
+    const std::size_t start = field.find_first_not_of(' ');
+    if (start == std::string::npos) continue;
+    const char c = field[start];
+    if ((c >= '0' && c <= '9') || c == '-' || c == '.') out.push_back(std::stod(field));
   }
   return out;
 }

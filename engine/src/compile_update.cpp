@@ -241,6 +241,12 @@ UpdateRuleId EngineImpl::add_update_rule(const UpdateRule& source) {
     info->slots = u.slots;
     info->bound = u.branches[b].bound;
     info->bound.resize(u.slots.names.size(), 0);
+    info->from_event.assign(u.slots.names.size(), 0);
+    for (const std::string& v : trigger_vars) {
+      if (const int slot = u.slots.find(v); slot >= 0) {
+        info->from_event[static_cast<std::size_t>(slot)] = 1;
+      }
+    }
     info->conditions = b == 0 ? u.source.conditions : u.source.otherwise[b - 1].conditions;
     // Tests, compiled with everything they name bound, so a record shows what each saw.
     const auto slot = [&](const std::string& v) { return info->slots.find(v); };

@@ -42,6 +42,7 @@ OptionProblems EngineOptions::validate() const {
   at_least_one(max_justifications, "max_justifications");
   at_least_one(explain_depth, "explain_depth");
   at_least_one(explain_width, "explain_width");
+  at_least_one(explain_lines, "explain_lines");
   at_least_one(why_not_budget, "why_not_budget");
   if (history_length > kMaxHistoryLength)
     p.push_back({"history_length", "must be at most " + std::to_string(kMaxHistoryLength) +

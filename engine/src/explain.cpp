@@ -1,4 +1,5 @@
 // explain(): the justification tree of a fact, down to premises.
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -20,8 +21,9 @@ constexpr std::size_t kMaxExplainDepth = 1000;
 
 class Explainer {
  public:
-  Explainer(const EngineImpl& e, std::size_t max_depth, std::size_t max_width)
-      : e_(e), max_depth_(max_depth), max_width_(max_width) {}
+  Explainer(const EngineImpl& e, std::size_t max_depth, std::size_t max_width,
+            std::size_t max_lines)
+      : e_(e), max_depth_(max_depth), max_width_(max_width), lines_left_(max_lines) {}
 
   ExplanationNode explain(FactId f, std::size_t depth = 0) {
     ExplanationNode out;
@@ -45,13 +47,14 @@ class Explainer {
           auto [it, fresh] = matches_.emplace(p->update.get(), matches_.size() + 1);
           out.update_match = it->second;
           out.update = internal::describe(*p->update, e_);
+          if (fresh) spend(out.update->conditions.size());  // printed once, with what it saw
           out.source = out.update->heading();
           out.time = out.update->time;
         }
       }
       return out;
     }
-    if (depth >= max_depth_) {
+    if (depth >= max_depth_ || lines_left_ == 0) {
       out.kind = ExplanationNode::Kind::kTruncated;
       seen_.erase(f);  // explained nowhere in this tree
       return out;
@@ -91,8 +94,13 @@ class Explainer {
   }
 
  private:
-  // At most max_width_ reasons of one step; the rest are counted.
+  // Lines of the explanation's budget, which never goes below 0.
+  void spend(std::size_t lines) { lines_left_ -= std::min(lines, lines_left_); }
+
+  // At most max_width_ reasons of one step; the rest are counted. Every reason shown gets its
+  // line before any is explained further, so the lines run out deep in the tree, not across.
   void explain_children(ExplanationNode& out, const std::vector<FactId>& in, std::size_t depth) {
+    spend(out.tests.size() + out.absent.size() + std::min(in.size(), max_width_));
     for (FactId a : in) {
       if (out.children.size() == max_width_) {
         out.omitted_children = in.size() - max_width_;
@@ -183,6 +191,7 @@ class Explainer {
   const EngineImpl& e_;
   std::size_t max_depth_;
   std::size_t max_width_;
+  std::size_t lines_left_;
   std::set<FactId> seen_;
   std::map<const void*, std::size_t> matches_;  // update matches, numbered as met
 };
@@ -203,7 +212,7 @@ void print(const ExplanationNode& n, int depth, std::string& out, Printed& print
       out += "  [see above]\n";
       return;
     case ExplanationNode::Kind::kTruncated:
-      out += "  [derived; deeper steps not shown: explain this fact to go on]\n";
+      out += "  [derived; not shown here: explain this fact, or allow more lines, to go on]\n";
       return;
     case ExplanationNode::Kind::kPremise:
       if (n.update && n.update_match != 0 && !printed.matches.insert(n.update_match).second) {
@@ -219,9 +228,15 @@ void print(const ExplanationNode& n, int depth, std::string& out, Printed& print
       if (n.time && !n.update) out += " at t=" + format_term(Term::real(*n.time), SymbolTable{});
       out += "]";
       if (n.update) {
-        if (!n.update->bindings.empty()) {
-          out.append(" with ").append(internal::bindings_joined(n.update->bindings));
+        // What the match added to the event (whose values the heading shows).
+        std::vector<Binding> added;
+        for (const Binding& b : n.update->bindings) {
+          if (std::find(n.update->from_event.begin(), n.update->from_event.end(), b.first) ==
+              n.update->from_event.end()) {
+            added.push_back(b);
+          }
         }
+        if (!added.empty()) out.append(" with ").append(internal::bindings_joined(added));
         out += "\n";
         for (const std::string& c : n.update->conditions) {
           out.append(pad).append("  saw ").append(c).append("\n");
@@ -278,8 +293,9 @@ Explanation Engine::explain(FactId fact, std::size_t max_depth) const {
   if (!fact.valid() || fact.value() >= e.nodes_size() || !e.node(fact).alive) {
     throw InvalidIdError("fact id " + std::to_string(fact.value()) + " is not live");
   }
-  return {
-      Explainer(e, std::min(max_depth, kMaxExplainDepth), e.options_.explain_width).explain(fact)};
+  return {Explainer(e, std::min(max_depth, kMaxExplainDepth), e.options_.explain_width,
+                    e.options_.explain_lines)
+              .explain(fact)};
 }
 
 }  // namespace scenekb::engine

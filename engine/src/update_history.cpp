@@ -42,6 +42,14 @@ UpdateRecord describe(const UpdateMatch& match, const EngineImpl& engine) {
   out.event_source = match.event->source;
   out.time = match.event->time;
   out.bindings = bindings_text(alt.slots, match.values, alt.bound, symbols);
+  // Which of them the event gave (its values are in the event's text too).
+  std::vector<char> event_only(alt.bound.size(), 0);
+  for (std::size_t i = 0; i < event_only.size() && i < alt.from_event.size(); ++i) {
+    event_only[i] = alt.bound[i] != 0 && alt.from_event[i] != 0 ? 1 : 0;
+  }
+  for (const Binding& b : bindings_text(alt.slots, match.values, event_only, symbols)) {
+    out.from_event.push_back(b.first);
+  }
   // The rule compiler's own variables (`confidence(?o) += 10` reads the old value into one)
   // are not the author's: their values show in the conditions.
   std::erase_if(out.bindings, [](const Binding& b) { return b.first.starts_with("?__"); });

@@ -23,6 +23,7 @@ struct AlternativeInfo {
   SourceLocation location;
   SlotMap slots;                    // the update's variables
   std::vector<char> bound;          // by slot: does this alternative give it a value?
+  std::vector<char> from_event;     // by slot: the trigger binds it (its value is in the event)
   std::vector<Literal> conditions;  // as written
   std::vector<TestTrace> tests;     // the tests among them, to show their values
 };

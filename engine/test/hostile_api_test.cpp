@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -181,8 +183,8 @@ TEST(Limits, ACrossProductStopsAtMaxJustifications) {
 }
 
 // A chain d0 <- d1 <- ... <- d{n}: each step a rule application.
-Engine deep_chain(int n) {
-  Engine e;
+Engine deep_chain(int n, const EngineOptions& options = {}) {
+  Engine e(options);
   e.add_rule(RuleBuilder("start").when("seed", {var("X")}).then("reach", {var("X")}));
   e.add_rule(RuleBuilder("next")
                  .when("reach", {var("X")})
@@ -198,15 +200,24 @@ Engine deep_chain(int n) {
 }
 
 TEST(DeepDerivations, ExplainStopsAtItsDepthAndSaysSo) {
-  Engine e = deep_chain(20000);
+  // The depth, not the lines, bounds this one.
+  EngineOptions options;
+  options.explain_lines = 1'000'000;
+  Engine e = deep_chain(20000, options);
   const FactId last = *e.find(e.parse_atom("reach(20000)"));
   const std::string text = e.explain(last).to_string();
-  EXPECT_THAT(text, HasSubstr("deeper steps not shown"));
+  EXPECT_THAT(text, HasSubstr("not shown here"));
   EXPECT_LT(text.size(), 200'000U);  // not 200 MB of indentation
   const std::string deeper = e.explain(last, 500).to_string();
   EXPECT_GT(deeper.size(), text.size());
   // Asking for more than the engine goes is bounded too.
   EXPECT_NO_THROW((void)e.explain(last, std::numeric_limits<std::size_t>::max()));
+  // With the default budget of lines, about a screen.
+  Engine screen = deep_chain(100);
+  const std::string shown =
+      screen.explain(*screen.find(screen.parse_atom("reach(100)"))).to_string();
+  EXPECT_THAT(shown, HasSubstr("not shown here"));
+  EXPECT_LE(std::count(shown.begin(), shown.end(), '\n'), 2 * 40 + 2);
   // Retracting the base of 20000 levels cascades without recursion.
   e.retract_fact(e.parse_atom("seed(0)"));
   EXPECT_FALSE(e.holds(e.parse_atom("reach(20000)")));

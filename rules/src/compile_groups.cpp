@@ -74,6 +74,8 @@ class Substitution {
   void rename(Node& n) const {
     if (const auto p = parameter(n.name)) {
       const Node& arg = use_.args[*p];
+      const std::string label = n.label;  // `at=?p`: the field it is given by, kept
+      const SourceLocation label_location = n.label_location;
       const bool fresh = arg.kind == Node::Kind::kCall && arg.name == "new" && arg.args.size() == 1;
       if (fresh && (!creating_ || made_.count(*p) > 0)) {
         n = arg.args.front();  // the identifier made
@@ -81,7 +83,8 @@ class Substitution {
         if (fresh) made_.insert(*p);
         n = arg;
       }
-      n.label.clear();
+      n.label = label;
+      n.label_location = label_location;
       return;
     }
     n.name += suffix_;

@@ -139,7 +139,7 @@ class FactsReader {
   // `block(b1)` in a YAML list; `reset` alone is a fact without arguments, as the engine
   // writes it.
   void atom_text(const YAML::Node& n, std::vector<FactEntry>& out) {
-    internal::Text t{n.Scalar(), where(path_, n.Mark()), true};
+    internal::Text t{n.Scalar(), where(path_, n.Mark()), true, {}};
     if (const std::string& word = n.Scalar();
         engine::is_identifier(word) && !engine::is_keyword(word)) {
       if (std::string problem = engine::predicate_name_problem(word); !problem.empty()) {

@@ -244,6 +244,18 @@ class Parser {
       } else {
         c.node = expr();
       }
+    } else if (is_word("not") && peek(1).kind == Token::Kind::kIdent && !is_keyword(peek(1).text) &&
+               peek(1).text != "_" &&
+               (peek(2).kind == Token::Kind::kEnd ||
+                (peek(2).kind == Token::Kind::kPunct &&
+                 (peek(2).text == "," || peek(2).text == ")")))) {
+      // `not alarm`: a predicate without arguments is absent.
+      next();
+      const Token& name = next();
+      c.kind = Condition::Kind::kNegated;
+      c.node = make(Node::Kind::kCall, name);
+      c.node.name = name.text;
+      return c;
     } else if (is_word("not") && peek(1).kind == Token::Kind::kIdent && peek(2).text == "(" &&
                !is_keyword(peek(1).text)) {
       // `not name(...)` may be a negated pattern or logical not of a call; the checker

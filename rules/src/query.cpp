@@ -22,7 +22,7 @@ Node checked_call(std::string_view text, const engine::Engine& e, const RuleSet*
     d.length = length;
     throw QueryError(std::move(d), whole);
   };
-  internal::Text t{whole, {name, 1, 1}, true};
+  internal::Text t{whole, {name, 1, 1}, true, {}};
   std::vector<internal::SyntaxError> errors;
   std::optional<Node> call = internal::parse_pattern(t, errors);
   if (!call) {

@@ -7,7 +7,7 @@ namespace scenekb::rules::internal {
 namespace {
 
 Text at(std::string s, int line = 3, int column = 9) {
-  return {std::move(s), {"r.yaml", line, column}, true};
+  return {std::move(s), {"r.yaml", line, column}, true, {}};
 }
 
 TEST(ParserTest, APatternParsesAsACallWithItsArguments) {
@@ -90,7 +90,7 @@ TEST(ParserTest, ASingleEqualsSignInATestSuggestsDoubleEquals) {
 
 TEST(ParserTest, PositionsInAnInexactScalarFallBackToItsStart) {
   std::vector<SyntaxError> errors;
-  Text t{"on(?a ?b)", {"r.yaml", 4, 5}, false};
+  Text t{"on(?a ?b)", {"r.yaml", 4, 5}, false, {}};
   EXPECT_FALSE(parse_condition(t, errors));
   ASSERT_EQ(errors.size(), 1U);
   EXPECT_EQ(errors[0].location.column, 5);

@@ -131,12 +131,14 @@ TEST_F(Hostile, ExplainOfADerivationTwentyThousandStepsDeepIsTruncatedAndSaysSo)
     facts += "  - succ(" + std::to_string(i) + ", " + std::to_string(i + 1) + ")\n";
   }
   const std::string path = file("facts.yaml", facts);
-  const Outcome r = run({"explain", "--rules", rules, "--facts", path, "reach(20000)"});
+  // The depth, not the lines, bounds this one.
+  const Outcome r =
+      run({"explain", "--rules", rules, "--facts", path, "--lines", "1000000", "reach(20000)"});
   EXPECT_EQ(r.status, 0);
-  EXPECT_THAT(r.out, HasSubstr("deeper steps not shown"));
+  EXPECT_THAT(r.out, HasSubstr("not shown here"));
   EXPECT_LT(r.out.size(), 100'000U);  // not 200 MB of indentation
-  const Outcome deeper =
-      run({"explain", "--rules", rules, "--facts", path, "--depth", "300", "reach(20000)"});
+  const Outcome deeper = run({"explain", "--rules", rules, "--facts", path, "--depth", "300",
+                              "--lines", "1000000", "reach(20000)"});
   EXPECT_GT(deeper.out.size(), r.out.size());
 }
 

@@ -8,6 +8,10 @@ add_executable(doc_examples doc_examples.cpp)
 target_link_libraries(doc_examples PRIVATE scenekb_cli scenekb_warnings)
 add_test(NAME DocsRuleLanguageExamplesAreGolden
          COMMAND doc_examples ${PROJECT_SOURCE_DIR}/docs/rule-language.md)
+# The tutorial's six extensions of tabletop.yaml, each run on its stream.
+add_test(NAME DocsExtendingExamplesAreGolden
+         COMMAND doc_examples ${PROJECT_SOURCE_DIR}/docs/extending.md
+                 --copy ${PROJECT_SOURCE_DIR}/rules/tabletop.yaml)
 
 function(scenekb_rule_case name)
   add_test(NAME rules.golden.${name}

@@ -1,12 +1,15 @@
 // Runs every example of a Markdown document as a golden test, so the docs cannot drift.
 //
-//   doc_examples FILE.md
+//   doc_examples FILE.md [--copy FILE]...
 //
 // An example is a set of code blocks, each announced by an HTML comment on the line before:
 //
 //   <!-- example NAME file F -->   the block is file F of example NAME
 //   <!-- example NAME run ARGS -->  the block is what `scenekb ARGS` prints (stdout, then
 //                                   stderr, then "exit N" if N is not 0), run in NAME's files
+//
+// `--copy FILE` puts a copy of FILE into every example's directory (docs/extending.md's
+// examples include rules/tabletop.yaml as `include: tabletop.yaml`).
 //
 // Every ```yaml and ```json block must belong to an example: a block nobody runs could drift.
 #include <unistd.h>
@@ -35,8 +38,13 @@ struct Step {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: doc_examples FILE.md\n";
+  std::vector<std::filesystem::path> copies;
+  for (int i = 2; i + 1 < argc; i += 2) {
+    if (std::string(argv[i]) != "--copy") argc = 0;
+    copies.emplace_back(argv[i + 1]);
+  }
+  if (argc < 2 || argc % 2 != 0) {
+    std::cerr << "usage: doc_examples FILE.md [--copy FILE]...\n";
     return 2;
   }
   const std::string doc = argv[1];
@@ -92,6 +100,10 @@ int main(int argc, char** argv) {
   for (const std::string& name : order) {
     const std::filesystem::path dir = root / name;
     std::filesystem::create_directories(dir);
+    for (const std::filesystem::path& c : copies) {
+      std::filesystem::copy_file(c, dir / c.filename(),
+                                 std::filesystem::copy_options::overwrite_existing);
+    }
     for (const Step& s : examples[name]) {
       if (!s.run) {
         std::ofstream(dir / s.target) << s.text;

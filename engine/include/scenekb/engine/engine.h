@@ -94,6 +94,10 @@ struct EngineOptions {
   /// solutions): the rest are counted, and explaining the step's fact with a larger width
   /// shows them.
   std::size_t explain_width = 16;
+  /// ... in about this many lines (a screen): every reason of a step gets its line before any
+  /// is explained further, and the steps past the budget are shown as not shown (explaining
+  /// one of them goes on from there).
+  std::size_t explain_lines = 40;
   /// `why_not` examines at most this many candidate facts per rule before it stops and says
   /// that it stopped (a wide join has more combinations than anyone could read).
   std::size_t why_not_budget = 100'000;

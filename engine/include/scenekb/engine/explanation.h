@@ -33,6 +33,7 @@ struct UpdateRecord {
   std::string event_source;       // the event's own provenance (`linemod_hs`, `facts.yaml:3:5`)
   std::optional<double> time;     // the event's time, if it had one
   std::vector<Binding> bindings;  // every variable of the match, with its value
+  std::vector<std::string> from_event;  // those of them the event gave (explain omits them)
   std::vector<std::string> conditions;  // the alternative's conditions, with those values
   std::vector<std::string> actions;     // what it did: `+in_scene(obj2)`, `-remembered(obj2)`
 
