@@ -21,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // ParseError, ArityError, EngineError for a bad name: all typed, all fine.
   }
   namespace internal = scenekb::rules::internal;
-  const internal::Text item{text, {"fuzz", 1, 1}, true};
+  const internal::Text item{text, {"fuzz", 1, 1}, true, {}};
   std::vector<internal::SyntaxError> errors;
   if (auto c = internal::parse_condition(item, errors)) (void)internal::to_text(c->node);
   (void)internal::parse_pattern(item, errors);
