@@ -18,6 +18,8 @@ add_library(scenekb_rules
   src/live_rules.cpp
   src/loader.cpp
   src/parser.cpp
+  src/syntax_text.cpp
+  src/one_line_rule.cpp
   src/query.cpp
   src/read_file.cpp
   src/yaml_text.cpp

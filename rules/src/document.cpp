@@ -8,6 +8,7 @@
 #include <functional>
 #include <set>
 
+#include "scenekb/engine/syntax.h"
 #include "scenekb/rules/yaml_text.h"
 
 namespace scenekb::rules::internal {
@@ -255,7 +256,7 @@ class Reader {
       f.location = where(entry->first.Mark());
       value.emplace(entry->second);
       type = &*value;
-      if (!engine_identifier(f.name)) {
+      if (!engine::is_identifier(f.name)) {
         d_.error(f.location,
                  "a field's name is a word of letters, digits and '_', not '" + brief(f.name) + "'",
                  f.name.size());
@@ -278,15 +279,6 @@ class Reader {
       return std::nullopt;
     }
     return f;
-  }
-
-  static bool engine_identifier(const std::string& s) {
-    if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) != 0 || s[0] == '_')) {
-      return false;
-    }
-    return std::all_of(s.begin(), s.end(), [](char c) {
-      return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
-    });
   }
 
   // The fields of a list, each name once.
@@ -574,63 +566,6 @@ class Reader {
     }
   }
 
-  // `HEAD if CONDITION, CONDITION, ...`: the conditions are separated by the commas outside
-  // parentheses and quotes, each keeping its own position (for messages).
-  void one_line_rule(const Text& t, RuleDef& r) {
-    std::vector<std::size_t> commas;
-    std::size_t if_at = std::string::npos;
-    int depth = 0;
-    char quote = 0;
-    const std::string& s = t.text;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      const char c = s[i];
-      if (quote != 0) {
-        if (c == '\\') {
-          ++i;
-        } else if (c == quote) {
-          quote = 0;
-        }
-        continue;
-      }
-      if (c == '\'' || c == '"') {
-        quote = c;
-      } else if (c == '(') {
-        ++depth;
-      } else if (c == ')') {
-        --depth;
-      } else if (depth == 0 && if_at == std::string::npos && c == 'i' && i > 0 &&
-                 s.compare(i, 3, "if ") == 0 && (s[i - 1] == ' ' || s[i - 1] == '\t')) {
-        if_at = i;
-      } else if (depth == 0 && c == ',' && if_at != std::string::npos) {
-        commas.push_back(i);
-      }
-    }
-    if (if_at == std::string::npos) {
-      d_.error(t.location,
-               "a rule on one line is 'HEAD if CONDITIONS', e.g. clear(?o) if in_scene(?o), not "
-               "on(_, ?o)",
-               s.size());
-      return;
-    }
-    const auto trimmed = [&](std::size_t begin, std::size_t end) {
-      while (begin < end && std::isspace(static_cast<unsigned char>(s[begin])) != 0) ++begin;
-      while (end > begin && std::isspace(static_cast<unsigned char>(s[end - 1])) != 0) --end;
-      return t.slice(begin, end);
-    };
-    r.then = trimmed(0, if_at);
-    std::size_t begin = if_at + 2;
-    commas.push_back(s.size());
-    for (std::size_t end : commas) {
-      Text c = trimmed(begin, end);
-      if (c.text.empty()) {
-        d_.error(t.at(std::min(end, s.size() - 1)), "an empty condition between commas");
-      } else {
-        r.when.push_back(std::move(c));
-      }
-      begin = end + 1;
-    }
-  }
-
   template <class Def>
   bool named_section(const YAML::Node& v, const char* section, std::vector<Def>& out,
                      const std::function<void(Def&, const YAML::Node&)>& body) {
@@ -660,7 +595,7 @@ class Reader {
   void rules(const YAML::Node& v, Document& doc) {
     named_section<RuleDef>(v, "rules", doc.rules, [&](RuleDef& r, const YAML::Node& body) {
       if (body.IsScalar()) {  // `clear: clear(?o) if in_scene(?o), not on(_, ?o)`
-        one_line_rule(text_of(body), r);
+        one_line_rule(text_of(body), r, d_);
         return;
       }
       for_each_entry(body, "rule key", kRuleKeys,
@@ -677,7 +612,7 @@ class Reader {
                                           "' is written twice: 'rule:' says on one line what "
                                           "'when:' and 'then:' say");
                            }
-                           one_line_rule(*t, r);
+                           one_line_rule(*t, r, d_);
                          }
                        }
                      });

@@ -108,6 +108,10 @@ struct Document {
   std::vector<GroupDef> action_groups;
 };
 
+/// `HEAD if CONDITION, CONDITION, ...` into `r`'s `then:` and `when:`: the conditions are
+/// separated by the commas outside parentheses and quotes, each keeping its position.
+void one_line_rule(const Text& t, RuleDef& r, Diagnostics& diagnostics);
+
 /// Parses `text` (the contents of `path`) into a Document, reporting every problem of shape
 /// (YAML syntax, unknown or misplaced keys, wrong kinds of values) to `diagnostics`. What can
 /// be read is kept, so later checks can report more.
