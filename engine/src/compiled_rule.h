@@ -27,18 +27,24 @@ struct ArgOp {
   std::uint32_t value = 0;
 };
 
-/// Bounds on one argument of a scanned pattern, implied by a test that follows the scan; the
-/// scan may then walk an ordered index range instead of every fact. Bounds read only variables
-/// bound before the scan. The test itself still runs, so a band only has to be conservative.
+/// One bound of a band: a program over variables bound before the scan, and the same without
+/// the stack machine when it is a linear form.
+struct BandBound {
+  Program program;
+  std::optional<LinearForm> linear;
+};
+
+/// Bounds on a key of a scanned pattern (one argument, or a linear form of several), implied
+/// by tests that follow the scan; the scan may then walk an ordered index range instead of
+/// every fact. Bounds read only variables bound before the scan. The tests still run, so a
+/// band only has to be conservative. Several bounds on one side (two tests) are all applied.
 struct Band {
-  int range = -1;         // the predicate's RangeIndex
-  std::uint32_t arg = 0;  // the argument it bounds
-  bool has_lower = false;
-  bool has_upper = false;
-  Program lower;
-  Program upper;
-  std::optional<LinearForm> lower_linear;  // the same bounds without the stack machine
-  std::optional<LinearForm> upper_linear;
+  int range = -1;  // the predicate's RangeIndex
+  // The argument the key is, if it is one as it is (a grid is over two arguments); else -1.
+  int arg = -1;
+  std::vector<BandBound> lower;      // the key is at least each of these
+  std::vector<BandBound> upper;      // and at most each of these
+  std::vector<std::uint32_t> tests;  // the body literals the bounds come from
 };
 
 struct Step {

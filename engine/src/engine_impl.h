@@ -187,7 +187,7 @@ class EngineImpl {
   FactId find_or_create(PredicateId predicate, std::span<const Term> args);
   /// Strong guarantee: if it throws, no index and no node is changed.
   int ensure_index(PredicateId predicate, std::uint64_t mask);
-  int ensure_range(PredicateId predicate, std::uint32_t arg);
+  int ensure_range(PredicateId predicate, const RangeKey& key);
   /// The grid index (an ArgIndex) with these cells, made if missing; as ensure_index.
   int ensure_grid(PredicateId predicate, const GridCells& cells);
   void list_fact(FactId f);

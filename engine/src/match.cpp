@@ -169,27 +169,34 @@ class Matcher {
     int grid_sides = 0;          // of the two grid bands, how many have finite bounds
     for (std::uint32_t b = 0; b < s.bands.size(); ++b) {
       const Band& band = s.bands[b];
-      double lower = -std::numeric_limits<double>::infinity();
-      double upper = std::numeric_limits<double>::infinity();
-      double lower_size = 0;
-      double upper_size = 0;
-      if ((band.has_lower && !bound(band.lower, band.lower_linear, lower, lower_size)) ||
-          (band.has_upper && !bound(band.upper, band.upper_linear, upper, upper_size))) {
-        continue;  // the test will report the problem; scan normally
-      }
+      const RangeIndex& r = p.ranges[static_cast<std::size_t>(band.range)];
       // Widen: the band is computed differently from the test and must not lose a fact to
       // rounding. Both round relative to the size of the numbers they add (|-1e8 + 0.25| is
       // exactly 1e8 in doubles, yet 0.25 + 1e-8 differs from 0.25), not to the size of the
-      // result, so the margin is relative to those. The test filters exactly.
-      lower -= 1e-9 * std::max(1.0, lower_size);
-      upper += 1e-9 * std::max(1.0, upper_size);
+      // result, so the margin is relative to those, and to the largest key's (a computed key
+      // rounds too). The tests filter exactly.
+      double lower = -std::numeric_limits<double>::infinity();
+      double upper = std::numeric_limits<double>::infinity();
+      for (const BandBound& bound_of : band.lower) {
+        double v = 0;
+        double size = 0;
+        // A bound that cannot be computed bounds nothing: the test will report the problem.
+        if (!bound(bound_of.program, bound_of.linear, v, size)) continue;
+        lower = std::max(lower, v - 1e-9 * std::max({1.0, size, r.key_size}));
+      }
+      for (const BandBound& bound_of : band.upper) {
+        double v = 0;
+        double size = 0;
+        if (!bound(bound_of.program, bound_of.linear, v, size)) continue;
+        upper = std::min(upper, v + 1e-9 * std::max({1.0, size, r.key_size}));
+      }
+      if (!std::isfinite(lower) && !std::isfinite(upper)) continue;
       if (s.grid >= 0 && (b == s.grid_x_band || b == s.grid_y_band)) {
         const int side = b == s.grid_x_band ? 0 : 2;
         grid_bounds[side] = lower;
         grid_bounds[side + 1] = upper;
         grid_sides += std::isfinite(lower) && std::isfinite(upper) ? 1 : 0;
       }
-      const RangeIndex& r = p.ranges[static_cast<std::size_t>(band.range)];
       const RangeIndex::Band candidate = r.band(lower, upper);
       const std::size_t n = r.count(candidate, best == nullptr ? SIZE_MAX : best_count);
       if (best == nullptr || n < best_count) {

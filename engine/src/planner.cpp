@@ -58,8 +58,12 @@ Plan Planner::plan(int delta, const std::vector<std::string>& prebound) {
   for (const Step& s : plan.steps) {
     plan.stack_depth = std::max(plan.stack_depth, static_cast<std::size_t>(s.program.max_stack));
     for (const Band& b : s.bands) {
-      plan.stack_depth = std::max({plan.stack_depth, static_cast<std::size_t>(b.lower.max_stack),
-                                   static_cast<std::size_t>(b.upper.max_stack)});
+      for (const auto* side : {&b.lower, &b.upper}) {
+        for (const BandBound& bound : *side) {
+          plan.stack_depth =
+              std::max(plan.stack_depth, static_cast<std::size_t>(bound.program.max_stack));
+        }
+      }
     }
   }
   return plan;
@@ -113,8 +117,8 @@ bool Planner::pays(const BandSpec& spec) const {
 }
 
 bool Planner::would_band(const Pattern& p, const std::vector<std::uint32_t>& pending) const {
-  auto binds = [&](const std::string& v) {
-    return std::any_of(p.args.begin(), p.args.end(), [&](const PatternArg& a) {
+  auto fresh = [&](const std::string& v) {
+    return !is_bound(v) && std::any_of(p.args.begin(), p.args.end(), [&](const PatternArg& a) {
       return a.kind() == PatternArg::Kind::kVariable && a.variable_name() == v;
     });
   };
@@ -122,16 +126,8 @@ bool Planner::would_band(const Pattern& p, const std::vector<std::uint32_t>& pen
   for (std::uint32_t literal : pending) {
     const Literal& test = body_[literal];
     if (test.kind != Literal::Kind::kTest) continue;
-    std::vector<std::string> vars;
-    collect_variables(test.expr, vars);
-    if (!std::all_of(vars.begin(), vars.end(), [&](auto& x) { return is_bound(x) || binds(x); })) {
-      continue;
-    }
-    for (const PatternArg& a : p.args) {
-      if (a.kind() != PatternArg::Kind::kVariable) continue;
-      for (const BandSpec& spec : extract_bands(test.expr, a.variable_name(), known)) {
-        if (pays(spec)) return true;
-      }
+    for (const BandSpec& spec : extract_bands(test.expr, fresh, known)) {
+      if (pays(spec)) return true;
     }
   }
   return false;
@@ -214,36 +210,50 @@ void Planner::add_bands(Step& step, const std::vector<std::uint32_t>& pending,
     return s >= 0 && static_cast<std::size_t>(s) < bound_before.size() &&
            bound_before[static_cast<std::size_t>(s)];
   };
+  // The argument each variable this scan binds is first bound at.
+  auto argument_of = [&](const std::string& v) -> int {
+    for (std::uint32_t arg = 0; arg < step.args.size(); ++arg) {
+      const ArgOp& op = step.args[arg];
+      if (op.kind == ArgOp::Kind::kBind && slots_.names[op.value] == v)
+        return static_cast<int>(arg);
+    }
+    return -1;
+  };
+  auto fresh = [&](const std::string& v) { return argument_of(v) >= 0; };
   auto lookup = [&](const std::string& v) { return known(v) ? slots_.find(v) : -1; };
-  for (std::uint32_t arg = 0; arg < step.args.size(); ++arg) {
-    if (step.args[arg].kind != ArgOp::Kind::kBind) continue;
-    const std::string& v = slots_.names[step.args[arg].value];
-    for (std::uint32_t literal : pending) {
-      const Literal& test = body_[literal];
-      if (test.kind != Literal::Kind::kTest) continue;
-      std::vector<std::string> vars;
-      collect_variables(test.expr, vars);
-      if (!std::all_of(vars.begin(), vars.end(), [&](auto& x) { return is_bound(x); })) continue;
-      for (const BandSpec& spec : extract_bands(test.expr, v, known)) {
-        if (!pays(spec)) continue;
-        Band band;
-        band.arg = arg;
-        band.range = create_indexes ? engine_.ensure_range(step.predicate, arg)
-                                    : existing_range(step.predicate, arg);
-        if (band.range < 0) continue;
-        const SourceLocation& loc = where(test, fallback_);
-        if (spec.lower) {
-          band.has_lower = true;
-          band.lower = compile(*spec.lower, lookup, engine_.symbols_, engine_.builtins_, loc);
-          band.lower_linear = LinearForm::of(*spec.lower, lookup);
-        }
-        if (spec.upper) {
-          band.has_upper = true;
-          band.upper = compile(*spec.upper, lookup, engine_.symbols_, engine_.builtins_, loc);
-          band.upper_linear = LinearForm::of(*spec.upper, lookup);
-        }
-        step.bands.push_back(std::move(band));
+  for (std::uint32_t literal : pending) {
+    const Literal& test = body_[literal];
+    if (test.kind != Literal::Kind::kTest) continue;
+    std::vector<std::string> vars;
+    collect_variables(test.expr, vars);
+    if (!std::all_of(vars.begin(), vars.end(), [&](auto& x) { return is_bound(x); })) continue;
+    const SourceLocation& loc = where(test, fallback_);
+    for (const BandSpec& spec : extract_bands(test.expr, fresh, known)) {
+      if (!pays(spec)) continue;
+      RangeKey key;
+      for (const auto& [v, k] : spec.key.terms) {
+        key.terms.emplace_back(static_cast<std::uint32_t>(argument_of(v)), k);
       }
+      std::sort(key.terms.begin(), key.terms.end());
+      const int range = create_indexes ? engine_.ensure_range(step.predicate, key)
+                                       : existing_range(step.predicate, key);
+      if (range < 0) continue;
+      auto band = std::find_if(step.bands.begin(), step.bands.end(),
+                               [&](const Band& b) { return b.range == range; });
+      if (band == step.bands.end()) {
+        band = step.bands.insert(step.bands.end(), Band{});
+        band->range = range;
+        band->arg = key.is_argument() ? static_cast<int>(key.terms[0].first) : -1;
+      }
+      if (std::find(band->tests.begin(), band->tests.end(), literal) == band->tests.end()) {
+        band->tests.push_back(literal);
+      }
+      auto compiled = [&](const Expr& e) {
+        return BandBound{compile(e, lookup, engine_.symbols_, engine_.builtins_, loc),
+                         LinearForm::of(e, lookup)};
+      };
+      if (spec.lower) band->lower.push_back(compiled(*spec.lower));
+      if (spec.upper) band->upper.push_back(compiled(*spec.upper));
     }
   }
   add_grid(step);
@@ -251,17 +261,19 @@ void Planner::add_bands(Step& step, const std::vector<std::uint32_t>& pending,
 
 void Planner::add_grid(Step& step) {
   auto width = [](const Band& b) {
-    if (!b.lower_linear || !b.upper_linear || b.lower_linear->terms != b.upper_linear->terms) {
-      return 0.0;
-    }
-    const double w = b.upper_linear->constant - b.lower_linear->constant;
+    if (b.arg < 0 || b.lower.size() != 1 || b.upper.size() != 1) return 0.0;
+    const std::optional<LinearForm>& lower = b.lower[0].linear;
+    const std::optional<LinearForm>& upper = b.upper[0].linear;
+    if (!lower || !upper || lower->terms != upper->terms) return 0.0;
+    const double w = upper->constant - lower->constant;
     return std::isfinite(w) && w / 2 > 0 ? w : 0.0;  // half of it is a cell's size
   };
   for (std::uint32_t x = 0; x < step.bands.size(); ++x) {
     if (width(step.bands[x]) == 0) continue;
     for (std::uint32_t y = x + 1; y < step.bands.size(); ++y) {
       if (width(step.bands[y]) == 0 || step.bands[y].arg == step.bands[x].arg) continue;
-      GridCells cells{step.bands[x].arg, step.bands[y].arg, width(step.bands[x]) / 2,
+      GridCells cells{static_cast<std::uint32_t>(step.bands[x].arg),
+                      static_cast<std::uint32_t>(step.bands[y].arg), width(step.bands[x]) / 2,
                       width(step.bands[y]) / 2};
       step.grid = create_indexes ? engine_.ensure_grid(step.predicate, cells)
                                  : existing_grid(step.predicate, cells);
@@ -374,10 +386,10 @@ bool Planner::try_emit(std::uint32_t literal, Plan& plan) {
   return false;
 }
 
-int Planner::existing_range(PredicateId predicate, std::uint32_t arg) const {
+int Planner::existing_range(PredicateId predicate, const RangeKey& key) const {
   const PredicateData& p = engine_.pred(predicate);
   for (std::size_t i = 0; i < p.ranges.size(); ++i) {
-    if (p.ranges[i].arg == arg) return static_cast<int>(i);
+    if (p.ranges[i].key == key) return static_cast<int>(i);
   }
   return -1;
 }

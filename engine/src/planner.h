@@ -85,7 +85,7 @@ class Planner {
 
   bool try_emit(std::uint32_t literal, Plan& plan);
 
-  int existing_range(PredicateId predicate, std::uint32_t arg) const;
+  int existing_range(PredicateId predicate, const RangeKey& key) const;
 
   bool bound_elsewhere(const std::string& v, std::uint32_t except) const;
 

@@ -1,17 +1,56 @@
-// RangeIndex: the ordered index on one argument of a predicate's IN facts, for band scans.
+// RangeIndex: the ordered index of a predicate's IN facts by one argument, or by a linear form
+// of several (`z + height`), for band scans.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
 #include "scenekb/engine/id.h"
+#include "scenekb/engine/term.h"
 
 namespace scenekb::engine::internal {
 
-/// The IN facts of a predicate ordered by one numeric argument. Facts whose argument is not an
-/// ordered number (a symbol, NaN) are kept aside and always scanned.
+/// What a range index orders facts by: `sum(coefficient * argument)`.
+struct RangeKey {
+  std::vector<std::pair<std::uint32_t, double>> terms;  // argument, coefficient
+
+  static RangeKey argument(std::uint32_t arg) { return {{{arg, 1.0}}}; }
+  /// The argument, if the key is one argument as it is.
+  [[nodiscard]] bool is_argument() const { return terms.size() == 1 && terms[0].second == 1; }
+
+  /// The key of a fact, false if it has none (an argument that is not a number, a NaN sum).
+  /// `size` is the sum of the absolute values added (0 for one argument, which is exact): it
+  /// bounds the key's rounding error, which a band must cover.
+  bool of(std::span<const Term> args, double& key, double& size) const {
+    if (is_argument()) {
+      const Term& t = args[terms[0].first];
+      if (!t.is_number()) return false;
+      key = t.to_double();
+      size = 0;
+      return key == key;  // not NaN, which has no place in an order
+    }
+    double v = 0;
+    double s = 0;
+    for (const auto& [arg, k] : terms) {
+      if (!args[arg].is_number()) return false;
+      const double term = k * args[arg].to_double();
+      v += term;
+      s += std::fabs(term);
+    }
+    key = v;
+    size = s;
+    return v == v;
+  }
+
+  bool operator==(const RangeKey&) const = default;
+};
+
+/// The IN facts of a predicate ordered by a numeric key. Facts without one (an argument that is
+/// a symbol, NaN) are kept aside and always scanned.
 ///
 /// A sorted sequence of sorted chunks of at most kChunk entries: a band is found by binary
 /// searches over the chunks and within its end chunks, walking it reads contiguous memory,
@@ -28,8 +67,32 @@ class RangeIndex {
     std::size_t begin_chunk = 0, begin_pos = 0, end_chunk = 0, end_pos = 0;
   };
 
-  std::uint32_t arg = 0;
+  RangeKey key;
+  // The largest `size` of a key inserted (RangeKey::of): a band is widened by a margin
+  // relative to it. It never shrinks, which only widens bands.
+  double key_size = 0;
   std::vector<FactId> others;
+
+  /// Inserts `f` by its key, or among the others.
+  void add(FactId f, std::span<const Term> args) {
+    double k = 0;
+    double size = 0;
+    if (key.of(args, k, size)) {
+      key_size = std::max(key_size, size);
+      insert(k, f);
+    } else {
+      insert_other(f);
+    }
+  }
+  void remove(FactId f, std::span<const Term> args) {
+    double k = 0;
+    double size = 0;
+    if (key.of(args, k, size)) {
+      erase(k, f);
+    } else {
+      erase_other(f);
+    }
+  }
 
   void insert(double key, FactId f) {
     const Entry e{key, f};

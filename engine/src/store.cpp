@@ -58,37 +58,20 @@ FactId EngineImpl::find_or_create(PredicateId predicate, std::span<const Term> a
   return id;
 }
 
-namespace {
-
-bool ordered_number(const Term& t, double& key) {
-  if (!t.is_number()) return false;
-  key = t.to_double();
-  return key == key;  // not NaN, which has no place in an order
-}
-
-void add_to_range(RangeIndex& r, FactId f, std::span<const Term> args) {
-  double key = 0;
-  if (ordered_number(args[r.arg], key)) {
-    r.insert(key, f);
-  } else {
-    r.insert_other(f);
-  }
-}
-
-}  // namespace
-
-int EngineImpl::ensure_range(PredicateId predicate, std::uint32_t arg) {
+int EngineImpl::ensure_range(PredicateId predicate, const RangeKey& key) {
   PredicateData& p = pred(predicate);
   for (std::size_t i = 0; i < p.ranges.size(); ++i) {
-    if (p.ranges[i].arg == arg) return static_cast<int>(i);
+    if (p.ranges[i].key == key) return static_cast<int>(i);
   }
   RangeIndex r;
-  r.arg = arg;
+  r.key = key;
   std::vector<RangeIndex::Entry> keys;
   for (FactId f : p.in_facts) {  // appended, then sorted once: inserting each would be O(n^2)
-    double key = 0;
-    if (ordered_number(args(f)[arg], key)) {
-      keys.emplace_back(key, f);
+    double k = 0;
+    double size = 0;
+    if (key.of(args(f), k, size)) {
+      r.key_size = std::max(r.key_size, size);
+      keys.emplace_back(k, f);
     } else {
       r.insert_other(f);
     }
@@ -115,18 +98,11 @@ void EngineImpl::list_fact(FactId f) {
     n.buckets[i] = {&bucket, static_cast<std::uint32_t>(bucket.size())};
     bucket.push_back(f);
   }
-  for (RangeIndex& r : p.ranges) add_to_range(r, f, a);
+  for (RangeIndex& r : p.ranges) r.add(f, a);
 }
 
 void EngineImpl::unlist_from_ranges(PredicateData& p, FactId f, std::span<const Term> a) {
-  for (RangeIndex& r : p.ranges) {
-    double key = 0;
-    if (ordered_number(a[r.arg], key)) {
-      r.erase(key, f);
-    } else {
-      r.erase_other(f);
-    }
-  }
+  for (RangeIndex& r : p.ranges) r.remove(f, a);
 }
 
 int EngineImpl::ensure_index(PredicateId predicate, std::uint64_t mask) {

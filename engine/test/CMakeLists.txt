@@ -3,6 +3,7 @@ set(SCENEKB_ENGINE_TESTS
   atom_parser_test
   band_test
   change_set_test
+  derived_band_test
   engine_premise_test
   explain_test
   failure_injection_test

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "test_support.h"
@@ -38,10 +39,9 @@ Rule near_rule(Expr y_test) {
 }
 
 Expr y_band() { return Expr::call("abs", {ev("YA") - ev("YB")}) < 0.15; }
-// The same condition in a form no band is read from: only x bounds the scan (a strip).
-Expr y_unbanded() {
-  return Expr::call("sqrt", {(ev("YA") - ev("YB")) * (ev("YA") - ev("YB"))}) < 0.15;
-}
+// The same condition (the field is narrower than pi) in a form no band is read from: only x
+// bounds the scan (a strip).
+Expr y_unbanded() { return Expr::call("cos", {ev("YA") - ev("YB")}) > std::cos(0.15); }
 
 TEST(GridScan, TwoBandsGiveTheFactsOfAFullScanWalkingOnlyTheCellsAroundThePoint) {
   Engine grid = field(0, near_rule(y_band()));
