@@ -39,9 +39,7 @@ struct BandBound {
 /// every fact. Bounds read only variables bound before the scan. The tests still run, so a
 /// band only has to be conservative. Several bounds on one side (two tests) are all applied.
 struct Band {
-  int range = -1;  // the predicate's RangeIndex
-  // The argument the key is, if it is one as it is (a grid is over two arguments); else -1.
-  int arg = -1;
+  int range = -1;                    // the predicate's RangeIndex, which holds the key
   std::vector<BandBound> lower;      // the key is at least each of these
   std::vector<BandBound> upper;      // and at most each of these
   std::vector<std::uint32_t> tests;  // the body literals the bounds come from

@@ -8,18 +8,19 @@
 #include <cstdint>
 #include <span>
 
+#include "range_key.h"
 #include "scenekb/engine/term.h"
 
 namespace scenekb::engine::internal {
 
 struct GridCells {
-  std::uint32_t x_arg = 0;
-  std::uint32_t y_arg = 0;
+  RangeKey x;  // an argument, or a linear form of several
+  RangeKey y;
   double x_size = 0;  // a cell's extent, > 0
   double y_size = 0;
 
-  /// The bucket of facts without a cell (an argument that is not a number, NaN, or too far
-  /// out to number its cell): a grid scan always walks it.
+  /// The bucket of facts without a cell (a key that is not a number, NaN, or too far out
+  /// to number its cell): a grid scan always walks it.
   static constexpr std::uint64_t kElsewhere = 0x6E6F7768657265ULL;
 
   /// The cell number of `v`, if it has one.
@@ -43,12 +44,13 @@ struct GridCells {
   }
 
   [[nodiscard]] std::uint64_t key(std::span<const Term> args) const {
-    const Term& x = args[x_arg];
-    const Term& y = args[y_arg];
+    double xv = 0;
+    double yv = 0;
+    double size = 0;
     std::int64_t i = 0;
     std::int64_t j = 0;
-    if (!x.is_number() || !y.is_number() || !cell(x.to_double(), x_size, i) ||
-        !cell(y.to_double(), y_size, j)) {
+    if (!x.of(args, xv, size) || !y.of(args, yv, size) || !cell(xv, x_size, i) ||
+        !cell(yv, y_size, j)) {
       return kElsewhere;
     }
     return key(i, j);

@@ -269,12 +269,12 @@ class Matcher {
     for (const std::vector<FactId>* b : buckets) {
       for (FactId f : *b) {
         const std::span<const Term> a = engine_.args(f);
-        const Term& x = a[cells.x_arg];
-        const Term& y = a[cells.y_arg];
-        if (x.is_number() && y.is_number()) {
-          const double xv = x.to_double();
-          const double yv = y.to_double();
-          if (xv < bounds[0] || xv > bounds[1] || yv < bounds[2] || yv > bounds[3]) continue;
+        double xv = 0;
+        double yv = 0;
+        double size = 0;
+        if (cells.x.of(a, xv, size) && cells.y.of(a, yv, size) &&
+            (xv < bounds[0] || xv > bounds[1] || yv < bounds[2] || yv > bounds[3])) {
+          continue;
         }
         facts.push_back(f);
       }

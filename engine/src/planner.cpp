@@ -243,7 +243,6 @@ void Planner::add_bands(Step& step, const std::vector<std::uint32_t>& pending,
       if (band == step.bands.end()) {
         band = step.bands.insert(step.bands.end(), Band{});
         band->range = range;
-        band->arg = key.is_argument() ? static_cast<int>(key.terms[0].first) : -1;
       }
       if (std::find(band->tests.begin(), band->tests.end(), literal) == band->tests.end()) {
         band->tests.push_back(literal);
@@ -261,19 +260,20 @@ void Planner::add_bands(Step& step, const std::vector<std::uint32_t>& pending,
 
 void Planner::add_grid(Step& step) {
   auto width = [](const Band& b) {
-    if (b.arg < 0 || b.lower.size() != 1 || b.upper.size() != 1) return 0.0;
+    if (b.lower.size() != 1 || b.upper.size() != 1) return 0.0;
     const std::optional<LinearForm>& lower = b.lower[0].linear;
     const std::optional<LinearForm>& upper = b.upper[0].linear;
     if (!lower || !upper || lower->terms != upper->terms) return 0.0;
     const double w = upper->constant - lower->constant;
     return std::isfinite(w) && w / 2 > 0 ? w : 0.0;  // half of it is a cell's size
   };
+  const PredicateData& p = engine_.pred(step.predicate);
+  auto key = [&](const Band& b) { return p.ranges[static_cast<std::size_t>(b.range)].key; };
   for (std::uint32_t x = 0; x < step.bands.size(); ++x) {
     if (width(step.bands[x]) == 0) continue;
     for (std::uint32_t y = x + 1; y < step.bands.size(); ++y) {
-      if (width(step.bands[y]) == 0 || step.bands[y].arg == step.bands[x].arg) continue;
-      GridCells cells{static_cast<std::uint32_t>(step.bands[x].arg),
-                      static_cast<std::uint32_t>(step.bands[y].arg), width(step.bands[x]) / 2,
+      if (width(step.bands[y]) == 0) continue;
+      GridCells cells{key(step.bands[x]), key(step.bands[y]), width(step.bands[x]) / 2,
                       width(step.bands[y]) / 2};
       step.grid = create_indexes ? engine_.ensure_grid(step.predicate, cells)
                                  : existing_grid(step.predicate, cells);
@@ -289,7 +289,7 @@ int Planner::existing_grid(PredicateId predicate, const GridCells& cells) const 
   const PredicateData& p = engine_.pred(predicate);
   for (std::size_t i = 0; i < p.indexes.size(); ++i) {
     const std::optional<GridCells>& g = p.indexes[i].grid;
-    if (g && g->x_arg == cells.x_arg && g->y_arg == cells.y_arg) return static_cast<int>(i);
+    if (g && g->x == cells.x && g->y == cells.y) return static_cast<int>(i);
   }
   return -1;
 }

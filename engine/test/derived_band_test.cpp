@@ -136,6 +136,24 @@ TEST(DerivedBands, ASumOfTheScannedFactsArgumentsIsAnIndexKey) {
   EXPECT_LT(b * 20, f) << b << " candidates banded, " << f << " full";
 }
 
+// Two bands of constant width make a grid, a computed key as much as an argument: `?xb + ?hb`
+// near ?xa and ?yb near ?ya visit the cells around the point, not a strip of the field.
+TEST(DerivedBands, AComputedKeyAndAnArgumentMakeAGrid) {
+  const Expr x_test = call("abs", {ev("XA") - (ev("XB") + ev("HB"))}) < 0.01;
+  Engine grid = testing::engine_scanning_ranges_from(0);
+  Engine strip = testing::engine_scanning_ranges_from(0);
+  Engine full = testing::engine_scanning_ranges_from(1'000'000);
+  grid.add_rule(pair_rule({x_test, call("abs", {dy()}) < 0.01}));
+  strip.add_rule(pair_rule({x_test, call("cos", {dy()}) > std::cos(0.01)}));
+  full.add_rule(pair_rule({x_test, call("abs", {dy()}) < 0.01}));
+  for (Engine* e : {&grid, &strip, &full}) load_field(*e);
+  EXPECT_EQ(in_facts(grid), in_facts(full));
+  EXPECT_EQ(in_facts(strip), in_facts(full));
+  const std::uint64_t g = grid.stats(*grid.find_rule("pair")).candidates;
+  const std::uint64_t s = strip.stats(*strip.find_rule("pair")).candidates;
+  EXPECT_LT(g * 3, s) << g << " candidates in the grid, " << s << " in the strip";
+}
+
 // Huge and cancelling arguments: the key ?xb + ?hb rounds (1e12 + -1e12 + 0.25), and the band
 // must still hold every fact the test accepts.
 TEST(DerivedBands, AComputedKeyThatRoundsStillFindsWhatTheTestAccepts) {
