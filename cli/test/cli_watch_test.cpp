@@ -1,6 +1,7 @@
 // `scenekb eval --watch`: a saved rule file is reloaded and its change set printed.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -32,7 +33,7 @@ class WatchTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("scenekb_watch_" +
+           ("scenekb_watch_" + std::to_string(::getpid()) + "_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     std::filesystem::create_directories(dir_);
     rules_ = (dir_ / "rules.yaml").string();
