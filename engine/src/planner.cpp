@@ -259,13 +259,19 @@ void Planner::add_bands(Step& step, const std::vector<std::uint32_t>& pending,
 }
 
 void Planner::add_grid(Step& step) {
+  // The narrowest constant width between a lower and an upper bound of the band (two tests
+  // may bound one key); 0 if none. The scan's rectangle is whatever all the bounds give: the
+  // width only sizes the cells.
   auto width = [](const Band& b) {
-    if (b.lower.size() != 1 || b.upper.size() != 1) return 0.0;
-    const std::optional<LinearForm>& lower = b.lower[0].linear;
-    const std::optional<LinearForm>& upper = b.upper[0].linear;
-    if (!lower || !upper || lower->terms != upper->terms) return 0.0;
-    const double w = upper->constant - lower->constant;
-    return std::isfinite(w) && w / 2 > 0 ? w : 0.0;  // half of it is a cell's size
+    double best = 0;
+    for (const BandBound& l : b.lower) {
+      for (const BandBound& u : b.upper) {
+        if (!l.linear || !u.linear || l.linear->terms != u.linear->terms) continue;
+        const double w = u.linear->constant - l.linear->constant;
+        if (std::isfinite(w) && w / 2 > 0 && (best == 0 || w < best)) best = w;
+      }
+    }
+    return best;  // half of it is a cell's size
   };
   const PredicateData& p = engine_.pred(step.predicate);
   auto key = [&](const Band& b) { return p.ranges[static_cast<std::size_t>(b.range)].key; };
