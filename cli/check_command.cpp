@@ -30,10 +30,21 @@ class CheckCommand : public Command {
   }
   void declare(CLI::App& app) override {
     app.add_option("files", files_, "rule files")->required()->type_name("FILE");
+    auto* plan = app.add_flag("--plan", plan_,
+                              "print how each rule and update is evaluated: the join order, the "
+                              "index each scan uses, and why a scan of every fact has no band");
+    app.add_option("--facts", facts_,
+                   "with --plan: load these facts first, since join order follows the KB's sizes")
+        ->type_name("FILE")
+        ->needs(plan);
+    app.add_option("--rule", only_, "with --plan: only the plans of this rule or update")
+        ->type_name("NAME")
+        ->needs(plan);
     limits_.declare_input(app, "a rule file");
   }
   int run(Io& io) override {
     limits_.require_valid(io.err);
+    if (plan_) return print_plans(io);
     rules::LoadResult r = rules::load_rule_files(files_, load_options(limits_));
     io.err << rules::format(r.diagnostics, r.sources);
     if (!r.rules) return 1;
@@ -42,7 +53,30 @@ class CheckCommand : public Command {
   }
 
  private:
+  int print_plans(Io& io) {
+    LoadedRules loaded(limits_);
+    if (!loaded.read(files_, facts_, io.err)) return 1;
+    if (!facts_.empty() && !loaded.apply_facts(io.err)) return 1;
+    bool found = false;
+    for (const engine::PlanDescription& d : loaded.engine().describe_plans()) {
+      if (!only_.empty() && d.owner != "rule " + only_ && d.owner != "update " + only_ &&
+          !d.owner.starts_with("rule " + only_ + " (")) {
+        continue;
+      }
+      io.out << (found ? "\n" : "") << d.to_string();
+      found = true;
+    }
+    if (!only_.empty() && !found) {
+      io.err << "error: no rule or update named '" << only_ << "'\n";
+      return 2;
+    }
+    return 0;
+  }
+
   std::vector<std::string> files_;
+  bool plan_ = false;
+  std::string facts_;
+  std::string only_;
   Limits limits_;
 };
 

@@ -71,8 +71,12 @@ bool LoadedRules::read(const std::vector<std::string>& rule_files, const std::st
   // The facts' text is kept only while their diagnostics are printed.
   rules::Diagnostics facts_diagnostics;
   facts_file_ = facts_file;
-  facts_ = rules::read_facts_file(facts_file, limits_.max_input_bytes,
-                                  r.rules ? &*r.rules : nullptr, facts_diagnostics, r.sources);
+  if (facts_file.empty()) {
+    facts_ = rules::FactsFile{};  // `check --plan` without facts: the rules alone
+  } else {
+    facts_ = rules::read_facts_file(facts_file, limits_.max_input_bytes,
+                                    r.rules ? &*r.rules : nullptr, facts_diagnostics, r.sources);
+  }
   facts_diagnostics.sort();
   r.diagnostics.append(facts_diagnostics);
   err << rules::format(r.diagnostics, r.sources);

@@ -32,8 +32,8 @@ class LoadedRules {
   LoadedRules(const LoadedRules&) = delete;
   LoadedRules& operator=(const LoadedRules&) = delete;
 
-  /// Reads the rule files and the facts file, checks the facts against the rules, reports
-  /// every problem of both on `err`, and applies the rules: false on an error.
+  /// Reads the rule files and the facts file (none if empty), checks the facts against the rules,
+  /// reports every problem of both on `err`, and applies the rules: false on an error.
   bool read(const std::vector<std::string>& rule_files, const std::string& facts_file,
             std::ostream& err);
   /// Applies the facts read: false (reported on `err`) when the engine refuses them. Their

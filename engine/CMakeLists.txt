@@ -8,6 +8,7 @@ add_library(scenekb_engine
   src/compile.cpp
   src/compile_update.cpp
   src/dependency_graph.cpp
+  src/describe_plans.cpp
   src/engine.cpp
   src/engine_impl.cpp
   src/errors.cpp

@@ -1,5 +1,6 @@
 #include "bands.h"
 
+#include <algorithm>
 #include <map>
 
 namespace scenekb::engine::internal {
@@ -420,6 +421,30 @@ std::string LinearKey::to_string() const {
     } else {
       out += (k < 0 ? " - " : " + ") + term.to_string();
     }
+  }
+  return out;
+}
+
+std::string bound_text(const Expr& bound) {
+  std::vector<std::string> names;
+  auto slot_of = [&](const std::string& v) {
+    auto it = std::find(names.begin(), names.end(), v);
+    if (it == names.end()) it = names.insert(names.end(), v);
+    return static_cast<int>(it - names.begin());
+  };
+  const std::optional<LinearForm> f = LinearForm::of(bound, slot_of);
+  if (!f) return bound.to_string();
+  std::map<std::uint32_t, double> terms;  // each variable once, in order of appearance
+  for (const auto& [slot, k] : f->terms) terms[slot] += k;
+  std::string out;
+  for (const auto& [slot, k] : terms) {
+    if (k == 0) continue;
+    const std::string term = scaled(Expr::variable(names[slot]), std::fabs(k)).to_string();
+    out += out.empty() ? (k < 0 ? "-" + term : term) : (k < 0 ? " - " : " + ") + term;
+  }
+  if (out.empty()) return Expr(f->constant).to_string();
+  if (f->constant != 0) {
+    out += (f->constant < 0 ? " - " : " + ") + Expr(std::fabs(f->constant)).to_string();
   }
   return out;
 }

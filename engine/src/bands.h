@@ -57,6 +57,9 @@ std::vector<BandSpec> extract_bands(const Expr& test, const VariableFilter& fres
 std::string explain_no_band(const Expr& test, const VariableFilter& fresh,
                             const VariableFilter& known);
 
+/// A bound as a person reads it: `?xa - 0.05` (a linear form, simplified), else as written.
+std::string bound_text(const Expr& bound);
+
 /// `constant + sum(coefficient * slot)`: how a band's bound or a computed key is evaluated in
 /// the join loop. Bounds are widened before use, so evaluating in another order than the test
 /// does is harmless.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <tuple>
 
 #include "join_cost.h"
 #include "literal_variables.h"
@@ -274,21 +275,43 @@ void Planner::add_grid(Step& step) {
     return best;  // half of it is a cell's size
   };
   const PredicateData& p = engine_.pred(step.predicate);
-  auto key = [&](const Band& b) { return p.ranges[static_cast<std::size_t>(b.range)].key; };
+  auto key = [&](const Band& b) -> const RangeKey& {
+    return p.ranges[static_cast<std::size_t>(b.range)].key;
+  };
+  // How many cells wide the facts spread along a band's key now: a grid pays along keys the
+  // facts spread over (a table's x and y), not along one they share (the height of the
+  // blocks on it). With no facts yet, arguments before computed keys, then the order written.
+  auto spread = [&](const Band& b, double w) {
+    double lo = 0;
+    double hi = 0;
+    if (!p.ranges[static_cast<std::size_t>(b.range)].extent(lo, hi)) return 0.0;
+    return (hi - lo) / w;
+  };
+  std::tuple<double, int> best{-1, 0};
+  std::optional<GridCells> chosen;
   for (std::uint32_t x = 0; x < step.bands.size(); ++x) {
-    if (width(step.bands[x]) == 0) continue;
+    const double wx = width(step.bands[x]);
+    if (wx == 0) continue;
     for (std::uint32_t y = x + 1; y < step.bands.size(); ++y) {
-      if (width(step.bands[y]) == 0) continue;
-      GridCells cells{key(step.bands[x]), key(step.bands[y]), width(step.bands[x]) / 2,
-                      width(step.bands[y]) / 2};
-      step.grid = create_indexes ? engine_.ensure_grid(step.predicate, cells)
-                                 : existing_grid(step.predicate, cells);
-      if (step.grid < 0) continue;
+      const double wy = width(step.bands[y]);
+      if (wy == 0) continue;
+      const std::tuple<double, int> score{spread(step.bands[x], wx) * spread(step.bands[y], wy),
+                                          static_cast<int>(key(step.bands[x]).is_argument()) +
+                                              static_cast<int>(key(step.bands[y]).is_argument())};
+      GridCells cells{key(step.bands[x]), key(step.bands[y]), wx / 2, wy / 2};
+      // Plans that make no index take a grid that exists, whatever its cells.
+      if (score <= best || (!create_indexes && existing_grid(step.predicate, cells) < 0)) {
+        continue;
+      }
+      best = score;
+      chosen = cells;
       step.grid_x_band = x;
       step.grid_y_band = y;
-      return;
     }
   }
+  if (!chosen) return;
+  step.grid = create_indexes ? engine_.ensure_grid(step.predicate, *chosen)
+                             : existing_grid(step.predicate, *chosen);
 }
 
 int Planner::existing_grid(PredicateId predicate, const GridCells& cells) const {

@@ -174,6 +174,14 @@ class RangeIndex {
     }
   }
 
+  /// The least and greatest key, false if there is none.
+  bool extent(double& lo, double& hi) const {
+    if (chunks_.empty()) return false;
+    lo = chunks_.front().front().first;
+    hi = chunks_.back().back().first;
+    return true;
+  }
+
   [[nodiscard]] std::size_t size() const {
     std::size_t n = 0;
     for (const auto& v : chunks_) n += v.size();

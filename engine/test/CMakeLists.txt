@@ -4,6 +4,7 @@ set(SCENEKB_ENGINE_TESTS
   band_test
   change_set_test
   derived_band_test
+  plan_description_test
   engine_premise_test
   explain_test
   failure_injection_test

@@ -113,7 +113,8 @@ TEST(DerivedBands, ASumOfTheScannedFactsArgumentsIsAnIndexKey) {
   auto tower = [](Engine& engine) {
     for (int i = 0; i < 400; ++i) {
       // Heights 0.05 and 0.03 alternate; z is the sum of the heights below.
-      const double z = (i / 2) * 0.08 + (i % 2) * 0.05;
+      const int pair = i / 2;  // the blocks below come in pairs, 0.08 high
+      const double z = pair * 0.08 + (i % 2) * 0.05;
       engine.assert_fact(engine.parse_atom("box(b" + std::to_string(i) + ", " + std::to_string(z) +
                                            ", " + (i % 2 ? "0.03" : "0.05") + ")"));
     }

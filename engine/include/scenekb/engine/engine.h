@@ -19,6 +19,7 @@
 #include "scenekb/engine/explanation.h"
 #include "scenekb/engine/id.h"
 #include "scenekb/engine/option_problems.h"
+#include "scenekb/engine/plan_description.h"
 #include "scenekb/engine/rule.h"
 #include "scenekb/engine/term.h"
 
@@ -304,6 +305,11 @@ class Engine {
   /// The justification tree of an IN fact down to premises, with rule names, bindings and the
   /// values each test saw, at most EngineOptions::explain_depth steps deep.
   [[nodiscard]] Explanation explain(FactId fact) const;
+
+  /// How each rule (from each of its positive conditions) and each update is evaluated now:
+  /// join order, indexes, bands and grids, and why a scan of every fact has none. Plans
+  /// follow the KB's sizes, so they may change as facts arrive.
+  [[nodiscard]] std::vector<PlanDescription> describe_plans() const;
   /// The same, at most `max_depth` steps deep.
   [[nodiscard]] Explanation explain(FactId fact, std::size_t max_depth) const;
   /// For each rule whose head unifies with `atom`: the first condition that fails for each
