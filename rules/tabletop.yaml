@@ -179,14 +179,14 @@ updates:
     do: create camera(?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?hfov, ?vfov)
 
   recognised:
-    on: recognition(?src, ?type, ?color, ?size, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz, ?ex, ?ey, ?ez, ?sim)
+    on: recognition(type=?type, color=?color, size=?size, at=?p, rotation=?r, extents=?e, similarity=?sim)
     when:
       - same_in_scene(?o)
       - now(?t)
     do:
       - type(?o) = ?type
-      - create pose(?o, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz)
-      - create extents(?o, ?ex, ?ey, ?ez)
+      - create pose(?o, ?p, ?r)
+      - create extents(?o, ?e)
       - confidence(?o) += $gain
       - clamp confidence(?o) between 0 and 100
       - last_seen(?o) = ?t
@@ -197,8 +197,8 @@ updates:
         do:
           - forget remembered(?o)
           - create in_scene(?o)
-          - create pose(?o, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz)
-          - create extents(?o, ?ex, ?ey, ?ez)
+          - create pose(?o, ?p, ?r)
+          - create extents(?o, ?e)
           - confidence(?o) = $initial_confidence
           - last_seen(?o) = ?t
       - when:
@@ -208,24 +208,15 @@ updates:
           - type(?o) = ?type
           - color(?o) = ?color
           - size(?o) = ?size
-          - create pose(?o, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz)
-          - create extents(?o, ?ex, ?ey, ?ez)
+          - create pose(?o, ?p, ?r)
+          - create extents(?o, ?e)
           - confidence(?o) += $gain
           - clamp confidence(?o) between 0 and 100
           - last_seen(?o) = ?t
       - when:
           - ?sim >= $min_similarity
           - now(?t)
-        do:
-          - create object(new ?obj)
-          - create in_scene(?obj)
-          - type(?obj) = ?type
-          - color(?obj) = ?color
-          - size(?obj) = ?size
-          - create pose(?obj, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz)
-          - create extents(?obj, ?ex, ?ey, ?ez)
-          - confidence(?obj) = $initial_confidence
-          - last_seen(?obj) = ?t
+        do: new_object(new ?obj, ?type, ?color, ?size, ?p, ?r, ?e, ?t)
 
   # A recognition also names what was not known of the object it is: its colour (`linemod`
   # without HS reports `unknown`) and its size.
@@ -344,6 +335,17 @@ conditions:
     - confidence(?o, ?c)
     - decay_step(?o, ?d)
 actions:
+  # A new object in the scene, as a recognition shows it, at the initial confidence.
+  new_object(?obj, ?type, ?color, ?size, ?p, ?r, ?e, ?t):
+    - create object(?obj)
+    - create in_scene(?obj)
+    - type(?obj) = ?type
+    - color(?obj) = ?color
+    - size(?obj) = ?size
+    - create pose(?obj, ?p, ?r)
+    - create extents(?obj, ?e)
+    - confidence(?obj) = $initial_confidence
+    - last_seen(?obj) = ?t
   # Every fact of an object: it is no longer known at all.
   forget_object(?o):
     - forget object(?o)

@@ -1,6 +1,7 @@
 #include "bands.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 
 namespace scenekb::engine::internal {
@@ -425,6 +426,21 @@ std::string LinearKey::to_string() const {
   return out;
 }
 
+namespace {
+
+// A number as a person reads it: 0.06, not the 0.060000000000000005 that -0.01 + 0.07 is.
+std::string short_number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", v);
+  std::string out = buffer;
+  if (out.find_first_of(".en") == std::string::npos) out += ".0";
+  return out;
+}
+
+}  // namespace
+
+std::string plan_number(double v) { return short_number(v); }
+
 std::string bound_text(const Expr& bound) {
   std::vector<std::string> names;
   auto slot_of = [&](const std::string& v) {
@@ -439,12 +455,14 @@ std::string bound_text(const Expr& bound) {
   std::string out;
   for (const auto& [slot, k] : terms) {
     if (k == 0) continue;
-    const std::string term = scaled(Expr::variable(names[slot]), std::fabs(k)).to_string();
+    const double m = std::fabs(k);
+    const std::string variable = Expr::variable(names[slot]).to_string();
+    const std::string term = m == 1 ? variable : short_number(m) + " * " + variable;
     out += out.empty() ? (k < 0 ? "-" + term : term) : (k < 0 ? " - " : " + ") + term;
   }
-  if (out.empty()) return Expr(f->constant).to_string();
+  if (out.empty()) return short_number(f->constant);
   if (f->constant != 0) {
-    out += (f->constant < 0 ? " - " : " + ") + Expr(std::fabs(f->constant)).to_string();
+    out += (f->constant < 0 ? " - " : " + ") + short_number(std::fabs(f->constant));
   }
   return out;
 }

@@ -60,6 +60,9 @@ std::string explain_no_band(const Expr& test, const VariableFilter& fresh,
 /// A bound as a person reads it: `?xa - 0.05` (a linear form, simplified), else as written.
 std::string bound_text(const Expr& bound);
 
+/// A number as plans show it, to 10 significant digits.
+std::string plan_number(double v);
+
 /// `constant + sum(coefficient * slot)`: how a band's bound or a computed key is evaluated in
 /// the join loop. Bounds are widened before use, so evaluating in another order than the test
 /// does is harmless.

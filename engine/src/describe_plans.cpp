@@ -182,7 +182,7 @@ class Describer {
     };
   }
 
-  static std::string number(double v) { return Expr(v).to_string(); }
+  static std::string number(double v) { return internal::plan_number(v); }
 
   // `line:col` within the plan's own file, the whole location elsewhere.
   std::string where(const SourceLocation& loc) const {

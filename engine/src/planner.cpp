@@ -280,14 +280,16 @@ void Planner::add_grid(Step& step) {
   };
   // How many cells wide the facts spread along a band's key now: a grid pays along keys the
   // facts spread over (a table's x and y), not along one they share (the height of the
-  // blocks on it). With no facts yet, arguments before computed keys, then the order written.
+  // blocks on it). With no facts yet, arguments before computed keys, then the widest bands:
+  // a tolerance as tight as a contact's is usually on what the facts share, a reach on what
+  // they spread over. Replanning as facts arrive chooses again.
   auto spread = [&](const Band& b, double w) {
     double lo = 0;
     double hi = 0;
     if (!p.ranges[static_cast<std::size_t>(b.range)].extent(lo, hi)) return 0.0;
     return (hi - lo) / w;
   };
-  std::tuple<double, int> best{-1, 0};
+  std::tuple<double, int, double> best{-1, 0, 0};
   std::optional<GridCells> chosen;
   for (std::uint32_t x = 0; x < step.bands.size(); ++x) {
     const double wx = width(step.bands[x]);
@@ -295,9 +297,11 @@ void Planner::add_grid(Step& step) {
     for (std::uint32_t y = x + 1; y < step.bands.size(); ++y) {
       const double wy = width(step.bands[y]);
       if (wy == 0) continue;
-      const std::tuple<double, int> score{spread(step.bands[x], wx) * spread(step.bands[y], wy),
-                                          static_cast<int>(key(step.bands[x]).is_argument()) +
-                                              static_cast<int>(key(step.bands[y]).is_argument())};
+      const std::tuple<double, int, double> score{
+          spread(step.bands[x], wx) * spread(step.bands[y], wy),
+          static_cast<int>(key(step.bands[x]).is_argument()) +
+              static_cast<int>(key(step.bands[y]).is_argument()),
+          wx * wy};
       GridCells cells{key(step.bands[x]), key(step.bands[y]), wx / 2, wy / 2};
       // Plans that make no index take a grid that exists, whatever its cells.
       if (score <= best || (!create_indexes && existing_grid(step.predicate, cells) < 0)) {

@@ -484,12 +484,13 @@ class Reader {
     return true;
   }
 
-  // `when:` is a list of items; a single item may be written without the list.
+  // `when:` is a list of items; a single item may be written without the list, and a line
+  // may hold several, separated by commas (`when: on(?a, ?b), now(?t)`).
   std::vector<Text> items(const YAML::Node& v, const char* what) {
     std::vector<Text> out;
     auto one = [&](const YAML::Node& n) {
       if (n.IsScalar()) {
-        out.push_back(text_of(n));
+        for (Text& item : comma_items(text_of(n), d_)) out.push_back(std::move(item));
       } else {
         d_.error(where(n.Mark()), std::string("each ") + what +
                                       " item is one line of text, e.g. - on(?a, ?b); a mapping or "

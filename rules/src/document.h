@@ -112,6 +112,10 @@ struct Document {
 /// separated by the commas outside parentheses and quotes, each keeping its position.
 void one_line_rule(const Text& t, RuleDef& r, Diagnostics& diagnostics);
 
+/// The items of a `when:` or `do:` line: `a, b` is two, split at the commas outside
+/// parentheses and quotes, each keeping its own position.
+std::vector<Text> comma_items(const Text& t, Diagnostics& diagnostics);
+
 /// Parses `text` (the contents of `path`) into a Document, reporting every problem of shape
 /// (YAML syntax, unknown or misplaced keys, wrong kinds of values) to `diagnostics`. What can
 /// be read is kept, so later checks can report more.
