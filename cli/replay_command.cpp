@@ -67,6 +67,7 @@ Json history_json(const kb::WorldModel& model, const std::string& id) {
     if (r.time) j["t"] = *r.time;
     j["bindings"] = Json::object();
     for (const auto& [name, value] : r.bindings) j["bindings"][name] = value;
+    if (!r.trigger_held.empty()) j["trigger_held"] = r.trigger_held;
     j["conditions"] = r.conditions;
     j["actions"] = r.actions;
     out.push_back(std::move(j));

@@ -47,7 +47,9 @@ class Explainer {
           auto [it, fresh] = matches_.emplace(p->update.get(), matches_.size() + 1);
           out.update_match = it->second;
           out.update = internal::describe(*p->update, e_);
-          if (fresh) spend(out.update->conditions.size());  // printed once, with what it saw
+          if (fresh) {  // printed once, with what it saw
+            spend(out.update->conditions.size() + (out.update->trigger_held.empty() ? 0 : 1));
+          }
           out.source = out.update->heading();
           out.time = out.update->time;
         }
@@ -238,6 +240,9 @@ void print(const ExplanationNode& n, int depth, std::string& out, Printed& print
         }
         if (!added.empty()) out.append(" with ").append(internal::bindings_joined(added));
         out += "\n";
+        if (!n.update->trigger_held.empty()) {
+          out.append(pad).append("  when ").append(n.update->trigger_held).append("\n");
+        }
         for (const std::string& c : n.update->conditions) {
           out.append(pad).append("  saw ").append(c).append("\n");
         }

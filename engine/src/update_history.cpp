@@ -20,6 +20,7 @@ std::string UpdateRecord::heading() const {
 
 std::string UpdateRecord::to_string() const {
   std::string s = heading() + "\n";
+  if (!trigger_held.empty()) s += "  when " + trigger_held + "\n";
   if (!bindings.empty()) s += "  with " + internal::bindings_joined(bindings) + "\n";
   for (const std::string& c : conditions) s += "  saw " + c + "\n";
   for (const std::string& a : actions) s += "  did " + a + "\n";
@@ -27,6 +28,31 @@ std::string UpdateRecord::to_string() const {
 }
 
 namespace internal {
+
+FiredEvent::Held held_now(const EngineImpl& engine, FactId fact) {
+  FiredEvent::Held held;
+  const Node& n = engine.node(fact);
+  if (n.support == kPremiseSupport) {
+    held.premise = true;
+    if (const Provenance* p = engine.provenance_of(fact)) {
+      held.source = p->update ? describe(*p->update, engine).heading() : p->source;
+    }
+    return held;
+  }
+  const Justification& j = engine.just(n.support);
+  const CompiledRule& rule = engine.rules()[j.rule.value()];
+  held.rule = rule.auxiliary && rule.parent.valid()
+                  ? engine.rules()[rule.parent.value()].source.name
+                  : rule.source.name;
+  held.location = rule.source.location;
+  for (FactId f : engine.in_list(j)) {
+    const Node& premise = engine.node(f);
+    if (engine.pred(premise.predicate).internal) continue;  // the engine's own facts
+    const auto args = engine.args(f);
+    held.from.push_back({premise.predicate, {args.begin(), args.end()}});
+  }
+  return held;
+}
 
 UpdateRecord describe(const UpdateMatch& match, const EngineImpl& engine) {
   const AlternativeInfo& alt = *match.alternative;
@@ -41,6 +67,21 @@ UpdateRecord describe(const UpdateMatch& match, const EngineImpl& engine) {
   out.event = change + engine.format(match.event->event.predicate, match.event->event.args);
   out.event_source = match.event->source;
   out.time = match.event->time;
+  if (const auto& held = match.event->held) {
+    const std::string fact = engine.format(match.event->event.predicate, match.event->event.args);
+    if (held->premise) {
+      out.trigger_held = fact + " held as a premise" +
+                         (held->source.empty() ? "" : " from " + escape_controls(held->source));
+    } else {
+      out.trigger_held = fact + " held by rule " + held->rule;
+      if (held->location.known()) out.trigger_held += " (" + held->location.to_string() + ")";
+      std::string from;
+      for (const Atom& a : held->from) {
+        from += (from.empty() ? "" : ", ") + engine.format(a.predicate, a.args);
+      }
+      if (!from.empty()) out.trigger_held += " from " + from;
+    }
+  }
   out.bindings = bindings_text(alt.slots, match.values, alt.bound, symbols);
   // Which of them the event gave (its values are in the event's text too).
   std::vector<char> event_only(alt.bound.size(), 0);

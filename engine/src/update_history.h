@@ -34,7 +34,20 @@ struct FiredEvent {
   Atom event;
   std::string source;
   std::optional<double> time;
+  /// For a fact that went IN: why it held then (its support, one step), kept because the
+  /// fact may be gone by the time someone asks.
+  struct Held {
+    bool premise = false;  // asserted from outside; `source` says where from
+    std::string source;
+    std::string rule;  // else the rule that derived it, from `from`
+    SourceLocation location;
+    std::vector<Atom> from;
+  };
+  std::optional<Held> held;
 };
+
+/// Why `fact` holds, one step: the premise's source or the supporting rule and its in-list.
+FiredEvent::Held held_now(const EngineImpl& engine, FactId fact);
 
 struct UpdateMatch {
   std::shared_ptr<const AlternativeInfo> alternative;

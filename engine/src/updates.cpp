@@ -68,8 +68,14 @@ void collect_updates(EngineImpl& e, const Atom& event, UpdateRule::On on,
       e.match_query(branch.plan, u.constants, branch_slots, [&](const std::vector<Term>& found) {
         matched = true;
         if (!fired) {
-          fired = std::make_shared<internal::FiredEvent>(
-              internal::FiredEvent{on, event, provenance.source, provenance.time});
+          auto made = std::make_shared<internal::FiredEvent>(
+              internal::FiredEvent{on, event, provenance.source, provenance.time, {}});
+          if (on == UpdateRule::On::kIn) {
+            if (const std::optional<FactId> f = e.find(event.predicate, event.args)) {
+              made->held = internal::held_now(e, *f);
+            }
+          }
+          fired = std::move(made);
         }
         auto record = std::make_shared<internal::UpdateMatch>();
         record->alternative = branch.info;

@@ -433,3 +433,40 @@ TEST_F(ChangeTriggeredUpdates, AFailureInTheTriggeredStepUndoesTheWholeOperation
 
 }  // namespace
 }  // namespace scenekb::engine
+
+namespace scenekb::engine {
+namespace {
+
+// What made a change-triggered update fire stays explained after the trigger fact is gone:
+// confirmed(c1) held because count(c1, 3); the update then retracted the count.
+TEST(ChangeTriggeredUpdateRecords, KeepWhyTheirTriggerHeldAfterItStopsHolding) {
+  Engine engine;
+  engine.declare_functional("count", 2, 1);
+  engine.add_rule(RuleBuilder("confirmed")
+                      .when("count", {var("C"), var("N")})
+                      .test(ev("N") >= 3)
+                      .then("confirmed", {var("C")}));
+  engine.add_update_rule(UpdateRuleBuilder("promote")
+                             .on_in("confirmed", {var("C")})
+                             .assert_fact("made", {ev("C")})
+                             .retract_fact("count", {ev("C"), std::nullopt})
+                             .build());
+  engine.assert_fact(engine.parse_atom("count(c1, 3)"));
+  EXPECT_FALSE(engine.holds(engine.parse_atom("confirmed(c1)")));  // the count is gone
+  const std::optional<FactId> made = engine.find(engine.parse_atom("made(c1)"));
+  ASSERT_TRUE(made.has_value());
+  const Explanation why = engine.explain(*made);
+  ASSERT_TRUE(why.root.update.has_value());
+  EXPECT_EQ(why.root.update->trigger_held,
+            "confirmed(c1) held by rule confirmed from count(c1, 3)");
+  EXPECT_NE(why.to_string().find("  when confirmed(c1) held by rule confirmed from count(c1, 3)"),
+            std::string::npos)
+      << why.to_string();
+  // The history keeps it too.
+  const std::vector<UpdateRecord> history = engine.history("c1");
+  ASSERT_FALSE(history.empty());
+  EXPECT_EQ(history.front().trigger_held, why.root.update->trigger_held);
+}
+
+}  // namespace
+}  // namespace scenekb::engine

@@ -36,6 +36,10 @@ struct UpdateRecord {
   std::vector<std::string> from_event;  // those of them the event gave (explain omits them)
   std::vector<std::string> conditions;  // the alternative's conditions, with those values
   std::vector<std::string> actions;     // what it did: `+in_scene(obj2)`, `-remembered(obj2)`
+  /// An update triggered by a fact going IN: why that fact held when it fired (it may not
+  /// hold now), `confirmed(cand1) held by rule confirmed (f.yaml:9:3) from sightings(cand1,
+  /// 3)`; empty otherwise.
+  std::string trigger_held;
 
   /// `update recognised, else 1 (at f.yaml:12:9) on recognition(...) from linemod_hs at t=2`.
   [[nodiscard]] std::string heading() const;
