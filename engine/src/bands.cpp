@@ -174,7 +174,14 @@ class Analysis {
       auto sb = split(b);
       if (!sa || !sb) return std::nullopt;
       const double sign = e.name() == "+" ? 1 : -1;
-      for (const auto& [v, k] : sb->key) sa->key[v] += sign * k;
+      for (const auto& [v, k] : sb->key) {
+        double& merged = sa->key[v];
+        // `?hb - ?hb`, `2 * ?xb - ?xb`: the test rounds relative to the terms it adds, and a
+        // key that cancels them keeps no trace of their size (1e16 + 0.75 - 1e16 is 0 in
+        // doubles), so no margin could cover it. Terms of one sign merge harmlessly.
+        if (merged != 0 && (merged > 0) != (sign * k > 0)) return std::nullopt;
+        merged += sign * k;
+      }
       sa->rest = sign > 0 ? plus(std::move(sa->rest), std::move(sb->rest))
                           : minus(std::move(sa->rest), std::move(sb->rest));
       return sa;
@@ -428,10 +435,11 @@ std::string LinearKey::to_string() const {
 
 namespace {
 
-// A number as a person reads it: 0.06, not the 0.060000000000000005 that -0.01 + 0.07 is.
+// A number as a person reads it: 0.06, not the 0.060000000000000005 that -0.01 + 0.07 is
+// (15 digits keep 999999999998.5 whole).
 std::string short_number(double v) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v);
+  std::snprintf(buffer, sizeof buffer, "%.15g", v);
   std::string out = buffer;
   if (out.find_first_of(".en") == std::string::npos) out += ".0";
   return out;
@@ -441,6 +449,30 @@ std::string short_number(double v) {
 
 std::string plan_number(double v) { return short_number(v); }
 
+Expr magnitude(const Expr& bound) {
+  if (bound.kind() == Expr::Kind::kConstant) {
+    const auto c = constant_of(bound);
+    return Expr(c ? std::fabs(*c) : 0.0);
+  }
+  if (bound.kind() == Expr::Kind::kCall) {
+    const auto& args = bound.args();
+    if (is_call(bound, "neg", 1)) return magnitude(args[0]);
+    if (is_call(bound, "+", 2) || is_call(bound, "-", 2)) {
+      return magnitude(args[0]) + magnitude(args[1]);
+    }
+    if (is_call(bound, "*", 2)) {
+      if (auto c = constant_of(args[0])) return Expr(std::fabs(*c)) * magnitude(args[1]);
+      if (auto c = constant_of(args[1])) return Expr(std::fabs(*c)) * magnitude(args[0]);
+    }
+    if (is_call(bound, "/", 2)) {
+      if (auto c = constant_of(args[1]); c && *c != 0) {
+        return magnitude(args[0]) / Expr(std::fabs(*c));
+      }
+    }
+  }
+  return Expr::call("abs", {bound});
+}
+
 std::string bound_text(const Expr& bound) {
   std::vector<std::string> names;
   auto slot_of = [&](const std::string& v) {
@@ -449,7 +481,12 @@ std::string bound_text(const Expr& bound) {
     return static_cast<int>(it - names.begin());
   };
   const std::optional<LinearForm> f = LinearForm::of(bound, slot_of);
-  if (!f) return bound.to_string();
+  const auto finite = [](const LinearForm& form) {
+    return std::isfinite(form.constant) &&
+           std::all_of(form.terms.begin(), form.terms.end(),
+                       [](const auto& t) { return std::isfinite(t.second); });
+  };
+  if (!f || !finite(*f)) return bound.to_string();
   std::map<std::uint32_t, double> terms;  // each variable once, in order of appearance
   for (const auto& [slot, k] : f->terms) terms[slot] += k;
   std::string out;

@@ -60,8 +60,13 @@ std::string explain_no_band(const Expr& test, const VariableFilter& fresh,
 /// A bound as a person reads it: `?xa - 0.05` (a linear form, simplified), else as written.
 std::string bound_text(const Expr& bound);
 
-/// A number as plans show it, to 10 significant digits.
+/// A number as plans show it, to 15 significant digits.
 std::string plan_number(double v);
+
+/// The sum of the magnitudes of what `bound` adds (`?xa - abs(?ha)` gives `abs(?xa) +
+/// abs(abs(?ha))`): a bound that is not a linear form rounds relative to it, and its band's
+/// margin must too.
+Expr magnitude(const Expr& bound);
 
 /// `constant + sum(coefficient * slot)`: how a band's bound or a computed key is evaluated in
 /// the join loop. Bounds are widened before use, so evaluating in another order than the test

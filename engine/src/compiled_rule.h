@@ -32,6 +32,7 @@ struct ArgOp {
 struct BandBound {
   Program program;
   std::optional<LinearForm> linear;
+  Program magnitude;  // without `linear`: what the bound adds (bands.h), for its margin
 };
 
 /// Bounds on a key of a scanned pattern (one argument, or a linear form of several), implied

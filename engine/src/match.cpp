@@ -181,13 +181,13 @@ class Matcher {
         double v = 0;
         double size = 0;
         // A bound that cannot be computed bounds nothing: the test will report the problem.
-        if (!bound(bound_of.program, bound_of.linear, v, size)) continue;
+        if (!bound(bound_of, v, size)) continue;
         lower = std::max(lower, v - 1e-9 * std::max({1.0, size, r.key_size}));
       }
       for (const BandBound& bound_of : band.upper) {
         double v = 0;
         double size = 0;
-        if (!bound(bound_of.program, bound_of.linear, v, size)) continue;
+        if (!bound(bound_of, v, size)) continue;
         upper = std::min(upper, v + 1e-9 * std::max({1.0, size, r.key_size}));
       }
       if (!std::isfinite(lower) && !std::isfinite(upper)) continue;
@@ -296,14 +296,19 @@ class Matcher {
   }
 
   // A band's bound, and the size of the numbers it was computed from (for the margin).
-  bool bound(const Program& program, const std::optional<LinearForm>& linear, double& value,
-             double& size) {
-    if (linear && linear->evaluate(slots_, value, &size)) return value == value;
+  bool bound(const BandBound& b, double& value, double& size) {
+    if (b.linear && b.linear->evaluate(slots_, value, &size)) return value == value;
     Term t;
-    if (!program.evaluate(slots_, stack_.data(), t, nullptr) || !t.is_number()) return false;
+    if (!b.program.evaluate(slots_, stack_.data(), t, nullptr) || !t.is_number()) return false;
     value = t.to_double();
-    size = std::fabs(value);  // not known: a non-linear bound is rare
-    return value == value;    // NaN bounds nothing
+    // Relative to what the bound adds, not to its value: `?xa - abs(?ha)` is 0 for 1e12 and
+    // 1e12, yet rounds by 1e-4.
+    Term m;
+    if (b.linear || !b.magnitude.evaluate(slots_, stack_.data(), m, nullptr) || !m.is_number()) {
+      return false;
+    }
+    size = std::max(std::fabs(value), m.to_double());
+    return value == value && size == size;  // NaN bounds nothing
   }
 
   void fail_test(const Step& s, const std::string& error) {

@@ -62,7 +62,8 @@ Plan Planner::plan(int delta, const std::vector<std::string>& prebound) {
       for (const auto* side : {&b.lower, &b.upper}) {
         for (const BandBound& bound : *side) {
           plan.stack_depth =
-              std::max(plan.stack_depth, static_cast<std::size_t>(bound.program.max_stack));
+              std::max({plan.stack_depth, static_cast<std::size_t>(bound.program.max_stack),
+                        static_cast<std::size_t>(bound.magnitude.max_stack)});
         }
       }
     }
@@ -249,8 +250,13 @@ void Planner::add_bands(Step& step, const std::vector<std::uint32_t>& pending,
         band->tests.push_back(literal);
       }
       auto compiled = [&](const Expr& e) {
-        return BandBound{compile(e, lookup, engine_.symbols_, engine_.builtins_, loc),
-                         LinearForm::of(e, lookup)};
+        BandBound b{compile(e, lookup, engine_.symbols_, engine_.builtins_, loc),
+                    LinearForm::of(e, lookup),
+                    {}};
+        if (!b.linear) {
+          b.magnitude = compile(magnitude(e), lookup, engine_.symbols_, engine_.builtins_, loc);
+        }
+        return b;
       };
       if (spec.lower) band->lower.push_back(compiled(*spec.lower));
       if (spec.upper) band->upper.push_back(compiled(*spec.upper));

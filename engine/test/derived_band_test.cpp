@@ -178,6 +178,43 @@ TEST(DerivedBands, AComputedKeyThatRoundsStillFindsWhatTheTestAccepts) {
   EXPECT_TRUE(banded.holds(banded.parse_atom("meets(c, n7)")));
 }
 
+// Three ways a band could lose what the test accepts through rounding (found by a hostile
+// differential test): a variable that cancels across the comparison, one of the scanned
+// fact that cancels within it, and a bound that is not a linear form (its margin must follow
+// what it adds, 1e12 - 1e12 here, not its value, 0).
+TEST(DerivedBands, CancellingTermsAndNonLinearBoundsLoseNothingToRounding) {
+  struct Case {
+    const char* name;
+    Expr test;
+    std::vector<std::string> facts;
+  };
+  const std::vector<Case> cases = {
+      {"cancels across",
+       ev("HA") + ev("YA") + ev("XB") <= ev("YA"),
+       {"p(a, 0.0, 1e16, -2.0)", "p(b, 2.5, 0.0, 0.0)"}},
+      {"cancels within",
+       ev("XB") + ev("HB") - ev("HB") <= 0.0,
+       {"p(c, 0.75, 0.0, -1e16)", "p(a, 0.0, 0.0, 0.0)"}},
+      {"non-linear limit",
+       call("abs", {dx()}) <= call("abs", {ev("HA")}),
+       {"p(b, -3e-05, 0.0, 0.0)", "p(a, 1e12, 0.0, 1e12)"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    Engine banded = testing::engine_scanning_ranges_from(0);
+    Engine full = testing::engine_scanning_ranges_from(1'000'000);
+    for (Engine* e : {&banded, &full}) {
+      e->add_rule(pair_rule({c.test}));
+      for (const std::string& f : c.facts) e->assert_fact(e->parse_atom(f));
+      for (int i = 0; i < 10; ++i) {
+        e->assert_fact(e->parse_atom("p(f" + std::to_string(i) + ", " + std::to_string(100 + i) +
+                                     ".0, 0.0, 0.0)"));
+      }
+    }
+    EXPECT_EQ(in_facts(banded), in_facts(full));
+  }
+}
+
 // Random tests built from every shape the analysis reads (and some it does not), over facts
 // with integers, symbols, NaN and huge values, asserted, moved and retracted one by one: after
 // each operation the engine that scans bands derives exactly what a full-scanning one does.
@@ -186,7 +223,7 @@ class RandomTest {
   explicit RandomTest(std::uint64_t seed) : rng_(seed) {}
 
   Expr test() {
-    switch (pick(8)) {
+    switch (pick(9)) {
       case 0:
         return magnitude() < limit();
       case 1:
@@ -201,6 +238,8 @@ class RandomTest {
         return call("min", {limit() - magnitude(), limit() - magnitude()}) > 0.0;
       case 6:
         return call("hypot", {difference(), difference()}) < limit();
+      case 7:
+        return ev("HA") + ev("YA") + ev("XB") <= ev("YA");  // ?ya cancels
       default:
         return equal(ev("XB") + ev("HB"), ev("XA"));
     }
@@ -209,17 +248,19 @@ class RandomTest {
  private:
   int pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng_); }
   Expr limit() {
-    switch (pick(4)) {
+    switch (pick(5)) {
       case 0:
         return ev("HA");
       case 1:
         return ev("HA") * 0.5 + 0.1;
+      case 2:
+        return call("abs", {ev("HA")}) - ev("YA");  // not a linear form
       default:
         return Expr(0.05 * (1 + pick(6)));
     }
   }
   Expr difference() {
-    switch (pick(7)) {
+    switch (pick(8)) {
       case 0:
         return dx();
       case 1:
@@ -232,6 +273,8 @@ class RandomTest {
         return 2 * ev("XB") - 2 * ev("XA");
       case 5:
         return dy() / 3;
+      case 6:
+        return ev("XB") + ev("HB") - ev("HB");  // cancels within the scanned fact
       default:
         return call("cos", {dx()});  // no band from this one
     }
@@ -256,6 +299,9 @@ std::string random_value(std::mt19937_64& rng) {
   const int k = std::uniform_int_distribution<int>(0, 29)(rng);
   if (k == 0) return "here";  // a symbol where a number is expected
   if (k == 1) return "1e300";
+  if (k == 3) return "1e16";
+  if (k == 4) return "-1e16";
+  if (k == 5) return "1e12";
   if (k == 2) return std::to_string(std::uniform_int_distribution<int>(-2, 2)(rng));  // an int
   return std::to_string(std::uniform_int_distribution<int>(-20, 20)(rng) * 0.05);
 }
