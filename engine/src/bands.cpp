@@ -124,6 +124,14 @@ class Analysis {
       return;
     }
     if (op == "==") {
+      // Only a numeric equation (`?zb + ?hb == ?za`, `?x == 0.5`): `?t == ?u` and `?t == cube`
+      // usually compare symbols, which have no place in an ordered index; a pattern that
+      // shares the variable is the join for those.
+      auto numeric = [](const Expr& e) {
+        return e.kind() == Expr::Kind::kCall ||
+               (e.kind() == Expr::Kind::kConstant && !e.constant_value().is_symbol());
+      };
+      if (!numeric(a) && !numeric(b)) return;
       at_most(a, b);
       at_most(b, a);
       return;

@@ -65,6 +65,19 @@ TEST(DescribePlans, ATestReadingAVariableBoundLaterSaysSo) {
   EXPECT_TRUE(said);
 }
 
+// Two symbols compared by a test are a join, not a range: no ordered index for them (its facts
+// would all sit among the unordered ones, walked on every change).
+TEST(DescribePlans, AnEqualityOfTwoVariablesGivesNoBand) {
+  Engine engine;
+  engine.add_rule(RuleBuilder("same_colour")
+                      .when("colour", {var("A"), var("T")})
+                      .when("colour", {var("B"), var("U")})
+                      .test(equal(ev("T"), ev("U")))
+                      .then("same_colour", {var("A"), var("B")}));
+  const std::vector<PlanDescription> plans = engine.describe_plans();
+  EXPECT_EQ(plans.at(0).steps.at(0).access, "every fact");
+}
+
 TEST(DescribePlans, UpdatesArePlansToo) {
   Engine engine;
   engine.add_update_rule(UpdateRuleBuilder("seen")
