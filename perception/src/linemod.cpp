@@ -500,6 +500,9 @@ LinemodRecognizer LinemodRecognizer::load(const std::string& path, std::vector<O
     }
   } catch (const cv::Exception& e) {
     throw PerceptionError(path, e.what());
+  } catch (const std::length_error& e) {
+    // OpenCV's reader sizes a string by what a garbled file claims (found by fuzzing).
+    throw PerceptionError(path, std::string("cannot read it as templates: ") + e.what());
   }
   return LinemodRecognizer(std::move(impl));
 }

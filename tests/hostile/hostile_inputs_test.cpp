@@ -184,6 +184,17 @@ TEST_F(HostileInputs, AHugeOrGarbledModelOrTemplateFileIsRefused) {
     EXPECT_THROW((void)perception::LinemodRecognizer::load(path, m.models),
                  perception::PerceptionError);
   }
+  // A garbled file for which OpenCV's reader sizes a string beyond what a string may hold:
+  // std::length_error out of cv::FileStorage (the inputs fuzzer found it).
+  const std::string garbled = file(
+      "garbled.yml",
+      std::string("%YAML:1.0\n---\nclrul\000version: 1\nmodels:\n  - {name: cube_red, type: cube, c"
+                  "olor: resmalbox, :l [0.es: 05, 0.05, 0.05]}\n  - {name: can, type: can, co[]lor:"
+                  "\n blue, size: large, cybe, color: reus: 0.03, height: 0.1}}\nviews: {azimuths: "
+                  "2, elevaadius: 0.03[40], distances_m: [0.9]}\n",
+                  275));
+  EXPECT_THROW((void)perception::LinemodRecognizer::load(garbled, m.models),
+               perception::PerceptionError);
   // OpenCV's reader never ends on these two lines (the inputs fuzzer found it): refused first,
   // at the line.
   const std::string hangs = file("hangs.yml", "%YAML:1.0\n----a\n----b\n");
