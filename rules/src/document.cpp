@@ -484,8 +484,7 @@ class Reader {
     return true;
   }
 
-  // `when:` is a list of items; a single item may be written without the list, and a line
-  // may hold several, separated by commas (`when: on(?a, ?b), now(?t)`).
+  // `when:` is a list of items, or one line of them separated by commas (comma_items).
   std::vector<Text> items(const YAML::Node& v, const char* what) {
     std::vector<Text> out;
     auto one = [&](const YAML::Node& n) {
