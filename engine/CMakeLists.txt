@@ -36,6 +36,7 @@ add_library(scenekb_engine
   src/transaction.cpp
   src/update_history.cpp
   src/updates.cpp
+  src/what_if.cpp
   src/why_not.cpp
 )
 add_library(scenekb::engine ALIAS scenekb_engine)

@@ -63,7 +63,12 @@ SymbolId EngineImpl::fresh_symbol(const std::string& prefix) {
   std::uint64_t& n = fresh_counters_[prefix];
   while (true) {
     std::string name = prefix + std::to_string(++n);
-    if (!symbols_.find(name).valid()) return symbols_.intern(name);
+    const SymbolId known = symbols_.find(name);
+    if (!known.valid() || symbols_.is_provisional(known)) {
+      const SymbolId id = symbols_.intern(name);  // claims a provisional one
+      if (what_if_) what_if_->minted.push_back(id);
+      return id;
+    }
   }
 }
 

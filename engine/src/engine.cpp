@@ -119,11 +119,15 @@ Engine::RuleAdded Engine::add_rule(const Rule& rule) {
 
 Engine::RulesAdded Engine::add_rules(std::span<const Rule> rules) {
   RulesAdded result;
+  impl().refuse_in_what_if("add_rules");
   result.ids = impl().add_rules(rules, result.changes);
   return result;
 }
 
-ChangeSet Engine::remove_rule(RuleId rule) { return impl().remove_rule(rule); }
+ChangeSet Engine::remove_rule(RuleId rule) {
+  impl().refuse_in_what_if("remove_rule");
+  return impl().remove_rule(rule);
+}
 
 std::optional<RuleId> Engine::find_rule(std::string_view name) const {
   const EngineImpl& e = impl();
@@ -172,11 +176,13 @@ std::vector<RuleId> Engine::rules() const {
 int Engine::stratum(PredicateId p) const { return impl().known_pred(p).stratum; }
 
 UpdateRuleId Engine::add_update_rule(const UpdateRule& rule) {
+  impl().refuse_in_what_if("add_update_rule");
   return impl().add_update_rule(rule);
 }
 
 void Engine::remove_update_rule(UpdateRuleId rule) {
   EngineImpl& e = impl();
+  e.refuse_in_what_if("remove_update_rule");
   user_update(e, rule);
   e.updates()[rule.value()].alive = false;
 }
@@ -203,6 +209,7 @@ ChangeSet Engine::apply(const Batch& batch) {
     e.check_atom(op.atom);
     if (op.assert_it) e.check_premise_predicate(op.atom.predicate);
   }
+  for (const Batch::Op& op : batch.ops()) e.claim_symbols(op.atom.args);
   e.premise_undo_.clear();
   return e.atomically([&] { return e.apply_batch(batch); }, [&] { e.undo_premises(); });
 }

@@ -21,6 +21,7 @@
 #include "scenekb/engine/engine.h"
 #include "slot_arena.h"
 #include "update_history.h"
+#include "what_if.h"
 
 namespace scenekb::engine::internal {
 
@@ -45,7 +46,8 @@ struct Node {
   bool premise = false;
   bool alive = true;
   bool touched = false;
-  std::uint64_t seq = 0;  // when it last became IN; orders semi-naive joins
+  bool journaled = false;  // saved by the current what-if (WhatIfJournal)
+  std::uint64_t seq = 0;   // when it last became IN; orders semi-naive joins
   // Height of the support tree: 0 for premises, else 1 + the highest level of the support's
   // in-list. Support only ever points to lower levels, so it is acyclic (well-founded).
   std::uint32_t level = 0;
@@ -297,6 +299,31 @@ class EngineImpl {
   }
   bool failed_ = false;
   std::string failure_;
+
+  // --- what-if (what_if.cpp)
+  /// Set while Engine::what_if runs its body: what every fact it touches was before.
+  std::unique_ptr<WhatIfJournal> what_if_;
+  /// Saves `f` as it is, the first time the current what-if changes it. Called before every
+  /// change of a fact's label, premise flag or support.
+  void journal(FactId f) {
+    if (what_if_ && !node(f).journaled) save_for_what_if(f);
+  }
+  void save_for_what_if(FactId f);
+  void begin_what_if();
+  /// The net change of the what-if so far: the journaled facts whose label differs now.
+  [[nodiscard]] ChangeSet what_if_changes() const;
+  /// Puts every journaled fact back as it was (labels, premise flags, provenance, support),
+  /// and the clock, fresh counters, runtime issues and drifted plans; ends the what-if.
+  void end_what_if() noexcept;
+  /// @throws EngineError naming `what` if a what-if is running: rules do not change inside one.
+  void refuse_in_what_if(const char* what) const;
+  /// Claims the provisional symbols among `atom`'s arguments (SymbolTable::mark_provisional):
+  /// a caller who names one means it.
+  void claim_symbols(std::span<const Term> args) {
+    for (const Term& t : args) {
+      if (t.is_symbol()) symbols_.claim(t.as_symbol());
+    }
+  }
   /// @throws EngineError if an earlier failure could not be undone.
   void check_usable() const;
   /// @throws ResourceLimitError naming `limit`, with the rule that made the most

@@ -102,6 +102,12 @@ void EngineImpl::add_change_updates(ChangeSet& changes, std::size_t& staged,
 
 void EngineImpl::commit(std::size_t provenance_count,
                         const std::vector<std::shared_ptr<const UpdateMatch>>& matches) {
+  // A what-if's matches are not history: the history stays as it was (its premises still
+  // carry their matches as provenance, for explaining inside the what-if).
+  if (what_if_) {
+    commit_provenance(provenance_count);
+    return;
+  }
   history_.reserve(matches);
   commit_provenance(provenance_count);
   history_.record(matches);
@@ -120,6 +126,7 @@ std::size_t EngineImpl::stage_batch(const Batch& batch, std::size_t staged) {
       continue;
     }
     const FactId f = find_or_create(op.atom.predicate, op.atom.args);
+    journal(f);  // its provenance changes even if its flag does not
     const PredicateData& p = pred(op.atom.predicate);
     if (p.functional_key >= 0) replace_same_key(f, p);
     change_premise(f, true);

@@ -46,12 +46,19 @@ void EngineImpl::ensure_strata(int stratum) {
 }
 
 void EngineImpl::begin_operation() {
+  // Inside a what-if the store is not swept (the journal names facts by id) and plans are not
+  // remade (a preview must leave the plans as they were, and they only change the order).
+  if (what_if_) {
+    touched_.clear();
+    return;
+  }
   maybe_collect_garbage();
   if (!drifted_.empty()) refresh_plans();
   touched_.clear();
 }
 
 void EngineImpl::touch(FactId f) {
+  journal(f);
   Node& n = node(f);
   if (n.touched) return;
   n.touched = true;
@@ -68,8 +75,9 @@ void EngineImpl::note_gain_candidate(FactId f) {
 }
 
 void EngineImpl::set_premise(FactId f, bool premise) {
+  if (node(f).premise == premise) return;
+  journal(f);
   Node& n = node(f);
-  if (n.premise == premise) return;
   n.premise = premise;
   PredicateData& p = pred(n.predicate);
   if (premise) {
@@ -230,6 +238,7 @@ void EngineImpl::gain_phase(int stratum) {
 // `f`'s support is no longer valid. If another justification rests only on facts of lower
 // level (so cannot rest on `f`), switch to it; otherwise `f` is UNKNOWN.
 void EngineImpl::lose_support(FactId f) {
+  journal(f);
   std::uint32_t level = 0;
   bool any_valid = false;
   JustificationId other = find_support(f, node(f).level, &level, &any_valid);

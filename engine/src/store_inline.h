@@ -100,6 +100,7 @@ inline JustificationId EngineImpl::new_justification(RuleId rule, FactId head,
 inline void EngineImpl::delete_justification(JustificationId id) {
   Justification& j = justs_[id.value()];
   if (!j.alive) return;
+  if (nodes_[j.head.value()].support == id) journal(j.head);  // before its support goes
   Node& head = nodes_[j.head.value()];
   auto& list = head.justifications;
   if (auto it = std::find(list.begin(), list.end(), id); it != list.end()) {

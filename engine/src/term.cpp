@@ -11,7 +11,10 @@
 namespace scenekb::engine {
 
 SymbolId SymbolTable::intern(std::string_view name) {
-  if (auto it = ids_.find(name); it != ids_.end()) return it->second;
+  if (auto it = ids_.find(name); it != ids_.end()) {
+    claim(it->second);
+    return it->second;
+  }
   SymbolId id(static_cast<SymbolId::Underlying>(names_.size()));
   names_.emplace_back(name);
   try {

@@ -217,6 +217,7 @@ ChangeSet internal::EngineImpl::run_change_updates(
 ChangeSet Engine::react(const ChangeSet& changes) {
   EngineImpl& e = impl();
   for (const Change c : changes) e.check_atom(c.atom.to_atom());
+  for (const Change c : changes) e.claim_symbols(c.atom.args);
   e.premise_undo_.clear();
   return e.atomically(
       [&] {
@@ -234,6 +235,7 @@ ChangeSet Engine::fire(const Atom& event, const Provenance& provenance) {
   EngineImpl& e = impl();
   e.check_atom(event);
   e.check_premise_predicate(event.predicate);
+  e.claim_symbols(event.args);
   // The clock's change, checked before anything changes.
   Batch clock;
   const bool ticks = provenance.time.has_value() && !e.options_.clock.empty();

@@ -23,6 +23,7 @@ set(SCENEKB_ENGINE_TESTS
   stratification_test
   tower_cascade_test
   update_rule_test
+  what_if_test
   why_not_test
 )
 foreach(test ${SCENEKB_ENGINE_TESTS})

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -269,6 +270,24 @@ class Engine {
   ChangeSet react(const ChangeSet& changes);
   /// The time of the latest event fired with a time, if any (see EngineOptions::clock).
   [[nodiscard]] std::optional<double> now() const;
+
+  /// What `body` would change, without changing it. `body` calls this engine's operations
+  /// (fire, apply, assert_fact, retract_fact, react) as it would for real, and may read the
+  /// engine between them (holds, query, explain: the hypothetical state); afterwards the
+  /// engine is as it was: the same IN facts, premise flags and provenance, the same
+  /// justifications (recorded again where the body deleted them, perhaps in another order
+  /// among a fact's justifications) with the same support, the same clock, update history
+  /// and fresh-identifier counters. Returns the net change of the body's operations, which is
+  /// what running them for real then changes (in an order of its own). A fresh identifier the
+  /// body minted (`obj7`) stays interned, so that the change set can be formatted, and is
+  /// minted again by the next real operation that needs one. The cost follows the facts the
+  /// body touches, not the size of the KB: the body's operations cost what they would, and
+  /// undoing them about as much again. Counters (stats) count the body's work too.
+  /// Rules cannot change inside the body (add_rule and its kin throw EngineError), nor can a
+  /// what-if nest. If `body` throws, the engine is put back and the exception goes on; a
+  /// failed operation inside the body has already been undone as any failure is (so a fact
+  /// may then keep another of its valid justifications as its support).
+  ChangeSet what_if(const std::function<void(Engine&)>& body);
 
   // --- Reading the state ----------------------------------------------------------------------
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "scenekb/engine/id.h"
 
@@ -81,9 +82,22 @@ class SymbolTable {
   [[nodiscard]] const std::string& name(SymbolId id) const;
   [[nodiscard]] std::size_t size() const { return names_.size(); }
 
+  /// A provisional name is one a what-if minted as a fresh identifier (Engine::what_if): it
+  /// stays interned, so that the previewed change set can still be read, but the engine may
+  /// mint it again, so that a real change gives the names its preview showed. Interning it
+  /// (or the engine meeting it in an atom a caller gives) claims it: it is then a plain name.
+  void mark_provisional(SymbolId id) { provisional_.insert(id.value()); }
+  [[nodiscard]] bool is_provisional(SymbolId id) const {
+    return !provisional_.empty() && provisional_.contains(id.value());
+  }
+  void claim(SymbolId id) {
+    if (!provisional_.empty()) provisional_.erase(id.value());
+  }
+
  private:
   std::deque<std::string> names_;  // deque: stable addresses for the string_view keys below
   std::unordered_map<std::string_view, SymbolId> ids_;
+  std::unordered_set<SymbolId::Underlying> provisional_;
 };
 
 /// Writes a term as the rule language reads it: symbols bare (quoted if they are not plain
