@@ -6,11 +6,14 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 
 add_library(scenekb_kb
+  src/act.cpp
   src/builtins.cpp
   src/geometry.cpp
   src/json_export.cpp
   src/observation_stream.cpp
   src/observations.cpp
+  src/preview.cpp
+  src/watches.cpp
   src/world_model.cpp
 )
 add_library(scenekb::kb ALIAS scenekb_kb)

@@ -23,14 +23,22 @@ predicates:
   pose: {args: [id: symbol, at: point, rotation: quaternion], key: 1}
   extents: {args: [id: symbol, size: dimensions], key: 1}
   confidence: {args: [id: symbol, value: number], key: 1}
-  # Last recognised, found in a segment, or become expected again (after being out of view
-  # or covered).
+  # Last recognised or found in a segment.
   last_seen: {args: [id: symbol, t: number], key: 1}
+  # Entered the scene or last become expected (after being out of view, covered or held):
+  # the clock of unseen confidence decay starts at the later of this and last_seen.
+  expected_since: {args: [id: symbol, t: number], key: 1}
   # The latest unknown object (a segment nothing explained) that a recognition showed to be
   # this object: one per object, however often it is put back (each put-back makes an
   # unknown object first), so that the KB follows the scene and not its history.
   resolved_from: {args: [id: symbol, unknown: symbol], key: 1}
   camera: {args: [at: point, rotation: quaternion, hfov: number, vfov: number], key: 0}
+  # The robot's own state, from its actions (WorldModel::act).
+  holding: [id: symbol]     # in the gripper: out of the scene, in no relation
+  # The latest place action's effect, kept until the next action on the object: where the
+  # robot put it (`table` or the object it put it on) and when. Perception then confirms or
+  # refutes it (placement_confirmed, placement_refuted).
+  placed: {args: [id: symbol, on: symbol, t: number], key: 1}
 
 events:
   # source, type, color, size, position (3), orientation (4), extents (3), similarity
@@ -42,6 +50,11 @@ events:
   # position (3), orientation (4), field of view in degrees (horizontal, vertical)
   camera_moved: [at: point, rotation: quaternion, hfov: number, vfov: number]
   tick: []
+  # The robot's actions (WorldModel::act; docs/world-model.md "Actions"), fired with source
+  # `action`: grasp an object; put the held one on another, or on the table at (x, y).
+  pick: [id: symbol]
+  place_on: [id: symbol, on: symbol]
+  place_on_table: [id: symbol, x: number, y: number]
 
 params:
   # Relations.
@@ -64,6 +77,9 @@ params:
   match_radius: 0.04        # a recognition this close to an object in the scene is it
   match_color: 1            # 1: a remembered object must have the recognised colour
   match_size: 1             # 1: ... and size (the type always counts)
+  placement_radius: 0.15    # a recognition this close to where the robot put an object of
+                            # its kind, not yet seen there, is that object, moved (it fell,
+                            # slid, was knocked): the observation wins over the action
   # Confidence, 0..100.
   initial_confidence: 50
   gain: 10                  # per consistent recognition
@@ -157,6 +173,12 @@ rules:
   unknown_here:
     when: let ?o = argmin(?c, ?d | recognition(_, _, _, _, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, pose(?c, ?cx, ?cy, ?cz, _, _, _, _), abs(?x - ?cx) < $match_radius, abs(?y - ?cy) < $match_radius, in_scene(?c), type(?c, unknown), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $match_radius)
     then: unknown_here(?o)
+  # Else an object the robot put down and nothing has seen there since, of the recognised
+  # type, colour and size, near where it was put: it is that object, not where the action
+  # said (placement_refuted follows).
+  moved_since_placed:
+    when: let ?o = argmin(?c, ?d | recognition(_, ?type, ?color, ?size, ?x, ?y, ?z, _, _, _, _, _, _, _, ?sim), ?sim >= $min_similarity, placed(?c, _, _), not placement_confirmed(?c, _), in_scene(?c), type(?c, ?type), color(?c, ?color), size(?c, ?size), pose(?c, ?cx, ?cy, ?cz, _, _, _, _), let ?d = hypot(?x - ?cx, ?y - ?cy, ?z - ?cz), ?d < $placement_radius)
+    then: moved_since_placed(?o)
   # Else a remembered object (out of the scene) whose attributes match (`unknown`, on either
   # side, matches anything): of those, the one last seen nearest.
   same_remembered:
@@ -172,6 +194,54 @@ rules:
     then: known_here(?o)
   # How much an expected object left unseen loses at a tick: the policy, one rule to replace.
   decay_step: decay_step(?o, $decay) if expected(?o)
+
+  # --- For planners: the blocks-world state -------------------------------------------------
+  # Nothing on it (and not in the gripper: a held object is not in the scene).
+  clear:
+    when:
+      - in_scene(?o)
+      - not on(_, ?o)
+    then: clear(?o)
+  hand_empty:
+    when: not holding(_)
+    then: handempty
+  # In the scene, but on neither the table nor anything: its support was taken away (the
+  # block under it picked, or knocked off) and nothing has seen it fall yet.
+  unsupported:
+    when:
+      - in_scene(?o)
+      - not onTable(?o)
+      - not on(?o, _)
+    then: unsupported(?o)
+  # An action's effect that perception has confirmed: the object is where the robot put it,
+  # and was seen (recognised, or in a segment) after it was put there.
+  placement_confirmed_on:
+    when:
+      - placed(?o, ?b, ?t)
+      - on(?o, ?b)
+      - last_seen(?o, ?s)
+      - ?s > ?t
+    then: placement_confirmed(?o, ?b)
+  placement_confirmed_on_table:
+    when:
+      - placed(?o, table, ?t)
+      - onTable(?o)
+      - last_seen(?o, ?s)
+      - ?s > ?t
+    then: placement_confirmed(?o, table)
+  # ... or refuted: the object is no longer where the robot put it (an observation moved it,
+  # or it went unseen until it left the scene). The observation wins: the pose is perception's.
+  placement_refuted_on:
+    when:
+      - placed(?o, ?b, _)
+      - ?b != table
+      - not on(?o, ?b)
+    then: placement_refuted(?o, ?b)
+  placement_refuted_on_table:
+    when:
+      - placed(?o, table, _)
+      - not onTable(?o)
+    then: placement_refuted(?o, table)
 
 updates:
   camera:
@@ -201,6 +271,7 @@ updates:
           - create extents(?o, ?e)
           - confidence(?o) = $initial_confidence
           - last_seen(?o) = ?t
+          - expected_since(?o) = ?t
       - when:
           - unknown_here(?o)
           - now(?t)
@@ -215,8 +286,26 @@ updates:
           - last_seen(?o) = ?t
       - when:
           - ?sim >= $min_similarity
+          - not moved_since_placed(_)
           - now(?t)
         do: new_object(new ?obj, ?type, ?color, ?size, ?p, ?r, ?e, ?t)
+
+  # A recognition of an object the robot put down, near where it was put but not there (it
+  # fell, slid, was knocked): the observation wins, the action's pose goes.
+  recognised_where_placed:
+    on: recognition(at=?p, rotation=?r, extents=?e)
+    when:
+      - moved_since_placed(?o)
+      - not same_in_scene(_)
+      - not same_remembered(_)
+      - not unknown_here(_)
+      - now(?t)
+    do:
+      - create pose(?o, ?p, ?r)
+      - create extents(?o, ?e)
+      - confidence(?o) += $gain
+      - clamp confidence(?o) between 0 and 100
+      - last_seen(?o) = ?t
 
   # A recognition also names what was not known of the object it is: its colour (`linemod`
   # without HS reports `unknown`) and its size.
@@ -289,6 +378,7 @@ updates:
           - create extents(?obj, ?ex, ?ey, ?ez)
           - confidence(?obj) = $initial_confidence
           - last_seen(?obj) = ?t
+          - expected_since(?obj) = ?t
 
   # While an object is not expected (out of view, covered), its absence is no evidence: its
   # clock starts again when it becomes expected, so it loses confidence only if it then stays
@@ -297,7 +387,7 @@ updates:
   expected_again_restarts_the_clock:
     on: +expected(?o)
     when: now(?t)
-    do: last_seen(?o) = ?t
+    do: expected_since(?o) = ?t
   unseen_loses_confidence:
     on: tick
     when:
@@ -323,6 +413,45 @@ updates:
       - type(?o, unknown)
     do: forget_object(?o)
 
+  # --- The robot's actions: effects as premises, with the action as their provenance --------
+  # Grasping takes the object out of the scene (its relations cascade away; what stood on it
+  # is left unsupported) and into the gripper.
+  pick_takes_it_out_of_the_scene:
+    on: pick(?o)
+    when:
+      - in_scene(?o)
+      - not holding(_)
+    do:
+      - forget in_scene(?o)
+      - create holding(?o)
+      - forget placed(?o, _, _)
+  # Putting it on another object: its box resting on the other's top, centred, turned as it.
+  place_on_sets_the_pose:
+    on: place_on(?o, ?b)
+    when:
+      - holding(?o)
+      - in_scene(?b)
+      - pose(?b, ?x, ?y, ?z, ?qw, ?qx, ?qy, ?qz)
+      - extents(?b, ?bx, ?by, ?bz)
+      - extents(?o, _, _, ?ez)
+      - now(?t)
+    do:
+      - forget holding(?o)
+      - create in_scene(?o)
+      - create pose(?o, ?x, ?y, box_top(?z, ?qw, ?qx, ?qy, ?qz, ?bx, ?by, ?bz) + ?ez / 2, ?qw, ?qx, ?qy, ?qz)
+      - create placed(?o, ?b, ?t)
+  place_on_table_sets_the_pose:
+    on: place_on_table(?o, ?x, ?y)
+    when:
+      - holding(?o)
+      - extents(?o, _, _, ?ez)
+      - now(?t)
+    do:
+      - forget holding(?o)
+      - create in_scene(?o)
+      - create pose(?o, ?x, ?y, ?ez / 2, 1, 0, 0, 0)
+      - create placed(?o, table, ?t)
+
 # Groups used above as one item.
 conditions:
   # Expected, and unseen (not recognised, no segment) for longer than the grace time: ?c is its
@@ -330,8 +459,9 @@ conditions:
   unseen_too_long(?o, ?c, ?d):
     - expected(?o)
     - last_seen(?o, ?ts)
+    - expected_since(?o, ?te)
     - now(?t)
-    - ?t - ?ts > $unseen_grace
+    - ?t - max(?ts, ?te) > $unseen_grace
     - confidence(?o, ?c)
     - decay_step(?o, ?d)
 actions:
@@ -346,6 +476,7 @@ actions:
     - create extents(?obj, ?e)
     - confidence(?obj) = $initial_confidence
     - last_seen(?obj) = ?t
+    - expected_since(?obj) = ?t
   # Every fact of an object: it is no longer known at all.
   forget_object(?o):
     - forget object(?o)
@@ -357,6 +488,9 @@ actions:
     - forget extents(?o, _)
     - forget confidence(?o, _)
     - forget last_seen(?o, _)
+    - forget expected_since(?o, _)
+    - forget placed(?o, _, _)
+    - forget holding(?o)
 
 # The records the declarations above are made of (fields by name: pose(?o, at=?p), ?p.z), and
 # box, the view the geometry built-ins take: box(?o) is an object's pose and extents, so

@@ -373,13 +373,13 @@ TEST_F(RecordedObservations, WithRecognitionsToo) {
 // with the file's: by perceive, and by replay.
 TEST_F(Perceive, AUsersExportedRelationIsReported) {
   std::ofstream(dir_ / "mine.yaml") << "version: 1\ninclude: " << SCENEKB_TABLETOP_RULES << R"(
-export: [clear]
+export: [uncovered]
 rules:
-  clear:
+  uncovered:
     when:
       - in_scene(?o)
       - not on(_, ?o)
-    then: clear(?o)
+    then: uncovered(?o)
 )";
   std::vector<std::string> args = {"perceive", "--rules", (dir_ / "mine.yaml").string()};
   const std::vector<std::string> frame = pair();
@@ -388,7 +388,7 @@ rules:
   std::ostringstream out, err;
   ASSERT_EQ(run(args, out, err), 0) << err.str();
   const nlohmann::json relations = nlohmann::json::parse(out.str())["relations"];
-  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({"clear", "obj1"})));
+  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({"uncovered", "obj1"})));
   EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({"onTable", "obj1"})));
   args.back() = "--observations";
   std::ostringstream recorded, replayed, replay_err;
@@ -398,7 +398,7 @@ rules:
                 replay_err, nullptr, &in),
             0)
       << replay_err.str();
-  EXPECT_THAT(replayed.str(), HasSubstr(R"(["clear","obj1"])"));
+  EXPECT_THAT(replayed.str(), HasSubstr(R"(["uncovered","obj1"])"));
 }
 
 TEST_F(Perceive, NoOutputMayOverwriteAnInputWhateverItIsCalled) {

@@ -81,7 +81,7 @@ TEST_F(Replay, JsonGivesOneObjectPerStep) {
   EXPECT_EQ(count, 4);  // five lines, one skipped
   EXPECT_THAT(out, HasSubstr(R"({"step":4,"t":0.3,"objects":[{"id":"obj1","type":"cube")"));
   EXPECT_THAT(out, HasSubstr(R"("relations":[["on","obj2","obj1"],["onTable","obj1"]])"));
-  EXPECT_THAT(out, HasSubstr(R"j("in":["color(obj2, blue)")j"));
+  EXPECT_THAT(out, HasSubstr(R"j("in":["clear(obj2)","color(obj2, blue)")j"));
 }
 
 TEST_F(Replay, RefusesWhatIsNotABoundedRegularFile) {

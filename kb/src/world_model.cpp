@@ -12,8 +12,8 @@
 #include <variant>
 
 #include "scenekb/engine/dependency_graph.h"
-#include "scenekb/kb/builtins.h"
 #include "scenekb/kb/json_export.h"
+#include "world_model_state.h"
 
 namespace scenekb::kb {
 
@@ -23,71 +23,18 @@ namespace {
 const double kKinectHorizontalDeg = 2 * std::atan(320.0 / 525.0) * 180 / M_PI;
 const double kKinectVerticalDeg = 2 * std::atan(240.0 / 525.0) * 180 / M_PI;
 
-struct Event {
-  const char* name;
-  int arity;
-};
-constexpr Event kRecognition{"recognition", 15};
-constexpr Event kSegment{"segment", 14};
-constexpr Event kCameraMoved{"camera_moved", 9};
-constexpr Event kTick{"tick", 0};
-
 }  // namespace
 
-struct WorldModel::State {
-  explicit State(engine::EngineOptions options) : engine(std::move(options)) {
-    add_geometry(engine.builtins());  // before any rule is compiled
+engine::PredicateId WorldModel::State::event(const Event& e) const {
+  auto p = find(e.name);
+  if (!p || engine.arity(*p) != e.arity) {
+    throw RuleFileError(engine::SourceLocation{paths.back(), 0, 0},
+                        std::string("the world model needs the event '") + e.name + "' with " +
+                            std::to_string(e.arity) +
+                            " arguments under 'events:' (see docs/world-model.md)");
   }
-  engine::Engine engine;
-  std::optional<rules::LiveRules> live;
-  std::vector<std::string> paths;
-  // A deque: a listener may subscribe another while it is called, and a deque's elements stay
-  // where they are when it grows (a vector's would move, the running listener with them).
-  std::deque<Listener> listeners;
-  bool notifying = false;  // a listener is being called
-
-  // Calls every listener with `changes`. A listener may subscribe another (called from the
-  // next change on) and read the model; observing or reloading from one is refused, since it
-  // would nest change sets inside change sets (and could recurse without end).
-  void notify(const engine::ChangeSet& changes) {
-    notifying = true;
-    struct Done {
-      bool& flag;
-      ~Done() { flag = false; }
-    } done{notifying};
-    for (std::size_t i = 0, n = listeners.size(); i < n; ++i) listeners[i](changes);
-  }
-  void refuse_if_notifying(const char* what) const {
-    if (notifying)
-      throw std::logic_error(std::string("WorldModel::") + what +
-                             " was called from a listener: a listener may read the model and "
-                             "subscribe, not change it");
-  }
-
-  std::optional<engine::PredicateId> find(const char* name) const {
-    return engine.find_predicate(name);
-  }
-  engine::Constant constant(engine::Term t) const {
-    if (t.is_symbol()) return engine::Constant::symbol(engine.symbols().name(t.as_symbol()));
-    if (t.is_int()) return t.as_int();
-    return t.as_float();
-  }
-  engine::PredicateId event(const Event& e) const {
-    auto p = find(e.name);
-    if (!p || engine.arity(*p) != e.arity) {
-      throw RuleFileError(engine::SourceLocation{paths.back(), 0, 0},
-                          std::string("the world model needs the event '") + e.name + "' with " +
-                              std::to_string(e.arity) +
-                              " arguments under 'events:' (see docs/world-model.md)");
-    }
-    return *p;
-  }
-  // The IN facts of `name`, or none if the rule file has no such predicate.
-  std::vector<engine::FactId> facts(const char* name) const {
-    auto p = find(name);
-    return p ? engine.facts(*p) : std::vector<engine::FactId>{};
-  }
-};
+  return *p;
+}
 
 WorldModel::WorldModel(const std::string& rules_path, engine::EngineOptions options)
     : WorldModel(std::vector<std::string>{rules_path}, std::move(options)) {}
@@ -105,22 +52,19 @@ WorldModel::WorldModel(std::vector<std::string> rule_files, engine::EngineOption
 
 WorldModel::~WorldModel() = default;
 
-engine::ChangeSet WorldModel::observe(const Observation& observation) {
-  state_->refuse_if_notifying("observe");
+FiredAs WorldModel::State::event_of(const Observation& observation) {
   if (std::string problem = observation_problem(observation); !problem.empty())
     throw std::invalid_argument("WorldModel::observe: " + problem);
-  State& s = *state_;
-  engine::Engine& e = s.engine;
+  engine::Engine& e = engine;
   std::vector<engine::Term> args;
   const auto numbers = [&](std::initializer_list<double> values) {
     for (double v : values) args.push_back(engine::Term::real(v));
   };
   const auto vector = [&](const Eigen::Vector3d& v) { numbers({v.x(), v.y(), v.z()}); };
   const auto rotation = [&](const Eigen::Quaterniond& q) { numbers({q.w(), q.x(), q.y(), q.z()}); };
-  engine::Atom event;
-  std::string source;
+  FiredAs fired;
   if (const auto* r = std::get_if<Recognition>(&observation.what)) {
-    event.predicate = s.event(kRecognition);
+    fired.atom.predicate = event(kRecognition);
     for (const std::string* word : {&r->source, &r->type, &r->color, &r->size}) {
       args.push_back(e.symbol(*word));
     }
@@ -128,28 +72,35 @@ engine::ChangeSet WorldModel::observe(const Observation& observation) {
     rotation(r->orientation);
     vector(r->extents);
     numbers({r->similarity});
-    source = r->source;
+    fired.source = r->source;
   } else if (const auto* g = std::get_if<Segment>(&observation.what)) {
-    event.predicate = s.event(kSegment);
+    fired.atom.predicate = event(kSegment);
     vector(g->centroid);
     rotation(g->orientation);
     vector(g->extents);
     args.push_back(engine::Term::integer(g->points));
     vector(g->hsv);
-    source = g->source.empty() ? kSegment.name : g->source;
+    fired.source = g->source.empty() ? kSegment.name : g->source;
   } else if (const auto* c = std::get_if<CameraPose>(&observation.what)) {
-    event.predicate = s.event(kCameraMoved);
+    fired.atom.predicate = event(kCameraMoved);
     vector(c->position);
     rotation(c->orientation);
     numbers({c->horizontal_fov_deg.value_or(kKinectHorizontalDeg),
              c->vertical_fov_deg.value_or(kKinectVerticalDeg)});
-    source = "camera";
+    fired.source = "camera";
   } else {
-    event.predicate = s.event(kTick);
-    source = "tick";
+    fired.atom.predicate = event(kTick);
+    fired.source = "tick";
   }
-  event.args = std::move(args);
-  engine::ChangeSet changes = e.fire(event, {source, observation.t});
+  fired.atom.args = std::move(args);
+  return fired;
+}
+
+engine::ChangeSet WorldModel::observe(const Observation& observation) {
+  state_->refuse_if_notifying("observe");
+  State& s = *state_;
+  FiredAs fired = s.event_of(observation);
+  engine::ChangeSet changes = s.engine.fire(fired.atom, {fired.source, observation.t});
   if (!changes.empty()) s.notify(changes);
   return changes;
 }

@@ -1,5 +1,6 @@
 foreach(test geometry_test builtins_test observation_stream_test world_model_test
-             world_model_rule_file_test identity_property_test long_run_test)
+             world_model_rule_file_test identity_property_test long_run_test
+             planner_interface_test)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE scenekb::kb scenekb_warnings GTest::gtest GTest::gtest_main GTest::gmock)
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
@@ -13,4 +14,6 @@ target_compile_definitions(world_model_rule_file_test PRIVATE
 target_compile_definitions(identity_property_test PRIVATE
   SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")
 target_compile_definitions(long_run_test PRIVATE
+  SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")
+target_compile_definitions(planner_interface_test PRIVATE
   SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml")

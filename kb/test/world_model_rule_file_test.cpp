@@ -19,17 +19,13 @@ using test::looking_at;
 using test::relation_words;
 using test::Words;
 
+// `clear` is the included file's rule (not exported there), `level` the user's own.
 TEST(WorldModelExports, AUsersRelationNamedUnderExportIsReported) {
   const std::filesystem::path mine = std::filesystem::temp_directory_path() /
                                      ("scenekb_exports_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(mine) << "version: 1\ninclude: " << SCENEKB_TABLETOP_RULES << R"(
 export: [clear, level]
 rules:
-  clear:
-    when:
-      - in_scene(?o)
-      - not on(_, ?o)
-    then: clear(?o)
   level:
     when:
       - in_scene(?o)

@@ -278,6 +278,15 @@ bool Compiler::classify(Item& item, std::vector<Node>& unknown, bool inside_aggr
     cond.conditions.clear();
     return ok;
   }
+  // A bare name of a predicate without arguments (`handempty`, as a head writes it) is that
+  // predicate's pattern, not a symbol to test.
+  if ((cond.kind == Condition::Kind::kTest || cond.kind == Condition::Kind::kNegated) &&
+      cond.node.kind == Node::Kind::kSymbol) {
+    if (auto it = preds_.find(cond.node.name); it != preds_.end() && it->second.arity == 0) {
+      cond.node.kind = Node::Kind::kCall;
+      cond.node.args.clear();
+    }
+  }
   const bool lone_call = cond.node.kind == Node::Kind::kCall && !cond.node.infix &&
                          cond.node.name != "not" && cond.node.name != "neg";
   if (cond.kind == Condition::Kind::kTest && lone_call && function(cond.node.name) == nullptr) {

@@ -27,7 +27,10 @@
 #include <Eigen/Core>
 
 #include "scenekb/engine/engine.h"
+#include "scenekb/kb/actions.h"
+#include "scenekb/kb/hypothesis.h"
 #include "scenekb/kb/observations.h"
+#include "scenekb/kb/watch.h"
 #include "scenekb/rules/diagnostics.h"
 #include "scenekb/rules/live_rules.h"
 
@@ -87,6 +90,40 @@ class WorldModel {
   /// A frame's observations in order; the net change of all of them. If one throws, those
   /// before it stay applied (each observation is one step), and the exception goes on.
   engine::ChangeSet observe(std::span<const Observation> frame);
+
+  /// Tells the model what the robot did (pick, place on an object or on the table), at the
+  /// action's time: the rule file's updates for the action's event make its effects, as
+  /// premises whose provenance is the action (`explain` shows it), and listeners and watches
+  /// hear of it as of an observation. A later observation that contradicts an effect wins
+  /// (docs/world-model.md, "Actions"). All or nothing.
+  /// @throws std::invalid_argument for an action with an action_problem(); ActionRefused if
+  /// the file's conditions for it do not hold (nothing changes, not even the clock);
+  /// RuleFileError if the file has no such event; engine::EngineError as observe().
+  engine::ChangeSet act(const Action& action);
+
+  /// What `hypothesis` would change, committed nothing: its observations, actions and facts
+  /// in or out are applied in order and undone (Engine::what_if), so the model is exactly as
+  /// before (listeners are not called). The change set is the one committing the same steps
+  /// then gives; watched queries' facts (`watch_1`) are in it. @throws what the steps would
+  /// (then nothing has changed either), rules::QueryError for a fact that does not parse.
+  engine::ChangeSet preview(const Hypothesis& hypothesis);
+
+  /// Watches a conjunction of conditions written as in a rule's `when:` (`on(?a, ?b),
+  /// clear(?a)`, with the file's parameters, built-ins and `not`): `callback` is called after
+  /// every change of the model (observation, action, reload) that changes its answers, with
+  /// what was gained and lost. The query is a derived rule of its own (`watch_N(?a, ?b)`),
+  /// so keeping it costs what its rule costs on each change and nothing for predicates it
+  /// does not read. Its answers bind each variable it names outside an aggregate.
+  /// @throws RuleFileError for a query that does not compile (diagnostics at its column),
+  /// std::logic_error from a listener.
+  std::uint64_t watch(std::string_view conditions, WatchCallback callback);
+  /// The same, for conditions built in C++ (engine::RuleBuilder's literals).
+  std::uint64_t watch(const std::vector<engine::Literal>& conditions, WatchCallback callback);
+  /// Stops a watch (its rule goes, and its facts). @throws std::invalid_argument for an id
+  /// that is not watched.
+  void unwatch(std::uint64_t watch);
+  /// The answers that hold now, sorted. @throws std::invalid_argument as unwatch().
+  [[nodiscard]] std::vector<Answer> answers(std::uint64_t watch) const;
 
   /// Every object the model knows (in the scene or remembered), by id.
   [[nodiscard]] std::vector<ObjectState> objects() const;

@@ -1,0 +1,3 @@
+facts:
+  - block(b1)
+  - block(b2)
