@@ -13,6 +13,7 @@ add_library(scenekb_kb
   src/observation_stream.cpp
   src/observations.cpp
   src/preview.cpp
+  src/state.cpp
   src/watches.cpp
   src/world_model.cpp
 )

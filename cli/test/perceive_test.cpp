@@ -80,7 +80,7 @@ TEST_F(Perceive, AnImagePairGivesItsSegmentsAndTheirRelationsAsJson) {
   // Each segment is an object of the world model (unknown until recognised), on the table.
   ASSERT_EQ(doc["objects"].size(), 2U);
   for (const auto& o : doc["objects"]) EXPECT_EQ(o["type"], "unknown");
-  EXPECT_EQ(relations, nlohmann::json::parse(R"([["onTable", "obj1"], ["onTable", "obj2"]])"));
+  EXPECT_EQ(relations, nlohmann::json::parse(R"([{"name": "onTable", "args": ["obj1"]}, {"name": "onTable", "args": ["obj2"]}])"));
 }
 
 TEST_F(Perceive, TheTextSaysWhatWasFoundAndTheAnnotatedImageIsWritten) {
@@ -297,7 +297,7 @@ TEST_F(Perceive, OnARealCaptureOfABoxOnABoxTheUpperIsOnTheLower) {
   // Segments are observed left to right in the image; in test18 the upper box's centre is
   // left, so it is the first object.
   EXPECT_EQ(doc["relations"],
-            nlohmann::json::parse(R"([["on", "obj1", "obj2"], ["onTable", "obj2"]])"));
+            nlohmann::json::parse(R"([{"name": "on", "args": ["obj1", "obj2"]}, {"name": "onTable", "args": ["obj2"]}])"));
 }
 
 // The mOSD captures (or $SCENEKB_DATA), or empty if they are not here.
@@ -348,7 +348,7 @@ TEST_F(RecordedObservations, ReplayedGiveTheRelationsPerceiveGivesOnEveryMosdCap
     const std::string recorded = out_;
     EXPECT_EQ(replayed_relations(recorded, true), relations);
     EXPECT_EQ(replayed_relations(recorded, false), relations);
-    for (const auto& r : relations) with_on += r[0] == "on" ? 1 : 0;
+    for (const auto& r : relations) with_on += r["name"] == "on" ? 1 : 0;
   }
   EXPECT_GT(with_on, 5);  // the stacks are there to compare, not only objects on the table
 }
@@ -388,8 +388,8 @@ rules:
   std::ostringstream out, err;
   ASSERT_EQ(run(args, out, err), 0) << err.str();
   const nlohmann::json relations = nlohmann::json::parse(out.str())["relations"];
-  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({"uncovered", "obj1"})));
-  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({"onTable", "obj1"})));
+  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({{"name", "uncovered"}, {"args", {"obj1"}}})));
+  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({{"name", "onTable"}, {"args", {"obj1"}}})));
   args.back() = "--observations";
   std::ostringstream recorded, replayed, replay_err;
   ASSERT_EQ(run(args, recorded, err), 0);
@@ -398,7 +398,7 @@ rules:
                 replay_err, nullptr, &in),
             0)
       << replay_err.str();
-  EXPECT_THAT(replayed.str(), HasSubstr(R"(["uncovered","obj1"])"));
+  EXPECT_THAT(replayed.str(), HasSubstr(R"({"name":"uncovered","args":["obj1"]})"));
 }
 
 TEST_F(Perceive, NoOutputMayOverwriteAnInputWhateverItIsCalled) {

@@ -80,7 +80,7 @@ TEST_F(Replay, JsonGivesOneObjectPerStep) {
   while (std::getline(lines, line)) ++count;
   EXPECT_EQ(count, 4);  // five lines, one skipped
   EXPECT_THAT(out, HasSubstr(R"({"step":4,"t":0.3,"objects":[{"id":"obj1","type":"cube")"));
-  EXPECT_THAT(out, HasSubstr(R"("relations":[["on","obj2","obj1"],["onTable","obj1"]])"));
+  EXPECT_THAT(out, HasSubstr(R"("relations":[{"name":"on","args":["obj2","obj1"]},{"name":"onTable","args":["obj1"]}])"));
   EXPECT_THAT(out, HasSubstr(R"j("in":["clear(obj2)","color(obj2, blue)")j"));
 }
 
@@ -196,7 +196,7 @@ TEST_F(Replay, MalformedLinesOfEveryKindAreReportedAndLoseNothing) {
   };
   ASSERT_FALSE(good_out.str().empty());
   EXPECT_EQ(last_kb(mixed_out.str()), last_kb(good_out.str()));
-  EXPECT_THAT(last_kb(good_out.str()), HasSubstr(R"(["on","obj2","obj1"])"));
+  EXPECT_THAT(last_kb(good_out.str()), HasSubstr(R"({"name":"on","args":["obj2","obj1"]})"));
 }
 
 // A stream of many blocks, placed, seen by segments and recognitions, some taken away: every

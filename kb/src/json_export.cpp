@@ -31,9 +31,9 @@ Json object_json(const ObjectState& o) {
 }
 
 Json relation_json(const Relation& r) {
-  Json j = Json::array({r.name});
-  for (const engine::Constant& a : r.args) j.push_back(constant_json(a));
-  return j;
+  Json args = Json::array();
+  for (const engine::Constant& a : r.args) args.push_back(constant_json(a));
+  return {{"name", r.name}, {"args", std::move(args)}};
 }
 
 Json objects_json(const WorldModel& model) {

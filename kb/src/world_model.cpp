@@ -13,6 +13,7 @@
 
 #include "scenekb/engine/dependency_graph.h"
 #include "scenekb/kb/json_export.h"
+#include "scenekb/kb/state.h"
 #include "world_model_state.h"
 
 namespace scenekb::kb {
@@ -296,13 +297,7 @@ std::vector<engine::UpdateRecord> WorldModel::history(std::string_view id) const
   return state_->engine.history(id);
 }
 
-std::string WorldModel::to_json() const {
-  nlohmann::ordered_json out;
-  if (auto t = state_->engine.now()) out["t"] = *t;
-  out["objects"] = objects_json(*this);
-  out["relations"] = relations_json(*this);
-  return out.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
-}
+std::string WorldModel::to_json() const { return to_json_text(state()); }
 
 std::string WorldModel::to_dot() const { return engine::to_dot(state_->engine.dependency_graph()); }
 

@@ -51,7 +51,7 @@ rules:
   EXPECT_THAT(relation_words(model),
               ::testing::ElementsAre(Words{"clear", "obj2"}, Words{"level", "obj2", "1"},
                                      Words{"on", "obj2", "obj1"}, Words{"onTable", "obj1"}));
-  EXPECT_THAT(model.to_json(), ::testing::HasSubstr(R"(["level","obj2",1])"));
+  EXPECT_THAT(model.to_json(), ::testing::HasSubstr(R"({"name":"level","args":["obj2",1]})"));
 }
 
 TEST(WorldModelExports, ExportingWhatNoRuleDerivesOrAnEventIsALocatedError) {

@@ -656,9 +656,10 @@ TEST_F(WorldModelTest, TheKBExportsAsJsonForAPlanner) {
   see("red", 0, 0, 0);
   see("blue", 0, 0, 1);
   const std::string json = model.to_json();
+  EXPECT_THAT(json, ::testing::HasSubstr(R"({"schema":"scenekb.state","version":1,)"));
   EXPECT_THAT(json, ::testing::HasSubstr(R"("id":"obj1","type":"cube","color":"red")"));
-  EXPECT_THAT(json, ::testing::HasSubstr(R"(["on","obj2","obj1"])"));
-  EXPECT_THAT(json, ::testing::HasSubstr(R"(["onTable","obj1"])"));
+  EXPECT_THAT(json, ::testing::HasSubstr(R"({"name":"on","args":["obj2","obj1"]})"));
+  EXPECT_THAT(json, ::testing::HasSubstr(R"({"name":"onTable","args":["obj1"]})"));
 }
 
 TEST_F(WorldModelTest, ListenersGetEveryChangeSet) {

@@ -5,7 +5,9 @@
 //   {"id": "obj1", "type": "cube", "color": "red", "size": "small",
 //    "position": [x, y, z], "orientation": [w, x, y, z], "extents": [ex, ey, ez],
 //    "confidence": 50.0, "last_seen": 0.1, "in_scene": true, "in_view": true}
-//   ["on", "obj2", "obj1"]      a relation: its name, then its arguments (numbers as numbers)
+//   {"name": "on", "args": ["obj2", "obj1"]}   a relation (numbers as numbers)
+//
+// The whole state document (state.h, docs/state.schema.json) is made of these.
 #pragma once
 
 #include <nlohmann/json.hpp>

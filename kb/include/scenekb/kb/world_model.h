@@ -36,6 +36,8 @@
 
 namespace scenekb::kb {
 
+struct SceneState;  // state.h
+
 /// A rule file that does not load, or does not declare what the model needs: what() is the
 /// diagnostics, formatted with their source lines.
 class RuleFileError : public rules::InputError {
@@ -157,8 +159,11 @@ class WorldModel {
   /// about it, oldest first, each with its event, source, time, bindings and what its
   /// conditions saw (EngineOptions::history_length of them).
   [[nodiscard]] std::vector<engine::UpdateRecord> history(std::string_view id) const;
-  /// The KB for a planner: {"t": ..., "objects": [...], "relations": [...]} (schema in
-  /// docs/world-model.md).
+  /// The KB for a planner, typed (state.h): the clock, every object, the exported
+  /// relations and the blocks-world view (clear, holding, handempty, unsupported).
+  [[nodiscard]] SceneState state() const;
+  /// state() as JSON, schema `scenekb.state` version 1 (docs/state.schema.json); parse_state()
+  /// reads it back.
   [[nodiscard]] std::string to_json() const;
   /// The dependency graph of facts and justifications, as Graphviz DOT.
   [[nodiscard]] std::string to_dot() const;
