@@ -22,6 +22,8 @@ add_library(scenekb_cli STATIC
   loaded_rules.cpp
   perceive_command.cpp
   replay_command.cpp
+  state_command.cpp
+  stream_input.cpp
   rule_inputs.cpp
   run_command.cpp
   option_flags.cpp

@@ -27,6 +27,7 @@
 #include "run_command.h"
 #include "scenekb/engine/errors.h"
 #include "scenekb/rules/diagnostics.h"
+#include "state_command.h"
 
 namespace scenekb::cli {
 
@@ -42,6 +43,8 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   commands.push_back(graph_command());
   commands.push_back(builtins_command());
   commands.push_back(replay_command());
+  commands.push_back(state_command());
+  commands.push_back(whatif_command());
   commands.push_back(perceive_command());
   commands.push_back(run_command());
   commands.push_back(experiment_command());

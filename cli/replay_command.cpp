@@ -6,7 +6,6 @@
 #include <climits>
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -23,6 +22,7 @@
 #include "scenekb/kb/observation_stream.h"
 #include "scenekb/kb/world_model.h"
 #include "scenekb/rules/query.h"
+#include "stream_input.h"
 #include "validators.h"
 
 namespace scenekb::cli {
@@ -191,34 +191,8 @@ class ReplayCommand : public Command {
       }
     }
     std::ifstream file;
-    std::istream* in = &io.in;
-    if (stream_ != "-") {
-      // A regular file of bounded size: a directory, /dev/zero or a FIFO that never ends
-      // would otherwise hang the replay.
-      std::error_code ec;
-      if (!std::filesystem::exists(stream_, ec)) {
-        io.err << stream_ << ": error: no such file\n";
-        return 1;
-      }
-      if (!std::filesystem::is_regular_file(stream_, ec)) {
-        io.err << stream_
-               << ": error: not a regular file, so not an observation stream (give - to read "
-                  "standard input)\n";
-        return 1;
-      }
-      if (const auto size = std::filesystem::file_size(stream_, ec);
-          !ec && size > limits_.max_input_bytes) {
-        io.err << stream_ << ": error: " << size << " bytes, more than --max-input-bytes ("
-               << limits_.max_input_bytes << ")\n";
-        return 1;
-      }
-      file.open(stream_, std::ios::binary);
-      if (!file) {
-        io.err << stream_ << ": error: cannot read the observation stream\n";
-        return 1;
-      }
-      in = &file;
-    }
+    std::istream* in = open_stream(stream_, limits_.max_input_bytes, file, io.in, io.err);
+    if (in == nullptr) return 1;
     return replay(*model, *in, io);
   }
 
@@ -232,46 +206,18 @@ class ReplayCommand : public Command {
 
   int replay(kb::WorldModel& model, std::istream& in, Io& io) {
     const kb::StreamOptions stream_options = this->stream_options();
-    // Standard input has no size to check first: every byte read counts against the limit.
-    kb::StreamReader reader(in, stream_options, limits_.max_input_bytes);
-    bool skipped = false;
     bool explained = false;
-    const auto report = [&](const rules::Diagnostics& problems) {
-      for (rules::Diagnostic d : problems.all()) {
-        d.message += " (line skipped)";
-        io.err << rules::format(d, {});
-        skipped = true;
-      }
-    };
-    for (;;) {
-      rules::Diagnostics problems;
-      std::optional<kb::StreamEntry> entry = reader.next(problems);
-      report(problems);
-      if (!entry) {
-        if (reader.cut_short()) {
-          io.err << rules::format(*reader.cut_short(), {});
-          return 1;
-        }
-        break;
-      }
-      const int line = entry->line;
-      const kb::Observation& o = entry->observation;
-      engine::ChangeSet changes;
-      try {
-        changes = model.observe(o);
-      } catch (const engine::EngineError& e) {
-        rules::Diagnostics refused;
-        refused.error({stream_options.file, line, 1}, e.detail());
-        report(refused);
-        continue;
-      }
-      const bool here = at_ && *at_ == static_cast<std::size_t>(line);
-      const bool explain_here = (explain_ || why_not_) && here;
-      const bool history_here = history_ && at_ && *at_ == static_cast<std::size_t>(line);
-      step(model, line, o, changes, explain_here, history_here, io.out);
-      explained = explained || explain_here || history_here;
-      if (!io.out) return 1;  // a closed pipe: the caller reports it
-    }
+    const StreamRun run =
+        feed_stream(model, in, stream_options, limits_.max_input_bytes, io.err,
+                    [&](int line, const kb::Observation& o, const engine::ChangeSet& changes) {
+                      const bool here = at_ && *at_ == static_cast<std::size_t>(line);
+                      const bool explain_here = (explain_ || why_not_) && here;
+                      const bool history_here = history_ && here;
+                      step(model, line, o, changes, explain_here, history_here, io.out);
+                      explained = explained || explain_here || history_here;
+                      return static_cast<bool>(io.out);  // a closed pipe: the caller reports it
+                    });
+    if (run.cut_short || run.stopped) return 1;
     if (history_ && !at_) {
       if (json_) {
         Json j;
@@ -291,7 +237,7 @@ class ReplayCommand : public Command {
       io.err << stream_options.file << ": error: reading failed\n";
       return 1;
     }
-    return skipped ? 1 : 0;
+    return run.skipped ? 1 : 0;
   }
 
   void step(const kb::WorldModel& model, int line, const kb::Observation& o,

@@ -414,12 +414,12 @@ updates:
     do: forget_object(?o)
 
   # --- The robot's actions: effects as premises, with the action as their provenance --------
-  # Grasping takes the object out of the scene (its relations cascade away; what stood on it
-  # is left unsupported) and into the gripper.
+  # Grasping a clear object takes it out of the scene (its relations cascade away) and into
+  # the empty gripper. (A block with another on it cannot be taken from under it.)
   pick_takes_it_out_of_the_scene:
     on: pick(?o)
     when:
-      - in_scene(?o)
+      - clear(?o)
       - not holding(_)
     do:
       - forget in_scene(?o)

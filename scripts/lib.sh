@@ -6,7 +6,7 @@ SCENEKB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 # Debian packages the build needs (README.md names the libraries).
 SCENEKB_PACKAGES=(
-  cmake make g++ pkg-config
+  cmake make g++ pkg-config gringo
   libboost-graph-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libpcl-dev libopencv-dev zlib1g-dev ccache

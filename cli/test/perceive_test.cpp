@@ -80,7 +80,10 @@ TEST_F(Perceive, AnImagePairGivesItsSegmentsAndTheirRelationsAsJson) {
   // Each segment is an object of the world model (unknown until recognised), on the table.
   ASSERT_EQ(doc["objects"].size(), 2U);
   for (const auto& o : doc["objects"]) EXPECT_EQ(o["type"], "unknown");
-  EXPECT_EQ(relations, nlohmann::json::parse(R"([{"name": "onTable", "args": ["obj1"]}, {"name": "onTable", "args": ["obj2"]}])"));
+  EXPECT_EQ(
+      relations,
+      nlohmann::json::parse(
+          R"([{"name": "onTable", "args": ["obj1"]}, {"name": "onTable", "args": ["obj2"]}])"));
 }
 
 TEST_F(Perceive, TheTextSaysWhatWasFoundAndTheAnnotatedImageIsWritten) {
@@ -296,8 +299,10 @@ TEST_F(Perceive, OnARealCaptureOfABoxOnABoxTheUpperIsOnTheLower) {
   ASSERT_EQ(doc["segments"].size(), 2U);
   // Segments are observed left to right in the image; in test18 the upper box's centre is
   // left, so it is the first object.
-  EXPECT_EQ(doc["relations"],
-            nlohmann::json::parse(R"([{"name": "on", "args": ["obj1", "obj2"]}, {"name": "onTable", "args": ["obj2"]}])"));
+  EXPECT_EQ(
+      doc["relations"],
+      nlohmann::json::parse(
+          R"([{"name": "on", "args": ["obj1", "obj2"]}, {"name": "onTable", "args": ["obj2"]}])"));
 }
 
 // The mOSD captures (or $SCENEKB_DATA), or empty if they are not here.
@@ -388,8 +393,10 @@ rules:
   std::ostringstream out, err;
   ASSERT_EQ(run(args, out, err), 0) << err.str();
   const nlohmann::json relations = nlohmann::json::parse(out.str())["relations"];
-  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({{"name", "uncovered"}, {"args", {"obj1"}}})));
-  EXPECT_THAT(relations, ::testing::Contains(nlohmann::json({{"name", "onTable"}, {"args", {"obj1"}}})));
+  EXPECT_THAT(relations,
+              ::testing::Contains(nlohmann::json({{"name", "uncovered"}, {"args", {"obj1"}}})));
+  EXPECT_THAT(relations,
+              ::testing::Contains(nlohmann::json({{"name", "onTable"}, {"args", {"obj1"}}})));
   args.back() = "--observations";
   std::ostringstream recorded, replayed, replay_err;
   ASSERT_EQ(run(args, recorded, err), 0);

@@ -80,7 +80,10 @@ TEST_F(Replay, JsonGivesOneObjectPerStep) {
   while (std::getline(lines, line)) ++count;
   EXPECT_EQ(count, 4);  // five lines, one skipped
   EXPECT_THAT(out, HasSubstr(R"({"step":4,"t":0.3,"objects":[{"id":"obj1","type":"cube")"));
-  EXPECT_THAT(out, HasSubstr(R"("relations":[{"name":"on","args":["obj2","obj1"]},{"name":"onTable","args":["obj1"]}])"));
+  EXPECT_THAT(
+      out,
+      HasSubstr(
+          R"("relations":[{"name":"on","args":["obj2","obj1"]},{"name":"onTable","args":["obj1"]}])"));
   EXPECT_THAT(out, HasSubstr(R"j("in":["clear(obj2)","color(obj2, blue)")j"));
 }
 

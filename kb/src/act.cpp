@@ -81,8 +81,7 @@ ActionRefused refusal(const Action& action, const std::string& event, const rule
                        " changed nothing: the conditions of " +
                        (updates.empty() ? std::string("no update (the rule file has none for it)")
                                         : "its updates " + updates) +
-                       " do not hold (is the object in the scene, is the gripper empty or "
-                       "holding it?)");
+                       " do not hold now (their conditions are at those places)");
 }
 
 }  // namespace

@@ -64,13 +64,17 @@ class Reader {
   std::vector<double> numbers(const Json& j, std::size_t n, const std::string& path) const {
     if (!j.is_array() || j.size() != n) fail(path, "expected " + std::to_string(n) + " numbers");
     std::vector<double> out;
-    for (std::size_t i = 0; i < n; ++i) out.push_back(number(j[i], path + "[" + std::to_string(i) + "]"));
+    out.reserve(n);
+    for (std::size_t i = 0; i < n; ++i)
+      out.push_back(number(j[i], path + "[" + std::to_string(i) + "]"));
     return out;
   }
   std::vector<std::string> texts(const Json& j, const std::string& path) const {
     if (!j.is_array()) fail(path, "expected an array of strings");
     std::vector<std::string> out;
-    for (std::size_t i = 0; i < j.size(); ++i) out.push_back(text(j[i], path + "[" + std::to_string(i) + "]"));
+    out.reserve(j.size());
+    for (std::size_t i = 0; i < j.size(); ++i)
+      out.push_back(text(j[i], path + "[" + std::to_string(i) + "]"));
     return out;
   }
   engine::Constant constant(const Json& j, const std::string& path) const {
@@ -163,8 +167,7 @@ SceneState WorldModel::state() const {
   out.blocks.holding = ids_of(s.engine, "holding", 1);
   out.blocks.unsupported = ids_of(s.engine, "unsupported", 1);
   const std::optional<engine::PredicateId> empty = s.engine.find_predicate("handempty");
-  out.blocks.handempty =
-      empty && s.engine.arity(*empty) == 0 && !s.engine.facts(*empty).empty();
+  out.blocks.handempty = empty && s.engine.arity(*empty) == 0 && !s.engine.facts(*empty).empty();
   return out;
 }
 
@@ -176,8 +179,7 @@ bool operator==(const ObjectState& a, const ObjectState& b) {
 }
 
 bool operator==(const SceneState& a, const SceneState& b) {
-  return a.t == b.t && a.objects == b.objects && a.relations == b.relations &&
-         a.blocks == b.blocks;
+  return a.t == b.t && a.objects == b.objects && a.relations == b.relations && a.blocks == b.blocks;
 }
 
 Json to_json(const SceneState& state) {
@@ -206,7 +208,8 @@ SceneState parse_state(std::string_view text, const std::string& name) {
     j = Json::parse(text);
   } catch (const Json::parse_error& e) {
     std::string what = e.what();
-    if (const auto colon = what.rfind(": "); colon != std::string::npos) what = what.substr(colon + 2);
+    if (const auto colon = what.rfind(": "); colon != std::string::npos)
+      what = what.substr(colon + 2);
     throw StateFormatError(location_of(name, text, e.byte > 0 ? e.byte - 1 : 0),
                            "not JSON: " + what);
   }
@@ -252,7 +255,8 @@ std::string to_pddl(const SceneState& state, const PddlProblem& problem) {
     if (o.in_scene || held) objects.push_back(pddl_name(o.id));
   }
   const auto known = [&](const engine::Constant& c) {
-    return c.is_symbol() && std::find(objects.begin(), objects.end(), c.symbol_name()) != objects.end();
+    return c.is_symbol() &&
+           std::find(objects.begin(), objects.end(), c.symbol_name()) != objects.end();
   };
   std::string out = "(define (problem " + pddl_name(problem.name) + ")\n  (:domain " +
                     pddl_name(problem.domain) + ")\n  (:objects";

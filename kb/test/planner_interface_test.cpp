@@ -11,32 +11,14 @@
 namespace scenekb::kb {
 namespace {
 
-using test::looking_at;
-
 class PlannerInterface : public ::testing::Test {
  protected:
   WorldModel model{SCENEKB_TABLETOP_RULES};
   double t = 0;
 
-  void SetUp() override {
-    CameraPose c;
-    c.position = {0, -0.6, 0.5};
-    c.orientation = looking_at(c.position, {0, 0, 0});
-    model.observe(Observation{t, c});
-  }
-  static Recognition block(const char* color, double x, double y, double z) {
-    Recognition r;
-    r.source = "linemod_hs";
-    r.type = "cube";
-    r.color = color;
-    r.size = "small";
-    r.position = {x, y, z};
-    r.extents = {0.05, 0.05, 0.05};
-    r.similarity = 0.97;
-    return r;
-  }
+  void SetUp() override { model.observe(Observation{t, test::camera_at_the_table()}); }
   engine::ChangeSet see(const char* color, double x, double y, double z = 0.025) {
-    return model.observe(Observation{t, block(color, x, y, z)});
+    return model.observe(Observation{t, test::small_cube(color, x, y, z)});
   }
   engine::ChangeSet tick(double dt = 0.1) {
     t += dt;
@@ -139,16 +121,17 @@ TEST_F(PlannerInterface, APlacedBlockNeverSeenAgainLeavesTheSceneAndThePlacement
   EXPECT_TRUE(kb_has("placement_refuted(obj1, obj2)"));
 }
 
-TEST_F(PlannerInterface, PickingTheBaseOfATowerLeavesTheBlockOnItUnsupported) {
+TEST_F(PlannerInterface, PickingABlockWithAnotherOnItIsRefused) {
   three_blocks();
   pick("obj1");
   place_on("obj1", "obj2");
-  // The rules let a robot take the base from under a block (planners should not ask it to);
-  // the KB then says that the block on it rests on nothing.
-  const engine::ChangeSet picked = pick("obj2");
-  EXPECT_TRUE(picked.contains(*model.engine().find_atom("on(obj1, obj2)"), false));
-  EXPECT_TRUE(picked.contains(*model.engine().find_atom("unsupported(obj1)"), true));
-  EXPECT_TRUE(kb_has("placement_refuted(obj1, obj2)"));
+  EXPECT_THROW(pick("obj2"), ActionRefused);
+  EXPECT_TRUE(kb_has("on(obj1, obj2)"));
+  // Taken from under it some other way (the base is gone from the scene), the block on it
+  // rests on nothing, and the KB says so.
+  const engine::ChangeSet gone = model.preview(Hypothesis{}.retract("in_scene(obj2)"));
+  EXPECT_TRUE(gone.contains(*model.engine().find_atom("unsupported(obj1)"), true));
+  EXPECT_TRUE(gone.contains(*model.engine().find_atom("placement_refuted(obj1, obj2)"), true));
 }
 
 TEST_F(PlannerInterface, AnActionWhoseConditionsDoNotHoldIsRefusedAndChangesNothing) {

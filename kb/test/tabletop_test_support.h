@@ -21,6 +21,27 @@ inline Eigen::Quaterniond looking_at(const Eigen::Vector3d& from, const Eigen::V
   return Eigen::Quaterniond(r);
 }
 
+/// The camera 0.6 m in front of the table and 0.5 m up, looking at the origin.
+inline CameraPose camera_at_the_table() {
+  CameraPose c;
+  c.position = {0, -0.6, 0.5};
+  c.orientation = looking_at(c.position, {0, 0, 0});
+  return c;
+}
+
+/// A small cube of `color` with its centre at (x, y, z), as LINE-MOD&HS reports it.
+inline Recognition small_cube(const char* color, double x, double y, double z) {
+  Recognition r;
+  r.source = "linemod_hs";
+  r.type = "cube";
+  r.color = color;
+  r.size = "small";
+  r.position = {x, y, z};
+  r.extents = {0.05, 0.05, 0.05};
+  r.similarity = 0.97;
+  return r;
+}
+
 /// A relation as its name and arguments' text: {"on", "obj2", "obj1"}.
 using Words = std::vector<std::string>;
 

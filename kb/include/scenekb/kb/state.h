@@ -24,8 +24,8 @@ namespace scenekb::kb {
 /// holding/1, handempty/0 and unsupported/1 (rules/tabletop.yaml derives them; a file without
 /// one has none of it).
 struct BlocksWorld {
-  std::vector<std::string> clear;        // nothing on it, in the scene
-  std::vector<std::string> holding;      // in the gripper
+  std::vector<std::string> clear;    // nothing on it, in the scene
+  std::vector<std::string> holding;  // in the gripper
   bool handempty = false;
   std::vector<std::string> unsupported;  // in the scene, on nothing
   friend bool operator==(const BlocksWorld&, const BlocksWorld&) = default;

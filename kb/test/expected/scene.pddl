@@ -1,0 +1,11 @@
+(define (problem scene)
+  (:domain blocksworld)
+  (:objects obj1 obj2 obj3 obj4)
+  (:init
+    (on obj2 obj1)
+    (ontable obj1)
+    (ontable obj3)
+    (clear obj2)
+    (clear obj3)
+    (holding obj4))
+  (:goal (and (on obj3 obj1))))
