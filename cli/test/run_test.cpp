@@ -279,7 +279,7 @@ TEST(ExampleScenarios, EveryExampleIsAScenarioTheReaderTakes) {
     EXPECT_EQ(s.models.models.size(), 8U) << entry.path();
     ++read;
   }
-  EXPECT_EQ(read, 7);
+  EXPECT_EQ(read, 8);
 }
 
 }  // namespace

@@ -12,7 +12,10 @@ namespace {
 
 class Reader {
  public:
-  Reader(std::string_view text, SymbolTable& symbols) : text_(text), symbols_(symbols) {}
+  // With `intern`, symbols are interned; without, only looked up (unknown ones are noted).
+  Reader(std::string_view text, const SymbolTable& symbols, SymbolTable* intern)
+      : text_(text), symbols_(symbols), intern_(intern) {}
+  bool unknown_symbol = false;
 
   ParsedAtom atom() {
     skip_space();
@@ -83,7 +86,7 @@ class Reader {
         fail(q.error);
       }
       pos_ += q.length;
-      return Term::symbol(symbols_.intern(q.value));
+      return symbol(q.value);
     }
     if (c == '?') fail("variables are not allowed in a ground atom");
     bool negative = false;
@@ -122,18 +125,37 @@ class Reader {
       fail("'" + std::string(word) + "' is a keyword: write '" + std::string(word) +
            "' in quotes for the symbol");
     }
-    return Term::symbol(symbols_.intern(word));
+    return symbol(word);
+  }
+
+  Term symbol(std::string_view name) {
+    if (intern_ != nullptr) return Term::symbol(intern_->intern(name));
+    const SymbolId id = symbols_.find(name);
+    if (!id.valid()) {
+      unknown_symbol = true;
+      return Term::integer(0);  // a placeholder: the caller learns the atom names nothing
+    }
+    return Term::symbol(id);
   }
 
   std::string_view text_;
-  SymbolTable& symbols_;
+  const SymbolTable& symbols_;
+  SymbolTable* intern_;
   std::size_t pos_ = 0;
 };
 
 }  // namespace
 
 ParsedAtom parse_atom(std::string_view text, SymbolTable& symbols) {
-  return Reader(text, symbols).atom();
+  return Reader(text, symbols, &symbols).atom();
+}
+
+ParsedAtom parse_known_atom(std::string_view text, const SymbolTable& symbols,
+                            bool& unknown_symbol) {
+  Reader reader(text, symbols, nullptr);
+  ParsedAtom atom = reader.atom();
+  unknown_symbol = reader.unknown_symbol;
+  return atom;
 }
 
 }  // namespace scenekb::engine::internal

@@ -16,5 +16,9 @@ struct ParsedAtom {
 
 /// @throws ParseError with the 1-based column of the problem.
 ParsedAtom parse_atom(std::string_view text, SymbolTable& symbols);
+/// The same, interning nothing: `unknown_symbol` is set if a symbol is not in `symbols` (its
+/// argument is then a placeholder). Costs the text, not the table.
+ParsedAtom parse_known_atom(std::string_view text, const SymbolTable& symbols,
+                            bool& unknown_symbol);
 
 }  // namespace scenekb::engine::internal

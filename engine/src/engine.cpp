@@ -339,12 +339,10 @@ Atom Engine::parse_atom(std::string_view text) {
 
 std::optional<Atom> Engine::find_atom(std::string_view text) const {
   const EngineImpl& e = impl();
-  // Parsed against a copy of the symbol table: a symbol it adds is one this engine lacks.
-  SymbolTable scratch = e.symbols_;
-  internal::ParsedAtom parsed = internal::parse_atom(text, scratch);
-  for (const Term& t : parsed.args) {
-    if (t.is_symbol() && t.as_symbol().value() >= e.symbols_.size()) return std::nullopt;
-  }
+  // Looked up, not interned (and not against a copy of the table: that would cost the KB).
+  bool unknown_symbol = false;
+  internal::ParsedAtom parsed = internal::parse_known_atom(text, e.symbols_, unknown_symbol);
+  if (unknown_symbol) return std::nullopt;
   const std::optional<PredicateId> p = find_predicate(parsed.predicate);
   if (!p) return std::nullopt;
   if (static_cast<int>(parsed.args.size()) != e.pred(*p).arity)
