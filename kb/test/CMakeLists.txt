@@ -20,5 +20,6 @@ target_compile_definitions(planner_interface_test PRIVATE
 target_compile_definitions(state_test PRIVATE
   SCENEKB_TABLETOP_RULES="${PROJECT_SOURCE_DIR}/rules/tabletop.yaml"
   SCENEKB_STATE_EXPECTED="${CMAKE_CURRENT_SOURCE_DIR}/expected"
+  SCENEKB_STATE_SCHEMA="${PROJECT_SOURCE_DIR}/docs/state.schema.json"
   SCENEKB_BLOCKSWORLD_LP="${PROJECT_SOURCE_DIR}/examples/planning/blocksworld.lp")
 target_include_directories(state_test PRIVATE ${PROJECT_SOURCE_DIR}/examples)

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "planning/clingo_plan.h"
@@ -118,6 +119,29 @@ TEST(State, ADocumentThatIsNotAStateSaysWhere) {
   zero.replace(zero.find("[1, 0, 0, 0]"), 12, "[0, 0, 0, 0]");
   EXPECT_THAT([&] { (void)parse_state(zero); },
               ::testing::ThrowsMessage<StateFormatError>(::testing::HasSubstr("zero length")));
+}
+
+// The schema in docs/ and the writer agree, both ways: every field the schema requires is
+// written, and every field written is in the schema.
+TEST_F(StateTest, TheDocumentedSchemaNamesExactlyTheFieldsWritten) {
+  scene();
+  const nlohmann::json schema = nlohmann::json::parse(read(SCENEKB_STATE_SCHEMA));
+  const nlohmann::json doc = nlohmann::json::parse(model.to_json());
+  const auto keys = [](const nlohmann::json& object) {
+    std::set<std::string> out;
+    for (const auto& [k, v] : object.items()) out.insert(k);
+    return out;
+  };
+  const auto required = [](const nlohmann::json& s) {
+    return s["required"].get<std::set<std::string>>();
+  };
+  EXPECT_EQ(keys(doc), required(schema));
+  EXPECT_EQ(keys(schema["properties"]), required(schema));
+  EXPECT_EQ(keys(doc["objects"][0]), required(schema["$defs"]["object"]));
+  EXPECT_EQ(keys(schema["$defs"]["object"]["properties"]), required(schema["$defs"]["object"]));
+  EXPECT_EQ(keys(doc["relations"][0]), required(schema["$defs"]["relation"]));
+  EXPECT_EQ(keys(doc["blocks"]), required(schema["properties"]["blocks"]));
+  EXPECT_EQ(schema["properties"]["version"]["const"], SceneState::kVersion);
 }
 
 TEST_F(StateTest, ThePddlProblemIsTheBlocksWorldsWithTheKBsIds) {
