@@ -1,5 +1,7 @@
 #include "state_command.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 
@@ -15,6 +17,15 @@
 namespace scenekb::cli {
 
 namespace {
+
+// A finite number in the rule language's decimal notation (not hex, not inf or nan).
+std::optional<double> number(const std::string& text) {
+  if (text.empty() || text.find_first_not_of("0123456789+-.eE") != std::string::npos) return {};
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(v)) return {};
+  return v;
+}
 
 // What both commands share: the rule files, the stream, the step, the limits.
 struct StreamAt {
@@ -34,7 +45,8 @@ struct StreamAt {
     limits.declare_input(app, "a stream");
     limits.declare_engine(app);
   }
-  // The model after the stream (to --at): null, with the status in `status`, if that failed.
+  // The model after the stream (to --at): null, with the status in `status`, if there is
+  // none to show (the rules do not load, the stream cannot be read, --at names no line).
   std::unique_ptr<kb::WorldModel> model(Io& io, int& status) {
     limits.require_valid(io.err);
     std::unique_ptr<kb::WorldModel> m;
@@ -45,7 +57,9 @@ struct StreamAt {
       status = 1;
       return nullptr;
     }
-    status = observe_stream(*m, stream, at, limits, io);
+    const StreamOutcome outcome = observe_stream(*m, stream, at, limits, io);
+    status = outcome.status;
+    if (!outcome.usable) return nullptr;
     return m;
   }
 };
@@ -66,13 +80,23 @@ class StateCommand : public Command {
                    "with --format pddl: the problem's goal, e.g. '(and (on obj1 obj2))'")
         ->type_name("FORMULA");
     app.add_option("--problem", problem_, "with --format pddl: the problem's name")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->each([this](const std::string&) { problem_given_ = true; });
   }
   int run(Io& io) override {
-    if (goal_ && format_ != "pddl") {
-      io.err << "scenekb: error: --goal is for --format pddl (an ASP goal is facts of its own: "
-                "examples/planning/blocksworld.lp)\n";
+    if ((goal_ || problem_given_) && format_ != "pddl") {
+      io.err << "scenekb: error: --goal and --problem are for --format pddl (an ASP goal is "
+                "facts of its own: examples/planning/blocksworld.lp)\n";
       return 2;
+    }
+    const kb::PddlProblem problem{problem_, "blocksworld", goal_.value_or("")};
+    if (format_ == "pddl") {
+      if (const std::string p = kb::pddl_problem_problem(problem); !p.empty()) {
+        io.err << "scenekb: error: "
+               << (goal_ && p.find("goal") != std::string::npos ? "--goal" : "--problem") << ": "
+               << p << "\n";
+        return 2;
+      }
     }
     int status = 0;
     std::unique_ptr<kb::WorldModel> model = input_.model(io, status);
@@ -82,7 +106,7 @@ class StateCommand : public Command {
       if (format_ == "json") {
         io.out << kb::to_json_text(s) << "\n";
       } else if (format_ == "pddl") {
-        io.out << kb::to_pddl(s, {problem_, "blocksworld", goal_.value_or("")});
+        io.out << kb::to_pddl(s, problem);
       } else {
         io.out << kb::to_asp(s);
       }
@@ -99,6 +123,7 @@ class StateCommand : public Command {
   std::string format_ = "json";
   std::optional<std::string> goal_;
   std::string problem_ = "scene";
+  bool problem_given_ = false;
 };
 
 class WhatIfCommand : public Command {
@@ -114,12 +139,14 @@ class WhatIfCommand : public Command {
         ->type_name("FACT");
     app.add_option("--assert", assert_, "a premise in")->type_name("FACT");
     app.add_option("--pick", pick_, "the robot picks this object")->type_name("ID");
-    app.add_option("--place-on", place_on_, "... and puts it on another: OBJECT BASE")
-        ->type_name("ID ID")
-        ->expected(2);
+    CLI::Option* on =
+        app.add_option("--place-on", place_on_, "... and puts it on another: OBJECT BASE")
+            ->type_name("ID ID")
+            ->expected(2);
     app.add_option("--place-on-table", place_on_table_, "... or on the table: OBJECT X Y")
         ->type_name("ID X Y")
-        ->expected(3);
+        ->expected(3)
+        ->excludes(on);
   }
   int run(Io& io) override {
     int status = 0;
@@ -134,13 +161,13 @@ class WhatIfCommand : public Command {
     if (pick_) h.act({t += 0.1, kb::Pick{*pick_}});
     if (place_on_.size() == 2) h.act({t += 0.1, kb::PlaceOn{place_on_[0], place_on_[1]}});
     if (place_on_table_.size() == 3) {
-      try {
-        h.act({t += 0.1, kb::PlaceOnTable{place_on_table_[0], std::stod(place_on_table_[1]),
-                                          std::stod(place_on_table_[2])}});
-      } catch (const std::logic_error&) {
-        io.err << "scenekb: error: --place-on-table: X and Y must be numbers\n";
+      const std::optional<double> x = number(place_on_table_[1]);
+      const std::optional<double> y = number(place_on_table_[2]);
+      if (!x || !y) {
+        io.err << "scenekb: error: --place-on-table: X and Y must be finite decimal numbers\n";
         return 2;
       }
+      h.act({t += 0.1, kb::PlaceOnTable{place_on_table_[0], *x, *y}});
     }
     engine::ChangeSet changes;
     try {
@@ -149,8 +176,12 @@ class WhatIfCommand : public Command {
       io.err << e.formatted();
       return 2;
     } catch (const kb::ActionRefused& e) {
-      io.err << e.what() << "\n";
+      io.err << "scenekb: error: " << e.what() << "\n";
       return 1;
+    } catch (const engine::EngineError& e) {
+      // A fact the engine refuses (a derived predicate asserted): the command line's.
+      io.err << "scenekb: error: " << e.what() << "\n";
+      return 2;
     } catch (const std::invalid_argument& e) {
       io.err << "scenekb: error: " << e.what() << "\n";
       return 2;

@@ -36,7 +36,8 @@ std::istream* open_stream(const std::string& path, std::size_t max_bytes, std::i
 StreamRun feed_stream(
     kb::WorldModel& model, std::istream& in, const kb::StreamOptions& options,
     std::uint64_t max_bytes, std::ostream& err,
-    const std::function<bool(int, const kb::Observation&, const engine::ChangeSet&)>& after) {
+    const std::function<bool(int, const kb::Observation&, const engine::ChangeSet&)>& after,
+    std::optional<std::size_t> last_line) {
   // Standard input has no size to check first: every byte read counts against the limit.
   kb::StreamReader reader(in, options, max_bytes);
   StreamRun run;
@@ -58,6 +59,10 @@ StreamRun feed_stream(
       }
       return run;
     }
+    if (last_line && static_cast<std::size_t>(entry->line) > *last_line) {
+      run.stopped = true;
+      return run;
+    }
     engine::ChangeSet changes;
     try {
       changes = model.observe(entry->observation);
@@ -74,30 +79,32 @@ StreamRun feed_stream(
   }
 }
 
-int observe_stream(kb::WorldModel& model, const std::string& path, std::optional<std::size_t> at,
-                   const Limits& limits, Io& io) {
+StreamOutcome observe_stream(kb::WorldModel& model, const std::string& path,
+                             std::optional<std::size_t> at, const Limits& limits, Io& io) {
   std::ifstream file;
   std::istream* in = open_stream(path, limits.max_input_bytes, file, io.in, io.err);
-  if (in == nullptr) return 1;
+  if (in == nullptr) return {1, false};
   kb::StreamOptions options;
   options.file = path == "-" ? "<stdin>" : path;
   bool reached = !at.has_value();
-  const StreamRun run =
-      feed_stream(model, *in, options, limits.max_input_bytes, io.err,
-                  [&](int line, const kb::Observation&, const engine::ChangeSet&) {
-                    reached = reached || static_cast<std::size_t>(line) == *at;
-                    return !at || static_cast<std::size_t>(line) < *at;
-                  });
-  if (run.cut_short) return 1;
+  const StreamRun run = feed_stream(
+      model, *in, options, limits.max_input_bytes, io.err,
+      [&](int line, const kb::Observation&, const engine::ChangeSet&) {
+        reached = reached || static_cast<std::size_t>(line) == *at;
+        return true;
+      },
+      at);
+  if (run.cut_short) return {1, false};
   if (in->bad() || (in == &std::cin && std::ferror(stdin) != 0)) {
     io.err << options.file << ": error: reading failed\n";
-    return 1;
+    return {1, false};
   }
   if (!reached) {
-    io.err << options.file << ": error: --at " << *at << ": no observation on that line\n";
-    return 1;
+    io.err << options.file << ": error: --at " << *at
+           << ": no observation on that line (nothing is shown)\n";
+    return {1, false};
   }
-  return run.skipped ? 1 : 0;
+  return {run.skipped ? 1 : 0, true};
 }
 
 }  // namespace scenekb::cli

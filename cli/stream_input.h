@@ -28,18 +28,29 @@ struct StreamRun {
   bool skipped = false;    // a malformed line or a refused observation: reported, skipped
 };
 
-/// Feeds `model` the observations of `in` in order; after each one it takes, calls
-/// `after(line, observation, changes)`, which returns false to stop. A malformed line or an
-/// observation the model refuses is reported on `err` (at its line) and skipped.
+/// Feeds `model` the observations of `in` in order, up to line `last_line` (a later one is
+/// read, not taken); after each one it takes, calls `after(line, observation, changes)`,
+/// which returns false to stop. A malformed line or an observation the model refuses is
+/// reported on `err` (at its line) and skipped.
 StreamRun feed_stream(
     kb::WorldModel& model, std::istream& in, const kb::StreamOptions& options,
     std::uint64_t max_bytes, std::ostream& err,
-    const std::function<bool(int, const kb::Observation&, const engine::ChangeSet&)>& after);
+    const std::function<bool(int, const kb::Observation&, const engine::ChangeSet&)>& after,
+    std::optional<std::size_t> last_line = std::nullopt);
+
+/// How observe_stream ended: the exit status (1 after a problem, reported), and whether
+/// the model is the one asked for (every line through `at` read; some may have been
+/// malformed and skipped) or not (the stream could not be read, or was cut short, or `at`
+/// names no observation): then nothing should be printed from it.
+struct StreamOutcome {
+  int status = 0;
+  bool usable = true;
+};
 
 /// Feeds the stream's observations to `model` in order, through the one at line `at` (all of
 /// them without it). A malformed line or an observation the model refuses is reported and
-/// skipped (the status is then 1). Returns the exit status, and 1 if `at` names no line.
-int observe_stream(kb::WorldModel& model, const std::string& path, std::optional<std::size_t> at,
-                   const Limits& limits, Io& io);
+/// skipped (the status is then 1).
+StreamOutcome observe_stream(kb::WorldModel& model, const std::string& path,
+                             std::optional<std::size_t> at, const Limits& limits, Io& io);
 
 }  // namespace scenekb::cli

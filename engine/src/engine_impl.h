@@ -303,6 +303,9 @@ class EngineImpl {
   // --- what-if (what_if.cpp)
   /// Set while Engine::what_if runs its body: what every fact it touches was before.
   std::unique_ptr<WhatIfJournal> what_if_;
+  /// While a what-if is undone: the limits are not checked (the engine returns to a state
+  /// that was within them, and may pass them on the way, since gains come before losses).
+  bool undoing_what_if_ = false;
   /// Saves `f` as it is, the first time the current what-if changes it. Called before every
   /// change of a fact's label, premise flag or support.
   void journal(FactId f) {

@@ -85,7 +85,9 @@ int EngineImpl::ensure_range(PredicateId predicate, const RangeKey& key) {
 void EngineImpl::list_fact(FactId f) {
   Node& n = nodes_[f.value()];
   if (n.listed_at != Node::kNotListed) return;
-  if (listed_facts_ >= options_.max_facts) limit_exceeded("max_facts", options_.max_facts);
+  if (listed_facts_ >= options_.max_facts && !undoing_what_if_) {
+    limit_exceeded("max_facts", options_.max_facts);
+  }
   PredicateData& p = pred(n.predicate);
   p.in_facts.push_back(f);
   n.listed_at = static_cast<std::uint32_t>(p.in_facts.size() - 1);

@@ -46,7 +46,7 @@ inline JustificationId EngineImpl::new_justification(RuleId rule, FactId head,
                                                      std::span<const FactId> in,
                                                      std::span<const FactId> out,
                                                      std::span<const Term> bindings) {
-  if (live_justifications_ >= options_.max_justifications) {
+  if (live_justifications_ >= options_.max_justifications && !undoing_what_if_) {
     limit_exceeded("max_justifications", options_.max_justifications);
   }
   JustificationId id;

@@ -102,7 +102,9 @@ void EngineImpl::end_what_if() noexcept {
     for (std::size_t i = 0, n = what_if_->saved.size(); i < n; ++i) {
       set_premise(what_if_->saved[i].fact, what_if_->saved[i].premise);
     }
+    undoing_what_if_ = true;
     propagate();
+    undoing_what_if_ = false;
     for (FactId f : touched_) node(f).touched = false;
     touched_.clear();
     const std::unique_ptr<WhatIfJournal> journal = std::move(what_if_);  // journal() is off
@@ -135,10 +137,12 @@ void EngineImpl::end_what_if() noexcept {
     }
     drifted_.resize(std::min(drifted_.size(), journal->drifted));
   } catch (const std::exception& e) {
+    undoing_what_if_ = false;
     what_if_.reset();
     failed_ = true;
     failure_ = std::string("undoing a what-if: ") + e.what();
   } catch (...) {
+    undoing_what_if_ = false;
     what_if_.reset();
     failed_ = true;
     failure_ = "undoing a what-if: an exception of unknown type";

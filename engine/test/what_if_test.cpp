@@ -314,6 +314,40 @@ TEST_F(WhatIfTest, RulesDoNotChangeInsideAWhatIfNorDoesOneNest) {
   EXPECT_NO_THROW(engine.assert_fact(a("block(b1)")));
 }
 
+// Undoing returns to a state within the limits but may pass them on the way (gains come
+// before losses); found by a hostile test at max_facts just above the KB's size.
+TEST(WhatIfLimits, AWhatIfAtTheLimitsIsUndoneAndTheEngineStaysUsable) {
+  for (std::size_t limit = 8; limit < 40; ++limit) {
+    EngineOptions options;
+    options.max_facts = limit;
+    options.max_justifications = limit;
+    Engine engine(options);
+    add_blocks_world(engine);
+    for (const char* f : {"block(b1)", "block(b2)", "block(b3)", "on(b2, b1)"}) {
+      try {
+        engine.assert_fact(engine.parse_atom(f));
+      } catch (const ResourceLimitError&) {
+        break;
+      }
+    }
+    const std::set<std::string> before = testing::in_facts(engine);
+    int limited = 0;  // the body passed a limit: that operation was undone, then the what-if
+    try {
+      engine.what_if([&](Engine& e) {
+        e.retract_fact(e.parse_atom("on(b2, b1)"));
+        e.assert_fact(e.parse_atom("on(b3, b2)"));
+        e.assert_fact(e.parse_atom("on(b1, b3)"));
+      });
+    } catch (const ResourceLimitError&) {
+      ++limited;
+    }
+    RecordProperty("limited_at_" + std::to_string(limit), limited);
+    ASSERT_EQ(testing::in_facts(engine), before) << "max_facts " << limit;
+    // Usable: a failed undo would make every call throw.
+    ASSERT_NO_THROW(engine.retract_fact(engine.parse_atom("block(b1)"))) << "max_facts " << limit;
+  }
+}
+
 TEST_F(WhatIfTest, APreviewWritesNoHistory) {
   engine.assert_fact(a("confidence(b1, 10)"));
   engine.fire(a("seen(b1)"));

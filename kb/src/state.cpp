@@ -135,17 +135,33 @@ bool plain_identifier(const std::string& s, bool lower_first) {
 }
 
 std::string asp_term(const std::string& s) {
-  if (plain_identifier(s, true)) return s;
+  if (plain_identifier(s, true) && s != "not") return s;
   std::string quoted = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') quoted += '\\';
-    if (c == '\n') {
-      quoted += "\\n";
-      continue;
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      throw std::invalid_argument("to_asp: '" + rules::brief(s) +
+                                  "' has a control character, which an ASP string cannot hold");
     }
+    if (c == '"' || c == '\\') quoted += '\\';
     quoted += c;
   }
   return quoted + "\"";
+}
+
+// One parenthesised formula with balanced parentheses, or an error.
+std::string formula_problem(const std::string& goal) {
+  std::size_t i = goal.find_first_not_of(" \t\n");
+  if (i == std::string::npos || goal[i] != '(') return "the goal must be a formula in parentheses";
+  int depth = 0;
+  for (; i < goal.size(); ++i) {
+    if (goal[i] == '(') ++depth;
+    if (goal[i] == ')' && --depth == 0) break;
+    if (depth < 0) return "the goal's parentheses are not balanced";
+  }
+  if (depth != 0) return "the goal's parentheses are not balanced";
+  if (goal.find_first_not_of(" \t\n", i + 1) != std::string::npos)
+    return "the goal must be one formula (join several with (and ...))";
+  return "";
 }
 
 std::string pddl_name(const std::string& s) {
@@ -247,7 +263,18 @@ SceneState parse_state(std::string_view text, const std::string& name) {
   return s;
 }
 
+std::string pddl_problem_problem(const PddlProblem& problem) {
+  if (!plain_identifier(problem.name, false))
+    return "'" + rules::brief(problem.name) + "' is not a PDDL name for the problem";
+  if (!plain_identifier(problem.domain, false))
+    return "'" + rules::brief(problem.domain) + "' is not a PDDL name for the domain";
+  if (!problem.goal.empty()) return formula_problem(problem.goal);
+  return "";
+}
+
 std::string to_pddl(const SceneState& state, const PddlProblem& problem) {
+  if (const std::string p = pddl_problem_problem(problem); !p.empty())
+    throw std::invalid_argument("to_pddl: " + p);
   std::vector<std::string> objects;
   for (const ObjectState& o : state.objects) {
     const bool held = std::find(state.blocks.holding.begin(), state.blocks.holding.end(), o.id) !=
@@ -275,7 +302,7 @@ std::string to_pddl(const SceneState& state, const PddlProblem& problem) {
   for (const std::string& h : state.blocks.holding) out += "\n    (holding " + pddl_name(h) + ")";
   if (state.blocks.handempty) out += "\n    (handempty)";
   out += ")";
-  if (!problem.goal.empty()) out += "\n  (:goal " + problem.goal + ")";
+  out += "\n  (:goal " + (problem.goal.empty() ? std::string("(and)") : problem.goal) + ")";
   return out + ")\n";
 }
 

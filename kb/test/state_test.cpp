@@ -158,6 +158,27 @@ TEST_F(StateTest, TheAspFactsAreTheNamedPredicates) {
   expect_file(to_asp(model.state()), "scene.lp");
 }
 
+TEST(State, AspQuotesWhatWouldNotReadBackAndRefusesWhatCannotBeWritten) {
+  SceneState s;
+  ObjectState o;
+  o.id = "obj1";
+  o.type = "not";  // a keyword of the language
+  o.color = "Red";
+  s.objects.push_back(o);
+  EXPECT_EQ(to_asp(s), "object(obj1).\ntype(obj1,\"not\").\ncolor(obj1,\"Red\").\n");
+  s.objects[0].color = std::string("a\0b", 3);
+  EXPECT_THROW((void)to_asp(s), std::invalid_argument);
+}
+
+TEST(State, APddlGoalIsOneBalancedFormula) {
+  EXPECT_EQ(pddl_problem_problem({"scene", "blocksworld", "(and (on a b))"}), "");
+  EXPECT_NE(pddl_problem_problem({"scene", "blocksworld", "(on a b"}), "");
+  EXPECT_NE(pddl_problem_problem({"scene", "blocksworld", ")("}), "");
+  EXPECT_NE(pddl_problem_problem({"scene", "blocksworld", "(and) (:init)"}), "");
+  EXPECT_NE(pddl_problem_problem({"a b)", "blocksworld", ""}), "");
+  EXPECT_THAT(to_pddl(SceneState{}), ::testing::HasSubstr("(:goal (and))"));
+}
+
 TEST_F(StateTest, ClingoPlansATowerFromTheAspExportAndThePlanBuildsItInTheKB) {
   see("green", 0, 0);
   see("red", 0.002, 0, 0.075);

@@ -60,20 +60,26 @@ class StateFormatError : public rules::InputError {
 struct PddlProblem {
   std::string name = "scene";
   std::string domain = "blocksworld";  // examples/planning/blocksworld.pddl
-  /// The goal's formula, as PDDL writes it: "(and (on obj1 obj2) (on obj2 obj3))". Empty: the
-  /// problem has no :goal (a planner then needs one added).
+  /// The goal's formula, as PDDL writes it: "(and (on obj1 obj2) (on obj2 obj3))": one
+  /// parenthesised formula, its parentheses balanced. Empty: `(and)`, true already.
   std::string goal;
 };
+
+/// What is wrong with `problem`'s name, domain or goal for PDDL, or empty: a name that is not
+/// a PDDL name, a goal that is not one balanced parenthesised formula.
+[[nodiscard]] std::string pddl_problem_problem(const PddlProblem& problem);
 
 /// The scene as a problem of the classic blocks-world domain: the objects in the scene or in
 /// the gripper, named by their ids, and (on a b), (ontable a), (clear a), (holding a),
 /// (handempty). @throws std::invalid_argument for an id PDDL cannot name (it must start with
-/// a letter and hold only letters, digits, '-' and '_').
+/// a letter and hold only letters, digits, '-' and '_'), or a pddl_problem_problem().
 [[nodiscard]] std::string to_pddl(const SceneState& state, const PddlProblem& problem = {});
 
 /// The scene as ASP facts for clingo: object(O). type(O,T). color(O,C). size(O,S).
 /// in_scene(O). on(A,B). on_table(O). clear(O). holding(O). handempty. unsupported(O).
-/// Names that are not plain lower-case identifiers are quoted strings.
+/// Names that are not plain lower-case identifiers (or are `not`) are quoted strings.
+/// @throws std::invalid_argument for a name with a control character (ASP strings cannot
+/// hold one).
 [[nodiscard]] std::string to_asp(const SceneState& state);
 
 }  // namespace scenekb::kb

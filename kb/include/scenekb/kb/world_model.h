@@ -107,7 +107,8 @@ class WorldModel {
   /// in or out are applied in order and undone (Engine::what_if), so the model is exactly as
   /// before (listeners are not called). The change set is the one committing the same steps
   /// then gives; watched queries' facts (`watch_1`) are in it. @throws what the steps would
-  /// (then nothing has changed either), rules::QueryError for a fact that does not parse.
+  /// (then nothing has changed either), rules::QueryError for a fact that does not parse,
+  /// std::invalid_argument for a fact of a derived predicate (only premises go in or out).
   engine::ChangeSet preview(const Hypothesis& hypothesis);
 
   /// Watches a conjunction of conditions written as in a rule's `when:` (`on(?a, ?b),
