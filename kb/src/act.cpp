@@ -60,8 +60,9 @@ FiredAs WorldModel::State::event_of(const Action& action) {
 namespace {
 
 // Whether an action's change set changes anything but the clock.
-bool effective(const engine::Engine& engine, const engine::ChangeSet& changes) {
-  const std::optional<engine::PredicateId> clock = engine.find_predicate("now");
+bool effective(const engine::Engine& engine, const std::string& clock_name,
+               const engine::ChangeSet& changes) {
+  const std::optional<engine::PredicateId> clock = engine.find_predicate(clock_name);
   for (const engine::Change c : changes) {
     if (!clock || c.atom.predicate != *clock) return true;
   }
@@ -90,11 +91,13 @@ engine::ChangeSet WorldModel::State::fire_action(const Action& action, bool insi
   FiredAs fired = event_of(action);
   const engine::Provenance provenance{fired.source, action.t};
   const std::string& event = engine.predicate_name(fired.atom.predicate);
+  const std::string& clock_name = clock;
   // What the action changes beyond what time passing changes (rules read the clock): the
   // clock is moved to the action's time first, then the action fired at that time.
   const auto effects = [&](engine::Engine& e) {
     engine::ChangeSet passing;
-    const std::optional<engine::PredicateId> clock = e.find_predicate("now");
+    const std::optional<engine::PredicateId> clock =
+        clock_name.empty() ? std::nullopt : e.find_predicate(clock_name);
     if (clock && e.now() && action.t > *e.now()) {
       passing =
           e.assert_fact(engine::Atom{*clock, {engine::Term::real(action.t)}}, {"clock", action.t});
@@ -104,13 +107,14 @@ engine::ChangeSet WorldModel::State::fire_action(const Action& action, bool insi
   if (inside_what_if) {
     // The what-if puts everything back, a refused action's clock included.
     auto [passing, changes] = effects(engine);
-    if (!effective(engine, changes)) throw refusal(action, event, live->current());
+    if (!effective(engine, clock_name, changes)) throw refusal(action, event, live->current());
     return engine::ChangeSet::compose(passing, changes);
   }
   // Tried first, so that a refused action changes nothing at all, not even the clock. An
   // action is one event among many observations: trying it costs what it changes.
   bool does_something = false;
-  engine.what_if([&](engine::Engine& e) { does_something = effective(e, effects(e).second); });
+  engine.what_if(
+      [&](engine::Engine& e) { does_something = effective(e, clock_name, effects(e).second); });
   if (!does_something) throw refusal(action, event, live->current());
   return engine.fire(fired.atom, provenance);
 }

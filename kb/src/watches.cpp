@@ -4,6 +4,7 @@
 // listener gets. Nothing is re-evaluated per change: notify() only looks up each changed
 // fact's predicate.
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -33,7 +34,12 @@ std::vector<std::string> bound_variables(const std::vector<engine::Literal>& bod
   return out;
 }
 
+// The model's rule files, read again (they loaded, so they are rule files; one that grew
+// past the loader's limit since is refused as the loader would).
 std::optional<std::string> read_from_disk(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size > rules::LoadOptions{}.max_file_bytes) return std::nullopt;
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
   std::ostringstream text;

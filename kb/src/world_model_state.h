@@ -45,9 +45,10 @@ struct FiredAs {
 };
 
 struct WorldModel::State {
-  explicit State(engine::EngineOptions options) : engine(std::move(options)) {
+  explicit State(engine::EngineOptions options) : clock(options.clock), engine(std::move(options)) {
     add_geometry(engine.builtins());  // before any rule is compiled
   }
+  std::string clock;  // the clock predicate's name (EngineOptions::clock)
   engine::Engine engine;
   std::optional<rules::LiveRules> live;
   std::vector<std::string> paths;
