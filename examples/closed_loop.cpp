@@ -81,9 +81,6 @@ class LiveWorld {
     }
     throw std::logic_error("no block " + name + " on the table");
   }
-  [[nodiscard]] std::vector<perception::PlacedObject> blocks() const {
-    return perception::state_at(scenario_, t_).truth;
-  }
   void remove(const std::string& name) { add(perception::Remove{name}); }
   void place(const std::string& name, const Eigen::Vector3d& at) {
     add(perception::Place{objects_.at(name), at, 0});

@@ -9,10 +9,12 @@
 //     std::cout << model.explain("on(obj2, obj1)");
 //
 // The rule file is the policy; this class only translates. Its contract with the file is
-// four events (docs/world-model.md): recognition/15, segment/14, camera_moved/9 and tick/0,
-// the predicates it reads back into ObjectState (object, type, color, size, pose, extents,
-// confidence, last_seen, in_scene, inView), and the relations the file exports
-// (`export: [on, onTable, near]`). Not thread-safe, like the engine.
+// four events (docs/world-model.md): recognition/15, segment/14, camera_moved/9 and tick/0
+// (and, for act(), pick/1, place_on/2 and place_on_table/3), the predicates it reads back
+// into ObjectState (object, type, color, size, pose, extents, confidence, last_seen,
+// in_scene, inView) and into state()'s blocks-world view (clear, holding, handempty,
+// unsupported), and the relations the file exports (`export: [on, onTable, near]`). Not
+// thread-safe, like the engine.
 #pragma once
 
 #include <functional>
